@@ -1,0 +1,1 @@
+"""artlang_warp."""
