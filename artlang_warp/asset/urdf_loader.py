@@ -253,5 +253,66 @@ def load_urdf(path: str | os.PathLike, *, up=None, front=None, package_map=None,
             if end not in seen:
                 raise AssetError(f"URDF {path}: joint {j.name!r} has missing {kind} link {end!r}")
         joints.append(_joint_from_urdf(j))
-    frame = Frame(up=up if up is not None else "+z", front=front if front is not None else "+x")
-    return ArticulationGraph(parts, joints, frame=frame), robot.name
+    annotations = _read_annotations(data)
+    file_frame = annotations.get("frame", {})
+    frame = Frame(up=up if up is not None else file_frame.get("up", "+z"),
+                  front=front if front is not None else file_frame.get("front", "+x"))
+    graph = ArticulationGraph(parts, joints, frame=frame)
+    _apply_annotations(graph, annotations)
+    return graph, robot.name
+
+
+_NS = "{https://github.com/artlang-warp/artlang_warp/ns/1}"
+
+
+def _read_annotations(data: bytes) -> dict:
+    """The ``artlang:`` elements of a URDF this package exported (labels, observed states, frame, state)."""
+    import defusedxml.ElementTree as dET
+
+    root = dET.fromstring(data, forbid_dtd=False, forbid_entities=True, forbid_external=True)
+    out: dict = {"links": {}, "joints": {}}
+    for link in root.findall("link"):
+        el = link.find(f"{_NS}part")
+        if el is not None:
+            out["links"][link.get("name")] = dict(el.attrib)
+    for joint in root.findall("joint"):
+        el = joint.find(f"{_NS}joint")
+        if el is not None:
+            out["joints"][joint.get("name")] = dict(el.attrib)
+    fr = root.find(f"{_NS}frame")
+    if fr is not None:
+        out["frame"] = {k: v for k, v in fr.attrib.items() if k in ("up", "front")}
+    st = root.find(f"{_NS}state")
+    if st is not None:
+        out["state"] = {q.get("joint"): float(q.get("value")) for q in st.findall(f"{_NS}q")}
+    return out
+
+
+def _apply_annotations(graph: ArticulationGraph, ann: dict) -> None:
+    reserved = {"label", "raw_label", "source_name"}
+    for name, attrs in ann["links"].items():
+        part = graph.parts.get(name)
+        if part is None:
+            continue
+        part.label = attrs.get("label", part.label)
+        part.raw_label = attrs.get("raw_label", part.raw_label)
+        part.attributes.update({k: v for k, v in attrs.items() if k not in reserved})
+    for j in graph.joints:
+        attrs = ann["joints"].get(j.name)
+        if not attrs or not j.movable:
+            continue
+        try:
+            q0, q1 = float(attrs.get("q0", j.q0)), float(attrs.get("q1", j.q1))
+            rest = float(attrs.get("rest", j.rest))
+        except ValueError:
+            raise AssetError(f"joint {j.name!r}: artlang:joint q0/q1/rest must be numbers") from None
+        if all(map(math.isfinite, (q0, q1, rest))) and j.contains(q0) and j.contains(q1) and j.contains(rest):
+            # Keep J(q) unchanged while moving the reference coordinate from the lower limit to q0.
+            j.J0 = exp_se3(j.twist, q0 - j.q0) @ j.J0
+            j.q0, j.q1, j.rest = q0, q1, rest
+        if "confidence" in attrs:
+            j.confidence = float(attrs["confidence"])
+        j.attributes.update({k: v for k, v in attrs.items() if k not in {"q0", "q1", "rest", "confidence", "source_name"}})
+        j.attributes["source_name"] = attrs.get("source_name", j.name)
+    if "state" in ann:
+        graph.recorded_state = ann["state"]

@@ -1,0 +1,5 @@
+"""Newton simulation bridge."""
+
+from .loadback import newton_joint_summary
+
+__all__ = ["newton_joint_summary"]

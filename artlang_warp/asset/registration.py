@@ -1,0 +1,408 @@
+"""Correspondence-free rigid registration of two observations of one rigid part.
+
+The seed recovers each joint of a mesh-input asset "by a correspondence-free registration of the two
+states" (Sec. "Semantic-Kinematic Asset Representation"). This module is that registration: surface
+sampling with normals, a batched trimmed point-to-plane ICP run from many starts at once (the
+symmetry-aware initialisation), and a symmetric trimmed nearest-neighbour fit used to rank the
+results. ``artlang_warp.asset.recover`` turns the ranked motions into joints.
+
+All maths is float64 NumPy; nearest neighbours come from ``scipy.spatial.cKDTree``. Every start of
+one part is advanced by the same vectorised iteration, so the cost is one KD-tree query and one
+batched 6×6 solve per iteration, whatever the number of starts.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from ..config import DEFAULT_RECOVERY, RecoveryConfig
+from ..errors import AssetError
+
+__all__ = [
+    "Samples",
+    "Candidate",
+    "sample_geometry",
+    "estimate_normals",
+    "rotation_angle",
+    "exp_so3_batch",
+    "icp",
+    "symmetric_fit",
+    "sampling_floor",
+    "register",
+]
+
+
+@dataclass
+class Samples:
+    """Surface samples of one part in one state."""
+
+    points: np.ndarray
+    """(N, 3) float64 sample positions, metres."""
+    normals: np.ndarray
+    """(N, 3) float64 unit normals (sign arbitrary for point clouds: point-to-plane ignores it)."""
+
+    def __len__(self) -> int:
+        return len(self.points)
+
+    def transformed(self, rotation: np.ndarray, translation: np.ndarray) -> "Samples":
+        return Samples(self.points @ rotation.T + translation, self.normals @ rotation.T)
+
+
+@dataclass
+class Candidate:
+    """One registered rigid motion x ↦ R x + t of a part from state 0 to state 1."""
+
+    rotation: np.ndarray
+    """(3, 3) float64 rotation R."""
+    translation: np.ndarray
+    """(3,) float64 translation t, metres."""
+    fit: float
+    """Symmetric trimmed mean nearest-neighbour distance after the motion, metres (lower is better)."""
+    inlier_fraction: float = 1.0
+    """Fraction of samples (both directions) within the inlier distance after the motion."""
+    rmse: float = 0.0
+    """Trimmed RMS point-to-plane residual of the last ICP iteration, metres."""
+
+    @property
+    def angle(self) -> float:
+        return rotation_angle(self.rotation)
+
+    def matrix(self) -> np.ndarray:
+        out = np.eye(4)
+        out[:3, :3] = self.rotation
+        out[:3, 3] = self.translation
+        return out
+
+
+# --------------------------------------------------------------------------------------- sampling
+def estimate_normals(points: np.ndarray, k: int = 16) -> np.ndarray:
+    """Unoriented unit normals of a point cloud: smallest principal direction of each k-neighbourhood."""
+    pts = np.asarray(points, dtype=np.float64)
+    n = len(pts)
+    if n < 3:
+        return np.tile([0.0, 0.0, 1.0], (n, 1))
+    k = int(min(k, n))
+    _, idx = cKDTree(pts).query(pts, k=k, workers=-1)
+    nb = pts[idx] - pts[idx].mean(axis=1, keepdims=True)
+    cov = np.einsum("nki,nkj->nij", nb, nb)
+    _, vecs = np.linalg.eigh(cov)
+    return vecs[:, :, 0]
+
+
+def sample_geometry(geometry, count: int, rng: np.random.Generator) -> Samples:
+    """``count`` area-uniform surface samples (with face normals) of a mesh, or a subset of a point cloud.
+
+    ``geometry`` is a ``trimesh.Trimesh``, a ``(vertices, faces)`` pair, or an (N, 3) point array.
+    A point cloud with more than ``count`` points is subsampled without replacement; its normals are
+    estimated from 16 nearest neighbours.
+    """
+    verts, faces = _as_arrays(geometry)
+    if faces is None or len(faces) == 0:
+        if len(verts) > count:
+            verts = verts[rng.choice(len(verts), size=count, replace=False)]
+        return Samples(verts.copy(), estimate_normals(verts))
+    tri = verts[faces]
+    cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    area2 = np.linalg.norm(cross, axis=1)
+    total = float(area2.sum())
+    if not np.isfinite(total) or total <= 0.0:
+        raise AssetError("mesh has zero surface area; cannot sample it")
+    fid = rng.choice(len(faces), size=count, p=area2 / total)
+    r1, r2 = rng.random(count), rng.random(count)
+    s1 = np.sqrt(r1)
+    a, b, c = 1.0 - s1, s1 * (1.0 - r2), s1 * r2
+    t = tri[fid]
+    pts = a[:, None] * t[:, 0] + b[:, None] * t[:, 1] + c[:, None] * t[:, 2]
+    nrm = cross[fid] / area2[fid, None]
+    return Samples(pts, nrm)
+
+
+def _as_arrays(geometry) -> tuple[np.ndarray, np.ndarray | None]:
+    if hasattr(geometry, "vertices") and hasattr(geometry, "faces"):
+        return np.asarray(geometry.vertices, np.float64), np.asarray(geometry.faces, np.int64)
+    if hasattr(geometry, "vertices"):  # trimesh.PointCloud
+        return np.asarray(geometry.vertices, np.float64), None
+    if isinstance(geometry, tuple) and len(geometry) == 2:
+        return np.asarray(geometry[0], np.float64).reshape(-1, 3), np.asarray(geometry[1], np.int64).reshape(-1, 3)
+    arr = np.asarray(geometry, dtype=np.float64)
+    if arr.ndim != 2 or arr.shape[1] != 3:
+        raise AssetError(f"point cloud must be an (N, 3) array, got shape {arr.shape}")
+    return arr, None
+
+
+# --------------------------------------------------------------------------------------- rotations
+def rotation_angle(rotation: np.ndarray) -> float:
+    """Geodesic angle of a rotation matrix in [0, π] (radians)."""
+    return float(np.arccos(np.clip((np.trace(rotation) - 1.0) * 0.5, -1.0, 1.0)))
+
+
+def exp_so3_batch(w: np.ndarray) -> np.ndarray:
+    """(S, 3) rotation vectors to (S, 3, 3) rotation matrices (Rodrigues, series near 0)."""
+    w = np.asarray(w, dtype=np.float64)
+    th = np.linalg.norm(w, axis=1)
+    small = th < 1e-4
+    t2 = th * th
+    safe = np.where(small, 1.0, th)
+    a = np.where(small, 1.0 - t2 / 6.0, np.sin(safe) / safe)
+    b = np.where(small, 0.5 - t2 / 24.0, (1.0 - np.cos(safe)) / (safe * safe))
+    k = np.zeros((len(w), 3, 3))
+    k[:, 0, 1], k[:, 0, 2], k[:, 1, 2] = -w[:, 2], w[:, 1], -w[:, 0]
+    k[:, 1, 0], k[:, 2, 0], k[:, 2, 1] = w[:, 2], -w[:, 1], w[:, 0]
+    return np.eye(3) + a[:, None, None] * k + b[:, None, None] * (k @ k)
+
+
+def _axis_rotation(axis: np.ndarray, angle: float) -> np.ndarray:
+    return exp_so3_batch((np.asarray(axis, float) * angle)[None])[0]
+
+
+def _principal_axes(points: np.ndarray) -> np.ndarray:
+    """Columns: principal directions, largest spread first, forming a right-handed frame."""
+    c = points - points.mean(axis=0)
+    _, vecs = np.linalg.eigh(c.T @ c)
+    e = vecs[:, ::-1].copy()
+    if np.linalg.det(e) < 0:
+        e[:, 2] = -e[:, 2]
+    return e
+
+
+def start_rotations(src: np.ndarray, tgt: np.ndarray, *, axes: np.ndarray | None = None,
+                    config: RecoveryConfig = DEFAULT_RECOVERY) -> np.ndarray:
+    """The symmetry-aware starting rotations (S, 3, 3).
+
+    Identity; the four proper principal-axis alignments of source onto target (the sign flips of a
+    symmetric part); and rotations by ``config.start_angles_deg`` about each distinct candidate axis
+    (the frame's axes ``axes`` and the source's principal axes). A box door is symmetric under 180°
+    about its three principal axes; these starts put one ICP run in the basin of each reading, and
+    the ranking plus the plausibility prior of ``recover`` decide between them.
+    """
+    out = [np.eye(3)]
+    e0, e1 = _principal_axes(src), _principal_axes(tgt)
+    for d in ((1, 1, 1), (1, -1, -1), (-1, 1, -1), (-1, -1, 1)):
+        out.append(e1 @ np.diag(d) @ e0.T)
+    cand = [] if axes is None else [np.asarray(a, float) for a in axes]
+    cand += [e0[:, i] for i in range(3)]
+    uniq: list[np.ndarray] = []
+    for a in cand:
+        a = a / np.linalg.norm(a)
+        if all(abs(float(a @ b)) < 0.97 for b in uniq):
+            uniq.append(a)
+    for a in uniq:
+        for deg in config.start_angles_deg:
+            out.append(_axis_rotation(a, np.deg2rad(deg)))
+    return np.stack(out)
+
+
+# --------------------------------------------------------------------------------------------- ICP
+def icp(src: np.ndarray, tgt: Samples, tree: cKDTree, rotations: np.ndarray, translations: np.ndarray, *,
+        iterations: int, trim: float, mode: str = "rigid", tol: float = 1e-9) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Batched trimmed point-to-plane ICP from S starts; returns (R (S,3,3), t (S,3), rmse (S,)).
+
+    ``mode`` constrains the motion: "rigid" (6 DoF), "translation" (R stays the start's rotation)
+    or "zero_pitch" (after each step the translation's component along the rotation axis is
+    removed, so the result is a pure rotation about some line: the revolute model).
+
+    Each iteration linearises r_i = n_i·(R x_i + t − q_i) in (ω, δt) and solves the damped normal
+    equations of the trimmed residuals (the ``trim`` fraction with the closest matches), plus a small
+    point-to-point term that pins the directions a flat part leaves free to slide.
+    """
+    r = np.array(rotations, dtype=np.float64, copy=True)
+    t = np.array(translations, dtype=np.float64, copy=True)
+    s, m = len(r), len(src)
+    rmse = np.full(s, np.inf)
+    active = np.ones(s, dtype=bool)
+    keep = max(3, int(round(trim * m)))
+    pp = 0.05  # weight of the point-to-point term, relative to point-to-plane
+    for _ in range(iterations):
+        ids = np.flatnonzero(active)
+        if len(ids) == 0:
+            break
+        x = np.einsum("sij,mj->smi", r[ids], src) + t[ids, None, :]
+        d, nn = tree.query(x.reshape(-1, 3), workers=-1)
+        d, nn = d.reshape(len(ids), m), nn.reshape(len(ids), m)
+        if keep < m:
+            sel = np.argpartition(d, keep - 1, axis=1)[:, :keep]
+        else:
+            sel = np.broadcast_to(np.arange(m), (len(ids), m))
+        xs = np.take_along_axis(x, sel[..., None], axis=1)
+        q = tgt.points[np.take_along_axis(nn, sel, axis=1)]
+        n = tgt.normals[np.take_along_axis(nn, sel, axis=1)]
+        e = xs - q
+        res = np.einsum("ski,ski->sk", e, n)
+        rmse[ids] = np.sqrt(np.mean(res * res, axis=1))
+        if mode == "translation":
+            h = np.einsum("ski,skj->sij", n, n) + pp * keep * np.eye(3)
+            g = np.einsum("ski,sk->si", n, res) + pp * e.sum(axis=1)
+            dt = -np.linalg.solve(h + 1e-9 * keep * np.eye(3), g[..., None])[..., 0]
+            t[ids] += dt
+            step = np.linalg.norm(dt, axis=1)
+        else:
+            a = np.concatenate([np.cross(xs, n), n], axis=2)
+            h = np.einsum("ski,skj->sij", a, a)
+            g = np.einsum("ski,sk->si", a, res)
+            # Point-to-point rows: e + (−[x]× ω + δt); J = [−[x]×, I].
+            xx = np.einsum("ski,skj->sij", xs, xs)
+            sq = np.einsum("ski,ski->s", xs, xs)
+            h_pp = np.zeros_like(h)
+            h_pp[:, :3, :3] = sq[:, None, None] * np.eye(3) - xx
+            sx = xs.sum(axis=1)
+            hx = np.zeros((len(ids), 3, 3))
+            hx[:, 0, 1], hx[:, 0, 2], hx[:, 1, 2] = -sx[:, 2], sx[:, 1], -sx[:, 0]
+            hx[:, 1, 0], hx[:, 2, 0], hx[:, 2, 1] = sx[:, 2], -sx[:, 1], sx[:, 0]
+            h_pp[:, :3, 3:] = hx
+            h_pp[:, 3:, :3] = np.transpose(hx, (0, 2, 1))
+            h_pp[:, 3:, 3:] = keep * np.eye(3)
+            g_pp = np.concatenate([np.cross(xs, e).sum(axis=1), e.sum(axis=1)], axis=1)
+            hh = h + pp * h_pp + 1e-9 * keep * np.eye(6)
+            delta = -np.linalg.solve(hh, (g + pp * g_pp)[..., None])[..., 0]
+            dr = exp_so3_batch(delta[:, :3])
+            r[ids] = dr @ r[ids]
+            t[ids] = np.einsum("sij,sj->si", dr, t[ids]) + delta[:, 3:]
+            if mode == "zero_pitch":
+                t[ids] = _remove_pitch(r[ids], t[ids])
+            step = np.linalg.norm(delta, axis=1)
+        active[ids[step < tol]] = False
+    return r, t, rmse
+
+
+def _remove_pitch(r: np.ndarray, t: np.ndarray) -> np.ndarray:
+    w = np.stack([r[:, 2, 1] - r[:, 1, 2], r[:, 0, 2] - r[:, 2, 0], r[:, 1, 0] - r[:, 0, 1]], axis=1)
+    nw = np.linalg.norm(w, axis=1)
+    out = t.copy()
+    # Near 0 and π the antisymmetric part vanishes; use the symmetric part's dominant column there.
+    for i in range(len(r)):
+        if nw[i] > 1e-6:
+            u = w[i] / nw[i]
+        else:
+            ang = rotation_angle(r[i])
+            if ang < 1e-3:
+                continue
+            s = (r[i] + np.eye(3)) * 0.5
+            j = int(np.argmax(np.diag(s)))
+            u = s[:, j] / np.linalg.norm(s[:, j])
+        out[i] = t[i] - (t[i] @ u) * u
+    return out
+
+
+# ------------------------------------------------------------------------------------------- fits
+def _trimmed_mean(d: np.ndarray, trim: float) -> float:
+    k = max(1, int(round(trim * len(d))))
+    if k >= len(d):
+        return float(d.mean())
+    return float(np.partition(d, k - 1)[:k].mean())
+
+
+def symmetric_fit(src: np.ndarray, rotation: np.ndarray, translation: np.ndarray, tgt_points: np.ndarray,
+                  tgt_tree: cKDTree, *, trim: float, inlier_distance: float | None = None) -> tuple[float, float]:
+    """(fit, inlier fraction) of the moved source against the target.
+
+    fit = ½ (trimmed mean NN distance source→target + trimmed mean target→source), metres. Both
+    directions are needed: a small part can sit inside a large one's samples with a perfect one-way
+    distance. The inlier fraction counts samples of both directions within ``inlier_distance``.
+    """
+    x = src @ rotation.T + translation
+    d1, _ = tgt_tree.query(x, workers=-1)
+    d2, _ = cKDTree(x).query(tgt_points, workers=-1)
+    fit = 0.5 * (_trimmed_mean(d1, trim) + _trimmed_mean(d2, trim))
+    if inlier_distance is None:
+        return fit, 1.0
+    inl = 0.5 * (float(np.mean(d1 <= inlier_distance)) + float(np.mean(d2 <= inlier_distance)))
+    return fit, inl
+
+
+def sampling_floor(samples: Samples, rng: np.random.Generator, *, trim: float) -> float:
+    """The fit a perfect alignment reaches at this sampling density and noise, metres.
+
+    Two random halves of one state's samples are two independent samplings of the same surface; their
+    symmetric fit, scaled by 1/√2 for the doubled density of a full state, is the floor every correct
+    registration of two states lands near. Noise raises it the same way it raises the real fit.
+    """
+    n = len(samples)
+    if n < 8:
+        return 0.0
+    perm = rng.permutation(n)
+    a, b = samples.points[perm[: n // 2]], samples.points[perm[n // 2:]]
+    fit, _ = symmetric_fit(a, np.eye(3), np.zeros(3), b, cKDTree(b), trim=trim)
+    return fit / np.sqrt(2.0)
+
+
+# -------------------------------------------------------------------------------------- register
+def _distinct(cands: list[Candidate], scale: float, sep: float) -> list[Candidate]:
+    out: list[Candidate] = []
+    for c in cands:
+        if all(not _same_motion(c, o, scale, sep) for o in out):
+            out.append(c)
+    return out
+
+
+def _same_motion(a: Candidate, b: Candidate, scale: float, sep: float) -> bool:
+    dr = rotation_angle(a.rotation.T @ b.rotation)
+    return dr * scale + float(np.linalg.norm(a.translation - b.translation)) < sep * scale
+
+
+def register(src: Samples, tgt: Samples, *, rng: np.random.Generator, axes: np.ndarray | None = None,
+             floor: float | None = None, extra_starts: list[tuple[np.ndarray, np.ndarray]] | None = None,
+             config: RecoveryConfig = DEFAULT_RECOVERY) -> list[Candidate]:
+    """Multi-start trimmed ICP of ``src`` onto ``tgt``; distinct local optima, best fit first.
+
+    Coarse stage: every start rotation (``start_rotations``) with the centroids aligned, plus the
+    untouched identity, runs ``config.coarse_iterations`` on ``config.coarse_points`` samples. The
+    ``config.keep_candidates`` best distinct results are refined on ``config.fine_points`` samples and
+    ranked by ``symmetric_fit`` on all samples. Geometry is centred and scaled for conditioning; the
+    returned motions are in the input's units.
+    """
+    trim = config.trim
+    c = src.points.mean(axis=0)
+    scale = float(np.sqrt(np.mean(np.sum((src.points - c) ** 2, axis=1)))) or 1.0
+    x_all = (src.points - c) / scale
+    y = Samples((tgt.points - c) / scale, tgt.normals)
+    tree = cKDTree(y.points)
+    c_tgt = y.points.mean(axis=0)
+
+    rots = start_rotations(x_all, y.points, axes=axes, config=config)
+    trans = c_tgt[None, :] - np.einsum("sij,j->si", rots, x_all.mean(axis=0))
+    rots = np.concatenate([rots, np.eye(3)[None]])
+    trans = np.concatenate([trans, np.zeros((1, 3))])
+    for r0, t0 in extra_starts or []:
+        rots = np.concatenate([rots, r0[None]])
+        trans = np.concatenate([trans, ((r0 @ c + t0 - c) / scale)[None]])
+
+    m_c = min(config.coarse_points, len(x_all))
+    xc = x_all[rng.choice(len(x_all), size=m_c, replace=False)]
+    r, t, _ = icp(xc, y, tree, rots, trans, iterations=config.coarse_iterations, trim=trim)
+    d, _ = tree.query(np.einsum("sij,mj->smi", r, xc).reshape(-1, 3) + np.repeat(t, m_c, axis=0), workers=-1)
+    coarse = np.array([_trimmed_mean(row, trim) for row in d.reshape(len(r), m_c)])
+    order = np.argsort(coarse, kind="stable")
+    pool = _distinct([Candidate(r[i], t[i], float(coarse[i])) for i in order], 1.0, config.distinct_separation)
+    pool = pool[: config.keep_candidates]
+
+    m_f = min(config.fine_points, len(x_all))
+    xf = x_all[rng.choice(len(x_all), size=m_f, replace=False)]
+    r, t, rmse = icp(xf, y, tree, np.stack([p.rotation for p in pool]), np.stack([p.translation for p in pool]),
+                     iterations=config.fine_iterations, trim=trim)
+    inlier_d = None if floor is None else config.inlier_factor * floor / scale
+    out = []
+    for i in range(len(r)):
+        fit, inl = symmetric_fit(x_all, r[i], t[i], y.points, tree, trim=trim, inlier_distance=inlier_d)
+        # Back to input units: x1 = R x0 + (c − R c + s t).
+        out.append(Candidate(r[i], c - r[i] @ c + scale * t[i], fit * scale, inl, float(rmse[i]) * scale))
+    out.sort(key=lambda cand: cand.fit)
+    return _distinct(out, 1.0, config.distinct_separation * scale)
+
+
+def refine(src: Samples, tgt: Samples, tree: cKDTree, rotation: np.ndarray, translation: np.ndarray, *,
+           mode: str, rng: np.random.Generator, floor: float | None = None,
+           config: RecoveryConfig = DEFAULT_RECOVERY) -> Candidate:
+    """One constrained ICP run (``mode`` as in ``icp``) in input units, scored like ``register``.
+
+    ``tree`` is a KD-tree of ``tgt.points`` (input units).
+    """
+    m_f = min(config.fine_points, len(src))
+    xf = src.points[rng.choice(len(src), size=m_f, replace=False)]
+    r, t, rmse = icp(xf, tgt, tree, rotation[None], translation[None], iterations=config.fine_iterations,
+                     trim=config.trim, mode=mode)
+    inlier_d = None if floor is None else config.inlier_factor * floor
+    fit, inl = symmetric_fit(src.points, r[0], t[0], tgt.points, tree, trim=config.trim, inlier_distance=inlier_d)
+    return Candidate(r[0], t[0], fit, inl, float(rmse[0]))
