@@ -1,0 +1,154 @@
+"""Warp start-up, device resolution and the array plumbing shared by the kernel wrappers.
+
+Every wrapper funnels its inputs through :func:`to_warp` so that validation (shape, dtype, device)
+happens in Python and raises :class:`~artlang_warp.errors.KernelError` before any launch.
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+from typing import Any
+
+import numpy as np
+import warp as wp
+
+from artlang_warp.errors import KernelError
+
+__all__ = ["init_warp", "resolve_device", "to_warp", "is_torch_tensor", "cuda_devices"]
+
+_init_lock = threading.Lock()
+_initialised = False
+
+
+def init_warp() -> None:
+    """Initialise Warp once per process: quiet logging and the project kernel cache.
+
+    ``WARP_CACHE_PATH`` (set by the Makefile and tests/conftest.py) is honoured: Warp reads it in
+    ``wp.init()`` as long as ``wp.config.kernel_cache_dir`` is unset, so we only fill that in when the
+    caller set neither. Safe to call from every wrapper; only the first call does work.
+    """
+    global _initialised
+    if _initialised:
+        return
+    with _init_lock:
+        if _initialised:
+            return
+        wp.config.log_level = wp.LOG_WARNING
+        cache = os.environ.get("WARP_CACHE_PATH")
+        if cache and wp.config.kernel_cache_dir is None:
+            os.makedirs(cache, exist_ok=True)
+        wp.init()
+        _initialised = True
+
+
+def cuda_devices() -> list[str]:
+    """Names of the CUDA devices present (empty on a CPU-only machine)."""
+    init_warp()
+    return [str(d) for d in wp.get_cuda_devices()]
+
+
+def resolve_device(device: Any = None) -> wp.context.Device:
+    """Turn ``None``, ``"cpu"``, ``"cuda"``, ``"cuda:N"``, a ``wp.Device`` or a ``torch.device`` into a Warp device.
+
+    ``None`` means the CPU: the package defaults to the device every machine has, and callers opt in
+    to the GPU explicitly. Raises KernelError for an unknown or absent device.
+    """
+    init_warp()
+    if device is None:
+        return wp.get_device("cpu")
+    if isinstance(device, wp.context.Device):
+        return device
+    name = str(device)
+    if name == "cuda":
+        name = "cuda:0"
+    if name.startswith("cuda") and not wp.is_cuda_available():
+        raise KernelError(f"device {name!r} requested but no CUDA device is available")
+    try:
+        return wp.get_device(name)
+    except (RuntimeError, ValueError) as exc:
+        raise KernelError(f"unknown device {device!r}: {exc}") from exc
+
+
+def is_torch_tensor(x: Any) -> bool:
+    mod = type(x).__module__
+    return mod.startswith("torch") and hasattr(x, "detach")
+
+
+def _np_dtype(wp_scalar: Any) -> np.dtype:
+    return np.dtype(wp.dtype_to_numpy(wp_scalar))
+
+
+def to_warp(
+    x: Any,
+    name: str,
+    *,
+    dtype: Any,
+    shape: tuple[int | None, ...],
+    device: wp.context.Device,
+    allow: tuple[Any, ...] = (),
+) -> wp.array:
+    """Validate ``x`` and return it as a Warp array of scalar ``dtype`` on ``device``.
+
+    ``shape`` lists the expected sizes, ``None`` for any. numpy / array-likes are copied (cast to
+    ``dtype``); Warp arrays and torch tensors must already be on ``device`` and of ``dtype`` (or one of
+    ``allow``), and are used without copying where possible.
+    """
+    accepted = (dtype, *allow)
+    if isinstance(x, wp.array):
+        if x.device != device:
+            raise KernelError(f"{name}: Warp array is on {x.device}, kernel runs on {device}")
+        scalar = getattr(x.dtype, "_wp_scalar_type_", x.dtype)
+        comp = tuple(getattr(x.dtype, "_shape_", ()))
+        full_shape = tuple(x.shape) + comp
+        if scalar not in accepted:
+            raise KernelError(f"{name}: dtype {wp.types.type_repr(x.dtype)} not in {[wp.types.type_repr(a) for a in accepted]}")
+        arr = x.view(scalar) if comp else x
+        _check_shape(name, full_shape, shape)
+        if not arr.is_contiguous:
+            arr = arr.contiguous()
+        return arr
+    if is_torch_tensor(x):
+        import torch
+
+        torch_dev = "cpu" if x.device.type == "cpu" else f"cuda:{x.device.index or 0}"
+        if torch_dev != str(device):
+            raise KernelError(f"{name}: tensor is on {x.device}, kernel runs on {device}")
+        _check_shape(name, tuple(x.shape), shape)
+        wanted = {wp.float32: torch.float32, wp.float16: torch.float16, wp.int32: torch.int32, wp.float64: torch.float64}
+        allowed_torch = [wanted[a] for a in accepted if a in wanted]
+        t = x.detach()
+        if t.dtype not in allowed_torch:
+            if t.dtype.is_floating_point != allowed_torch[0].is_floating_point:
+                raise KernelError(f"{name}: tensor dtype {x.dtype} not accepted (want {allowed_torch[0]})")
+            t = t.to(allowed_torch[0])
+        t = t.contiguous()
+        if t.is_cuda:
+            # Warp launches on its own stream; make torch's pending writes visible to it.
+            torch.cuda.current_stream(t.device).synchronize()
+        return wp.from_torch(t, requires_grad=False)
+    try:
+        a = np.asarray(x)
+    except Exception as exc:  # noqa: BLE001 - any failure to convert is the caller's bad input
+        raise KernelError(f"{name}: cannot convert {type(x).__name__} to an array") from exc
+    if a.dtype == object:
+        raise KernelError(f"{name}: not a numeric array")
+    _check_shape(name, a.shape, shape)
+    target = dtype
+    if a.dtype in [_np_dtype(t) for t in allow]:
+        target = next(t for t in allow if _np_dtype(t) == a.dtype)
+    want = _np_dtype(target)
+    if np.issubdtype(want, np.integer):
+        if a.size and not np.issubdtype(a.dtype, np.integer):
+            if not np.all(np.isfinite(a)) or not np.all(a == np.round(a)):
+                raise KernelError(f"{name}: expected integers, got {a.dtype}")
+    elif not (np.issubdtype(a.dtype, np.floating) or np.issubdtype(a.dtype, np.integer) or a.dtype == bool):
+        raise KernelError(f"{name}: expected a floating-point array, got {a.dtype}")
+    a = np.ascontiguousarray(a, dtype=want)
+    return wp.array(a, dtype=target, device=device)
+
+
+def _check_shape(name: str, got: tuple[int, ...], want: tuple[int | None, ...]) -> None:
+    if len(got) != len(want) or any(w is not None and g != w for g, w in zip(got, want)):
+        pretty = "(" + ", ".join("*" if w is None else str(w) for w in want) + ")"
+        raise KernelError(f"{name}: expected shape {pretty}, got {tuple(got)}")

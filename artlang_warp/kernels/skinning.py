@@ -1,0 +1,241 @@
+"""Batched forward kinematics and rigid skinning (Eqs. forward_kinematics and point_kinematic_map).
+
+Conventions (the array-level contract other stages code against):
+
+* ``parents`` (K,) int32 lists each link's parent in topological order (``parents[k] < k``), with -1 for
+  a root, which hangs from the world frame (identity).
+* ``twists`` (K, 6) are ξ_k = (v, ω): linear part first, angular second, expressed in the PARENT link
+  frame. A zero twist marks a fixed joint or the root; its coordinate is ignored.
+* ``J0`` (K, 4, 4) is the parent-to-child transform at the first observed coordinate ``q0``.
+* Eq. forward_kinematics: J_k(q) = exp((q_k − q0_k) ξ̂_k) J_k(0) and T_k = T_parent(k) J_k, so a
+  link's world transform T_k maps its LOCAL frame to the world.
+* Eq. point_kinematic_map: a vertex x of part k (given in part k's local frame) moves to T_k x; its
+  normal n to R_k n (rigid transforms need no inverse transpose).
+
+The exponential handles any |ω| (unit for revolute, zero for prismatic, anything in between) through
+the closed form R = I + A[w]× + B[w]×², t = (I + B[w]× + C[w]×²) u with w = θω, u = θv, φ = |w|,
+A = sin φ/φ, B = (1 − cos φ)/φ², C = (φ − sin φ)/φ³, switching to their Taylor series below φ = 0.3 so
+small angles keep full float32 accuracy. For |ω| = 1 this is exactly Rodrigues with
+t = (I − R)(ω × v) + ω ωᵀ v θ; for ω = 0 it gives R = I, t = vθ.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import warp as wp
+
+from artlang_warp.errors import KernelError
+from artlang_warp.kernels._warp import resolve_device, to_warp
+
+__all__ = ["SkinResult", "skin", "part_transforms"]
+
+
+@wp.func
+def _twist_exp(v: wp.vec3, w: wp.vec3, theta: float) -> wp.mat44:
+    wt = w * theta
+    ut = v * theta
+    phi2 = wp.dot(wt, wt)
+    phi = wp.sqrt(phi2)
+    a = float(0.0)
+    b = float(0.0)
+    c = float(0.0)
+    if phi < 0.3:
+        a = 1.0 - phi2 / 6.0 * (1.0 - phi2 / 20.0 * (1.0 - phi2 / 42.0))
+        b = 0.5 * (1.0 - phi2 / 12.0 * (1.0 - phi2 / 30.0 * (1.0 - phi2 / 56.0)))
+        c = (1.0 / 6.0) * (1.0 - phi2 / 20.0 * (1.0 - phi2 / 42.0 * (1.0 - phi2 / 72.0)))
+    else:
+        s = wp.sin(phi)
+        h = wp.sin(0.5 * phi)
+        a = s / phi
+        # 1 − cos φ = 2 sin²(φ/2) avoids the cancellation of the direct form
+        b = 2.0 * h * h / phi2
+        c = (phi - s) / (phi2 * phi)
+    W = wp.skew(wt)
+    W2 = W * W
+    eye = wp.identity(n=3, dtype=float)
+    R = eye + a * W + b * W2
+    t = (eye + b * W + c * W2) * ut
+    return wp.mat44(
+        R[0, 0], R[0, 1], R[0, 2], t[0],
+        R[1, 0], R[1, 1], R[1, 2], t[1],
+        R[2, 0], R[2, 1], R[2, 2], t[2],
+        0.0, 0.0, 0.0, 1.0,
+    )  # fmt: skip
+
+
+@wp.kernel
+def _part_transforms_kernel(
+    # inputs
+    parents: wp.array(dtype=wp.int32),
+    twists: wp.array2d(dtype=float),
+    joint_zero: wp.array(dtype=wp.mat44),
+    q_zero: wp.array(dtype=float),
+    q: wp.array2d(dtype=float),
+    # outputs
+    transforms_out: wp.array2d(dtype=wp.mat44),
+):
+    # One thread per configuration walks the links in topological order, so a parent's world
+    # transform is always written (by this same thread) before its children read it.
+    b = wp.tid()
+    for k in range(parents.shape[0]):
+        v = wp.vec3(twists[k, 0], twists[k, 1], twists[k, 2])
+        w = wp.vec3(twists[k, 3], twists[k, 4], twists[k, 5])
+        joint = joint_zero[k]
+        if wp.dot(v, v) + wp.dot(w, w) > 0.0:
+            joint = _twist_exp(v, w, q[b, k] - q_zero[k]) * joint
+        p = parents[k]
+        if p >= 0:
+            joint = transforms_out[b, p] * joint
+        transforms_out[b, k] = joint
+
+
+@wp.kernel
+def _skin_vertices_kernel(
+    # inputs
+    transforms: wp.array2d(dtype=wp.mat44),
+    vertices: wp.array(dtype=wp.vec3),
+    part_ids: wp.array(dtype=wp.int32),
+    normals: wp.array(dtype=wp.vec3),
+    with_normals: int,
+    # outputs
+    vertices_out: wp.array2d(dtype=wp.vec3),
+    normals_out: wp.array2d(dtype=wp.vec3),
+):
+    b, v = wp.tid()
+    T = transforms[b, part_ids[v]]
+    vertices_out[b, v] = wp.transform_point(T, vertices[v])
+    if with_normals != 0:
+        normals_out[b, v] = wp.transform_vector(T, normals[v])
+
+
+@dataclass
+class SkinResult:
+    """Posed asset for B joint configurations (numpy arrays, or Warp arrays with ``return_warp=True``)."""
+
+    transforms: Any
+    """(B, K, 4, 4) float32: world transform T_k of every part's local frame (Eq. forward_kinematics)."""
+    vertices: Any
+    """(B, V, 3) float32: posed vertices in the world frame, metres (Eq. point_kinematic_map)."""
+    normals: Any | None
+    """(B, V, 3) float32 posed unit normals, or None when no normals were given."""
+
+
+def _prepare_chain(parents, twists, J0, q0, q, device):
+    parents_w = to_warp(parents, "parents", dtype=wp.int32, shape=(None,), device=device)
+    K = parents_w.shape[0]
+    twists_w = to_warp(twists, "twists", dtype=wp.float32, shape=(K, 6), device=device)
+    j0_w = to_warp(J0, "J0", dtype=wp.float32, shape=(K, 4, 4), device=device)
+    q0_w = to_warp(q0, "q0", dtype=wp.float32, shape=(K,), device=device)
+    q_w = to_warp(q, "q", dtype=wp.float32, shape=(None, K), device=device)
+    par = parents_w.numpy()
+    if K and (np.any(par < -1) or np.any(par >= np.arange(K))):
+        bad = int(np.nonzero((par < -1) | (par >= np.arange(K)))[0][0])
+        raise KernelError(
+            f"parents must be in topological order (-1 <= parents[k] < k); parents[{bad}] = {par[bad]}"
+        )
+    return parents_w, twists_w, j0_w.view(wp.mat44), q0_w, q_w
+
+
+def _launch_transforms(parents_w, twists_w, j0_w, q0_w, q_w, device) -> wp.array:
+    B, K = q_w.shape
+    transforms = wp.empty((B, K), dtype=wp.mat44, device=device)
+    if B and K:
+        wp.launch(
+            _part_transforms_kernel,
+            dim=B,
+            inputs=[parents_w, twists_w, j0_w, q0_w, q_w],
+            outputs=[transforms],
+            device=device,
+        )
+    return transforms
+
+
+def part_transforms(parents, twists, J0, q0, q, *, device=None, return_warp: bool = False):
+    """World transforms of every part for B configurations (Eq. forward_kinematics).
+
+    Args:
+        parents: (K,) int32, topological order, -1 for a root.
+        twists: (K, 6) ξ = (v, ω) in the parent link frame; zero for fixed joints and roots.
+        J0: (K, 4, 4) parent-to-child transforms at ``q0``.
+        q0: (K,) joint coordinates of the first observed state.
+        q: (B, K) joint coordinates (metres or radians); entries of zero-twist links are ignored.
+        device: Warp device ("cpu", "cuda:0", ...); numpy inputs are copied there, Warp arrays and
+            torch tensors must already live there.
+        return_warp: return a (B, K) ``wp.mat44`` array on ``device`` instead of numpy.
+
+    Returns:
+        (B, K, 4, 4) float32 numpy array T with T[b, k] mapping part k's local frame to the world.
+    """
+    dev = resolve_device(device)
+    chain = _prepare_chain(parents, twists, J0, q0, q, dev)
+    transforms = _launch_transforms(*chain, dev)
+    if return_warp:
+        return transforms
+    return transforms.numpy().reshape(*transforms.shape, 4, 4)
+
+
+def skin(
+    parents,
+    twists,
+    J0,
+    q0,
+    q,
+    vertices,
+    part_ids,
+    normals=None,
+    *,
+    device=None,
+    return_warp: bool = False,
+) -> SkinResult:
+    """Pose V canonical vertices (and normals) for B configurations (Eqs. forward_kinematics, point_kinematic_map).
+
+    The launch grid is (B, V), batch index first; each thread moves one vertex by its part's world
+    transform. See :func:`part_transforms` for the chain arguments.
+
+    Args:
+        vertices: (V, 3) vertices, each in its part's LOCAL link frame.
+        part_ids: (V,) int32 part of each vertex, in [0, K).
+        normals: (V, 3) unit normals in the same local frames, or None.
+        return_warp: return Warp arrays (transforms (B, K) mat44, vertices/normals (B, V) vec3) on
+            ``device`` for chaining into further kernels, instead of numpy.
+
+    Returns:
+        SkinResult with transforms (B, K, 4, 4), vertices (B, V, 3) and normals (B, V, 3) or None.
+    """
+    dev = resolve_device(device)
+    chain = _prepare_chain(parents, twists, J0, q0, q, dev)
+    K = chain[0].shape[0]
+    verts_w = to_warp(vertices, "vertices", dtype=wp.float32, shape=(None, 3), device=dev)
+    V = verts_w.shape[0]
+    ids_w = to_warp(part_ids, "part_ids", dtype=wp.int32, shape=(V,), device=dev)
+    ids = ids_w.numpy()
+    if V and (ids.min() < 0 or ids.max() >= K):
+        raise KernelError(f"part_ids must lie in [0, {K}); got range [{ids.min()}, {ids.max()}]")
+    with_normals = normals is not None
+    if with_normals:
+        normals_w = to_warp(normals, "normals", dtype=wp.float32, shape=(V, 3), device=dev).view(wp.vec3)
+    else:
+        normals_w = wp.empty(0, dtype=wp.vec3, device=dev)
+
+    transforms = _launch_transforms(*chain, dev)
+    B = transforms.shape[0]
+    verts_out = wp.empty((B, V), dtype=wp.vec3, device=dev)
+    normals_out = wp.empty((B, V) if with_normals else (0, 0), dtype=wp.vec3, device=dev)
+    if B and V:
+        wp.launch(
+            _skin_vertices_kernel,
+            dim=(B, V),
+            inputs=[transforms, verts_w.view(wp.vec3), ids_w, normals_w, int(with_normals)],
+            outputs=[verts_out, normals_out],
+            device=dev,
+        )
+    if return_warp:
+        return SkinResult(transforms, verts_out, normals_out if with_normals else None)
+    return SkinResult(
+        transforms=transforms.numpy().reshape(B, K, 4, 4),
+        vertices=verts_out.numpy().reshape(B, V, 3),
+        normals=normals_out.numpy().reshape(B, V, 3) if with_normals else None,
+    )
