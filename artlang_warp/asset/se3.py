@@ -35,15 +35,22 @@ def hat(w: np.ndarray) -> np.ndarray:
 
 
 def _series(theta: float) -> tuple[float, float, float]:
-    """A = sinθ/θ, B = (1 − cosθ)/θ², C = (θ − sinθ)/θ³ with Taylor expansions near 0."""
+    """A = sinθ/θ, B = (1 − cosθ)/θ², C = (θ − sinθ)/θ³, accurate to rounding for every θ ≥ 0.
+
+    B uses the half-angle form 2 sin²(θ/2)/θ², which has no cancellation; C cancels badly in closed
+    form up to θ ≈ 1e-2 (θ − sinθ ≈ θ³/6), so it keeps its Taylor series there.
+    """
     t2 = theta * theta
     if theta < _SMALL * 100:
         a = 1.0 - t2 / 6.0 + t2 * t2 / 120.0
         b = 0.5 - t2 / 24.0 + t2 * t2 / 720.0
-        c = 1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0
     else:
         a = np.sin(theta) / theta
-        b = (1.0 - np.cos(theta)) / t2
+        h = np.sin(0.5 * theta) / (0.5 * theta)
+        b = 0.5 * h * h
+    if theta < 1e-2:
+        c = 1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0 - t2 * t2 * t2 / 362880.0
+    else:
         c = (theta - np.sin(theta)) / (t2 * theta)
     return float(a), float(b), float(c)
 
@@ -60,17 +67,19 @@ def exp_so3(w: np.ndarray) -> np.ndarray:
 def log_so3(r: np.ndarray) -> np.ndarray:
     """Rotation vector w with exp([w]×) = R; stable near 0 and near π."""
     r = np.asarray(r, dtype=np.float64)
-    cos_t = np.clip((np.trace(r) - 1.0) * 0.5, -1.0, 1.0)
-    theta = float(np.arccos(cos_t))
     vee = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
+    # atan2 of (sinθ, cosθ) keeps θ accurate near 0 and π, where arccos of the trace loses digits.
+    cos_t = (np.trace(r) - 1.0) * 0.5
+    sin_t = 0.5 * float(np.linalg.norm(vee))
+    theta = float(np.arctan2(sin_t, cos_t))
     if theta < 1e-5:
         return 0.5 * vee * (1.0 + theta * theta / 6.0)
     if np.pi - theta < 1e-3:
-        # Near π the antisymmetric part vanishes; recover the axis from the symmetric part.
-        s = (r + np.eye(3)) * 0.5
-        axis = np.sqrt(np.clip(np.diag(s), 0.0, None))
-        i = int(np.argmax(axis))
-        axis = s[:, i] / max(np.sqrt(s[i, i]), 1e-12)
+        # Near π the antisymmetric part vanishes; recover the axis from the symmetric part,
+        # (R + Rᵀ)/2 = cosθ I + (1 − cosθ) u uᵀ.
+        s = (0.5 * (r + r.T) - np.cos(theta) * np.eye(3)) / (1.0 - np.cos(theta))
+        i = int(np.argmax(np.diag(s)))
+        axis = s[:, i] / np.sqrt(max(s[i, i], 1e-300))
         axis /= np.linalg.norm(axis)
         if np.dot(vee, axis) < 0.0:
             axis = -axis
@@ -98,8 +107,10 @@ def log_se3(t: np.ndarray) -> np.ndarray:
     w = log_so3(t[:3, :3])
     phi = float(np.linalg.norm(w))
     k = hat(w)
-    if phi < 1e-5:
-        v_inv = np.eye(3) - 0.5 * k + (k @ k) / 12.0
+    if phi < 1e-2:
+        # (1 − A/2B)/φ² cancels in closed form for small φ; its series is 1/12 + φ²/720 + φ⁴/30240.
+        p2 = phi * phi
+        v_inv = np.eye(3) - 0.5 * k + (1.0 / 12.0 + p2 / 720.0 + p2 * p2 / 30240.0) * (k @ k)
     else:
         a, b, _ = _series(phi)
         v_inv = np.eye(3) - 0.5 * k + (1.0 - a / (2.0 * b)) / (phi * phi) * (k @ k)
