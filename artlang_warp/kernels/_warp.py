@@ -48,7 +48,7 @@ def cuda_devices() -> list[str]:
     return [str(d) for d in wp.get_cuda_devices()]
 
 
-def resolve_device(device: Any = None) -> wp.context.Device:
+def resolve_device(device: Any = None) -> wp.Device:
     """Turn ``None``, ``"cpu"``, ``"cuda"``, ``"cuda:N"``, a ``wp.Device`` or a ``torch.device`` into a Warp device.
 
     ``None`` means the CPU: the package defaults to the device every machine has, and callers opt in
@@ -57,7 +57,7 @@ def resolve_device(device: Any = None) -> wp.context.Device:
     init_warp()
     if device is None:
         return wp.get_device("cpu")
-    if isinstance(device, wp.context.Device):
+    if isinstance(device, wp.Device):
         return device
     name = str(device)
     if name == "cuda":
@@ -85,7 +85,7 @@ def to_warp(
     *,
     dtype: Any,
     shape: tuple[int | None, ...],
-    device: wp.context.Device,
+    device: wp.Device,
     allow: tuple[Any, ...] = (),
 ) -> wp.array:
     """Validate ``x`` and return it as a Warp array of scalar ``dtype`` on ``device``.

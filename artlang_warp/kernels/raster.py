@@ -190,7 +190,7 @@ class RasterResult:
     def shape(self) -> tuple[int, int]:
         return self.face_id.shape
 
-    def device_buffers(self, device: wp.context.Device) -> tuple[wp.array, wp.array]:
+    def device_buffers(self, device: wp.Device) -> tuple[wp.array, wp.array]:
         """(face_id, bary) as Warp arrays on ``device``, uploaded once and cached."""
         key = str(device)
         if key not in self._device_buffers:

@@ -1,0 +1,606 @@
+"""Dense log-sum-exp pooling and part prototypes (the dense terms of Eqs. semantic_score and part_prototype).
+
+For a query embedding t and part k with samples x ∈ k (features f_x, area weights a_x ≥ 0,
+A_k = Σ_{x∈k} a_x), Eq. semantic_score's dense term is
+
+    LSE_k(t) = τ · log[(1/A_k) Σ_{x∈k} a_x exp(⟨t, f_x⟩ / τ)],
+
+a smooth maximum of the similarities over the part, evaluated with a per-(query, part) max shift
+M = max_{x∈k, a_x>0} ⟨t, f_x⟩/τ, so logits far beyond exp's float32 range (|⟨t, f⟩/τ| ≫ 88) are exact.
+A part with no samples, or whose weights are all zero, gets −inf.
+
+Eq. part_prototype: p_k = normalize(Σ_{x∈k} a_x v_x f_x) with visibility v_x ∈ [0, 1] (1 when not
+given); the weighting sets the direction only, since the sum is L2-normalised. Empty parts (or parts
+of zero total weight) get the zero row.
+
+Layout: features are read as 4-wide vectors (float32 or float16 storage, D padded to a multiple of 4
+with zeros, which changes no dot product) and every feature row is read once for a block of 8 queries.
+Segment reductions accumulate runs of equal part id in registers and flush them with atomics into a
+few replicas, so part ids need not be sorted (sorted ids are fastest).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import warp as wp
+
+from artlang_warp.config import DEFAULT_GROUNDING
+from artlang_warp.errors import KernelError
+from artlang_warp.kernels._warp import is_torch_tensor, resolve_device, to_warp
+
+__all__ = ["pool_logsumexp", "part_prototypes"]
+
+QUERY_BLOCK = 8
+"""Queries handled per thread: each feature row is loaded once per block of this many queries."""
+_vec4h = wp.vec4h
+_NEG_INF = wp.constant(-wp.inf)
+
+
+@wp.func
+def _as_float4(v: wp.vec4) -> wp.vec4:
+    return v
+
+
+@wp.func
+def _as_float4(v: _vec4h) -> wp.vec4:
+    return wp.vec4(float(v[0]), float(v[1]), float(v[2]), float(v[3]))
+
+
+@wp.kernel
+def _pool_logits_kernel(
+    # inputs
+    features: wp.array2d(dtype=Any),
+    queries: wp.array2d(dtype=wp.vec4),
+    inv_tau: float,
+    # outputs
+    logits_out: wp.array2d(dtype=float),
+):
+    qb, n = wp.tid()
+    q0 = qb * 8
+    # eight named accumulators keep the block in registers (forward only: the gradient is hand-written)
+    s0 = float(0.0)
+    s1 = float(0.0)
+    s2 = float(0.0)
+    s3 = float(0.0)
+    s4 = float(0.0)
+    s5 = float(0.0)
+    s6 = float(0.0)
+    s7 = float(0.0)
+    for c in range(features.shape[1]):
+        f = _as_float4(features[n, c])
+        s0 += wp.dot(f, queries[q0 + 0, c])
+        s1 += wp.dot(f, queries[q0 + 1, c])
+        s2 += wp.dot(f, queries[q0 + 2, c])
+        s3 += wp.dot(f, queries[q0 + 3, c])
+        s4 += wp.dot(f, queries[q0 + 4, c])
+        s5 += wp.dot(f, queries[q0 + 5, c])
+        s6 += wp.dot(f, queries[q0 + 6, c])
+        s7 += wp.dot(f, queries[q0 + 7, c])
+    logits_out[q0 + 0, n] = s0 * inv_tau
+    logits_out[q0 + 1, n] = s1 * inv_tau
+    logits_out[q0 + 2, n] = s2 * inv_tau
+    logits_out[q0 + 3, n] = s3 * inv_tau
+    logits_out[q0 + 4, n] = s4 * inv_tau
+    logits_out[q0 + 5, n] = s5 * inv_tau
+    logits_out[q0 + 6, n] = s6 * inv_tau
+    logits_out[q0 + 7, n] = s7 * inv_tau
+
+
+@wp.kernel
+def _segment_max_kernel(
+    # inputs
+    logits: wp.array2d(dtype=float),
+    weights: wp.array(dtype=float),
+    part_ids: wp.array(dtype=wp.int32),
+    chunk: int,
+    # outputs
+    max_out: wp.array3d(dtype=float),
+):
+    q, c = wp.tid()
+    r = c % max_out.shape[0]
+    start = c * chunk
+    end = wp.min(start + chunk, part_ids.shape[0])
+    run_part = int(-1)
+    run_max = float(_NEG_INF)
+    for n in range(start, end):
+        if weights[n] > 0.0:
+            k = part_ids[n]
+            if k != run_part:
+                if run_part >= 0:
+                    wp.atomic_max(max_out, r, q, run_part, run_max)
+                run_part = k
+                run_max = logits[q, n]
+            else:
+                run_max = wp.max(run_max, logits[q, n])
+    if run_part >= 0:
+        wp.atomic_max(max_out, r, q, run_part, run_max)
+
+
+@wp.kernel
+def _reduce_max_replicas_kernel(
+    # inputs
+    max_replicas: wp.array3d(dtype=float),
+    # outputs
+    max_out: wp.array2d(dtype=float),
+):
+    q, k = wp.tid()
+    m = float(_NEG_INF)
+    for r in range(max_replicas.shape[0]):
+        m = wp.max(m, max_replicas[r, q, k])
+    max_out[q, k] = m
+
+
+@wp.kernel
+def _segment_expsum_kernel(
+    # inputs
+    logits: wp.array2d(dtype=float),
+    weights: wp.array(dtype=float),
+    part_ids: wp.array(dtype=wp.int32),
+    seg_max: wp.array2d(dtype=float),
+    chunk: int,
+    # outputs
+    sum_out: wp.array3d(dtype=float),
+    area_out: wp.array2d(dtype=float),
+):
+    q, c = wp.tid()
+    r = c % sum_out.shape[0]
+    start = c * chunk
+    end = wp.min(start + chunk, part_ids.shape[0])
+    run_part = int(-1)
+    run_sum = float(0.0)
+    run_area = float(0.0)
+    for n in range(start, end):
+        a = weights[n]
+        if a > 0.0:
+            k = part_ids[n]
+            if k != run_part:
+                if run_part >= 0:
+                    wp.atomic_add(sum_out, r, q, run_part, run_sum)
+                    if q == 0:
+                        wp.atomic_add(area_out, r, run_part, run_area)
+                run_part = k
+                run_sum = float(0.0)
+                run_area = float(0.0)
+            run_sum += a * wp.exp(logits[q, n] - seg_max[q, k])
+            run_area += a
+    if run_part >= 0:
+        wp.atomic_add(sum_out, r, q, run_part, run_sum)
+        if q == 0:
+            wp.atomic_add(area_out, r, run_part, run_area)
+
+
+@wp.kernel
+def _pool_finalize_kernel(
+    # inputs
+    seg_max: wp.array2d(dtype=float),
+    sum_replicas: wp.array3d(dtype=float),
+    area_replicas: wp.array2d(dtype=float),
+    tau: float,
+    # outputs
+    seg_sum_out: wp.array2d(dtype=float),
+    pooled_out: wp.array2d(dtype=float),
+):
+    q, k = wp.tid()
+    s = float(0.0)
+    a = float(0.0)
+    for r in range(sum_replicas.shape[0]):
+        s += sum_replicas[r, q, k]
+        a += area_replicas[r, k]
+    seg_sum_out[q, k] = s
+    if a > 0.0 and s > 0.0:
+        pooled_out[q, k] = tau * (seg_max[q, k] + wp.log(s / a))
+    else:
+        pooled_out[q, k] = _NEG_INF
+
+
+# ---- backward (hand-written: the forward's carried sums would give a wrong automatic adjoint) ----
+
+
+@wp.kernel
+def _pool_grad_dots_kernel(
+    # inputs
+    logits: wp.array2d(dtype=float),
+    weights: wp.array(dtype=float),
+    part_ids: wp.array(dtype=wp.int32),
+    seg_max: wp.array2d(dtype=float),
+    seg_sum: wp.array2d(dtype=float),
+    grad_pooled: wp.array2d(dtype=float),
+    # outputs
+    grad_dots_out: wp.array2d(dtype=float),
+):
+    # d LSE_k / d⟨t_q, f_x⟩ = a_x exp(L_qx − M_qk) / S_qk, the softmax weight of x inside its part
+    q, n = wp.tid()
+    a = weights[n]
+    g = float(0.0)
+    if a > 0.0:
+        k = part_ids[n]
+        s = seg_sum[q, k]
+        if s > 0.0:
+            g = grad_pooled[q, k] * a * wp.exp(logits[q, n] - seg_max[q, k]) / s
+    grad_dots_out[q, n] = g
+
+
+@wp.kernel
+def _pool_grad_queries_kernel(
+    # inputs
+    features: wp.array2d(dtype=Any),
+    grad_dots: wp.array2d(dtype=float),
+    chunk: int,
+    # outputs
+    grad_queries_out: wp.array2d(dtype=wp.vec4),
+):
+    qb, c, d4 = wp.tid()
+    q0 = qb * 8
+    start = c * chunk
+    end = wp.min(start + chunk, features.shape[0])
+    g0 = wp.vec4(0.0)
+    g1 = wp.vec4(0.0)
+    g2 = wp.vec4(0.0)
+    g3 = wp.vec4(0.0)
+    g4 = wp.vec4(0.0)
+    g5 = wp.vec4(0.0)
+    g6 = wp.vec4(0.0)
+    g7 = wp.vec4(0.0)
+    for n in range(start, end):
+        f = _as_float4(features[n, d4])
+        g0 += grad_dots[q0 + 0, n] * f
+        g1 += grad_dots[q0 + 1, n] * f
+        g2 += grad_dots[q0 + 2, n] * f
+        g3 += grad_dots[q0 + 3, n] * f
+        g4 += grad_dots[q0 + 4, n] * f
+        g5 += grad_dots[q0 + 5, n] * f
+        g6 += grad_dots[q0 + 6, n] * f
+        g7 += grad_dots[q0 + 7, n] * f
+    wp.atomic_add(grad_queries_out, q0 + 0, d4, g0)
+    wp.atomic_add(grad_queries_out, q0 + 1, d4, g1)
+    wp.atomic_add(grad_queries_out, q0 + 2, d4, g2)
+    wp.atomic_add(grad_queries_out, q0 + 3, d4, g3)
+    wp.atomic_add(grad_queries_out, q0 + 4, d4, g4)
+    wp.atomic_add(grad_queries_out, q0 + 5, d4, g5)
+    wp.atomic_add(grad_queries_out, q0 + 6, d4, g6)
+    wp.atomic_add(grad_queries_out, q0 + 7, d4, g7)
+
+
+@wp.kernel
+def _pool_grad_features_kernel(
+    # inputs
+    queries: wp.array2d(dtype=wp.vec4),
+    grad_dots: wp.array2d(dtype=float),
+    query_count: int,
+    # outputs
+    grad_features_out: wp.array2d(dtype=wp.vec4),
+):
+    n, d4 = wp.tid()
+    g = wp.vec4(0.0)
+    for q in range(query_count):
+        g += grad_dots[q, n] * queries[q, d4]
+    grad_features_out[n, d4] = g
+
+
+@wp.kernel
+def _prototype_sums_kernel(
+    # inputs
+    features: wp.array2d(dtype=Any),
+    weights: wp.array(dtype=float),
+    visibility: wp.array(dtype=float),
+    part_ids: wp.array(dtype=wp.int32),
+    chunk: int,
+    # outputs
+    sums_out: wp.array2d(dtype=wp.vec4),
+):
+    c, d4 = wp.tid()
+    start = c * chunk
+    end = wp.min(start + chunk, features.shape[0])
+    run_part = int(-1)
+    run = wp.vec4(0.0)
+    for n in range(start, end):
+        w = weights[n] * visibility[n]
+        if w != 0.0:
+            k = part_ids[n]
+            if k != run_part:
+                if run_part >= 0:
+                    wp.atomic_add(sums_out, run_part, d4, run)
+                run_part = k
+                run = wp.vec4(0.0)
+            run += w * _as_float4(features[n, d4])
+    if run_part >= 0:
+        wp.atomic_add(sums_out, run_part, d4, run)
+
+
+@wp.kernel
+def _normalize_rows_kernel(
+    # inputs
+    rows: wp.array2d(dtype=wp.vec4),
+    # outputs
+    rows_out: wp.array2d(dtype=wp.vec4),
+):
+    k = wp.tid()
+    ss = float(0.0)
+    for c in range(rows.shape[1]):
+        ss += wp.length_sq(rows[k, c])
+    inv = float(0.0)
+    if ss > 0.0:
+        inv = 1.0 / wp.sqrt(ss)
+    for c in range(rows.shape[1]):
+        rows_out[k, c] = rows[k, c] * inv
+
+
+for _kernel in (_pool_logits_kernel, _pool_grad_queries_kernel, _prototype_sums_kernel):
+    # declare both storage types up front so the module compiles once, not once per new dtype
+    for _dtype in (wp.vec4, _vec4h):
+        wp.overload(_kernel, {"features": wp.array2d(dtype=_dtype)})
+
+
+# ---- wrappers -------------------------------------------------------------------------------------
+
+
+def _feature_rows(features, device) -> tuple[wp.array, int, int]:
+    """(N, D) float32/float16 features as an (N, ceil(D/4)) vec4 / vec4h array (zero padded)."""
+    if is_torch_tensor(features):
+        import torch
+
+        if features.ndim != 2:
+            raise KernelError(f"features: expected shape (N, D), got {tuple(features.shape)}")
+        t = features.detach()
+        if t.dtype not in (torch.float16, torch.float32):
+            if not t.dtype.is_floating_point:
+                raise KernelError(f"features: expected float32 or float16, got {t.dtype}")
+            t = t.float()
+        N, D = t.shape
+        if D % 4:
+            t = torch.nn.functional.pad(t, (0, 4 - D % 4))
+        arr = to_warp(t, "features", dtype=wp.float32, allow=(wp.float16,), shape=(N, None), device=device)
+    elif isinstance(features, wp.array):
+        arr = to_warp(features, "features", dtype=wp.float32, allow=(wp.float16,), shape=(None, None), device=device)
+        N, D = arr.shape
+        if D % 4:
+            import torch
+
+            padded = torch.nn.functional.pad(wp.to_torch(arr), (0, 4 - D % 4))
+            arr = to_warp(padded, "features", dtype=wp.float32, allow=(wp.float16,), shape=(N, None), device=device)
+    else:
+        a = np.asarray(features)
+        if a.ndim != 2:
+            raise KernelError(f"features: expected shape (N, D), got {a.shape}")
+        if a.dtype != np.float16:
+            a = a.astype(np.float32, copy=False)
+        N, D = a.shape
+        if D % 4:
+            a = np.pad(a, ((0, 0), (0, 4 - D % 4)))
+        arr = to_warp(a, "features", dtype=wp.float32, allow=(wp.float16,), shape=(N, None), device=device)
+    if N and D == 0:
+        raise KernelError("features: feature dimension must be at least 1")
+    vec = wp.vec4 if arr.dtype == wp.float32 else _vec4h
+    return arr.reshape((N, arr.shape[1] // 4, 4)).view(vec), N, D
+
+
+def _query_rows(queries, D: int, device) -> tuple[wp.array, int]:
+    """(Q, D) queries as a float32 (ceil(Q/8)·8, ceil(D/4)) vec4 array, zero padded."""
+    if isinstance(queries, wp.array) or is_torch_tensor(queries):
+        import torch
+
+        t = wp.to_torch(queries) if isinstance(queries, wp.array) else queries.detach()
+        if t.ndim != 2 or t.shape[1] != D:
+            raise KernelError(f"queries: expected shape (Q, {D}), got {tuple(t.shape)}")
+        Q = t.shape[0]
+        t = torch.nn.functional.pad(t.float(), (0, (-D) % 4, 0, (-Q) % QUERY_BLOCK))
+        arr = to_warp(t, "queries", dtype=wp.float32, shape=(None, None), device=device)
+    else:
+        a = np.asarray(queries, dtype=np.float32)
+        if a.ndim != 2 or a.shape[1] != D:
+            raise KernelError(f"queries: expected shape (Q, {D}), got {a.shape}")
+        Q = a.shape[0]
+        a = np.pad(a, ((0, (-Q) % QUERY_BLOCK), (0, (-D) % 4)))
+        arr = to_warp(a, "queries", dtype=wp.float32, shape=(None, None), device=device)
+    return arr.reshape((arr.shape[0], arr.shape[1] // 4, 4)).view(wp.vec4), Q
+
+
+def _segments(weights, part_ids, N: int, part_count: int, device, name="weights"):
+    if not isinstance(part_count, (int, np.integer)) or part_count < 0:
+        raise KernelError(f"part_count must be a non-negative int, got {part_count!r}")
+    w = to_warp(weights, name, dtype=wp.float32, shape=(N,), device=device)
+    ids = to_warp(part_ids, "part_ids", dtype=wp.int32, shape=(N,), device=device)
+    if N:
+        ids_h, w_h = ids.numpy(), w.numpy()
+        if ids_h.min() < 0 or ids_h.max() >= part_count:
+            raise KernelError(f"part_ids must lie in [0, {part_count}); got range [{ids_h.min()}, {ids_h.max()}]")
+        if not np.all(np.isfinite(w_h)) or w_h.min() < 0:
+            raise KernelError(f"{name} must be finite and non-negative")
+    return w, ids
+
+
+def _chunk_for(N: int, other_threads: int, device, lo: int, hi: int) -> int:
+    """Samples per thread so that ``other_threads`` × ceil(N / chunk) threads fill a GPU (~256k)."""
+    if device.is_cpu:
+        return max(N, 1)  # launches on the CPU run serially: one long loop beats many short ones
+    chunks = max(1, 262144 // max(other_threads, 1))
+    return int(min(hi, max(lo, -(-N // chunks))))
+
+
+def _launch_shape(N: int, device, rows: int) -> tuple[int, int, int]:
+    """(chunk, chunk_count, replicas) of the segment reductions over ``rows`` × N samples."""
+    chunk = _chunk_for(N, rows, device, 16, 256)
+    # replicas spread the flush atomics of unsorted part ids over more addresses on a GPU
+    replicas = 1 if device.is_cpu else 32
+    return chunk, max(1, -(-N // chunk)), replicas
+
+
+@dataclass
+class _PoolState:
+    """Device buffers of one pooling forward pass, kept by the torch bridge for the backward."""
+
+    features: wp.array
+    queries: wp.array
+    weights: wp.array
+    part_ids: wp.array
+    logits: wp.array
+    seg_max: wp.array
+    seg_sum: wp.array
+    pooled: wp.array
+    query_count: int
+    feature_dim: int
+    device: Any
+
+
+def _pool_forward(queries, features, weights, part_ids, part_count: int, tau: float, device) -> _PoolState:
+    if not (isinstance(tau, (float, int)) and np.isfinite(tau) and tau > 0):
+        raise KernelError(f"tau must be a positive finite number, got {tau!r}")
+    feats, N, D = _feature_rows(features, device)
+    qrows, Q = _query_rows(queries, D, device)
+    w, ids = _segments(weights, part_ids, N, part_count, device)
+    Qp, K = qrows.shape[0], part_count
+    logits = wp.empty((Qp, N), dtype=float, device=device)
+    seg_max = wp.full((max(Q, 1), K), value=-np.inf, dtype=float, device=device)
+    seg_sum = wp.zeros((max(Q, 1), K), dtype=float, device=device)
+    pooled = wp.full((Q, K), value=-np.inf, dtype=float, device=device)
+    state = _PoolState(feats, qrows, w, ids, logits, seg_max, seg_sum, pooled, Q, D, device)
+    if Q == 0 or K == 0 or N == 0:
+        return state
+    chunk, chunks, replicas = _launch_shape(N, device, Q)
+    wp.launch(
+        _pool_logits_kernel,
+        dim=(Qp // QUERY_BLOCK, N),
+        inputs=[feats, qrows, 1.0 / float(tau)],
+        outputs=[logits],
+        device=device,
+    )
+    max_rep = wp.full((replicas, Q, K), value=-np.inf, dtype=float, device=device)
+    wp.launch(_segment_max_kernel, dim=(Q, chunks), inputs=[logits, w, ids, chunk], outputs=[max_rep], device=device)
+    wp.launch(_reduce_max_replicas_kernel, dim=(Q, K), inputs=[max_rep], outputs=[seg_max], device=device)
+    sum_rep = wp.zeros((replicas, Q, K), dtype=float, device=device)
+    area_rep = wp.zeros((replicas, K), dtype=float, device=device)
+    wp.launch(
+        _segment_expsum_kernel,
+        dim=(Q, chunks),
+        inputs=[logits, w, ids, seg_max, chunk],
+        outputs=[sum_rep, area_rep],
+        device=device,
+    )
+    wp.launch(
+        _pool_finalize_kernel,
+        dim=(Q, K),
+        inputs=[seg_max, sum_rep, area_rep, float(tau)],
+        outputs=[seg_sum, pooled],
+        device=device,
+    )
+    return state
+
+
+def _pool_backward(state: _PoolState, grad_pooled: wp.array, need_queries: bool, need_features: bool):
+    """Gradients w.r.t. the queries (Qp, D4) and the features (N, D4), as padded vec4 Warp arrays."""
+    dev = state.device
+    Q, D = state.query_count, state.feature_dim
+    N, D4 = state.features.shape
+    Qp = state.queries.shape[0]
+    grad_dots = wp.zeros((Qp, N), dtype=float, device=dev)
+    if Q and N and state.seg_max.shape[1]:
+        wp.launch(
+            _pool_grad_dots_kernel,
+            dim=(Q, N),
+            inputs=[state.logits, state.weights, state.part_ids, state.seg_max, state.seg_sum, grad_pooled],
+            outputs=[grad_dots],
+            device=dev,
+        )
+    gq = gf = None
+    if need_queries:
+        gq4 = wp.zeros((Qp, D4), dtype=wp.vec4, device=dev)
+        if Q and N:
+            chunk = _chunk_for(N, Qp // QUERY_BLOCK * D4, dev, 64, 4096)
+            wp.launch(
+                _pool_grad_queries_kernel,
+                dim=(Qp // QUERY_BLOCK, -(-N // chunk), D4),
+                inputs=[state.features, grad_dots, chunk],
+                outputs=[gq4],
+                device=dev,
+            )
+        gq = gq4
+    if need_features:
+        gf4 = wp.zeros((N, D4), dtype=wp.vec4, device=dev)
+        if Q and N:
+            wp.launch(
+                _pool_grad_features_kernel,
+                dim=(N, D4),
+                inputs=[state.queries, grad_dots, Q],
+                outputs=[gf4],
+                device=dev,
+            )
+        gf = gf4
+    return gq, gf
+
+
+def pool_logsumexp(
+    queries,
+    features,
+    weights,
+    part_ids,
+    part_count: int,
+    *,
+    tau: float = DEFAULT_GROUNDING.tau_f,
+    device=None,
+    return_warp: bool = False,
+):
+    """Dense LSE pooling of every query over every part (Eq. semantic_score's dense term).
+
+    Args:
+        queries: (Q, D) query embeddings t (float32; other float dtypes are cast).
+        features: (N, D) per-sample features f_x, float32 or float16 storage (kept as stored; the
+            arithmetic is float32).
+        weights: (N,) non-negative area weights a_x.
+        part_ids: (N,) int32 part of every sample, in [0, part_count); need not be sorted.
+        part_count: K.
+        tau: temperature τ (default τ_f of :data:`artlang_warp.config.DEFAULT_GROUNDING`).
+        device: Warp device; numpy inputs are copied there, Warp arrays must live there.
+        return_warp: return a (Q, K) Warp array on ``device`` instead of numpy.
+
+    Returns:
+        (Q, K) float32 τ·log[(1/A_k) Σ_{x∈k} a_x exp(⟨t, f_x⟩/τ)]; −inf for parts with no sample of
+        positive weight. For gradients use :func:`artlang_warp.kernels.pool_logsumexp_torch`.
+    """
+    dev = resolve_device(device)
+    state = _pool_forward(queries, features, weights, part_ids, part_count, tau, dev)
+    return state.pooled if return_warp else state.pooled.numpy()
+
+
+def part_prototypes(features, weights, part_ids, part_count: int, *, visibility=None, device=None, return_warp=False):
+    """Area- and visibility-weighted, L2-normalised part prototypes (Eq. part_prototype).
+
+    Args:
+        features: (N, D) float32 or float16 per-sample features.
+        weights: (N,) non-negative area weights a_x.
+        part_ids: (N,) int32 in [0, part_count).
+        part_count: K.
+        visibility: (N,) visibility weights v_x ≥ 0 (e.g. the fraction of views that see x), or None.
+        device: Warp device.
+        return_warp: return a (K, D) Warp array instead of numpy.
+
+    Returns:
+        (K, D) float32 rows p_k = normalize(Σ_{x∈k} a_x v_x f_x); a zero row for parts with no
+        sample of positive weight.
+    """
+    dev = resolve_device(device)
+    feats, N, D = _feature_rows(features, dev)
+    w, ids = _segments(weights, part_ids, N, part_count, dev)
+    if visibility is None:
+        vis = wp.full(N, value=1.0, dtype=float, device=dev)
+    else:
+        vis = _segments(visibility, part_ids, N, part_count, dev, name="visibility")[0]
+    K, D4 = part_count, feats.shape[1]
+    sums = wp.zeros((K, D4), dtype=wp.vec4, device=dev)
+    out = wp.zeros((K, D4), dtype=wp.vec4, device=dev)
+    if N and K:
+        chunk = _chunk_for(N, D4, dev, 32, 1024)
+        wp.launch(
+            _prototype_sums_kernel,
+            dim=(-(-N // chunk), D4),
+            inputs=[feats, w, vis, ids, chunk],
+            outputs=[sums],
+            device=dev,
+        )
+        wp.launch(_normalize_rows_kernel, dim=K, inputs=[sums], outputs=[out], device=dev)
+    if return_warp:
+        flat = out.view(float).reshape((K, 4 * D4))
+        return flat if D == 4 * D4 else wp.clone(flat[:, :D])
+    return np.ascontiguousarray(out.numpy().reshape(K, 4 * D4)[:, :D])
