@@ -14,11 +14,13 @@ __all__ = [
     "FieldConfig",
     "ActuationConfig",
     "Limits",
+    "RecoveryConfig",
     "DEFAULT_GROUNDING",
     "DEFAULT_BINDING",
     "DEFAULT_FIELD",
     "DEFAULT_ACTUATION",
     "LIMITS",
+    "DEFAULT_RECOVERY",
 ]
 
 
@@ -61,7 +63,13 @@ class ActuationConfig:
     sweep: tuple[float, ...] = (-1.0, -0.5, 0.0, 0.5, 1.0)
     """Extrapolation values s of the sweep q(s) = q(0) + s(q(1) − q(0)) (Eq. linear_fraction)."""
     clip_seconds: float = 1.0
-    """Duration of the smoothstep motion clip h(t) = 3t² − 2t³ (Eq. smooth_trajectory)."""
+    """Duration of one stage of the smoothstep clip h(t) = 3t² − 2t³ (Eq. smooth_trajectory), seconds."""
+    endpoint_weights: tuple[float, float, float] = (6.0, 4.0, 3.0)
+    """Weights of the two-way endpoint classifier (Eq. endpoint_classifier) on the per-state features
+    (fraction of the part outside the static base's box, centroid distance from the base's centre,
+    protrusion along the front), each normalised by the base's size."""
+    endpoint_samples: int = 512
+    """Surface samples per part for the endpoint features."""
 
 
 @dataclass(frozen=True)
@@ -87,6 +95,82 @@ class FieldConfig:
 
 
 @dataclass(frozen=True)
+class RecoveryConfig:
+    """Mesh-input joint recovery by correspondence-free registration of the two observed states
+    (Sec. "Semantic-Kinematic Asset Representation"; ``artlang_warp.asset.recover``).
+
+    Distances marked "× floor" are multiples of the sampling floor: the symmetric fit two independent
+    samplings of the same surface reach (it grows with noise and with sparse sampling), so the same
+    thresholds hold for clean meshes and for 5 mm noisy scans.
+    """
+
+    trim: float = 0.9
+    """Fraction of nearest-neighbour matches kept by the trimmed ICP and the trimmed fit."""
+    start_angles_deg: tuple[float, ...] = tuple(float(a) for a in range(-165, 181, 15) if a != 0)
+    """Start rotations about each candidate axis (frame axes, principal axes) of the multi-start ICP."""
+    screen_points: int = 128
+    """Source samples with which every start is screened by one nearest-neighbour pass."""
+    screen_keep: int = 10
+    """Distinct screened starts that go on to the coarse ICP."""
+    coarse_points: int = 200
+    """Source samples per start in the coarse multi-start stage."""
+    coarse_iterations: int = 10
+    """ICP iterations of the coarse stage."""
+    keep_candidates: int = 5
+    """Distinct coarse optima refined and compared."""
+    keep_ratio: float = 3.0
+    """Coarse optima whose trimmed distance exceeds this × the best one are dropped before refinement."""
+    fine_points: int = 500
+    """Source samples per candidate in the refinement stage."""
+    fine_iterations: int = 15
+    """ICP iterations of the refinement stage."""
+    polish_points: int = 1200
+    """Source samples of the final (and the constrained joint-model) ICP runs of the chosen motion."""
+    polish_iterations: int = 25
+    """ICP iterations of the final runs (every run stops once its step is below 1e-5 of the part's size)."""
+    fit_points: int = 2000
+    """Samples per direction queried by the symmetric fit (against all samples of the other state)."""
+    distinct_separation: float = 0.1
+    """Two motions are the same optimum when they put the part's samples within this RMS distance,
+    as a fraction of the part's RMS radius."""
+    inlier_factor: float = 3.0
+    """A sample is an inlier when its nearest neighbour after the motion is within this × floor."""
+    tie_rel: float = 0.15
+    """Fits within (1 + tie_rel) × best + tie_abs × floor are ties: geometry cannot separate them."""
+    tie_abs: float = 0.15
+    """See ``tie_rel`` (× floor)."""
+    model_rel: float = 0.1
+    """A joint model (fixed, prismatic, revolute) explains the motion when its fit is within
+    (1 + model_rel) × the free rigid fit + model_abs × floor; the simplest such model is chosen."""
+    model_abs: float = 0.25
+    """See ``model_rel`` (× floor)."""
+    pivot_weight: float = 0.5
+    """Plausibility prior: weight of the axis's offset from the part (÷ the part's radius about the
+    axis) against the rotation angle (÷ π). Hinges lie on their part; symmetric readings do not."""
+    translation_weight: float = 0.1
+    """Plausibility prior: weight of the translation (÷ the part's RMS radius)."""
+    ambiguity_margin: float = 0.6
+    """A tied, materially different reading whose plausibility is within this of the chosen one makes
+    the joint ambiguous (a symmetric knob spun by 45° scores 0.25 worse than no motion)."""
+    type_margin: float = 1.2
+    """A tied reading of another joint type within this plausibility makes the joint ambiguous (a
+    symmetric slab turned 180° about its edge equals a slide; both are reported, neither trusted)."""
+    fit_ratio_good: float = 1.6
+    """Fit ÷ floor at or below which the fit gets full confidence."""
+    fit_ratio_bad: float = 4.0
+    """Fit ÷ floor at or above which the fit gets zero confidence."""
+    inlier_good: float = 0.9
+    """Inlier fraction at or above which the fit gets full confidence."""
+    inlier_bad: float = 0.5
+    """Inlier fraction at or below which the fit gets zero confidence."""
+    motion_snr_good: float = 20.0
+    """Observed motion (RMS displacement of the part's samples) ÷ floor at which the axis estimate is
+    trusted fully; below it the confidence falls linearly to zero at zero motion."""
+    low_confidence: float = 0.5
+    """Joints whose confidence is below this are flagged ``low_confidence``."""
+
+
+@dataclass(frozen=True)
 class Limits:
     """Bounds on untrusted input (issue: reliability). Raising them is an explicit user choice."""
 
@@ -103,3 +187,62 @@ DEFAULT_ACTUATION = ActuationConfig()
 DEFAULT_BINDING = BindingConfig()
 DEFAULT_FIELD = FieldConfig()
 LIMITS = Limits()
+DEFAULT_RECOVERY = RecoveryConfig()
+
+
+@dataclass(frozen=True)
+class ParserConfig:
+    """Typed command parser (Sec. "Language-conditioned control graph"; ``artlang_warp.language``).
+
+    Vague amounts become fractions of the joint's range (Eq. typed_target); the parser confidence c_i
+    starts at 1 and is multiplied by each ``conf_*`` factor that applies; 1 − c_i feeds the null
+    score (Eq. null_score), so doubtful parses abstain more readily.
+    """
+
+    vague_crack: float = 0.1
+    """"a crack", "ajar", "crack open": fraction of the range."""
+    vague_slight: float = 0.15
+    """"slightly", "a tiny bit", "a touch", "just a bit"."""
+    vague_little: float = 0.25
+    """"a little", "a bit"; also a bare "more"/"further"/"less" ("open it more")."""
+    vague_some: float = 0.35
+    """"somewhat", "some", "a fair bit"."""
+    vague_partial: float = 0.5
+    """"partially", "partly", "part way"."""
+    vague_lot: float = 0.5
+    """"a lot", "much", "a good deal"; mostly used relatively ("a lot more")."""
+    vague_mostly: float = 0.75
+    """"mostly", "most of the way"."""
+    vague_nearly: float = 0.9
+    """"almost fully", "nearly all the way"."""
+    vague_few: float = 3.0
+    """Count meant by "a few" before a unit ("a few degrees" → 3°, "a few cm" → 3 cm)."""
+    vague_several: float = 5.0
+    """Count meant by "several" before a unit."""
+    conf_vague: float = 0.7
+    """Factor for a vague amount."""
+    conf_bare_number: float = 0.6
+    """Factor for an amount without a unit or "%" ("open it to 30"): read as a percentage if > 1."""
+    conf_typo: float = 0.9
+    """Factor per word of the directive's clause corrected by edit distance 1."""
+    conf_unknown_verb: float = 0.3
+    """Factor for a clause whose verb is not in the lexicon ("yeet the drawer")."""
+    conf_no_verb: float = 0.35
+    """Factor for a clause with no verb and no open/closed complement ("the left door")."""
+    conf_ambiguous_verb: float = 0.8
+    """Factor for a verb read without its particle ("push the door" → close, "pull the lid" → open,
+    "move the door" without a direction)."""
+    conf_generic_head: float = 0.6
+    """Factor for a referring expression without a noun ("the left one" with nothing to inherit)."""
+    conf_unresolved: float = 0.5
+    """Factor for an anaphor without antecedent ("close it" as the whole command)."""
+    conf_disjunction: float = 0.6
+    """Factor for entities joined by "or" (the command leaves the choice open)."""
+    conf_stray: float = 0.9
+    """Factor per word of the clause that filled no slot."""
+    max_relation_depth: int = 6
+    """Deepest chain of landmarks parsed ("the drawer below the door next to the fridge...")."""
+
+
+DEFAULT_PARSER = ParserConfig()
+__all__ += ["ParserConfig", "DEFAULT_PARSER"]

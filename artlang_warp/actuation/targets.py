@@ -1,0 +1,114 @@
+"""Typed target conversion (Eq. typed_target): a directive's magnitude → a joint target.
+
+With q_c / q_o the closed / open endpoints of the joint (from the endpoint classifier), q_now its
+current value, v the magnitude value, u = sign(q_o − q_c) and σ = +1 towards open, −1 towards closed:
+
+- endpoint:           q* = q_o (open) or q_c (close)
+- absolute fraction:  q* = q_c + v (q_o − q_c)              (v is the target openness)
+- relative fraction:  q* = q_now + σ v (q_o − q_c)
+- absolute metric:    q* = q_c + u v                        (v in rad or m from the closed end)
+- relative metric:    q* = q_now + σ u v
+
+For turn/move/press (no open/closed reading) q_c, q_o are replaced by the first and second observed
+states, and σ by the sense the requested direction resolves to. A target is accepted only when its
+unit fits the joint and it lies inside the supported interval; otherwise the directive is rejected
+with a reason a person understands. Nothing is ever clipped. Continuous joints accept any turn.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..asset.graph import Joint, JointType
+from ..language.graph import Action, Directive, MagnitudeType
+
+__all__ = ["TargetOutcome", "convert_target", "format_value"]
+
+_TOL = 1e-9
+
+
+@dataclass(frozen=True)
+class TargetOutcome:
+    """The joint target of one directive, or why there is none."""
+
+    value: float | None
+    """Target in the joint's own coordinate (rad or m); None when rejected."""
+    openness: float | None
+    """0 closed … 1 open, when the joint has an open/closed reading."""
+    reason: str | None = None
+    """Why the request was rejected (None when accepted)."""
+
+
+def format_value(x: float, unit: str | None) -> str:
+    """A joint value for people: degrees for angles, centimetres for lengths."""
+    if unit == "rad":
+        return f"{math.degrees(x):.4g}°"
+    if unit == "m":
+        return f"{x * 100:.4g} cm"
+    return f"{x:.4g}"
+
+
+def convert_target(d: Directive, joint: Joint, q_now: float, *, q_closed: float | None, q_open: float | None,
+                   sense: int = 1, what: str = "the part") -> TargetOutcome:
+    """Eq. typed_target for one directive on one joint.
+
+    ``q_closed``/``q_open`` come from the endpoint classifier (None when it abstained or the joint has
+    no open/closed reading); ``sense`` is σ for turn/move/press requests (±1).
+    """
+    m = d.magnitude
+    unit = joint.unit
+    opening = d.action in (Action.OPEN, Action.CLOSE)
+    if opening:
+        if q_closed is None or q_open is None:
+            return TargetOutcome(None, None, f"cannot tell which way {what} opens")
+        qc, qo = q_closed, q_open
+        sigma = 1 if d.action is Action.OPEN else -1
+    else:
+        qc, qo = joint.q0, joint.q1
+        if q_closed is not None and q_open is not None:
+            qc, qo = q_closed, q_open
+        sigma = 1 if sense >= 0 else -1
+    span = qo - qc
+    u = 1.0 if span >= 0 else -1.0
+    if m.type in (MagnitudeType.ABSOLUTE_METRIC, MagnitudeType.RELATIVE_METRIC) and m.unit != unit:
+        kind = "an angle" if m.unit == "rad" else "a distance"
+        moves = "slides" if unit == "m" else "rotates"
+        return TargetOutcome(None, None, f"{what} {moves}, so {kind} cannot be applied to it")
+    v = m.value
+    if m.type is MagnitudeType.ENDPOINT:
+        if opening:
+            target = qo if d.action is Action.OPEN else qc
+        elif joint.type is JointType.CONTINUOUS:
+            return TargetOutcome(None, None, f"{what} turns without end; say by how much (e.g. 'by 90 degrees')")
+        else:
+            target = qo if sigma > 0 else qc
+    elif v is None or not math.isfinite(v):
+        return TargetOutcome(None, None, "the amount is not a number")
+    elif m.type is MagnitudeType.ABSOLUTE_FRACTION:
+        target = qc + v * span
+    elif m.type is MagnitudeType.RELATIVE_FRACTION:
+        target = q_now + sigma * v * span
+    elif m.type is MagnitudeType.ABSOLUTE_METRIC:
+        target = qc + u * v if opening or joint.type is not JointType.CONTINUOUS else v
+    else:  # relative metric
+        target = q_now + sigma * u * v
+    openness = (target - qc) / span if opening or (q_closed is not None and abs(span) > 1e-12) else None
+    if joint.type is JointType.CONTINUOUS:
+        return TargetOutcome(float(target), None, None)
+    if not joint.contains(target, tol=_TOL):
+        lo, hi = joint.lower, joint.upper
+        if opening:
+            limit = max(abs(qo - qc), 0.0)
+            verb = "opens" if d.action is Action.OPEN else "closes"
+            if d.action is Action.OPEN:
+                reason = (f"{what} opens at most {format_value(limit, unit)}; "
+                          f"{format_value(abs(target - qc), unit)} is outside its range")
+            else:
+                reason = (f"{what} {verb} only down to fully closed; the request would take it "
+                          f"{format_value(abs(target - qc), unit)} past closed")
+        else:
+            reason = (f"{what} moves between {format_value(lo, unit)} and {format_value(hi, unit)}; "
+                      f"{format_value(target, unit)} is outside its range")
+        return TargetOutcome(None, None, reason)
+    return TargetOutcome(float(target), None if openness is None else float(openness), None)

@@ -1,0 +1,120 @@
+"""Per-asset grounding context: part geometry at rest, anchors, endpoints; computed once and cached."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..actuation.endpoint import EndpointDecision, classify_endpoints, static_parts
+from ..asset.model import Asset
+from ..asset.sampling import triangle_areas
+from ..encoders.text import TextEncoder
+
+__all__ = ["Scene", "scene_for", "anchor_text"]
+
+
+def anchor_text(label: str | None) -> str:
+    """The anchor phrase of a part label: the label without spatial words ("left door" → "door").
+
+    Spatial words are handled by the spatial score from geometry; keeping them in the anchor would
+    let a stale label override the geometry.
+    """
+    if not label:
+        return "part"
+    from ..errors import ParseError
+    from ..language import parse
+
+    try:
+        g = parse(label)
+    except ParseError:
+        return label
+    if len(g.directives) != 1:
+        return label
+    return g.directives[0].query_text or label
+
+
+@dataclass
+class Scene:
+    """Everything grounding needs about one asset, as arrays over its candidate parts."""
+
+    names: list[str]
+    """Candidate parts (parts with geometry), in graph order."""
+    centroids: np.ndarray
+    """(K, 3) area-weighted surface centroids at rest, base frame, metres."""
+    lo: np.ndarray
+    """(K, 3) bounding-box minima at rest."""
+    hi: np.ndarray
+    """(K, 3) bounding-box maxima at rest."""
+    movable: np.ndarray
+    """(K,) bool: the part has a driving joint."""
+    joints: list[str | None]
+    """(K,) driving joint name per part (None for static parts)."""
+    anchors: np.ndarray
+    """(K, d) anchor embeddings a_k."""
+    anchor_texts: list[str]
+    """(K,) the anchor phrases."""
+    endpoints: dict[str, EndpointDecision]
+    """Endpoint decision per movable joint."""
+    graph_distance: np.ndarray
+    """(K, K) joint count on the tree path between parts."""
+    size: float
+    """Diagonal of the whole asset's box at rest (m): the scale of spatial normalisations."""
+    field_pool: object | None = None
+    """Dense-field pooling data (features, weights, part ids) when the asset has a distilled field."""
+    extras: dict = field(default_factory=dict)
+
+
+def _geometry(asset: Asset, names: list[str]):
+    g = asset.graph
+    posed = g.posed_vertices(g.rest_configuration())
+    cents, los, his = [], [], []
+    for n in names:
+        v, f = posed[n], g.parts[n].faces
+        a = triangle_areas(v, f)
+        c = v[f].mean(axis=1)
+        cents.append((a[:, None] * c).sum(0) / a.sum() if a.sum() > 0 else v.mean(0))
+        los.append(v.min(0))
+        his.append(v.max(0))
+    return np.array(cents).reshape(-1, 3), np.array(los).reshape(-1, 3), np.array(his).reshape(-1, 3)
+
+
+def scene_for(asset: Asset, encoder: TextEncoder) -> Scene:
+    """The cached Scene of an asset for an encoder (recomputed when labels or the encoder change)."""
+    g = asset.graph
+    key = (encoder.name, tuple((n, p.label) for n, p in g.parts.items()), g.frame.to_json()["up"],
+           g.frame.to_json()["front"])
+    cache = getattr(asset, "_scene_cache", None)
+    if cache is not None and cache[0] == key:
+        return cache[1]
+    names = [n for n, p in g.parts.items() if p.has_geometry]
+    cents, lo, hi = _geometry(asset, names)
+    joints = [None if g.driving_joint(n) is None else g.driving_joint(n).name for n in names]
+    texts = [anchor_text(g.parts[n].label) for n in names]
+    anchors = encoder.encode(texts) if names else np.zeros((0, encoder.dim), np.float32)
+    dist = np.array([[g.graph_distance(a, b) for b in names] for a in names], dtype=np.float64).reshape(len(names), -1)
+    allv = np.concatenate([lo, hi]) if len(names) else np.zeros((2, 3))
+    size = float(np.linalg.norm(allv.max(0) - allv.min(0))) or 1.0
+    scene = Scene(names=names, centroids=cents, lo=lo, hi=hi, movable=np.array([j is not None for j in joints]),
+                  joints=joints, anchors=np.asarray(anchors, np.float32), anchor_texts=texts,
+                  endpoints=classify_endpoints(g), graph_distance=dist, size=size,
+                  field_pool=_field_pool(asset, names))
+    scene.extras["static"] = static_parts(g)
+    object.__setattr__(asset, "_scene_cache", (key, scene))
+    return scene
+
+
+def _field_pool(asset: Asset, names: list[str]):
+    """(features (N, d), weights (N,), part index into ``names`` (N,)) of a distilled field, if any."""
+    a = asset.arrays
+    if "field/features" not in a or "field/part_names" not in a:
+        return None
+    feats = np.asarray(a["field/features"])
+    weights = np.asarray(a.get("field/weights", np.ones(len(feats))), np.float32)
+    part_names = [str(x) for x in np.asarray(a["field/part_names"])]
+    sample_part = np.asarray(a["field/part_ids"], np.int64)
+    index = {n: i for i, n in enumerate(names)}
+    remap = np.array([index.get(n, -1) for n in part_names], dtype=np.int64)
+    ids = remap[sample_part]
+    keep = ids >= 0
+    return feats[keep], weights[keep], ids[keep].astype(np.int32)

@@ -1,0 +1,312 @@
+"""The unary and pairwise scores of the structured grounding energy.
+
+Each function cites the seed equation it implements. Scores are (K,) or (K, K) arrays over the
+candidate parts of a ``Scene``; −inf marks an impossible choice.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..asset.graph import JointType
+from ..config import GroundingConfig
+from ..language.graph import Action, Direction, Directive, Frame, MagnitudeType, RelationType, Side
+from .scene import Scene
+
+__all__ = [
+    "frame_axes",
+    "semantic_scores",
+    "semantic_center",
+    "spatial_scores",
+    "relation_features",
+    "relation_scores",
+    "action_scores",
+    "null_score",
+    "softmax",
+    "entropy",
+    "MODIFIER_AXES",
+]
+
+NEG = -math.inf
+
+MODIFIER_AXES = {
+    "left": ("right", -1.0), "right": ("right", 1.0), "top": ("up", 1.0), "bottom": ("up", -1.0),
+    "front": ("front", 1.0), "back": ("front", -1.0),
+}
+"""Spatial modifier → (frame axis, sign)."""
+
+
+def frame_axes(scene_frame, frame: Frame) -> dict[str, np.ndarray]:
+    """Unit "right", "up", "front" vectors of a directive frame in the base frame.
+
+    camera/user: the viewer's right (front × up); object: the object's own right (up × front).
+    """
+    right = scene_frame.object_right if frame is Frame.OBJECT else scene_frame.viewer_right
+    return {"right": right, "up": scene_frame.up, "front": scene_frame.front}
+
+
+def softmax(x: np.ndarray, tau: float) -> np.ndarray:
+    x = np.asarray(x, dtype=np.float64) / tau
+    finite = np.isfinite(x)
+    if not finite.any():
+        return np.full(x.shape, 1.0 / max(x.size, 1))
+    z = np.where(finite, x - x[finite].max(), -np.inf)
+    e = np.exp(z)
+    return e / e.sum()
+
+
+def entropy(p: np.ndarray) -> float:
+    p = p[p > 0]
+    return float(-(p * np.log(p)).sum())
+
+
+def semantic_scores(queries: np.ndarray, scene: Scene, cfg: GroundingConfig, *, mode: str = "combined") -> np.ndarray:
+    """s_sem(i, k) = β⟨t_i, a_k⟩ + (1 − β) τ_f LSE_{x∈k}⟨t_i, f(x)⟩/τ_f (Eq. semantic_score).
+
+    The LSE is the area-weighted dense pooling of the pooling kernel over the part's field samples;
+    a part without a distilled field uses its anchor broadcast over its surface (LSE = ⟨t, a⟩).
+    ``mode`` "anchor" or "field" keeps one term (the ablation of Table supp_anchor_field).
+    """
+    anchor = queries @ scene.anchors.T  # (Q, K)
+    dense = anchor
+    if scene.field_pool is not None and mode != "anchor":
+        from ..kernels import pool_logsumexp
+
+        feats, weights, ids = scene.field_pool
+        pooled = np.asarray(pool_logsumexp(queries.astype(np.float32), feats, weights, ids, len(scene.names),
+                                           tau=cfg.tau_f, device="cpu"), dtype=np.float64)
+        dense = np.where(np.isfinite(pooled), pooled, anchor)
+    if mode == "anchor":
+        return anchor.astype(np.float64)
+    if mode == "field":
+        return np.asarray(dense, dtype=np.float64)
+    return cfg.beta * anchor + (1.0 - cfg.beta) * dense
+
+
+def semantic_center(sem: np.ndarray, scene: Scene, cfg: GroundingConfig) -> tuple[np.ndarray, np.ndarray]:
+    """Soft candidate weights w = softmax(s_sem / τ_s) and centre c = Σ w_k x_k (Eq. semantic_center)."""
+    w = softmax(sem, cfg.tau_s)
+    return w, w @ scene.centroids
+
+
+def _members(sem: np.ndarray, allowed: np.ndarray, tol: float = 0.05) -> np.ndarray:
+    """The parts the referring expression plausibly names: near-ties of the best semantic score."""
+    s = np.where(allowed, sem, -np.inf)
+    if not np.isfinite(s).any():
+        return np.zeros_like(allowed)
+    return s >= s[np.isfinite(s)].max() - tol
+
+
+def _ranks(proj: np.ndarray, members: np.ndarray, tol: float) -> np.ndarray:
+    """1-based rank of each member along a projection (largest first); equal positions share a rank."""
+    ranks = np.zeros(len(proj), dtype=np.int64)
+    idx = np.flatnonzero(members)
+    if idx.size == 0:
+        return ranks
+    order = idx[np.argsort(-proj[idx], kind="stable")]
+    rank, last = 0, None
+    for i in order:
+        if last is None or last - proj[i] > tol:
+            rank += 1
+            last = proj[i]
+        ranks[i] = rank
+    return ranks
+
+
+def spatial_scores(d: Directive, sem: np.ndarray, scene: Scene, frame_obj, cfg: GroundingConfig,
+                   allowed: np.ndarray) -> np.ndarray:
+    """s_sp(i, k) in the directive's frame (Eqs. semantic_center, spatial_score).
+
+    For a side modifier with direction u the score is the offset ⟨x_k − c, u⟩ normalised by the
+    spread of the soft candidate set along u (so siblings span about [−1, 1]); superlatives double it.
+    "middle" scores nearness to the centre along the set's widest axis. Ordinals rank the candidate
+    set's members along the counted-from direction and score −|rank − index|.
+    """
+    k = len(scene.names)
+    out = np.zeros(k)
+    if k == 0:
+        return out
+    axes = frame_axes(frame_obj, d.frame)
+    w, c = semantic_center(np.where(allowed, sem, -np.inf), scene, cfg)
+    x = scene.centroids
+    members = _members(sem, allowed)
+    floor = 0.02 * scene.size
+    for mod in d.modifiers:
+        if mod in MODIFIER_AXES:
+            name, sign = MODIFIER_AXES[mod]
+            u = axes[name] * sign
+            proj = (x - c) @ u
+            spread = max(float(np.max(np.abs(proj[members]))) if members.any() else 0.0, floor)
+            out += np.clip(proj / spread, -2.0, 2.0) * (2.0 if d.superlative else 1.0)
+        elif mod in ("middle", "inner", "outer"):
+            pts = x[members] if members.any() else x
+            spreads = {n: float(np.ptp(pts @ axes[n])) for n in ("right", "up", "front")}
+            name = max(spreads, key=spreads.get)
+            proj = np.abs((x - c) @ axes[name])
+            spread = max(float(np.max(proj[members])) if members.any() else 0.0, floor)
+            sign = 1.0 if mod == "outer" else -1.0
+            out += sign * np.clip(proj / spread, 0.0, 2.0)
+    if d.ordinal is not None:
+        side = d.ordinal.from_
+        name, sign = MODIFIER_AXES[side.value if isinstance(side, Side) else str(side)]
+        proj = x @ (axes[name] * sign)
+        ranks = _ranks(proj, members, tol=0.05 * max(float(np.ptp(proj[members])) if members.any() else 0.0, floor))
+        n = max(int(ranks.max()), 1)
+        score = np.where(members, -np.abs(ranks - d.ordinal.index) / n * 2.0, -2.0)
+        score = np.where(members & (ranks == d.ordinal.index), 1.0, score)
+        out += score
+    return out
+
+
+_REL_AXIS = {
+    RelationType.ABOVE: ("up", 1.0), RelationType.BELOW: ("up", -1.0),
+    RelationType.LEFT_OF: ("right", -1.0), RelationType.RIGHT_OF: ("right", 1.0),
+    RelationType.IN_FRONT_OF: ("front", 1.0), RelationType.BEHIND: ("front", -1.0),
+}
+
+
+def relation_features(scene: Scene, rel: RelationType, frame_obj, frame: Frame) -> np.ndarray:
+    """The oriented 6-D feature φ(k, l) for source part k and landmark l (Eq. relation_score).
+
+    For directional relations with direction u (above: up, left_of: −right, ...):
+      φ₁ normalised centroid offset along u: ⟨x_k − x_l, u⟩ / |x_k − x_l| (1 = straight along u),
+      φ₂ box separation along u: (min_k⟨·,u⟩ − max_l⟨·,u⟩) / (extent_k + extent_l), clipped to [−1, 1],
+    for proximity relations (next_to, between, attached_to):
+      φ₁ = 1 − |x_k − x_l| / s, φ₂ = 1 − 4·gap(k, l) / s, with s the asset's size (attached_to adds 1
+      to φ₂ for parts adjacent in the articulation graph),
+    and for all: φ₃ log size ratio log(diag_k / diag_l), φ₄ box IoU, φ₅ −min(graph distance, 4) / 4,
+    φ₆ −|perpendicular centroid offset| / s. Oriented so that "satisfied" is positive.
+    """
+    x, lo, hi = scene.centroids, scene.lo, scene.hi
+    k = len(x)
+    phi = np.zeros((k, k, 6))
+    if k == 0:
+        return phi
+    delta = x[:, None, :] - x[None, :, :]
+    dist = np.linalg.norm(delta, axis=-1)
+    s = scene.size
+    diag = np.maximum(np.linalg.norm(hi - lo, axis=1), 1e-6)
+    gap_vec = np.maximum(0.0, np.maximum(lo[:, None, :] - hi[None, :, :], lo[None, :, :] - hi[:, None, :]))
+    gap = np.linalg.norm(gap_vec, axis=-1)
+    inter = np.prod(np.clip(np.minimum(hi[:, None], hi[None]) - np.maximum(lo[:, None], lo[None]), 0, None), axis=-1)
+    vol = np.prod(np.maximum(hi - lo, 1e-9), axis=1)
+    iou = inter / np.maximum(vol[:, None] + vol[None] - inter, 1e-12)
+    if rel in _REL_AXIS:
+        name, sign = _REL_AXIS[rel]
+        u = frame_axes(frame_obj, frame)[name] * sign
+        along = delta @ u
+        phi[..., 0] = along / np.maximum(dist, 1e-9)
+        corners_lo = lo @ np.where(u > 0, u, 0) + hi @ np.where(u < 0, u, 0)  # box min along u
+        corners_hi = hi @ np.where(u > 0, u, 0) + lo @ np.where(u < 0, u, 0)  # box max along u
+        ext = corners_hi - corners_lo
+        sep = (corners_lo[:, None] - corners_hi[None, :]) / np.maximum(ext[:, None] + ext[None, :], 1e-9) * 2.0
+        phi[..., 1] = np.clip(sep, -1.0, 1.0)
+        perp = delta - along[..., None] * u
+        phi[..., 5] = -np.linalg.norm(perp, axis=-1) / s
+    else:
+        phi[..., 0] = 1.0 - dist / s
+        phi[..., 1] = 1.0 - 4.0 * gap / s
+        if rel is RelationType.ATTACHED_TO:
+            phi[..., 1] += (scene.graph_distance == 1).astype(np.float64)
+        phi[..., 5] = 0.0
+    phi[..., 2] = np.log(diag[:, None] / diag[None, :])
+    phi[..., 3] = iou
+    phi[..., 4] = -np.minimum(scene.graph_distance, 4.0) / 4.0
+    return phi
+
+
+def relation_scores(scene: Scene, rel: RelationType, frame_obj, frame: Frame, cfg: GroundingConfig) -> np.ndarray:
+    """P(k, l) = g_r · φ(k, l) (Eq. relation_score); −inf on the diagonal (a part is not its own landmark)."""
+    p = relation_features(scene, rel, frame_obj, frame) @ np.asarray(cfg.g_r, dtype=np.float64)
+    np.fill_diagonal(p, NEG)
+    return p
+
+
+def _direction_vector(direction: Direction, axes: dict[str, np.ndarray]) -> np.ndarray | None:
+    return {
+        Direction.LEFT: -axes["right"], Direction.RIGHT: axes["right"], Direction.UP: axes["up"],
+        Direction.DOWN: -axes["up"], Direction.OUT: axes["front"], Direction.IN: -axes["front"],
+    }.get(direction)
+
+
+def endpoint_displacements(asset, scene: Scene, part_index: int, state: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
+    """Centroid displacement of a part when its joint goes from the current state to q(0) and to q(1)."""
+    g = asset.graph
+    name = scene.names[part_index]
+    j = g.joint(scene.joints[part_index])
+    part = g.parts[name]
+    local_c = part.vertices.mean(0)
+    out = []
+    here = g.fk(state)[name]
+    p_here = here[:3, :3] @ local_c + here[:3, 3]
+    for q in (j.q0, j.q1):
+        cfg = dict(state)
+        cfg[j.name] = q
+        t = g.fk(cfg)[name]
+        out.append(t[:3, :3] @ local_c + t[:3, 3] - p_here)
+    return out[0], out[1]
+
+
+def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) -> tuple[np.ndarray, list[str | None], np.ndarray]:
+    """s_act(i, k) (Eq. action_score), a reason per −inf entry, and the motion sense σ per part.
+
+    Fixed parts, verb/joint mismatches (open a knob, turn a drawer) and unit/joint mismatches (degrees on
+    a prismatic joint, centimetres on a revolute one) are −inf. A direction-of-motion request scores the
+    alignment (cosine) of the better endpoint's displacement with the requested direction; σ = +1 when
+    that endpoint is q(1).
+    """
+    k = len(scene.names)
+    score = np.zeros(k)
+    reasons: list[str | None] = [None] * k
+    sense = np.ones(k)
+    g = asset.graph
+    m = d.magnitude
+    axes = frame_axes(g.frame, d.frame)
+    for i in range(k):
+        jn = scene.joints[i]
+        if jn is None:
+            score[i], reasons[i] = NEG, "it is fixed and cannot move"
+            continue
+        j = g.joint(jn)
+        if m.type in (MagnitudeType.ABSOLUTE_METRIC, MagnitudeType.RELATIVE_METRIC) and m.unit is not None:
+            if m.unit != j.unit:
+                score[i] = NEG
+                reasons[i] = "it slides, so an angle does not apply" if j.unit == "m" else "it rotates, so a distance does not apply"
+                continue
+        a = d.action
+        if a in (Action.OPEN, Action.CLOSE):
+            if j.type is JointType.CONTINUOUS:
+                score[i], reasons[i] = NEG, "it turns without end and has no open or closed position"
+        elif a is Action.TURN:
+            if j.type is JointType.PRISMATIC:
+                score[i], reasons[i] = NEG, "it slides and cannot be turned"
+        elif a is Action.PRESS:
+            if j.type is JointType.CONTINUOUS:
+                score[i], reasons[i] = NEG, "it turns and cannot be pressed"
+            elif j.type is JointType.REVOLUTE:
+                score[i] = -0.5
+        if d.direction is not None and np.isfinite(score[i]):
+            u = _direction_vector(d.direction, axes)
+            if u is not None:
+                d0, d1 = endpoint_displacements(asset, scene, i, state)
+                cos = []
+                for disp in (d0, d1):
+                    n = float(np.linalg.norm(disp))
+                    cos.append(float(disp @ u) / n if n > 1e-9 else -1.0)
+                best = int(np.argmax(cos))
+                sense[i] = 1.0 if best == 1 else -1.0
+                if max(cos) <= 0.0 and a in (None, Action.MOVE):
+                    score[i] = NEG
+                    reasons[i] = f"it cannot move {d.direction.value}"
+                else:
+                    score[i] += max(cos)
+    return score, reasons, sense
+
+
+def null_score(sem: np.ndarray, confidence: float, cfg: GroundingConfig) -> float:
+    """ν_i = b_null + w_ent · H(softmax(s_sem_i / τ_s)) + w_conf · (1 − c_i) (Eq. null_score)."""
+    finite = sem[np.isfinite(sem)]
+    h = entropy(softmax(finite, cfg.tau_s)) if finite.size else 0.0
+    return cfg.b_null + cfg.w_ent * h + cfg.w_conf * (1.0 - float(confidence))
