@@ -1,0 +1,354 @@
+"""``ground``: a command on an asset → parts, joint targets, abstentions (Sec. "Directive Graph and
+Structured Grounding" and "Calibrated Language-to-Joint Actuation").
+
+The unary energy of directive i on part k is U(i, k) = λ_sem s_sem + λ_sp s_sp + λ_act s_act, the
+null node scores ν_i (Eq. null_score), relation edges add λ_R P (Eq. relation_score), and the exact
+assignment maximises the total under the assignment constraints (Eqs. structured_assignment,
+assignment_constraints). A directive executes only when its structured margin Δ_i ≥ γ
+(Eq. structured_margin); its target follows Eq. typed_target and must lie in the supported interval.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from ..actuation.targets import convert_target
+from ..asset.model import Asset
+from ..config import DEFAULT_ACTUATION, DEFAULT_GROUNDING, ActuationConfig, GroundingConfig
+from ..encoders.text import TextEncoder, default_text_encoder
+from ..errors import GroundingError
+from ..language.graph import Action, Directive, DirectiveGraph, RelationType
+from .question import clarifying_question
+from .result import DirectiveResult, GroundingResult, Status, Target
+from .scene import Scene, scene_for
+from .scores import action_scores, null_score, relation_scores, semantic_scores, spatial_scores
+from .solver import Problem, solve
+
+__all__ = ["ground", "actuate", "ground_many", "MODES"]
+
+NEG = -math.inf
+MODES = ("global", "independent", "norelation")
+"""``global``: the full structured assignment; ``independent``: per-directive argmax with its null node,
+no pairwise terms (the ablation "Independent argmax"); ``norelation``: global without relation edges."""
+
+
+@dataclass
+class _Node:
+    """Scores of one directive over the scene's parts."""
+
+    d: Directive
+    sem: np.ndarray
+    sp: np.ndarray
+    act: np.ndarray
+    act_reasons: list
+    sense: np.ndarray
+    null: float
+    cfg: GroundingConfig
+
+    @property
+    def unary(self) -> np.ndarray:
+        c = self.cfg
+        return c.lambda_sem * self.sem + c.lambda_sp * self.sp + c.lambda_act * self.act
+
+    @property
+    def unary_without_action(self) -> np.ndarray:
+        c = self.cfg
+        return c.lambda_sem * self.sem + c.lambda_sp * self.sp
+
+
+def _nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: TextEncoder, cfg: GroundingConfig,
+           state: dict[str, float], semantic_mode: str) -> list[_Node]:
+    texts = [d.query_text for d in graph.directives]
+    queries = encoder.encode(texts) if texts else np.zeros((0, encoder.dim), np.float32)
+    sem_all = semantic_scores(np.asarray(queries, np.float32), scene, cfg, mode=semantic_mode)
+    k = len(scene.names)
+    allowed = np.ones(k, dtype=bool)
+    nodes = []
+    for i, d in enumerate(graph.directives):
+        sem = sem_all[i]
+        sp = spatial_scores(d, sem, scene, asset.graph.frame, cfg, allowed)
+        if d.actionable:
+            act, reasons, sense = action_scores(d, asset, scene, state)
+        else:
+            act, reasons, sense = np.zeros(k), [None] * k, np.ones(k)
+        nodes.append(_Node(d, sem, sp, act, reasons, sense, null_score(sem, d.confidence, cfg), cfg))
+    return nodes
+
+
+def _root(graph: DirectiveGraph, i: int) -> int:
+    """Follow anaphora links to the directive that carries the referring expression."""
+    seen = set()
+    d = graph.directives[i]
+    while d.refers_to is not None and d.refers_to not in seen and 0 <= d.refers_to < len(graph.directives):
+        seen.add(d.id)
+        d = graph.directives[d.refers_to]
+    return d.id
+
+
+def _plural_members(node: _Node, taken: set[int]) -> list[int]:
+    ok = np.isfinite(node.act) & np.isfinite(node.sem)
+    if not ok.any():
+        return []
+    best = float(node.sem[ok].max())
+    members = ok & (node.sem >= best - 0.05)
+    if node.d.modifiers or node.d.ordinal is not None:
+        sp_best = float(node.sp[members].max())
+        members &= node.sp >= sp_best - 0.5
+    return [int(i) for i in np.flatnonzero(members) if int(i) not in taken]
+
+
+def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, float] | None = None, *,
+           encoder: TextEncoder | None = None, config: GroundingConfig = DEFAULT_GROUNDING,
+           actuation: ActuationConfig = DEFAULT_ACTUATION, solver: str = "auto", mode: str = "global",
+           semantic_mode: str = "combined") -> GroundingResult:
+    """Ground a command on an asset; see the module docstring for the energy.
+
+    ``state`` is the current configuration ``{joint_name: value}`` (omitted joints are at rest).
+    ``solver`` is "auto", "enumerate" or "milp"; ``mode`` one of ``MODES``.
+    """
+    from ..language import parse
+
+    if mode not in MODES:
+        raise GroundingError(f"mode must be one of {MODES}, got {mode!r}")
+    graph = command if isinstance(command, DirectiveGraph) else parse(command)
+    encoder = encoder or default_text_encoder()
+    try:
+        initial = asset.graph.configuration(state)
+    except Exception as exc:
+        raise GroundingError(f"bad state: {exc}") from None
+    scene = scene_for(asset, encoder)
+    if not scene.names:
+        raise GroundingError("the asset has no parts with geometry to ground on")
+    nodes = _nodes(asset, graph, scene, encoder, config, initial, semantic_mode)
+    n_dir = len(nodes)
+    k = len(scene.names)
+    root = [_root(graph, i) for i in range(n_dir)]
+    plural = {i for i in range(n_dir) if nodes[root[i]].d.plural and nodes[i].d.actionable}
+    variables = [i for i in range(n_dir) if root[i] == i and i not in plural]
+    var_of = {i: v for v, i in enumerate(variables)}
+
+    # Unary terms; tied anaphora add their action compatibility to the referent's variable.
+    unary = []
+    for i in variables:
+        u = nodes[i].unary.copy() if nodes[i].d.actionable else nodes[i].unary_without_action.copy()
+        for t in range(n_dir):
+            if t != i and root[t] == i and t not in plural and nodes[t].d.actionable:
+                u = u + config.lambda_act * nodes[t].act
+        unary.append(np.append(u, nodes[i].null))
+    pairwise: list[tuple[int, int, np.ndarray]] = []
+    if mode != "independent":
+        def stage_users(i):
+            return {(nodes[t].d.stage) for t in range(n_dir) if root[t] == i and nodes[t].d.actionable}
+
+        for a in range(len(variables)):
+            for b in range(a + 1, len(variables)):
+                ia, ib = variables[a], variables[b]
+                conflict = bool(stage_users(ia) & stage_users(ib))
+                excl = ib in nodes[ia].d.exclude or ia in nodes[ib].d.exclude or \
+                    any(root[x] in (ia, ib) for x in nodes[ia].d.exclude + nodes[ib].d.exclude if 0 <= x < n_dir)
+                if conflict or excl:
+                    m = np.zeros((k + 1, k + 1))
+                    m[np.arange(k), np.arange(k)] = NEG
+                    pairwise.append((a, b, m))
+        if mode == "global":
+            for rel in graph.relations:
+                s, t = root[rel.source], root[rel.target]
+                if s not in var_of or t not in var_of or s == t:
+                    continue
+                r = rel.relation
+                if r is RelationType.BETWEEN:
+                    r = RelationType.NEXT_TO
+                p = relation_scores(scene, r, asset.graph.frame, rel.frame, config) * config.lambda_rel
+                m = np.zeros((k + 1, k + 1))
+                m[:k, :k] = p
+                pairwise.append((var_of[s], var_of[t], m))
+    sol = solve(Problem(unary, pairwise), method=solver)
+
+    results: list[DirectiveResult] = []
+    chosen: dict[int, int | None] = {}
+    by_dir: dict[int, DirectiveResult] = {}
+    for v, i in enumerate(variables):
+        node = nodes[i]
+        opt = sol.assignment[v]
+        margin = sol.margin(v)
+        marg = sol.marginals[v]
+        d = node.d
+        if opt < k and margin >= config.gamma:
+            chosen[i] = opt
+            by_dir[i] = _result(d, Status.EXECUTED, scene, asset, opt, margin)
+        elif opt < k:
+            chosen[i] = None
+            ranked = [int(o) for o in np.argsort(-marg[:k], kind="stable")
+                      if np.isfinite(marg[o]) and marg[o] >= sol.energy - max(10 * config.gamma, 0.05)][:4]
+            if len(ranked) < 2:
+                ranked = [int(o) for o in np.argsort(-marg[:k], kind="stable") if np.isfinite(marg[o])][:2]
+            q = clarifying_question(d.head, ranked, scene, asset.graph.frame, d.frame)
+            r = _result(d, Status.ABSTAINED, scene, asset, None, margin)
+            r.candidates = [scene.names[o] for o in ranked]
+            r.question = q
+            r.reason = "ambiguous: several parts fit equally well"
+            by_dir[i] = r
+        else:
+            chosen[i] = None
+            by_dir[i] = _null_result(node, scene, asset, margin)
+    # Tied directives copy their referent's outcome (with their own action and stage).
+    for t in range(n_dir):
+        if t in by_dir or t in plural or root[t] not in by_dir:
+            continue
+        base = by_dir[root[t]]
+        d = nodes[t].d
+        opt = chosen.get(root[t])
+        if opt is not None and not np.isfinite(nodes[t].act[opt]):
+            r = _result(d, Status.REJECTED, scene, asset, opt, base.margin)
+            r.reason = f"{_what(asset, scene, opt)}: {nodes[t].act_reasons[opt]}"
+        else:
+            r = _result(d, base.status, scene, asset, opt, base.margin)
+            r.candidates, r.question, r.reason = list(base.candidates), base.question, base.reason
+        by_dir[t] = r
+        chosen[t] = opt if r.status is Status.EXECUTED else None
+    order = list(range(n_dir))
+    # Actuation, stage by stage from the configuration the previous stage left.
+    config_now = dict(initial)
+    stage_cfgs = []
+    final_results: list[DirectiveResult] = []
+    for stage in sorted({nd.d.stage for nd in nodes}) or [1]:
+        start = dict(config_now)
+        used_joints: set[str] = set()
+        taken = {chosen[i] for i in order if chosen.get(i) is not None and nodes[i].d.stage == stage
+                 and nodes[i].d.actionable}
+        for i in order:
+            node = nodes[i]
+            if node.d.stage != stage:
+                continue
+            if i in plural:
+                final_results += _expand_plural(node, nodes[root[i]], asset, scene, start, config_now,
+                                                used_joints, taken, actuation)
+                continue
+            r = by_dir[i]
+            if r.status is Status.EXECUTED and node.d.actionable:
+                _actuate(r, node, chosen[i], asset, scene, start, config_now, used_joints, actuation)
+            final_results.append(r)
+        stage_cfgs.append(dict(config_now))
+    final_results.sort(key=lambda r: r.id)
+    return GroundingResult(graph.command, final_results, initial, stage_cfgs, parsed=graph, solver=sol.solver)
+
+
+def _what(asset: Asset, scene: Scene, opt: int) -> str:
+    label = asset.graph.parts[scene.names[opt]].label
+    return f"the {label}" if label else f"part {scene.names[opt]}"
+
+
+def _result(d: Directive, status: Status, scene: Scene, asset: Asset, opt: int | None, margin) -> DirectiveResult:
+    part = None if opt is None else scene.names[opt]
+    joint = None if opt is None or not d.actionable else scene.joints[opt]
+    return DirectiveResult(
+        id=d.id, text=d.text, action=None if d.action is None else d.action.value, status=status, part=part,
+        joint=joint, target=None, stage=d.stage, margin=None if margin is None or not math.isfinite(margin) else float(margin),
+        candidates=[] if part is None else [part], actionable=d.actionable,
+        label=None if part is None else asset.graph.parts[part].label)
+
+
+def _null_result(node: _Node, scene: Scene, asset: Asset, margin) -> DirectiveResult:
+    """A directive whose null node won: rejected when the part exists but cannot do the action, else
+    abstained because nothing on the asset matches."""
+    d = node.d
+    u = node.unary_without_action
+    best = int(np.argmax(u))
+    if d.actionable and not np.isfinite(node.act[best]) and u[best] > node.null:
+        r = _result(d, Status.REJECTED, scene, asset, best, margin)
+        r.joint = scene.joints[best]
+        r.reason = f"{_what(asset, scene, best)}: {node.act_reasons[best]}"
+        return r
+    r = _result(d, Status.ABSTAINED, scene, asset, None, margin)
+    ranked = [int(o) for o in np.argsort(-node.sem, kind="stable")][:3]
+    r.candidates = [scene.names[o] for o in ranked]
+    names = list(dict.fromkeys(scene.anchor_texts[o] for o in ranked))
+    if d.action is None and d.actionable:
+        r.reason = f"I do not know how to '{d.verb or 'do that'}'"
+        r.question = f"What should I do with {d.text}: open, close, turn or press it?"
+    else:
+        r.reason = f"nothing on this asset matches '{d.text}'"
+        r.question = (f"I could not find {d.text}. Did you mean "
+                      + (" or ".join(f"the {n}" for n in names[:3]) if names else "another part") + "?")
+    return r
+
+
+def _actuate(r: DirectiveResult, node: _Node, opt: int, asset: Asset, scene: Scene, start: dict,
+             config_now: dict, used: set[str], act_cfg: ActuationConfig) -> None:
+    d = node.d
+    jn = scene.joints[opt]
+    j = asset.graph.joint(jn)
+    what = d.text if d.text and d.text.lower() not in ("it", "them", "that", "this") else _what(asset, scene, opt)
+    if d.action is None:
+        r.status, r.reason = Status.ABSTAINED, f"I do not know how to '{d.verb or 'do that'}'"
+        r.question = f"What should I do with {what}: open, close, turn or press it?"
+        return
+    if jn in used:
+        r.status, r.reason = Status.REJECTED, f"{what} is already being moved in this stage"
+        return
+    dec = scene.endpoints.get(jn)
+    known = dec is not None and dec.margin >= act_cfg.endpoint_margin
+    if d.action in (Action.OPEN, Action.CLOSE) and not known:
+        r.status = Status.ABSTAINED
+        r.reason = f"cannot tell which way {what} opens (endpoint margin {0.0 if dec is None else dec.margin:.2f})"
+        r.question = f"Which position of {what} is open?"
+        return
+    q_closed = dec.q_closed(j) if known else None
+    q_open = dec.q_open(j) if known else None
+    sense = int(node.sense[opt])
+    if d.action is Action.PRESS and known:
+        sense = -1 if dec.open_state == 1 else 1  # pressing pushes towards the housed (closed) end
+    out = convert_target(d, j, start[jn], q_closed=q_closed, q_open=q_open, sense=sense, what=what)
+    if out.value is None:
+        r.status, r.reason = Status.REJECTED, out.reason
+        return
+    r.target = Target(out.value, out.openness, j.unit)
+    config_now[jn] = out.value
+    used.add(jn)
+
+
+def _expand_plural(node: _Node, source: _Node, asset: Asset, scene: Scene, start: dict, config_now: dict,
+                   used: set[str], taken: set, act_cfg: ActuationConfig) -> list[DirectiveResult]:
+    """A plural directive ("all drawers", "both doors", "them") acts on every matching part."""
+    d = node.d
+    members = _plural_members(source, {t for t in taken if t is not None})
+    members = [m for m in members if np.isfinite(node.act[m])]
+    best_u = max((float(source.unary_without_action[m]) for m in members), default=-math.inf)
+    if not members or best_u < source.null:
+        r = _null_result(node, scene, asset, None)
+        return [r]
+    want = source.d.count
+    if want is not None and want != len(members):
+        r = _result(d, Status.ABSTAINED, scene, asset, None, None)
+        r.candidates = [scene.names[m] for m in members]
+        r.reason = f"'{d.text}' asks for {want} parts but {len(members)} match"
+        r.question = f"There are {len(members)} matching parts ({', '.join(r.candidates)}); which {want} do you mean?"
+        return [r]
+    out = []
+    for m in sorted(members, key=lambda m: scene.names[m]):
+        r = _result(d, Status.EXECUTED, scene, asset, m, None)
+        _actuate(r, node, m, asset, scene, start, config_now, used, act_cfg)
+        out.append(r)
+    return out
+
+
+def ground_many(asset: Asset, commands: Sequence[str], state: Mapping[str, float] | None = None,
+                **options) -> list[GroundingResult]:
+    """Ground many commands on one asset (the scene and embeddings are computed once)."""
+    return [ground(asset, c, state=state, **options) for c in commands]
+
+
+def actuate(asset: Asset, commands: Sequence[str], state: Mapping[str, float] | None = None,
+            **options) -> np.ndarray:
+    """Final configurations of a batch of commands: (len(commands), movable joints) float64, columns in
+    ``asset.movable_joint_names`` order. Directives that abstain or are rejected leave joints unchanged."""
+    names = asset.movable_joint_names
+    out = np.zeros((len(commands), len(names)))
+    for row, res in enumerate(ground_many(asset, commands, state=state, **options)):
+        cfg = res.configuration
+        out[row] = [cfg[n] for n in names]
+    return out

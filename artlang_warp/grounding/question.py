@@ -1,0 +1,62 @@
+"""Clarifying questions that name the qualifier separating competing candidates."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..language.graph import Frame
+from .scene import Scene
+from .scores import frame_axes
+
+__all__ = ["qualifiers", "clarifying_question"]
+
+_WORDS = {"right": ("left", "right"), "up": ("bottom", "top"), "front": ("back", "front")}
+_ORD = ["first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth", "tenth"]
+
+
+def qualifiers(indices: list[int], scene: Scene, frame_obj, frame: Frame = Frame.CAMERA) -> list[str]:
+    """A spatial qualifier per candidate ("left", "right", "middle", "second from the left") that tells
+    them apart along the axis where they are most spread out."""
+    if len(indices) < 2:
+        return [""] * len(indices)
+    axes = frame_axes(frame_obj, frame)
+    pts = scene.centroids[indices]
+    spreads = {n: float(np.ptp(pts @ axes[n])) for n in ("right", "up", "front")}
+    name = max(spreads, key=spreads.get)
+    proj = pts @ axes[name]
+    order = list(np.argsort(proj, kind="stable"))
+    low, high = _WORDS[name]
+    out = [""] * len(indices)
+    n = len(indices)
+    for rank, i in enumerate(order):
+        if n == 2:
+            out[i] = low if rank == 0 else high
+        elif n == 3:
+            out[i] = (low, "middle", high)[rank]
+        else:
+            out[i] = f"{_ORD[min(rank, 9)]} from the {low}"
+    return out
+
+
+def _describe(noun: str, qual: str) -> str:
+    if not qual:
+        return f"the {noun}"
+    if " from the " in qual:
+        first, rest = qual.split(" from the ", 1)
+        return f"the {first} {noun} from the {rest}"
+    return f"the {qual} {noun}"
+
+
+def clarifying_question(noun: str, indices: list[int], scene: Scene, frame_obj, frame: Frame = Frame.CAMERA) -> str:
+    """E.g. "Which door: the left door or the right door?"; by name when the candidates differ in kind."""
+    texts = [scene.anchor_texts[i] for i in indices]
+    if len(set(texts)) == len(texts) and len(texts) > 1:
+        opts = [f"the {t}" for t in texts]
+        return f"Which do you mean: {', '.join(opts[:-1])} or {opts[-1]}?"
+    quals = qualifiers(indices, scene, frame_obj, frame)
+    same = texts[0] if texts else noun
+    noun = noun if noun and noun != "part" else same
+    opts = [_describe(noun, q) for q in quals]
+    if len(opts) == 1:
+        return f"Do you mean {opts[0]}?"
+    return f"Which {noun}: {', '.join(opts[:-1])} or {opts[-1]}?"
