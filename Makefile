@@ -5,6 +5,7 @@ BIN := $(VENV)/bin
 export WARP_CACHE_PATH := $(CURDIR)/.cache/warp
 export HF_HUB_OFFLINE := 1
 export TRANSFORMERS_OFFLINE := 1
+export HF_HUB_DISABLE_PROGRESS_BARS := 1
 export ARTLANG_CACHE_DIR := $(CURDIR)/.cache/artlang
 
 .PHONY: demo test venv clean fuzz bench
@@ -15,8 +16,8 @@ $(BIN)/python:
 	@# CPU machines take the CPU wheel of torch; a CUDA machine gets the default build from PyPI.
 	$(BIN)/python -m pip install --quiet torch==2.13.0
 
-$(VENV)/.installed: $(BIN)/python pyproject.toml
-	$(BIN)/python -m pip install --quiet -e '.[test]'
+$(VENV)/.installed: $(BIN)/python pyproject.toml constraints.txt
+	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[test]'
 	@touch $@
 
 venv: $(VENV)/.installed
