@@ -146,6 +146,13 @@ def load_asset_dir(path) -> Asset:
         raise
     except (KeyError, TypeError, ValueError) as exc:
         raise AssetError(f"{path}/asset.json is malformed: {exc!r}") from None
-    extra = {k: arrays[k] for k in doc.get("arrays", []) if k in arrays}
-    return Asset(graph=graph, name=doc.get("name", path.name), source=doc.get("source"),
-                 meta=doc.get("meta") or {}, arrays=extra)
+    names, meta = doc.get("arrays", []), doc.get("meta") or {}
+    if not isinstance(names, list) or not all(isinstance(k, str) for k in names):
+        raise AssetError(f"{path}/asset.json is malformed: 'arrays' must be a list of array names")
+    if not isinstance(meta, dict):
+        raise AssetError(f"{path}/asset.json is malformed: 'meta' must be an object")
+    missing = [k for k in names if k not in arrays]
+    if missing:
+        raise AssetError(f"{path}/arrays.npz lacks arrays that asset.json lists: {missing[:5]}")
+    extra = {k: arrays[k] for k in names}
+    return Asset(graph=graph, name=doc.get("name", path.name), source=doc.get("source"), meta=meta, arrays=extra)
