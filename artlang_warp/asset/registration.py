@@ -31,7 +31,9 @@ __all__ = [
     "icp",
     "symmetric_fit",
     "sampling_floor",
-    "register",
+    "motion_distance",
+    "start_rotations",
+    "PairRegistration",
 ]
 
 
@@ -197,7 +199,7 @@ def start_rotations(src: np.ndarray, tgt: np.ndarray, *, axes: np.ndarray | None
 
 # --------------------------------------------------------------------------------------------- ICP
 def icp(src: np.ndarray, tgt: Samples, tree: cKDTree, rotations: np.ndarray, translations: np.ndarray, *,
-        iterations: int, trim: float, mode: str = "rigid", tol: float = 1e-9) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        iterations: int, trim: float, mode: str = "rigid", tol: float = 1e-5) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Batched trimmed point-to-plane ICP from S starts; returns (R (S,3,3), t (S,3), rmse (S,)).
 
     ``mode`` constrains the motion: "rigid" (6 DoF), "translation" (R stays the start's rotation)
@@ -220,7 +222,7 @@ def icp(src: np.ndarray, tgt: Samples, tree: cKDTree, rotations: np.ndarray, tra
         if len(ids) == 0:
             break
         x = np.einsum("sij,mj->smi", r[ids], src) + t[ids, None, :]
-        d, nn = tree.query(x.reshape(-1, 3), workers=-1)
+        d, nn = _query(tree, x.reshape(-1, 3))
         d, nn = d.reshape(len(ids), m), nn.reshape(len(ids), m)
         if keep < m:
             sel = np.argpartition(d, keep - 1, axis=1)[:, :keep]
@@ -287,6 +289,11 @@ def _remove_pitch(r: np.ndarray, t: np.ndarray) -> np.ndarray:
 
 
 # ------------------------------------------------------------------------------------------- fits
+def _query(tree: cKDTree, x: np.ndarray):
+    # Worker threads only pay off for large batches on a small CPU.
+    return tree.query(x, workers=-1 if len(x) > 3000 else 1)
+
+
 def _trimmed_mean(d: np.ndarray, trim: float) -> float:
     k = max(1, int(round(trim * len(d))))
     if k >= len(d):
@@ -295,16 +302,21 @@ def _trimmed_mean(d: np.ndarray, trim: float) -> float:
 
 
 def symmetric_fit(src: np.ndarray, rotation: np.ndarray, translation: np.ndarray, tgt_points: np.ndarray,
-                  tgt_tree: cKDTree, *, trim: float, inlier_distance: float | None = None) -> tuple[float, float]:
+                  tgt_tree: cKDTree, *, trim: float, inlier_distance: float | None = None,
+                  src_probe: np.ndarray | None = None, tgt_probe: np.ndarray | None = None) -> tuple[float, float]:
     """(fit, inlier fraction) of the moved source against the target.
 
     fit = ½ (trimmed mean NN distance source→target + trimmed mean target→source), metres. Both
     directions are needed: a small part can sit inside a large one's samples with a perfect one-way
     distance. The inlier fraction counts samples of both directions within ``inlier_distance``.
+    ``src_probe``/``tgt_probe`` (index arrays) restrict the queried points of each direction; the
+    matched side is always complete.
     """
     x = src @ rotation.T + translation
-    d1, _ = tgt_tree.query(x, workers=-1)
-    d2, _ = cKDTree(x).query(tgt_points, workers=-1)
+    qa = x if src_probe is None else x[src_probe]
+    qb = tgt_points if tgt_probe is None else tgt_points[tgt_probe]
+    d1, _ = _query(tgt_tree, qa)
+    d2, _ = _query(cKDTree(x), qb)
     fit = 0.5 * (_trimmed_mean(d1, trim) + _trimmed_mean(d2, trim))
     if inlier_distance is None:
         return fit, 1.0
@@ -329,80 +341,120 @@ def sampling_floor(samples: Samples, rng: np.random.Generator, *, trim: float) -
 
 
 # -------------------------------------------------------------------------------------- register
-def _distinct(cands: list[Candidate], scale: float, sep: float) -> list[Candidate]:
+def motion_distance(a: Candidate, b: Candidate, points: np.ndarray) -> float:
+    """RMS distance between where two motions put the same points (metres)."""
+    d = points @ (a.rotation - b.rotation).T + (a.translation - b.translation)
+    return float(np.sqrt(np.mean(np.sum(d * d, axis=1))))
+
+
+def _distinct(cands: list[Candidate], points: np.ndarray, sep: float) -> list[Candidate]:
+    """Drop candidates that move ``points`` to within ``sep`` (RMS) of a better one."""
     out: list[Candidate] = []
     for c in cands:
-        if all(not _same_motion(c, o, scale, sep) for o in out):
+        if all(motion_distance(c, o, points) >= sep for o in out):
             out.append(c)
     return out
 
 
-def _same_motion(a: Candidate, b: Candidate, scale: float, sep: float) -> bool:
-    dr = rotation_angle(a.rotation.T @ b.rotation)
-    return dr * scale + float(np.linalg.norm(a.translation - b.translation)) < sep * scale
+class PairRegistration:
+    """Registration of one part's state-0 samples onto its state-1 samples.
 
-
-def register(src: Samples, tgt: Samples, *, rng: np.random.Generator, axes: np.ndarray | None = None,
-             floor: float | None = None, extra_starts: list[tuple[np.ndarray, np.ndarray]] | None = None,
-             config: RecoveryConfig = DEFAULT_RECOVERY) -> list[Candidate]:
-    """Multi-start trimmed ICP of ``src`` onto ``tgt``; distinct local optima, best fit first.
-
-    Coarse stage: every start rotation (``start_rotations``) with the centroids aligned, plus the
-    untouched identity, runs ``config.coarse_iterations`` on ``config.coarse_points`` samples. The
-    ``config.keep_candidates`` best distinct results are refined on ``config.fine_points`` samples and
-    ranked by ``symmetric_fit`` on all samples. Geometry is centred and scaled for conditioning; the
-    returned motions are in the input's units.
+    Geometry is centred on the source centroid and scaled by its RMS radius once, so ICP's damping
+    and the rotation linearisation behave the same for a 2 cm knob and a 2 m wardrobe; motions going
+    in and out are in input units (x ↦ R x + t, metres).
     """
-    trim = config.trim
-    c = src.points.mean(axis=0)
-    scale = float(np.sqrt(np.mean(np.sum((src.points - c) ** 2, axis=1)))) or 1.0
-    x_all = (src.points - c) / scale
-    y = Samples((tgt.points - c) / scale, tgt.normals)
-    tree = cKDTree(y.points)
-    c_tgt = y.points.mean(axis=0)
 
-    rots = start_rotations(x_all, y.points, axes=axes, config=config)
-    trans = c_tgt[None, :] - np.einsum("sij,j->si", rots, x_all.mean(axis=0))
-    rots = np.concatenate([rots, np.eye(3)[None]])
-    trans = np.concatenate([trans, np.zeros((1, 3))])
-    for r0, t0 in extra_starts or []:
-        rots = np.concatenate([rots, r0[None]])
-        trans = np.concatenate([trans, ((r0 @ c + t0 - c) / scale)[None]])
+    def __init__(self, src: Samples, tgt: Samples, *, rng: np.random.Generator, floor: float | None = None,
+                 config: RecoveryConfig = DEFAULT_RECOVERY):
+        self.src, self.tgt, self.rng, self.config = src, tgt, rng, config
+        self.floor = floor
+        self.c = src.points.mean(axis=0)
+        scale = float(np.sqrt(np.mean(np.sum((src.points - self.c) ** 2, axis=1))))
+        self.scale = scale if scale > 1e-12 else 1.0
+        self.x = (src.points - self.c) / self.scale
+        self.y = Samples((tgt.points - self.c) / self.scale, tgt.normals)
+        self.tree = cKDTree(self.y.points)
+        # Fixed probe subsets: every candidate is scored on the same points, so fits compare paired.
+        self._src_probe = self._probe(len(self.x), config.fit_points)
+        self._tgt_probe = self._probe(len(self.y.points), config.fit_points)
 
-    m_c = min(config.coarse_points, len(x_all))
-    xc = x_all[rng.choice(len(x_all), size=m_c, replace=False)]
-    r, t, _ = icp(xc, y, tree, rots, trans, iterations=config.coarse_iterations, trim=trim)
-    d, _ = tree.query(np.einsum("sij,mj->smi", r, xc).reshape(-1, 3) + np.repeat(t, m_c, axis=0), workers=-1)
-    coarse = np.array([_trimmed_mean(row, trim) for row in d.reshape(len(r), m_c)])
-    order = np.argsort(coarse, kind="stable")
-    pool = _distinct([Candidate(r[i], t[i], float(coarse[i])) for i in order], 1.0, config.distinct_separation)
-    pool = pool[: config.keep_candidates]
+    def _probe(self, n: int, count: int) -> np.ndarray | None:
+        return None if n <= count else np.sort(self.rng.choice(n, size=count, replace=False))
 
-    m_f = min(config.fine_points, len(x_all))
-    xf = x_all[rng.choice(len(x_all), size=m_f, replace=False)]
-    r, t, rmse = icp(xf, y, tree, np.stack([p.rotation for p in pool]), np.stack([p.translation for p in pool]),
-                     iterations=config.fine_iterations, trim=trim)
-    inlier_d = None if floor is None else config.inlier_factor * floor / scale
-    out = []
-    for i in range(len(r)):
-        fit, inl = symmetric_fit(x_all, r[i], t[i], y.points, tree, trim=trim, inlier_distance=inlier_d)
-        # Back to input units: x1 = R x0 + (c − R c + s t).
-        out.append(Candidate(r[i], c - r[i] @ c + scale * t[i], fit * scale, inl, float(rmse[i]) * scale))
-    out.sort(key=lambda cand: cand.fit)
-    return _distinct(out, 1.0, config.distinct_separation * scale)
+    # normalised ↔ input units: (x1 − c)/s = R (x0 − c)/s + t  ⇔  x1 = R x0 + (c − R c + s t)
+    def _to_input(self, r: np.ndarray, t: np.ndarray) -> np.ndarray:
+        return self.c - r @ self.c + self.scale * t
 
+    def _to_normalised(self, r: np.ndarray, t: np.ndarray) -> np.ndarray:
+        return (r @ self.c + t - self.c) / self.scale
 
-def refine(src: Samples, tgt: Samples, tree: cKDTree, rotation: np.ndarray, translation: np.ndarray, *,
-           mode: str, rng: np.random.Generator, floor: float | None = None,
-           config: RecoveryConfig = DEFAULT_RECOVERY) -> Candidate:
-    """One constrained ICP run (``mode`` as in ``icp``) in input units, scored like ``register``.
+    def _score(self, r: np.ndarray, t: np.ndarray, rmse: float) -> Candidate:
+        cfg = self.config
+        inlier_d = None if self.floor is None else cfg.inlier_factor * self.floor / self.scale
+        fit, inl = symmetric_fit(self.x, r, t, self.y.points, self.tree, trim=cfg.trim, inlier_distance=inlier_d,
+                                 src_probe=self._src_probe, tgt_probe=self._tgt_probe)
+        return Candidate(r.copy(), self._to_input(r, t), fit * self.scale, inl, rmse * self.scale)
 
-    ``tree`` is a KD-tree of ``tgt.points`` (input units).
-    """
-    m_f = min(config.fine_points, len(src))
-    xf = src.points[rng.choice(len(src), size=m_f, replace=False)]
-    r, t, rmse = icp(xf, tgt, tree, rotation[None], translation[None], iterations=config.fine_iterations,
-                     trim=config.trim, mode=mode)
-    inlier_d = None if floor is None else config.inlier_factor * floor
-    fit, inl = symmetric_fit(src.points, r[0], t[0], tgt.points, tree, trim=config.trim, inlier_distance=inlier_d)
-    return Candidate(r[0], t[0], fit, inl, float(rmse[0]))
+    def _subset(self, count: int) -> np.ndarray:
+        m = min(count, len(self.x))
+        return self.x[self.rng.choice(len(self.x), size=m, replace=False)]
+
+    def evaluate(self, rotation: np.ndarray, translation: np.ndarray) -> Candidate:
+        """Score a given motion without moving it."""
+        r = np.asarray(rotation, np.float64)
+        return self._score(r, self._to_normalised(r, np.asarray(translation, np.float64)), 0.0)
+
+    def refine(self, rotation: np.ndarray, translation: np.ndarray, *, mode: str = "rigid") -> Candidate:
+        """One ICP run (``mode`` as in ``icp``) from x ↦ R x + t on ``polish_points`` samples."""
+        cfg = self.config
+        r0 = np.asarray(rotation, np.float64)
+        t0 = self._to_normalised(r0, np.asarray(translation, np.float64))
+        r, t, rmse = icp(self._subset(cfg.polish_points), self.y, self.tree, r0[None], t0[None],
+                         iterations=cfg.polish_iterations, trim=cfg.trim, mode=mode)
+        return self._score(r[0], t[0], float(rmse[0]))
+
+    def _ranked(self, pts: np.ndarray, rots: np.ndarray, trans: np.ndarray, keep: int) -> list[Candidate]:
+        """The ``keep`` best distinct motions by trimmed one-way NN distance of ``pts`` (normalised)."""
+        moved = np.einsum("sij,mj->smi", rots, pts) + trans[:, None, :]
+        d, _ = _query(self.tree, moved.reshape(-1, 3))
+        score = np.array([_trimmed_mean(row, self.config.trim) for row in d.reshape(len(rots), len(pts))])
+        order = np.argsort(score, kind="stable")
+        probe = pts[: min(64, len(pts))]
+        out: list[Candidate] = []
+        for i in order:
+            c = Candidate(rots[i], trans[i], float(score[i]))
+            if all(motion_distance(c, o, probe) >= self.config.distinct_separation for o in out):
+                out.append(c)
+                if len(out) == keep:
+                    break
+        return out
+
+    def register(self, *, axes: np.ndarray | None = None) -> list[Candidate]:
+        """Multi-start trimmed ICP; distinct local optima, best fit first.
+
+        Every start rotation (``start_rotations``) with the centroids aligned, plus the untouched
+        identity, is screened by one nearest-neighbour pass on ``screen_points`` samples; the
+        ``screen_keep`` best distinct starts run ``coarse_iterations`` of ICP on ``coarse_points``
+        samples; the ``keep_candidates`` best distinct results are refined on ``fine_points`` samples
+        and ranked by ``symmetric_fit``.
+        """
+        cfg = self.config
+        x, y = self.x, self.y
+        rots = start_rotations(x, y.points, axes=axes, config=cfg)
+        trans = y.points.mean(axis=0)[None, :] - np.einsum("sij,j->si", rots, x.mean(axis=0))
+        rots = np.concatenate([rots, np.eye(3)[None]])
+        trans = np.concatenate([trans, np.zeros((1, 3))])
+
+        # Screen every start with one nearest-neighbour pass, then run ICP from the best few.
+        xs = self._subset(cfg.screen_points)
+        pool = self._ranked(xs, rots, trans, cfg.screen_keep)
+        xc = self._subset(cfg.coarse_points)
+        r, t, _ = icp(xc, y, self.tree, np.stack([p.rotation for p in pool]), np.stack([p.translation for p in pool]),
+                      iterations=cfg.coarse_iterations, trim=cfg.trim)
+        pool = self._ranked(xc, r, t, cfg.keep_candidates)
+        pool = [p for p in pool if p.fit <= cfg.keep_ratio * pool[0].fit + 1e-12]
+
+        r, t, rmse = icp(self._subset(cfg.fine_points), y, self.tree, np.stack([p.rotation for p in pool]),
+                         np.stack([p.translation for p in pool]), iterations=cfg.fine_iterations, trim=cfg.trim)
+        out = sorted((self._score(r[i], t[i], float(rmse[i])) for i in range(len(r))), key=lambda cand: cand.fit)
+        return _distinct(out, self.src.points[: min(256, len(self.src))], cfg.distinct_separation * self.scale)

@@ -1,0 +1,701 @@
+"""Mesh-input joint recovery: an articulation graph from two observed states of a part-segmented object.
+
+The seed: "with mesh input, where both states are provided as meshes, each joint is recovered by a
+correspondence-free registration of the two states" (Sec. "Semantic-Kinematic Asset Representation").
+Each part's rigid motion relative to the base comes from ``artlang_warp.asset.registration``
+(multi-start trimmed point-to-plane ICP); this module chooses between the readings a symmetric part
+allows, fits the simplest joint model that explains the motion, decomposes it into the twist of
+Eq. joint_transform, scores a confidence, and builds the star-shaped ``ArticulationGraph``.
+
+Decisions and their thresholds (all in ``artlang_warp.config.RecoveryConfig``; "floor" is the fit two
+independent samplings of the same surface reach, see ``registration.sampling_floor``):
+
+* Ties: registered readings whose fit is within ``(1 + tie_rel) × best + tie_abs × floor`` are
+  geometrically indistinguishable. Among them the most plausible wins: plausibility =
+  angle/π + ``pivot_weight`` × (axis offset from the part ÷ the part's radius about the axis) +
+  ``translation_weight`` × (translation ÷ part radius) + (1 − alignment of the axis with the frame's
+  or the base's principal axes) + 1 for a screw that is neither a rotation nor a slide. Less motion,
+  hinges on their part, axes along the object's axes.
+* Joint type: the fixed (identity), prismatic (translation-only ICP) and revolute (zero-pitch ICP)
+  models are tried in that order; the first whose fit is within ``(1 + model_rel) × rigid fit +
+  model_abs × floor`` is the joint type. When none is, the best of the two movable models is kept and
+  the joint is flagged.
+* Confidence is the minimum of: fit quality (fit ÷ floor between ``fit_ratio_good`` and
+  ``fit_ratio_bad``), inlier fraction (between ``inlier_bad`` and ``inlier_good``), observed motion
+  (RMS displacement ÷ floor, full at ``motion_snr_good``), the fixed model's margin, and 0.25 when a
+  tied, materially different reading is nearly as plausible (``ambiguity_margin``; ``type_margin``
+  for a slide versus a rotation). Joints below ``low_confidence`` are flagged and say why.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Mapping
+
+import numpy as np
+
+from ..config import DEFAULT_RECOVERY, LIMITS, RecoveryConfig
+from ..errors import AssetError
+from .graph import ArticulationGraph, Frame, Joint, JointType, Part
+from .registration import Candidate, PairRegistration, Samples, motion_distance, sample_geometry, sampling_floor
+from .se3 import log_so3, prismatic_twist, revolute_twist
+
+__all__ = [
+    "RecoveredJoint",
+    "RecoveryResult",
+    "recover_articulation",
+    "decompose_motion",
+    "load_state",
+    "split_labelled_mesh",
+    "split_point_cloud",
+    "MESH_SUFFIXES",
+]
+
+MESH_SUFFIXES = (".obj", ".ply", ".stl", ".off", ".glb", ".gltf", ".dae")
+"""File suffixes ``load_state`` reads as meshes (``.npy`` files are point clouds)."""
+_AMBIGUOUS_CONFIDENCE = 0.25
+_NOT_A_JOINT_CONFIDENCE = 0.3
+
+
+@dataclass
+class RecoveredJoint:
+    """One recovered joint: the base → child motion between the two states and its screw reading."""
+
+    child: str
+    """Child part name (the parent is the base)."""
+    type: JointType
+    """Recovered joint type: revolute, prismatic or fixed."""
+    axis: np.ndarray
+    """(3,) float64 unit axis in the base frame (zeros for a fixed joint); its sign makes the largest
+    component positive, and ``magnitude`` carries the direction of motion."""
+    pivot: np.ndarray | None
+    """(3,) float64 point of a revolute axis in the base frame, the one nearest the child's state-0
+    centroid, metres; None for prismatic and fixed joints."""
+    magnitude: float
+    """Signed motion from state 0 to state 1 along ``axis`` (rad or m): q(1) of the built joint."""
+    rotation: np.ndarray
+    """(3, 3) float64 registered rotation of the child relative to the base, state 0 → state 1."""
+    translation: np.ndarray
+    """(3,) float64 registered translation (metres) of the same rigid motion x ↦ R x + t."""
+    rmse: float
+    """Trimmed RMS point-to-plane residual of the joint model's ICP, metres."""
+    inlier_fraction: float
+    """Fraction of samples (both directions) matched within ``inlier_factor`` × floor."""
+    confidence: float
+    """Confidence in [0, 1] (see the module docstring)."""
+    low_confidence: bool
+    """True when ``confidence`` is below ``RecoveryConfig.low_confidence``: do not trust this joint."""
+    reasons: list[str] = field(default_factory=list)
+    """Why the confidence is below 1, one phrase each."""
+    name: str = ""
+    """Name of the joint in the built graph."""
+    fit: float = 0.0
+    """Symmetric trimmed mean nearest-neighbour distance of the joint model, metres."""
+    floor: float = 0.0
+    """Sampling floor of this part, metres: the fit a perfect alignment reaches."""
+    alternatives: list[dict] = field(default_factory=list)
+    """Other readings that fit as well (symmetric parts): type, axis, pivot, magnitude, fit."""
+
+    def to_json(self) -> dict:
+        return {
+            "name": self.name, "child": self.child, "type": self.type.value,
+            "axis": [float(x) for x in self.axis],
+            "pivot": None if self.pivot is None else [float(x) for x in self.pivot],
+            "magnitude": float(self.magnitude), "unit": self.type.unit,
+            "confidence": float(self.confidence), "low_confidence": bool(self.low_confidence),
+            "reasons": list(self.reasons), "rmse": float(self.rmse), "fit": float(self.fit),
+            "floor": float(self.floor), "inlier_fraction": float(self.inlier_fraction),
+            "rotation": np.asarray(self.rotation).tolist(), "translation": np.asarray(self.translation).tolist(),
+            "alternatives": self.alternatives,
+        }
+
+
+@dataclass
+class RecoveryResult:
+    """The recovered articulation: the graph plus one ``RecoveredJoint`` per non-base part."""
+
+    graph: ArticulationGraph
+    """Star-shaped graph rooted at the base; link frames = base frame at state 0 (J(0) = I)."""
+    joints: list[RecoveredJoint]
+    """Recovered joints, in the order of the input parts."""
+    base: str
+    """Name of the base part (the root)."""
+    base_motion: np.ndarray = field(default_factory=lambda: np.eye(4))
+    """(4, 4) float64 motion of the base itself between the observations (identity when it stayed still)."""
+    warnings: list[str] = field(default_factory=list)
+    """Object-level warnings (no part stayed still, ...)."""
+    runtime_s: float = 0.0
+    """Wall-clock seconds of the recovery."""
+
+    def joint(self, child: str) -> RecoveredJoint:
+        for j in self.joints:
+            if j.child == child:
+                return j
+        raise AssetError(f"no recovered joint for part {child!r}; parts: {[j.child for j in self.joints]}")
+
+    @property
+    def low_confidence(self) -> list[str]:
+        """Child names of the flagged joints."""
+        return [j.child for j in self.joints if j.low_confidence]
+
+    def to_json(self) -> dict:
+        return {"base": self.base, "base_motion": self.base_motion.tolist(), "warnings": list(self.warnings),
+                "runtime_s": float(self.runtime_s), "joints": [j.to_json() for j in self.joints]}
+
+
+# ------------------------------------------------------------------------------ screw reading
+def _canonical_sign(u: np.ndarray) -> float:
+    i = int(np.argmax(np.abs(u)))
+    return 1.0 if u[i] >= 0 else -1.0
+
+
+def decompose_motion(rotation: np.ndarray, translation: np.ndarray, joint_type: JointType | str, *,
+                     near: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray | None, float]:
+    """(axis, pivot, signed magnitude) of a rigid motion read as a joint of ``joint_type``.
+
+    Revolute: angle and axis from log_so3(R); the pivot solves (I − R) p = t⊥ in the least-squares
+    sense. I − R is singular along the axis, so ``lstsq`` returns the minimum-norm point of the axis
+    line and the pivot is then slid along the axis to the point nearest ``near`` (default: origin).
+    Prismatic: axis t/|t|, magnitude |t|. Fixed: zero axis, no pivot, magnitude 0. The axis sign is
+    canonical (largest component positive); the magnitude's sign carries the direction.
+    """
+    jt = JointType(joint_type)
+    r = np.asarray(rotation, np.float64)
+    t = np.asarray(translation, np.float64)
+    if jt is JointType.FIXED:
+        return np.zeros(3), None, 0.0
+    if jt is JointType.PRISMATIC:
+        n = float(np.linalg.norm(t))
+        if n < 1e-15:
+            return np.array([1.0, 0.0, 0.0]), None, 0.0
+        u = t / n
+        s = _canonical_sign(u)
+        return s * u, None, s * n
+    w = log_so3(r)
+    theta = float(np.linalg.norm(w))
+    if theta < 1e-12:
+        return np.array([0.0, 0.0, 1.0]), (np.zeros(3) if near is None else np.asarray(near, float)), 0.0
+    u = w / theta
+    t_perp = t - (t @ u) * u
+    p, *_ = np.linalg.lstsq(np.eye(3) - r, t_perp, rcond=1e-8)
+    if near is not None:
+        p = p + ((np.asarray(near, float) - p) @ u) * u
+    s = _canonical_sign(u)
+    return s * u, p, s * theta
+
+
+def _axis_of(rotation: np.ndarray) -> np.ndarray:
+    w = log_so3(rotation)
+    n = float(np.linalg.norm(w))
+    return w / n if n > 1e-12 else np.array([0.0, 0.0, 1.0])
+
+
+@dataclass
+class _Reading:
+    cand: Candidate
+    type: JointType | None  # None: a screw, no 1-DoF joint
+    axis: np.ndarray
+    pivot: np.ndarray | None
+    magnitude: float
+    score: float
+
+
+class _PartGeometry:
+    """Per-part quantities the readings need: samples, centroid, radius, floor."""
+
+    def __init__(self, name: str, s0: Samples, s1: Samples, floor: float):
+        self.name, self.s0, self.s1, self.floor = name, s0, s1, max(floor, 1e-12)
+        self.centroid = s0.points.mean(axis=0)
+        self.radius = float(np.sqrt(np.mean(np.sum((s0.points - self.centroid) ** 2, axis=1)))) or 1e-9
+        self.probe = s0.points[: min(512, len(s0))]
+
+    def displacement(self, r: np.ndarray, t: np.ndarray) -> float:
+        d = self.probe @ (r - np.eye(3)).T + t
+        return float(np.sqrt(np.mean(np.sum(d * d, axis=1))))
+
+
+def _alignment(u: np.ndarray, axes: np.ndarray) -> float:
+    return float(np.max(np.abs(axes @ u)))
+
+
+def _read(c: Candidate, part: _PartGeometry, axes: np.ndarray, cfg: RecoveryConfig) -> _Reading:
+    """Classify a rigid motion as a joint reading and score its plausibility (module docstring)."""
+    theta = c.angle
+    disp = part.displacement(c.rotation, c.translation)
+    if theta < np.deg2rad(2.0):
+        if disp < 2.0 * part.floor:
+            return _Reading(c, JointType.FIXED, np.zeros(3), None, 0.0, 0.0)
+        u, _, mag = decompose_motion(c.rotation, c.translation, JointType.PRISMATIC)
+        score = theta / np.pi + cfg.translation_weight * abs(mag) / part.radius + (1.0 - _alignment(u, axes))
+        return _Reading(c, JointType.PRISMATIC, u, None, mag, score)
+    u0 = _axis_of(c.rotation)
+    pitch = abs(float(c.translation @ u0))
+    u, p, mag = decompose_motion(c.rotation, c.translation, JointType.REVOLUTE, near=part.centroid)
+    rel = part.probe - p
+    dist = np.linalg.norm(rel - np.outer(rel @ u, u), axis=1)
+    cen = part.probe - part.centroid
+    r_perp = float(np.sqrt(np.mean(np.sum((cen - np.outer(cen @ u, u)) ** 2, axis=1)))) or part.radius
+    score = theta / np.pi + cfg.pivot_weight * float(dist.min()) / r_perp + (1.0 - _alignment(u, axes))
+    jt: JointType | None = JointType.REVOLUTE
+    if pitch > 0.05 * part.radius + 2.0 * part.floor:
+        jt, score = None, score + 1.0
+    return _Reading(c, jt, u, p, mag, score)
+
+
+def _ramp(x: float, bad: float, good: float) -> float:
+    """0 at ``bad``, 1 at ``good``, linear between (either order)."""
+    if good == bad:
+        return 1.0 if x >= good else 0.0
+    return float(np.clip((x - bad) / (good - bad), 0.0, 1.0))
+
+
+def _tied(pool: list[Candidate], floor: float, cfg: RecoveryConfig) -> list[Candidate]:
+    best = min(c.fit for c in pool)
+    return [c for c in pool if c.fit <= best * (1.0 + cfg.tie_rel) + cfg.tie_abs * floor]
+
+
+def _describe(rd: _Reading) -> str:
+    if rd.type is JointType.REVOLUTE:
+        return f"revolute {np.rad2deg(rd.magnitude):.0f}°"
+    if rd.type is JointType.PRISMATIC:
+        return f"prismatic {rd.magnitude:.3f} m"
+    return "fixed" if rd.type is JointType.FIXED else "screw"
+
+
+def _recover_part(part: _PartGeometry, reg: PairRegistration, axes: np.ndarray, frame_axes: np.ndarray,
+                  cfg: RecoveryConfig) -> RecoveredJoint:
+    floor = part.floor
+    ident = reg.evaluate(np.eye(3), np.zeros(3))
+    pool = reg.register(axes=frame_axes) + [ident]
+    readings = sorted((_read(c, part, axes, cfg) for c in _tied(pool, floor, cfg)), key=lambda rd: rd.score)
+    chosen = readings[0]
+    rigid = chosen.cand if chosen.type is JointType.FIXED else reg.refine(chosen.cand.rotation, chosen.cand.translation)
+    if rigid.fit > chosen.cand.fit:
+        rigid = chosen.cand
+    reasons: list[str] = []
+
+    # Joint model: the simplest of fixed / prismatic / revolute that explains the rigid motion.
+    accept = rigid.fit * (1.0 + cfg.model_rel) + cfg.model_abs * floor
+    model_conf = 1.0
+    if ident.fit <= accept:
+        jt, model = JointType.FIXED, ident
+        span = accept - rigid.fit
+        excess = (ident.fit - rigid.fit) / span if span > 0 else 0.0
+        model_conf = _ramp(excess, 1.0, 0.5)
+        if model_conf < 1.0:
+            reasons.append(f"barely distinguishable from a small motion ({ident.fit / floor:.2f}× floor "
+                           f"fixed vs {rigid.fit / floor:.2f}× moved)")
+    else:
+        shift = rigid.rotation @ part.centroid + rigid.translation - part.centroid
+        pris = reg.refine(np.eye(3), shift, mode="translation")
+        if pris.fit <= accept:
+            jt, model = JointType.PRISMATIC, pris
+        else:
+            u = _axis_of(rigid.rotation)
+            rev = reg.refine(rigid.rotation, rigid.translation - (rigid.translation @ u) * u, mode="zero_pitch")
+            if rev.fit <= accept:
+                jt, model = JointType.REVOLUTE, rev
+            else:
+                jt, model = (JointType.REVOLUTE, rev) if rev.fit <= pris.fit else (JointType.PRISMATIC, pris)
+                model_conf = _NOT_A_JOINT_CONFIDENCE
+                reasons.append(f"no single revolute or prismatic joint explains the motion "
+                               f"(best joint fit {model.fit / floor:.2f}× floor vs rigid {rigid.fit / floor:.2f}×)")
+
+    axis, pivot, magnitude = decompose_motion(model.rotation, model.translation, jt, near=part.centroid)
+
+    # Ambiguity: tied readings that move the part elsewhere and are about as plausible. Each suspect
+    # is polished first: a half-converged copy of the chosen optimum is not a second reading.
+    alternatives, ambiguous = [], []
+    sep = cfg.distinct_separation * part.radius
+    tie_fit = min(rigid.fit, model.fit)
+    for rd in readings[1:]:
+        if motion_distance(rd.cand, rigid, part.probe) < sep:
+            continue
+        margin = cfg.type_margin if {rd.type, jt} == {JointType.PRISMATIC, JointType.REVOLUTE} else cfg.ambiguity_margin
+        if rd.type is not None and rd.score - chosen.score < margin and rd.type is not JointType.FIXED:
+            polished = reg.refine(rd.cand.rotation, rd.cand.translation)
+            if motion_distance(polished, rigid, part.probe) < sep:
+                continue
+            if polished.fit > tie_fit * (1.0 + cfg.tie_rel) + cfg.tie_abs * floor:
+                continue
+            rd = _read(polished, part, axes, cfg)
+        gap = rd.score - chosen.score
+        alt = {"type": None if rd.type is None else rd.type.value, "axis": rd.axis.tolist(),
+               "pivot": None if rd.pivot is None else rd.pivot.tolist(), "magnitude": float(rd.magnitude),
+               "fit": float(rd.cand.fit), "plausibility_gap": float(gap)}
+        alternatives.append(alt)
+        margin = cfg.type_margin if {rd.type, jt} == {JointType.PRISMATIC, JointType.REVOLUTE} else cfg.ambiguity_margin
+        if rd.type is not None and gap < margin:
+            ambiguous.append(_describe(rd))
+    amb_conf = 1.0
+    if ambiguous:
+        amb_conf = _AMBIGUOUS_CONFIDENCE
+        reasons.append(f"symmetric part: {len(ambiguous)} other reading(s) fit as well (e.g. {ambiguous[0]})")
+
+    fit_conf = _ramp(model.fit / floor, cfg.fit_ratio_bad, cfg.fit_ratio_good)
+    if fit_conf < 1.0:
+        reasons.append(f"poor fit: {model.fit / floor:.2f}× the sampling floor")
+    inl_conf = _ramp(model.inlier_fraction, cfg.inlier_bad, cfg.inlier_good)
+    if inl_conf < 1.0:
+        reasons.append(f"only {100 * model.inlier_fraction:.0f}% of samples match")
+    motion_conf = 1.0
+    if jt is not JointType.FIXED:
+        disp = part.displacement(model.rotation, model.translation)
+        motion_conf = _ramp(disp / floor, 0.0, cfg.motion_snr_good)
+        if motion_conf < 1.0:
+            reasons.append(f"small motion: {disp / floor:.1f}× the sampling floor, axis poorly determined")
+    confidence = float(min(fit_conf, inl_conf, motion_conf, model_conf, amb_conf))
+    return RecoveredJoint(
+        child=part.name, type=jt, axis=axis, pivot=pivot, magnitude=float(magnitude),
+        rotation=rigid.rotation.copy(), translation=rigid.translation.copy(), rmse=float(model.rmse),
+        inlier_fraction=float(model.inlier_fraction), confidence=confidence,
+        low_confidence=confidence < cfg.low_confidence, reasons=reasons, fit=float(model.fit), floor=float(floor),
+        alternatives=alternatives)
+
+
+# --------------------------------------------------------------------------------- entry point
+def _geometry_size(name: str, geom) -> int:
+    if hasattr(geom, "vertices"):
+        size = len(geom.vertices)
+        if hasattr(geom, "faces") and size and len(geom.faces) == 0:
+            return 0
+        return size
+    try:
+        arr = np.asarray(geom, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise AssetError(f"part {name!r}: expected a mesh or an (N, 3) point array, got {type(geom).__name__}") from None
+    if arr.ndim != 2 or arr.shape[1] != 3:
+        raise AssetError(f"part {name!r}: point cloud must be an (N, 3) array, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise AssetError(f"part {name!r}: point cloud has non-finite values")
+    return len(arr)
+
+
+def _check_states(state0: Mapping, state1: Mapping) -> list[str]:
+    if not isinstance(state0, Mapping) or not isinstance(state1, Mapping):
+        raise AssetError("each state must be a mapping {part name: mesh or (N, 3) points}")
+    names = list(state0)
+    missing, extra = [n for n in names if n not in state1], [n for n in state1 if n not in state0]
+    if missing or extra:
+        raise AssetError(f"the two states must have the same parts; only in state 0: {missing[:5]}, "
+                         f"only in state 1: {extra[:5]}")
+    if len(names) < 2:
+        raise AssetError(f"recovery needs at least two parts (a base and a moving part), got {names}")
+    if len(names) > LIMITS.max_parts:
+        raise AssetError(f"{len(names)} parts is above the limit of {LIMITS.max_parts}")
+    for n in names:
+        for k, st in ((0, state0), (1, state1)):
+            size = _geometry_size(n, st[n])
+            if size > LIMITS.max_mesh_vertices:
+                raise AssetError(f"part {n!r} in state {k} has {size} vertices, above {LIMITS.max_mesh_vertices}")
+            if size < 3:
+                raise AssetError(f"part {n!r} has no geometry in state {k}")
+    return names
+
+
+def _base_motion(reg: PairRegistration, floor: float, frame_axes: np.ndarray,
+                 cfg: RecoveryConfig) -> tuple[Candidate | None, str | None]:
+    """The base's own motion between the observations: among the tied readings the one with the
+    least rotation (then translation). A second tied reading turned by a similar angle makes every
+    relative motion uncertain; the note says so. None when the identity fits best."""
+    ident = reg.evaluate(np.eye(3), np.zeros(3))
+    tied = _tied(reg.register(axes=frame_axes) + [ident], floor, cfg)
+    radius = reg.scale
+
+    def cost(c: Candidate) -> float:
+        return c.angle / np.pi + cfg.translation_weight * float(np.linalg.norm(c.translation)) / radius
+
+    tied.sort(key=cost)
+    chosen = tied[0]
+    if chosen is ident:
+        return None, None
+    chosen = reg.refine(chosen.rotation, chosen.translation)
+    probe = reg.src.points[: min(512, len(reg.src))]
+    for c in tied[1:]:
+        if motion_distance(c, chosen, probe) >= cfg.distinct_separation * radius and \
+                cost(c) - cost(chosen) < cfg.ambiguity_margin:
+            return chosen, (f"the base is symmetric: its motion between the states is ambiguous "
+                            f"({np.rad2deg(chosen.angle):.0f}° or {np.rad2deg(c.angle):.0f}°)")
+    return chosen, None
+
+
+def _extent(s: Samples) -> float:
+    return float(np.linalg.norm(s.points.max(axis=0) - s.points.min(axis=0)))
+
+
+def recover_articulation(state0: Mapping, state1: Mapping, *, base: str | None = None,
+                         labels: Mapping[str, str] | None = None, frame: Frame | None = None, seed: int = 0,
+                         samples: int = 4000, config: RecoveryConfig = DEFAULT_RECOVERY) -> RecoveryResult:
+    """Recover a star-shaped articulation graph from two observed states (Sec. "Semantic-Kinematic
+    Asset Representation", mesh input).
+
+    ``state0``/``state1`` map the same part names to ``trimesh.Trimesh`` meshes or (N, 3) point
+    arrays, in one common observation frame; tessellations and samplings may differ, no vertex
+    correspondence is assumed. ``base`` names the root; by default it is the largest part that stayed
+    still. Each other part gets one joint to the base with J(0) = I (link frame = base frame at state
+    0), q0 = 0, q1 = signed magnitude, limits [min(q0, q1), max(q0, q1)], rest 0 and the unit twist
+    of Eq. joint_transform; ``Joint.confidence`` and ``attributes["low_confidence"]`` carry the
+    confidence. ``labels`` ({part: phrase}) names parts. ``samples`` surface samples per part and state.
+    """
+    t_start = time.perf_counter()
+    names = _check_states(state0, state1)
+    if base is not None and base not in names:
+        raise AssetError(f"base {base!r} is not a part; parts: {names[:20]}")
+    if samples < 50:
+        raise AssetError(f"samples must be at least 50, got {samples}")
+    frame = frame if frame is not None else Frame(up="+z", front="+x")
+    rng = np.random.default_rng(seed)
+    s0 = {n: sample_geometry(state0[n], samples, rng) for n in names}
+    s1 = {n: sample_geometry(state1[n], samples, rng) for n in names}
+    floors = {n: 0.5 * (sampling_floor(s0[n], rng, trim=config.trim) + sampling_floor(s1[n], rng, trim=config.trim))
+              for n in names}
+    frame_axes = np.stack([frame.up, frame.front, frame.viewer_right])
+    warnings: list[str] = []
+
+    # The base: the largest part that the identity explains (no registration needed to see that).
+    pairs = {n: PairRegistration(s0[n], s1[n], rng=rng, floor=floors[n], config=config) for n in names}
+    ident_fit = {n: pairs[n].evaluate(np.eye(3), np.zeros(3)).fit for n in names}
+
+    def still(n: str) -> bool:
+        return ident_fit[n] <= floors[n] * config.fit_ratio_good
+
+    if base is None:
+        quiet = [n for n in names if still(n)]
+        base = max(quiet or names, key=lambda n: _extent(s0[n]))
+        if not quiet:
+            warnings.append(f"no part stayed still; the largest part {base!r} is the base and every motion "
+                            "is relative to it")
+    base_motion = np.eye(4)
+    base_note: str | None = None
+    if not still(base):
+        b, base_note = _base_motion(pairs[base], floors[base], frame_axes, config)
+        if b is not None:
+            base_motion = b.matrix()
+            inv_r, inv_t = b.rotation.T, -b.rotation.T @ b.translation
+            s1 = {n: s.transformed(inv_r, inv_t) for n, s in s1.items()}
+            pairs = {n: PairRegistration(s0[n], s1[n], rng=rng, floor=floors[n], config=config) for n in names}
+            warnings.append(f"the base {base!r} moved between the states "
+                            f"({np.rad2deg(b.angle):.1f}°, {np.linalg.norm(b.translation):.3f} m); "
+                            "motions are relative to it")
+        if base_note:
+            warnings.append(base_note)
+    c0 = s0[base].points - s0[base].points.mean(axis=0)
+    _, vecs = np.linalg.eigh(c0.T @ c0)
+    axes = np.concatenate([frame_axes, vecs.T])
+
+    joints: list[RecoveredJoint] = []
+    for n in names:
+        if n == base:
+            continue
+        part = _PartGeometry(n, s0[n], s1[n], floors[n])
+        rj = _recover_part(part, pairs[n], axes, frame_axes, config)
+        rj.name = f"joint_{n}"
+        if base_note:
+            rj.reasons.append(base_note)
+            rj.confidence = min(rj.confidence, _AMBIGUOUS_CONFIDENCE)
+            rj.low_confidence = rj.confidence < config.low_confidence
+        joints.append(rj)
+
+    graph = _build_graph(state0, names, base, joints, frame, labels)
+    return RecoveryResult(graph=graph, joints=joints, base=base, base_motion=base_motion, warnings=warnings,
+                          runtime_s=time.perf_counter() - t_start)
+
+
+def _part_from(name: str, geom, labels: Mapping[str, str] | None) -> Part:
+    if hasattr(geom, "faces") and hasattr(geom, "vertices"):
+        part = Part(name=name, vertices=np.asarray(geom.vertices, np.float64), faces=np.asarray(geom.faces, np.int64))
+    else:
+        verts = np.asarray(geom.vertices if hasattr(geom, "vertices") else geom, np.float64).reshape(-1, 3)
+        part = Part(name=name, vertices=verts)
+    if labels and name in labels:
+        part.label = part.raw_label = str(labels[name])
+    return part
+
+
+def _build_graph(state0: Mapping, names: list[str], base: str, joints: list[RecoveredJoint], frame: Frame,
+                 labels: Mapping[str, str] | None) -> ArticulationGraph:
+    if labels:
+        unknown = [k for k in labels if k not in names]
+        if unknown:
+            raise AssetError(f"labels name unknown parts {unknown[:5]}; parts: {names[:20]}")
+    parts = [_part_from(n, state0[n], labels) for n in names]
+    out = []
+    for rj in joints:
+        if rj.type is JointType.REVOLUTE:
+            twist = revolute_twist(rj.axis, rj.pivot)
+        elif rj.type is JointType.PRISMATIC:
+            twist = prismatic_twist(rj.axis)
+        else:
+            twist = np.zeros(6)
+        q1 = rj.magnitude if rj.type is not JointType.FIXED else 0.0
+        attrs = {"low_confidence": bool(rj.low_confidence), "recovery": {
+            "reasons": list(rj.reasons), "fit": rj.fit, "floor": rj.floor, "rmse": rj.rmse,
+            "inlier_fraction": rj.inlier_fraction}}
+        lower, upper = (min(0.0, q1), max(0.0, q1)) if rj.type is not JointType.FIXED else (None, None)
+        out.append(Joint(name=rj.name, type=rj.type, parent=base, child=rj.child, twist=twist, J0=np.eye(4),
+                         q0=0.0, q1=q1, lower=lower, upper=upper, rest=0.0, confidence=rj.confidence,
+                         attributes=attrs))
+    return ArticulationGraph(parts, out, frame=frame, root=base)
+
+
+# ------------------------------------------------------------------------------------ loading
+def split_labelled_mesh(mesh, face_labels) -> dict:
+    """Per-part meshes from one mesh and its face labels.
+
+    ``face_labels`` is either a (F,) sequence with one label per face (ints or strings; integer
+    labels name parts ``part_<k>``) or a mapping ``{part: [face indices]}``. A face listed under two
+    parts is an error; faces a mapping leaves out belong to no part.
+    """
+    import trimesh
+
+    faces = np.asarray(mesh.faces, np.int64)
+    verts = np.asarray(mesh.vertices, np.float64)
+    groups: dict[str, np.ndarray] = {}
+    if isinstance(face_labels, Mapping):
+        owner = np.full(len(faces), -1)
+        for k, (name, idx) in enumerate(face_labels.items()):
+            idx = np.asarray(idx, dtype=np.int64).reshape(-1)
+            if len(idx) and (idx.min() < 0 or idx.max() >= len(faces)):
+                raise AssetError(f"part {name!r}: face index out of range (mesh has {len(faces)} faces)")
+            if np.any(owner[idx] >= 0):
+                raise AssetError(f"part {name!r} shares faces with another part")
+            owner[idx] = k
+            groups[str(name)] = idx
+    else:
+        lab = np.asarray(face_labels).reshape(-1)
+        if len(lab) != len(faces):
+            raise AssetError(f"{len(lab)} face labels for {len(faces)} faces")
+        for value in dict.fromkeys(lab.tolist()):
+            name = f"part_{value}" if isinstance(value, (int, np.integer)) else str(value)
+            groups[name] = np.flatnonzero(lab == value)
+    out = {}
+    for name, idx in groups.items():
+        if len(idx) == 0:
+            raise AssetError(f"part {name!r} has no faces")
+        f = faces[idx]
+        used, inv = np.unique(f.reshape(-1), return_inverse=True)
+        out[name] = trimesh.Trimesh(verts[used], inv.reshape(-1, 3), process=False)
+    return out
+
+
+def split_point_cloud(points, part_ids, names=None) -> dict[str, np.ndarray]:
+    """Per-part point clouds from (N, 3) points and (N,) integer part ids; ``names[k]`` names id k
+    (default ``part_<k>``)."""
+    pts = np.asarray(points, np.float64)
+    ids = np.asarray(part_ids).reshape(-1)
+    if pts.ndim != 2 or pts.shape[1] != 3 or len(ids) != len(pts):
+        raise AssetError(f"points must be (N, 3) with N part ids, got {pts.shape} and {ids.shape}")
+    out = {}
+    for k in dict.fromkeys(ids.tolist()):
+        name = str(names[int(k)]) if names is not None else f"part_{k}"
+        out[name] = pts[ids == k]
+    return out
+
+
+_PLY_LABEL_FIELDS = ("part", "part_id", "label", "segment")
+
+
+def _load_mesh(path: Path):
+    import trimesh
+
+    try:
+        geom = trimesh.load(str(path), force="mesh", process=False)
+    except Exception as exc:
+        raise AssetError(f"cannot read mesh {path}: {exc}") from None
+    if not hasattr(geom, "faces") or len(geom.faces) == 0:
+        raise AssetError(f"{path} holds no triangles")
+    return geom
+
+
+def load_state(path) -> dict:
+    """One observed state: ``{part name: trimesh.Trimesh or (N, 3) points}``.
+
+    Accepted layouts, tried in this order:
+
+    * a folder: every mesh file (``MESH_SUFFIXES``) is one part named by its file stem; ``.npy``
+      files hold (N, 3) point clouds. Both states must use the same file stems.
+    * ``NAME.npz``: a labelled point cloud with arrays ``points`` (N, 3), ``part_ids`` (N,) and
+      optionally ``part_names`` (K,) naming id k.
+    * a mesh file with a sidecar ``NAME.parts.json`` beside it: ``{part: [face indices]}`` (0-based,
+      in file order; the mesh is read without merging or reordering faces).
+    * a ``.ply`` whose face element has an integer property ``part`` (or ``part_id``, ``label``,
+      ``segment``): parts ``part_<k>``.
+    * a scene file with one named object per part: ``.obj`` with ``o``/``g`` names, ``.glb``/``.gltf``
+      with named meshes (node transforms applied).
+    """
+    import trimesh
+
+    p = Path(path)
+    if p.is_dir():
+        out = {}
+        for f in sorted(p.iterdir()):
+            if f.name.startswith(".") or not f.is_file():
+                continue
+            suffix = f.suffix.lower()
+            if suffix not in MESH_SUFFIXES and suffix != ".npy":
+                continue
+            if f.stem in out:
+                raise AssetError(f"{p}: two files name part {f.stem!r}")
+            out[f.stem] = _load_points(f) if suffix == ".npy" else _load_mesh(f)
+        if not out:
+            raise AssetError(f"{p} holds no part meshes ({', '.join(MESH_SUFFIXES)}) or .npy point clouds")
+        return out
+    if not p.is_file():
+        raise AssetError(f"state not found: {p}")
+    if p.suffix.lower() == ".npz":
+        try:
+            with np.load(p, allow_pickle=False) as z:
+                names = [str(x) for x in z["part_names"]] if "part_names" in z.files else None
+                return split_point_cloud(z["points"], z["part_ids"], names)
+        except KeyError as exc:
+            raise AssetError(f"{p} must hold arrays 'points' and 'part_ids' ({exc})") from None
+        except (OSError, ValueError) as exc:
+            raise AssetError(f"cannot read {p}: {exc}") from None
+    if p.suffix.lower() not in MESH_SUFFIXES:
+        raise AssetError(f"{p}: unsupported state file (a folder, .npz, or one of {', '.join(MESH_SUFFIXES)})")
+    sidecar = p.with_suffix(".parts.json")
+    if sidecar.is_file():
+        try:
+            labels = json.loads(sidecar.read_text(encoding="utf-8"))
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+            raise AssetError(f"{sidecar} is not valid JSON: {exc}") from None
+        if not isinstance(labels, dict):
+            raise AssetError(f"{sidecar} must hold {{part: [face indices]}}")
+        return split_labelled_mesh(_load_mesh(p), labels)
+    if p.suffix.lower() == ".ply":
+        mesh = _load_mesh(p)
+        raw = mesh.metadata.get("_ply_raw", {}).get("face", {}).get("data")
+        if raw is not None and raw.dtype.names:
+            for key in _PLY_LABEL_FIELDS:
+                if key in raw.dtype.names:
+                    return split_labelled_mesh(mesh, np.asarray(raw[key]).reshape(-1).astype(np.int64))
+    try:
+        scene = trimesh.load(str(p), process=False, split_objects=True, split_groups=True, group_material=False)
+    except Exception as exc:
+        raise AssetError(f"cannot read {p}: {exc}") from None
+    if isinstance(scene, trimesh.Scene) and len(scene.geometry) >= 2:
+        out = {}
+        for node in scene.graph.nodes_geometry:
+            tf, gname = scene.graph[node]
+            mesh = scene.geometry[gname].copy()
+            mesh.apply_transform(tf)
+            name = str(node if node not in out else gname)
+            if name in out:
+                raise AssetError(f"{p}: two objects are named {name!r}")
+            out[name] = mesh
+        return out
+    raise AssetError(f"{p} carries no part labels: add {sidecar.name} ({{part: [face indices]}}), a PLY face "
+                     "property 'part', or one named object per part")
+
+
+def _load_points(path: Path) -> np.ndarray:
+    try:
+        pts = np.load(path, allow_pickle=False)
+    except (OSError, ValueError) as exc:
+        raise AssetError(f"cannot read point cloud {path}: {exc}") from None
+    if pts.ndim != 2 or pts.shape[1] != 3:
+        raise AssetError(f"{path}: point cloud must be (N, 3), got {pts.shape}")
+    return np.asarray(pts, np.float64)
