@@ -69,7 +69,8 @@ def skin_reference(parents, twists, J0, q0, q, vertices, part_ids, normals=None)
     T = part_transforms_reference(parents, twists, J0, q0, q)
     ids = np.asarray(part_ids, dtype=np.int64)
     v = np.asarray(vertices, dtype=np.float64)
-    R, t = T[:, ids, :3, :3], T[:, ids, :3, 3]
+    Tv = T[:, ids]
+    R, t = Tv[..., :3, :3], Tv[..., :3, 3]
     verts = np.einsum("bvij,vj->bvi", R, v) + t
     norms = None if normals is None else np.einsum("bvij,vj->bvi", R, np.asarray(normals, dtype=np.float64))
     return T, verts, norms
