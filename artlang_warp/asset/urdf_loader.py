@@ -11,6 +11,7 @@ from __future__ import annotations
 import io
 import math
 import os
+import re
 import warnings
 from pathlib import Path
 from typing import Mapping
@@ -288,6 +289,21 @@ def _read_annotations(data: bytes) -> dict:
     return out
 
 
+_INT = re.compile(r"[-+]?[0-9]+")
+_REAL = re.compile(r"[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?")
+
+
+def _attribute_value(text: str):
+    """Undo the exporter's scalar encoding of attributes: "true"/"false" → bool, numbers → int/float."""
+    if text in ("true", "false"):
+        return text == "true"
+    if _INT.fullmatch(text):
+        return int(text)
+    if _REAL.fullmatch(text):
+        return float(text)
+    return text
+
+
 def _apply_annotations(graph: ArticulationGraph, ann: dict) -> None:
     reserved = {"label", "raw_label", "source_name"}
     for name, attrs in ann["links"].items():
@@ -296,7 +312,7 @@ def _apply_annotations(graph: ArticulationGraph, ann: dict) -> None:
             continue
         part.label = attrs.get("label", part.label)
         part.raw_label = attrs.get("raw_label", part.raw_label)
-        part.attributes.update({k: v for k, v in attrs.items() if k not in reserved})
+        part.attributes.update({k: _attribute_value(v) for k, v in attrs.items() if k not in reserved})
     for j in graph.joints:
         attrs = ann["joints"].get(j.name)
         if not attrs or not j.movable:
@@ -312,7 +328,8 @@ def _apply_annotations(graph: ArticulationGraph, ann: dict) -> None:
             j.q0, j.q1, j.rest = q0, q1, rest
         if "confidence" in attrs:
             j.confidence = float(attrs["confidence"])
-        j.attributes.update({k: v for k, v in attrs.items() if k not in {"q0", "q1", "rest", "confidence", "source_name"}})
+        j.attributes.update({k: _attribute_value(v) for k, v in attrs.items()
+                             if k not in {"q0", "q1", "rest", "confidence", "source_name"}})
         j.attributes["source_name"] = attrs.get("source_name", j.name)
     if "state" in ann:
         graph.recorded_state = ann["state"]
