@@ -204,11 +204,21 @@ def export_urdf(asset: Asset, path, *, state: Mapping[str, float] | None = None,
                 _verify(stage / path.name, asset, newton=verify_newton)
             except ArtLangError as exc:
                 raise ExportError(f"URDF export did not load back: {exc}") from None
-        with atomic_dir(path.parent / mesh_dir) as tmp_meshes:
-            for f in (stage / mesh_dir).iterdir():
-                os.replace(f, tmp_meshes / f.name)
-        os.replace(sc, sidecar_path(path))
-        os.replace(stage / path.name, path)
+        # What this export creates (rather than replaces) is removed again if moving into place fails.
+        fresh = [p for p in (path.parent / mesh_dir, sidecar_path(path), path) if not p.exists()]
+        try:
+            with atomic_dir(path.parent / mesh_dir) as tmp_meshes:
+                for f in (stage / mesh_dir).iterdir():
+                    os.replace(f, tmp_meshes / f.name)
+            os.replace(sc, sidecar_path(path))
+            os.replace(stage / path.name, path)
+        except BaseException:
+            for p in fresh:
+                if p.is_dir():
+                    shutil.rmtree(p, ignore_errors=True)
+                elif p.exists():
+                    p.unlink()
+            raise
     finally:
         shutil.rmtree(stage, ignore_errors=True)
     return path
