@@ -1,0 +1,420 @@
+"""Clauses: splitting a command into stage-ordered clauses, and reading one clause.
+
+A clause is one verb with its objects ("open the left door and the top drawer halfway"). Clauses
+joined by "and" share a stage; "then", "after that", "first ... then ...", a comma before a new verb
+or a sentence break start the next one; "A after B" and "before B, A" reorder.
+"""
+
+from __future__ import annotations
+
+from . import lexicon as lx
+from .graph import Frame
+from .phrases import Amount, NounPhrase, PhraseReader
+from .tokens import Tokens
+
+__all__ = ["Clause", "split_clauses", "read_clause"]
+
+MOTION_VERBS = frozenset({"turn", "push", "pull", "move", "lift", "lower", "flip", "pop", "light", "unknown"})
+"""Verb classes after which "left"/"to the left" is a direction of motion rather than a modifier."""
+_ACTION_PARTS = frozenset({"open", "close", "ajar", "on", "off", "back"})
+_SIDE_TO_DIRECTION = {"left": "left", "right": "right", "top": "up", "bottom": "down", "front": "out",
+                      "back": "in"}  # fmt: skip
+_ORDINAL_SEQ = frozenset({"next", "second", "third", "fourth"})
+_NOT_BOUNDARY_LIGHT = frozenset({"like", "have", "want", "need", "go", "place"})
+_SIMUL_FIRST = lx.SIMUL_PHRASES.first_words() - {"and"}
+
+
+class Clause:
+    """One clause: its verb, particles, amounts and noun phrases, and its stage key."""
+
+    __slots__ = ("a", "b", "key", "verb", "lemma", "verb_words", "action_part", "direction", "dir_frame",
+                 "pre_amount", "nps", "frame", "neg", "stray", "typos")  # fmt: skip
+
+    def __init__(self, a: int, b: int, key: float) -> None:
+        self.a, self.b, self.key = a, b, key
+        self.verb: str | None = None
+        """Verb class (see ``lexicon._VERB_LEMMAS``), "unknown" for an unknown verb, None if none."""
+        self.lemma: str | None = None
+        self.verb_words: list[str] = []
+        self.action_part: str | None = None
+        self.direction: str | None = None
+        self.dir_frame = None
+        self.pre_amount: Amount | None = None
+        self.nps: list[NounPhrase] = []
+        self.frame = None
+        self.neg = False
+        self.stray = 0
+        self.typos = 0
+
+
+def _skip_fill(toks: Tokens, i: int, n: int) -> int:
+    w, g = toks.words, toks.tags
+    while i < n and (g[i] & lx.FILL and not g[i] & (lx.VERB | lx.NOUN | lx.NEG) or w[i] == "to"):
+        i += 1
+    return i
+
+
+def looks_like_verb(toks: Tokens, i: int, n: int) -> bool:
+    """Whether token i reads as a verb starting a new clause ("and lower the lid", not "lower drawer")."""
+    w, g = toks.words, toks.tags
+    tag = g[i]
+    if not tag & lx.VERB or w[i] in _NOT_BOUNDARY_LIGHT:
+        return False
+    if not (tag & (lx.NOUN | lx.MOD) or w[i] in lx.ATTRIBUTES):
+        return True
+    j = i + 1
+    if j >= n:
+        return True
+    return bool(g[j] & (lx.DET | lx.PRON | lx.QUANT | lx.PART | lx.DIGIT | lx.AMT)) and not g[j] & lx.NOUN
+
+
+def split_clauses(toks: Tokens) -> list[Clause]:
+    """Cut the token list into clauses and give each a stage key (a float; ranks become stages)."""
+    w, g = toks.words, toks.tags
+    n = len(w)
+    out: list[Clause] = []
+    a = 0
+    key = max_key = 0.0
+    content = False
+    pending: str | None = None  # a clause-initial subordinator's effect on the next main clause
+    light_clause: bool | None = None  # whether the current clause's verb is a light verb ("leave")
+    sub_key = 0.0
+    i = 0
+
+    def close(end: int, kind: str, start: int) -> None:
+        nonlocal a, key, max_key, content, pending, sub_key, light_clause
+        if content:
+            out.append(Clause(a, end, key))
+        if content and pending is not None and kind in ("seq", "same", "comma"):
+            kind = {"before": "pre", "after": "seq", "while": "same"}[pending]
+            pending = None
+        elif kind == "comma":
+            kind = "seq"
+        light_clause = None
+        if kind == "seq":
+            key = max_key + 1.0
+        elif kind == "pre":  # main clause of "before B, A": A runs before B
+            key = sub_key - 0.5
+        elif kind == "earlier":  # "A after B": B runs before A
+            key = key - 0.5
+        elif kind == "later":
+            key = max_key + 1.0
+        max_key = max(max_key, key)
+        a = start
+        content = False
+
+    while i < n:
+        tok, tag = w[i], g[i]
+        if tag & lx.PUNCT and tok in ".;!?:":
+            close(i, "seq", i + 1)
+            i += 1
+            continue
+        if tag & lx.SEQ:
+            m = lx.SEQ_PHRASES.match(w, i, n)
+            if m is not None:
+                word = w[i + 1] if tok == "and" and i + 1 < n else tok
+                ok = True
+                if word in lx.CLAUSE_ONLY_SEQ:
+                    ok = not content or (i > 0 and w[i - 1] in (",", "and")) or tok == "and"
+                    if ok and word in _ORDINAL_SEQ:
+                        j = m[1]
+                        ok = j >= n or w[j] == "," or looks_like_verb(toks, _skip_fill(toks, j, n), n) if j < n else True
+                        if word == "next" and j < n and w[j] == "to":
+                            ok = False
+                if ok:
+                    close(i, "seq", m[1])
+                    i = m[1]
+                    continue
+            m = lx.FIRST_PHRASES.match(w, i, n)
+            if m is not None:
+                j = m[1]
+                after = _skip_fill(toks, j, n)
+                if not content and (j >= n or w[j] == "," or (after < n and g[after] & (lx.VERB | lx.NEG))):
+                    a = j + 1 if j < n and w[j] == "," else j
+                    i = a
+                    continue
+                if content and (j >= n or w[j] in (",", ".", ";", "then", "and")):
+                    close(i, "keep", j)  # "open the door first, then ..."
+                    i = j
+                    continue
+            m = lx.SUB_PHRASES.match(w, i, n)
+            if m is not None:
+                kind, j = m
+                after = _skip_fill(toks, j, n)
+                verb_next = after < n and bool(g[after] & lx.VERB)
+                if kind == "while" and not verb_next:
+                    m = None
+                elif not content and (verb_next or kind != "while"):
+                    # Clause-initial subordinate: "before opening the door, close the drawer".
+                    a = j
+                    if kind == "before":
+                        key = max_key + 1.0
+                        max_key = key
+                        sub_key = key
+                    pending = kind
+                    i = j
+                    continue
+                elif content and verb_next:
+                    close(i, {"before": "later", "after": "earlier", "while": "same"}[kind], j)  # type: ignore[index]
+                    i = j
+                    continue
+        if tag & lx.CONJ or tok == ",":
+            m = lx.SIMUL_PHRASES.match(w, i, n) if tok == "and" else None
+            if m is not None:
+                close(i, "same", m[1])
+                i = m[1]
+                continue
+            j = _skip_fill(toks, i + 1, n)
+            while j < n and (g[j] & lx.NEG or w[j] == "'t"):
+                j += 1
+            if j < n and content:
+                if g[j] & lx.SEQ and (lx.SEQ_PHRASES.match(w, j, n) or lx.FIRST_PHRASES.match(w, j, n)):
+                    i += 1  # the marker itself closes the clause
+                    continue
+                if looks_like_verb(toks, j, n):
+                    close(i, "comma" if tok == "," else "same", i + 1)
+                    i += 1
+                    continue
+        if tok in _SIMUL_FIRST:
+            m = lx.SIMUL_PHRASES.match(w, i, n)
+            if m is not None:
+                close(i, "same", m[1])
+                i = m[1]
+                continue
+        if content and tag & lx.VERB and i > a and i + 1 < n and looks_like_verb(toks, i, n):
+            # A verb right after a finished object starts a new clause even without "and".
+            prev = g[i - 1]
+            if (prev == 0 or prev & (lx.NOUN | lx.PART | lx.DIGIT | lx.UNIT | lx.PRON | lx.AMT)) and not tag & lx.NOUN:
+                if g[i + 1] & (lx.DET | lx.PRON | lx.QUANT | lx.PART) and (light_clause is False or not tag & lx.PART):
+                    close(i, "same", i)
+                    light_clause = None
+        if tag & lx.VERB and light_clause is None:
+            light_clause = lx.VERBS[tok][0] == "light"
+        if not (tag & (lx.FILL | lx.PUNCT | lx.CONJ)) or tag & (lx.VERB | lx.NOUN):
+            content = True
+        i += 1
+    close(n, "keep", n)
+    return out
+
+
+def read_clause(reader: PhraseReader, cl: Clause) -> None:
+    """Fill a clause from its tokens: verb and particles, then the body of phrases and amounts."""
+    toks = reader.t
+    w, g = toks.words, toks.tags
+    i, b = cl.a, cl.b
+    cl.typos = sum(toks.typos[cl.a : cl.b])
+    # Preamble: politeness, negation, pre-verb amounts ("fully open"), the verb and its particles.
+    while i < b:
+        tok, tag = w[i], g[i]
+        if tag & lx.NEG:
+            m = lx.NEG_PHRASES.match(w, i, b)
+            if m is not None or tok in lx.NEG_WORDS:
+                cl.neg = True
+                i = m[1] if m is not None else i + 1
+                continue
+        if tag & lx.FILL and (not tag & lx.NOUN or i + 1 >= b or g[i + 1] & (lx.FILL | lx.VERB | lx.PUNCT)):
+            m = lx.FILLER_PHRASES.match(w, i, b)
+            if m is not None:
+                i = m[1]
+                continue
+            if not tag & lx.VERB or (_skip_fill(toks, i + 1, b) < b and g[_skip_fill(toks, i + 1, b)] & lx.VERB):
+                i += 1
+                continue
+        if tok == "to" and i + 1 < b and g[i + 1] & lx.VERB:
+            i += 1
+            continue
+        if tag & lx.VERB and _verb_reading(reader, i, b):
+            cls, lemma = lx.VERBS[tok]
+            j = i + 1
+            if cls == "light":
+                k = _skip_fill(toks, j, b)
+                if k < b and g[k] & lx.VERB and lx.VERBS[w[k]][0] != "light" and _verb_reading(reader, k, b):
+                    i = k
+                    continue
+            cl.verb, cl.lemma = cls, lemma
+            cl.verb_words = [lemma]
+            i = j
+            while i < b and w[i] in lx.PARTICLES and reader.amount(i, b) is None:
+                if not _particle_after_verb(reader, i, b):
+                    break
+                cl.verb_words.append(w[i])
+                if not (cls in ("open", "close") and w[i] in ("up", "down")):  # "open up" is idiom
+                    _set_particle(cl, lx.PARTICLES[w[i]], cl)
+                i += 1
+            break
+        if tag & (lx.AMT | lx.MARK) and cl.pre_amount is None:
+            got = reader.amount(i, b)
+            if got is not None:
+                cl.pre_amount, i = got
+                continue
+        if tag == 0 and tok.isalpha() and i + 1 < b and g[i + 1] & (lx.DET | lx.PRON | lx.QUANT):
+            cl.verb, cl.lemma = "unknown", tok[:-3] if tok.endswith("ing") and len(tok) > 5 else tok
+            cl.verb_words = [cl.lemma]
+            i += 1
+            break
+        break
+    _read_body(reader, cl, i)
+
+
+def _verb_reading(reader: PhraseReader, i: int, b: int) -> bool:
+    """A verb/noun or verb/modifier homograph is a verb only before its object, not before a noun."""
+    g = reader.g
+    tag = g[i]
+    if not tag & (lx.NOUN | lx.MOD):
+        return True
+    j = i + 1
+    if j >= b:
+        return not tag & lx.NOUN
+    return not (g[j] & lx.NOUN and not g[j] & lx.MOD) and not (g[j] == 0 and reader.w[j].isalpha())
+
+
+def _particle_after_verb(reader: PhraseReader, i: int, b: int) -> bool:
+    # "turn left knob": a modifier of what follows, not a particle.
+    return not (reader.w[i] in ("left", "right", "back", "close") and reader.np_cont(i + 1, b))
+
+
+def _set_particle(target, code: str, cl: Clause, frame=None) -> None:
+    """Record a particle on a noun phrase or the clause: an action complement or a direction."""
+    if code in _ACTION_PARTS:
+        if target.action_part is None:
+            target.action_part = code
+        return
+    if target.direction is None:
+        target.direction = code
+        if frame is not None:
+            target.dir_frame = frame
+
+
+def _side_as(cl: Clause, nps: list[NounPhrase], side: str, frame, sup: bool = False) -> None:
+    """A side after the object: a direction for motion verbs ("slide it left"), else a modifier."""
+    if cl.verb in MOTION_VERBS or cl.verb is None and not nps:
+        targets = nps or [cl]
+        for t in targets:
+            _set_particle(t, _SIDE_TO_DIRECTION.get(side, side), cl, frame)
+        return
+    for np in nps:
+        np.mods.append(side)
+        if frame is not None and np.frame is None:
+            np.frame = frame
+        np.sup = np.sup or sup
+
+
+def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
+    toks = reader.t
+    w, g = toks.words, toks.tags
+    b = cl.b
+    open_nps: list[NounPhrase] = []
+    post_seen = False
+    neg_next = except_next = disj = False
+    while i < b:
+        tok, tag = w[i], g[i]
+        if tag & lx.CONJ:
+            m = lx.CONJ_PHRASES.match(w, i, b)
+            if m is not None or tok in lx.CONJ_WORDS:
+                if tok in ("or", "nor"):
+                    disj = True
+                    for np in open_nps:
+                        np.disjunct = True
+                if open_nps:
+                    open_nps[-1].conj_after = True
+                if tok == "but" and i + 1 < b and w[i + 1] == "not":
+                    neg_next = except_next = True
+                    i += 2
+                    continue
+                i = m[1] if m is not None else i + 1
+                continue
+        if tag & lx.NEG:
+            m = lx.NEG_PHRASES.match(w, i, b)
+            if m is not None or tok in lx.NEG_WORDS:
+                neg_next = True
+                except_next = except_next or tok in ("except", "excluding", "but", "other", "apart", "without")
+                i = m[1] if m is not None else i + 1
+                continue
+        if tag & (lx.PREP | lx.MARK | lx.FILL) or tok in ("as", "relative", "facing", "from"):
+            m = lx.FRAME_PHRASES.match(w, i, b)
+            if m is not None:
+                cl.frame = m[0]
+                i = m[1]
+                continue
+            if tok == "from" and i + 4 < b and w[i + 1] == "the" and w[i + 3] == "'s" and w[i + 4] in lx.POV_WORDS:
+                cl.frame = Frame.USER if w[i + 2] in ("user", "speaker") else Frame.OBJECT
+                i += 5
+                while i < b and w[i] in ("of", "view"):
+                    i += 1
+                continue
+        if tag & (lx.PREP | lx.PART | lx.MARK) or tok in ("counter", "anti", "toward", "towards", "away"):
+            m = lx.DIRECTION_PHRASES.match(w, i, b)
+            if m is not None and not (m[1] < b and (w[m[1]] == "of" or reader.np_cont(m[1], b))):
+                side, frame = m[0]  # type: ignore[misc]
+                if side == "$2":
+                    side = w[i + 2]
+                    side = {"rear": "back"}.get(side, side)
+                _side_as(cl, open_nps, side, frame)
+                post_seen = True
+                i = m[1]
+                continue
+        if tag & (lx.AMT | lx.MARK | lx.NUMW | lx.DIGIT | lx.UNIT):
+            got = reader.amount(i, b)
+            if got is not None:
+                amt, i = got
+                if open_nps:
+                    for np in open_nps:
+                        if np.amount is None:
+                            np.amount = amt
+                elif cl.pre_amount is None:
+                    cl.pre_amount = amt
+                post_seen = True
+                continue
+        if tag & lx.PART and tok in lx.PARTICLES and _particle_after_object(reader, i, b):
+            code = lx.PARTICLES[tok]
+            if code in ("left", "right") and open_nps and cl.verb not in MOTION_VERBS:
+                _side_as(cl, open_nps, code, None)
+            else:
+                for t in open_nps or [cl]:
+                    _set_particle(t, code, cl)
+            post_seen = True
+            i += 1
+            continue
+        if tag & lx.PREP and open_nps:
+            # A relation after an amount or particle still belongs to the last object.
+            m = lx.RELATION_PHRASES.match(w, i, b)
+            if m is not None and reader.np_start(m[1], b) and not reader.is_number_start(m[1], b):
+                last = open_nps[-1]
+                got_j = reader._landmarks(last, m[0], m[1], b, 0)  # type: ignore[arg-type]
+                if got_j is not None:
+                    i = got_j
+                    continue
+        if reader.np_start(i, b) or tag & (lx.ORD | lx.DIGIT | lx.NUMW):
+            got = reader.noun_phrase(i, b)
+            if got is not None:
+                np, i = got
+                np.neg = neg_next or cl.neg
+                np.except_ = except_next
+                np.disjunct = disj
+                neg_next = except_next = False
+                if post_seen:
+                    open_nps = []
+                    post_seen = False
+                open_nps.append(np)
+                cl.nps.append(np)
+                continue
+        if tag & lx.VERB and cl.verb is None and not cl.nps:
+            cl.verb, cl.lemma = lx.VERBS[tok]
+            cl.verb_words = [cl.lemma]
+            i += 1
+            continue
+        if tag & (lx.FILL | lx.PUNCT) or tok in lx.COPULAS or tok in ("that", "which", "so", "to"):
+            m = lx.FILLER_PHRASES.match(w, i, b)
+            i = m[1] if m is not None else i + 1
+            continue
+        cl.stray += 1
+        i += 1
+
+
+def _particle_after_object(reader: PhraseReader, i: int, b: int) -> bool:
+    tok = reader.w[i]
+    if tok in lx.ATTACH_WORDS and reader.np_start(i + 1, b):
+        return False  # "in the cabinet": a relation, handled by the phrase reader
+    if tok in ("left", "right", "back", "open", "closed", "shut") and reader.np_cont(i + 1, b):
+        return False
+    return True

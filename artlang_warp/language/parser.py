@@ -1,0 +1,378 @@
+"""The typed parser: command text → ``DirectiveGraph`` (Sec. "Language-conditioned control graph").
+
+Deterministic and model-free. Three passes over the tokens: cut into stage-ordered clauses
+(``clauses.split_clauses``), read each clause's verb, particles, amounts and referring expressions
+(``clauses.read_clause``), then resolve: canonical actions, typed magnitudes (Eq. typed_target),
+frames, anaphora ("it", "them", "the other one"), elided heads and ids, edges and stages.
+"""
+
+from __future__ import annotations
+
+from ..config import DEFAULT_PARSER, LIMITS, Limits, ParserConfig
+from ..errors import ParseError
+from . import lexicon as lx
+from .clauses import Clause, read_clause, split_clauses
+from .graph import (
+    ENDPOINT,
+    GENERIC_HEAD,
+    UNIT_FRACTION,
+    Action,
+    Direction,
+    Directive,
+    DirectiveGraph,
+    Frame,
+    Magnitude,
+    MagnitudeType,
+    Ordinal,
+    Relation,
+    RelationType,
+    Side,
+)
+from .phrases import Amount, NounPhrase, PhraseReader
+from .tokens import tokenize
+
+__all__ = ["parse"]
+
+_DIRECTIONS = {d.value: d for d in Direction}
+_SIDES = {s.value: s for s in Side}
+_OPPOSITE = {"top": "bottom", "bottom": "top", "left": "right", "right": "left", "front": "back", "back": "front"}
+_VERB_ACTION = {"open": Action.OPEN, "close": Action.CLOSE, "turn": Action.TURN, "press": Action.PRESS,
+                "lift": Action.OPEN, "lower": Action.CLOSE, "pop": Action.OPEN, "crack": Action.OPEN}  # fmt: skip
+_VERB_DIRECTION = {"lift": Direction.UP, "lower": Direction.DOWN}
+
+
+def parse(command: str, *, config: ParserConfig = DEFAULT_PARSER, limits: Limits = LIMITS) -> DirectiveGraph:
+    """Parse a natural-language command into a typed directive graph.
+
+    Raises ``ParseError`` for input that is not a string, is empty or blank, has no words, is longer
+    than ``limits.max_command_chars``, or states an amount that is not a finite number. Anything else
+    yields a graph: unknown verbs and words lower the directives' confidence instead of failing.
+    """
+    if not isinstance(command, str):
+        raise ParseError(f"command must be a str, not {type(command).__name__}")
+    if len(command) > limits.max_command_chars:
+        raise ParseError(
+            f"command is {len(command)} characters long; the limit is {limits.max_command_chars} "
+            "(LIMITS.max_command_chars)"
+        )
+    if not command.strip():
+        raise ParseError("command is empty")
+    toks = tokenize(command)
+    if not any(t.isalnum() for t in toks.words):
+        raise ParseError(f"command {command[:60]!r} contains no words")
+    return _Resolver(toks, command, config).run()
+
+
+class _Resolver:
+    """Turns clauses into directives: actions, magnitudes, anaphora, ids, relations and stages."""
+
+    def __init__(self, toks, command: str, config: ParserConfig) -> None:
+        self.toks = toks
+        self.command = command
+        self.cfg = config
+        vague = {
+            "crack": config.vague_crack, "slight": config.vague_slight, "little": config.vague_little,
+            "some": config.vague_some, "partial": config.vague_partial, "lot": config.vague_lot,
+            "mostly": config.vague_mostly, "nearly": config.vague_nearly,
+        }  # fmt: skip
+        self.reader = PhraseReader(toks, config.max_relation_depth, vague, (config.vague_few, config.vague_several))
+        self.directives: list[Directive] = []
+        self.relations: list[Relation] = []
+        self.last_group: list[Directive] = []
+
+    def run(self) -> DirectiveGraph:
+        clauses = split_clauses(self.toks)
+        for cl in clauses:
+            read_clause(self.reader, cl)
+        stage_of = {k: s for s, k in enumerate(sorted({cl.key for cl in clauses if cl.nps or cl.verb}), start=1)}
+        prev: Clause | None = None
+        for cl in clauses:
+            if cl.verb is None and cl.action_part is None and prev is not None and cl.nps:
+                # Elided verb: "open the door, then the drawer".
+                cl.verb, cl.lemma, cl.verb_words = prev.verb, prev.lemma, prev.verb_words
+                cl.action_part, cl.direction = prev.action_part, prev.direction
+            if not cl.nps:
+                if cl.verb is None and cl.action_part is None and cl.pre_amount is None:
+                    continue
+                imp = NounPhrase(cl.b)
+                imp.pron = "implicit"
+                imp.neg = cl.neg
+                cl.nps.append(imp)
+            _share_heads(cl.nps)
+            self._emit_clause(cl, stage_of.get(cl.key, 1))
+            if cl.verb is not None:
+                prev = cl
+        return DirectiveGraph(self.command, self.directives, self.relations)
+
+    # ------------------------------------------------------------------------------------------
+
+    def _clause_conf(self, cl: Clause) -> float:
+        c = self.cfg
+        conf = c.conf_typo ** cl.typos if cl.typos else 1.0
+        if cl.stray:
+            conf *= c.conf_stray ** min(cl.stray, 20)
+        if cl.verb == "unknown":
+            conf *= c.conf_unknown_verb
+        return conf
+
+    def _emit_clause(self, cl: Clause, stage: int) -> None:
+        base = self._clause_conf(cl)
+        group: list[Directive] = []
+        for np in cl.nps:
+            made = self._emit_top(np, cl, stage, base)
+            if np.except_:
+                for d in group:
+                    if d.plural:
+                        d.exclude.extend(m.id for m in made)
+            group.extend(made)
+        acted = [d for d in group if d.actionable]
+        if acted:
+            self.last_group = acted
+
+    def _emit_top(self, np: NounPhrase, cl: Clause, stage: int, base: float) -> list[Directive]:
+        action, direction, factor = self._action(cl, np)
+        amount = np.amount or cl.pre_amount
+        if amount is None and (np.action_part == "ajar" or cl.action_part == "ajar" or cl.verb == "crack"):
+            amount = Amount("fraction", self.cfg.vague_crack, UNIT_FRACTION)
+            amount.vague = True
+        magnitude, mfactor = self._magnitude(amount, action)
+        if action is None and cl.verb == "light" and amount is not None:
+            action = Action.MOVE
+        if action is None and cl.verb is None and cl.action_part is None and np.action_part is None:
+            factor *= self.cfg.conf_no_verb
+        frame_hint = np.dir_frame or cl.dir_frame
+        made = self._make(np, cl, stage, base * factor * mfactor, landmark=False, frame_hint=frame_hint)
+        for d in made:
+            d.action = action
+            d.direction = direction
+            d.magnitude = magnitude
+            d.actionable = not d.negated
+            d.verb = " ".join(cl.verb_words) if cl.verb_words else None
+        return made
+
+    def _action(self, cl: Clause, np: NounPhrase) -> tuple[Action | None, Direction | None, float]:
+        """Canonical action and direction from verb class, particles and head (see module doc)."""
+        c = self.cfg
+        part = np.action_part or cl.action_part
+        d = np.direction or cl.direction
+        verb = cl.verb
+        head = np.head[-1] if np.head else ""
+        button = head in lx.BUTTON_HEADS
+        factor = 1.0
+        if verb == "press" or (verb in ("push", "flip") and button and part not in ("open", "close")):
+            act: Action | None = Action.PRESS
+        elif part in ("open", "ajar", "on"):
+            act = Action.OPEN
+        elif part in ("close", "off"):
+            act = Action.CLOSE
+        elif part == "back":
+            act = Action.CLOSE
+            if verb == "push" and d is None:
+                d = "in"
+        elif verb in _VERB_ACTION:
+            act = _VERB_ACTION[verb]
+            if verb == "pop" and d is None:
+                factor = c.conf_ambiguous_verb
+        elif verb in ("push", "pull", "move", "flip"):
+            if d == "out":
+                act = Action.OPEN
+            elif d == "in":
+                act = Action.CLOSE
+            elif d in ("left", "right"):
+                act = Action.MOVE
+            elif d == "up":
+                act = Action.OPEN if verb == "flip" else Action.MOVE
+            elif d == "down":
+                act = Action.CLOSE if verb == "flip" else Action.MOVE
+            else:
+                act = {"push": Action.CLOSE, "pull": Action.OPEN, "move": Action.MOVE, "flip": Action.OPEN}[verb]
+                if not (verb == "move" and (np.amount or cl.pre_amount)):
+                    factor = c.conf_ambiguous_verb
+        elif verb == "light":
+            act = Action.MOVE if d is not None else None
+            if act is None:
+                factor = c.conf_no_verb
+        else:
+            act = None  # unknown verb (already penalised) or no verb
+        if verb == "unknown" and part is not None:
+            factor *= c.conf_ambiguous_verb
+        direction = _DIRECTIONS.get(d) if d else _VERB_DIRECTION.get(verb) if act is not None else None  # type: ignore[arg-type]
+        return act, direction, factor
+
+    def _magnitude(self, amt: Amount | None, action: Action | None) -> tuple[Magnitude, float]:
+        """Typed magnitude of Eq. typed_target from an amount and the resolved action."""
+        if amt is None or amt.kind == "endpoint":
+            return ENDPOINT, 1.0
+        c = self.cfg
+        factor = (c.conf_vague if amt.vague else 1.0) * (c.conf_bare_number if amt.bare else 1.0)
+        value = float(amt.value)  # type: ignore[arg-type]
+        if amt.kind == "fraction":
+            rel = amt.rel
+            if rel is None:
+                if action in (Action.TURN, Action.MOVE) or (action == Action.CLOSE and amt.vague):
+                    rel = True
+                elif action == Action.CLOSE:
+                    value = 1.0 - value  # "close it three quarters of the way" → openness 0.25
+                    rel = False
+                else:
+                    rel = False
+            t = MagnitudeType.RELATIVE_FRACTION if rel else MagnitudeType.ABSOLUTE_FRACTION
+            return Magnitude(t, _clean(value), UNIT_FRACTION, amt.vague), factor
+        rel = amt.rel
+        if rel is None:
+            rel = action in (Action.CLOSE, Action.TURN, Action.MOVE)
+        t = MagnitudeType.RELATIVE_METRIC if rel else MagnitudeType.ABSOLUTE_METRIC
+        return Magnitude(t, _clean(value), amt.unit, amt.vague), factor
+
+    # ------------------------------------------------------------------------------------------
+
+    def _make(self, np: NounPhrase, cl: Clause, stage: int, conf: float, *, landmark: bool,
+              frame_hint: Frame | None = None, floor: int | None = None) -> list[Directive]:
+        """Directives for one noun phrase (several for "them"), then its landmarks and edges."""
+        c = self.cfg
+        if np.disjunct:
+            conf *= c.conf_disjunction
+        text = self._text(np)
+        made: list[Directive] = []
+        limit = len(self.directives) if floor is None else floor
+        if np.pron is not None:
+            refs = self._referents(np.pron, limit, landmark)
+            if not refs:
+                d = self._new(text, GENERIC_HEAD, stage, conf * c.conf_unresolved, np, cl, frame_hint)
+                d.plural = np.plural
+                made.append(d)
+            for r in refs:
+                d = self._new(text, r.head, stage, conf, np, cl, frame_hint)
+                d.modifiers, d.superlative, d.attributes = list(r.modifiers), r.superlative, list(r.attributes)
+                d.ordinal, d.owner, d.count, d.frame = r.ordinal, r.owner, r.count, r.frame
+                d.plural = r.plural or (np.pron == "them" and len(refs) == 1 and np.quant is not None)
+                d.exclude = list(r.exclude)
+                d.refers_to = r.refers_to if r.refers_to is not None else r.id
+                made.append(d)
+        else:
+            head = " ".join(np.head)
+            if not head:
+                src = self._recent(limit)
+                if src is not None:
+                    head = src.head
+                else:
+                    head = GENERIC_HEAD
+                    conf *= c.conf_generic_head
+            d = self._new(text, head, stage, conf, np, cl, frame_hint)
+            d.modifiers = _dedupe(np.mods)
+            d.superlative = np.sup
+            d.attributes = list(np.attrs)
+            d.owner = np.owner
+            d.count = np.count
+            d.plural = np.plural
+            if np.ord_index is not None:
+                d.ordinal = _ordinal(np, head)
+            if np.other:
+                d.exclude = [x.id for x in self.directives[:limit] if x.head == head and x.refers_to is None]
+                if not d.exclude and limit > 0:
+                    d.exclude = [self.directives[limit - 1].id]
+            made.append(d)
+        for d in made:
+            if landmark:
+                d.action, d.direction, d.magnitude, d.actionable = None, None, ENDPOINT, False
+        top = made[0]
+        for rel, lm, fr in np.rels:
+            lms = self._make(lm, cl, stage, conf, landmark=True, floor=top.id)
+            n_between = sum(1 for r in np.rels if r[0] == RelationType.BETWEEN)
+            if rel == RelationType.BETWEEN and n_between == 1 and len(lms) == 1 and lms[0].plural:
+                # "between the two doors": two landmarks, the second not the first.
+                first = lms[0]
+                first.plural, first.count = False, None
+                second = self._new(first.text, first.head, stage, first.confidence, lm, cl, None)
+                second.modifiers, second.attributes, second.owner = list(first.modifiers), list(first.attributes), first.owner
+                second.frame, second.exclude = first.frame, [first.id]
+                second.action, second.magnitude, second.actionable = None, ENDPOINT, False
+                lms = [first, second]
+            frame = fr or cl.frame or Frame.CAMERA
+            for t in lms:
+                for s in made:
+                    self.relations.append(Relation(s.id, t.id, rel, frame))
+        return made
+
+    def _new(self, text: str, head: str, stage: int, conf: float, np: NounPhrase, cl: Clause,
+             frame_hint: Frame | None) -> Directive:
+        frame = np.frame or frame_hint or cl.frame or Frame.CAMERA
+        d = Directive(
+            id=len(self.directives),
+            text=text,
+            head=head,
+            frame=frame,
+            stage=stage,
+            confidence=round(min(1.0, max(0.0, conf)), 4),
+            negated=np.neg,
+        )
+        self.directives.append(d)
+        return d
+
+    def _text(self, np: NounPhrase) -> str:
+        if np.end <= np.start:
+            return ""
+        t = self.toks
+        return t.text[t.starts[np.start] : t.ends[np.end - 1]]
+
+    def _recent(self, limit: int) -> Directive | None:
+        for d in reversed(self.directives[:limit]):
+            if d.head != GENERIC_HEAD:
+                return d
+        return None
+
+    def _referents(self, pron: str, limit: int, landmark: bool) -> list[Directive]:
+        """Antecedents of an anaphor among directives before ``limit``."""
+        if pron in ("them", "implicit") and not landmark:
+            group = [d for d in self.last_group if d.id < limit]
+            if group:
+                return group if pron == "them" or len(group) > 1 else group[-1:]
+        earlier = self.directives[:limit]
+        for d in reversed(earlier):
+            if d.actionable and not d.negated:
+                return [d]
+        return earlier[-1:] if earlier else []
+
+
+def _share_heads(nps: list[NounPhrase]) -> None:
+    """Coordinated heads: "the left and right doors" → two doors, each singular."""
+    for k, np in enumerate(nps):
+        if not np.headless or np.one or not np.conj_after:
+            continue
+        for donor in nps[k + 1 :]:
+            if donor.head:
+                np.head = list(donor.head)
+                if not np.attrs:
+                    np.attrs = list(donor.attrs)
+                np.owner = np.owner or donor.owner
+                if donor.head_plural and donor.quant is None and donor.count is None:
+                    donor.head_plural = False
+                break
+            if not donor.headless:
+                break
+
+
+def _ordinal(np: NounPhrase, head: str) -> Ordinal:
+    last_word = head.split()[-1] if head else ""
+    default = "top" if last_word in lx.STACKED_HEADS else "left"
+    side = np.ord_from
+    explicit = side is not None
+    if side is None:
+        side = default
+    if np.ord_last:
+        side = _OPPOSITE.get(side, side)
+    return Ordinal(np.ord_index or 1, _SIDES[side], explicit)
+
+
+def _dedupe(mods: list[str]) -> list[str]:
+    out: list[str] = []
+    for m in mods:
+        if m not in out:
+            out.append(m)
+    return out
+
+
+def _clean(v: float) -> float:
+    """Round away float noise (0.1 * 3) so JSON stays readable; 12 significant digits are kept."""
+    r = round(v, 12)
+    return 0.0 if r == 0 else r

@@ -1,0 +1,571 @@
+"""Referring expressions and amounts: the two phrase types every clause is made of.
+
+``NounPhrase`` is the parser's working form of a referring expression r_i (it becomes a ``Directive``
+once clauses are resolved); ``Amount`` the working form of a typed magnitude m_i before the action
+fixes its type (Eq. typed_target).
+"""
+
+from __future__ import annotations
+
+import math
+
+from ..errors import ParseError
+from . import lexicon as lx
+from .graph import Frame, RelationType
+from .numbers import ORDINALS, PERCENT_WORDS, UNITS, parse_number
+from .tokens import Tokens
+
+__all__ = ["NounPhrase", "Amount", "PhraseReader"]
+
+_SIDE_CANON = {"left": "left", "right": "right", "top": "top", "bottom": "bottom", "front": "front",
+               "back": "back", "rear": "back", "middle": "middle", "center": "middle",
+               "centre": "middle"}  # fmt: skip
+_FROM_SIDES = {"top": "top", "bottom": "bottom", "left": "left", "right": "right", "front": "front",
+               "back": "back", "rear": "back", "end": "end", "last": "end"}  # fmt: skip
+_INDEX_WORDS = frozenset({"number", "no", "nr", "num", "#", "nb"})
+_COUNTING = frozenset({"counting", "starting", "counted", "going", "numbered", "beginning"})
+
+
+class Amount:
+    """An amount before its type is fixed: kind endpoint | fraction | metric, SI value, relativity."""
+
+    __slots__ = ("kind", "value", "unit", "rel", "vague", "bare")
+
+    def __init__(self, kind: str, value: float | None = None, unit: str | None = None) -> None:
+        self.kind = kind
+        self.value = value
+        self.unit = unit
+        self.rel: bool | None = None
+        """True for "by"/"more", False for "to"/"at", None when unmarked."""
+        self.vague = False
+        self.bare = False
+        """A number with no unit, no "%" and no "of the way" ("open it to 30")."""
+
+
+class NounPhrase:
+    """A referring expression being parsed; becomes one (or, for "them", several) directives."""
+
+    __slots__ = (
+        "start", "end", "head", "head_plural", "mods", "sup", "attrs", "ord_index", "ord_from",
+        "ord_last", "quant", "count", "frame", "owner", "pron", "other", "one", "rels", "neg",
+        "amount", "direction", "dir_frame", "action_part", "conj_after", "disjunct", "landmark",
+        "sub_mods", "except_", "typos",
+    )  # fmt: skip
+
+    def __init__(self, start: int) -> None:
+        self.start = start
+        self.end = start
+        self.head: list[str] = []
+        self.head_plural = False
+        self.mods: list[str] = []
+        self.sup = False
+        self.attrs: list[str] = []
+        self.ord_index: int | None = None
+        self.ord_from: str | None = None
+        self.ord_last = False
+        self.quant: str | None = None
+        self.count: int | None = None
+        self.frame: Frame | None = None
+        self.owner: str | None = None
+        self.pron: str | None = None  # "it" | "them" | "implicit"
+        self.other = False
+        self.one = False
+        self.rels: list[tuple[RelationType, NounPhrase, Frame | None]] = []
+        self.neg = False
+        self.amount: Amount | None = None
+        self.direction: str | None = None
+        self.dir_frame: Frame | None = None
+        self.action_part: str | None = None
+        self.conj_after = False
+        self.disjunct = False
+        self.landmark = False
+        self.sub_mods = False
+        self.except_ = False
+        self.typos = 0
+
+    @property
+    def headless(self) -> bool:
+        return not self.head and self.pron is None
+
+    @property
+    def plural(self) -> bool:
+        if self.quant in ("either", "any"):
+            return False
+        return bool(
+            self.head_plural or self.quant or (self.count is not None and self.count > 1)
+            or self.pron == "them" or (self.other and self.head_plural)
+        )  # fmt: skip
+
+
+class PhraseReader:
+    """Reads noun phrases and amounts from a token range; shared state is the token lists only."""
+
+    def __init__(self, toks: Tokens, max_depth: int, vague: dict[str, float], few: tuple[float, float]) -> None:
+        self.t = toks
+        self.w = toks.words
+        self.g = toks.tags
+        self.max_depth = max_depth
+        self.vague = vague
+        """Vague amount key → fraction (``ParserConfig.vague_*``)."""
+        self.few = few
+        """Counts meant by "a few" and "several"."""
+
+    # ------------------------------------------------------------------------------------------
+    # Helpers.
+
+    def np_cont(self, i: int, n: int) -> bool:
+        """Whether token i continues a noun phrase (a noun, modifier, attribute or unknown word)."""
+        if i >= n:
+            return False
+        tag = self.g[i]
+        return (tag == 0 and self.w[i].isalpha()) or bool(tag & lx.NP_CONT)
+
+    def np_start(self, i: int, n: int) -> bool:
+        if i >= n:
+            return False
+        tag = self.g[i]
+        return (tag == 0 and self.w[i].isalpha()) or bool(tag & lx.NP_START)
+
+    def is_number_start(self, i: int, n: int) -> bool:
+        return i < n and bool(self.g[i] & (lx.DIGIT | lx.NUMW))
+
+    # ------------------------------------------------------------------------------------------
+    # Amounts.
+
+    def amount(self, i: int, n: int) -> tuple[Amount, int] | None:
+        """Parse an amount at ``w[i]`` ("to 30%", "by 20 degrees", "a little more", "halfway")."""
+        w, g = self.w, self.g
+        vague_values, few = self.vague, self.few
+        if not g[i] & (lx.AMT | lx.MARK | lx.NUMW | lx.DIGIT | lx.UNIT):
+            return None
+        k = i
+        rel: bool | None = None
+        while k < n:
+            if lx.ENDPOINT_PHRASES.match(w, k, n) is not None:
+                break
+            m = lx.REL_PRE.match(w, k, n)
+            if m is not None:
+                rel, k = True, m[1]
+                continue
+            m = lx.ABS_PRE.match(w, k, n)
+            if m is not None and m[1] < n:
+                rel, k = False, m[1]
+                continue
+            if w[k] in lx.HEDGES and k + 1 < n and g[k + 1] & (lx.DIGIT | lx.NUMW | lx.AMT | lx.MARK):
+                v = lx.VAGUE_PHRASES.match(w, k, n)
+                if v is None or (v[1] == k + 1 and g[k + 1] & (lx.DIGIT | lx.NUMW)):
+                    k += 1
+                    continue
+            break
+        if k >= n:
+            return None
+        amt: Amount | None = None
+        tok = w[k]
+        k0 = i
+        m = lx.ENDPOINT_PHRASES.match(w, k, n)
+        if m is not None and not (tok in ("full", "wide", "max") and self.np_cont(m[1], n)):
+            amt, k = Amount("endpoint"), m[1]
+        if amt is None:
+            m = lx.VAGUE_PHRASES.match(w, k, n)
+            if m is not None and not (self.np_cont(m[1], n) and not g[m[1]] & lx.MARK):
+                amt = Amount("fraction", vague_values[m[0]], "fraction")  # type: ignore[index]
+                amt.vague = True
+                k = m[1]
+        if amt is None and (tok in ("halfway", "midway") or (tok in ("half", "mid") and k + 1 < n and w[k + 1] == "way")):
+            amt = Amount("fraction", 0.5, "fraction")
+            k += 1 if tok in ("halfway", "midway") else 2
+        if amt is None and (tok in ("few", "several") or (tok == "a" and k + 1 < n and w[k + 1] == "few")):
+            j = k + (2 if tok == "a" else 1)
+            if j < n and w[j] in UNITS:
+                unit, factor = UNITS[w[j]]
+                amt = Amount("metric", (few[1] if tok == "several" else few[0]) * factor, unit)
+                amt.vague = True
+                k = j + 1
+        if amt is None and g[k] & (lx.DIGIT | lx.NUMW):
+            amt, k = self._number_amount(k, n)  # type: ignore[misc]
+            if amt is None:
+                return None
+        if amt is None:
+            # A bare "more" / "further" / "less" ("open it a bit further" is handled above).
+            k = k0
+            while k < n and w[k] in lx.HEDGES:
+                k += 1
+            if k < n and w[k] in _BARE_RELATIVE:
+                amt = Amount("fraction", vague_values["little"] * _BARE_RELATIVE[w[k]], "fraction")
+                amt.vague = True
+                amt.rel = True
+                return amt, k + 1
+        if amt is None:
+            return None
+        if rel is not None:
+            amt.rel = rel
+        while k < n:
+            m = lx.REL_POST.match(w, k, n)
+            if m is None:
+                break
+            amt.rel = True
+            if m[0] < 0 and amt.value is not None:  # type: ignore[operator]
+                amt.value = -amt.value
+            k = m[1]
+        return amt, k
+
+    def _number_amount(self, k: int, n: int) -> tuple[Amount | None, int]:
+        w, g = self.w, self.g
+        # "a full turn"
+        if w[k] in ("a", "one") and k + 1 < n and w[k + 1] == "full":
+            m = lx.TURN_NOUNS.match(w, k + 1, n)
+            if m is not None:
+                return Amount("metric", 2.0 * math.pi, "rad"), m[1]
+        parsed = parse_number(w, k, n)
+        if parsed is None:
+            return None, k
+        num, j = parsed
+        value = num.value
+        if not math.isfinite(value):
+            raise ParseError(f"amount {self.t.text[self.t.starts[k]:self.t.ends[j - 1]]!r} is not a finite number")
+        if j < n and w[j] == "full" and j + 1 < n and w[j + 1] in UNITS:  # "one full turn"
+            j += 1
+        if j < n and w[j] in UNITS and not (w[j] == "in" and self.np_start(j + 1, n)):
+            unit, factor = UNITS[w[j]]
+            return Amount("metric", value * factor, unit), j + 1
+        if j < n and (w[j] in PERCENT_WORDS or (w[j] == "per" and j + 1 < n and w[j + 1] == "cent")):
+            j += 2 if w[j] == "per" else 1
+            m = lx.OF_WAY.match(w, j, n) if j < n else None
+            if m is not None:
+                j = m[1]
+            return Amount("fraction", value / 100.0, "fraction"), j
+        m = lx.OF_WAY.match(w, j, n) if j < n else None
+        if m is not None:
+            return Amount("fraction", value, "fraction"), m[1]
+        if num.fraction:
+            return Amount("fraction", value, "fraction"), j
+        if not g[k] & lx.DIGIT:
+            return None, k  # a number word needs a unit ("two" alone is a count or an index)
+        # A bare number before a noun is a count ("open 2 drawers"), not an amount.
+        if self.np_cont(j, n) and not (j < n and g[j] & (lx.PART | lx.MARK)):
+            return None, k
+        amt = Amount("fraction", value if abs(value) <= 1.0 else value / 100.0, "fraction")
+        amt.bare = True
+        return amt, j
+
+    # ------------------------------------------------------------------------------------------
+    # Noun phrases.
+
+    def noun_phrase(self, i: int, n: int, depth: int = 0) -> tuple[NounPhrase, int] | None:
+        """Parse a referring expression at ``w[i]``; None if there is none."""
+        w, g = self.w, self.g
+        np = NounPhrase(i)
+        j = i
+        opened = False  # saw a determiner, quantifier or pre-modifier
+        while j < n:
+            tok, tag = w[j], g[j]
+            if tag & lx.QUANT and tok in lx.QUANTS and not np.head:
+                np.quant = tok
+                np.count = lx.QUANTS[tok] if np.count is None else np.count
+                j += 1
+                if j < n and w[j] == "of":
+                    j += 1
+                opened = True
+                if tok == "everything":
+                    break
+                continue
+            if tag & lx.PRON and tok in lx.PRONOUNS and not np.head and not np.mods:
+                if tok == "same":
+                    np.pron = "it"
+                    j += 1
+                    opened = True
+                    continue
+                if tok in ("this", "that", "these", "those") and self.np_cont(j + 1, n) and w[j + 1] not in lx.PRO_ONE:
+                    pass  # a determiner here
+                else:
+                    np.pron = "them" if lx.PRONOUNS[tok] else "it"
+                    j += 1
+                    if j < n and w[j] in lx.PRO_ONE and tok in ("this", "that", "these", "those"):  # "this one"
+                        j += 1
+                    while j < n and w[j] in ("all", "both", "each"):  # "them all", "them both"
+                        np.quant = w[j]
+                        np.count = 2 if w[j] == "both" else np.count
+                        j += 1
+                    np.end = j
+                    return np, j
+            if tag & lx.DET and tok in lx.DETS and not np.head:
+                fr = lx.DETS[tok]
+                if fr is not None:
+                    np.frame = fr
+                if tok in lx.PLURAL_DETS:
+                    np.head_plural = True
+                j += 1
+                opened = True
+                continue
+            if tok in lx.OTHER_WORDS and not np.head:
+                if tok == "another" and not self.np_cont(j + 1, n) and not (j + 1 < n and w[j + 1] in lx.PRO_ONE):
+                    break
+                np.other = True
+                if tok in ("others", "rest", "remaining"):
+                    np.head_plural = tok != "remaining" or not self.np_cont(j + 1, n)
+                j += 1
+                opened = True
+                continue
+            if tag & lx.ORD and not np.head:
+                idx = self._ordinal(j)
+                if idx is not None:
+                    np.ord_index, last = idx
+                    np.ord_last = np.ord_last or last
+                    j += 1
+                    # "second to last", "second from last", "next to last"
+                    if j + 1 < n and w[j] in ("to", "from") and w[j + 1] in ("last", "end"):
+                        np.ord_last = True
+                        j += 2
+                    opened = True
+                    continue
+            if tag & (lx.DIGIT | lx.NUMW) and not np.head and (opened or j == i):
+                parsed = parse_number(w, j, n) if w[j] not in ("a", "an", "half") else None
+                if parsed is not None and self.np_cont(parsed[1], n) and w[parsed[1]] not in UNITS:
+                    val = parsed[0].value
+                    if math.isfinite(val) and val >= 0 and float(val).is_integer() and val < 10_000:
+                        np.count = int(val)
+                        j = parsed[1]
+                        opened = True
+                        continue
+                if not w[j] in lx.PRO_ONE:
+                    break
+            if tok in lx.SUPERLATIVE_PREFIX and j + 1 < n and g[j + 1] & lx.MOD and not np.head:
+                np.sup = True
+                j += 1
+                continue
+            if tag & lx.MOD and tok in lx.MODIFIERS and not np.head and not (tag & lx.NOUN and j + 1 < n and w[j + 1] == "of"):
+                m = lx.MODIFIER_PHRASES.match(w, j, n)
+                if m is not None:
+                    np.mods.append(lx.MODIFIERS[tok][0])
+                    np.sup = True
+                    j = m[1]
+                    continue
+                # A side word followed by a determiner is a preposition ("inside the fridge").
+                if j + 1 < n and g[j + 1] & (lx.DET | lx.PRON) and w[j + 1] not in lx.PRO_ONE and not np.head:
+                    if tok in ("inside", "outside") or (not opened and not np.mods):
+                        break
+                canon, sup = lx.MODIFIERS[tok]
+                np.mods.append(canon)
+                np.sup = np.sup or sup
+                j += 1
+                opened = True
+                # "left hand", "left side" before a noun: the side word's filler.
+                while j < n and w[j] in ("hand", "handed", "side") and self.np_cont(j + 1, n):
+                    j += 1
+                continue
+            if tag & lx.ATTR and not np.head and (tok in lx.ATTRIBUTES or tok in lx.STATE_ATTRIBUTES):
+                if tok in lx.STATE_ATTRIBUTES and not opened:
+                    break  # "open" / "closed" right after the verb is a particle, not an attribute
+                if tok in lx.STATE_ATTRIBUTES and not self.np_cont(j + 1, n):
+                    break
+                np.attrs.append(tok)
+                j += 1
+                opened = True
+                continue
+            if tok in lx.PRO_ONE and (opened or np.mods or np.attrs or np.ord_index is not None):
+                np.one = True
+                np.head_plural = np.head_plural or tok == "ones"
+                j += 1
+                break
+            if self._is_head_word(j, n, np, opened):
+                # Unknown adjective-looking words before another noun are attributes ("colourful").
+                if tag == 0 and tok.endswith(lx.ADJ_SUFFIXES) and self._is_head_word(j + 1, n, np, True):
+                    np.attrs.append(tok)
+                else:
+                    np.head.append(tok)
+                np.typos += self.t.typos[j]
+                j += 1
+                continue
+            break
+        if j == i:
+            return None
+        if np.head:
+            last, was_plural = lx.singular(np.head[-1])
+            np.head[-1] = last
+            np.head_plural = np.head_plural or was_plural
+        elif not (np.mods or np.ord_index is not None or np.attrs or np.one or np.quant or np.other or opened):
+            return None
+        j = self._post_head(np, j, n, depth)
+        np.end = j
+        return np, j
+
+    def _is_head_word(self, j: int, n: int, np: NounPhrase, opened: bool) -> bool:
+        if j >= n:
+            return False
+        tok, tag = self.w[j], self.g[j]
+        if tag == 0:
+            return tok.isalpha() and not tok.endswith("ly")
+        if tag & lx.NOUN:
+            # Verb/noun homographs ("switch", "slide") are nouns inside a phrase, not at its start.
+            if tag & lx.VERB and not (opened or np.head or np.mods or np.attrs):
+                return not self.np_start(j + 1, n) or bool(self.g[j + 1] & lx.NOUN)
+            if tag & (lx.PART | lx.MOD) and np.head:
+                return False  # "the drawer up", "the door back"
+            if tag & lx.UNIT and np.head:
+                return False
+            return True
+        return False
+
+    def _ordinal(self, j: int) -> tuple[int, bool] | None:
+        tok = self.w[j]
+        if tok in ORDINALS:
+            return ORDINALS[tok], False
+        if tok in ("last", "final"):
+            return 1, True
+        if tok == "penultimate":
+            return 2, True
+        if tok[0].isdigit():
+            digits = tok.rstrip("stndrdth")
+            try:
+                v = int(digits[:6])
+            except ValueError:
+                return None
+            return (v, False) if v > 0 else None
+        return None
+
+    def _post_head(self, np: NounPhrase, j: int, n: int, depth: int) -> int:
+        w, g = self.w, self.g
+        while j < n:
+            tok = w[j]
+            # Digit index: "drawer 2", "drawer number 2", "door #1", "door two".
+            if np.ord_index is None and (np.head or np.one):
+                k = j + 1 if tok in _INDEX_WORDS and j + 1 < n and g[j + 1] & (lx.DIGIT | lx.NUMW) else j
+                if g[k] & lx.DIGIT or (k > j and g[k] & lx.NUMW) or (w[k] in _SMALL_NUMBER_WORDS and not self._amount_follows(k + 1, n)):
+                    idx = self._index(k, n)
+                    if idx is not None:
+                        np.ord_index, j = idx
+                        continue
+            # "from the top", "counting from the left", "from my left"
+            if np.ord_index is not None and np.ord_from is None:
+                k = j + 1 if tok in _COUNTING else j
+                if k + 1 < n and w[k] == "from":
+                    k2 = k + 1
+                    if w[k2] in ("the", "my", "its", "your", "their"):
+                        if w[k2] in ("my", "its", "their"):
+                            np.frame = lx.DETS[w[k2]]
+                        k2 += 1
+                    if k2 < n and w[k2] in _FROM_SIDES:
+                        side = _FROM_SIDES[w[k2]]
+                        k2 += 1
+                        while k2 < n and w[k2] in ("side", "end", "hand", "edge"):
+                            k2 += 1
+                        if side == "end":
+                            np.ord_last = True
+                        else:
+                            np.ord_from = side
+                        j = k2
+                        continue
+            # Possessive: "the cabinet's left door".
+            if tok == "'s" and (np.head or np.one) and j + 1 < n and w[j + 1] not in lx.STATE_ATTRIBUTES:
+                if g[j + 1] & lx.AMT or w[j + 1] in lx.POV_WORDS:
+                    break
+                sub = self.noun_phrase(j + 1, n, depth)
+                if sub is None:
+                    break
+                possessed, k = sub
+                possessed.start = np.start
+                possessed.frame = possessed.frame or Frame.OBJECT
+                if np.mods or np.ord_index is not None or np.rels or np.pron:
+                    np.landmark = True
+                    possessed.rels.insert(0, (RelationType.ATTACHED_TO, np, None))
+                else:
+                    possessed.owner = " ".join(np.attrs + np.head) if np.head else None
+                self._replace(np, possessed)
+                return k
+            # Relations.
+            if g[j] & lx.PREP:
+                m = lx.RELATION_PHRASES.match(w, j, n)
+                if m is not None and depth < self.max_depth:
+                    rel, k = m
+                    pos = lx.POSITION_PHRASES.match(w, j, n)
+                    if pos is not None and pos[1] >= k and not self.np_cont(pos[1], n):
+                        j = self._position(np, j, pos)
+                        continue
+                    if k < n and self.np_start(k, n) and not self.is_number_start(k, n):
+                        got = self._landmarks(np, rel, k, n, depth)  # type: ignore[arg-type]
+                        if got is not None:
+                            j = got
+                            continue
+                pos = lx.POSITION_PHRASES.match(w, j, n)
+                if pos is not None and not self.np_cont(pos[1], n):
+                    j = self._position(np, j, pos)
+                    continue
+            break
+        return j
+
+    def _amount_follows(self, k: int, n: int) -> bool:
+        return k < n and (self.w[k] in UNITS or self.w[k] in PERCENT_WORDS or self.w[k] in ("of", "per"))
+
+    def _index(self, k: int, n: int) -> tuple[int, int] | None:
+        parsed = parse_number(self.w, k, n)
+        if parsed is None:
+            return None
+        num, j = parsed
+        if self._amount_follows(j, n) or (j < n and self.g[j] & lx.MARK and self.w[j] in ("more", "further", "less")):
+            return None
+        v = num.value
+        if not math.isfinite(v) or v < 1 or not float(v).is_integer() or num.fraction or v > 10_000:
+            return None
+        return int(v), j
+
+    def _position(self, np: NounPhrase, j: int, pos: tuple[object, int]) -> int:
+        payload, k = pos
+        fr = payload[0]  # type: ignore[index]
+        for t in self.w[j:k]:
+            if t in _SIDE_CANON:
+                np.mods.append(_SIDE_CANON[t])
+            elif t in ("far", "very", "extreme", "furthest", "farthest", "most"):
+                np.sup = True
+            elif t == "between":
+                np.mods.append("middle")
+        if fr is not None:
+            np.frame = fr
+        return k
+
+    def _landmarks(self, np: NounPhrase, rel: RelationType, k: int, n: int, depth: int) -> int | None:
+        w = self.w
+        if rel == RelationType.ATTACHED_TO and self.amount_at(k, n):
+            return None
+        got = self.noun_phrase(k, n, depth + 1)
+        if got is None:
+            return None
+        lm, j = got
+        if rel == RelationType.BETWEEN:
+            lms = [lm]
+            if j < n and w[j] in ("and", "&", ","):
+                got2 = self.noun_phrase(j + 1, n, depth + 1)
+                if got2 is not None:
+                    lm.conj_after = True
+                    lms.append(got2[0])
+                    j = got2[1]
+            for x in lms:
+                x.landmark = True
+                np.rels.append((rel, x, None))
+            return j
+        lm.landmark = True
+        if (
+            rel == RelationType.ATTACHED_TO
+            and w[k - 1] == "of"
+            and lm.head
+            and not (lm.mods or lm.ord_index is not None or lm.rels or lm.pron or lm.other or lm.plural)
+        ):
+            np.owner = " ".join(lm.attrs + lm.head)
+            return j
+        np.rels.append((rel, lm, None))
+        return j
+
+    def amount_at(self, k: int, n: int) -> bool:
+        """Whether an amount starts at k (keeps "with a quarter turn" from being a relation)."""
+        return k < n and self.amount(k, n) is not None
+
+    @staticmethod
+    def _replace(dst: NounPhrase, src: NounPhrase) -> None:
+        for s in NounPhrase.__slots__:
+            setattr(dst, s, getattr(src, s))
+
+
+_BARE_RELATIVE = {"more": 1.0, "further": 1.0, "farther": 1.0, "wider": 1.0, "extra": 1.0, "less": -1.0,
+                  "narrower": -1.0}
+_SMALL_NUMBER_WORDS = frozenset(
+    "one two three four five six seven eight nine ten eleven twelve".split()
+)
