@@ -177,7 +177,14 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
         margin = sol.margin(v)
         marg = sol.marginals[v]
         d = node.d
-        if opt < k and margin >= config.gamma:
+        blocked = _blocked_referent(node, opt, k)
+        if blocked is not None:
+            chosen[i] = None
+            r = _result(d, Status.REJECTED, scene, asset, blocked, margin)
+            r.joint = scene.joints[blocked]
+            r.reason = f"{_what(asset, scene, blocked)}: {node.act_reasons[blocked]}"
+            by_dir[i] = r
+        elif opt < k and margin >= config.gamma:
             chosen[i] = opt
             by_dir[i] = _result(d, Status.EXECUTED, scene, asset, opt, margin)
         elif opt < k:
@@ -235,6 +242,22 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
         stage_cfgs.append(dict(config_now))
     final_results.sort(key=lambda r: r.id)
     return GroundingResult(graph.command, final_results, initial, stage_cfgs, parsed=graph, solver=sol.solver)
+
+
+def _blocked_referent(node: _Node, opt: int, k: int) -> int | None:
+    """The part the words name best, when only the action keeps it from winning ("turn the drawer").
+
+    Executing on another kind of part instead would act on something the user did not name, so the
+    directive is rejected with the reason the named part cannot do it.
+    """
+    if not node.d.actionable:
+        return None
+    named = int(np.argmax(node.unary_without_action))
+    if np.isfinite(node.act[named]) or node.unary_without_action[named] <= node.null:
+        return None
+    if opt < k and node.sem[opt] >= node.sem[named] - 0.05:
+        return None  # a part of the same kind can do it
+    return named
 
 
 def _what(asset: Asset, scene: Scene, opt: int) -> str:

@@ -54,8 +54,9 @@ def clarifying_question(noun: str, indices: list[int], scene: Scene, frame_obj, 
         opts = [f"the {t}" for t in texts]
         return f"Which do you mean: {', '.join(opts[:-1])} or {opts[-1]}?"
     quals = qualifiers(indices, scene, frame_obj, frame)
-    same = texts[0] if texts else noun
-    noun = noun if noun and noun != "part" else same
+    if texts and len(set(texts)) == 1 and texts[0] != "part":
+        noun = texts[0]  # name the candidates by what they are, not by what was asked
+    noun = noun or "part"
     opts = [_describe(noun, q) for q in quals]
     if len(opts) == 1:
         return f"Do you mean {opts[0]}?"

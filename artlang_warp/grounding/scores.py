@@ -121,7 +121,7 @@ def spatial_scores(d: Directive, sem: np.ndarray, scene: Scene, frame_obj, cfg: 
 
     For a side modifier with direction u the score is the offset ⟨x_k − c, u⟩ normalised by the
     spread of the soft candidate set along u (so siblings span about [−1, 1]); superlatives double it.
-    "middle" scores nearness to the centre along the set's widest axis. Ordinals rank the candidate
+    "middle" scores nearness to the centre of the set's box along the axes the other modifiers leave free. Ordinals rank the candidate
     set's members along the counted-from direction and score −|rank − index|.
     """
     k = len(scene.names)
@@ -141,13 +141,20 @@ def spatial_scores(d: Directive, sem: np.ndarray, scene: Scene, frame_obj, cfg: 
             spread = max(float(np.max(np.abs(proj[members]))) if members.any() else 0.0, floor)
             out += np.clip(proj / spread, -2.0, 2.0) * (2.0 if d.superlative else 1.0)
         elif mod in ("middle", "inner", "outer"):
+            # Nearness to the centre of the candidate set's box, over the axes the other modifiers
+            # leave free ("the middle left drawer": left picks the column, middle the row).
+            used = {MODIFIER_AXES[m][0] for m in d.modifiers if m in MODIFIER_AXES}
+            free = [n for n in ("right", "up") if n not in used] or ["front"]
             pts = x[members] if members.any() else x
-            spreads = {n: float(np.ptp(pts @ axes[n])) for n in ("right", "up", "front")}
-            name = max(spreads, key=spreads.get)
-            proj = np.abs((x - c) @ axes[name])
-            spread = max(float(np.max(proj[members])) if members.any() else 0.0, floor)
-            sign = 1.0 if mod == "outer" else -1.0
-            out += sign * np.clip(proj / spread, 0.0, 2.0)
+            # One scale for all free axes (the set's largest half-extent), so "the centre drawer" of a
+            # desk is the horizontally central one even though it sits higher than the pedestals' middle.
+            half = max([0.5 * float(np.ptp(pts @ axes[n])) for n in free] + [floor])
+            dist2 = np.zeros(k)
+            for name in free:
+                mp = pts @ axes[name]
+                dist2 += ((x @ axes[name] - 0.5 * (float(mp.max()) + float(mp.min()))) / half) ** 2
+            dist = np.clip(np.sqrt(dist2), 0.0, 2.0)
+            out += dist if mod == "outer" else -dist
     if d.ordinal is not None:
         side = d.ordinal.from_
         name, sign = MODIFIER_AXES[side.value if isinstance(side, Side) else str(side)]

@@ -15,6 +15,7 @@ fixed (max-marginals), from which the structured margin Δ_i = E* − max_{k ≠
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -100,6 +101,13 @@ def _place(m: np.ndarray, i: int, j: int, n: int) -> np.ndarray:
 
 
 def _milp_best(p: Problem, fixed: tuple[int, int] | None = None, forbid: tuple[int, int] | None = None):
+    with warnings.catch_warnings():
+        # PuLP 3.x announces its 4.0 API on every variable; the 3.x API used here is stable.
+        warnings.simplefilter("ignore", DeprecationWarning)
+        return _milp_best_quiet(p, fixed, forbid)
+
+
+def _milp_best_quiet(p: Problem, fixed, forbid):
     import pulp
 
     prob = pulp.LpProblem("artlang_grounding", pulp.LpMaximize)
