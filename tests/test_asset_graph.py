@@ -129,8 +129,8 @@ def test_frame_must_be_perpendicular_and_gives_left_right():
     with pytest.raises(AssetError, match="perpendicular"):
         Frame(up="+z", front="+z")
     f = Frame(up="+z", front="-x")
-    # The viewer in front of the object looks along +x; their right is −y ... = front × up.
-    np.testing.assert_array_equal(f.viewer_right, np.cross([-1, 0, 0], [0, 0, 1]))
+    # The viewer in front of the object looks along +x (front is −x); their right is up × front.
+    np.testing.assert_array_equal(f.viewer_right, [0.0, -1.0, 0.0])  # looking along +X with Z up: right is −Y
     np.testing.assert_array_equal(f.object_right, -f.viewer_right)
     assert f.to_json() == {"up": "+z", "front": "-x"}
 

@@ -70,8 +70,9 @@ def axis_name(v: np.ndarray) -> str:
 class Frame:
     """The canonical frame of an asset, in its base frame: which way is up and which way the front faces.
 
-    The default viewer stands in front of the object looking at it (along −front), so the viewer's
-    right is ``up × front`` ... mirrored: viewer-right = front × up.
+    The default viewer stands in front of the object looking at it, i.e. looking along −front, so
+    the viewer's right is (−front) × up = up × front, and the object's own right (the mirror image:
+    "its right") is front × up. With REP-103 (up +Z, front +X) the viewer's right is +Y.
     """
 
     up: np.ndarray
@@ -87,13 +88,13 @@ class Frame:
 
     @property
     def viewer_right(self) -> np.ndarray:
-        """(3,) the viewer's right when facing the object's front: front × up."""
-        return np.cross(self.front, self.up)
+        """(3,) the viewer's right, standing in front of the object and looking at it: up × front."""
+        return np.cross(self.up, self.front)
 
     @property
     def object_right(self) -> np.ndarray:
-        """(3,) the object's own right ("its right"), the mirror of the viewer's: up × front."""
-        return np.cross(self.up, self.front)
+        """(3,) the object's own right ("its right"), the mirror of the viewer's: front × up."""
+        return np.cross(self.front, self.up)
 
     def to_json(self) -> dict:
         return {"up": axis_name(self.up), "front": axis_name(self.front)}

@@ -1,0 +1,167 @@
+"""Grounding and calibrated actuation on real and procedural assets, with the default text encoder."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from artlang_warp.asset import load_asset
+from artlang_warp.cli.main import main
+from artlang_warp.grounding import Status, ground
+
+
+@pytest.fixture(scope="module")
+def cabinet(partnet_dir):
+    """PartNet-Mobility 44781: two doors (link_0 left, link_1 right as the viewer sees them) and a drawer."""
+    return load_asset(partnet_dir / "44781")
+
+
+def _only(res, actionable=True):
+    ds = [d for d in res.directives if d.actionable == actionable]
+    assert len(ds) == 1, res.to_json()
+    return ds[0]
+
+
+def test_left_door_is_link_1_and_half_drawer_is_22cm(cabinet):
+    d = _only(cabinet.ground("open the left door"))
+    assert (d.status, d.part, d.joint) == (Status.EXECUTED, "link_1", "joint_1")
+    assert d.target.value == pytest.approx(math.pi / 2)
+    assert d.target.openness == pytest.approx(1.0)
+    d = _only(cabinet.ground("pull the drawer out halfway"))
+    assert (d.status, d.joint) == (Status.EXECUTED, "joint_2")
+    assert d.target.value == pytest.approx(0.22)
+    assert d.target.unit == "m"
+
+
+def test_viewer_and_object_frames_are_mirror_images(cabinet):
+    viewer = _only(cabinet.ground("open the left door")).part
+    obj = _only(cabinet.ground("open the cabinet's left door")).part
+    assert {viewer, obj} == {"link_0", "link_1"}
+    assert _only(cabinet.ground("open its right door")).part == viewer
+
+
+def test_two_identical_doors_abstain_with_both_candidates_and_a_question(cabinet):
+    d = _only(cabinet.ground("open the door"))
+    assert d.status is Status.ABSTAINED
+    assert set(d.candidates[:2]) == {"link_0", "link_1"}
+    assert d.question is not None and "left" in d.question and "right" in d.question
+    assert d.target is None
+    assert cabinet.ground("open the door").configuration == cabinet.graph.rest_configuration()
+
+
+def test_relation_with_reference_only_landmark(cabinet):
+    res = cabinet.ground("open the drawer below the left door")
+    act = _only(res)
+    assert (act.status, act.part) == (Status.EXECUTED, "link_2")
+    landmark = _only(res, actionable=False)
+    assert landmark.part == "link_1" and landmark.target is None
+    assert set(res.configuration) == set(cabinet.movable_joint_names)
+
+
+@pytest.mark.parametrize("command, reason_word", [
+    ("open the left door by 120 degrees", "90°"),
+    ("open the left door by 10 cm", "rotates"),
+    ("pull the drawer out by 90 cm", "outside its range"),
+    ("turn the drawer", "slides"),
+])
+def test_rejected_requests_say_why_and_never_clip(cabinet, command, reason_word):
+    res = cabinet.ground(command)
+    d = _only(res)
+    assert d.status is Status.REJECTED, res.to_json()
+    assert reason_word in d.reason
+    assert res.configuration == cabinet.graph.rest_configuration()
+
+
+def test_relative_targets_use_the_current_state_and_stages_chain(cabinet):
+    res = cabinet.ground("pull the drawer out by 10 cm", state={"joint_2": 0.2})
+    assert _only(res).target.value == pytest.approx(0.3)
+    res = cabinet.ground("open the left door fully, then close it halfway")
+    first, second = res.directives
+    assert (first.stage, second.stage) == (1, 2)
+    assert first.target.value == pytest.approx(math.pi / 2)
+    assert second.part == first.part
+    assert second.target.value == pytest.approx(math.pi / 4)
+    assert len(res.stage_configurations) == 2
+    clip = res.clip(seconds_per_stage=1.0, fps=10)
+    assert clip[0][1]["joint_1"] == pytest.approx(0.0)
+    assert clip[10][1]["joint_1"] == pytest.approx(math.pi / 2)
+    assert clip[-1][1]["joint_1"] == pytest.approx(math.pi / 4)
+
+
+def test_plural_expands_to_every_matching_part(cabinet):
+    res = cabinet.ground("open both doors")
+    parts = sorted(d.part for d in res.directives if d.status is Status.EXECUTED)
+    assert parts == ["link_0", "link_1"]
+    assert all(res.configuration[j] == pytest.approx(math.pi / 2) for j in ("joint_0", "joint_1"))
+
+
+def test_absent_referent_abstains_and_never_falls_back(cabinet):
+    d = _only(cabinet.ground("open the microwave"))
+    assert d.status is Status.ABSTAINED and d.part is None
+    assert d.question
+
+
+def test_actuate_batch_rows(cabinet):
+    rows = cabinet.actuate(["open the left door", "open the door", "pull the drawer out halfway"])
+    cols = cabinet.movable_joint_names
+    assert rows.shape == (3, len(cols))
+    assert rows[0, cols.index("joint_1")] == pytest.approx(math.pi / 2)
+    assert np.allclose(rows[1], 0.0)
+    assert rows[2, cols.index("joint_2")] == pytest.approx(0.22)
+
+
+def test_procedural_spatial_names_pick_their_part():
+    checked = 0
+    for cat, seed in [("cabinet", 0), ("nightstand", 1), ("dresser", 0), ("fridge", 2), ("wardrobe", 3)]:
+        a = load_asset(f"procedural:{cat}:{seed}")
+        for name, part in a.graph.parts.items():
+            j = a.graph.driving_joint(name)
+            if not part.label or j is None or "handle" in part.label or j.type.value == "continuous":
+                continue
+            d = _only(a.ground(f"open the {part.label}"))
+            assert (d.status, d.part) == (Status.EXECUTED, name), (cat, seed, part.label, d.to_json())
+            checked += 1
+    assert checked >= 12
+
+
+def test_ordinals_count_from_the_named_end():
+    a = load_asset("procedural:nightstand:1")
+    top = _only(a.ground("open the top drawer")).part
+    assert _only(a.ground("open the first drawer from the top")).part == top
+    bottom = _only(a.ground("open the bottom drawer")).part
+    assert _only(a.ground("open the third drawer from the top")).part == bottom
+
+
+def test_solvers_agree_on_grounding(cabinet):
+    for cmd in ["open the drawer below the left door", "open the left door and the drawer", "open the door"]:
+        a = ground(cabinet, cmd, solver="enumerate").to_json()
+        b = ground(cabinet, cmd, solver="milp").to_json()
+        a.pop("solver"), b.pop("solver")
+        assert json.dumps(a) == json.dumps(b)
+
+
+def test_cli_ground_json_shape(cabinet, partnet_dir, capsys):
+    rc = main(["ground", str(partnet_dir / "44781"), "open the left door halfway, then open the door", "--json"])
+    assert rc == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert set(doc) >= {"command", "directives", "configuration"}
+    for d in doc["directives"]:
+        assert set(d) >= {"id", "text", "action", "status", "part", "joint", "target", "stage", "margin",
+                          "candidates", "question", "reason"}
+        assert d["status"] in ("executed", "abstained", "rejected")
+    first, second = doc["directives"]
+    assert first["status"] == "executed" and first["target"]["unit"] == "rad"
+    assert first["target"]["value"] == pytest.approx(math.pi / 4)
+    assert second["status"] == "abstained" and second["question"]
+    assert doc["configuration"]["joint_1"] == pytest.approx(math.pi / 4)
+
+
+def test_cli_ground_bad_state_is_one_line(partnet_dir, tmp_path, capsys):
+    bad = tmp_path / "state.json"
+    bad.write_text('{"no_such_joint": 1.0}')
+    rc = main(["ground", str(partnet_dir / "44781"), "open the door", "--state", str(bad)])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "no_such_joint" in err
