@@ -151,7 +151,8 @@ def _author(stage, asset: Asset, *, state: Mapping[str, float] | None, clip: Seq
 
     fixed = UsdPhysics.FixedJoint.Define(stage, f"{root_path}/joints/world_fixed")
     fixed.CreateBody1Rel().SetTargets([Sdf.Path(body_paths[g.root])])
-    t_root = lay.frames[g.root]
+    # body0 is the world, so localPos0/localRot0 are world-space: include the root prim's up rotation.
+    t_root = up_rot @ lay.frames[g.root]
     fixed.CreateLocalPos0Attr(Gf.Vec3f(*[float(c) for c in t_root[:3, 3]]))
     fixed.CreateLocalRot0Attr(_quatf(t_root[:3, :3]))
     fixed.CreateLocalPos1Attr(Gf.Vec3f(0, 0, 0))
