@@ -22,6 +22,7 @@ _SIDE_TO_DIRECTION = {"left": "left", "right": "right", "top": "up", "bottom": "
 _ORDINAL_SEQ = frozenset({"next", "second", "third", "fourth"})
 _NOT_BOUNDARY_LIGHT = frozenset({"like", "have", "want", "need", "go", "place"})
 _SIMUL_FIRST = lx.SIMUL_PHRASES.first_words() - {"and"}
+_FILLER_FIRST = lx.FILLER_PHRASES.first_words()
 
 
 class Clause:
@@ -47,9 +48,18 @@ class Clause:
         self.typos = 0
 
 
+def is_filler(toks: Tokens, i: int, n: int) -> bool:
+    """Whether token i is politeness or address ("please", "can you", "robot,"), not a noun."""
+    g = toks.tags
+    tag = g[i]
+    if not tag & lx.FILL or tag & (lx.VERB | lx.NEG):
+        return False
+    return not tag & lx.NOUN or i + 1 >= n or bool(g[i + 1] & (lx.FILL | lx.VERB | lx.PUNCT))
+
+
 def _skip_fill(toks: Tokens, i: int, n: int) -> int:
-    w, g = toks.words, toks.tags
-    while i < n and (g[i] & lx.FILL and not g[i] & (lx.VERB | lx.NOUN | lx.NEG) or w[i] == "to"):
+    w = toks.words
+    while i < n and (is_filler(toks, i, n) or w[i] == "to"):
         i += 1
     return i
 
@@ -68,8 +78,9 @@ def looks_like_verb(toks: Tokens, i: int, n: int) -> bool:
     return bool(g[j] & (lx.DET | lx.PRON | lx.QUANT | lx.PART | lx.DIGIT | lx.AMT)) and not g[j] & lx.NOUN
 
 
-def split_clauses(toks: Tokens) -> list[Clause]:
+def split_clauses(reader: PhraseReader) -> list[Clause]:
     """Cut the token list into clauses and give each a stage key (a float; ranks become stages)."""
+    toks = reader.t
     w, g = toks.words, toks.tags
     n = len(w)
     out: list[Clause] = []
@@ -185,7 +196,9 @@ def split_clauses(toks: Tokens) -> list[Clause]:
             # A verb right after a finished object starts a new clause even without "and".
             prev = g[i - 1]
             if (prev == 0 or prev & (lx.NOUN | lx.PART | lx.DIGIT | lx.UNIT | lx.PRON | lx.AMT)) and not tag & lx.NOUN:
-                if g[i + 1] & (lx.DET | lx.PRON | lx.QUANT | lx.PART) and (light_clause is False or not tag & lx.PART):
+                if g[i + 1] & (lx.DET | lx.PRON | lx.QUANT | lx.PART) and (
+                    not tag & lx.PART or light_clause is False and reader.amount(i + 1, n) is None
+                ):  # "leave the door open", "crack the window open a bit": complements, not verbs
                     close(i, "same", i)
                     light_clause = None
         if tag & lx.VERB and light_clause is None:
@@ -212,11 +225,15 @@ def read_clause(reader: PhraseReader, cl: Clause) -> None:
                 cl.neg = True
                 i = m[1] if m is not None else i + 1
                 continue
-        if tag & lx.FILL and (not tag & lx.NOUN or i + 1 >= b or g[i + 1] & (lx.FILL | lx.VERB | lx.PUNCT)):
+        if tok == "," or tok == "and" and not cl.verb:
+            i += 1
+            continue
+        if tok in _FILLER_FIRST:
             m = lx.FILLER_PHRASES.match(w, i, b)
             if m is not None:
                 i = m[1]
                 continue
+        if tag & lx.FILL and (not tag & lx.NOUN or i + 1 >= b or g[i + 1] & (lx.FILL | lx.VERB | lx.PUNCT)):
             if not tag & lx.VERB or (_skip_fill(toks, i + 1, b) < b and g[_skip_fill(toks, i + 1, b)] & lx.VERB):
                 i += 1
                 continue
@@ -254,6 +271,23 @@ def read_clause(reader: PhraseReader, cl: Clause) -> None:
             break
         break
     _read_body(reader, cl, i)
+    if cl.lemma == "give":
+        _give(reader, cl)
+
+
+def _give(reader: PhraseReader, cl: Clause) -> None:
+    """"give the knob a quarter turn", "give the drawer a pull": the action is the noun's verb."""
+    w = reader.w
+    for k in range(cl.a, cl.b):
+        entry = lx.VERBS.get(w[k])
+        if entry is not None and entry[0] != "light":
+            cl.verb, cl.lemma = entry
+            cl.verb_words = ["give", w[k]]
+            kept = [np for np in cl.nps if not np.start <= k <= np.end]
+            if len(kept) < len(cl.nps):
+                cl.stray = max(0, cl.stray - 1)
+            cl.nps = kept
+            return
 
 
 def _verb_reading(reader: PhraseReader, i: int, b: int) -> bool:
@@ -287,7 +321,7 @@ def _set_particle(target, code: str, cl: Clause, frame=None) -> None:
 
 def _side_as(cl: Clause, nps: list[NounPhrase], side: str, frame, sup: bool = False) -> None:
     """A side after the object: a direction for motion verbs ("slide it left"), else a modifier."""
-    if cl.verb in MOTION_VERBS or cl.verb is None and not nps:
+    if cl.verb in MOTION_VERBS or cl.verb is None and not nps or side not in _SIDE_TO_DIRECTION:
         targets = nps or [cl]
         for t in targets:
             _set_particle(t, _SIDE_TO_DIRECTION.get(side, side), cl, frame)
@@ -384,6 +418,11 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                 if got_j is not None:
                     i = got_j
                     continue
+        if tok in _FILLER_FIRST:
+            m = lx.FILLER_PHRASES.match(w, i, b)
+            if m is not None:
+                i = m[1]
+                continue
         if reader.np_start(i, b) or tag & (lx.ORD | lx.DIGIT | lx.NUMW):
             got = reader.noun_phrase(i, b)
             if got is not None:

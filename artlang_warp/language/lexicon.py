@@ -60,35 +60,52 @@ def expand(pattern: str) -> list[tuple[str, ...]]:
 
 
 class PhraseTable:
-    """Token-tuple → payload, looked up at a position by first token, longest match first."""
+    """Token-tuple → payload, looked up at a position by first token, longest match first.
 
-    __slots__ = ("_by_first",)
+    Indexed by the first two tokens, so a lookup is two dict probes and a short scan of the phrases
+    sharing that prefix.
+    """
+
+    __slots__ = ("_index", "_all")
 
     def __init__(self, entries: list[tuple[str, object]]) -> None:
-        by_first: dict[str, list[tuple[tuple[str, ...], object]]] = {}
+        self._all: list[tuple[tuple[str, ...], object]] = []
+        index: dict[str, tuple[dict[str, list[tuple[tuple[str, ...], int, object]]], list[object]]] = {}
         for pattern, payload in entries:
             for toks in expand(pattern):
-                by_first.setdefault(toks[0], []).append((toks, payload))
-        for lst in by_first.values():
-            lst.sort(key=lambda e: -len(e[0]))
-        self._by_first = by_first
+                self._all.append((toks, payload))
+                seconds, single = index.setdefault(toks[0], ({}, []))
+                if len(toks) == 1:
+                    if not single:
+                        single.append(payload)
+                else:
+                    seconds.setdefault(toks[1], []).append((toks[2:], len(toks), payload))
+        for seconds, _ in index.values():
+            for lst in seconds.values():
+                lst.sort(key=lambda e: -e[1])
+        self._index = index
 
     def match(self, w: list[str], i: int, n: int) -> tuple[object, int] | None:
         """Longest phrase starting at ``w[i]`` within ``w[:n]``: (payload, index after it), or None."""
-        cands = self._by_first.get(w[i])
-        if cands is None:
+        entry = self._index.get(w[i])
+        if entry is None:
             return None
-        for toks, payload in cands:
-            k = len(toks)
-            if i + k <= n and (k == 1 or tuple(w[i : i + k]) == toks):
-                return payload, i + k
+        seconds, single = entry
+        if i + 1 < n:
+            lst = seconds.get(w[i + 1])
+            if lst is not None:
+                for rest, k, payload in lst:
+                    if i + k <= n and (k == 2 or tuple(w[i + 2 : i + k]) == rest):
+                        return payload, i + k
+        if single:
+            return single[0], i + 1
         return None
 
     def first_words(self) -> set[str]:
-        return set(self._by_first)
+        return set(self._index)
 
     def words(self) -> set[str]:
-        return {t for lst in self._by_first.values() for toks, _ in lst for t in toks}
+        return {t for toks, _ in self._all for t in toks}
 
 
 # --------------------------------------------------------------------------------------------------
@@ -517,7 +534,7 @@ FILLERS = frozenset(
     attempt do so um uh uhm er well yes yeah sure gently slowly quickly carefully softly firmly
     immediately soon again is are am was were being been remains stays stay remain should must shall
     might may really actually simply basically quick fast careful gentle smoothly slow swiftly
-    manually kind enough nice oh 'm 're 've 'll 'd here there be what whats how why who where""".split()
+    manually kind enough nice oh 'm 're 've 'll 'd here there be what whats how why who where twice thrice""".split()
 )
 """Words skipped wherever they do not fill a slot ("could you please", "gently", "for me")."""
 
@@ -540,6 +557,11 @@ FILLER_PHRASES = PhraseTable(
         ("thank you", None),
         ("at once", None),
         ("a little|bit slowly|gently", None),
+        ("the whole time", None),
+        ("all the time", None),
+        ("at all times", None),
+        ("for now|good", None),
+        ("for a moment|second|bit|while", None),
     ]
 )
 
@@ -629,7 +651,7 @@ ATTRIBUTES = frozenset(
     integrated freestanding electric electronic digital manual automatic mechanical magnetic
     handled handleless knobbed louvred louvered slatted paneled panelled vented perforated
     hot cold cool warm frozen upright horizontal vertical diagonal angled tilted slanted open
-    opened closed shut ajar same""".split()
+    opened closed shut ajar same good hard firm strong decent proper""".split()
 ) - {"same", "open", "opened", "closed", "shut", "ajar"}
 """Non-spatial adjectives. "open"/"closed" are attributes only inside a noun phrase ("the open
 drawer"); the parser handles them there, so they are not listed."""
@@ -652,7 +674,6 @@ def _tag(words, bit: int) -> None:
 _tag(VERBS, VERB)
 _tag(NOUNS, NOUN)
 _tag(MODIFIERS, MOD)
-_tag(SUPERLATIVE_PREFIX, 0)
 _tag(ATTRIBUTES | STATE_ATTRIBUTES, ATTR)
 _tag(DETS, DET)
 _tag(QUANTS, QUANT)
@@ -663,7 +684,7 @@ _tag(NUMBER_WORDS | {"a", "an"}, NUMW)
 _tag(UNITS, UNIT)
 _tag(PERCENT_WORDS, UNIT)
 _tag(CONJ_WORDS | CONJ_PHRASES.first_words(), CONJ)
-_tag(FILLERS | FILLER_PHRASES.first_words(), FILL)
+_tag(FILLERS, FILL)
 _tag(PARTICLES, PART)
 _tag(RELATION_PHRASES.first_words() | POSITION_PHRASES.first_words(), PREP)
 _tag(SEQ_PHRASES.first_words() | FIRST_PHRASES.first_words() | SUB_PHRASES.first_words(), SEQ)
@@ -682,11 +703,14 @@ _VOCAB = (
     | POSITION_PHRASES.words() | FRAME_PHRASES.words() | REL_POST.words() | HALF_WORDS.words()
     | {"please", "halfway", "percent", "degrees", "clockwise", "counterclockwise", "anticlockwise"}
     | {"number", "no", "nr", "num", "counting", "starting", "counted", "numbered", "end"}
+    | DIRECTION_PHRASES.words() | NEG_PHRASES.words() | CONJ_PHRASES.words() | FILLER_PHRASES.words()
+    | SIMUL_PHRASES.words() | SUB_PHRASES.words() | ABS_PRE.words() | REL_PRE.words() | OF_WAY.words()
+    | TURN_NOUNS.words() | MODIFIER_PHRASES.words() | NEG_WORDS | CONJ_WORDS
 )
 PHRASE = 1048576
 """Bit of words that only occur inside phrases ("way" in "all the way"): known, never corrected."""
 for _w in _VOCAB:
-    if _w not in TAGS:
+    if not TAGS.get(_w):
         TAGS[_w] = PHRASE
 _NEVER_PRODUCED = {"feet", "foot", "revs", "rads", "cms", "degs", "rev", "yon", "said", "hind", "fore", "thx",
                    "wee", "til", "unto", "nob", "nor", "pct", "approx", "circa", "pov", "ton", "men"}
@@ -738,7 +762,7 @@ def correct(word: str) -> str | None:
     if word in _CORRECTION_CACHE:
         return _CORRECTION_CACHE[word]
     result = MISSPELLINGS.get(word)
-    if result is None and len(word) >= 3 and word.isalpha():
+    if result is None and 3 <= len(word) <= 24 and word.isalpha():
         cands: set[str] = set(_DELETES.get(word, ()))
         for k in range(len(word)):
             d = word[:k] + word[k + 1 :]

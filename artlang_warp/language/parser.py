@@ -81,7 +81,7 @@ class _Resolver:
         self.last_group: list[Directive] = []
 
     def run(self) -> DirectiveGraph:
-        clauses = split_clauses(self.toks)
+        clauses = split_clauses(self.reader)
         for cl in clauses:
             read_clause(self.reader, cl)
         stage_of = {k: s for s, k in enumerate(sorted({cl.key for cl in clauses if cl.nps or cl.verb}), start=1)}

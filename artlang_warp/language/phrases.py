@@ -353,7 +353,9 @@ class PhraseReader:
                 while j < n and w[j] in ("hand", "handed", "side") and self.np_cont(j + 1, n):
                     j += 1
                 continue
-            if tag & lx.ATTR and not np.head and (tok in lx.ATTRIBUTES or tok in lx.STATE_ATTRIBUTES):
+            if tag & lx.ATTR and not np.head and (tok in lx.ATTRIBUTES or tok in lx.STATE_ATTRIBUTES) and not (
+                tag & lx.NOUN and not self.np_cont(j + 1, n)
+            ):  # "the glass door" has an attribute, "the glass" a head
                 if tok in lx.STATE_ATTRIBUTES and not opened:
                     break  # "open" / "closed" right after the verb is a particle, not an attribute
                 if tok in lx.STATE_ATTRIBUTES and not self.np_cont(j + 1, n):
@@ -362,7 +364,7 @@ class PhraseReader:
                 j += 1
                 opened = True
                 continue
-            if tok in lx.PRO_ONE and (opened or np.mods or np.attrs or np.ord_index is not None):
+            if tok in lx.PRO_ONE and not np.head and (opened or np.mods or np.attrs or np.ord_index is not None):
                 np.one = True
                 np.head_plural = np.head_plural or tok == "ones"
                 j += 1
@@ -395,6 +397,8 @@ class PhraseReader:
         tok, tag = self.w[j], self.g[j]
         if tag == 0:
             return tok.isalpha() and not tok.endswith("ly")
+        if not tag & ~(lx.SEQ | lx.PHRASE) and not np.head and (opened or np.mods or np.attrs):
+            return tok.isalpha()  # a word known only inside phrases ("start", "end") is a noun here
         if tag & lx.NOUN:
             # Verb/noun homographs ("switch", "slide") are nouns inside a phrase, not at its start.
             if tag & lx.VERB and not (opened or np.head or np.mods or np.attrs):
@@ -455,6 +459,14 @@ class PhraseReader:
                             np.ord_from = side
                         j = k2
                         continue
+            # "the third drawer down" counts from the top, "the second shelf up" from the bottom.
+            if (
+                tok in ("down", "up") and np.ord_index is not None and np.ord_from is None and np.head
+                and np.head[-1] in lx.STACKED_HEADS and not self.np_start(j + 1, n)
+            ):  # fmt: skip
+                np.ord_from = "top" if tok == "down" else "bottom"
+                j += 1
+                continue
             # Possessive: "the cabinet's left door".
             if tok == "'s" and (np.head or np.one) and j + 1 < n and w[j + 1] not in lx.STATE_ATTRIBUTES:
                 if g[j + 1] & lx.AMT or w[j + 1] in lx.POV_WORDS:
@@ -466,8 +478,11 @@ class PhraseReader:
                 possessed.start = np.start
                 possessed.frame = possessed.frame or Frame.OBJECT
                 if np.mods or np.ord_index is not None or np.rels or np.pron:
-                    np.landmark = True
-                    possessed.rels.insert(0, (RelationType.ATTACHED_TO, np, None))
+                    owner = NounPhrase(np.start)
+                    self._replace(owner, np)
+                    owner.end = j
+                    owner.landmark = True
+                    possessed.rels.insert(0, (RelationType.ATTACHED_TO, owner, None))
                 else:
                     possessed.owner = " ".join(np.attrs + np.head) if np.head else None
                 self._replace(np, possessed)
@@ -497,6 +512,9 @@ class PhraseReader:
         return k < n and (self.w[k] in UNITS or self.w[k] in PERCENT_WORDS or self.w[k] in ("of", "per"))
 
     def _index(self, k: int, n: int) -> tuple[int, int] | None:
+        got = self.amount(k, n)
+        if got is not None and not got[0].bare:
+            return None  # "rotate the dial one full turn": an amount, not an index
         parsed = parse_number(self.w, k, n)
         if parsed is None:
             return None
