@@ -57,6 +57,9 @@ def clarifying_question(noun: str, indices: list[int], scene: Scene, frame_obj, 
     if texts and len(set(texts)) == 1 and texts[0] != "part":
         noun = texts[0]  # name the candidates by what they are, not by what was asked
     noun = noun or "part"
+    # List the options in reading order along the separating axis ("the left door or the right door").
+    rank = {q: i for i, q in enumerate(["left", "bottom", "back", "middle", "right", "top", "front"])}
+    quals = sorted(quals, key=lambda q: (rank.get(q, 3), q))
     opts = [_describe(noun, q) for q in quals]
     if len(opts) == 1:
         return f"Do you mean {opts[0]}?"

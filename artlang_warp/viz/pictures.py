@@ -1,0 +1,130 @@
+"""The pictures a person looks at: before/after renders, actuation sweeps, abstentions, a contact sheet."""
+
+from __future__ import annotations
+
+import html
+from pathlib import Path
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from ..actuation.targets import format_value
+from ..asset.model import Asset
+from ..io import atomic_write_text
+from .render import draw_text_block, font, hstack, project_points, render_asset, save_png, viewer_camera, vstack
+
+__all__ = ["before_after_picture", "sweep_picture", "abstention_picture", "write_index", "contact_sheet"]
+
+
+def _caption(img: np.ndarray, lines: Sequence[str]) -> np.ndarray:
+    from PIL import Image
+
+    return np.asarray(draw_text_block(Image.fromarray(img), lines))
+
+
+def before_after_picture(asset: Asset, result, path, *, device: str = "cpu", size=(420, 360)) -> Path:
+    """Before and after renders of a grounded command, the acted-on parts highlighted."""
+    w, h = size
+    start = result.initial_configuration
+    end = result.configuration
+    # One camera for both frames so the motion reads, framed on the end state (the larger one).
+    cam = viewer_camera(asset, end, width=w, height=h)
+    parts = [d.part for d in result.directives if d.part and d.status.value == "executed" and d.actionable]
+    before, _ = render_asset(asset, start, cam, highlight=parts, device=device)
+    after, _ = render_asset(asset, end, cam, highlight=parts, device=device)
+    lines = []
+    for d in result.directives:
+        if not d.actionable:
+            lines.append(f"#{d.id} landmark: {d.part}")
+            continue
+        tgt = "" if d.target is None else f" -> {format_value(d.target.value, d.target.unit)}"
+        lines.append(f"#{d.id} {d.status.value}: {d.part or '-'}{tgt}")
+    before = _caption(before, ["before"])
+    after = _caption(after, ["after"] + lines[:6])
+    strip = hstack([before, after])
+    title = np.full((28, strip.shape[1], 3), 255, np.uint8)
+    title = _caption(title, [f'"{result.command}"'])
+    return save_png(vstack([title, strip], gap=0), path)
+
+
+def sweep_picture(asset: Asset, joint: str, path, *, values: Sequence[float] = (-1.0, -0.5, 0.0, 0.5, 1.0),
+                  device: str = "cpu", size=(260, 230)) -> Path:
+    """The extrapolation sweep q(s) = q(0) + s (q(1) − q(0)) of one joint (Eq. linear_fraction), one
+    frame per s, the moving part highlighted."""
+    j = asset.graph.joint(joint)
+    w, h = size
+    states = [asset.graph.configuration({joint: j.from_normalized(s)}) for s in values]
+    lo = np.min([asset.bounds(s)[0] for s in states], axis=0)
+    hi = np.max([asset.bounds(s)[1] for s in states], axis=0)
+    from ..kernels import Camera
+
+    center = 0.5 * (lo + hi)
+    radius = float(np.linalg.norm(hi - lo)) * 0.5
+    g = asset.graph
+    direction = np.cos(np.radians(20)) * (np.cos(np.radians(25)) * g.frame.front
+                                          - np.sin(np.radians(25)) * g.frame.viewer_right) + np.sin(np.radians(20)) * g.frame.up
+    cam = Camera.look_at(center + direction * radius * 1.2 / np.tan(np.radians(17.5)), center, g.frame.up,
+                         fov_deg=35, width=w, height=h)
+    frames = []
+    for s, st in zip(values, states):
+        img, _ = render_asset(asset, st, cam, highlight=[j.child], device=device)
+        note = "extrapolated" if s < 0 or s > 1 else "observed" if s in (0.0, 1.0) else "interpolated"
+        frames.append(_caption(img, [f"s = {s:+.1f}", format_value(st[joint], j.unit), note]))
+    strip = hstack(frames)
+    title = _caption(np.full((28, strip.shape[1], 3), 255, np.uint8),
+                     [f"sweep of {joint} ({asset.graph.parts[j.child].label or j.child}): q(s) = q(0) + s (q(1) - q(0))"])
+    return save_png(vstack([title, strip], gap=0), path)
+
+
+def abstention_picture(asset: Asset, result, path, *, device: str = "cpu", size=(480, 400)) -> Path:
+    """The competing candidates of each abstained directive marked and numbered, with the question."""
+    from PIL import Image, ImageDraw
+
+    w, h = size
+    abst = [d for d in result.directives if d.status.value == "abstained" and d.candidates]
+    parts = sorted({c for d in abst for c in d.candidates})
+    img, cam = render_asset(asset, result.initial_configuration, highlight=parts, device=device, width=w, height=h)
+    pil = Image.fromarray(img)
+    draw = ImageDraw.Draw(pil)
+    f = font(16)
+    posed = asset.graph.posed_vertices(result.initial_configuration)
+    lines = [f'"{result.command}"']
+    for d in abst:
+        for rank, name in enumerate(d.candidates, 1):
+            c = posed[name].mean(0)
+            uv = project_points(cam, c[None])[0]
+            if np.all(np.isfinite(uv)):
+                x, y = float(uv[0]), float(uv[1])
+                draw.ellipse([x - 13, y - 13, x + 13, y + 13], fill=(255, 255, 255), outline=(200, 30, 20), width=3)
+                draw.text((x - 5, y - 9), str(rank), fill=(200, 30, 20), font=f)
+        lines.append(f"abstained: {d.text}")
+        lines.append(f"  {d.question}")
+        lines.append("  candidates: " + ", ".join(f"{i}={n}" for i, n in enumerate(d.candidates, 1)))
+    pil = draw_text_block(pil, lines, size=13)
+    return save_png(pil, path)
+
+
+def contact_sheet(paths: Sequence[Path], out, *, thumb_width: int = 420) -> Path:
+    """All pictures scaled into one PNG, two per row."""
+    from PIL import Image
+
+    thumbs = []
+    for p in paths:
+        im = Image.open(p).convert("RGB")
+        scale = thumb_width / im.width
+        thumbs.append(np.asarray(im.resize((thumb_width, max(1, int(im.height * scale))))))
+    rows = [hstack(thumbs[i:i + 2]) for i in range(0, len(thumbs), 2)]
+    return save_png(vstack(rows), out)
+
+
+def write_index(entries: Sequence[tuple[str, Path]], out, *, title: str = "artlang demo") -> Path:
+    """An index.html linking every picture with its caption."""
+    out = Path(out)
+    items = "\n".join(
+        f'<figure><a href="{html.escape(p.name)}"><img src="{html.escape(p.name)}" width="480"></a>'
+        f"<figcaption>{html.escape(cap)}</figcaption></figure>" for cap, p in entries)
+    doc = (f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
+           "<style>body{font-family:sans-serif;margin:2em}figure{display:inline-block;margin:1em;vertical-align:top}"
+           "figcaption{max-width:480px}</style></head>"
+           f"<body><h1>{html.escape(title)}</h1>\n{items}\n</body></html>\n")
+    return atomic_write_text(out, doc)
