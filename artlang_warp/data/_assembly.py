@@ -134,14 +134,16 @@ def compose_label(noun: str, row: int, n_rows: int, col: int, n_cols: int, *, v_
     return " ".join(words + [noun])
 
 
-def ordinal_names(noun: str, row: int, n_rows: int, col: int, n_cols: int, *, v_word=None, h_word=None) -> list[str]:
-    """Every ordinal phrase that also names the part ("second drawer from the top", ...)."""
+def ordinal_names(noun: str, row: int, n_rows: int, col: int, n_cols: int, *, v_word=None, h_word=None,
+                  vertical: bool = True) -> list[str]:
+    """Every ordinal phrase that also names the part ("second drawer from the top", ...); ``vertical=False``
+    leaves out the counts from the top and bottom."""
     out = []
     h = h_word if h_word is not None else _position_word(col, n_cols, ("left", "right"))
     v = v_word if v_word is not None else _position_word(row, n_rows, ("top", "bottom"))
     hw = h + " " if isinstance(h, str) else ""
     vw = v + " " if isinstance(v, str) else ""
-    if n_rows >= 2:
+    if vertical and n_rows >= 2:
         out += [f"{ORDINALS[row]} {hw}{noun} from the top", f"{ORDINALS[n_rows - 1 - row]} {hw}{noun} from the bottom"]
     if n_cols >= 2:
         out += [f"{ORDINALS[col]} {vw}{noun} from the left", f"{ORDINALS[n_cols - 1 - col]} {vw}{noun} from the right"]

@@ -203,7 +203,7 @@ def build_nightstand(asm: Assembly, *, variant: str | None = None, drawer_count:
     style = make_style(asm, "nightstand", WOODS, handles=handles, door_t=(0.016, 0.02), drawer_t=(0.016, 0.02),
                        handle_p=0.8, styles=("knob", "bar", "mixed"))
     if variant == "drawers":
-        k = _count(rng, 1, 3, drawer_count, "drawer_count", 1, 4)
+        k = _count(rng, 2, 3, drawer_count, "drawer_count", 1, 4)
         slots = _drawer_column(-W / 2, W / 2, plinth, H, k, rng)
     else:
         if drawer_count not in (None, 1):

@@ -155,6 +155,10 @@ def random_asset(seed: int, *, categories=None) -> ProceduralAsset:
 
 # ----------------------------------------------------------------------------- finalize
 def _assign_labels(specs: list[PartSpec]) -> None:
+    shapes: dict = {}
+    for s in specs:
+        if s.label is None and s.owner is None:
+            shapes.setdefault(s.group, set()).add((s.n_rows, s.n_cols))
     for s in specs:
         if s.label is None and s.owner is None:
             s.label = compose_label(s.noun, s.row, s.n_rows, s.col, s.n_cols, v_word=s.v_word, h_word=s.h_word)
@@ -163,7 +167,11 @@ def _assign_labels(specs: list[PartSpec]) -> None:
                 s.attributes.setdefault("column", s.col)
                 s.attributes.setdefault("row_count", s.n_rows)
                 s.attributes.setdefault("column_count", s.n_cols)
-                names = ordinal_names(s.noun, s.row, s.n_rows, s.col, s.n_cols, v_word=s.v_word, h_word=s.h_word)
+                # "second left drawer from the top" only makes sense in a regular grid; where rows
+                # differ in column count, count rows only for parts that fill their row.
+                regular = len(shapes[s.group]) == 1
+                names = ordinal_names(s.noun, s.row, s.n_rows, s.col, s.n_cols, v_word=s.v_word, h_word=s.h_word,
+                                      vertical=regular or s.n_cols == 1)
                 s.attributes["ordinal_names"] = [n for n in names if n != s.label]
     for s in specs:
         if s.owner is not None:
