@@ -89,6 +89,7 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
     content = False
     pending: str | None = None  # a clause-initial subordinator's effect on the next main clause
     light_clause: bool | None = None  # whether the current clause's verb is a light verb ("leave")
+    verb_at = -2  # index of the current clause's first verb
     sub_key = 0.0
     i = 0
 
@@ -116,6 +117,11 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
 
     while i < n:
         tok, tag = w[i], g[i]
+        if tok in _FILLER_FIRST:  # "go ahead and open": the "and" is part of the filler
+            m = lx.FILLER_PHRASES.match(w, i, n)
+            if m is not None:
+                i = m[1]
+                continue
         if tag & lx.PUNCT and tok in ".;!?:":
             close(i, "seq", i + 1)
             i += 1
@@ -192,7 +198,7 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
                 close(i, "same", m[1])
                 i = m[1]
                 continue
-        if content and tag & lx.VERB and i > a and i + 1 < n and looks_like_verb(toks, i, n):
+        if content and tag & lx.VERB and i > a and i - 1 != verb_at and i + 1 < n and looks_like_verb(toks, i, n):
             # A verb right after a finished object starts a new clause even without "and".
             prev = g[i - 1]
             if (prev == 0 or prev & (lx.NOUN | lx.PART | lx.DIGIT | lx.UNIT | lx.PRON | lx.AMT)) and not tag & lx.NOUN:
@@ -203,6 +209,7 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
                     light_clause = None
         if tag & lx.VERB and light_clause is None:
             light_clause = lx.VERBS[tok][0] == "light"
+            verb_at = i
         if not (tag & (lx.FILL | lx.PUNCT | lx.CONJ)) or tag & (lx.VERB | lx.NOUN):
             content = True
         i += 1

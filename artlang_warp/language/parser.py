@@ -28,7 +28,7 @@ from .graph import (
     RelationType,
     Side,
 )
-from .phrases import Amount, NounPhrase, PhraseReader
+from .phrases import Amount, NounPhrase, PhraseReader, share_heads
 from .tokens import tokenize
 
 __all__ = ["parse"]
@@ -85,6 +85,11 @@ class _Resolver:
         for cl in clauses:
             read_clause(self.reader, cl)
         stage_of = {k: s for s, k in enumerate(sorted({cl.key for cl in clauses if cl.nps or cl.verb}), start=1)}
+        # "from my point of view" holds for the whole command unless a clause says otherwise.
+        frame = next((cl.frame for cl in clauses if cl.frame is not None), None)
+        if frame is not None:
+            for cl in clauses:
+                cl.frame = cl.frame or frame
         prev: Clause | None = None
         for cl in clauses:
             if cl.verb is None and cl.action_part is None and prev is not None and cl.nps:
@@ -98,7 +103,7 @@ class _Resolver:
                 imp.pron = "implicit"
                 imp.neg = cl.neg
                 cl.nps.append(imp)
-            _share_heads(cl.nps)
+            share_heads(cl.nps)
             self._emit_clause(cl, stage_of.get(cl.key, 1))
             if cl.verb is not None:
                 prev = cl
@@ -227,7 +232,8 @@ class _Resolver:
     # ------------------------------------------------------------------------------------------
 
     def _make(self, np: NounPhrase, cl: Clause, stage: int, conf: float, *, landmark: bool,
-              frame_hint: Frame | None = None, floor: int | None = None) -> list[Directive]:
+              frame_hint: Frame | None = None, floor: int | None = None,
+              source_head: str | None = None) -> list[Directive]:
         """Directives for one noun phrase (several for "them"), then its landmarks and edges."""
         c = self.cfg
         if np.disjunct:
@@ -251,6 +257,8 @@ class _Resolver:
                 made.append(d)
         else:
             head = " ".join(np.head)
+            if not head and landmark and source_head is not None:
+                head = source_head  # "the drawer next to the top one": one = drawer
             if not head:
                 src = self._recent(limit)
                 if src is not None:
@@ -277,7 +285,8 @@ class _Resolver:
                 d.action, d.direction, d.magnitude, d.actionable = None, None, ENDPOINT, False
         top = made[0]
         for rel, lm, fr in np.rels:
-            lms = self._make(lm, cl, stage, conf, landmark=True, floor=top.id)
+            lms = self._make(lm, cl, stage, conf, landmark=True, floor=top.id,
+                             source_head=top.head if top.head != GENERIC_HEAD else None)
             n_between = sum(1 for r in np.rels if r[0] == RelationType.BETWEEN)
             if rel == RelationType.BETWEEN and n_between == 1 and len(lms) == 1 and lms[0].plural:
                 # "between the two doors": two landmarks, the second not the first.
@@ -332,24 +341,6 @@ class _Resolver:
             if d.actionable and not d.negated:
                 return [d]
         return earlier[-1:] if earlier else []
-
-
-def _share_heads(nps: list[NounPhrase]) -> None:
-    """Coordinated heads: "the left and right doors" → two doors, each singular."""
-    for k, np in enumerate(nps):
-        if not np.headless or np.one or not np.conj_after:
-            continue
-        for donor in nps[k + 1 :]:
-            if donor.head:
-                np.head = list(donor.head)
-                if not np.attrs:
-                    np.attrs = list(donor.attrs)
-                np.owner = np.owner or donor.owner
-                if donor.head_plural and donor.quant is None and donor.count is None:
-                    donor.head_plural = False
-                break
-            if not donor.headless:
-                break
 
 
 def _ordinal(np: NounPhrase, head: str) -> Ordinal:

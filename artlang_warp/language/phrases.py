@@ -15,7 +15,7 @@ from .graph import Frame, RelationType
 from .numbers import ORDINALS, PERCENT_WORDS, UNITS, parse_number
 from .tokens import Tokens
 
-__all__ = ["NounPhrase", "Amount", "PhraseReader"]
+__all__ = ["NounPhrase", "Amount", "PhraseReader", "share_heads"]
 
 _SIDE_CANON = {"left": "left", "right": "right", "top": "top", "bottom": "bottom", "front": "front",
                "back": "back", "rear": "back", "middle": "middle", "center": "middle",
@@ -395,6 +395,8 @@ class PhraseReader:
         if j >= n:
             return False
         tok, tag = self.w[j], self.g[j]
+        if tok in _DIRECTION_FIRST and lx.DIRECTION_PHRASES.match(self.w, j, n) is not None:
+            return False  # "counter clockwise", "towards me"
         if tag == 0:
             return tok.isalpha() and not tok.endswith("ly")
         if not tag & ~(lx.SEQ | lx.PHRASE) and not np.head and (opened or np.mods or np.attrs):
@@ -556,6 +558,7 @@ class PhraseReader:
                     lm.conj_after = True
                     lms.append(got2[0])
                     j = got2[1]
+            share_heads(lms)
             for x in lms:
                 x.landmark = True
                 np.rels.append((rel, x, None))
@@ -582,6 +585,25 @@ class PhraseReader:
             setattr(dst, s, getattr(src, s))
 
 
+def share_heads(nps: list[NounPhrase]) -> None:
+    """Coordinated heads: "the left and right doors" → two doors, each singular."""
+    for k, np in enumerate(nps):
+        if not np.headless or np.one or not np.conj_after:
+            continue
+        for donor in nps[k + 1 :]:
+            if donor.head:
+                np.head = list(donor.head)
+                if not np.attrs:
+                    np.attrs = list(donor.attrs)
+                np.owner = np.owner or donor.owner
+                if donor.head_plural and donor.quant is None and donor.count is None:
+                    donor.head_plural = False
+                break
+            if not donor.headless:
+                break
+
+
+_DIRECTION_FIRST = lx.DIRECTION_PHRASES.first_words()
 _BARE_RELATIVE = {"more": 1.0, "further": 1.0, "farther": 1.0, "wider": 1.0, "extra": 1.0, "less": -1.0,
                   "narrower": -1.0}
 _SMALL_NUMBER_WORDS = frozenset(

@@ -1,0 +1,619 @@
+"""Expected directive graphs for the table-driven parser tests (tests/test_parser_table.py).
+
+A case is a command and its whole expected graph: every directive (in id order) and every relation.
+``D`` describes an acted-on directive, ``L`` a reference-only landmark; a field left at its default
+is still checked against that default (camera frame, stage 1, no modifiers, endpoint magnitude...).
+Confidence is checked by band: "high" ≥ 0.9, "mid" in [0.5, 0.9), "low" < 0.5, "any".
+
+``FREE_FORM`` are written one by one; ``TEMPLATED`` are generated from small tables (verbs × heads,
+modifiers, units, numbers, ordinals, relations, politeness wrappers) whose expected graphs follow
+from the table row.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from artlang_warp.config import DEFAULT_PARSER as P
+
+__all__ = ["Case", "D", "L", "R", "FREE_FORM", "TEMPLATED", "ALL_CASES"]
+
+_SI = {"deg": ("rad", math.pi / 180), "rad": ("rad", 1.0), "m": ("m", 1.0), "cm": ("m", 0.01),
+       "mm": ("m", 0.001), "in": ("m", 0.0254), "turn": ("rad", 2 * math.pi)}  # fmt: skip
+
+END = ("endpoint", None, None)
+
+
+def af(v: float) -> tuple:
+    return ("absolute_fraction", v, "fraction")
+
+
+def rf(v: float) -> tuple:
+    return ("relative_fraction", v, "fraction")
+
+
+def am(v: float, unit: str) -> tuple:
+    u, k = _SI[unit]
+    return ("absolute_metric", v * k, u)
+
+
+def rm(v: float, unit: str) -> tuple:
+    u, k = _SI[unit]
+    return ("relative_metric", v * k, u)
+
+
+@dataclass
+class D:
+    action: str | None
+    head: str
+    mods: tuple = ()
+    ordinal: tuple | None = None
+    direction: str | None = None
+    mag: tuple = END
+    frame: str = "camera"
+    stage: int = 1
+    act: bool = True
+    plural: bool = False
+    conf: str = "high"
+    ref: int | None = None
+    excl: tuple = ()
+    attrs: tuple | None = None
+    owner: str | None = None
+    count: int | None = None
+    sup: bool | None = None
+    neg: bool | None = None
+    vague: bool | None = None
+
+
+def L(head: str, mods: tuple = (), **kw) -> D:
+    return D(None, head, mods, act=False, **kw)
+
+
+@dataclass
+class R:
+    source: int
+    target: int
+    relation: str
+
+
+@dataclass
+class Case:
+    text: str
+    directives: list[D]
+    relations: list[R] = field(default_factory=list)
+    topic: str = ""
+
+    @property
+    def id(self) -> str:
+        return f"{self.topic}:{self.text}"
+
+
+def _c(topic: str, rows: list[tuple]) -> list[Case]:
+    out = []
+    for row in rows:
+        text, dirs = row[0], row[1]
+        rels = row[2] if len(row) > 2 else []
+        out.append(Case(text, dirs if isinstance(dirs, list) else [dirs], rels, topic))
+    return out
+
+
+LOW_VAGUE = "mid"  # vague amounts lower the confidence into the middle band
+
+# ----------------------------------------------------------------------------------------------
+# Free-form cases, one bullet of the issue at a time.
+
+ACTIONS = _c("actions", [
+    ("open the left door", D("open", "door", ("left",))),
+    ("close the fridge door", D("close", "fridge door")),
+    ("shut the oven door", D("close", "oven door")),
+    ("pull out the second drawer from the top", D("open", "drawer", ordinal=(2, "top"), direction="out")),
+    ("pull the drawer out", D("open", "drawer", direction="out")),
+    ("push in the drawer", D("close", "drawer", direction="in")),
+    ("push the drawer in", D("close", "drawer", direction="in")),
+    ("push the drawer back in", D("close", "drawer", direction="in")),
+    ("slide open the sliding door", D("open", "door", attrs=("sliding",))),
+    ("slide the window shut", D("close", "window")),
+    ("swing open the left door", D("open", "door", ("left",))),
+    ("swing the door shut", D("close", "door")),
+    ("lift the lid", D("open", "lid", direction="up")),
+    ("lift the lid up", D("open", "lid", direction="up")),
+    ("raise the toilet seat", D("open", "toilet seat", direction="up")),
+    ("lower the lid", D("close", "lid", direction="down")),
+    ("lower the lower lid", D("close", "lid", ("bottom",), direction="down")),
+    ("pop open the lid", D("open", "lid")),
+    ("pop the trunk open", D("open", "trunk")),
+    ("crack open the window", D("open", "window", mag=af(P.vague_crack), conf=LOW_VAGUE, vague=True)),
+    ("crack the window", D("open", "window", mag=af(P.vague_crack), conf=LOW_VAGUE)),
+    ("leave the door ajar", D("open", "door", mag=af(P.vague_crack), conf=LOW_VAGUE)),
+    ("fold the table leaf", D("close", "table leaf")),
+    ("unfold the flap", D("open", "flap")),
+    ("unfold the ironing board", D("open", "ironing board")),
+    ("slam the door", D("close", "door")),
+    ("pull the door closed", D("close", "door")),
+    ("push the door open", D("open", "door")),
+    ("shove the drawer shut", D("close", "drawer")),
+    ("pull open the oven door", D("open", "oven door")),
+    ("push the oven door closed", D("close", "oven door")),
+    ("pull the drawer", D("open", "drawer", conf="mid")),
+    ("push the door", D("close", "door", conf="mid")),
+    ("leave the door open", D("open", "door")),
+    ("keep the lid shut the whole time", D("close", "lid")),
+    ("get the drawer open", D("open", "drawer")),
+    ("make sure the freezer door is closed", D("close", "freezer door")),
+    ("slide the door to the left", D("move", "door", direction="left")),
+    ("slide the glass door right", D("move", "door", direction="right", attrs=("glass",))),
+    ("slide the window up", D("move", "window", direction="up")),
+    ("move the slider all the way to the right", D("move", "slider", direction="right")),
+    ("move the slider 5 cm to the right", D("move", "slider", direction="right", mag=rm(5, "cm"))),
+    ("slide the panel towards me", D("open", "panel", direction="out")),
+    ("push it away from me", D("close", "part", direction="in", conf="mid")),
+    ("flip up the lid", D("open", "lid", direction="up")),
+    ("turn the knob", D("turn", "knob")),
+    ("turn the left knob", D("turn", "knob", ("left",))),
+    ("turn the knob to the right", D("turn", "knob", direction="right")),
+    ("twist the knob counterclockwise", D("turn", "knob", direction="left")),
+    ("twist the dial counter-clockwise", D("turn", "dial", direction="left")),
+    ("rotate the knob 90 degrees clockwise", D("turn", "knob", direction="right", mag=rm(90, "deg"))),
+    ("rotate the knob to 90 degrees", D("turn", "knob", mag=am(90, "deg"))),
+    ("spin the wheel", D("turn", "wheel")),
+    ("turn the faucet handle", D("turn", "faucet handle")),
+    ("turn on the faucet", D("open", "faucet")),
+    ("turn the tap off", D("close", "tap")),
+    ("switch off the lamp", D("close", "lamp")),
+    ("switch on the light", D("open", "light")),
+    ("twist the cap open", D("open", "cap")),
+    ("give the knob a quarter turn", D("turn", "knob", mag=rm(0.25, "turn"))),
+    ("press the red button", D("press", "button", attrs=("red",))),
+    ("press the power button", D("press", "power button")),
+    ("push the button", D("press", "button")),
+    ("flip the switch", D("press", "switch")),
+    ("hit the start button", D("press", "start button")),
+    ("press the stapler", D("press", "stapler")),
+    ("push the second button from the left", D("press", "button", ordinal=(2, "left"))),
+    ("yeet the drawer", D(None, "drawer", conf="low")),
+    ("frobnicate the cabinet door open", D("open", "cabinet door", conf="low")),
+    ("clean the oven door", D(None, "oven door", conf="low")),
+])
+
+MAGNITUDES = _c("magnitudes", [
+    ("open the door", D("open", "door")),
+    ("close the door", D("close", "door")),
+    ("open the door fully", D("open", "door")),
+    ("open the door all the way", D("open", "door")),
+    ("completely close the drawer", D("close", "drawer")),
+    ("open the door as far as it goes", D("open", "door")),
+    ("open the door wide", D("open", "door")),
+    ("turn the knob to the max", D("turn", "knob")),
+    ("open the fridge door halfway", D("open", "fridge door", mag=af(0.5))),
+    ("half open the door", D("open", "door", mag=af(0.5))),
+    ("open the door half open", D("open", "door", mag=af(0.5))),
+    ("open the door to 30%", D("open", "door", mag=af(0.3))),
+    ("open the door a quarter of the way", D("open", "door", mag=af(0.25))),
+    ("open the door three quarters", D("open", "door", mag=af(0.75))),
+    ("leave the lid three quarters open", D("open", "lid", mag=af(0.75))),
+    ("open it 1/3 of the way", D("open", "part", mag=af(1 / 3), conf="mid")),
+    ("open the drawer two thirds of the way", D("open", "drawer", mag=af(2 / 3))),
+    ("open the lid ½ way", D("open", "lid", mag=af(0.5))),
+    ("open the drawer ¾", D("open", "drawer", mag=af(0.75))),
+    ("close the door halfway", D("close", "door", mag=af(0.5))),
+    ("close the door three quarters of the way", D("close", "door", mag=af(0.25))),
+    ("close the door to 30%", D("close", "door", mag=af(0.3))),
+    ("open it halfway from where it is now", D("open", "part", mag=rf(0.5), conf="mid")),
+    ("open the drawer 20% more", D("open", "drawer", mag=rf(0.2))),
+    ("open the drawer 20% less", D("open", "drawer", mag=rf(-0.2))),
+    ("open it another 10%", D("open", "part", mag=rf(0.1), conf="mid")),
+    ("close it by 20%", D("close", "part", mag=rf(0.2), conf="mid")),
+    ("open it by 900%", D("open", "part", mag=rf(9.0), conf="mid")),
+    ("open the door to 20 degrees", D("open", "door", mag=am(20, "deg"))),
+    ("open the door 45°", D("open", "door", mag=am(45, "deg"))),
+    ("open the door 90º", D("open", "door", mag=am(90, "deg"))),
+    ("open the door twenty degrees", D("open", "door", mag=am(20, "deg"))),
+    ("open the door forty-five degrees", D("open", "door", mag=am(45, "deg"))),
+    ("slide the drawer to 10 cm", D("move", "drawer", mag=am(10, "cm"))),
+    ("open the drawer 10 centimeters", D("open", "drawer", mag=am(10, "cm"))),
+    ("open the drawer ten centimetres", D("open", "drawer", mag=am(10, "cm"))),
+    ("open the drawer 100 millimetres", D("open", "drawer", mag=am(100, "mm"))),
+    ("open the drawer 0.1 metres", D("open", "drawer", mag=am(0.1, "m"))),
+    ("open the drawer 4 inches", D("open", "drawer", mag=am(4, "in"))),
+    ("open the drawer 4 in", D("open", "drawer", mag=am(4, "in"))),
+    ("open the drawer 2″", D("open", "drawer", mag=am(2, "in"))),
+    ("open the door 1.5 radians", D("open", "door", mag=am(1.5, "rad"))),
+    ("open it one and a half inches", D("open", "part", mag=am(1.5, "in"), conf="mid")),
+    ("rotate the lid by 20°", D("turn", "lid", mag=rm(20, "deg"))),
+    ("close the freezer door 20 degrees", D("close", "freezer door", mag=rm(20, "deg"))),
+    ("open the drawer 5 cm more", D("open", "drawer", mag=rm(5, "cm"))),
+    ("open the drawer another 15 degrees", D("open", "drawer", mag=rm(15, "deg"))),
+    ("open the door by a further 10 degrees", D("open", "door", mag=rm(10, "deg"))),
+    ("open the door an extra 5 cm", D("open", "door", mag=rm(5, "cm"))),
+    ("close it 5 degrees", D("close", "part", mag=rm(5, "deg"), conf="mid")),
+    ("open it 1 rad more", D("open", "part", mag=rm(1, "rad"), conf="mid")),
+    ("turn the knob 45 degrees to the left", D("turn", "knob", direction="left", mag=rm(45, "deg"))),
+    ("turn the knob a quarter turn", D("turn", "knob", mag=rm(0.25, "turn"))),
+    ("rotate the dial one full turn", D("turn", "dial", mag=rm(1, "turn"))),
+    ("spin the wheel two turns", D("turn", "wheel", mag=rm(2, "turn"))),
+    ("turn the handle one and a half turns", D("turn", "handle", mag=rm(1.5, "turn"))),
+    ("open the door about 30 degrees", D("open", "door", mag=am(30, "deg"))),
+    ("open the door to approximately 45°", D("open", "door", mag=am(45, "deg"))),
+    ("open the door roughly halfway", D("open", "door", mag=af(0.5))),
+    ("open the door to about 0.3", D("open", "door", mag=af(0.3), conf="mid")),
+    ("open the door to 30", D("open", "door", mag=af(0.3), conf="mid")),
+    ("open the lid slightly", D("open", "lid", mag=af(P.vague_slight), conf=LOW_VAGUE, vague=True)),
+    ("open the door a crack", D("open", "door", mag=af(P.vague_crack), conf=LOW_VAGUE)),
+    ("open the cupboard door just a bit", D("open", "cupboard door", mag=af(P.vague_slight), conf=LOW_VAGUE)),
+    ("open the credenza flap a bit", D("open", "credenza flap", mag=af(P.vague_little), conf=LOW_VAGUE)),
+    ("open the drawer a little", D("open", "drawer", mag=af(P.vague_little), conf=LOW_VAGUE)),
+    ("open the drawer a little bit more", D("open", "drawer", mag=rf(P.vague_little), conf=LOW_VAGUE)),
+    ("open the door a bit less", D("open", "door", mag=rf(-P.vague_little), conf=LOW_VAGUE)),
+    ("open it a bit further", D("open", "part", mag=rf(P.vague_little), conf="low")),
+    ("open the drawer more", D("open", "drawer", mag=rf(P.vague_little), conf=LOW_VAGUE)),
+    ("close the drawer a bit", D("close", "drawer", mag=rf(P.vague_little), conf=LOW_VAGUE)),
+    ("open the door partially", D("open", "door", mag=af(P.vague_partial), conf=LOW_VAGUE)),
+    ("open the door most of the way", D("open", "door", mag=af(P.vague_mostly), conf=LOW_VAGUE)),
+    ("open the door almost all the way", D("open", "door", mag=af(P.vague_nearly), conf=LOW_VAGUE)),
+    ("open the door a lot more", D("open", "door", mag=rf(P.vague_lot), conf=LOW_VAGUE)),
+    ("rotate the knob a few degrees", D("turn", "knob", mag=rm(P.vague_few, "deg"), conf=LOW_VAGUE)),
+    ("open the drawer several centimetres", D("open", "drawer", mag=am(P.vague_several, "cm"), conf=LOW_VAGUE)),
+    ("open the door 0 degrees", D("open", "door", mag=am(0, "deg"))),
+    ("open the door -20 degrees", D("open", "door", mag=am(-20, "deg"))),
+    ("open the door 720 degrees", D("open", "door", mag=am(720, "deg"))),
+])
+
+REFERRING = _c("referring", [
+    ("open the freezer door", D("open", "freezer door")),
+    ("open the cabinet drawer", D("open", "cabinet drawer")),
+    ("open the washing machine door", D("open", "washing machine door")),
+    ("open the trash can lid", D("open", "trash can lid")),
+    ("open the laptop lid", D("open", "laptop lid")),
+    ("open the credenza", D("open", "credenza")),
+    ("open the doors", D("open", "door", plural=True)),
+    ("open the shelves", D("open", "shelf", plural=True)),
+    ("lower the blinds", D("close", "blind", direction="down", plural=True)),
+    ("open the top left drawer", D("open", "drawer", ("top", "left"))),
+    ("open the upper-left door", D("open", "door", ("top", "left"))),
+    ("open the bottom right cabinet door", D("open", "cabinet door", ("bottom", "right"))),
+    ("open the lower drawer", D("open", "drawer", ("bottom",))),
+    ("open the middle drawer", D("open", "drawer", ("middle",))),
+    ("open the centre drawer", D("open", "drawer", ("middle",))),
+    ("open the center drawer", D("open", "drawer", ("middle",))),
+    ("open the inner door", D("open", "door", ("inner",))),
+    ("open the outer door", D("open", "door", ("outer",))),
+    ("open the rear door", D("open", "door", ("back",))),
+    ("open the front door", D("open", "door", ("front",))),
+    ("open the leftmost door", D("open", "door", ("left",), sup=True)),
+    ("open the far left door", D("open", "door", ("left",), sup=True)),
+    ("open the bottom-most drawer", D("open", "drawer", ("bottom",), sup=True)),
+    ("open the highest drawer", D("open", "drawer", ("top",), sup=True)),
+    ("open the lowest shelf", D("open", "shelf", ("bottom",), sup=True)),
+    ("open the outermost drawer", D("open", "drawer", ("outer",), sup=True)),
+    ("open the top drawer", D("open", "drawer", ("top",), sup=False)),
+    ("open the left-hand door", D("open", "door", ("left",))),
+    ("open the right hand side door", D("open", "door", ("right",))),
+    ("open the door on the left", D("open", "door", ("left",))),
+    ("open the door on the right-hand side", D("open", "door", ("right",))),
+    ("open the drawer at the top", D("open", "drawer", ("top",))),
+    ("open the drawer in the middle", D("open", "drawer", ("middle",))),
+    ("open the door at the very bottom", D("open", "door", ("bottom",), sup=True)),
+    ("open the door furthest to the left", D("open", "door", ("left",), sup=True)),
+    ("open the upper cabinet door on the right", D("open", "cabinet door", ("top", "right"))),
+    ("open the second drawer from the top", D("open", "drawer", ordinal=(2, "top", True))),
+    ("open the third door from the left", D("open", "door", ordinal=(3, "left", True))),
+    ("open the third from the left", D("open", "part", ordinal=(3, "left"), conf="mid")),
+    ("open the second drawer counting from the bottom", D("open", "drawer", ordinal=(2, "bottom"))),
+    ("open the third drawer down", D("open", "drawer", ordinal=(3, "top"))),
+    ("open the second shelf up", D("open", "shelf", ordinal=(2, "bottom"))),
+    ("open the 2nd drawer", D("open", "drawer", ordinal=(2, "top", False))),
+    ("open the first door", D("open", "door", ordinal=(1, "left", False))),
+    ("open the last drawer", D("open", "drawer", ordinal=(1, "bottom"))),
+    ("open the last door", D("open", "door", ordinal=(1, "right"))),
+    ("open the second to last drawer", D("open", "drawer", ordinal=(2, "bottom"))),
+    ("open the penultimate door", D("open", "door", ordinal=(2, "right"))),
+    ("open drawer 2", D("open", "drawer", ordinal=(2, "top", False))),
+    ("open door 1", D("open", "door", ordinal=(1, "left", False))),
+    ("open door number 3", D("open", "door", ordinal=(3, "left"))),
+    ("open door #2", D("open", "door", ordinal=(2, "left"))),
+    ("press button 3", D("press", "button", ordinal=(3, "left"))),
+    ("open drawer two", D("open", "drawer", ordinal=(2, "top"))),
+    ("open drawer 2 halfway", D("open", "drawer", ordinal=(2, "top"), mag=af(0.5))),
+    ("close the first two drawers", D("close", "drawer", ordinal=(1, "top"), plural=True, count=2)),
+    ("open the small glass door", D("open", "door", attrs=("small", "glass"))),
+    ("open the round wooden lid", D("open", "lid", attrs=("round", "wooden"))),
+    ("open the large white fridge door", D("open", "fridge door", attrs=("large", "white"))),
+    ("open the small left glass door", D("open", "door", ("left",), attrs=("small", "glass"))),
+    ("close the open drawer", D("close", "drawer", attrs=("open",))),
+    ("open the closed door", D("open", "door", attrs=("closed",))),
+    ("open the glass", D("open", "glass")),
+    ("open the light wood door", D("open", "door", attrs=("light", "wood"))),
+    ("open the cabinet's left door", D("open", "door", ("left",), frame="object", owner="cabinet")),
+    ("open the fridge's left door", D("open", "door", ("left",), frame="object", owner="fridge")),
+    ("turn the oven's temperature knob clockwise by 90°",
+     D("turn", "temperature knob", direction="right", mag=rm(90, "deg"), frame="object", owner="oven")),
+    ("open the door of the microwave", D("open", "door", owner="microwave")),
+    ("open the lid of the trash can", D("open", "lid", owner="trash can")),
+    ("open the top of the box", D("open", "top", owner="box")),
+    ("open the top flap of the box", D("open", "flap", ("top",), owner="box")),
+    ("open the right one", D("open", "part", ("right",), conf="mid")),
+    ("open the top", D("open", "part", ("top",), conf="mid")),
+])
+
+FRAMES = _c("frames", [
+    ("open the door on my left", D("open", "door", ("left",), frame="user")),
+    ("open my left door", D("open", "door", ("left",), frame="user")),
+    ("open the door to my right", D("open", "door", ("right",), frame="user")),
+    ("open the left door from my perspective", D("open", "door", ("left",), frame="user")),
+    ("from my point of view, open the right drawer", D("open", "drawer", ("right",), frame="user")),
+    ("open the left door as i see it", D("open", "door", ("left",), frame="user")),
+    ("open its left door", D("open", "door", ("left",), frame="object")),
+    ("open the door on its right", D("open", "door", ("right",), frame="object")),
+    ("open the left door from the fridge's point of view", D("open", "door", ("left",), frame="object")),
+    ("open the left door from its own perspective", D("open", "door", ("left",), frame="object")),
+    ("open the door on your left", D("open", "door", ("left",), frame="camera")),
+    ("open the left door", D("open", "door", ("left",), frame="camera")),
+    ("slide the door 5 cm to my left", D("move", "door", direction="left", frame="user", mag=rm(5, "cm"))),
+])
+
+RELATIONS = _c("relations", [
+    ("open the drawer below the left door", [D("open", "drawer"), L("door", ("left",))], [R(0, 1, "below")]),
+    ("open the drawer under the sink", [D("open", "drawer"), L("sink")], [R(0, 1, "below")]),
+    ("open the drawer beneath the oven", [D("open", "drawer"), L("oven")], [R(0, 1, "below")]),
+    ("open the door underneath the counter", [D("open", "door"), L("counter")], [R(0, 1, "below")]),
+    ("open the drawer above the oven door", [D("open", "drawer"), L("oven door")], [R(0, 1, "above")]),
+    ("open the door on top of the drawer", [D("open", "door"), L("drawer")], [R(0, 1, "above")]),
+    ("open the cabinet over the sink", [D("open", "cabinet"), L("sink")], [R(0, 1, "above")]),
+    ("open the cabinet to the left of the fridge", [D("open", "cabinet"), L("fridge")], [R(0, 1, "left_of")]),
+    ("open the door left of the drawer", [D("open", "door"), L("drawer")], [R(0, 1, "left_of")]),
+    ("open the door right of the drawer", [D("open", "door"), L("drawer")], [R(0, 1, "right_of")]),
+    ("open the door to the right of the oven", [D("open", "door"), L("oven")], [R(0, 1, "right_of")]),
+    ("open the door next to the fridge", [D("open", "door"), L("fridge")], [R(0, 1, "next_to")]),
+    ("open the drawer beside the oven", [D("open", "drawer"), L("oven")], [R(0, 1, "next_to")]),
+    ("open the drawer closest to the oven", [D("open", "drawer"), L("oven")], [R(0, 1, "next_to")]),
+    ("open the door nearest the window", [D("open", "door"), L("window")], [R(0, 1, "next_to")]),
+    ("open the drawer near the sink", [D("open", "drawer"), L("sink")], [R(0, 1, "next_to")]),
+    ("open the door in front of the drawer", [D("open", "door"), L("drawer")], [R(0, 1, "in_front_of")]),
+    ("open the drawer behind the door", [D("open", "drawer"), L("door")], [R(0, 1, "behind")]),
+    ("open the drawer between the two doors", [D("open", "drawer"), L("door"), L("door", excl=(1,))],
+     [R(0, 1, "between"), R(0, 2, "between")]),
+    ("open the drawer between the left door and the right door",
+     [D("open", "drawer"), L("door", ("left",)), L("door", ("right",))], [R(0, 1, "between"), R(0, 2, "between")]),
+    ("open the drawer between the left and right doors",
+     [D("open", "drawer"), L("door", ("left",)), L("door", ("right",))], [R(0, 1, "between"), R(0, 2, "between")]),
+    ("pull the handle on the left door", [D("open", "handle", conf="mid"), L("door", ("left",), conf="mid")],
+     [R(0, 1, "attached_to")]),
+    ("open the handle attached to the freezer door", [D("open", "handle"), L("freezer door")], [R(0, 1, "attached_to")]),
+    ("open the shelf in the fridge", [D("open", "shelf"), L("fridge")], [R(0, 1, "attached_to")]),
+    ("press the button on the microwave", [D("press", "button"), L("microwave")], [R(0, 1, "attached_to")]),
+    ("open the handle of the left door", [D("open", "handle"), L("door", ("left",))], [R(0, 1, "attached_to")]),
+    ("open the left door with the round knob", [D("open", "door", ("left",)), L("knob", attrs=("round",))],
+     [R(0, 1, "attached_to")]),
+    ("open the left door's handle", [D("open", "handle", frame="object"), L("door", ("left",))],
+     [R(0, 1, "attached_to")]),
+    ("open the drawer below the left door and the top drawer",
+     [D("open", "drawer"), L("door", ("left",)), D("open", "drawer", ("top",))], [R(0, 1, "below")]),
+    ("open the drawer below the door next to the fridge", [D("open", "drawer"), L("door"), L("fridge")],
+     [R(0, 1, "below"), R(1, 2, "next_to")]),
+    ("open the top drawer and the one below it",
+     [D("open", "drawer", ("top",)), D("open", "drawer"), L("drawer", ("top",), ref=0)], [R(1, 2, "below")]),
+    ("open the drawer next to the top one", [D("open", "drawer"), L("drawer", ("top",))], [R(0, 1, "next_to")]),
+    ("open the drawer directly below the microwave", [D("open", "drawer"), L("microwave")], [R(0, 1, "below")]),
+    ("open the door immediately to the left of the drawer", [D("open", "door"), L("drawer")], [R(0, 1, "left_of")]),
+])
+
+STAGES = _c("stages", [
+    ("open the left door and the top drawer", [D("open", "door", ("left",)), D("open", "drawer", ("top",))]),
+    ("open the fridge and the freezer", [D("open", "fridge"), D("open", "freezer")]),
+    ("open the door and close the drawer", [D("open", "door"), D("close", "drawer")]),
+    ("open the door and lower the lid", [D("open", "door"), D("close", "lid", direction="down")]),
+    ("open the left door, then close the drawer", [D("open", "door", ("left",)), D("close", "drawer", stage=2)]),
+    ("open the left door then close the drawer", [D("open", "door", ("left",)), D("close", "drawer", stage=2)]),
+    ("open the door and then close the drawer", [D("open", "door"), D("close", "drawer", stage=2)]),
+    ("open the door, after that close the drawer", [D("open", "door"), D("close", "drawer", stage=2)]),
+    ("open the door. afterwards, close the drawer", [D("open", "door"), D("close", "drawer", stage=2)]),
+    ("open the door. Then close the drawer.", [D("open", "door"), D("close", "drawer", stage=2)]),
+    ("open the door; close the drawer", [D("open", "door"), D("close", "drawer", stage=2)]),
+    ("open the door, close the drawer", [D("open", "door"), D("close", "drawer", stage=2)]),
+    ("first open the door, then close the drawer", [D("open", "door"), D("close", "drawer", stage=2)]),
+    ("first open the oven, then the microwave, and finally press the button",
+     [D("open", "oven"), D("open", "microwave", stage=2), D("press", "button", stage=3)]),
+    ("open the door first, then the drawer", [D("open", "door"), D("open", "drawer", stage=2)]),
+    ("open the door, then the drawer", [D("open", "door"), D("open", "drawer", stage=2)]),
+    ("close the drawer after opening the door", [D("close", "drawer", stage=2), D("open", "door")]),
+    ("before opening the door, close the drawer", [D("open", "door", stage=2), D("close", "drawer")]),
+    ("after you open the door, close the drawer", [D("open", "door"), D("close", "drawer", stage=2)]),
+    ("close the drawer before you open the door", [D("close", "drawer"), D("open", "door", stage=2)]),
+    ("open the door and the drawer at the same time", [D("open", "door"), D("open", "drawer")]),
+    ("open the door while pulling out the drawer", [D("open", "door"), D("open", "drawer", direction="out")]),
+    ("open the door, then the drawer, then the lid",
+     [D("open", "door"), D("open", "drawer", stage=2), D("open", "lid", stage=3)]),
+    ("open the door close the drawer", [D("open", "door"), D("close", "drawer")]),
+    ("open the left door and the top drawer halfway",
+     [D("open", "door", ("left",), mag=af(0.5)), D("open", "drawer", ("top",), mag=af(0.5))]),
+    ("open the left door halfway and the drawer", [D("open", "door", ("left",), mag=af(0.5)), D("open", "drawer")]),
+    ("open the door halfway and the drawer a quarter of the way",
+     [D("open", "door", mag=af(0.5)), D("open", "drawer", mag=af(0.25))]),
+    ("halfway open the door and the drawer", [D("open", "door", mag=af(0.5)), D("open", "drawer", mag=af(0.5))]),
+    ("pull out the drawer and the tray", [D("open", "drawer", direction="out"), D("open", "tray", direction="out")]),
+    ("slide the left door and the right door to the left",
+     [D("move", "door", ("left",), direction="left"), D("move", "door", ("right",), direction="left")]),
+    ("leave the door open and the drawer closed", [D("open", "door"), D("close", "drawer")]),
+    ("open the left and right doors", [D("open", "door", ("left",)), D("open", "door", ("right",))]),
+    ("open the top, middle and bottom drawers",
+     [D("open", "drawer", ("top",)), D("open", "drawer", ("middle",)), D("open", "drawer", ("bottom",))]),
+    ("open the door, the drawer and the lid", [D("open", "door"), D("open", "drawer"), D("open", "lid")]),
+    ("open the left or the right door", [D("open", "door", ("left",), conf="mid"), D("open", "door", ("right",), conf="mid")]),
+])
+
+ANAPHORA = _c("anaphora", [
+    ("open the door and then close it", [D("open", "door"), D("close", "door", stage=2, ref=0)]),
+    ("first open the door then close it", [D("open", "door"), D("close", "door", stage=2, ref=0)]),
+    ("open the left drawer and close it again", [D("open", "drawer", ("left",)), D("close", "drawer", ("left",), ref=0)]),
+    ("open the left door and the drawer, then close them",
+     [D("open", "door", ("left",)), D("open", "drawer"), D("close", "door", ("left",), stage=2, ref=0),
+      D("close", "drawer", stage=2, ref=1)]),
+    ("open both doors, then close them", [D("open", "door", plural=True, count=2),
+                                          D("close", "door", plural=True, count=2, stage=2, ref=0)]),
+    ("open the door, close it, then open it again",
+     [D("open", "door"), D("close", "door", stage=2, ref=0), D("open", "door", stage=3, ref=0)]),
+    ("pull the drawer out push it in", [D("open", "drawer", direction="out"), D("close", "drawer", direction="in", ref=0)]),
+    ("open the fridge door, then close", [D("open", "fridge door"), D("close", "fridge door", stage=2, ref=0)]),
+    ("open the second drawer from the top and then shut that one",
+     [D("open", "drawer", ordinal=(2, "top")), D("close", "drawer", ordinal=(2, "top"), stage=2, ref=0)]),
+    ("open the left door, then the other one", [D("open", "door", ("left",)), D("open", "door", stage=2, excl=(0,))]),
+    ("open the left door and close the other door", [D("open", "door", ("left",)), D("close", "door", excl=(0,))]),
+    ("open one door and then the other", [D("open", "door", count=1), D("open", "door", stage=2, excl=(0,))]),
+    ("open the top drawer, then the others", [D("open", "drawer", ("top",)),
+                                              D("open", "drawer", stage=2, excl=(0,), plural=True)]),
+    ("open the drawer and then the one next to it",
+     [D("open", "drawer"), D("open", "drawer", stage=2), L("drawer", stage=2, ref=0)], [R(1, 2, "next_to")]),
+    ("open it", D("open", "part", conf="mid")),
+    ("close", D("close", "part", conf="mid")),
+    ("open the drawer beside it", [D("open", "drawer"), L("part", conf="mid")], [R(0, 1, "next_to")]),
+])
+
+PLURALS = _c("plurals", [
+    ("open all drawers", D("open", "drawer", plural=True)),
+    ("open all the drawers", D("open", "drawer", plural=True)),
+    ("open all of the cabinet doors", D("open", "cabinet door", plural=True)),
+    ("open every door", D("open", "door", plural=True)),
+    ("open each drawer", D("open", "drawer", plural=True)),
+    ("open both doors", D("open", "door", plural=True, count=2)),
+    ("close both of the doors", D("close", "door", plural=True, count=2)),
+    ("close all three drawers", D("close", "drawer", plural=True, count=3)),
+    ("open the two top drawers", D("open", "drawer", ("top",), plural=True, count=2)),
+    ("close the top two drawers", D("close", "drawer", ("top",), plural=True, count=2)),
+    ("open 2 drawers", D("open", "drawer", plural=True, count=2)),
+    ("close the drawers", D("close", "drawer", plural=True)),
+    ("open these doors", D("open", "door", plural=True)),
+    ("open all doors halfway", D("open", "door", plural=True, mag=af(0.5))),
+    ("open the left door but not the right one",
+     [D("open", "door", ("left",)), D("open", "door", ("right",), act=False, neg=True)]),
+    ("open all drawers except the top one",
+     [D("open", "drawer", plural=True, excl=(1,)), D("open", "drawer", ("top",), act=False, neg=True)]),
+    ("don't open the drawer", D("open", "drawer", act=False, neg=True)),
+    ("do not close the fridge", D("close", "fridge", act=False, neg=True)),
+])
+
+ROBUSTNESS = _c("robustness", [
+    ("OPEN THE LEFT DOOR!!!", D("open", "door", ("left",))),
+    ("Open The Left Door.", D("open", "door", ("left",))),
+    ("open the left door, please.", D("open", "door", ("left",))),
+    ("  open   the  left   door  ", D("open", "door", ("left",))),
+    ("could you please open the left door", D("open", "door", ("left",))),
+    ("would you kindly close the fridge", D("close", "fridge")),
+    ("I want you to open the drawer", D("open", "drawer")),
+    ("I'd like the door open", D("open", "door")),
+    ("can you get the drawer open for me?", D("open", "drawer")),
+    ("please make sure the freezer door is closed", D("close", "freezer door")),
+    ("hey robot, can you crack the window open a bit?", D("open", "window", mag=af(P.vague_little), conf=LOW_VAGUE)),
+    ("computer, open the door", D("open", "door")),
+    ("go ahead and open the oven", D("open", "oven")),
+    ("let's open the fridge", D("open", "fridge")),
+    ("open the door gently and slowly", D("open", "door")),
+    ("quickly shut the oven", D("close", "oven")),
+    ("open the door now please, thanks", D("open", "door")),
+    ("opne the left door", D("open", "door", ("left",))),
+    ("clsoe the drawr", D("close", "drawer", conf="mid")),
+    ("oepn teh door", D("open", "door", conf="mid")),
+    ("open the lfet door", D("open", "door", ("left",), conf="high")),
+    ("open the drawer halfay", D("open", "drawer", mag=af(0.5))),
+    ("pleese open the cabnet", D("open", "cabinet", conf="mid")),
+    ("open the tabel drawer", D("open", "table drawer")),
+    ("rotate the knob 90 degres", D("turn", "knob", mag=rm(90, "deg"))),
+    ("open the oven", D("open", "oven")),
+    ("open the café door", D("open", "cafe door")),
+    ("open the ｄｏｏｒ", D("open", "door")),
+    ("open the door ”now”", D("open", "door")),
+    ("Öffne the door", D(None, "door", conf="low")),
+    ("open the door 😀", D("open", "door")),
+    ("open the drawer below the left door!?", [D("open", "drawer"), L("door", ("left",))], [R(0, 1, "below")]),
+    ("the left door", D(None, "door", ("left",), conf="low")),
+    ("left door open", D("open", "door", ("left",))),
+    ("drawer 2 closed", D("close", "drawer", ordinal=(2, "top"))),
+    ("open it by 900%", D("open", "part", mag=rf(9.0), conf="mid")),
+    ("open the door to 500 degrees", D("open", "door", mag=am(500, "deg"))),
+    ("close the drawer by 3 metres", D("close", "drawer", mag=rm(3, "m"))),
+    ("open the door -50%", D("open", "door", mag=af(-0.5))),
+])
+
+FREE_FORM: list[Case] = ACTIONS + MAGNITUDES + REFERRING + FRAMES + RELATIONS + STAGES + ANAPHORA + PLURALS + ROBUSTNESS
+
+# ----------------------------------------------------------------------------------------------
+# Templated cases.
+
+_HEADS = ["door", "drawer", "freezer door", "oven door", "cabinet drawer", "lid"]
+_PARAPHRASES = [  # (verb phrase with {h} for "the <head>", action, direction)
+    ("open {h}", "open", None), ("close {h}", "close", None), ("shut {h}", "close", None),
+    ("pull out {h}", "open", "out"), ("push in {h}", "close", "in"), ("slide open {h}", "open", None),
+    ("swing open {h}", "open", None), ("pop open {h}", "open", None), ("pull {h} open", "open", None),
+    ("push {h} shut", "close", None), ("swing {h} closed", "close", None), ("unfold {h}", "open", None),
+    ("get {h} open", "open", None), ("leave {h} closed", "close", None),
+]  # fmt: skip
+_MODS = [("left", "left", False), ("right", "right", False), ("top", "top", False), ("bottom", "bottom", False),
+         ("upper", "top", False), ("lower", "bottom", False), ("front", "front", False), ("back", "back", False),
+         ("rear", "back", False), ("middle", "middle", False), ("centre", "middle", False),
+         ("center", "middle", False), ("inner", "inner", False), ("outer", "outer", False),
+         ("leftmost", "left", True), ("rightmost", "right", True), ("topmost", "top", True),
+         ("uppermost", "top", True), ("bottommost", "bottom", True), ("innermost", "inner", True)]  # fmt: skip
+_ANGLE_UNITS = [("degrees", "deg"), ("deg", "deg"), ("°", "deg"), ("degree", "deg"), ("rad", "rad"),
+                ("radians", "rad")]  # fmt: skip
+_LENGTH_UNITS = [("cm", "cm"), ("centimetres", "cm"), ("centimeters", "cm"), ("mm", "mm"), ("millimetres", "mm"),
+                 ("millimeters", "mm"), ("m", "m"), ("metres", "m"), ("meters", "m"), ("inches", "in"),
+                 ("in", "in"), ("″", "in")]  # fmt: skip
+_NUMBER_WORDS = [("five", 5), ("ten", 10), ("twenty", 20), ("thirty five", 35), ("forty-five", 45), ("sixty", 60),
+                 ("ninety", 90), ("a hundred", 100), ("one hundred and twenty", 120), ("zero point five", 0.5),
+                 ("one and a half", 1.5), ("two and a half", 2.5)]  # fmt: skip
+_FRACTIONS = [("halfway", 0.5), ("half way", 0.5), ("a quarter of the way", 0.25), ("three quarters of the way", 0.75),
+              ("a third of the way", 1 / 3), ("two thirds of the way", 2 / 3), ("1/3 of the way", 1 / 3),
+              ("to 30%", 0.3), ("to 75 percent", 0.75), ("30% of the way", 0.3), ("to 0.4", 0.4),
+              ("one quarter of the way", 0.25), ("to 10 per cent", 0.1)]  # fmt: skip
+_ORDINALS = [("first", 1), ("second", 2), ("third", 3), ("fourth", 4), ("5th", 5)]
+_SIDES = ["top", "bottom", "left", "right"]
+_RELATIONS = [("below", "below"), ("under", "below"), ("beneath", "below"), ("above", "above"), ("over", "above"),
+              ("on top of", "above"), ("left of", "left_of"), ("to the left of", "left_of"),
+              ("right of", "right_of"), ("to the right of", "right_of"), ("next to", "next_to"),
+              ("beside", "next_to"), ("closest to", "next_to"), ("nearest to", "next_to"),
+              ("in front of", "in_front_of"), ("behind", "behind"), ("attached to", "attached_to"),
+              ("on", "attached_to")]  # fmt: skip
+_POLITE = ["could you please {}", "please {}", "{} please", "can you {}?", "would you kindly {}",
+           "I want you to {}", "{}, thanks", "Please, {}!", "kindly {}", "hey, {} for me"]  # fmt: skip
+_POLITE_BASE = [("open the left door", D("open", "door", ("left",))),
+                ("close the top drawer halfway", D("close", "drawer", ("top",), mag=af(0.5))),
+                ("pull out the second drawer", D("open", "drawer", ordinal=(2, "top"), direction="out"))]  # fmt: skip
+
+
+def _templated() -> list[Case]:
+    out: list[Case] = []
+    for verb, action, direction in _PARAPHRASES:
+        for h in _HEADS[:4]:
+            out.append(Case(verb.format(h=f"the {h}"), [D(action, h, direction=direction)], topic="t-actions"))
+    for word, canon, sup in _MODS:
+        for h in ("door", "drawer"):
+            out.append(Case(f"open the {word} {h}", [D("open", h, (canon,), sup=sup)], topic="t-modifiers"))
+    for word, unit in _ANGLE_UNITS:
+        out.append(Case(f"open the door to 30 {word}", [D("open", "door", mag=am(30, unit))], topic="t-units"))
+        out.append(Case(f"open the door by 15 {word}", [D("open", "door", mag=rm(15, unit))], topic="t-units"))
+    for word, unit in _LENGTH_UNITS:
+        out.append(Case(f"open the drawer to 4 {word}", [D("open", "drawer", mag=am(4, unit))], topic="t-units"))
+        out.append(Case(f"open the drawer 2 {word} more", [D("open", "drawer", mag=rm(2, unit))], topic="t-units"))
+    for word, v in _NUMBER_WORDS:
+        out.append(Case(f"open the door {word} degrees", [D("open", "door", mag=am(v, "deg"))], topic="t-numbers"))
+        out.append(Case(f"rotate the knob by {word} degrees", [D("turn", "knob", mag=rm(v, "deg"))], topic="t-numbers"))
+    for phrase, v in _FRACTIONS:
+        out.append(Case(f"open the drawer {phrase}", [D("open", "drawer", mag=af(v), conf="any")], topic="t-fractions"))
+    for word, k in _ORDINALS:
+        for side in _SIDES:
+            out.append(Case(f"open the {word} drawer from the {side}", [D("open", "drawer", ordinal=(k, side, True))],
+                            topic="t-ordinals"))
+    for phrase, rel in _RELATIONS:
+        out.append(Case(f"open the drawer {phrase} the left door", [D("open", "drawer"), L("door", ("left",))],
+                        [R(0, 1, rel)], topic="t-relations"))
+    for wrapper in _POLITE:
+        for base, d in _POLITE_BASE:
+            out.append(Case(wrapper.format(base), [d], topic="t-politeness"))
+    for base, d in _POLITE_BASE:
+        out.append(Case(base.upper(), [d], topic="t-case"))
+        out.append(Case(base.title() + ".", [d], topic="t-case"))
+    return out
+
+
+TEMPLATED: list[Case] = _templated()
+ALL_CASES: list[Case] = FREE_FORM + TEMPLATED

@@ -1,0 +1,243 @@
+"""Table-driven tests of the typed parser: each command against its whole expected graph.
+
+The cases live in tests/parser_cases.py (free-form ones written one by one, templated ones generated
+from small tables). Besides the graphs, this file checks the error contract, the JSON shape the CLI
+prints, determinism, and the CLI module.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from parser_cases import ALL_CASES, FREE_FORM, TEMPLATED, Case  # noqa: E402
+
+from artlang_warp.config import LIMITS  # noqa: E402
+from artlang_warp.errors import ParseError  # noqa: E402
+from artlang_warp.language import (  # noqa: E402
+    Action,
+    Direction,
+    DirectiveGraph,
+    Frame,
+    MagnitudeType,
+    RelationType,
+    Side,
+    parse,
+)
+
+VALUE_TOL = 1e-9
+_BANDS = {"high": (0.9, 1.0), "mid": (0.5, 0.9), "low": (0.0, 0.5), "any": (0.0, 1.0)}
+
+
+def _check(case: Case) -> None:
+    g = parse(case.text)
+    got = [d.to_json() for d in g.directives]
+    summary = json.dumps(g.to_json()["directives"], indent=None)[:2000]
+    assert len(got) == len(case.directives), f"{len(got)} directives, expected {len(case.directives)}: {summary}"
+    for k, (d, e) in enumerate(zip(g.directives, case.directives)):
+        where = f"directive {k} of {case.text!r}: {d.to_json()}"
+        assert d.id == k
+        assert (d.action.value if d.action else None) == e.action, where
+        assert d.head == e.head, where
+        assert d.modifiers == list(e.mods), where
+        if e.ordinal is None:
+            assert d.ordinal is None, where
+        else:
+            assert d.ordinal is not None, where
+            assert (d.ordinal.index, d.ordinal.from_.value) == tuple(e.ordinal[:2]), where
+            if len(e.ordinal) > 2:
+                assert d.ordinal.explicit == e.ordinal[2], where
+        assert (d.direction.value if d.direction else None) == e.direction, where
+        mtype, mval, munit = e.mag
+        assert d.magnitude.type.value == mtype, where
+        if mval is None:
+            assert d.magnitude.value is None, where
+        else:
+            assert d.magnitude.value is not None and math.isclose(d.magnitude.value, mval, rel_tol=1e-9,
+                                                                  abs_tol=VALUE_TOL), where
+        assert d.magnitude.unit == munit, where
+        assert d.frame.value == e.frame, where
+        assert d.stage == e.stage, where
+        assert d.actionable == e.act, where
+        assert d.plural == e.plural, where
+        lo, hi = _BANDS[e.conf]
+        assert lo <= d.confidence <= hi and (d.confidence < hi or hi == 1.0), f"confidence {d.confidence}: {where}"
+        assert d.refers_to == e.ref, where
+        assert d.exclude == list(e.excl), where
+        if e.attrs is not None:
+            assert d.attributes == list(e.attrs), where
+        if e.owner is not None:
+            assert d.owner == e.owner, where
+        if e.count is not None:
+            assert d.count == e.count, where
+        if e.sup is not None:
+            assert d.superlative == e.sup, where
+        if e.neg is not None:
+            assert d.negated == e.neg, where
+        if e.vague is not None:
+            assert d.magnitude.vague == e.vague, where
+    rels = sorted((r.source, r.target, r.relation.value) for r in g.relations)
+    want = sorted((r.source, r.target, r.relation) for r in case.relations)
+    assert rels == want, f"relations of {case.text!r}: {rels}, expected {want}"
+
+
+@pytest.mark.parametrize("case", ALL_CASES, ids=[c.id for c in ALL_CASES])
+def test_case(case: Case) -> None:
+    _check(case)
+
+
+def test_case_counts() -> None:
+    # The issue asks for at least 300 commands; every bullet has free-form cases.
+    assert len({c.text for c in ALL_CASES}) >= 300
+    topics = {c.topic for c in FREE_FORM}
+    assert {"actions", "magnitudes", "referring", "frames", "relations", "stages", "anaphora", "plurals",
+            "robustness"} <= topics
+    assert len(TEMPLATED) >= 100
+
+
+# ------------------------------------------------------------------------------------------------
+# Errors: a clear ParseError, never another exception.
+
+@pytest.mark.parametrize("bad", ["", "   ", "\n\t", "?!...", "😀😀", "—"])
+def test_empty_or_wordless_is_parse_error(bad: str) -> None:
+    with pytest.raises(ParseError):
+        parse(bad)
+
+
+def test_overlong_is_parse_error() -> None:
+    text = "open the door " * (LIMITS.max_command_chars // 14 + 1)
+    assert len(text) > LIMITS.max_command_chars
+    with pytest.raises(ParseError, match="limit"):
+        parse(text)
+    parse(text[: LIMITS.max_command_chars])  # at the limit it parses
+
+
+@pytest.mark.parametrize("bad", [None, 42, b"open the door", ["open"]])
+def test_not_text_is_parse_error(bad) -> None:
+    with pytest.raises(ParseError, match="str"):
+        parse(bad)  # type: ignore[arg-type]
+
+
+def test_infinite_amount_is_parse_error() -> None:
+    with pytest.raises(ParseError, match="finite"):
+        parse("open the door by " + "9" * 400 + " degrees")
+
+
+def test_greeting_has_no_directives() -> None:
+    g = parse("thanks!")
+    assert g.directives == [] and g.relations == [] and g.stages() == []
+
+
+# ------------------------------------------------------------------------------------------------
+# The JSON shape of ``artlang parse --json`` and the dataclass contract.
+
+_KEYS = {"id", "text", "head", "modifiers", "ordinal", "action", "direction", "magnitude", "frame", "stage",
+         "actionable", "plural", "confidence"}
+
+
+def test_json_shape() -> None:
+    g = parse("could you open the second drawer from the top below the fridge's left door 20% more, then close it")
+    js = json.loads(json.dumps(g.to_json()))
+    assert set(js) >= {"command", "directives", "relations"}
+    assert js["command"] == g.command
+    for d in js["directives"]:
+        assert set(d) >= _KEYS
+        assert isinstance(d["id"], int) and isinstance(d["text"], str) and isinstance(d["head"], str)
+        assert all(isinstance(m, str) for m in d["modifiers"])
+        if d["ordinal"] is not None:
+            assert isinstance(d["ordinal"]["index"], int)
+            assert d["ordinal"]["from"] in {"left", "right", "top", "bottom", "front", "back"}
+        assert d["action"] in {"open", "close", "turn", "press", "move", None}
+        assert d["direction"] in {"left", "right", "up", "down", "in", "out", None}
+        m = d["magnitude"]
+        assert m["type"] in {t.value for t in MagnitudeType}
+        assert m["value"] is None or isinstance(m["value"], float)
+        assert m["unit"] in {"fraction", "rad", "m", None}
+        assert d["frame"] in {"camera", "user", "object"}
+        assert isinstance(d["stage"], int) and d["stage"] >= 1
+        assert isinstance(d["actionable"], bool) and isinstance(d["plural"], bool)
+        assert 0.0 <= d["confidence"] <= 1.0
+    for r in js["relations"]:
+        assert set(r) >= {"source", "target", "relation"}
+        assert r["relation"] in {t.value for t in RelationType}
+    assert js["directives"][0]["ordinal"] == {"index": 2, "from": "top", "explicit": True}
+    assert js["directives"][0]["magnitude"] == {"type": "relative_fraction", "value": 0.2, "unit": "fraction",
+                                                "vague": False}
+    assert js["relations"][0] == {"source": 0, "target": 1, "relation": "below", "frame": "camera"}
+
+
+def test_enums_are_str_enums() -> None:
+    assert Action.OPEN == "open" and Direction.IN == "in" and Frame.OBJECT == "object"
+    assert MagnitudeType.RELATIVE_METRIC == "relative_metric" and Side.TOP == "top"
+    assert RelationType.ATTACHED_TO == "attached_to"
+
+
+def test_graph_api() -> None:
+    g = parse("open the left door, then close the drawer below it")
+    assert isinstance(g, DirectiveGraph)
+    assert g.stages() == [1, 2]
+    assert [d.id for d in g.actionable()] == [0, 1]
+    d = g.directives[0]
+    assert d.query_text == "door"
+    small = parse("open the small glass door on the left").directives[0]
+    assert small.query_text == "small glass door"
+    assert parse("open the fridge's freezer drawer").directives[0].query_text == "fridge freezer drawer"
+
+
+def test_metric_values_are_si() -> None:
+    assert parse("open the door to 90 degrees").directives[0].magnitude.value == pytest.approx(math.pi / 2)
+    assert parse("open the drawer 25 mm").directives[0].magnitude.value == pytest.approx(0.025)
+    assert parse("open the drawer 1 inch more").directives[0].magnitude.value == pytest.approx(0.0254)
+
+
+def test_deterministic_and_fresh_objects() -> None:
+    a = parse("open both doors halfway, then close them")
+    b = parse("open both doors halfway, then close them")
+    assert a.to_json() == b.to_json()
+    a.directives[0].modifiers.append("left")
+    assert parse("open both doors halfway, then close them").directives[0].modifiers == []
+
+
+def test_text_is_the_span_as_written() -> None:
+    g = parse("Open the Fridge's LEFT door and the drawer below it")
+    assert [d.text for d in g.directives] == ["the Fridge's LEFT door", "the drawer below it", "it"]
+
+
+# ------------------------------------------------------------------------------------------------
+# CLI module (registered by artlang_warp.cli.main as ``artlang parse``).
+
+def _run_cli(argv: list[str], capsys) -> tuple[int, str]:
+    import argparse
+
+    from artlang_warp.cli import parse_cmd
+
+    p = argparse.ArgumentParser()
+    parse_cmd.add_arguments(p)
+    rc = parse_cmd.run(p.parse_args(argv))
+    return rc, capsys.readouterr().out
+
+
+def test_cli_json(capsys) -> None:
+    rc, out = _run_cli(["open the drawer below the left door halfway", "--json"], capsys)
+    assert rc == 0
+    js = json.loads(out)
+    assert js["directives"][0]["magnitude"]["value"] == 0.5
+    assert js["relations"] == [{"source": 0, "target": 1, "relation": "below", "frame": "camera"}]
+
+
+def test_cli_table(capsys) -> None:
+    rc, out = _run_cli(["open", "the", "left", "door,", "then", "close", "it"], capsys)
+    assert rc == 0
+    assert "command: open the left door, then close it" in out
+    assert "close" in out and "= #0" in out
+
+
+def test_cli_error_is_parse_error(capsys) -> None:
+    with pytest.raises(ParseError):
+        _run_cli(["   "], capsys)
