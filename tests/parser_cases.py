@@ -534,7 +534,57 @@ ROBUSTNESS = _c("robustness", [
     ("open the door -50%", D("open", "door", mag=af(-0.5))),
 ])
 
-FREE_FORM: list[Case] = ACTIONS + MAGNITUDES + REFERRING + FRAMES + RELATIONS + STAGES + ANAPHORA + PLURALS + ROBUSTNESS
+GENERAL = _c("general", [
+    ("Please open the bottom drawer of the nightstand halfway.",
+     D("open", "drawer", ("bottom",), mag=af(0.5), owner="nightstand")),
+    ("Can you close all the cabinet doors?", D("close", "cabinet door", plural=True)),
+    ("Rotate the faucet handle 45 degrees counterclockwise.", D("turn", "faucet handle", direction="left",
+                                                                 mag=rm(45, "deg"))),
+    ("Open the refrigerator's freezer compartment.", D("open", "freezer compartment", frame="object",
+                                                        owner="refrigerator")),
+    ("Set the oven door to 30 degrees.", D("move", "oven door", mag=am(30, "deg"))),
+    ("Set the drawer to half open.", D("open", "drawer", mag=af(0.5))),
+    ("Move the left door to 50%.", D("move", "door", ("left",), mag=af(0.5))),
+    ("Open door 3 and drawer 1.", [D("open", "door", ordinal=(3, "left")), D("open", "drawer", ordinal=(1, "top"))]),
+    ("Open drawers 1 and 2", [D("open", "drawer", ordinal=(1, "top")), D("open", "drawer", ordinal=(2, "top"))]),
+    ("open the 3rd and 4th drawers", [D("open", "drawer", ordinal=(3, "top")), D("open", "drawer", ordinal=(4, "top"))]),
+    ("Close the door that is open.", D("close", "door", attrs=("open",))),
+    ("Open the drawer that's below the sink", [D("open", "drawer"), L("sink")], [R(0, 1, "below")]),
+    ("Open the door which is on the left", D("open", "door", ("left",))),
+    ("Open up the cupboard", D("open", "cupboard")),
+    ("Open the left and the right door halfway.",
+     [D("open", "door", ("left",), mag=af(0.5)), D("open", "door", ("right",), mag=af(0.5))]),
+    ("Open both the top and bottom drawers.", [D("open", "drawer", ("top",)), D("open", "drawer", ("bottom",))]),
+    ("Open the doors on the left side.", D("open", "door", ("left",), plural=True)),
+    ("Open everything.", D("open", "part", plural=True)),
+    ("Close all.", D("close", "part", plural=True)),
+    ("Open the one on the right.", D("open", "part", ("right",), conf="mid")),
+    ("Shut it.", D("close", "part", conf="mid")),
+    ("Pop the hood", D("open", "hood", conf="mid")),
+    ("Open the car's trunk", D("open", "trunk", frame="object", owner="car")),
+    ("Lift the stapler arm", D("open", "stapler arm", direction="up")),
+    ("Fold the glasses", D("close", "glasses")),
+    ("Unfold the left temple of the glasses", D("open", "temple", ("left",), owner="glasses")),
+    ("Press the pedal of the trash can", D("press", "pedal", owner="trash can")),
+    ("open the left door 45 degrees and the right door 90 degrees",
+     [D("open", "door", ("left",), mag=am(45, "deg")), D("open", "door", ("right",), mag=am(90, "deg"))]),
+    ("open the door to 45 degrees, then to 90 degrees",
+     [D("open", "door", mag=am(45, "deg")), D("open", "door", mag=am(90, "deg"), stage=2, ref=0)]),
+    ("open the microwave, wait 5 seconds, then close it",
+     [D("open", "microwave"), D("close", "microwave", stage=2, ref=0)]),
+    ("slide the door left, then the panel", [D("move", "door", direction="left"),
+                                             D("move", "panel", direction="left", stage=2)]),
+    ("leave the door open, then the drawer", [D("open", "door"), D("open", "drawer", stage=2)]),
+    ("open the door. thanks", D("open", "door")),
+    ("open the armoire's upper hatch slightly", D("open", "hatch", ("top",), frame="object", owner="armoire",
+                                                   mag=af(P.vague_slight), conf=LOW_VAGUE)),
+    ("tilt the monitor down a bit", D("move", "monitor", direction="down", mag=rf(P.vague_little), conf=LOW_VAGUE)),
+    ("retract the keyboard tray", D("close", "keyboard tray")),
+    ("extend the drawer slide", D("open", "drawer slide")),
+    ("swing the gate open to the left", D("open", "gate", direction="left")),
+])
+
+FREE_FORM: list[Case] = GENERAL + ACTIONS + MAGNITUDES + REFERRING + FRAMES + RELATIONS + STAGES + ANAPHORA + PLURALS + ROBUSTNESS
 
 # ----------------------------------------------------------------------------------------------
 # Templated cases.

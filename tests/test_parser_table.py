@@ -97,7 +97,7 @@ def test_case_counts() -> None:
     assert len({c.text for c in ALL_CASES}) >= 300
     topics = {c.topic for c in FREE_FORM}
     assert {"actions", "magnitudes", "referring", "frames", "relations", "stages", "anaphora", "plurals",
-            "robustness"} <= topics
+            "robustness", "general"} <= topics
     assert len(TEMPLATED) >= 100
 
 

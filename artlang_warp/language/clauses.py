@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from . import lexicon as lx
 from .graph import Frame
+from .numbers import parse_number
 from .phrases import Amount, NounPhrase, PhraseReader
 from .tokens import Tokens
 
@@ -394,6 +395,24 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                 post_seen = True
                 i = m[1]
                 continue
+        if tag & (lx.DIGIT | lx.NUMW) or tok == "for":
+            k = i + 1 if tok == "for" else i
+            got_n = parse_number(w, k, b) if k < b and g[k] & (lx.DIGIT | lx.NUMW) else None
+            if got_n is not None and got_n[1] < b and w[got_n[1]] in lx.TIME_WORDS:
+                i = got_n[1] + 1  # "wait 2 seconds": durations are not amounts
+                continue
+            last = open_nps[-1] if open_nps else None
+            if last is not None and last.indexed and last.conj_after and tok != "for":
+                idx = reader._index(i, b)
+                if idx is not None:  # "drawers 1 and 2": another index of the same head
+                    np = NounPhrase(i)
+                    np.head, np.ord_index, np.indexed, np.end = list(last.head), idx[0], True, idx[1]
+                    last.head_plural = False
+                    np.neg, np.disjunct = neg_next or cl.neg, disj
+                    open_nps.append(np)
+                    cl.nps.append(np)
+                    i = idx[1]
+                    continue
         if tag & (lx.AMT | lx.MARK | lx.NUMW | lx.DIGIT | lx.UNIT):
             got = reader.amount(i, b)
             if got is not None:

@@ -534,7 +534,7 @@ FILLERS = frozenset(
     attempt do so um uh uhm er well yes yeah sure gently slowly quickly carefully softly firmly
     immediately soon again is are am was were being been remains stays stay remain should must shall
     might may really actually simply basically quick fast careful gentle smoothly slow swiftly
-    manually kind enough nice oh 'm 're 've 'll 'd here there be what whats how why who where twice thrice""".split()
+    manually kind enough nice oh 'm 're 've 'll 'd here there be what whats how why who where twice thrice wait pause""".split()
 )
 """Words skipped wherever they do not fill a slot ("could you please", "gently", "for me")."""
 
@@ -564,6 +564,10 @@ FILLER_PHRASES = PhraseTable(
         ("for a moment|second|bit|while", None),
     ]
 )
+
+TIME_WORDS = frozenset({"second", "seconds", "sec", "secs", "s", "minute", "minutes", "min", "mins",
+                        "moment", "moments", "ms", "millisecond", "milliseconds"})
+"""Durations ("wait 2 seconds") are skipped: the parser has no timing slot."""
 
 COPULAS = frozenset({"is", "are", "be", "'s", "stays", "remains", "was", "being"})
 
@@ -702,7 +706,7 @@ _VOCAB = (
     | FIRST_PHRASES.words() | FILLERS | set(QUANTS) | set(PRONOUNS) | OTHER_WORDS | SUPERLATIVE_PREFIX
     | POSITION_PHRASES.words() | FRAME_PHRASES.words() | REL_POST.words() | HALF_WORDS.words()
     | {"please", "halfway", "percent", "degrees", "clockwise", "counterclockwise", "anticlockwise"}
-    | {"number", "no", "nr", "num", "counting", "starting", "counted", "numbered", "end"}
+    | {"number", "no", "nr", "num", "counting", "starting", "counted", "numbered", "end"} | TIME_WORDS
     | DIRECTION_PHRASES.words() | NEG_PHRASES.words() | CONJ_PHRASES.words() | FILLER_PHRASES.words()
     | SIMUL_PHRASES.words() | SUB_PHRASES.words() | ABS_PRE.words() | REL_PRE.words() | OF_WAY.words()
     | TURN_NOUNS.words() | MODIFIER_PHRASES.words() | NEG_WORDS | CONJ_WORDS

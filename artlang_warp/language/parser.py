@@ -84,29 +84,34 @@ class _Resolver:
         clauses = split_clauses(self.reader)
         for cl in clauses:
             read_clause(self.reader, cl)
-        stage_of = {k: s for s, k in enumerate(sorted({cl.key for cl in clauses if cl.nps or cl.verb}), start=1)}
         # "from my point of view" holds for the whole command unless a clause says otherwise.
         frame = next((cl.frame for cl in clauses if cl.frame is not None), None)
-        if frame is not None:
-            for cl in clauses:
-                cl.frame = cl.frame or frame
+        active: list[Clause] = []
         prev: Clause | None = None
         for cl in clauses:
-            if cl.verb is None and cl.action_part is None and prev is not None and cl.nps:
-                # Elided verb: "open the door, then the drawer".
+            if frame is not None and cl.frame is None:
+                cl.frame = frame
+            said = cl.verb is not None or cl.action_part is not None
+            if not (cl.nps or said or cl.pre_amount is not None or cl.direction is not None):
+                continue  # "thanks", "from my point of view" on its own
+            if not said and prev is not None:
+                # Elided verb: "open the door, then the drawer", "... then to 90 degrees".
+                last = prev.nps[-1] if prev.nps else None
                 cl.verb, cl.lemma, cl.verb_words = prev.verb, prev.lemma, prev.verb_words
-                cl.action_part, cl.direction = prev.action_part, prev.direction
+                cl.action_part = prev.action_part or (last.action_part if last is not None else None)
+                cl.direction = cl.direction or prev.direction or (last.direction if last is not None else None)
             if not cl.nps:
-                if cl.verb is None and cl.action_part is None and cl.pre_amount is None:
-                    continue
                 imp = NounPhrase(cl.b)
                 imp.pron = "implicit"
                 imp.neg = cl.neg
                 cl.nps.append(imp)
-            share_heads(cl.nps)
-            self._emit_clause(cl, stage_of.get(cl.key, 1))
+            active.append(cl)
             if cl.verb is not None:
                 prev = cl
+        stage_of = {k: s for s, k in enumerate(sorted({cl.key for cl in active}), start=1)}
+        for cl in active:
+            share_heads(cl.nps)
+            self._emit_clause(cl, stage_of[cl.key])
         return DirectiveGraph(self.command, self.directives, self.relations)
 
     # ------------------------------------------------------------------------------------------
@@ -141,8 +146,6 @@ class _Resolver:
             amount = Amount("fraction", self.cfg.vague_crack, UNIT_FRACTION)
             amount.vague = True
         magnitude, mfactor = self._magnitude(amount, action)
-        if action is None and cl.verb == "light" and amount is not None:
-            action = Action.MOVE
         if action is None and cl.verb is None and cl.action_part is None and np.action_part is None:
             factor *= self.cfg.conf_no_verb
         frame_hint = np.dir_frame or cl.dir_frame
@@ -194,7 +197,8 @@ class _Resolver:
                 if not (verb == "move" and (np.amount or cl.pre_amount)):
                     factor = c.conf_ambiguous_verb
         elif verb == "light":
-            act = Action.MOVE if d is not None else None
+            # "set the door to 30 degrees", "put the slider to the left"; else only a complement helps.
+            act = Action.MOVE if d is not None or np.amount or cl.pre_amount else None
             if act is None:
                 factor = c.conf_no_verb
         else:
@@ -259,6 +263,8 @@ class _Resolver:
             head = " ".join(np.head)
             if not head and landmark and source_head is not None:
                 head = source_head  # "the drawer next to the top one": one = drawer
+            if not head and np.quant in ("all", "everything") and not (np.mods or np.ord_index or np.attrs):
+                head = GENERIC_HEAD  # "open everything": every part, said on purpose
             if not head:
                 src = self._recent(limit)
                 if src is not None:

@@ -49,7 +49,7 @@ class NounPhrase:
         "start", "end", "head", "head_plural", "mods", "sup", "attrs", "ord_index", "ord_from",
         "ord_last", "quant", "count", "frame", "owner", "pron", "other", "one", "rels", "neg",
         "amount", "direction", "dir_frame", "action_part", "conj_after", "disjunct", "landmark",
-        "sub_mods", "except_", "typos",
+        "sub_mods", "except_", "typos", "indexed",
     )  # fmt: skip
 
     def __init__(self, start: int) -> None:
@@ -82,6 +82,7 @@ class NounPhrase:
         self.sub_mods = False
         self.except_ = False
         self.typos = 0
+        self.indexed = False  # the ordinal is a digit index ("drawer 2")
 
     @property
     def headless(self) -> bool:
@@ -440,6 +441,7 @@ class PhraseReader:
                     idx = self._index(k, n)
                     if idx is not None:
                         np.ord_index, j = idx
+                        np.indexed = True
                         continue
             # "from the top", "counting from the left", "from my left"
             if np.ord_index is not None and np.ord_from is None:
@@ -469,6 +471,16 @@ class PhraseReader:
                 np.ord_from = "top" if tok == "down" else "bottom"
                 j += 1
                 continue
+            # Relative clause: "the door that is open", "the drawer which is below the sink".
+            if tok in ("that", "which", "who") and j + 1 < n and w[j + 1] in lx.COPULAS:
+                k = j + 2
+                if k < n and w[k] in lx.STATE_ATTRIBUTES:
+                    np.attrs.append(w[k])
+                    j = k + 1
+                    continue
+                if k < n and g[k] & lx.PREP:
+                    j = k
+                    continue
             # Possessive: "the cabinet's left door".
             if tok == "'s" and (np.head or np.one) and j + 1 < n and w[j + 1] not in lx.STATE_ATTRIBUTES:
                 if g[j + 1] & lx.AMT or w[j + 1] in lx.POV_WORDS:
@@ -586,8 +598,14 @@ class PhraseReader:
 
 
 def share_heads(nps: list[NounPhrase]) -> None:
-    """Coordinated heads: "the left and right doors" → two doors, each singular."""
+    """Coordinated heads: "the left and right doors" → two doors, each singular.
+
+    Also undoes the quantifier of a correlative "both X and Y" / "either X or Y".
+    """
     for k, np in enumerate(nps):
+        if np.quant in ("both", "either") and np.conj_after and k + 1 < len(nps):
+            np.quant = None
+            np.count = None
         if not np.headless or np.one or not np.conj_after:
             continue
         for donor in nps[k + 1 :]:

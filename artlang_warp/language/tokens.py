@@ -24,7 +24,7 @@ _TOKEN_RE = re.compile(
     | [^\W\d_]+
     | [%°º″"\#,;.!?:&+]
     """,
-    re.VERBOSE,
+    re.VERBOSE | re.IGNORECASE,
 )
 _ORD_DIGITS_RE = re.compile(r"\d+(?:st|nd|rd|th)$")
 _FRACTION_CHARS = frozenset("½¼¾⅓⅔⅕⅖⅗⅘⅙⅚⅛⅜⅝⅞")
