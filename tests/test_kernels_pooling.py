@@ -56,8 +56,9 @@ def launch_mode(request, monkeypatch):
     """'chunked' forces the GPU launch shape (many short chunks, 32 replicas) on every device, so the
     run-length flushing and replica reduction are tested on the CPU too."""
     if request.param == "chunked":
-        monkeypatch.setattr(pooling_module, "_chunk_for", lambda N, other, dev, lo, hi: 7)
+        monkeypatch.setattr(pooling_module, "_chunk_for", lambda N, other, dev, lo, hi, cpu_chunk=None: 7)
         monkeypatch.setattr(pooling_module, "_launch_shape", lambda N, dev, rows: (5, max(1, -(-N // 5)), 4))
+        monkeypatch.setattr(pooling_module, "_column_threads", lambda dev, columns: columns)
     return request.param
 
 
@@ -132,7 +133,7 @@ def _grads(device, q, f, w, ids, K, tau, G, dtype=torch.float32):
 
 
 @pytest.mark.parametrize("device", DEVICES)
-@pytest.mark.parametrize("N,D,Q,K", [(1, 3, 1, 1), (90, 13, 3, 5), (700, 64, 10, 9)])
+@pytest.mark.parametrize("N,D,Q,K", [(1, 3, 1, 1), (90, 13, 3, 5), (700, 64, 10, 9), (300, 20, 17, 4)])
 def test_pool_gradients_match_torch_autograd(device, N, D, Q, K, launch_mode):
     rng = np.random.default_rng(N * 7 + D)
     q, f, w, ids = make_case(rng, N, D, Q, K)

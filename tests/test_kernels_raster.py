@@ -309,6 +309,33 @@ def test_render_features_gradient_matches_finite_differences(device):
             assert (lp - lm) / (2 * h) == pytest.approx(grad[vi, d], rel=3e-2, abs=2e-3)
 
 
+def test_gpu_launch_shapes_on_every_device(monkeypatch):
+    """The GPU launch shapes (rows of a face split over threads, one thread per channel) give the
+    same buffers, features and gradients; forced here so the CPU runs them too."""
+    from artlang_warp.kernels import raster as raster_module
+
+    v, f, res, vf = _features_case("cpu", 6)
+    G = np.random.default_rng(2).normal(size=(*res.shape, 6)).astype(np.float32)
+
+    def run():
+        r = rasterize(v, f, res.camera)
+        x = wp.array(vf, dtype=float, requires_grad=True)
+        tape = wp.Tape()
+        with tape:
+            out = render_features(r, f, x)
+        tape.backward(grads={out: wp.array(G, dtype=float)})
+        return r, out.numpy(), x.grad.numpy()
+
+    r0, out0, g0 = run()
+    monkeypatch.setattr(raster_module, "_row_threads", lambda dev, F: 3)
+    monkeypatch.setattr(raster_module, "_channel_threads", lambda dev, D: D)
+    r1, out1, g1 = run()
+    np.testing.assert_array_equal(r0.face_id, r1.face_id)
+    np.testing.assert_array_equal(r0.depth, r1.depth)
+    np.testing.assert_allclose(out0, out1, atol=1e-7)
+    np.testing.assert_allclose(g0, g1, atol=1e-6)
+
+
 def test_camera_conventions():
     cam = Camera.look_at((3, 0, 1), (0, 0, 1), (0, 0, 1), fov_deg=60, width=101, height=81)
     assert cam.cx == 50 and cam.cy == 40 and cam.fx == cam.fy

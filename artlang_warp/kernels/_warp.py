@@ -15,7 +15,15 @@ import warp as wp
 
 from artlang_warp.errors import KernelError
 
-__all__ = ["init_warp", "resolve_device", "to_warp", "is_torch_tensor", "cuda_devices"]
+__all__ = [
+    "init_warp",
+    "resolve_device",
+    "to_warp",
+    "is_torch_tensor",
+    "cuda_devices",
+    "check_index_range",
+    "check_nonnegative",
+]
 
 _init_lock = threading.Lock()
 _initialised = False
@@ -152,3 +160,70 @@ def _check_shape(name: str, got: tuple[int, ...], want: tuple[int | None, ...]) 
     if len(got) != len(want) or any(w is not None and g != w for g, w in zip(got, want)):
         pretty = "(" + ", ".join("*" if w is None else str(w) for w in want) + ")"
         raise KernelError(f"{name}: expected shape {pretty}, got {tuple(got)}")
+
+
+@wp.kernel
+def _count_out_of_range_kernel(
+    # inputs
+    values: wp.array(dtype=wp.int32),
+    lo: int,
+    hi: int,
+    # outputs
+    bad_out: wp.array(dtype=wp.int32),
+):
+    i = wp.tid()
+    v = values[i]
+    if v < lo or v >= hi:
+        wp.atomic_add(bad_out, 0, 1)
+
+
+@wp.kernel
+def _count_negative_kernel(
+    # inputs
+    values: wp.array(dtype=float),
+    # outputs
+    bad_out: wp.array(dtype=wp.int32),
+):
+    i = wp.tid()
+    v = values[i]
+    if not (v >= 0.0 and v < wp.inf):
+        wp.atomic_add(bad_out, 0, 1)
+
+
+def check_index_range(arr: wp.array, lo: int, hi: int, name: str) -> None:
+    """Raise KernelError unless every int32 in ``arr`` lies in [lo, hi).
+
+    On the CPU this reads the array in place; on a GPU a counting kernel runs there and only one
+    integer comes back, so device-resident inputs are not copied to the host.
+    """
+    if arr.size == 0:
+        return
+    flat = arr.flatten() if arr.ndim > 1 else arr
+    if arr.device.is_cpu:
+        a = flat.numpy()
+        if a.min() >= lo and a.max() < hi:
+            return
+        detail = f"got range [{a.min()}, {a.max()}]"
+    else:
+        bad = wp.zeros(1, dtype=wp.int32, device=arr.device)
+        wp.launch(_count_out_of_range_kernel, dim=flat.size, inputs=[flat, lo, hi], outputs=[bad], device=arr.device)
+        count = int(bad.numpy()[0])
+        if count == 0:
+            return
+        detail = f"{count} entries outside"
+    raise KernelError(f"{name} must lie in [{lo}, {hi}); {detail}")
+
+
+def check_nonnegative(arr: wp.array, name: str) -> None:
+    """Raise KernelError unless every float32 in ``arr`` is finite and ≥ 0 (see check_index_range)."""
+    if arr.size == 0:
+        return
+    if arr.device.is_cpu:
+        a = arr.numpy()
+        ok = bool(np.all(np.isfinite(a)) and a.min() >= 0)
+    else:
+        bad = wp.zeros(1, dtype=wp.int32, device=arr.device)
+        wp.launch(_count_negative_kernel, dim=arr.size, inputs=[arr], outputs=[bad], device=arr.device)
+        ok = int(bad.numpy()[0]) == 0
+    if not ok:
+        raise KernelError(f"{name} must be finite and non-negative")

@@ -29,7 +29,7 @@ import warp as wp
 
 from artlang_warp.config import DEFAULT_GROUNDING
 from artlang_warp.errors import KernelError
-from artlang_warp.kernels._warp import is_torch_tensor, resolve_device, to_warp
+from artlang_warp.kernels._warp import check_index_range, check_nonnegative, is_torch_tensor, resolve_device, to_warp
 
 __all__ = ["pool_logsumexp", "part_prototypes"]
 
@@ -53,40 +53,25 @@ def _as_float4(v: _vec4h) -> wp.vec4:
 def _pool_logits_kernel(
     # inputs
     features: wp.array2d(dtype=Any),
-    queries: wp.array2d(dtype=wp.vec4),
+    query_blocks: wp.array2d(dtype=wp.mat44),
     inv_tau: float,
     # outputs
     logits_out: wp.array2d(dtype=float),
 ):
+    # query_blocks[g, c] holds queries 4g..4g+3 (rows) × components 4c..4c+3 (columns), so one
+    # feature vector load feeds 8 dot products through two 4×4 matrix-vector products
     qb, n = wp.tid()
-    q0 = qb * 8
-    # eight named accumulators keep the block in registers (forward only: the gradient is hand-written)
-    s0 = float(0.0)
-    s1 = float(0.0)
-    s2 = float(0.0)
-    s3 = float(0.0)
-    s4 = float(0.0)
-    s5 = float(0.0)
-    s6 = float(0.0)
-    s7 = float(0.0)
+    ga = 2 * qb
+    acc_a = wp.vec4(0.0)
+    acc_b = wp.vec4(0.0)
     for c in range(features.shape[1]):
         f = _as_float4(features[n, c])
-        s0 += wp.dot(f, queries[q0 + 0, c])
-        s1 += wp.dot(f, queries[q0 + 1, c])
-        s2 += wp.dot(f, queries[q0 + 2, c])
-        s3 += wp.dot(f, queries[q0 + 3, c])
-        s4 += wp.dot(f, queries[q0 + 4, c])
-        s5 += wp.dot(f, queries[q0 + 5, c])
-        s6 += wp.dot(f, queries[q0 + 6, c])
-        s7 += wp.dot(f, queries[q0 + 7, c])
-    logits_out[q0 + 0, n] = s0 * inv_tau
-    logits_out[q0 + 1, n] = s1 * inv_tau
-    logits_out[q0 + 2, n] = s2 * inv_tau
-    logits_out[q0 + 3, n] = s3 * inv_tau
-    logits_out[q0 + 4, n] = s4 * inv_tau
-    logits_out[q0 + 5, n] = s5 * inv_tau
-    logits_out[q0 + 6, n] = s6 * inv_tau
-    logits_out[q0 + 7, n] = s7 * inv_tau
+        acc_a += query_blocks[ga, c] * f
+        acc_b += query_blocks[ga + 1, c] * f
+    q0 = 4 * ga
+    for j in range(wp.static(4)):
+        logits_out[q0 + j, n] = acc_a[j] * inv_tau
+        logits_out[q0 + 4 + j, n] = acc_b[j] * inv_tau
 
 
 @wp.kernel
@@ -211,8 +196,9 @@ def _pool_grad_dots_kernel(
     # outputs
     grad_dots_out: wp.array2d(dtype=float),
 ):
-    # d LSE_k / d⟨t_q, f_x⟩ = a_x exp(L_qx − M_qk) / S_qk, the softmax weight of x inside its part
-    q, n = wp.tid()
+    # d LSE_k / d⟨t_q, f_x⟩ = a_x exp(L_qx − M_qk) / S_qk, the softmax weight of x inside its part;
+    # stored sample-major (N, Qp) so the consumers load four queries' values as one vec4
+    n, q = wp.tid()
     a = weights[n]
     g = float(0.0)
     if a > 0.0:
@@ -220,64 +206,49 @@ def _pool_grad_dots_kernel(
         s = seg_sum[q, k]
         if s > 0.0:
             g = grad_pooled[q, k] * a * wp.exp(logits[q, n] - seg_max[q, k]) / s
-    grad_dots_out[q, n] = g
+    grad_dots_out[n, q] = g
 
 
 @wp.kernel
 def _pool_grad_queries_kernel(
     # inputs
     features: wp.array2d(dtype=Any),
-    grad_dots: wp.array2d(dtype=float),
+    grad_dots: wp.array2d(dtype=wp.vec4),
     chunk: int,
     # outputs
-    grad_queries_out: wp.array2d(dtype=wp.vec4),
+    grad_blocks_out: wp.array2d(dtype=wp.mat44),
 ):
+    # grad t_q = Σ_x g_qx f_x, accumulated as outer products per (4 queries × 4 components) block
     qb, c, d4 = wp.tid()
-    q0 = qb * 8
+    ga = 2 * qb
     start = c * chunk
     end = wp.min(start + chunk, features.shape[0])
-    g0 = wp.vec4(0.0)
-    g1 = wp.vec4(0.0)
-    g2 = wp.vec4(0.0)
-    g3 = wp.vec4(0.0)
-    g4 = wp.vec4(0.0)
-    g5 = wp.vec4(0.0)
-    g6 = wp.vec4(0.0)
-    g7 = wp.vec4(0.0)
+    acc_a = wp.mat44(0.0)
+    acc_b = wp.mat44(0.0)
     for n in range(start, end):
         f = _as_float4(features[n, d4])
-        g0 += grad_dots[q0 + 0, n] * f
-        g1 += grad_dots[q0 + 1, n] * f
-        g2 += grad_dots[q0 + 2, n] * f
-        g3 += grad_dots[q0 + 3, n] * f
-        g4 += grad_dots[q0 + 4, n] * f
-        g5 += grad_dots[q0 + 5, n] * f
-        g6 += grad_dots[q0 + 6, n] * f
-        g7 += grad_dots[q0 + 7, n] * f
-    wp.atomic_add(grad_queries_out, q0 + 0, d4, g0)
-    wp.atomic_add(grad_queries_out, q0 + 1, d4, g1)
-    wp.atomic_add(grad_queries_out, q0 + 2, d4, g2)
-    wp.atomic_add(grad_queries_out, q0 + 3, d4, g3)
-    wp.atomic_add(grad_queries_out, q0 + 4, d4, g4)
-    wp.atomic_add(grad_queries_out, q0 + 5, d4, g5)
-    wp.atomic_add(grad_queries_out, q0 + 6, d4, g6)
-    wp.atomic_add(grad_queries_out, q0 + 7, d4, g7)
+        acc_a += wp.outer(grad_dots[n, ga], f)
+        acc_b += wp.outer(grad_dots[n, ga + 1], f)
+    wp.atomic_add(grad_blocks_out, ga, d4, acc_a)
+    wp.atomic_add(grad_blocks_out, ga + 1, d4, acc_b)
 
 
 @wp.kernel
 def _pool_grad_features_kernel(
     # inputs
-    queries: wp.array2d(dtype=wp.vec4),
-    grad_dots: wp.array2d(dtype=float),
-    query_count: int,
+    query_blocks: wp.array2d(dtype=wp.mat44),
+    grad_dots: wp.array2d(dtype=wp.vec4),
+    column_stride: int,
     # outputs
     grad_features_out: wp.array2d(dtype=wp.vec4),
 ):
-    n, d4 = wp.tid()
-    g = wp.vec4(0.0)
-    for q in range(query_count):
-        g += grad_dots[q, n] * queries[q, d4]
-    grad_features_out[n, d4] = g
+    # grad f_x = Σ_q g_qx t_q; columns c0, c0 + stride, ... (one per thread on a GPU, all on the CPU)
+    n, c0 = wp.tid()
+    for c in range(c0, query_blocks.shape[1], column_stride):
+        g = wp.vec4(0.0)
+        for b in range(query_blocks.shape[0]):
+            g += grad_dots[n, b] * query_blocks[b, c]  # row vector × block = Σ_q g_q t_q
+        grad_features_out[n, c] = g
 
 
 @wp.kernel
@@ -377,8 +348,11 @@ def _feature_rows(features, device) -> tuple[wp.array, int, int]:
     return arr.reshape((N, arr.shape[1] // 4, 4)).view(vec), N, D
 
 
-def _query_rows(queries, D: int, device) -> tuple[wp.array, int]:
-    """(Q, D) queries as a float32 (ceil(Q/8)·8, ceil(D/4)) vec4 array, zero padded."""
+def _query_blocks(queries, D: int, device) -> tuple[wp.array, int]:
+    """(Q, D) queries as float32 (ceil(Q/8)·2, ceil(D/4)) 4×4 blocks, zero padded.
+
+    Block [g, c] holds queries 4g..4g+3 as rows and components 4c..4c+3 as columns.
+    """
     if isinstance(queries, wp.array) or is_torch_tensor(queries):
         import torch
 
@@ -387,15 +361,24 @@ def _query_rows(queries, D: int, device) -> tuple[wp.array, int]:
             raise KernelError(f"queries: expected shape (Q, {D}), got {tuple(t.shape)}")
         Q = t.shape[0]
         t = torch.nn.functional.pad(t.float(), (0, (-D) % 4, 0, (-Q) % QUERY_BLOCK))
-        arr = to_warp(t, "queries", dtype=wp.float32, shape=(None, None), device=device)
+        t = t.reshape(t.shape[0] // 4, 4, t.shape[1] // 4, 4).permute(0, 2, 1, 3).contiguous()
+        arr = to_warp(t, "queries", dtype=wp.float32, shape=(None, None, 4, 4), device=device)
     else:
         a = np.asarray(queries, dtype=np.float32)
         if a.ndim != 2 or a.shape[1] != D:
             raise KernelError(f"queries: expected shape (Q, {D}), got {a.shape}")
         Q = a.shape[0]
         a = np.pad(a, ((0, (-Q) % QUERY_BLOCK), (0, (-D) % 4)))
-        arr = to_warp(a, "queries", dtype=wp.float32, shape=(None, None), device=device)
-    return arr.reshape((arr.shape[0], arr.shape[1] // 4, 4)).view(wp.vec4), Q
+        a = np.ascontiguousarray(a.reshape(a.shape[0] // 4, 4, a.shape[1] // 4, 4).transpose(0, 2, 1, 3))
+        arr = to_warp(a, "queries", dtype=wp.float32, shape=(None, None, 4, 4), device=device)
+    return arr.view(wp.mat44), Q
+
+
+def query_gradient_to_rows(blocks: np.ndarray, Q: int, D: int):
+    """(G, D4, 4, 4) gradient blocks (numpy or torch) back to (Q, D) rows."""
+    G, D4 = blocks.shape[:2]
+    rows = blocks.transpose(1, 2) if hasattr(blocks, "permute") else blocks.transpose(0, 2, 1, 3)
+    return rows.reshape(4 * G, 4 * D4)[:Q, :D]
 
 
 def _segments(weights, part_ids, N: int, part_count: int, device, name="weights"):
@@ -403,21 +386,26 @@ def _segments(weights, part_ids, N: int, part_count: int, device, name="weights"
         raise KernelError(f"part_count must be a non-negative int, got {part_count!r}")
     w = to_warp(weights, name, dtype=wp.float32, shape=(N,), device=device)
     ids = to_warp(part_ids, "part_ids", dtype=wp.int32, shape=(N,), device=device)
-    if N:
-        ids_h, w_h = ids.numpy(), w.numpy()
-        if ids_h.min() < 0 or ids_h.max() >= part_count:
-            raise KernelError(f"part_ids must lie in [0, {part_count}); got range [{ids_h.min()}, {ids_h.max()}]")
-        if not np.all(np.isfinite(w_h)) or w_h.min() < 0:
-            raise KernelError(f"{name} must be finite and non-negative")
+    check_index_range(ids, 0, part_count, "part_ids")
+    check_nonnegative(w, name)
     return w, ids
 
 
-def _chunk_for(N: int, other_threads: int, device, lo: int, hi: int) -> int:
-    """Samples per thread so that ``other_threads`` × ceil(N / chunk) threads fill a GPU (~256k)."""
+def _chunk_for(N: int, other_threads: int, device, lo: int, hi: int, cpu_chunk: int | None = None) -> int:
+    """Samples per thread so that ``other_threads`` × ceil(N / chunk) threads fill a GPU (~256k).
+
+    On the CPU, where launches run serially, ``cpu_chunk`` (default: all samples in one loop); the
+    kernels that walk feature columns take short chunks there so the rows stay in cache.
+    """
     if device.is_cpu:
-        return max(N, 1)  # launches on the CPU run serially: one long loop beats many short ones
+        return max(cpu_chunk or N, 1)
     chunks = max(1, 262144 // max(other_threads, 1))
     return int(min(hi, max(lo, -(-N // chunks))))
+
+
+def _column_threads(device, columns: int) -> int:
+    """Threads per feature row in the feature-gradient kernel: one per column on a GPU, one on the CPU."""
+    return 1 if device.is_cpu else columns
 
 
 def _launch_shape(N: int, device, rows: int) -> tuple[int, int, int]:
@@ -449,9 +437,9 @@ def _pool_forward(queries, features, weights, part_ids, part_count: int, tau: fl
     if not (isinstance(tau, (float, int)) and np.isfinite(tau) and tau > 0):
         raise KernelError(f"tau must be a positive finite number, got {tau!r}")
     feats, N, D = _feature_rows(features, device)
-    qrows, Q = _query_rows(queries, D, device)
+    qrows, Q = _query_blocks(queries, D, device)
     w, ids = _segments(weights, part_ids, N, part_count, device)
-    Qp, K = qrows.shape[0], part_count
+    Qp, K = 4 * qrows.shape[0], part_count
     logits = wp.empty((Qp, N), dtype=float, device=device)
     seg_max = wp.full((max(Q, 1), K), value=-np.inf, dtype=float, device=device)
     seg_sum = wp.zeros((max(Q, 1), K), dtype=float, device=device)
@@ -490,44 +478,45 @@ def _pool_forward(queries, features, weights, part_ids, part_count: int, tau: fl
 
 
 def _pool_backward(state: _PoolState, grad_pooled: wp.array, need_queries: bool, need_features: bool):
-    """Gradients w.r.t. the queries (Qp, D4) and the features (N, D4), as padded vec4 Warp arrays."""
+    """Gradients w.r.t. the queries, as (G, D4) mat44 blocks (see :func:`query_gradient_to_rows`),
+    and w.r.t. the features, as (N, D4) vec4 rows; both zero padded."""
     dev = state.device
-    Q, D = state.query_count, state.feature_dim
+    Q = state.query_count
     N, D4 = state.features.shape
-    Qp = state.queries.shape[0]
-    grad_dots = wp.zeros((Qp, N), dtype=float, device=dev)
+    G = state.queries.shape[0]
+    grad_dots = wp.zeros((N, 4 * G), dtype=float, device=dev)
     if Q and N and state.seg_max.shape[1]:
         wp.launch(
             _pool_grad_dots_kernel,
-            dim=(Q, N),
+            dim=(N, Q),
             inputs=[state.logits, state.weights, state.part_ids, state.seg_max, state.seg_sum, grad_pooled],
             outputs=[grad_dots],
             device=dev,
         )
+    grad_dots4 = grad_dots.reshape((N, G, 4)).view(wp.vec4)
     gq = gf = None
     if need_queries:
-        gq4 = wp.zeros((Qp, D4), dtype=wp.vec4, device=dev)
+        gq = wp.zeros((G, D4), dtype=wp.mat44, device=dev)
         if Q and N:
-            chunk = _chunk_for(N, Qp // QUERY_BLOCK * D4, dev, 64, 4096)
+            chunk = _chunk_for(N, G // 2 * D4, dev, 64, 4096, cpu_chunk=64)
             wp.launch(
                 _pool_grad_queries_kernel,
-                dim=(Qp // QUERY_BLOCK, -(-N // chunk), D4),
-                inputs=[state.features, grad_dots, chunk],
-                outputs=[gq4],
+                dim=(G // 2, -(-N // chunk), D4),
+                inputs=[state.features, grad_dots4, chunk],
+                outputs=[gq],
                 device=dev,
             )
-        gq = gq4
     if need_features:
-        gf4 = wp.zeros((N, D4), dtype=wp.vec4, device=dev)
+        gf = (wp.empty if Q else wp.zeros)((N, D4), dtype=wp.vec4, device=dev)  # the kernel writes every row
         if Q and N:
+            stride = _column_threads(dev, D4)
             wp.launch(
                 _pool_grad_features_kernel,
-                dim=(N, D4),
-                inputs=[state.queries, grad_dots, Q],
-                outputs=[gf4],
+                dim=(N, stride),
+                inputs=[state.queries, grad_dots4, stride],
+                outputs=[gf],
                 device=dev,
             )
-        gf = gf4
     return gq, gf
 
 
@@ -591,7 +580,7 @@ def part_prototypes(features, weights, part_ids, part_count: int, *, visibility=
     sums = wp.zeros((K, D4), dtype=wp.vec4, device=dev)
     out = wp.zeros((K, D4), dtype=wp.vec4, device=dev)
     if N and K:
-        chunk = _chunk_for(N, D4, dev, 32, 1024)
+        chunk = _chunk_for(N, D4, dev, 32, 1024, cpu_chunk=64)
         wp.launch(
             _prototype_sums_kernel,
             dim=(-(-N // chunk), D4),

@@ -23,13 +23,13 @@ Empty pixels: depth +inf, face_id −1, part_id −1, barycentrics 0, coverage F
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 import numpy as np
 import warp as wp
 
 from artlang_warp.errors import KernelError
 from artlang_warp.kernels import raster_kernels as _rk
-from artlang_warp.kernels._warp import resolve_device, to_warp
+from artlang_warp.kernels._warp import check_index_range, resolve_device, to_warp
 
 __all__ = ["Camera", "RasterResult", "rasterize", "render_features", "render_rgb", "orbit_cameras"]
 
@@ -168,27 +168,67 @@ def orbit_cameras(
     return cams
 
 
-@dataclass
 class RasterResult:
-    """G-buffers of one view (numpy arrays, row-major [row, col])."""
+    """G-buffers of one view, row-major [row, col].
 
-    depth: np.ndarray
-    """(H, W) float32 camera-space depth z (metres, along +z); +inf where empty."""
-    face_id: np.ndarray
-    """(H, W) int32 index of the visible face; −1 where empty."""
-    part_id: np.ndarray
-    """(H, W) int32 part of the visible face (0 when no face_part_ids were given); −1 where empty."""
-    bary: np.ndarray
-    """(H, W, 3) float32 perspective-correct barycentrics of the visible face (sum 1); 0 where empty."""
-    coverage: np.ndarray
-    """(H, W) bool, True where a face is visible."""
-    camera: Camera | None = None
-    """The camera the buffers were rendered with."""
-    _device_buffers: dict = field(default_factory=dict, repr=False, compare=False)
+    The buffers stay on the device they were rendered on and become numpy arrays on first access,
+    so a distillation loop that only feeds them back into :func:`render_features` never copies them
+    to the host.
+    """
+
+    _FIELDS = ("depth", "face_id", "part_id", "bary", "coverage")
+
+    def __init__(self, depth, face_id, part_id, bary, coverage, camera: Camera | None = None, face_count=None):
+        self._buffers = dict(zip(self._FIELDS, (depth, face_id, part_id, bary, coverage)))
+        self.camera = camera
+        """The camera the buffers were rendered with."""
+        self.face_count = face_count
+        """Number of faces of the mesh that was rendered (checked by :func:`render_features`)."""
+        self._device_buffers: dict = {}
+        self._faces_cache: tuple | None = None
+
+    def _host(self, name: str) -> np.ndarray:
+        buf = self._buffers[name]
+        if isinstance(buf, wp.array):
+            host = buf.numpy()
+            if name == "bary":
+                host = host.reshape(*buf.shape, 3)
+            self._buffers[name] = buf = host
+        return buf
+
+    @property
+    def depth(self) -> np.ndarray:
+        """(H, W) float32 camera-space depth z (metres, along +z); +inf where empty."""
+        return self._host("depth")
+
+    @property
+    def face_id(self) -> np.ndarray:
+        """(H, W) int32 index of the visible face; −1 where empty."""
+        return self._host("face_id")
+
+    @property
+    def part_id(self) -> np.ndarray:
+        """(H, W) int32 part of the visible face (0 when no face_part_ids were given); −1 where empty."""
+        return self._host("part_id")
+
+    @property
+    def bary(self) -> np.ndarray:
+        """(H, W, 3) float32 perspective-correct barycentrics of the visible face (sum 1); 0 where empty."""
+        return self._host("bary")
+
+    @property
+    def coverage(self) -> np.ndarray:
+        """(H, W) bool, True where a face is visible."""
+        return self._host("coverage")
 
     @property
     def shape(self) -> tuple[int, int]:
-        return self.face_id.shape
+        buf = self._buffers["face_id"]
+        return tuple(buf.shape[:2])
+
+    def __repr__(self) -> str:
+        H, W = self.shape
+        return f"RasterResult({H}x{W}, camera={self.camera!r})"
 
     def device_buffers(self, device: wp.Device) -> tuple[wp.array, wp.array]:
         """(face_id, bary) as Warp arrays on ``device``, uploaded once and cached."""
@@ -202,11 +242,19 @@ class RasterResult:
 
 def _faces_to_warp(faces, vertex_count: int, device) -> wp.array:
     faces_w = to_warp(faces, "faces", dtype=wp.int32, shape=(None, 3), device=device)
-    if faces_w.shape[0]:
-        f = faces_w.numpy()
-        if f.min() < 0 or f.max() >= vertex_count:
-            raise KernelError(f"faces index vertices outside [0, {vertex_count}): range [{f.min()}, {f.max()}]")
+    check_index_range(faces_w, 0, vertex_count, "faces")
     return faces_w.view(wp.vec3i)
+
+
+def _row_threads(device, face_count: int) -> int:
+    """Threads per face, each scanning every n-th row of its rectangle: enough to fill a GPU even
+    for a handful of large triangles; one on the CPU, where launches run serially."""
+    return 1 if device.is_cpu else int(min(64, max(1, 65536 // face_count)))
+
+
+def _channel_threads(device, channels: int) -> int:
+    """Threads per pixel of the feature kernels: one per channel on a GPU, one for all on the CPU."""
+    return 1 if device.is_cpu else channels
 
 
 def rasterize(vertices, faces, camera: Camera, *, face_part_ids=None, device=None) -> RasterResult:
@@ -250,8 +298,7 @@ def rasterize(vertices, faces, camera: Camera, *, face_part_ids=None, device=Non
         )
     zbuffer = wp.full((H, W), value=np.uint64(0xFFFFFFFFFFFFFFFF), dtype=wp.uint64, device=dev)
     if F:
-        # enough threads to fill a GPU even for a handful of large triangles; one on the CPU
-        row_stride = 1 if dev.is_cpu else int(min(64, max(1, 65536 // F)))
+        row_stride = _row_threads(dev, F)
         wp.launch(
             _rk._rasterize_faces_kernel,
             dim=(F, row_stride),
@@ -271,14 +318,7 @@ def rasterize(vertices, faces, camera: Camera, *, face_part_ids=None, device=Non
         outputs=[depth, face_id, part_id, bary, coverage],
         device=dev,
     )
-    result = RasterResult(
-        depth=depth.numpy(),
-        face_id=face_id.numpy(),
-        part_id=part_id.numpy(),
-        bary=bary.numpy().reshape(H, W, 3),
-        coverage=coverage.numpy().astype(bool),
-        camera=camera,
-    )
+    result = RasterResult(depth, face_id, part_id, bary, coverage, camera=camera, face_count=F)
     result._device_buffers[str(dev)] = (face_id, bary)
     return result
 
@@ -307,28 +347,41 @@ def render_features(raster: RasterResult, faces, vertex_features, *, device=None
     V, D = feats_w.shape
     if not 1 <= D <= _MAX_FEATURE_DIM:
         raise KernelError(f"vertex_features: feature dimension must lie in [1, {_MAX_FEATURE_DIM}], got {D}")
-    faces_w = _faces_to_warp(faces, V, dev)
+    cached = raster._faces_cache
+    if cached is not None and cached[0] is faces and cached[1] == (V, str(dev)):
+        faces_w = cached[2]  # same faces object as last call: already uploaded and checked
+    else:
+        faces_w = _faces_to_warp(faces, V, dev)
+        if raster.face_count is not None and faces_w.shape[0] != raster.face_count:
+            raise KernelError(f"faces has {faces_w.shape[0]} rows but the raster was rendered from {raster.face_count}")
+        if not isinstance(faces, np.ndarray) or not faces.flags.writeable:
+            raster._faces_cache = (faces, (V, str(dev)), faces_w)
     face_id, bary = raster.device_buffers(dev)
     H, W = face_id.shape
-    if faces_w.shape[0] and raster.face_id.size and raster.face_id.max() >= faces_w.shape[0]:
-        raise KernelError("raster refers to faces beyond the given faces array")
     requires_grad = as_warp and vertex_features.requires_grad
     if requires_grad:
         feats_w = vertex_features  # keep the caller's array so its .grad receives the gradient
     raw = wp.zeros((H, W, D), dtype=float, device=dev, requires_grad=requires_grad)
     sum_sq = wp.zeros((H, W), dtype=float, device=dev, requires_grad=requires_grad)
     out = wp.empty((H, W, D), dtype=float, device=dev, requires_grad=requires_grad)
-    dims = (H, W, D)
+    stride = _channel_threads(dev, D)
+    dims = (H, W, stride)
     if H * W:
         wp.launch(
             _rk._interpolate_features_kernel,
             dim=dims,
-            inputs=[face_id, bary, faces_w, feats_w],
+            inputs=[face_id, bary, faces_w, feats_w, stride],
             outputs=[raw],
             device=dev,
         )
-        wp.launch(_rk._sum_squares_kernel, dim=dims, inputs=[raw], outputs=[sum_sq], device=dev)
-        wp.launch(_rk._normalize_features_kernel, dim=dims, inputs=[raw, sum_sq, float(eps)], outputs=[out], device=dev)
+        wp.launch(_rk._sum_squares_kernel, dim=dims, inputs=[raw, stride], outputs=[sum_sq], device=dev)
+        wp.launch(
+            _rk._normalize_features_kernel,
+            dim=dims,
+            inputs=[raw, sum_sq, float(eps), stride],
+            outputs=[out],
+            device=dev,
+        )
     if as_warp:
         return out
     return out.numpy()

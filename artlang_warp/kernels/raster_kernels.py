@@ -199,29 +199,38 @@ def _interpolate_features_kernel(
     bary: wp.array2d(dtype=wp.vec3),
     faces: wp.array(dtype=wp.vec3i),
     vertex_features: wp.array2d(dtype=float),
+    channel_stride: int,
     # outputs
     features_out: wp.array3d(dtype=float),
 ):
-    y, x, d = wp.tid()
+    # channels c0, c0 + stride, ...: one per thread on a GPU (stride = D), all of them on the CPU
+    # (stride = 1), where per-thread overhead dominates; no iteration carries a value, so the
+    # generated adjoint stays exact
+    y, x, c0 = wp.tid()
     f = face_id[y, x]
     if f >= 0:
         tri = faces[f]
         w = bary[y, x]
-        features_out[y, x, d] = (
-            w[0] * vertex_features[tri[0], d] + w[1] * vertex_features[tri[1], d] + w[2] * vertex_features[tri[2], d]
-        )
+        for d in range(c0, vertex_features.shape[1], channel_stride):
+            features_out[y, x, d] = (
+                w[0] * vertex_features[tri[0], d]
+                + w[1] * vertex_features[tri[1], d]
+                + w[2] * vertex_features[tri[2], d]
+            )
 
 
 @wp.kernel
 def _sum_squares_kernel(
     # inputs
     features: wp.array3d(dtype=float),
+    channel_stride: int,
     # outputs
     sum_squares_out: wp.array2d(dtype=float),
 ):
-    y, x, d = wp.tid()
-    v = features[y, x, d]
-    wp.atomic_add(sum_squares_out, y, x, v * v)
+    y, x, c0 = wp.tid()
+    for d in range(c0, features.shape[2], channel_stride):
+        v = features[y, x, d]
+        wp.atomic_add(sum_squares_out, y, x, v * v)
 
 
 @wp.kernel
@@ -230,9 +239,12 @@ def _normalize_features_kernel(
     features: wp.array3d(dtype=float),
     sum_squares: wp.array2d(dtype=float),
     eps: float,
+    channel_stride: int,
     # outputs
     features_out: wp.array3d(dtype=float),
 ):
-    y, x, d = wp.tid()
+    y, x, c0 = wp.tid()
     # clamping the squared norm (not the norm) keeps the adjoint finite at empty pixels
-    features_out[y, x, d] = features[y, x, d] / wp.sqrt(wp.max(sum_squares[y, x], eps * eps))
+    inv_norm = 1.0 / wp.sqrt(wp.max(sum_squares[y, x], eps * eps))
+    for d in range(c0, features.shape[2], channel_stride):
+        features_out[y, x, d] = features[y, x, d] * inv_norm

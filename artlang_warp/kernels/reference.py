@@ -19,6 +19,7 @@ __all__ = [
     "skin_reference",
     "skin_torch",
     "pool_logsumexp_reference",
+    "segment_logsumexp_torch",
     "part_prototypes_reference",
     "rasterize_reference",
     "rasterize_torch",
@@ -153,16 +154,26 @@ def pool_logsumexp_reference(queries, features, weights, part_ids, part_count: i
     Works in the dtype of ``queries`` (pass float64 tensors for checking, float32 for speed);
     features are upcast to it. Returns a (Q, K) tensor, −inf for parts of zero total weight.
     """
+    logits = (features.to(queries.dtype) @ queries.T) / tau  # (N, Q)
+    return segment_logsumexp_torch(logits, weights, part_ids, part_count, tau=tau)
+
+
+def segment_logsumexp_torch(logits, weights, part_ids, part_count: int, *, tau: float):
+    """τ·log[(1/A_k) Σ_{x∈k} a_x exp(L_xq)] for (N, Q) logits L = ⟨t_q, f_x⟩/τ; returns (Q, K).
+
+    Stable through a per-(part, query) max shift (scatter_reduce amax over samples of positive
+    weight); the shift is kept out of the autograd graph since it cancels exactly.
+    """
     import torch
 
-    dt = queries.dtype
-    L = (features.to(dt) @ queries.T) / tau  # (N, Q)
+    L = logits
+    dt = L.dtype
     N, Q = L.shape
     w = weights.to(dt)
     ids = part_ids.long()
     valid = w > 0
     neg_inf = torch.tensor(-float("inf"), dtype=dt, device=L.device)
-    with torch.no_grad():  # the shift cancels exactly; keep it out of the graph
+    with torch.no_grad():
         masked = torch.where(valid[:, None], L, neg_inf)
         M = torch.full((part_count, Q), -float("inf"), dtype=dt, device=L.device)
         M = M.scatter_reduce(0, ids[:, None].expand(N, Q), masked, reduce="amax", include_self=True)

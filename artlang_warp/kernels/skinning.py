@@ -28,7 +28,7 @@ import numpy as np
 import warp as wp
 
 from artlang_warp.errors import KernelError
-from artlang_warp.kernels._warp import resolve_device, to_warp
+from artlang_warp.kernels._warp import check_index_range, resolve_device, to_warp
 
 __all__ = ["SkinResult", "skin", "part_transforms"]
 
@@ -211,9 +211,7 @@ def skin(
     verts_w = to_warp(vertices, "vertices", dtype=wp.float32, shape=(None, 3), device=dev)
     V = verts_w.shape[0]
     ids_w = to_warp(part_ids, "part_ids", dtype=wp.int32, shape=(V,), device=dev)
-    ids = ids_w.numpy()
-    if V and (ids.min() < 0 or ids.max() >= K):
-        raise KernelError(f"part_ids must lie in [0, {K}); got range [{ids.min()}, {ids.max()}]")
+    check_index_range(ids_w, 0, K, "part_ids")
     with_normals = normals is not None
     if with_normals:
         normals_w = to_warp(normals, "normals", dtype=wp.float32, shape=(V, 3), device=dev).view(wp.vec3)

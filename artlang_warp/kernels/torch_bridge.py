@@ -95,7 +95,7 @@ class _PoolLogSumExpFunction(torch.autograd.Function):
             gq4, gf4 = _pooling._pool_backward(state, g, need_q, need_f)
             gq = gf = None
             if need_q:
-                gq = wp.to_torch(gq4).reshape(gq4.shape[0], -1)[:Q, :D].to(ctx.dtypes[0]).clone()
+                gq = _pooling.query_gradient_to_rows(wp.to_torch(gq4), Q, D).to(ctx.dtypes[0]).clone()
             if need_f:
                 gf = wp.to_torch(gf4).reshape(gf4.shape[0], -1)[:, :D].to(ctx.dtypes[1]).clone()
         return gq, gf, None, None, None, None
