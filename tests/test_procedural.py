@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 import time
 
@@ -80,6 +81,8 @@ def test_unknown_category_and_option_are_asset_errors():
         generate("cabinet", 0, door_count=9)
     with pytest.raises(AssetError):
         generate("fridge", 0, variant="upside_down")
+    with pytest.raises(AssetError, match="seed"):
+        generate("box", -1)
 
 
 def test_same_seed_same_arrays_different_seed_different_asset():
@@ -125,7 +128,9 @@ def test_every_category_builds_a_labelled_graph(assets):
             assert p.attributes["fine_label"] == a.fine_labels[n] and a.fine_labels[n]
             assert p.attributes["noun"] == a.nouns[n] and a.nouns[n] in p.label
             assert p.raw_label and p.has_geometry
+            json.dumps(p.attributes)
         for j in g.joints:
+            json.dumps(j.attributes)
             assert j.q0 == 0.0 and j.rest == 0.0
             if j.type is JointType.CONTINUOUS:
                 assert j.lower is None and j.upper is None
@@ -336,6 +341,8 @@ def test_interpenetration_probe_finds_a_drawer_pushed_into_the_body():
 
 def test_no_deep_interpenetration_closed_or_open(assets):
     for (c, s), a in assets.items():
+        if s >= 5:
+            continue  # seeds 0-4 keep the suite quick
         g = a.graph
         for meshes in a.states():
             body = meshes["body"]

@@ -280,9 +280,9 @@ def build_washing_machine(asm: Assembly, *, handles: bool | None = None, hinge: 
     free = sign * RIGHT
     joint = JointSpec("revolute", axis=hinge_axis(free, FRONT), pivot=pivot, q1=math.radians(uniform(rng, 80.0, 90.0)),
                       kind="door", opens=True, effort=20.0, velocity=1.5, attributes={"hinge": side})
-    door = asm.add(PartSpec(noun="door", prims=door_prims, origin=pivot, fine="round washing machine door with a glass window",
-                            raw="washing_machine_door", parent=body, joint=joint, label="door",
-                            attributes={"hinge": side, "radius": R_door}))
+    door = asm.add(PartSpec(noun="door", prims=door_prims, origin=pivot,
+                            fine="round washing machine door with a glass window", raw="washing_machine_door",
+                            parent=body, joint=joint, label="door", attributes={"hinge": side, "radius": R_door}))
     want = (rng.random() < 0.5) if handles is None else bool(handles)
     if want:
         add_handle(asm, door, x0 + t, rc + sign * 0.85 * R_door, zc, vertical=True, length=0.08, style="bar",

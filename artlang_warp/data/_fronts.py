@@ -167,7 +167,8 @@ def add_shelves(asm: Assembly, body: PartSpec, pocket: tuple, *, front_x: float,
         prim = box_xrz(front_x - depth + 0.001, front_x - 0.015, r0 + 0.001, r1 - 0.001, z - t / 2, z + t / 2)
         out.append(asm.add(PartSpec(
             noun="shelf", prims=[prim], origin=P(front_x - depth / 2, 0.5 * (r0 + r1), z), fine=f"{material} shelf",
-            raw=f"{asm.category}_shelf", parent=body, joint=JointSpec("fixed", kind="shelf"), group="shelf", row=k, n_rows=len(zs),
+            raw=f"{asm.category}_shelf", parent=body, joint=JointSpec("fixed", kind="shelf"), group="shelf", row=k,
+            n_rows=len(zs),
         )))
     return out
 

@@ -235,7 +235,8 @@ def build_filing_cabinet(asm: Assembly, *, drawer_count: int | None = None, hand
     slots = _drawer_column(-W / 2, W / 2, plinth, H, n, rng, graduated=False)
     body, pockets, fx, depth = front_body(
         asm, W=W, D=D, H=H, slots=slots, bounds=(-W / 2, W / 2, plinth, H), wall=uniform(rng, 0.012, 0.016),
-        divider=uniform(rng, 0.014, 0.018), back=uniform(rng, 0.012, 0.018), fine=f"{style.material} filing cabinet body",
+        divider=uniform(rng, 0.014, 0.018), back=uniform(rng, 0.012, 0.018),
+        fine=f"{style.material} filing cabinet body",
     )
     fill_slots(asm, body, slots, pockets, style, front_x=fx, depth=depth, body_half_width=W / 2)
 

@@ -133,6 +133,8 @@ def generate(category: str, seed: int = 0, **options) -> ProceduralAsset:
         raise AssetError(
             f"{key}: unknown option(s) {bad}; supported: {', '.join(sorted(accepted + list(_COMMON_OPTIONS)))}"
         )
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise AssetError(f"seed must be a non-negative integer, got {seed!r}")
     segments = int(options.pop("segments", 24))
     if segments < 8:
         raise AssetError(f"segments must be at least 8, got {segments}")
@@ -146,6 +148,8 @@ def generate(category: str, seed: int = 0, **options) -> ProceduralAsset:
 
 def random_asset(seed: int, *, categories=None) -> ProceduralAsset:
     """An asset of a category picked from ``categories`` (default all) by ``seed``, built from ``seed``."""
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise AssetError(f"seed must be a non-negative integer, got {seed!r}")
     cats = tuple(CATEGORIES if categories is None else categories)
     if not cats:
         raise AssetError("random_asset needs at least one category")
