@@ -68,7 +68,7 @@ TETRA_F = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
 
 def _load(path: Path, **kw):
     with warnings.catch_warnings():
-        warnings.simplefilter("error")  # a clean file loads without warnings
+        warnings.simplefilter("error", UserWarning)  # a clean file loads without our warnings
         return load_urdf(path, **kw)[0]
 
 

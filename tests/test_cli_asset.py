@@ -172,7 +172,7 @@ def test_export_writes_urdf_and_usd_that_load(capsys, good_urdf, tmp_path):
 
     urdf, usd = tmp_path / "out" / "cab.urdf", tmp_path / "out" / "cab.usda"
     rc, out, err = _run(capsys, ["export", good_urdf, "--urdf", urdf, "--usd", usd, "--json"])
-    assert rc == 0 and err.count("error") == 0
+    assert rc == 0 and err == ""
     assert json.loads(out) == {"written": {"urdf": str(urdf), "usd": str(usd)}, "verified": True}
     graph, _ = load_urdf(urdf)
     assert sorted(j.type.value for j in graph.movable_joints) == ["prismatic", "revolute"]
