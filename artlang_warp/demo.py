@@ -158,7 +158,6 @@ def run_demo(out: str | Path = "out/demo", *, device: str = "cpu", quick: bool =
         steps.close()
     report.timings = steps.timings
     for (cap, cmd, res), sim in zip(results, sims):
-        reached = {d.get("id"): d for d in sim.directives} if sim.directives else {}
         for d in res.directives:
             if not d.actionable:
                 continue
@@ -169,7 +168,6 @@ def run_demo(out: str | Path = "out/demo", *, device: str = "cpu", quick: bool =
                 "joint": d.joint, "target": None if d.target is None else d.target.value,
                 "unit": None if d.target is None else d.target.unit,
                 "reached": None if r is None else r.get("reached"), "question": d.question, "reason": d.reason})
-        del reached
     atomic_write_json(out / "summary.json", {"rows": report.rows, "timings": report.timings, "files": report.files,
                                               "recovery": report.recovery, "binding": report.binding})
     atomic_write_text(out / "summary.txt", summary_table(report.rows))
