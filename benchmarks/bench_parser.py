@@ -101,11 +101,12 @@ def main(argv=None) -> dict:
         "meets_goal": statistics.median(every) <= GOAL_MS,
         "per_command": rows,
     }
-    print(f"| command | directives | median ms | p90 ms |\n|---|---:|---:|---:|")
+    print("| command | directives | median ms | p90 ms |\n|---|---:|---:|---:|")
     for r in rows:
         print(f"| {r['command']} | {r['directives']} | {r['median_ms']:.4f} | {r['p90_ms']:.4f} |")
     print(f"| **all {len(every)} parses** | | **{result['median_ms']:.4f}** | **{result['p90_ms']:.4f}** |")
-    print(f"\nmedian {result['median_ms']:.4f} ms (goal ≤ {GOAL_MS} ms: {'met' if result['meets_goal'] else 'NOT met'}), "
+    verdict = "met" if result["meets_goal"] else "NOT met"
+    print(f"\nmedian {result['median_ms']:.4f} ms (goal ≤ {GOAL_MS} ms: {verdict}), "
           f"p90 {result['p90_ms']:.4f} ms, Python {result['python']}")
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -99,6 +99,13 @@ def test_lexicon_word_soup(text: str) -> None:
 
 
 @SETTINGS
+@given(st.lists(st.sampled_from(_WORDS), min_size=1, max_size=4).map(" ".join))
+def test_short_word_soup(text: str) -> None:
+    # Short commands reach the ends of the token list, where look-ahead must stop.
+    _parse_or_error(text)
+
+
+@SETTINGS
 @given(st.lists(st.sampled_from(_WORDS), min_size=1, max_size=30).map("".join))
 def test_glued_words(text: str) -> None:
     _parse_or_error(text)

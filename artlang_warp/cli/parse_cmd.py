@@ -54,7 +54,8 @@ def format_table(graph) -> str:
         lines.append(f"{d.id:>2} {d.stage:>5} {action:<6} {direction:<5} {d.frame.value:<6} {d.confidence:>4.2f}  "
                      f"{ref}{' / ' + mag if mag else ''}{tail}")
     for r in graph.relations:
-        lines.append(f"   #{r.source} {r.relation.value} #{r.target}" + ("" if r.frame.value == "camera" else f" ({r.frame.value} frame)"))
+        frame = "" if r.frame.value == "camera" else f" ({r.frame.value} frame)"
+        lines.append(f"   #{r.source} {r.relation.value} #{r.target}{frame}")
     return "\n".join(lines)
 
 

@@ -136,7 +136,8 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
                     ok = not content or (i > 0 and w[i - 1] in (",", "and")) or tok == "and"
                     if ok and word in _ORDINAL_SEQ:
                         j = m[1]
-                        ok = j >= n or w[j] == "," or looks_like_verb(toks, _skip_fill(toks, j, n), n) if j < n else True
+                        k = _skip_fill(toks, j, n)
+                        ok = j >= n or w[j] == "," or (k < n and looks_like_verb(toks, k, n))
                         if word == "next" and j < n and w[j] == "to":
                             ok = False
                 if ok:

@@ -1,18 +1,44 @@
-"""The parser's closed-class lexicon: verbs, particles, spatial words, relations, amounts, fillers.
+"""The parser's closed-class lexicon: word classes, verbs, particles, spatial words, nouns, tags.
 
 Everything here is data built once at import. Head nouns are open-vocabulary: ``NOUNS`` only lists
 common part and object nouns so that typo correction never "corrects" them ("oven" is one edit from
 "open", "rack" from "back") and so that verb/noun homographs ("the tap", "the switch") read as nouns
-after a determiner. Phrase tables map a token tuple to a payload and are keyed by first token, longest
-phrase first, so that matching at a position costs one dict lookup and a few tuple compares.
+after a determiner. ``TAGS`` gives every known word its classes as bits. The multi-word tables live
+in ``phrasebook`` and are re-exported here, so the parser reads one namespace.
 """
 
 from __future__ import annotations
 
-import itertools
-
-from .graph import Frame, RelationType
+from .graph import Frame
 from .numbers import CARDINALS, FRACTION_WORDS, NUMBER_WORDS, ORDINALS, PERCENT_WORDS, UNITS
+from .phrasebook import (  # noqa: F401 - re-exported
+    ABS_PRE,
+    ATTACH_WORDS,
+    CONJ_PHRASES,
+    DIRECTION_PHRASES,
+    ENDPOINT_PHRASES,
+    FILLER_PHRASES,
+    FIRST_PHRASES,
+    FRAME_PHRASES,
+    HALF_WORDS,
+    HEDGES,
+    MODIFIER_PHRASES,
+    NEG_PHRASES,
+    OF_WAY,
+    POSITION_PHRASES,
+    POV_WORDS,
+    REL_POST,
+    REL_PRE,
+    RELATION_PHRASES,
+    SEQ_PHRASES,
+    SIDE_WORDS,
+    SIMUL_PHRASES,
+    SUB_PHRASES,
+    TURN_NOUNS,
+    VAGUE_PHRASES,
+    PhraseTable,
+    expand,
+)
 
 # Word classes, as bits: a word may belong to several ("lower": verb and modifier).
 VERB = 1
@@ -40,72 +66,6 @@ NP_START = DET | QUANT | PRON | ORD | MOD | ATTR | NOUN
 """Classes that can open a referring expression (besides unknown words, which are open-vocabulary nouns)."""
 NP_CONT = MOD | ATTR | NOUN | ORD
 """Classes that continue one (besides unknown words)."""
-
-
-def expand(pattern: str) -> list[tuple[str, ...]]:
-    """All token tuples of a pattern: ``a|b`` alternatives, ``[x]`` optional ("to the [far] left")."""
-    slots: list[list[str | None]] = []
-    for part in pattern.split():
-        opt = part.startswith("[") and part.endswith("]")
-        alts: list[str | None] = list(part.strip("[]").split("|"))
-        if opt:
-            alts.append(None)
-        slots.append(alts)
-    out = []
-    for combo in itertools.product(*slots):
-        toks = tuple(t for t in combo if t is not None)
-        if toks:
-            out.append(toks)
-    return out
-
-
-class PhraseTable:
-    """Token-tuple → payload, looked up at a position by first token, longest match first.
-
-    Indexed by the first two tokens, so a lookup is two dict probes and a short scan of the phrases
-    sharing that prefix.
-    """
-
-    __slots__ = ("_index", "_all")
-
-    def __init__(self, entries: list[tuple[str, object]]) -> None:
-        self._all: list[tuple[tuple[str, ...], object]] = []
-        index: dict[str, tuple[dict[str, list[tuple[tuple[str, ...], int, object]]], list[object]]] = {}
-        for pattern, payload in entries:
-            for toks in expand(pattern):
-                self._all.append((toks, payload))
-                seconds, single = index.setdefault(toks[0], ({}, []))
-                if len(toks) == 1:
-                    if not single:
-                        single.append(payload)
-                else:
-                    seconds.setdefault(toks[1], []).append((toks[2:], len(toks), payload))
-        for seconds, _ in index.values():
-            for lst in seconds.values():
-                lst.sort(key=lambda e: -e[1])
-        self._index = index
-
-    def match(self, w: list[str], i: int, n: int) -> tuple[object, int] | None:
-        """Longest phrase starting at ``w[i]`` within ``w[:n]``: (payload, index after it), or None."""
-        entry = self._index.get(w[i])
-        if entry is None:
-            return None
-        seconds, single = entry
-        if i + 1 < n:
-            lst = seconds.get(w[i + 1])
-            if lst is not None:
-                for rest, k, payload in lst:
-                    if i + k <= n and (k == 2 or tuple(w[i + 2 : i + k]) == rest):
-                        return payload, i + k
-        if single:
-            return single[0], i + 1
-        return None
-
-    def first_words(self) -> set[str]:
-        return set(self._index)
-
-    def words(self) -> set[str]:
-        return {t for toks, _ in self._all for t in toks}
 
 
 # --------------------------------------------------------------------------------------------------
@@ -180,21 +140,6 @@ PARTICLES: dict[str, str] = {
     "on": "on", "off": "off", "back": "back", "backward": "back", "backwards": "back",
 }  # fmt: skip
 
-DIRECTION_PHRASES = PhraseTable(
-    [
-        ("counter|anti clockwise", ("left", None)),
-        ("toward|towards me|us", ("out", None)),
-        ("away from me|us", ("in", None)),
-        ("to|toward|towards the left|right [hand] [side]", ("$2", None)),
-        ("to|toward|towards my left|right [hand] [side]", ("$2", Frame.USER)),
-        ("to|toward|towards your left|right [hand] [side]", ("$2", Frame.CAMERA)),
-        ("to|toward|towards its|their left|right [hand] [side]", ("$2", Frame.OBJECT)),
-        ("to|toward|towards the top|bottom", ("$2", None)),
-        ("to|toward|towards the front|back", ("$2", None)),
-    ]
-)
-"""Direction of motion phrases → (side word, frame). "$2" means: the side word at position 2."""
-
 # --------------------------------------------------------------------------------------------------
 # Spatial modifiers, canonicalised (upper → top, centre → middle); the flag marks the extreme forms.
 
@@ -221,217 +166,15 @@ MODIFIERS: dict[str, tuple[str, bool]] = {
 SUPERLATIVE_PREFIX = frozenset({"far", "very", "extreme", "furthest", "farthest", "most", "utmost"})
 """Before a side word they make it extreme: "the far left door", "the very top shelf"."""
 
-MODIFIER_PHRASES = PhraseTable(
-    [
-        ("left|right|top|upper|bottom|lower|front|back most", ("$0", True)),
-    ]
-)
-"""Hyphenated extremes split by the tokenizer ("left-most")."""
-
-SIDE_WORDS = ("left", "right", "top", "bottom", "front", "back", "middle", "center", "centre", "rear")
-_SIDES = "|".join(SIDE_WORDS)
-
-POSITION_PHRASES = PhraseTable(
-    [
-        (f"on|at|in the [far|very|extreme] {_SIDES} [hand] [side|end|edge|part]", (None,)),
-        (f"on|at|in my [far|very] {_SIDES} [hand] [side]", (Frame.USER,)),
-        (f"on|at|in your [far|very] {_SIDES} [hand] [side]", (Frame.CAMERA,)),
-        (f"on|at|in its|their [far|very] {_SIDES} [hand] [side]", (Frame.OBJECT,)),
-        ("on top", (None,)),
-        ("up top", (None,)),
-        ("in front", (None,)),
-        ("in back", (None,)),
-        ("in between", (None,)),
-        ("furthest|farthest|most to the left|right", (None,)),
-    ]
-)
-"""Positional phrases after a noun ("the door on the left", "the drawer at the top", "on my left").
-The side words inside are read back from the tokens; the payload is the frame they set (or None)."""
-
 # --------------------------------------------------------------------------------------------------
 # Relations between entities, as prepositional phrases after a noun.
-
-_R = RelationType
-RELATION_PHRASES = PhraseTable(
-    [
-        ("[directly|immediately|just|right] to|on the left [hand] [side] of", _R.LEFT_OF),
-        ("[directly|immediately|just] to|on the right [hand] [side] of", _R.RIGHT_OF),
-        ("[directly|immediately|just|right] left of", _R.LEFT_OF),
-        ("[directly|immediately|just] right of", _R.RIGHT_OF),
-        ("to|on my left of", _R.LEFT_OF),
-        ("[directly|immediately|just|right] above|over|atop", _R.ABOVE),
-        ("[directly|immediately|just|right] on top of", _R.ABOVE),
-        ("[directly|immediately|just|right] higher than", _R.ABOVE),
-        ("[directly|immediately|just|right] below|under|underneath|beneath|underneath", _R.BELOW),
-        ("[directly|immediately|just|right] lower than", _R.BELOW),
-        ("[directly|immediately|just|right] next to", _R.NEXT_TO),
-        ("[directly|immediately|just|right] beside|besides|alongside|by|near|nearby", _R.NEXT_TO),
-        ("[directly|immediately|just|right] adjacent [to]", _R.NEXT_TO),
-        ("[right] nearest|closest [to]", _R.NEXT_TO),
-        ("[right] close|closer|near|nearer to", _R.NEXT_TO),
-        ("by the side of", _R.NEXT_TO),
-        ("[directly|immediately|just|right] in front of", _R.IN_FRONT_OF),
-        ("[directly|immediately|just|right] behind", _R.BEHIND),
-        ("[directly|immediately|just|right] in back of", _R.BEHIND),
-        ("[right] [in] between|betwixt", _R.BETWEEN),
-        ("attached|connected|fixed|mounted|hinged|fitted|joined to|on", _R.ATTACHED_TO),
-        ("belonging to", _R.ATTACHED_TO),
-        ("on|in|inside|within|of|at|with", _R.ATTACHED_TO),
-        ("that|which is on|in|of|at|inside", _R.ATTACHED_TO),
-        ("that 's on|in|of|at|inside", _R.ATTACHED_TO),
-    ]
-)
-"""Relation phrases → relation. "before" is one only after a noun ("the mat before the door");
-at clause level it orders stages. "of"/"on"/"in"/"with" give attached_to (bare "of the fridge" names
-the owner instead, see the parser)."""
-
-ATTACH_WORDS = frozenset({"on", "in", "inside", "within", "of", "at", "with"})
 
 # --------------------------------------------------------------------------------------------------
 # Frames said for the whole clause.
 
-FRAME_PHRASES = PhraseTable(
-    [
-        ("from|in my perspective|viewpoint|view|side|position|pov", Frame.USER),
-        ("from my point of view", Frame.USER),
-        ("from|in the user 's perspective|viewpoint|view|side", Frame.USER),
-        ("from|in the user 's point of view", Frame.USER),
-        ("from where i am [standing|sitting]", Frame.USER),
-        ("from where i stand|sit|'m", Frame.USER),
-        ("as i see it", Frame.USER),
-        ("as i look at it", Frame.USER),
-        ("relative to me", Frame.USER),
-        ("from|in its|their own perspective|viewpoint|view|side", Frame.OBJECT),
-        ("from its|their own point of view", Frame.OBJECT),
-        ("from|in the object 's perspective|viewpoint|view", Frame.OBJECT),
-        ("relative to itself|it", Frame.OBJECT),
-        ("from|in the camera|viewer 's perspective|viewpoint|view", Frame.CAMERA),
-        ("from|in your perspective|viewpoint|view|pov", Frame.CAMERA),
-        ("from your point of view", Frame.CAMERA),
-        ("from the front", Frame.CAMERA),
-        ("as seen from the front", Frame.CAMERA),
-        ("facing it", Frame.CAMERA),
-    ]
-)
-"""Clause-level frame phrases ("from my point of view", "from its own perspective")."""
-
-POV_WORDS = frozenset({"perspective", "viewpoint", "view", "pov", "point"})
-"""Nouns after "from the X's" that make the possessor's frame the clause frame."""
-
 # --------------------------------------------------------------------------------------------------
 # Amounts. Endpoint phrases, vague amounts (keys of ``ParserConfig`` vague fractions), and markers
 # that make an amount relative ("by", "more") or absolute ("to", "at").
-
-ENDPOINT_PHRASES = PhraseTable(
-    [
-        ("fully|completely|entirely|totally|wholly|maximally|full|wide|max", None),
-        ("all the way", None),
-        ("the whole|entire|full way", None),
-        ("as far|much|wide as possible", None),
-        ("as far|much|wide as it|they can|will|would|does|do [go]", None),
-        ("as far|much|wide as it|they goes|go", None),
-        ("to the max|maximum|end|limit|stop|extreme", None),
-        ("to its|their max|maximum|end|limit|limits|stop|extreme", None),
-        ("to max|maximum|full", None),
-        ("the max|maximum", None),
-        ("until it|they stops|stop", None),
-        ("until the end", None),
-    ]
-)
-
-VAGUE_PHRASES = PhraseTable(
-    [
-        ("a crack", "crack"),
-        ("a [tiny|wee|little|small] crack|sliver|hair|smidge|smidgen|touch|tad|fraction|notch|nudge", "slight"),
-        ("a tiny|wee bit", "slight"),
-        ("slightly|barely|marginally|minimally|fractionally|lightly", "slight"),
-        ("just a [little] bit|touch|tad|little", "slight"),
-        ("a little [bit|way|more]", "little"),
-        ("a bit|little", "little"),
-        ("a small|little amount", "little"),
-        ("some", "some"),
-        ("somewhat|moderately|reasonably", "some"),
-        ("a fair bit|amount", "some"),
-        ("partially|partly|halfheartedly", "partial"),
-        ("part|partial way", "partial"),
-        ("partway", "partial"),
-        ("part of the way", "partial"),
-        ("mostly|largely|mainly", "mostly"),
-        ("most of the way", "mostly"),
-        ("almost|nearly|practically|virtually fully|completely|entirely", "nearly"),
-        ("almost|nearly all the way", "nearly"),
-        ("nearly|almost", "nearly"),
-        ("a lot|ton|bunch", "lot"),
-        ("a good bit|deal|amount", "lot"),
-        ("quite|rather a bit|lot", "lot"),
-        ("much|lots|far", "lot"),
-    ]
-)
-
-HALF_WORDS = PhraseTable([("halfway|midway|half-way|half", 0.5), ("half|mid way", 0.5)])
-
-REL_PRE = PhraseTable(
-    [
-        ("by", None),
-        ("by another|an|a [extra|additional|further]", None),
-        ("another|extra|additional|further", None),
-        ("an|a extra|additional|further|more", None),
-        ("a further", None),
-        ("some more", None),
-    ]
-)
-"""Words before an amount that make it relative ("by 20°", "another 15 degrees")."""
-
-REL_POST = PhraseTable(
-    [
-        ("more|further|farther|extra|additional|wider|beyond", 1.0),
-        ("less|fewer|narrower", -1.0),
-        ("from where it|they is|are [now]", 1.0),
-        ("relative to where it|they is|are [now]", 1.0),
-        ("from where it 's [now]", 1.0),
-        ("from where it|they currently is|are", 1.0),
-        ("from its|their current|present position|state|angle|setting|location", 1.0),
-        ("from the current position|state|angle|setting|location", 1.0),
-        ("from here|now", 1.0),
-        ("past|beyond where it|they is|are [now]", 1.0),
-        ("than now|before", 1.0),
-        ("more than now|before", 1.0),
-        ("more than it|they is|are [now]", 1.0),
-    ]
-)
-"""Words after an amount that make it relative; the payload is its sign ("5 cm less" → −)."""
-
-ABS_PRE = PhraseTable(
-    [
-        ("to|at|until|till|til|unto", None),
-        ("up to", None),
-        ("so it is|'s", None),
-        ("so that it is|'s", None),
-        ("until it is|'s", None),
-        ("to be", None),
-    ]
-)
-"""Words before an amount that make it a position ("to 30%", "at 45 degrees")."""
-
-HEDGES = frozenset({"about", "around", "approximately", "roughly", "circa", "approx", "exactly",
-                    "precisely", "just", "only", "like", "maybe", "perhaps", "some", "nearly",
-                    "almost", "over"})  # fmt: skip
-"""Words before an amount that do not change it ("about 30 degrees")."""
-
-OF_WAY = PhraseTable(
-    [
-        ("of the way|range|travel|distance|path [open|closed|shut|out|in]", None),
-        ("of its|their range|travel|way|motion|opening", None),
-        ("of the|its full|maximum|max|total range|travel|way|opening", None),
-        ("of full|max|maximum|fully", None),
-        ("the way", None),
-        ("way", None),
-    ]
-)
-"""After a number: it is a fraction of the range ("a quarter of the way", "30% of its travel")."""
-
-TURN_NOUNS = PhraseTable([("full turn|rotation|revolution|circle|spin", 1.0)])
-""""a full turn": one turn, 2π rad."""
 
 # --------------------------------------------------------------------------------------------------
 # Determiners, quantifiers, pronouns, conjunctions, negation.
@@ -457,73 +200,14 @@ PRO_ONE = frozenset({"one", "ones"})
 OTHER_WORDS = frozenset({"other", "others", "remaining", "rest", "another"})
 
 CONJ_WORDS = frozenset({"and", "or", "plus", "&", "+", "but", ",", "nor", "n"})
-CONJ_PHRASES = PhraseTable(
-    [
-        ("as well as", None),
-        ("along with", None),
-        ("together with", None),
-        ("and also|too", None),
-        ("and or", None),
-        ("in addition to", None),
-    ]
-)
-
 NEG_WORDS = frozenset({"not", "never", "except", "excluding", "without", "dont", "nor"})
-NEG_PHRASES = PhraseTable([("don|do|doesn|didn|won 't", None), ("do not", None), ("but not", None),
-                           ("other than", None), ("apart from", None), ("except for", None)])  # fmt: skip
-
 # --------------------------------------------------------------------------------------------------
 # Stage markers. SEQ_PHRASES start a later stage; FIRST_PHRASES open the first one; SUB_PHRASES are
 # subordinators that reorder ("after opening the door, close the drawer").
 
-SEQ_PHRASES = PhraseTable(
-    [
-        ("[and] then|afterwards|afterward|subsequently|later|thereafter", None),
-        ("[and] after that|this|which", None),
-        ("[and] once|when that|this|it 's|is done|finished|complete|over", None),
-        ("[and] once|when done|finished|complete", None),
-        ("[and] when you 're|are done|finished", None),
-        ("[and] followed by", None),
-        ("[and] finally|lastly|eventually|next", None),
-        ("[and] second|secondly|third|thirdly|fourth|fourthly", None),
-        ("and next", None),
-        ("after|once you 've|have done that|this", None),
-        ("as a next|second|final step", None),
-        ("as the next|second|final step", None),
-        ("in the end", None),
-    ]
-)
 CLAUSE_ONLY_SEQ = frozenset({"next", "second", "secondly", "third", "thirdly", "fourth", "fourthly",
                              "finally", "lastly", "later"})  # fmt: skip
 """Markers that only count at the start of a clause (else "next to", "the second drawer"...)."""
-
-FIRST_PHRASES = PhraseTable(
-    [
-        ("first|firstly|initially|beforehand", None),
-        ("first of all", None),
-        ("to start|begin [with]", None),
-        ("start|begin by|with", None),
-        ("as a first step", None),
-        ("as the first step", None),
-    ]
-)
-
-SUB_PHRASES = PhraseTable(
-    [
-        ("before", "before"),
-        ("prior to", "before"),
-        ("after|once|when|following", "after"),
-        ("as soon as", "after"),
-        ("while|whilst|as", "while"),
-    ]
-)
-SIMUL_PHRASES = PhraseTable(
-    [
-        ("[and] at the same time", None),
-        ("[and] simultaneously|meanwhile|concurrently", None),
-        ("[and] in parallel", None),
-    ]
-)
 
 # --------------------------------------------------------------------------------------------------
 # Fillers: politeness, hedges, manner adverbs, pronouns of address, copulas.
@@ -534,36 +218,10 @@ FILLERS = frozenset(
     attempt do so um uh uhm er well yes yeah sure gently slowly quickly carefully softly firmly
     immediately soon again is are am was were being been remains stays stay remain should must shall
     might may really actually simply basically quick fast careful gentle smoothly slow swiftly
-    manually kind enough nice oh 'm 're 've 'll 'd here there be what whats how why who where twice thrice wait pause""".split()
+    manually kind enough nice oh 'm 're 've 'll 'd here there be what whats how why who where twice thrice
+    wait pause""".split()
 )
 """Words skipped wherever they do not fill a slot ("could you please", "gently", "for me")."""
-
-FILLER_PHRASES = PhraseTable(
-    [
-        ("for me|us", None),
-        ("if you can|could|would", None),
-        ("if you don 't mind", None),
-        ("if possible", None),
-        ("right now|away", None),
-        ("make sure [to|that]", None),
-        ("be sure [to]", None),
-        ("be so kind as to", None),
-        ("would you be so kind as to", None),
-        ("i 'd|would like you to", None),
-        ("i want|need you to", None),
-        ("go ahead and", None),
-        ("time to", None),
-        ("help me", None),
-        ("thank you", None),
-        ("at once", None),
-        ("a little|bit slowly|gently", None),
-        ("the whole time", None),
-        ("all the time", None),
-        ("at all times", None),
-        ("for now|good", None),
-        ("for a moment|second|bit|while", None),
-    ]
-)
 
 TIME_WORDS = frozenset({"second", "seconds", "sec", "secs", "s", "minute", "minutes", "min", "mins",
                         "moment", "moments", "ms", "millisecond", "milliseconds"})
@@ -699,7 +357,7 @@ _tag(REL_PRE.first_words() | REL_POST.first_words() | ABS_PRE.first_words() | HE
 _tag(PRO_ONE | OTHER_WORDS, PRON)
 _tag((",", ".", ";", "!", "?", ":", "#", "'s", "'t"), PUNCT)
 
-_VOCAB = (
+VOCAB = (
     set(VERBS) | NOUNS | set(MODIFIERS) | ATTRIBUTES | STATE_ATTRIBUTES | set(ORDINALS)
     | set(CARDINALS) | set(FRACTION_WORDS) | set(UNITS) | set(PARTICLES) | PERCENT_WORDS
     | RELATION_PHRASES.words() | ENDPOINT_PHRASES.words() | VAGUE_PHRASES.words() | SEQ_PHRASES.words()
@@ -713,82 +371,6 @@ _VOCAB = (
 )
 PHRASE = 1048576
 """Bit of words that only occur inside phrases ("way" in "all the way"): known, never corrected."""
-for _w in _VOCAB:
+for _w in VOCAB:
     if not TAGS.get(_w):
         TAGS[_w] = PHRASE
-_NEVER_PRODUCED = {"feet", "foot", "revs", "rads", "cms", "degs", "rev", "yon", "said", "hind", "fore", "thx",
-                   "wee", "til", "unto", "nob", "nor", "pct", "approx", "circa", "pov", "ton", "men"}
-CORRECTABLE = frozenset(w_ for w_ in _VOCAB if w_.isalpha() and len(w_) >= 3 and w_ not in _NEVER_PRODUCED)
-"""Words typo correction may produce; shorter words have too many one-edit neighbours."""
-
-MISSPELLINGS = {"teh": "the", "hte": "the", "th": "the", "adn": "and", "nad": "and", "an d": "and",
-                "ot": "to", "fo": "of", "ti": "it", "tis": "this", "opn": "open", "clos": "close"}  # fmt: skip
-"""Frequent short misspellings that edit-distance correction leaves alone (too short to be safe)."""
-
-_PRIORITY = (VERB, PART, MOD, AMT, SEQ, ORD, NUMW, UNIT, ATTR, NOUN, FILL)
-
-_DELETES: dict[str, list[str]] = {}
-for _w in sorted(CORRECTABLE):
-    for _k in range(len(_w)):
-        _DELETES.setdefault(_w[:_k] + _w[_k + 1 :], []).append(_w)
-
-
-def _osa_le1(a: str, b: str) -> bool:
-    """Whether the optimal-string-alignment distance of a and b is at most 1."""
-    la, lb = len(a), len(b)
-    if abs(la - lb) > 1:
-        return False
-    i = 0
-    m = min(la, lb)
-    while i < m and a[i] == b[i]:
-        i += 1
-    if la == lb:
-        if a[i + 1 :] == b[i + 1 :]:
-            return True  # one substitution (or equal)
-        return i + 1 < la and a[i] == b[i + 1] and a[i + 1] == b[i] and a[i + 2 :] == b[i + 2 :]
-    if la > lb:
-        return a[i + 1 :] == b[i:]
-    return a[i:] == b[i + 1 :]
-
-
-_CORRECTION_CACHE: dict[str, str | None] = {}
-_CACHE_MAX = 4096
-
-
-def correct(word: str) -> str | None:
-    """Lexicon word within one edit (insertion, deletion, substitution, transposition) of ``word``.
-
-    Only for words not in the lexicon. Candidates come from a deletion-neighbourhood index built at
-    import, so a lookup costs len(word) + 1 dict probes. Ties go to the more specific word class
-    (verb, particle, modifier, amount...); words under 3 letters and results under 3 letters are left
-    alone, and a 3-letter word is only corrected by insertion ("dor" → "door").
-    """
-    if word in _CORRECTION_CACHE:
-        return _CORRECTION_CACHE[word]
-    result = MISSPELLINGS.get(word)
-    if result is None and 3 <= len(word) <= 24 and word.isalpha():
-        cands: set[str] = set(_DELETES.get(word, ()))
-        for k in range(len(word)):
-            d = word[:k] + word[k + 1 :]
-            if d in CORRECTABLE:
-                cands.add(d)
-            cands.update(_DELETES.get(d, ()))
-        best = None
-        best_key = None
-        for c in cands:
-            if len(word) == 3 and len(c) != 4:
-                continue
-            tags = TAGS.get(c, 0)
-            if tags & NOUN and not tags & ~(NOUN | PHRASE) and len(c) <= len(word) and len(word) < 5:
-                continue  # "cafe" is not a typo of "cage": short nouns are only completed ("dor")
-            if not _osa_le1(word, c):
-                continue
-            rank = next((r for r, bit in enumerate(_PRIORITY) if tags & bit), len(_PRIORITY))
-            # Omitted letters are the commonest typo: prefer completing the word ("drawr" → drawer).
-            key = (len(c) < len(word), rank, c)
-            if best_key is None or key < best_key:
-                best, best_key = c, key
-        result = best
-    if len(_CORRECTION_CACHE) < _CACHE_MAX:
-        _CORRECTION_CACHE[word] = result
-    return result

@@ -299,7 +299,8 @@ class _Resolver:
                 first = lms[0]
                 first.plural, first.count = False, None
                 second = self._new(first.text, first.head, stage, first.confidence, lm, cl, None)
-                second.modifiers, second.attributes, second.owner = list(first.modifiers), list(first.attributes), first.owner
+                second.modifiers, second.attributes = list(first.modifiers), list(first.attributes)
+                second.owner = first.owner
                 second.frame, second.exclude = first.frame, [first.id]
                 second.action, second.magnitude, second.actionable = None, ENDPOINT, False
                 lms = [first, second]

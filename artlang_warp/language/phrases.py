@@ -1,19 +1,18 @@
-"""Referring expressions and amounts: the two phrase types every clause is made of.
+"""Referring expressions r_i: head, modifiers, attributes, ordinals, owners, relations to landmarks.
 
-``NounPhrase`` is the parser's working form of a referring expression r_i (it becomes a ``Directive``
-once clauses are resolved); ``Amount`` the working form of a typed magnitude m_i before the action
-fixes its type (Eq. typed_target).
+``NounPhrase`` is the parser's working form of a referring expression (it becomes one or more
+``Directive`` once clauses are resolved). ``PhraseReader`` reads them, and amounts through its base
+``AmountReader``.
 """
 
 from __future__ import annotations
 
 import math
 
-from ..errors import ParseError
 from . import lexicon as lx
+from .amounts import Amount, AmountReader
 from .graph import Frame, RelationType
 from .numbers import ORDINALS, PERCENT_WORDS, UNITS, parse_number
-from .tokens import Tokens
 
 __all__ = ["NounPhrase", "Amount", "PhraseReader", "share_heads"]
 
@@ -24,22 +23,6 @@ _FROM_SIDES = {"top": "top", "bottom": "bottom", "left": "left", "right": "right
                "back": "back", "rear": "back", "end": "end", "last": "end"}  # fmt: skip
 _INDEX_WORDS = frozenset({"number", "no", "nr", "num", "#", "nb"})
 _COUNTING = frozenset({"counting", "starting", "counted", "going", "numbered", "beginning"})
-
-
-class Amount:
-    """An amount before its type is fixed: kind endpoint | fraction | metric, SI value, relativity."""
-
-    __slots__ = ("kind", "value", "unit", "rel", "vague", "bare")
-
-    def __init__(self, kind: str, value: float | None = None, unit: str | None = None) -> None:
-        self.kind = kind
-        self.value = value
-        self.unit = unit
-        self.rel: bool | None = None
-        """True for "by"/"more", False for "to"/"at", None when unmarked."""
-        self.vague = False
-        self.bare = False
-        """A number with no unit, no "%" and no "of the way" ("open it to 30")."""
 
 
 class NounPhrase:
@@ -98,156 +81,8 @@ class NounPhrase:
         )  # fmt: skip
 
 
-class PhraseReader:
-    """Reads noun phrases and amounts from a token range; shared state is the token lists only."""
-
-    def __init__(self, toks: Tokens, max_depth: int, vague: dict[str, float], few: tuple[float, float]) -> None:
-        self.t = toks
-        self.w = toks.words
-        self.g = toks.tags
-        self.max_depth = max_depth
-        self.vague = vague
-        """Vague amount key → fraction (``ParserConfig.vague_*``)."""
-        self.few = few
-        """Counts meant by "a few" and "several"."""
-
-    # ------------------------------------------------------------------------------------------
-    # Helpers.
-
-    def np_cont(self, i: int, n: int) -> bool:
-        """Whether token i continues a noun phrase (a noun, modifier, attribute or unknown word)."""
-        if i >= n:
-            return False
-        tag = self.g[i]
-        return (tag == 0 and self.w[i].isalpha()) or bool(tag & lx.NP_CONT)
-
-    def np_start(self, i: int, n: int) -> bool:
-        if i >= n:
-            return False
-        tag = self.g[i]
-        return (tag == 0 and self.w[i].isalpha()) or bool(tag & lx.NP_START)
-
-    def is_number_start(self, i: int, n: int) -> bool:
-        return i < n and bool(self.g[i] & (lx.DIGIT | lx.NUMW))
-
-    # ------------------------------------------------------------------------------------------
-    # Amounts.
-
-    def amount(self, i: int, n: int) -> tuple[Amount, int] | None:
-        """Parse an amount at ``w[i]`` ("to 30%", "by 20 degrees", "a little more", "halfway")."""
-        w, g = self.w, self.g
-        vague_values, few = self.vague, self.few
-        if not g[i] & (lx.AMT | lx.MARK | lx.NUMW | lx.DIGIT | lx.UNIT):
-            return None
-        k = i
-        rel: bool | None = None
-        while k < n:
-            if lx.ENDPOINT_PHRASES.match(w, k, n) is not None:
-                break
-            m = lx.REL_PRE.match(w, k, n)
-            if m is not None:
-                rel, k = True, m[1]
-                continue
-            m = lx.ABS_PRE.match(w, k, n)
-            if m is not None and m[1] < n:
-                rel, k = False, m[1]
-                continue
-            if w[k] in lx.HEDGES and k + 1 < n and g[k + 1] & (lx.DIGIT | lx.NUMW | lx.AMT | lx.MARK):
-                v = lx.VAGUE_PHRASES.match(w, k, n)
-                if v is None or (v[1] == k + 1 and g[k + 1] & (lx.DIGIT | lx.NUMW)):
-                    k += 1
-                    continue
-            break
-        if k >= n:
-            return None
-        amt: Amount | None = None
-        tok = w[k]
-        k0 = i
-        m = lx.ENDPOINT_PHRASES.match(w, k, n)
-        if m is not None and not (tok in ("full", "wide", "max") and self.np_cont(m[1], n)):
-            amt, k = Amount("endpoint"), m[1]
-        if amt is None:
-            m = lx.VAGUE_PHRASES.match(w, k, n)
-            if m is not None and not (self.np_cont(m[1], n) and not g[m[1]] & lx.MARK):
-                amt = Amount("fraction", vague_values[m[0]], "fraction")  # type: ignore[index]
-                amt.vague = True
-                k = m[1]
-        if amt is None and (tok in ("halfway", "midway") or (tok in ("half", "mid") and k + 1 < n and w[k + 1] == "way")):
-            amt = Amount("fraction", 0.5, "fraction")
-            k += 1 if tok in ("halfway", "midway") else 2
-        if amt is None and (tok in ("few", "several") or (tok == "a" and k + 1 < n and w[k + 1] == "few")):
-            j = k + (2 if tok == "a" else 1)
-            if j < n and w[j] in UNITS:
-                unit, factor = UNITS[w[j]]
-                amt = Amount("metric", (few[1] if tok == "several" else few[0]) * factor, unit)
-                amt.vague = True
-                k = j + 1
-        if amt is None and g[k] & (lx.DIGIT | lx.NUMW):
-            amt, k = self._number_amount(k, n)  # type: ignore[misc]
-            if amt is None:
-                return None
-        if amt is None:
-            # A bare "more" / "further" / "less" ("open it a bit further" is handled above).
-            k = k0
-            while k < n and w[k] in lx.HEDGES:
-                k += 1
-            if k < n and w[k] in _BARE_RELATIVE:
-                amt = Amount("fraction", vague_values["little"] * _BARE_RELATIVE[w[k]], "fraction")
-                amt.vague = True
-                amt.rel = True
-                return amt, k + 1
-        if amt is None:
-            return None
-        if rel is not None:
-            amt.rel = rel
-        while k < n:
-            m = lx.REL_POST.match(w, k, n)
-            if m is None:
-                break
-            amt.rel = True
-            if m[0] < 0 and amt.value is not None:  # type: ignore[operator]
-                amt.value = -amt.value
-            k = m[1]
-        return amt, k
-
-    def _number_amount(self, k: int, n: int) -> tuple[Amount | None, int]:
-        w, g = self.w, self.g
-        # "a full turn"
-        if w[k] in ("a", "one") and k + 1 < n and w[k + 1] == "full":
-            m = lx.TURN_NOUNS.match(w, k + 1, n)
-            if m is not None:
-                return Amount("metric", 2.0 * math.pi, "rad"), m[1]
-        parsed = parse_number(w, k, n)
-        if parsed is None:
-            return None, k
-        num, j = parsed
-        value = num.value
-        if not math.isfinite(value):
-            raise ParseError(f"amount {self.t.text[self.t.starts[k]:self.t.ends[j - 1]]!r} is not a finite number")
-        if j < n and w[j] == "full" and j + 1 < n and w[j + 1] in UNITS:  # "one full turn"
-            j += 1
-        if j < n and w[j] in UNITS and not (w[j] == "in" and self.np_start(j + 1, n)):
-            unit, factor = UNITS[w[j]]
-            return Amount("metric", value * factor, unit), j + 1
-        if j < n and (w[j] in PERCENT_WORDS or (w[j] == "per" and j + 1 < n and w[j + 1] == "cent")):
-            j += 2 if w[j] == "per" else 1
-            m = lx.OF_WAY.match(w, j, n) if j < n else None
-            if m is not None:
-                j = m[1]
-            return Amount("fraction", value / 100.0, "fraction"), j
-        m = lx.OF_WAY.match(w, j, n) if j < n else None
-        if m is not None:
-            return Amount("fraction", value, "fraction"), m[1]
-        if num.fraction:
-            return Amount("fraction", value, "fraction"), j
-        if not g[k] & lx.DIGIT:
-            return None, k  # a number word needs a unit ("two" alone is a count or an index)
-        # A bare number before a noun is a count ("open 2 drawers"), not an amount.
-        if self.np_cont(j, n) and not (j < n and g[j] & (lx.PART | lx.MARK)):
-            return None, k
-        amt = Amount("fraction", value if abs(value) <= 1.0 else value / 100.0, "fraction")
-        amt.bare = True
-        return amt, j
+class PhraseReader(AmountReader):
+    """Reads noun phrases (and, through ``AmountReader``, amounts) from a token range."""
 
     # ------------------------------------------------------------------------------------------
     # Noun phrases.
@@ -328,13 +163,15 @@ class PhraseReader:
                         j = parsed[1]
                         opened = True
                         continue
-                if not w[j] in lx.PRO_ONE:
+                if w[j] not in lx.PRO_ONE:
                     break
             if tok in lx.SUPERLATIVE_PREFIX and j + 1 < n and g[j + 1] & lx.MOD and not np.head:
                 np.sup = True
                 j += 1
                 continue
-            if tag & lx.MOD and tok in lx.MODIFIERS and not np.head and not (tag & lx.NOUN and j + 1 < n and w[j + 1] == "of"):
+            # A side noun before "of" is the head: "the top of the box".
+            side_noun = tag & lx.NOUN and j + 1 < n and w[j + 1] == "of"
+            if tag & lx.MOD and tok in lx.MODIFIERS and not np.head and not side_noun:
                 m = lx.MODIFIER_PHRASES.match(w, j, n)
                 if m is not None:
                     np.mods.append(lx.MODIFIERS[tok][0])
@@ -437,7 +274,8 @@ class PhraseReader:
             # Digit index: "drawer 2", "drawer number 2", "door #1", "door two".
             if np.ord_index is None and (np.head or np.one):
                 k = j + 1 if tok in _INDEX_WORDS and j + 1 < n and g[j + 1] & (lx.DIGIT | lx.NUMW) else j
-                if g[k] & lx.DIGIT or (k > j and g[k] & lx.NUMW) or (w[k] in _SMALL_NUMBER_WORDS and not self._amount_follows(k + 1, n)):
+                spelled = w[k] in _SMALL_NUMBER_WORDS and not self._amount_follows(k + 1, n)
+                if g[k] & lx.DIGIT or (k > j and g[k] & lx.NUMW) or spelled:
                     idx = self._index(k, n)
                     if idx is not None:
                         np.ord_index, j = idx
@@ -587,10 +425,6 @@ class PhraseReader:
         np.rels.append((rel, lm, None))
         return j
 
-    def amount_at(self, k: int, n: int) -> bool:
-        """Whether an amount starts at k (keeps "with a quarter turn" from being a relation)."""
-        return k < n and self.amount(k, n) is not None
-
     @staticmethod
     def _replace(dst: NounPhrase, src: NounPhrase) -> None:
         for s in NounPhrase.__slots__:
@@ -622,8 +456,6 @@ def share_heads(nps: list[NounPhrase]) -> None:
 
 
 _DIRECTION_FIRST = lx.DIRECTION_PHRASES.first_words()
-_BARE_RELATIVE = {"more": 1.0, "further": 1.0, "farther": 1.0, "wider": 1.0, "extra": 1.0, "less": -1.0,
-                  "narrower": -1.0}
 _SMALL_NUMBER_WORDS = frozenset(
     "one two three four five six seven eight nine ten eleven twelve".split()
 )

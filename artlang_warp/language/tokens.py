@@ -12,6 +12,7 @@ import re
 import unicodedata
 
 from . import lexicon as lx
+from .typos import correct
 
 __all__ = ["Tokens", "tokenize"]
 
@@ -84,7 +85,7 @@ def _classify(raw: str) -> tuple[str, int, bool]:
         if plural and sing in lx.TAGS:
             tags = lx.TAGS[sing] & lx.NOUN or lx.NOUN
         elif ascii_:  # a word written with accents or another script is foreign, not a typo
-            fixed = lx.correct(word)
+            fixed = correct(word)
             if fixed is not None:
                 word, tags, typo = fixed, lx.TAGS.get(fixed, 0), True
     out = (word, tags, typo)

@@ -1,0 +1,195 @@
+"""Amounts: the typed magnitude m_i of a directive, read before the action fixes its type.
+
+An ``Amount`` records what was said: an endpoint ("fully"), a fraction of the range ("halfway",
+"30%", "a quarter of the way", "a little") or a metric amount in SI units ("20 degrees" → 0.349 rad),
+and whether it was marked relative ("by", "more", "another") or absolute ("to", "at"). The parser
+turns it into one of the five types of Eq. typed_target once it knows the action.
+"""
+
+from __future__ import annotations
+
+import math
+
+from ..errors import ParseError
+from . import lexicon as lx
+from .numbers import PERCENT_WORDS, UNITS, parse_number
+from .tokens import Tokens
+
+__all__ = ["Amount", "AmountReader"]
+
+
+class Amount:
+    """An amount before its type is fixed: kind endpoint | fraction | metric, SI value, relativity."""
+
+    __slots__ = ("kind", "value", "unit", "rel", "vague", "bare")
+
+    def __init__(self, kind: str, value: float | None = None, unit: str | None = None) -> None:
+        self.kind = kind
+        self.value = value
+        self.unit = unit
+        self.rel: bool | None = None
+        """True for "by"/"more", False for "to"/"at", None when unmarked."""
+        self.vague = False
+        self.bare = False
+        """A number with no unit, no "%" and no "of the way" ("open it to 30")."""
+
+
+class AmountReader:
+    """Reads amounts from a token range; ``PhraseReader`` adds noun phrases on top."""
+
+    def __init__(self, toks: Tokens, max_depth: int, vague: dict[str, float], few: tuple[float, float]) -> None:
+        self.t = toks
+        self.w = toks.words
+        self.g = toks.tags
+        self.max_depth = max_depth
+        self.vague = vague
+        """Vague amount key → fraction (``ParserConfig.vague_*``)."""
+        self.few = few
+        """Counts meant by "a few" and "several"."""
+
+    # ------------------------------------------------------------------------------------------
+    # Helpers.
+
+    def np_cont(self, i: int, n: int) -> bool:
+        """Whether token i continues a noun phrase (a noun, modifier, attribute or unknown word)."""
+        if i >= n:
+            return False
+        tag = self.g[i]
+        return (tag == 0 and self.w[i].isalpha()) or bool(tag & lx.NP_CONT)
+
+    def np_start(self, i: int, n: int) -> bool:
+        if i >= n:
+            return False
+        tag = self.g[i]
+        return (tag == 0 and self.w[i].isalpha()) or bool(tag & lx.NP_START)
+
+    def is_number_start(self, i: int, n: int) -> bool:
+        return i < n and bool(self.g[i] & (lx.DIGIT | lx.NUMW))
+
+    # ------------------------------------------------------------------------------------------
+    # Amounts.
+
+    def amount(self, i: int, n: int) -> tuple[Amount, int] | None:
+        """Parse an amount at ``w[i]`` ("to 30%", "by 20 degrees", "a little more", "halfway")."""
+        w, g = self.w, self.g
+        vague_values, few = self.vague, self.few
+        if not g[i] & (lx.AMT | lx.MARK | lx.NUMW | lx.DIGIT | lx.UNIT):
+            return None
+        k = i
+        rel: bool | None = None
+        while k < n:
+            if lx.ENDPOINT_PHRASES.match(w, k, n) is not None:
+                break
+            m = lx.REL_PRE.match(w, k, n)
+            if m is not None:
+                rel, k = True, m[1]
+                continue
+            m = lx.ABS_PRE.match(w, k, n)
+            if m is not None and m[1] < n:
+                rel, k = False, m[1]
+                continue
+            if w[k] in lx.HEDGES and k + 1 < n and g[k + 1] & (lx.DIGIT | lx.NUMW | lx.AMT | lx.MARK):
+                v = lx.VAGUE_PHRASES.match(w, k, n)
+                if v is None or (v[1] == k + 1 and g[k + 1] & (lx.DIGIT | lx.NUMW)):
+                    k += 1
+                    continue
+            break
+        if k >= n:
+            return None
+        amt: Amount | None = None
+        tok = w[k]
+        k0 = i
+        m = lx.ENDPOINT_PHRASES.match(w, k, n)
+        if m is not None and not (tok in ("full", "wide", "max") and self.np_cont(m[1], n)):
+            amt, k = Amount("endpoint"), m[1]
+        if amt is None:
+            m = lx.VAGUE_PHRASES.match(w, k, n)
+            if m is not None and not (self.np_cont(m[1], n) and not g[m[1]] & lx.MARK):
+                amt = Amount("fraction", vague_values[m[0]], "fraction")  # type: ignore[index]
+                amt.vague = True
+                k = m[1]
+        half_way = tok in ("half", "mid") and k + 1 < n and w[k + 1] == "way"
+        if amt is None and (tok in ("halfway", "midway") or half_way):
+            amt = Amount("fraction", 0.5, "fraction")
+            k += 1 if tok in ("halfway", "midway") else 2
+        if amt is None and (tok in ("few", "several") or (tok == "a" and k + 1 < n and w[k + 1] == "few")):
+            j = k + (2 if tok == "a" else 1)
+            if j < n and w[j] in UNITS:
+                unit, factor = UNITS[w[j]]
+                amt = Amount("metric", (few[1] if tok == "several" else few[0]) * factor, unit)
+                amt.vague = True
+                k = j + 1
+        if amt is None and g[k] & (lx.DIGIT | lx.NUMW):
+            amt, k = self._number_amount(k, n)  # type: ignore[misc]
+            if amt is None:
+                return None
+        if amt is None:
+            # A bare "more" / "further" / "less" ("open it a bit further" is handled above).
+            k = k0
+            while k < n and w[k] in lx.HEDGES:
+                k += 1
+            if k < n and w[k] in _BARE_RELATIVE:
+                amt = Amount("fraction", vague_values["little"] * _BARE_RELATIVE[w[k]], "fraction")
+                amt.vague = True
+                amt.rel = True
+                return amt, k + 1
+        if amt is None:
+            return None
+        if rel is not None:
+            amt.rel = rel
+        while k < n:
+            m = lx.REL_POST.match(w, k, n)
+            if m is None:
+                break
+            amt.rel = True
+            if m[0] < 0 and amt.value is not None:  # type: ignore[operator]
+                amt.value = -amt.value
+            k = m[1]
+        return amt, k
+
+    def _number_amount(self, k: int, n: int) -> tuple[Amount | None, int]:
+        w, g = self.w, self.g
+        # "a full turn"
+        if w[k] in ("a", "one") and k + 1 < n and w[k + 1] == "full":
+            m = lx.TURN_NOUNS.match(w, k + 1, n)
+            if m is not None:
+                return Amount("metric", 2.0 * math.pi, "rad"), m[1]
+        parsed = parse_number(w, k, n)
+        if parsed is None:
+            return None, k
+        num, j = parsed
+        value = num.value
+        if not math.isfinite(value):
+            raise ParseError(f"amount {self.t.text[self.t.starts[k]:self.t.ends[j - 1]]!r} is not a finite number")
+        if j < n and w[j] == "full" and j + 1 < n and w[j + 1] in UNITS:  # "one full turn"
+            j += 1
+        if j < n and w[j] in UNITS and not (w[j] == "in" and self.np_start(j + 1, n)):
+            unit, factor = UNITS[w[j]]
+            return Amount("metric", value * factor, unit), j + 1
+        if j < n and (w[j] in PERCENT_WORDS or (w[j] == "per" and j + 1 < n and w[j + 1] == "cent")):
+            j += 2 if w[j] == "per" else 1
+            m = lx.OF_WAY.match(w, j, n) if j < n else None
+            if m is not None:
+                j = m[1]
+            return Amount("fraction", value / 100.0, "fraction"), j
+        m = lx.OF_WAY.match(w, j, n) if j < n else None
+        if m is not None:
+            return Amount("fraction", value, "fraction"), m[1]
+        if num.fraction:
+            return Amount("fraction", value, "fraction"), j
+        if not g[k] & lx.DIGIT:
+            return None, k  # a number word needs a unit ("two" alone is a count or an index)
+        # A bare number before a noun is a count ("open 2 drawers"), not an amount.
+        if self.np_cont(j, n) and not (j < n and g[j] & (lx.PART | lx.MARK)):
+            return None, k
+        amt = Amount("fraction", value if abs(value) <= 1.0 else value / 100.0, "fraction")
+        amt.bare = True
+        return amt, j
+
+    def amount_at(self, k: int, n: int) -> bool:
+        """Whether an amount starts at k (keeps "with a quarter turn" from being a relation)."""
+        return k < n and self.amount(k, n) is not None
+
+
+_BARE_RELATIVE = {"more": 1.0, "further": 1.0, "farther": 1.0, "wider": 1.0, "extra": 1.0, "less": -1.0,
+                  "narrower": -1.0}

@@ -1,0 +1,90 @@
+"""Typo correction within one edit of the lexicon, through a precomputed deletion-neighbourhood index.
+
+Only words not in the lexicon are tried (``tokens`` checks first). The index maps every word of
+``CORRECTABLE`` and each of its one-letter deletions to the words it came from, so finding the
+candidates of a word costs len(word) + 1 dict probes; each candidate is then confirmed by an exact
+optimal-string-alignment test (insertion, deletion, substitution or adjacent transposition).
+"""
+
+from __future__ import annotations
+
+from .lexicon import AMT, ATTR, FILL, MOD, NOUN, NUMW, ORD, PART, PHRASE, SEQ, TAGS, UNIT, VERB, VOCAB
+
+__all__ = ["correct", "CORRECTABLE", "MISSPELLINGS"]
+
+_NEVER_PRODUCED = {"feet", "foot", "revs", "rads", "cms", "degs", "rev", "yon", "said", "hind", "fore", "thx",
+                   "wee", "til", "unto", "nob", "nor", "pct", "approx", "circa", "pov", "ton", "men"}
+CORRECTABLE = frozenset(w_ for w_ in VOCAB if w_.isalpha() and len(w_) >= 3 and w_ not in _NEVER_PRODUCED)
+"""Words typo correction may produce; shorter words have too many one-edit neighbours."""
+
+MISSPELLINGS = {"teh": "the", "hte": "the", "th": "the", "adn": "and", "nad": "and", "an d": "and",
+                "ot": "to", "fo": "of", "ti": "it", "tis": "this", "opn": "open", "clos": "close"}  # fmt: skip
+"""Frequent short misspellings that edit-distance correction leaves alone (too short to be safe)."""
+
+_PRIORITY = (VERB, PART, MOD, AMT, SEQ, ORD, NUMW, UNIT, ATTR, NOUN, FILL)
+
+_DELETES: dict[str, list[str]] = {}
+for _w in sorted(CORRECTABLE):
+    for _k in range(len(_w)):
+        _DELETES.setdefault(_w[:_k] + _w[_k + 1 :], []).append(_w)
+
+
+def _osa_le1(a: str, b: str) -> bool:
+    """Whether the optimal-string-alignment distance of a and b is at most 1."""
+    la, lb = len(a), len(b)
+    if abs(la - lb) > 1:
+        return False
+    i = 0
+    m = min(la, lb)
+    while i < m and a[i] == b[i]:
+        i += 1
+    if la == lb:
+        if a[i + 1 :] == b[i + 1 :]:
+            return True  # one substitution (or equal)
+        return i + 1 < la and a[i] == b[i + 1] and a[i + 1] == b[i] and a[i + 2 :] == b[i + 2 :]
+    if la > lb:
+        return a[i + 1 :] == b[i:]
+    return a[i:] == b[i + 1 :]
+
+
+_CORRECTION_CACHE: dict[str, str | None] = {}
+_CACHE_MAX = 4096
+
+
+def correct(word: str) -> str | None:
+    """Lexicon word within one edit (insertion, deletion, substitution, transposition) of ``word``.
+
+    Only for words not in the lexicon. Candidates come from a deletion-neighbourhood index built at
+    import, so a lookup costs len(word) + 1 dict probes. Ties go to the more specific word class
+    (verb, particle, modifier, amount...); words under 3 letters and results under 3 letters are left
+    alone, and a 3-letter word is only corrected by insertion ("dor" → "door").
+    """
+    if word in _CORRECTION_CACHE:
+        return _CORRECTION_CACHE[word]
+    result = MISSPELLINGS.get(word)
+    if result is None and 3 <= len(word) <= 24 and word.isalpha():
+        cands: set[str] = set(_DELETES.get(word, ()))
+        for k in range(len(word)):
+            d = word[:k] + word[k + 1 :]
+            if d in CORRECTABLE:
+                cands.add(d)
+            cands.update(_DELETES.get(d, ()))
+        best = None
+        best_key = None
+        for c in cands:
+            if len(word) == 3 and len(c) != 4:
+                continue
+            tags = TAGS.get(c, 0)
+            if tags & NOUN and not tags & ~(NOUN | PHRASE) and len(c) <= len(word) and len(word) < 5:
+                continue  # "cafe" is not a typo of "cage": short nouns are only completed ("dor")
+            if not _osa_le1(word, c):
+                continue
+            rank = next((r for r, bit in enumerate(_PRIORITY) if tags & bit), len(_PRIORITY))
+            # Omitted letters are the commonest typo: prefer completing the word ("drawr" → drawer).
+            key = (len(c) < len(word), rank, c)
+            if best_key is None or key < best_key:
+                best, best_key = c, key
+        result = best
+    if len(_CORRECTION_CACHE) < _CACHE_MAX:
+        _CORRECTION_CACHE[word] = result
+    return result
