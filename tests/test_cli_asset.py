@@ -123,6 +123,7 @@ def test_info_text_and_overrides(capsys, good_urdf, tmp_path):
     assert {p["name"]: p["label"] for p in doc["parts"]}["door"] == "left door"
 
 
+@pytest.mark.filterwarnings("always::UserWarning")  # the suite may silence this loader warning
 def test_info_warning_is_one_line_and_still_succeeds(capsys, tmp_path):
     p = tmp_path / "w.urdf"
     p.write_text(_robot(_link("base") + _link("door") + _joint("hinge", "base", "door", axis="0 0 3")), encoding="utf-8")
