@@ -265,7 +265,7 @@ def read_clause(reader: PhraseReader, cl: Clause) -> None:
                     break
                 cl.verb_words.append(w[i])
                 if not (cls in ("open", "close") and w[i] in ("up", "down")):  # "open up" is idiom
-                    _set_particle(cl, lx.PARTICLES[w[i]], cl)
+                    _set_particle(cl, lx.PARTICLES[w[i]])
                 i += 1
             break
         if tag & (lx.AMT | lx.MARK) and cl.pre_amount is None:
@@ -316,7 +316,7 @@ def _particle_after_verb(reader: PhraseReader, i: int, b: int) -> bool:
     return not (reader.w[i] in ("left", "right", "back", "close") and reader.np_cont(i + 1, b))
 
 
-def _set_particle(target, code: str, cl: Clause, frame=None) -> None:
+def _set_particle(target: NounPhrase | Clause, code: str, frame: Frame | None = None) -> None:
     """Record a particle on a noun phrase or the clause: an action complement or a direction."""
     if code in _ACTION_PARTS:
         if target.action_part is None:
@@ -328,18 +328,17 @@ def _set_particle(target, code: str, cl: Clause, frame=None) -> None:
             target.dir_frame = frame
 
 
-def _side_as(cl: Clause, nps: list[NounPhrase], side: str, frame, sup: bool = False) -> None:
+def _side_as(cl: Clause, nps: list[NounPhrase], side: str, frame: Frame | None) -> None:
     """A side after the object: a direction for motion verbs ("slide it left"), else a modifier."""
     if cl.verb in MOTION_VERBS or cl.verb is None and not nps or side not in _SIDE_TO_DIRECTION:
         targets = nps or [cl]
         for t in targets:
-            _set_particle(t, _SIDE_TO_DIRECTION.get(side, side), cl, frame)
+            _set_particle(t, _SIDE_TO_DIRECTION.get(side, side), frame)
         return
     for np in nps:
         np.mods.append(side)
         if frame is not None and np.frame is None:
             np.frame = frame
-        np.sup = np.sup or sup
 
 
 def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
@@ -404,7 +403,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                 continue
             last = open_nps[-1] if open_nps else None
             if last is not None and last.indexed and last.conj_after and tok != "for":
-                idx = reader._index(i, b)
+                idx = reader.index_at(i, b)
                 if idx is not None:  # "drawers 1 and 2": another index of the same head
                     np = NounPhrase(i)
                     np.head, np.ord_index, np.indexed, np.end = list(last.head), idx[0], True, idx[1]
@@ -432,7 +431,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                 _side_as(cl, open_nps, code, None)
             else:
                 for t in open_nps or [cl]:
-                    _set_particle(t, code, cl)
+                    _set_particle(t, code)
             post_seen = True
             i += 1
             continue
@@ -441,7 +440,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
             m = lx.RELATION_PHRASES.match(w, i, b)
             if m is not None and reader.np_start(m[1], b) and not reader.is_number_start(m[1], b):
                 last = open_nps[-1]
-                got_j = reader._landmarks(last, m[0], m[1], b, 0)  # type: ignore[arg-type]
+                got_j = reader.landmarks(last, m[0], m[1], b, 0)  # type: ignore[arg-type]
                 if got_j is not None:
                     i = got_j
                     continue

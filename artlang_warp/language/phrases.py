@@ -32,7 +32,7 @@ class NounPhrase:
         "start", "end", "head", "head_plural", "mods", "sup", "attrs", "ord_index", "ord_from",
         "ord_last", "quant", "count", "frame", "owner", "pron", "other", "one", "rels", "neg",
         "amount", "direction", "dir_frame", "action_part", "conj_after", "disjunct", "landmark",
-        "sub_mods", "except_", "typos", "indexed",
+        "except_", "indexed",
     )  # fmt: skip
 
     def __init__(self, start: int) -> None:
@@ -62,9 +62,7 @@ class NounPhrase:
         self.conj_after = False
         self.disjunct = False
         self.landmark = False
-        self.sub_mods = False
         self.except_ = False
-        self.typos = 0
         self.indexed = False  # the ordinal is a digit index ("drawer 2")
 
     @property
@@ -77,7 +75,7 @@ class NounPhrase:
             return False
         return bool(
             self.head_plural or self.quant or (self.count is not None and self.count > 1)
-            or self.pron == "them" or (self.other and self.head_plural)
+            or self.pron == "them"
         )  # fmt: skip
 
 
@@ -156,7 +154,9 @@ class PhraseReader(AmountReader):
                     continue
             if tag & (lx.DIGIT | lx.NUMW) and not np.head and (opened or j == i):
                 parsed = parse_number(w, j, n) if w[j] not in ("a", "an", "half") else None
-                if parsed is not None and self.np_cont(parsed[1], n) and w[parsed[1]] not in UNITS:
+                nxt = parsed[1] if parsed is not None else n
+                count_ok = self.np_cont(nxt, n) and w[nxt] not in UNITS and w[nxt] not in lx.STATE_ATTRIBUTES
+                if parsed is not None and count_ok:
                     val = parsed[0].value
                     if math.isfinite(val) and val >= 0 and float(val).is_integer() and val < 10_000:
                         np.count = int(val)
@@ -213,7 +213,6 @@ class PhraseReader(AmountReader):
                     np.attrs.append(tok)
                 else:
                     np.head.append(tok)
-                np.typos += self.t.typos[j]
                 j += 1
                 continue
             break
@@ -276,7 +275,7 @@ class PhraseReader(AmountReader):
                 k = j + 1 if tok in _INDEX_WORDS and j + 1 < n and g[j + 1] & (lx.DIGIT | lx.NUMW) else j
                 spelled = w[k] in _SMALL_NUMBER_WORDS and not self._amount_follows(k + 1, n)
                 if g[k] & lx.DIGIT or (k > j and g[k] & lx.NUMW) or spelled:
-                    idx = self._index(k, n)
+                    idx = self.index_at(k, n)
                     if idx is not None:
                         np.ord_index, j = idx
                         np.indexed = True
@@ -349,7 +348,7 @@ class PhraseReader(AmountReader):
                         j = self._position(np, j, pos)
                         continue
                     if k < n and self.np_start(k, n) and not self.is_number_start(k, n):
-                        got = self._landmarks(np, rel, k, n, depth)  # type: ignore[arg-type]
+                        got = self.landmarks(np, rel, k, n, depth)  # type: ignore[arg-type]
                         if got is not None:
                             j = got
                             continue
@@ -363,7 +362,8 @@ class PhraseReader(AmountReader):
     def _amount_follows(self, k: int, n: int) -> bool:
         return k < n and (self.w[k] in UNITS or self.w[k] in PERCENT_WORDS or self.w[k] in ("of", "per"))
 
-    def _index(self, k: int, n: int) -> tuple[int, int] | None:
+    def index_at(self, k: int, n: int) -> tuple[int, int] | None:
+        """A digit index at k ("2", "two", "#2" after "drawer"): (index, end), or None if an amount."""
         got = self.amount(k, n)
         if got is not None and not got[0].bare:
             return None  # "rotate the dial one full turn": an amount, not an index
@@ -392,7 +392,8 @@ class PhraseReader(AmountReader):
             np.frame = fr
         return k
 
-    def _landmarks(self, np: NounPhrase, rel: RelationType, k: int, n: int, depth: int) -> int | None:
+    def landmarks(self, np: NounPhrase, rel: RelationType, k: int, n: int, depth: int) -> int | None:
+        """Parse the landmark(s) of relation ``rel`` at k and attach them to ``np``; index after, or None."""
         w = self.w
         if rel == RelationType.ATTACHED_TO and self.amount_at(k, n):
             return None
@@ -445,6 +446,8 @@ def share_heads(nps: list[NounPhrase]) -> None:
         for donor in nps[k + 1 :]:
             if donor.head:
                 np.head = list(donor.head)
+                if np.ord_index is not None and np.ord_from is None:
+                    np.ord_from = donor.ord_from  # "the second and third drawers from the top"
                 if not np.attrs:
                     np.attrs = list(donor.attrs)
                 np.owner = np.owner or donor.owner
