@@ -237,6 +237,11 @@ def test_grid_labels_and_ordinals():
     )
     f = generate("fridge", 0, variant="side_by_side")
     assert {"left door", "right door"} <= set(f.labels.values())
+    for s in range(10):
+        nouns = list(generate("cabinet", s, door_count=4).nouns.values())
+        assert nouns.count("door") == 4
+        nouns = list(generate("cabinet", s, drawer_count=2).nouns.values())
+        assert nouns.count("drawer") == 2
     c = generate("cabinet", 2, variant="doors", door_count=1, handles=True)
     assert "door" in c.labels.values() and "door handle" in c.labels.values()
 

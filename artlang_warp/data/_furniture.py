@@ -58,15 +58,27 @@ def build_cabinet(asm: Assembly, *, variant: str | None = None, door_count: int 
     rng = asm.rng
     variants = ("doors", "drawers_over_doors", "drawers_beside_doors")
     if variant is None:
-        variant = variants[int(rng.choice(3, p=[0.45, 0.3, 0.25]))]
+        # Only layouts that can hold the requested counts: 4 doors need the doors-only layout,
+        # drawers rule it out, more than 3 drawers need the stack beside the doors.
+        p = np.array([0.45, 0.3, 0.25])
+        if door_count is not None:
+            p *= [1.0, float(int(door_count) <= 3), float(int(door_count) <= 2)]
+        if drawer_count is not None:
+            p *= [0.0, float(int(drawer_count) <= 3), 1.0]
+        if p.sum() == 0:
+            raise ValueError(f"no cabinet layout has {door_count} doors and {drawer_count} drawers")
+        variant = variants[int(rng.choice(3, p=p / p.sum()))]
     if variant not in variants:
         raise ValueError(f"cabinet variant must be one of {variants}, got {variant!r}")
     tall = variant == "doors" and rng.random() < 0.25
     n_doors_hint = None if door_count is None else int(door_count)
-    w_lo = 0.7 if variant == "drawers_beside_doors" else 0.5
+    beside = variant == "drawers_beside_doors"
+    w_lo, w_hi = (0.7 if beside else 0.5), 1.2
     if n_doors_hint:
-        w_lo = max(w_lo, 0.25 * n_doors_hint + (0.35 if variant == "drawers_beside_doors" else 0.0))
-    W = uniform(rng, w_lo, max(w_lo + 0.05, 1.2))
+        # Doors 0.25–0.6 m wide; beside a drawer stack the doors get 55–70 % of the width.
+        w_lo = max(w_lo, 0.25 * n_doors_hint / (0.55 if beside else 1.0))
+        w_hi = max(w_lo + 0.02, min(w_hi, 0.6 * n_doors_hint / (0.7 if beside else 1.0)))
+    W = uniform(rng, w_lo, w_hi)
     D = uniform(rng, 0.35, 0.6)
     H = uniform(rng, 1.2, 1.9) if tall else uniform(rng, 0.7, 0.95)
     plinth = uniform(rng, 0.05, 0.1) if rng.random() < 0.6 else 0.0
@@ -152,7 +164,10 @@ def build_wardrobe(asm: Assembly, *, door_count: int | None = None, drawers: boo
                    handles: bool | None = None):
     rng = asm.rng
     n_hint = None if door_count is None else int(door_count)
-    W = uniform(rng, max(0.8, 0.36 * (n_hint or 1)), 1.6)
+    if n_hint:
+        W = uniform(rng, max(0.45, 0.36 * n_hint), max(0.5, min(1.6, 0.62 * n_hint)))
+    else:
+        W = uniform(rng, 0.8, 1.6)
     D = uniform(rng, 0.5, 0.62)
     H = uniform(rng, 1.8, 2.2)
     plinth = uniform(rng, 0.05, 0.1)
@@ -193,7 +208,7 @@ def build_nightstand(asm: Assembly, *, variant: str | None = None, drawer_count:
     rng = asm.rng
     variants = ("drawers", "drawer_over_door")
     if variant is None:
-        variant = variants[int(rng.random() < 0.4)]
+        variant = variants[int(rng.random() < 0.4 and drawer_count in (None, 1))]
     if variant not in variants:
         raise ValueError(f"nightstand variant must be one of {variants}, got {variant!r}")
     W = uniform(rng, 0.4, 0.6)

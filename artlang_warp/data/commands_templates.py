@@ -20,15 +20,15 @@ from ..asset.graph import JointType
 from ..language.graph import RelationType
 
 __all__ = [
-    "PartView",
-    "ObjectView",
-    "RefExpr",
-    "view_from_asset",
-    "label_structure",
-    "geometric_labels",
-    "VERBS",
-    "RELATION_WORDS",
     "ABSENT_NOUNS",
+    "RELATION_WORDS",
+    "VERBS",
+    "ObjectView",
+    "PartView",
+    "RefExpr",
+    "geometric_labels",
+    "label_structure",
+    "view_from_asset",
 ]
 
 SIDE_CANON = {"left": "left", "right": "right", "top": "top", "bottom": "bottom", "middle": "middle",
@@ -183,13 +183,15 @@ class RefExpr:
     superlative: bool = False
     ordinal: tuple[int, str, bool] | None = None
     """(index, counted-from side, explicit)."""
+    attributes: list[str] = field(default_factory=list)
+    """Non-spatial words before the noun ("flush" in "the flush lever")."""
     frame: str = "camera"
     owner: str | None = None
     part: str | None = None
     """Ground-truth part, None for an absent referent or an ambiguous expression."""
     candidates: list[str] = field(default_factory=list)
     """Parts the expression fits (one for a resolvable expression; several when ambiguous)."""
-    relations: list[tuple[RelationType, "RefExpr"]] = field(default_factory=list)
+    relations: list[tuple[RelationType, RefExpr]] = field(default_factory=list)
     """Landmarks this expression is constrained by, in textual order."""
     tags: set[str] = field(default_factory=set)
 
@@ -347,8 +349,12 @@ def label_expr(p: PartView) -> RefExpr | None:
     if st is None:
         return None
     head, mods, ordinal = st
+    attrs = []
+    words = head.split()
+    if len(words) > 1 and words[-1] == p.noun:
+        head, attrs = p.noun, words[:-1]
     return RefExpr(text=f"the {p.label}", head=head, modifiers=mods, ordinal=ordinal, part=p.name,
-                   candidates=[p.name])
+                   candidates=[p.name], attributes=attrs)
 
 
 def paraphrase_expr(view: ObjectView, p: PartView, rng: np.random.Generator) -> RefExpr | None:
@@ -359,7 +365,7 @@ def paraphrase_expr(view: ObjectView, p: PartView, rng: np.random.Generator) -> 
     head, mods = base.head, base.modifiers
     options = []
     words = p.label.split()
-    if any(w in ("top", "bottom") for w in words):
+    if any(w in ("top", "bottom") for w in words) and base.ordinal is None:
         options.append(("upper_lower", " ".join({"top": "upper", "bottom": "lower"}.get(w, w) for w in words)))
     if any(w in ("left", "right") for w in words) and base.ordinal is None:
         options.append(("hand", " ".join(f"{w}-hand" if w in ("left", "right") else w for w in words)))
@@ -375,7 +381,7 @@ def paraphrase_expr(view: ObjectView, p: PartView, rng: np.random.Generator) -> 
         return None
     tag, text = options[int(rng.integers(len(options)))]
     out = RefExpr(text=f"the {text}", head=head, modifiers=list(mods), ordinal=base.ordinal, part=p.name,
-                  candidates=[p.name], tags={"paraphrase", f"para_{tag}"})
+                  candidates=[p.name], tags={"paraphrase", f"para_{tag}"}, attributes=list(base.attributes))
     out.superlative = tag == "superlative"
     return out
 
@@ -421,15 +427,17 @@ def frame_expr(view: ObjectView, p: PartView, rng: np.random.Generator) -> RefEx
         st = label_structure(mirrored)
         if st is None:
             return None
-        head, mods, ordinal = st
+        _, mods, ordinal = st
         owner = None if poss == "its" else view.category
-        return RefExpr(text=f"{poss} {mirrored}", head=head, modifiers=mods, ordinal=ordinal, frame="object",
-                       owner=owner, part=p.name, candidates=[p.name], tags={"object_frame"})
+        return RefExpr(text=f"{poss} {mirrored}", head=base.head, modifiers=mods, ordinal=ordinal, frame="object",
+                       owner=owner, part=p.name, candidates=[p.name], tags={"object_frame"},
+                       attributes=list(base.attributes))
     if len(base.modifiers) != 1 or base.ordinal is not None:
         return None
     side = base.modifiers[0]
-    return RefExpr(text=f"the {base.head} on my {side}", head=base.head, modifiers=[side], frame="user",
-                   part=p.name, candidates=[p.name], tags={"user_frame"})
+    words = " ".join(base.attributes + [base.head])
+    return RefExpr(text=f"the {words} on my {side}", head=base.head, modifiers=[side], frame="user",
+                   part=p.name, candidates=[p.name], tags={"user_frame"}, attributes=list(base.attributes))
 
 
 # ----------------------------------------------------------------------------- relations

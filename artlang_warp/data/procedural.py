@@ -1,7 +1,8 @@
 """Seeded procedural articulated household objects with ground-truth spatial labels.
 
 ``generate(category, seed)`` builds an ``ArticulationGraph`` in the REP-103 frame (up +Z, front +X;
-the viewer stands at +X looking back, so the viewer's right is ``Frame.viewer_right`` = −Y), with
+the viewer stands at +X looking back; "left"/"right" follow ``Frame.viewer_right``, never a
+hard-coded axis), with
 closed, outward-wound meshes per part, realistic sizes in metres and labels such as "left door",
 "top drawer" or "second drawer from the top". Every movable joint is observed twice: q0 = 0 is the
 closed state (doors shut, drawers in, knobs at their mark) and q1 the open/actuated one, so
@@ -117,11 +118,27 @@ def _apply(t: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 
 def generate(category: str, seed: int = 0, **options) -> ProceduralAsset:
-    """A procedural asset of ``category`` from ``seed``.
+    """A procedural asset of ``category`` from ``seed`` (a non-negative int).
 
-    Options: ``segments`` (int, default 24: segments per full turn of round parts) and the
-    category's own keywords (``door_count``, ``drawer_count``, ``knob_count``, ``variant``,
-    ``handles``...; an unsupported one raises ``AssetError`` listing those it takes).
+    Every category takes ``segments`` (int ≥ 8, default 24: segments per full turn of round parts).
+    Category keywords (None = drawn from the seed; an unsupported one raises ``AssetError`` listing
+    those the category takes):
+
+    - cabinet: ``variant`` ("doors", "drawers_over_doors", "drawers_beside_doors"), ``door_count``
+      (1–4), ``drawer_count``, ``handles`` (bool), ``shelves`` (bool)
+    - dresser: ``rows`` (1–6), ``columns`` (1–3), ``handles``
+    - wardrobe: ``door_count`` (1–4), ``drawers`` (bool), ``handles``
+    - nightstand: ``variant`` ("drawers", "drawer_over_door"), ``drawer_count``, ``handles``
+    - filing_cabinet: ``drawer_count`` (1–5), ``handles``
+    - desk: ``pedestals`` ("left", "right", "both"), ``drawer_count`` (per pedestal),
+      ``center_drawer`` (bool), ``handles``
+    - fridge: ``variant`` ("top_freezer", "bottom_freezer", "side_by_side", "french_door"), ``handles``
+    - microwave: ``controls`` ("knobs", "buttons"), ``handles``
+    - oven: ``knob_count`` (1–8), ``drawer`` (bool), ``handles``
+    - dishwasher: ``rack_count`` (1–2), ``handles``
+    - washing_machine: ``hinge`` ("left", "right": the viewer's side), ``handles``
+    - box: ``handles``; toilet: ``lever`` (bool); trash_can: ``shape`` ("round", "square"),
+      ``pedal`` (bool); safe: ``hinge``; laptop: none.
     """
     key = str(category).strip().lower().replace(" ", "_").replace("-", "_")
     if key not in _BUILDERS:
@@ -141,9 +158,9 @@ def generate(category: str, seed: int = 0, **options) -> ProceduralAsset:
     asm = Assembly(key, np.random.default_rng(int(seed)))
     try:
         builder(asm, **options)
+        return _finalize(asm, int(seed), mg.Tessellation(segments=segments))
     except ValueError as exc:
         raise AssetError(f"{key} (seed {seed}): {exc}") from exc
-    return _finalize(asm, int(seed), mg.Tessellation(segments=segments))
 
 
 def random_asset(seed: int, *, categories=None) -> ProceduralAsset:
