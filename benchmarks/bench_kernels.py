@@ -26,7 +26,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 os.environ.setdefault("WARP_CACHE_PATH", str(ROOT / ".cache" / "warp"))
 
-import numpy as np  # noqa: E402
+import numpy as np
 
 
 def parse_args(argv=None):
@@ -141,7 +141,6 @@ def bench_ceilings(b: Bench, quick: bool):
         torch.backends.cuda.matmul.allow_tf32 = True
         b.ceilings["matmul_tf32_GFLOPps"] = 2 * m**3 / b.time(lambda: a @ c, repeats=max(5, b.repeats)) / 1e9
         torch.backends.cuda.matmul.allow_tf32 = False
-    del src, dst, a, c
     print("ceilings:", json.dumps({k: round(v, 1) if isinstance(v, float) else v for k, v in b.ceilings.items()}))
 
 
@@ -149,8 +148,7 @@ def bench_ceilings(b: Bench, quick: bool):
 
 
 def bench_pooling(b: Bench, quick: bool):
-    torch, wp = b.torch, b.wp
-    from artlang_warp.kernels import pool_logsumexp, pool_logsumexp_torch
+    torch = b.torch
     from artlang_warp.kernels.reference import segment_logsumexp_torch
 
     N, D, Q, K, tau = (200_000 if quick else 1_000_000), 512, 8, 32, 0.1
@@ -166,46 +164,49 @@ def bench_pooling(b: Bench, quick: bool):
         return segment_logsumexp_torch(logits, w, i, K, tau=tau)
 
     for dtype, label in ((torch.float32, "f32"), (torch.float16, "f16")):
-        f = feats.to(dtype).contiguous()
-        fw, qw, ww, iw = (wp.from_torch(x) for x in (f, queries, weights, ids))
-        ref = torch_pool(queries, f, weights, ids)
-        out = wp.to_torch(pool_logsumexp(qw, fw, ww, iw, K, tau=tau, device=b.dev, return_warp=True))
-        diff = float((out - ref).abs().max())
-        tw = b.time(lambda: pool_logsumexp(qw, fw, ww, iw, K, tau=tau, device=b.dev, return_warp=True))
-        tt = b.time(lambda: torch_pool(queries, f, weights, ids))
-        t1 = None
-        if b.tdev.type == "cpu":
-            with b.torch_threads(1):
-                t1 = b.time(lambda: torch_pool(queries, f, weights, ids))
-        nbytes = N * D * f.element_size() + N * 8 + Q * D * 4 + Q * K * 4
-        b.add(f"pool_logsumexp fwd {label}", f"N={N} D={D} Q={Q} K={K}", tw, tt,
-              bytes_=nbytes, flops=2 * N * D * Q, torch_1t_s=t1, check=diff)  # fmt: skip
-        if label == "f32":
-            perm = torch.randperm(N, generator=g).to(b.tdev)
-            fs, ws, is_ = f[perm].contiguous(), weights[perm].contiguous(), ids[perm].contiguous()
-            fsw, wsw, isw = (wp.from_torch(x) for x in (fs, ws, is_))
-            tw_s = b.time(lambda: pool_logsumexp(qw, fsw, wsw, isw, K, tau=tau, device=b.dev, return_warp=True))
-            tt_s = b.time(lambda: torch_pool(queries, fs, ws, is_))
-            b.add("pool_logsumexp fwd f32, shuffled ids", f"N={N} D={D} Q={Q} K={K}", tw_s, tt_s,
-                  bytes_=nbytes, flops=2 * N * D * Q)  # fmt: skip
-            del fs, ws, is_, fsw, wsw, isw
+        _bench_pool_dtype(b, feats.to(dtype).contiguous(), queries, weights, ids, K, tau, label, torch_pool, g)
 
-            # forward + backward w.r.t. queries and features through the torch bridges
-            def warp_fb():
-                qq = queries.clone().requires_grad_()
-                ff = f.detach().requires_grad_()
-                o = pool_logsumexp_torch(qq, ff, weights, ids, K, tau=tau)
-                o.sum().backward()
 
-            def torch_fb():
-                qq = queries.clone().requires_grad_()
-                ff = f.detach().requires_grad_()
-                torch_pool(qq, ff, weights, ids).sum().backward()
+def _bench_pool_dtype(b: Bench, f, queries, weights, ids, K, tau, label, torch_pool, g):
+    torch, wp = b.torch, b.wp
+    from artlang_warp.kernels import pool_logsumexp, pool_logsumexp_torch
 
-            twb, ttb = b.time(warp_fb), b.time(torch_fb)
-            b.add("pool_logsumexp fwd+bwd f32 (grad q, f)", f"N={N} D={D} Q={Q} K={K}", twb, ttb,
-                  bytes_=3 * N * D * 4 + 2 * N * 8, flops=6 * N * D * Q)  # fmt: skip
-        del f, fw
+    (N, D), Q = f.shape, queries.shape[0]
+    fw, qw, ww, iw = (wp.from_torch(x) for x in (f, queries, weights, ids))
+    ref = torch_pool(queries, f, weights, ids)
+    out = wp.to_torch(pool_logsumexp(qw, fw, ww, iw, K, tau=tau, device=b.dev, return_warp=True))
+    diff = float((out - ref).abs().max())
+    tw = b.time(lambda: pool_logsumexp(qw, fw, ww, iw, K, tau=tau, device=b.dev, return_warp=True))
+    tt = b.time(lambda: torch_pool(queries, f, weights, ids))
+    t1 = None
+    if b.tdev.type == "cpu":
+        with b.torch_threads(1):
+            t1 = b.time(lambda: torch_pool(queries, f, weights, ids))
+    nbytes = N * D * f.element_size() + N * 8 + Q * D * 4 + Q * K * 4
+    size = f"N={N} D={D} Q={Q} K={K}"
+    b.add(f"pool_logsumexp fwd {label}", size, tw, tt, bytes_=nbytes, flops=2 * N * D * Q, torch_1t_s=t1, check=diff)
+    if label != "f32":
+        return
+    perm = torch.randperm(N, generator=g).to(b.tdev)
+    fs, ws, is_ = f[perm].contiguous(), weights[perm].contiguous(), ids[perm].contiguous()
+    fsw, wsw, isw = (wp.from_torch(x) for x in (fs, ws, is_))
+    tw_s = b.time(lambda: pool_logsumexp(qw, fsw, wsw, isw, K, tau=tau, device=b.dev, return_warp=True))
+    tt_s = b.time(lambda: torch_pool(queries, fs, ws, is_))
+    b.add("pool_logsumexp fwd f32, shuffled ids", size, tw_s, tt_s, bytes_=nbytes, flops=2 * N * D * Q)
+
+    # forward + backward w.r.t. queries and features through the torch bridges
+    def warp_fb():
+        qq = queries.clone().requires_grad_()
+        ff = f.detach().requires_grad_()
+        pool_logsumexp_torch(qq, ff, weights, ids, K, tau=tau).sum().backward()
+
+    def torch_fb():
+        qq = queries.clone().requires_grad_()
+        ff = f.detach().requires_grad_()
+        torch_pool(qq, ff, weights, ids).sum().backward()
+
+    twb, ttb = b.time(warp_fb), b.time(torch_fb)
+    b.add("pool_logsumexp fwd+bwd f32 (grad q, f)", size, twb, ttb, bytes_=3 * N * D * 4 + 2 * N * 8, flops=6 * N * D * Q)
 
 
 # ---- skinning -------------------------------------------------------------------------------------
@@ -249,9 +250,8 @@ def bench_skinning(b: Bench, quick: bool):
         return skin(parents, twists, J0, q0, qw, vw, iw, nw, device=d, return_warp=True)
 
     res = run_warp()
-    T_t, v_t, n_t = skin_torch(*tt_args)
+    _T_t, v_t, _n_t = skin_torch(*tt_args)
     diff = float((wp.to_torch(res.vertices) - v_t).abs().max())
-    del res, T_t, v_t, n_t
     tw = b.time(run_warp)
     tt = b.time(lambda: skin_torch(*tt_args))
     t1 = None
@@ -281,7 +281,7 @@ def uv_sphere(n_lat: int, n_lon: int, radius: float, center) -> tuple[np.ndarray
 
 def two_sphere_asset(faces_total: int):
     """Two overlapping UV spheres (parts 0 and 1) with about ``faces_total`` triangles in all."""
-    n = int(round(np.sqrt(faces_total / 4 / 2)))
+    n = round(np.sqrt(faces_total / 4 / 2))
     v0, f0 = uv_sphere(n, 2 * n, 0.5, (0.0, 0.0, 0.0))
     v1, f1 = uv_sphere(n, 2 * n, 0.35, (0.3, -0.35, 0.2))
     v = np.concatenate([v0, v1])
@@ -293,7 +293,10 @@ def two_sphere_asset(faces_total: int):
 def bench_raster(b: Bench, quick: bool):
     torch, wp = b.torch, b.wp
     from artlang_warp.kernels import Camera, rasterize, render_features
-    from artlang_warp.kernels.reference import rasterize_torch, render_features_reference
+    from artlang_warp.kernels.reference import (
+        rasterize_torch,
+        render_features_reference,
+    )
 
     size, F_target, D = (256 if quick else 512), (50_000 if quick else 200_000), 64
     v, f, parts = two_sphere_asset(F_target)
@@ -306,7 +309,7 @@ def bench_raster(b: Bench, quick: bool):
     feats = rng.normal(size=(len(v), D)).astype(np.float32)
 
     res = rasterize(vw, fw, cam, face_part_ids=pw, device=d)
-    depth_t, face_t, part_t, bary_t, cov_t = rasterize_torch(vt, ft, cam, face_part_ids=pt)
+    _depth_t, face_t, _part_t, _bary_t, _cov_t = rasterize_torch(vt, ft, cam, face_part_ids=pt)
     mismatch = float((face_t.cpu().numpy() != res.face_id).mean())
     coverage = float(res.coverage.mean())
     tw = b.time(lambda: rasterize(vw, fw, cam, face_part_ids=pw, device=d))
@@ -369,7 +372,7 @@ def bench_distillation(b: Bench, quick: bool):
     from artlang_warp.kernels import orbit_cameras, rasterize, render_features_torch
 
     views, steps, size, D = 8, 2000, 256, 64
-    v, f, parts = two_sphere_asset(100_000)
+    v, f, _parts = two_sphere_asset(100_000)
     d = b.dev
     vw, fw = wp.array(v, dtype=wp.vec3, device=d), wp.array(f, dtype=wp.vec3i, device=d)
     cams = orbit_cameras((0.05, -0.1, 0.05), 2.0, views, elevation_deg=20, width=size, height=size)
@@ -438,8 +441,9 @@ def _row_line(r):
 def markdown(report: dict) -> str:
     c = report["ceilings"]
     lines = [
-        f"Device: {report['device_name']} (`--device {report['device']}`{', --quick' if report['quick'] else ''}); "
-        f"warp {report['warp']}, torch {report['torch']}; {report['date']}",
+        (f"Device: {report['device_name']} (`--device {report['device']}`{', --quick' if report['quick'] else ''}); "
+        f"warp {report['warp']}, torch {report['torch']}; {report['date']}; "
+        f"1-min load average {_fmt(report['load_average_1min'][0], 1)} at start, {_fmt(report['load_average_1min'][1], 1)} at end"),
         "",
     ]
     if c:
@@ -454,11 +458,11 @@ def markdown(report: dict) -> str:
     if dist:
         lines += [
             "",
-            f"Distillation ({dist['views']} views × {dist['steps']} steps, {dist['faces']} triangles, "
+            (f"Distillation ({dist['views']} views × {dist['steps']} steps, {dist['faces']} triangles, "
             f"{dist['image']}², D = {dist['feature_dim']}, torch Adam through `render_features_torch`): "
             f"rasterize all views {dist['rasterize_all_views_s'] * 1e3:.1f} ms once, one step "
             f"{dist['step_s'] * 1e3:.2f} ms → **{dist['estimate_s']:.1f} s** estimated (goal < {dist['goal_s']:.0f} s on the H100; "
-            f"{dist['estimate_rerasterize_every_step_s']:.1f} s if every step re-rasterized).",
+            f"{dist['estimate_rerasterize_every_step_s']:.1f} s if every step re-rasterized)."),
         ]
     return "\n".join(lines) + "\n"
 
@@ -474,6 +478,7 @@ def main(argv=None) -> int:
     repeats = args.repeats or ((2 if args.quick else 3) if args.device == "cpu" else (5 if args.quick else 20))
     b = Bench(args.device, repeats)
     sections = set(args.only.split(","))
+    load_start = os.getloadavg()[0] if hasattr(os, "getloadavg") else None
     print(HEADER)
     t0 = time.perf_counter()
     if "ceilings" in sections:
@@ -507,6 +512,7 @@ def main(argv=None) -> int:
         "torch": torch.__version__,
         "date": time.strftime("%Y-%m-%d"),
         "wall_s": time.perf_counter() - t0,
+        "load_average_1min": [load_start, os.getloadavg()[0] if hasattr(os, "getloadavg") else None],
         "ceilings": b.ceilings,
         "rows": b.rows,
         "extra": b.extra,

@@ -12,7 +12,10 @@ from artlang_warp.errors import KernelError
 from artlang_warp.kernels import part_prototypes, pool_logsumexp, pool_logsumexp_torch
 from artlang_warp.kernels import pooling as pooling_module
 from artlang_warp.kernels._warp import cuda_devices
-from artlang_warp.kernels.reference import part_prototypes_reference, pool_logsumexp_reference
+from artlang_warp.kernels.reference import (
+    part_prototypes_reference,
+    pool_logsumexp_reference,
+)
 
 HAS_CUDA = bool(cuda_devices())
 DEVICES = [
@@ -47,7 +50,7 @@ def make_case(rng, N, D, Q, K, *, single=True, dtype=np.float32):
 
 
 def reference(q, f, w, ids, K, tau):
-    t = lambda a: torch.tensor(np.asarray(a, dtype=np.float64))  # noqa: E731
+    t = lambda a: torch.tensor(np.asarray(a, dtype=np.float64))
     return pool_logsumexp_reference(t(q), t(f.astype(np.float64)), t(w), torch.tensor(ids), K, tau=tau).numpy()
 
 
@@ -139,7 +142,7 @@ def test_pool_gradients_match_torch_autograd(device, N, D, Q, K, launch_mode):
     q, f, w, ids = make_case(rng, N, D, Q, K)
     tau = 0.1
     G = rng.normal(size=(Q, K))
-    out, gq, gf = _grads(device, q, f, w, ids, K, tau, G)
+    _out, gq, gf = _grads(device, q, f, w, ids, K, tau, G)
     q64 = torch.tensor(q, dtype=torch.float64, requires_grad=True)
     f64 = torch.tensor(f, dtype=torch.float64, requires_grad=True)
     ref = pool_logsumexp_reference(q64, f64, torch.tensor(w, dtype=torch.float64), torch.tensor(ids), K, tau=tau)
@@ -191,7 +194,7 @@ def test_pool_float16_feature_gradients(device):
     rng = np.random.default_rng(6)
     q, f, w, ids = make_case(rng, 120, 10, 3, 4, dtype=np.float16)
     G = rng.normal(size=(3, 4))
-    out, gq, gf = _grads(device, q, f.astype(np.float32), w, ids, 4, 0.1, G, dtype=torch.float16)
+    _out, gq, gf = _grads(device, q, f.astype(np.float32), w, ids, 4, 0.1, G, dtype=torch.float16)
     q64 = torch.tensor(q, dtype=torch.float64, requires_grad=True)
     f64 = torch.tensor(f.astype(np.float64), requires_grad=True)
     ref = pool_logsumexp_reference(q64, f64, torch.tensor(w, dtype=torch.float64), torch.tensor(ids), 4, tau=0.1)
@@ -238,23 +241,31 @@ def test_warp_array_inputs(device):
     np.testing.assert_allclose(protos.numpy(), part_prototypes(f, w, ids, 4, device=device), atol=1e-6)
 
 
-def test_invalid_inputs_raise_kernel_error():
+@pytest.mark.parametrize("device", DEVICES)
+def test_invalid_inputs_raise_kernel_error(device):
     rng = np.random.default_rng(0)
     q, f, w, ids = make_case(rng, 30, 8, 2, 3)
+    kw = {"device": device}
     with pytest.raises(KernelError, match="queries"):
-        pool_logsumexp(q[:, :7], f, w, ids, 3)
+        pool_logsumexp(q[:, :7], f, w, ids, 3, **kw)
     with pytest.raises(KernelError, match="part_ids"):
-        pool_logsumexp(q, f, w, np.full(30, 3, np.int32), 3)
+        pool_logsumexp(q, f, w, np.full(30, 3, np.int32), 3, **kw)
+    with pytest.raises(KernelError, match="part_ids"):  # checked on the device for device arrays
+        pool_logsumexp(q, f, w, wp.array(np.full(30, -1, np.int32), device=device), 3, **kw)
     with pytest.raises(KernelError, match="weights"):
-        pool_logsumexp(q, f, -w, ids, 3)
+        pool_logsumexp(q, f, wp.array(-w, device=device), ids, 3, **kw)
     with pytest.raises(KernelError, match="weights"):
-        pool_logsumexp(q, f, w[:10], ids, 3)
+        pool_logsumexp(q, f, np.where(np.arange(30) == 3, np.nan, w), ids, 3, **kw)
+    with pytest.raises(KernelError, match="weights"):
+        pool_logsumexp(q, f, w[:10], ids, 3, **kw)
     with pytest.raises(KernelError, match="tau"):
-        pool_logsumexp(q, f, w, ids, 3, tau=0.0)
+        pool_logsumexp(q, f, w, ids, 3, tau=0.0, **kw)
     with pytest.raises(KernelError, match="features"):
-        pool_logsumexp(q, f[None], w, ids, 3)
+        pool_logsumexp(q, f[None], w, ids, 3, **kw)
     with pytest.raises(KernelError, match="part_count"):
-        part_prototypes(f, w, ids, -1)
+        part_prototypes(f, w, ids, -1, **kw)
+    with pytest.raises(KernelError, match="visibility"):
+        part_prototypes(f, w, ids, 3, visibility=-w, **kw)
     if not HAS_CUDA:
         with pytest.raises(KernelError, match="CUDA"):
             pool_logsumexp(q, f, w, ids, 3, device="cuda")

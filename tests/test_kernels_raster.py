@@ -18,7 +18,11 @@ from artlang_warp.kernels import (
     render_rgb,
 )
 from artlang_warp.kernels._warp import cuda_devices
-from artlang_warp.kernels.reference import rasterize_reference, rasterize_torch, render_features_reference
+from artlang_warp.kernels.reference import (
+    rasterize_reference,
+    rasterize_torch,
+    render_features_reference,
+)
 
 HAS_CUDA = bool(cuda_devices())
 DEVICES = [
@@ -204,7 +208,7 @@ def test_torch_twin_of_the_algorithm_agrees(device):
     v, f, parts = two_part_scene()
     cam = camera(96, 72)
     res = rasterize(v, f, cam, face_part_ids=parts, device=device)
-    depth, face_id, part_id, bary, cov = rasterize_torch(
+    _depth, face_id, part_id, bary, _cov = rasterize_torch(
         torch.tensor(v), torch.tensor(f), cam, face_part_ids=torch.tensor(parts), max_candidates=4096
     )
     assert (face_id.numpy() != res.face_id).mean() < 1e-3  # same algorithm, same float32 maths
@@ -233,7 +237,7 @@ def _reference_features(res, f, vf):
 @pytest.mark.parametrize("D", [1, 3, 64, 1024])
 def test_render_features_matches_torch(device, D):
     size = (12, 10) if D == 1024 else (40, 30)
-    v, f, res, vf = _features_case(device, D, size, zero_box=True)
+    _v, f, res, vf = _features_case(device, D, size, zero_box=True)
     out = render_features(res, f, vf, device=device)
     ref = _reference_features(res, f, torch.tensor(vf, dtype=torch.float64)).numpy()
     assert out.shape == (*res.shape, D) and out.dtype == np.float32
@@ -247,7 +251,7 @@ def test_render_features_matches_torch(device, D):
 @pytest.mark.parametrize("device", DEVICES)
 @pytest.mark.parametrize("D", [1, 5, 64])
 def test_render_features_gradient_through_tape(device, D):
-    v, f, res, vf = _features_case(device, D)
+    _v, f, res, vf = _features_case(device, D)
     G = np.random.default_rng(1).normal(size=(*res.shape, D)).astype(np.float32)
     vf_w = wp.array(vf, dtype=float, device=device, requires_grad=True)
     tape = wp.Tape()
@@ -264,7 +268,7 @@ def test_render_features_gradient_through_tape(device, D):
 
 @pytest.mark.parametrize("device", DEVICES)
 def test_render_features_torch_bridge_trains(device):
-    v, f, res, vf = _features_case(device, 16)
+    _v, f, res, vf = _features_case(device, 16)
     dev = torch.device(device)
     G = torch.randn(*res.shape, 16, dtype=torch.float64)
     x = torch.tensor(vf, device=dev, requires_grad=True)
@@ -290,7 +294,7 @@ def test_render_features_torch_bridge_trains(device):
 
 @pytest.mark.parametrize("device", DEVICES)
 def test_render_features_gradient_matches_finite_differences(device):
-    v, f, res, vf = _features_case(device, 3, size=(16, 12))
+    _v, f, res, vf = _features_case(device, 3, size=(16, 12))
     G = np.random.default_rng(3).normal(size=(*res.shape, 3))
     vf_w = wp.array(vf, dtype=float, device=device, requires_grad=True)
     tape = wp.Tape()
@@ -376,11 +380,16 @@ def test_render_rgb(device):
     assert np.all(colours[res.coverage][:, 1:] == 0) and np.all(colours[res.coverage][:, 0] > 0)
 
 
-def test_invalid_inputs_raise_kernel_error():
+@pytest.mark.parametrize("device", DEVICES)
+def test_invalid_inputs_raise_kernel_error(device):
     v, f, parts = two_part_scene()
     cam = camera()
     with pytest.raises(KernelError, match="faces"):
-        rasterize(v, f + len(v), cam)
+        rasterize(v, f + len(v), cam, device=device)
+    with pytest.raises(KernelError, match="faces"):  # checked on the device for device arrays
+        rasterize(v, wp.array(f - 1, dtype=wp.vec3i, device=device), cam, device=device)
+    with pytest.raises(KernelError, match="faces has"):
+        render_features(rasterize(v, f, cam, device=device), f[:-1], np.zeros((len(v), 2)), device=device)
     with pytest.raises(KernelError, match="vertices"):
         rasterize(v[:, :2], f, cam)
     with pytest.raises(KernelError, match="face_part_ids"):

@@ -10,7 +10,12 @@ import warp as wp
 from artlang_warp.errors import KernelError
 from artlang_warp.kernels import part_transforms, skin
 from artlang_warp.kernels._warp import cuda_devices
-from artlang_warp.kernels.reference import part_transforms_reference, skin_reference, skin_torch, twist_exp_reference
+from artlang_warp.kernels.reference import (
+    part_transforms_reference,
+    skin_reference,
+    skin_torch,
+    twist_exp_reference,
+)
 
 HAS_CUDA = bool(cuda_devices())
 DEVICES = [
@@ -167,6 +172,14 @@ def test_torch_twin_matches_reference():
         np.testing.assert_allclose(T.numpy(), T_ref, atol=1e-9)
         np.testing.assert_allclose(v.numpy(), v_ref, atol=1e-9)
         np.testing.assert_allclose(n.numpy(), n_ref, atol=1e-9)
+
+
+@pytest.mark.parametrize("device", DEVICES)
+def test_part_ids_checked_on_device(device):
+    rng = np.random.default_rng(2)
+    chain = random_chain(rng, 4, 2)
+    with pytest.raises(KernelError, match="part_ids"):
+        skin(*chain, rng.uniform(size=(6, 3)), wp.array(np.full(6, 4, np.int32), device=device), device=device)
 
 
 def test_invalid_inputs_raise_kernel_error():

@@ -19,6 +19,10 @@ Segment reductions accumulate runs of equal part id in registers and flush them 
 few replicas, so part ids need not be sorted (sorted ids are fastest).
 """
 
+# Kernel locals that loops update are declared as float(0.0) / int(-1): Warp treats a bare
+# literal as a constant, which a loop cannot reassign.
+# ruff: noqa: UP018
+
 from __future__ import annotations
 
 from dataclasses import dataclass

@@ -15,6 +15,10 @@ z < near. A shared edge gives exactly opposite edge functions in its two triangl
 swapped operands), so meshes render without cracks or double coverage.
 """
 
+# Kernel locals that loops update are declared as float(0.0) / int(-1): Warp treats a bare
+# literal as a constant, which a loop cannot reassign.
+# ruff: noqa: UP018
+
 from __future__ import annotations
 
 import warp as wp

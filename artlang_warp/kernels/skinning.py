@@ -19,6 +19,10 @@ small angles keep full float32 accuracy. For |ω| = 1 this is exactly Rodrigues 
 t = (I − R)(ω × v) + ω ωᵀ v θ; for ω = 0 it gives R = I, t = vθ.
 """
 
+# Kernel locals that loops update are declared as float(0.0) / int(-1): Warp treats a bare
+# literal as a constant, which a loop cannot reassign.
+# ruff: noqa: UP018
+
 from __future__ import annotations
 
 from dataclasses import dataclass
