@@ -333,7 +333,8 @@ REFERRING = _c("referring", [
     ("open the top of the box", D("open", "top", owner="box")),
     ("open the top flap of the box", D("open", "flap", ("top",), owner="box")),
     ("open the right one", D("open", "part", ("right",), conf="mid")),
-    ("open the top", D("open", "part", ("top",), conf="mid")),
+    ("open the top", D("open", "top", ("top",))),
+    ("open the left", D("open", "part", ("left",), conf="mid")),
 ])
 
 FRAMES = _c("frames", [
@@ -518,6 +519,10 @@ ROBUSTNESS = _c("robustness", [
     ("pleese open the cabnet", D("open", "cabinet", conf="mid")),
     ("open the tabel drawer", D("open", "table drawer")),
     ("rotate the knob 90 degres", D("turn", "knob", mag=rm(90, "deg"))),
+    ("trun the knbo", D("turn", "knob", conf="mid")),
+    ("open the smal drawr", D("open", "drawer", attrs=("small",), conf="mid")),
+    ("pull out the botom drwer", D("open", "drawer", ("bottom",), direction="out", conf="mid")),
+    ("open link 3", D("open", "link", ordinal=(3, "left"))),
     ("open the oven", D("open", "oven")),
     ("open the café door", D("open", "cafe door")),
     ("open the ｄｏｏｒ", D("open", "door")),

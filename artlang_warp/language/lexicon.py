@@ -266,7 +266,7 @@ NOUNS = frozenset(
     cylinder cone ring disc disk wheel tyre tire spoke hub cap hubcap pot pan skillet wok
     tong tongs pliers clamp vise vice saw drill hammer wrench spanner ruler scale balance
     oven door display window thing object item stuff lamp shade shades fixture unit appliance
-    machine device gadget system mechanism assembly one""".split()
+    machine device gadget system mechanism assembly link joint one""".split()
 ) - {"one"}
 
 INVARIANT_NOUNS = frozenset({"glasses", "eyeglasses", "scissors", "pliers", "tongs", "lens", "series",

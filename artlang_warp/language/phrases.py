@@ -218,6 +218,12 @@ class PhraseReader(AmountReader):
             break
         if j == i:
             return None
+        coordinated = j < n and w[j] in lx.CONJ_WORDS  # "the top, middle and bottom drawers"
+        if not np.head and np.mods and not (np.one or np.ord_index is not None or np.attrs or np.quant or np.other
+                                            or coordinated):
+            prev = w[j - 1]
+            if g[j - 1] & lx.NOUN and prev in lx.MODIFIERS:
+                np.head.append(prev)  # "open the top", "the back": the side word names the part
         if np.head:
             last, was_plural = lx.singular(np.head[-1])
             np.head[-1] = last

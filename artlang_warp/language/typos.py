@@ -29,22 +29,26 @@ for _w in sorted(CORRECTABLE):
         _DELETES.setdefault(_w[:_k] + _w[_k + 1 :], []).append(_w)
 
 
-def _osa_le1(a: str, b: str) -> bool:
-    """Whether the optimal-string-alignment distance of a and b is at most 1."""
+def _edit(a: str, b: str) -> int | None:
+    """How the typed word ``a`` is one edit from the lexicon word ``b``, by how common that typo is:
+    0 a letter left out or two letters swapped, 1 a letter too many, 2 a wrong letter; None when the
+    optimal-string-alignment distance is not exactly 1."""
     la, lb = len(a), len(b)
-    if abs(la - lb) > 1:
-        return False
+    if abs(la - lb) > 1 or a == b:
+        return None
     i = 0
     m = min(la, lb)
     while i < m and a[i] == b[i]:
         i += 1
     if la == lb:
         if a[i + 1 :] == b[i + 1 :]:
-            return True  # one substitution (or equal)
-        return i + 1 < la and a[i] == b[i + 1] and a[i + 1] == b[i] and a[i + 2 :] == b[i + 2 :]
+            return 2
+        if i + 1 < la and a[i] == b[i + 1] and a[i + 1] == b[i] and a[i + 2 :] == b[i + 2 :]:
+            return 0
+        return None
     if la > lb:
-        return a[i + 1 :] == b[i:]
-    return a[i:] == b[i + 1 :]
+        return 1 if a[i + 1 :] == b[i:] else None
+    return 0 if a[i:] == b[i + 1 :] else None
 
 
 _CORRECTION_CACHE: dict[str, str | None] = {}
@@ -55,9 +59,10 @@ def correct(word: str) -> str | None:
     """Lexicon word within one edit (insertion, deletion, substitution, transposition) of ``word``.
 
     Only for words not in the lexicon. Candidates come from a deletion-neighbourhood index built at
-    import, so a lookup costs len(word) + 1 dict probes. Ties go to the more specific word class
-    (verb, particle, modifier, amount...); words under 3 letters and results under 3 letters are left
-    alone, and a 3-letter word is only corrected by insertion ("dor" → "door").
+    import, so a lookup costs len(word) + 1 dict probes. The commoner kind of typo wins (a letter left
+    out or two swapped, then one letter too many, then a wrong letter), then the more specific word
+    class (verb, particle, modifier, amount...). Words under 3 letters and results under 3 letters
+    are left alone, and a 3-letter word is only corrected by insertion ("dor" → "door").
     """
     if word in _CORRECTION_CACHE:
         return _CORRECTION_CACHE[word]
@@ -74,14 +79,19 @@ def correct(word: str) -> str | None:
         for c in cands:
             if len(word) == 3 and len(c) != 4:
                 continue
+            kind = _edit(word, c)
+            if kind is None:
+                continue
             tags = TAGS.get(c, 0)
-            if tags & NOUN and not tags & ~(NOUN | PHRASE) and len(c) <= len(word) and len(word) < 5:
-                continue  # "cafe" is not a typo of "cage": short nouns are only completed ("dor")
-            if not _osa_le1(word, c):
+            short = len(word) < (6 if tags & ATTR else 5)
+            if kind and short and tags & (NOUN | ATTR) and not tags & ~(NOUN | ATTR | PHRASE):
+                # Other words look like short nouns and adjectives one letter away: "cafe" is not a
+                # typo of "cage", nor "link" of "pink". Those are only completed or unswapped.
                 continue
             rank = next((r for r, bit in enumerate(_PRIORITY) if tags & bit), len(_PRIORITY))
-            # Omitted letters are the commonest typo: prefer completing the word ("drawr" → drawer).
-            key = (len(c) < len(word), rank, c)
+            # The commoner typo wins ("smal" → small, not seal; "trun" → turn, not trunk), then the
+            # more specific word class.
+            key = (kind, rank, c)
             if best_key is None or key < best_key:
                 best, best_key = c, key
         result = best
