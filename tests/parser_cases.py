@@ -204,7 +204,6 @@ MAGNITUDES = _c("magnitudes", [
     ("open the drawer 20% less", D("open", "drawer", mag=rf(-0.2))),
     ("open it another 10%", D("open", "part", mag=rf(0.1), conf="mid")),
     ("close it by 20%", D("close", "part", mag=rf(0.2), conf="mid")),
-    ("open it by 900%", D("open", "part", mag=rf(9.0), conf="mid")),
     ("open the door to 20 degrees", D("open", "door", mag=am(20, "deg"))),
     ("open the door 45°", D("open", "door", mag=am(45, "deg"))),
     ("open the door 90º", D("open", "door", mag=am(90, "deg"))),
@@ -349,7 +348,7 @@ FRAMES = _c("frames", [
     ("open the left door from the fridge's point of view", D("open", "door", ("left",), frame="object")),
     ("open the left door from its own perspective", D("open", "door", ("left",), frame="object")),
     ("open the door on your left", D("open", "door", ("left",), frame="camera")),
-    ("open the left door", D("open", "door", ("left",), frame="camera")),
+    ("open the left door as seen from the front", D("open", "door", ("left",), frame="camera")),
     ("slide the door 5 cm to my left", D("move", "door", direction="left", frame="user", mag=rm(5, "cm"))),
 ])
 

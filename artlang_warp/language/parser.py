@@ -159,7 +159,15 @@ class _Resolver:
         return made
 
     def _action(self, cl: Clause, np: NounPhrase) -> tuple[Action | None, Direction | None, float]:
-        """Canonical action and direction from verb class, particles and head (see module doc)."""
+        """Canonical action and direction from the verb class, its particles and the head noun.
+
+        An explicit complement decides first ("push the door open", "turn the tap off", "put the lid
+        back"); then the verb: open/close/turn/press verbs are what they say, lift/raise open upwards,
+        lower closes downwards; push/pull/move/flip read their direction (out → open, in → close, a
+        side → move) and fall back to close/open/move/open with a lower confidence; "push"/"flip" on
+        a button is press. Light verbs ("set", "put") move when given an amount or a side.
+        Returns (action, direction, confidence factor).
+        """
         c = self.cfg
         part = np.action_part or cl.action_part
         d = np.direction or cl.direction
