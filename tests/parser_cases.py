@@ -379,7 +379,8 @@ RELATIONS = _c("relations", [
      [D("open", "drawer"), L("door", ("left",)), L("door", ("right",))], [R(0, 1, "between"), R(0, 2, "between")]),
     ("pull the handle on the left door", [D("open", "handle", conf="mid"), L("door", ("left",), conf="mid")],
      [R(0, 1, "attached_to")]),
-    ("open the handle attached to the freezer door", [D("open", "handle"), L("freezer door")], [R(0, 1, "attached_to")]),
+    ("open the handle attached to the freezer door", [D("open", "handle"), L("freezer door")],
+     [R(0, 1, "attached_to")]),
     ("open the shelf in the fridge", [D("open", "shelf"), L("fridge")], [R(0, 1, "attached_to")]),
     ("press the button on the microwave", [D("press", "button"), L("microwave")], [R(0, 1, "attached_to")]),
     ("open the handle of the left door", [D("open", "handle"), L("door", ("left",))], [R(0, 1, "attached_to")]),
@@ -439,13 +440,15 @@ STAGES = _c("stages", [
     ("open the top, middle and bottom drawers",
      [D("open", "drawer", ("top",)), D("open", "drawer", ("middle",)), D("open", "drawer", ("bottom",))]),
     ("open the door, the drawer and the lid", [D("open", "door"), D("open", "drawer"), D("open", "lid")]),
-    ("open the left or the right door", [D("open", "door", ("left",), conf="mid"), D("open", "door", ("right",), conf="mid")]),
+    ("open the left or the right door",
+     [D("open", "door", ("left",), conf="mid"), D("open", "door", ("right",), conf="mid")]),
 ])
 
 ANAPHORA = _c("anaphora", [
     ("open the door and then close it", [D("open", "door"), D("close", "door", stage=2, ref=0)]),
     ("first open the door then close it", [D("open", "door"), D("close", "door", stage=2, ref=0)]),
-    ("open the left drawer and close it again", [D("open", "drawer", ("left",)), D("close", "drawer", ("left",), ref=0)]),
+    ("open the left drawer and close it again",
+     [D("open", "drawer", ("left",)), D("close", "drawer", ("left",), ref=0)]),
     ("open the left door and the drawer, then close them",
      [D("open", "door", ("left",)), D("open", "drawer"), D("close", "door", ("left",), stage=2, ref=0),
       D("close", "drawer", stage=2, ref=1)]),
@@ -453,7 +456,8 @@ ANAPHORA = _c("anaphora", [
                                           D("close", "door", plural=True, count=2, stage=2, ref=0)]),
     ("open the door, close it, then open it again",
      [D("open", "door"), D("close", "door", stage=2, ref=0), D("open", "door", stage=3, ref=0)]),
-    ("pull the drawer out push it in", [D("open", "drawer", direction="out"), D("close", "drawer", direction="in", ref=0)]),
+    ("pull the drawer out push it in",
+     [D("open", "drawer", direction="out"), D("close", "drawer", direction="in", ref=0)]),
     ("open the fridge door, then close", [D("open", "fridge door"), D("close", "fridge door", stage=2, ref=0)]),
     ("open the second drawer from the top and then shut that one",
      [D("open", "drawer", ordinal=(2, "top")), D("close", "drawer", ordinal=(2, "top"), stage=2, ref=0)]),
@@ -551,7 +555,8 @@ GENERAL = _c("general", [
     ("Move the left door to 50%.", D("move", "door", ("left",), mag=af(0.5))),
     ("Open door 3 and drawer 1.", [D("open", "door", ordinal=(3, "left")), D("open", "drawer", ordinal=(1, "top"))]),
     ("Open drawers 1 and 2", [D("open", "drawer", ordinal=(1, "top")), D("open", "drawer", ordinal=(2, "top"))]),
-    ("open the 3rd and 4th drawers", [D("open", "drawer", ordinal=(3, "top")), D("open", "drawer", ordinal=(4, "top"))]),
+    ("open the 3rd and 4th drawers",
+     [D("open", "drawer", ordinal=(3, "top")), D("open", "drawer", ordinal=(4, "top"))]),
     ("Close the door that is open.", D("close", "door", attrs=("open",))),
     ("Open the drawer that's below the sink", [D("open", "drawer"), L("sink")], [R(0, 1, "below")]),
     ("Open the door which is on the left", D("open", "door", ("left",))),
@@ -615,11 +620,21 @@ GENERAL = _c("general", [
      [D("open", "drawer", ordinal=(2, "top", True)), D("open", "drawer", ordinal=(3, "top", True))]),
     ("open the drawers on the left, then the ones on the right",
      [D("open", "drawer", ("left",), plural=True), D("open", "drawer", ("right",), plural=True, stage=2)]),
+    ("open the door to the balcony", [D("open", "door"), L("balcony")], [R(0, 1, "attached_to")]),
+    ("move the slider to the end", D("move", "slider")),
+    ("open and close the door", [D("open", "door"), D("close", "door", stage=2, ref=0)]),
+    ("lift and rotate the lid", [D("open", "lid", direction="up"), D("turn", "lid", stage=2, ref=0)]),
+    ("open the door halfway then fully", [D("open", "door", mag=af(0.5)), D("open", "door", stage=2, ref=0)]),
+    ("hold the door open", D("open", "door")),
+    ("lock the door", D(None, "door", conf="low")),
+    ("grab the handle and pull it out", [D(None, "handle", conf="low"), D("open", "handle", direction="out", ref=0)]),
     ("open the topmost and bottommost drawers",
      [D("open", "drawer", ("top",), sup=True), D("open", "drawer", ("bottom",), sup=True)]),
 ])
 
-FREE_FORM: list[Case] = GENERAL + ACTIONS + MAGNITUDES + REFERRING + FRAMES + RELATIONS + STAGES + ANAPHORA + PLURALS + ROBUSTNESS
+FREE_FORM: list[Case] = (
+    GENERAL + ACTIONS + MAGNITUDES + REFERRING + FRAMES + RELATIONS + STAGES + ANAPHORA + PLURALS + ROBUSTNESS
+)
 
 # ----------------------------------------------------------------------------------------------
 # Templated cases.

@@ -92,7 +92,12 @@ _VERB_LEMMAS: dict[str, tuple[str, ...]] = {
     "crack": ("crack",),
     "flip": ("flip", "flick", "switch"),
     "light": ("leave", "keep", "get", "make", "set", "put", "have", "let", "give", "want", "need",
-              "like", "place", "go"),
+              "like", "place", "go", "hold"),
+    # Verbs that name no motion of a joint: known (so never "corrected" into one that does, "hold" is
+    # one letter from "fold") but read like an unknown verb.
+    "unknown": ("grab", "grasp", "touch", "clean", "wipe", "inspect", "remove", "wash", "lock", "unlock",
+                "knock", "kick", "tighten", "loosen", "repair", "paint", "dust", "polish", "examine", "lick",
+                "shake", "hug"),
 }  # fmt: skip
 
 _DOUBLING = {"shut", "pop", "tap", "drag", "spin", "flip", "slam", "hit", "set", "put", "get", "let",
@@ -113,7 +118,8 @@ VERBS: dict[str, tuple[str, str]] = {}
 for _cls, _lemmas in _VERB_LEMMAS.items():
     for _v in _lemmas:
         VERBS[_v] = (_cls, _v)
-        VERBS[_ing(_v)] = (_cls, _v)
+        if _cls != "unknown":  # "washing machine", "cleaning cloth": those gerunds are nouns
+            VERBS[_ing(_v)] = (_cls, _v)
 VERBS["opens"] = ("open", "open")
 VERBS["closes"] = ("close", "close")
 VERBS["wanna"] = ("light", "want")

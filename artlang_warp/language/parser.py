@@ -86,6 +86,11 @@ class _Resolver:
             read_clause(self.reader, cl)
         # "from my point of view" holds for the whole command unless a clause says otherwise.
         frame = next((cl.frame for cl in clauses if cl.frame is not None), None)
+        for cl, nxt in zip(clauses, clauses[1:]):
+            if cl.verb is not None and not cl.nps and nxt.nps and nxt.verb is not None and nxt.key == cl.key:
+                # "open and close the door": both verbs act on the object, one after the other.
+                cl.nps, nxt.nps = nxt.nps, []
+                nxt.key = cl.key + 0.25
         active: list[Clause] = []
         prev: Clause | None = None
         for cl in clauses:

@@ -146,7 +146,7 @@ RELATION_PHRASES = PhraseTable(
         ("[right] [in] between|betwixt", _R.BETWEEN),
         ("attached|connected|fixed|mounted|hinged|fitted|joined to|on", _R.ATTACHED_TO),
         ("belonging to", _R.ATTACHED_TO),
-        ("on|in|inside|within|of|at|with", _R.ATTACHED_TO),
+        ("on|in|inside|within|of|at|with|to", _R.ATTACHED_TO),
         ("that|which is on|in|of|at|inside", _R.ATTACHED_TO),
         ("that 's on|in|of|at|inside", _R.ATTACHED_TO),
     ]

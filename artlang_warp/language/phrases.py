@@ -347,7 +347,7 @@ class PhraseReader(AmountReader):
             # Relations.
             if g[j] & lx.PREP:
                 m = lx.RELATION_PHRASES.match(w, j, n)
-                if m is not None and depth < self.max_depth:
+                if m is not None and depth < self.max_depth and self._relation_ok(j, m[1], n):
                     rel, k = m
                     pos = lx.POSITION_PHRASES.match(w, j, n)
                     if pos is not None and pos[1] >= k and not self.np_cont(pos[1], n):
@@ -364,6 +364,16 @@ class PhraseReader(AmountReader):
                     continue
             break
         return j
+
+    def _relation_ok(self, j: int, k: int, n: int) -> bool:
+        """A bare "to" relates ("the door to the balcony") unless it starts an amount or a direction
+        ("to 30 degrees", "to the end", "to the left", "to my right")."""
+        if not (self.w[j] == "to" and k == j + 1):
+            return True
+        if self.amount(j, n) is not None:
+            return False
+        d = lx.DIRECTION_PHRASES.match(self.w, j, n)
+        return d is None
 
     def _amount_follows(self, k: int, n: int) -> bool:
         return k < n and (self.w[k] in UNITS or self.w[k] in PERCENT_WORDS or self.w[k] in ("of", "per"))
