@@ -129,6 +129,18 @@ def test_infinite_amount_is_parse_error() -> None:
         parse("open the door by " + "9" * 400 + " degrees")
 
 
+@pytest.mark.parametrize("text", ["x's " * 499, "open the drawer below the door next to the fridge " * 38,
+                                  "the " + "left and right and " * 100 + "doors", "open it, " * 220])
+def test_long_chains_stay_bounded(text: str) -> None:
+    # Possessive and relation chains are cut at ParserConfig.max_relation_depth: no recursion error.
+    parse(text[: LIMITS.max_command_chars])
+
+
+def test_possessives_compose() -> None:
+    d = parse("open the cabinet's door's handle").directives
+    assert [(x.head, x.owner, x.frame) for x in d] == [("handle", "cabinet door", Frame.OBJECT)]
+
+
 def test_greeting_has_no_directives() -> None:
     g = parse("thanks!")
     assert g.directives == [] and g.relations == [] and g.stages() == []

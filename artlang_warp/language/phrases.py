@@ -326,9 +326,9 @@ class PhraseReader(AmountReader):
                     continue
             # Possessive: "the cabinet's left door".
             if tok == "'s" and (np.head or np.one) and j + 1 < n and w[j + 1] not in lx.STATE_ATTRIBUTES:
-                if g[j + 1] & lx.AMT or w[j + 1] in lx.POV_WORDS:
+                if g[j + 1] & lx.AMT or w[j + 1] in lx.POV_WORDS or depth >= self.max_depth:
                     break
-                sub = self.noun_phrase(j + 1, n, depth)
+                sub = self.noun_phrase(j + 1, n, depth + 1)
                 if sub is None:
                     break
                 possessed, k = sub
@@ -340,8 +340,10 @@ class PhraseReader(AmountReader):
                     owner.end = j
                     owner.landmark = True
                     possessed.rels.insert(0, (RelationType.ATTACHED_TO, owner, None))
-                else:
-                    possessed.owner = " ".join(np.attrs + np.head) if np.head else None
+                elif np.head:
+                    # "the cabinet's door's handle": owners compose outwards ("cabinet door").
+                    outer = " ".join(np.attrs + np.head)
+                    possessed.owner = f"{outer} {possessed.owner}" if possessed.owner else outer
                 self._replace(np, possessed)
                 return k
             # Relations.
