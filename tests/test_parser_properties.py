@@ -111,6 +111,19 @@ def test_glued_words(text: str) -> None:
     _parse_or_error(text)
 
 
+_CHUNKS = ["open", "the drawer", "'s", "below", "the door", "next to", "between", "and", "it", "them", "then",
+           ",", "the other one", "halfway", "by 20 degrees", "2 cm more", "the left", "one", "of the fridge",
+           "its", "my left", "from the top", "second", "all", "both", "not", "after", "before", "first"]
+
+
+@settings(max_examples=100, deadline=timedelta(milliseconds=2000), derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(st.sampled_from(_CHUNKS), min_size=1, max_size=400).map(lambda xs: " ".join(xs)[:2000]))
+def test_long_structured_commands(text: str) -> None:
+    # Long chains of relations, possessives, coordination and anaphora up to the length limit.
+    _parse_or_error(text)
+
+
 @settings(max_examples=50, deadline=timedelta(milliseconds=2000), derandomize=True)
 @given(st.integers(min_value=1, max_value=200), st.sampled_from(["open the door ", "x", "it ", "and ", "9"]))
 def test_overlong_is_always_parse_error(extra: int, chunk: str) -> None:
