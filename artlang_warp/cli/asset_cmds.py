@@ -47,13 +47,17 @@ _VALUE = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(deg|°|
 _SCALE = {None: 1.0, "rad": 1.0, "m": 1.0, "deg": math.pi / 180.0, "°": math.pi / 180.0, "cm": 0.01, "mm": 0.001}
 
 
-def parse_assignment(text: str) -> tuple[str, float]:
-    """``JOINT=VALUE`` with VALUE in rad/m, or with a unit suffix (deg, °, cm, mm)."""
+_KIND = {None: None, "rad": "rad", "deg": "rad", "°": "rad", "m": "m", "cm": "m", "mm": "m"}
+
+
+def parse_assignment(text: str) -> tuple[str, float, str | None]:
+    """``JOINT=VALUE`` with VALUE in rad/m, or with a unit suffix (deg, °, cm, mm); returns the unit
+    kind the suffix implies ("rad", "m", or None without a suffix)."""
     name, sep, value = text.partition("=")
     m = _VALUE.match(value)
     if not sep or not name or m is None:
         raise ArtLangError(f"--set expects JOINT=VALUE (e.g. joint_0=0.5 or joint_0=30deg), got {text!r}")
-    return name.strip(), float(m.group(1)) * _SCALE[m.group(2)]
+    return name.strip(), float(m.group(1)) * _SCALE[m.group(2)], _KIND[m.group(2)]
 
 
 def add_pose_arguments(p: argparse.ArgumentParser) -> None:
@@ -68,7 +72,14 @@ def add_pose_arguments(p: argparse.ArgumentParser) -> None:
 def run_pose(args) -> int:
     asset = asset_from_args(args)
     values = dict(read_state(args.state) or {})
-    values.update(parse_assignment(s) for s in args.set)
+    for item in args.set:
+        name, value, kind = parse_assignment(item)
+        unit = asset.graph.joint(name).unit
+        if kind is not None and unit is not None and kind != unit:
+            what = "an angle" if kind == "rad" else "a length"
+            raise ArtLangError(f"--set {item}: joint {name!r} is {'rotational' if unit == 'rad' else 'prismatic'}, "
+                               f"so {what} does not apply")
+        values[name] = value
     cfg = asset.graph.configuration(values)
     if not args.allow_out_of_range:
         for name, v in values.items():

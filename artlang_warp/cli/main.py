@@ -66,11 +66,29 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+_AXIS_OPTIONS = ("--up", "--front")
+_AXIS_VALUES = {"+x", "-x", "+y", "-y", "+z", "-z", "x", "y", "z"}
+
+
+def _join_axis_values(argv: list[str]) -> list[str]:
+    """``--front -x`` → ``--front=-x``: argparse would read ``-x`` as an option, not as the value."""
+    out, i = [], 0
+    while i < len(argv):
+        tok = argv[i]
+        if tok in _AXIS_OPTIONS and i + 1 < len(argv) and argv[i + 1].lower() in _AXIS_VALUES:
+            out.append(f"{tok}={argv[i + 1]}")
+            i += 2
+            continue
+        out.append(tok)
+        i += 1
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI; returns the exit code (0 ok, 2 bad input or refused request, 1 internal error)."""
     _setup_environment()
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(_join_axis_values(list(sys.argv[1:] if argv is None else argv)))
     if getattr(args, "_run", None) is None:
         parser.print_help(sys.stderr)
         return 2
