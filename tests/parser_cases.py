@@ -377,7 +377,7 @@ RELATIONS = _c("relations", [
      [D("open", "drawer"), L("door", ("left",)), L("door", ("right",))], [R(0, 1, "between"), R(0, 2, "between")]),
     ("open the drawer between the left and right doors",
      [D("open", "drawer"), L("door", ("left",)), L("door", ("right",))], [R(0, 1, "between"), R(0, 2, "between")]),
-    ("pull the handle on the left door", [D("open", "handle", conf="mid"), L("door", ("left",), conf="mid")],
+    ("pull the handle on the left door", [D("open", "handle", conf="mid"), L("door", ("left",))],
      [R(0, 1, "attached_to")]),
     ("open the handle attached to the freezer door", [D("open", "handle"), L("freezer door")],
      [R(0, 1, "attached_to")]),

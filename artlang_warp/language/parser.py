@@ -145,25 +145,26 @@ class _Resolver:
             self.last_group = acted
 
     def _emit_top(self, np: NounPhrase, cl: Clause, stage: int, base: float) -> list[Directive]:
-        action, direction, factor = self._action(cl, np)
-        amount = np.amount or cl.pre_amount
-        if amount is None and (np.action_part == "ajar" or cl.action_part == "ajar" or cl.verb == "crack"):
-            amount = Amount("fraction", self.cfg.vague_crack, UNIT_FRACTION)
-            amount.vague = True
-        magnitude, mfactor = self._magnitude(amount, action)
-        if action is None and cl.verb is None and cl.action_part is None and np.action_part is None:
-            factor *= self.cfg.conf_no_verb
-        frame_hint = np.dir_frame or cl.dir_frame
-        made = self._make(np, cl, stage, base * factor * mfactor, landmark=False, frame_hint=frame_hint)
+        made = self._make(np, cl, stage, base, landmark=False, frame_hint=np.dir_frame or cl.dir_frame)
         for d in made:
+            # The head is known only now for "it"/"them" ("press the button, then push it again").
+            action, direction, factor = self._action(cl, np, d.head)
+            amount = np.amount or cl.pre_amount
+            if amount is None and (np.action_part == "ajar" or cl.action_part == "ajar" or cl.verb == "crack"):
+                amount = Amount("fraction", self.cfg.vague_crack, UNIT_FRACTION)
+                amount.vague = True
+            magnitude, mfactor = self._magnitude(amount, action)
+            if action is None and cl.verb is None and cl.action_part is None and np.action_part is None:
+                factor *= self.cfg.conf_no_verb
             d.action = action
             d.direction = direction
             d.magnitude = magnitude
             d.actionable = not d.negated
             d.verb = " ".join(cl.verb_words) if cl.verb_words else None
+            d.confidence = round(min(1.0, max(0.0, d.confidence * factor * mfactor)), 4)
         return made
 
-    def _action(self, cl: Clause, np: NounPhrase) -> tuple[Action | None, Direction | None, float]:
+    def _action(self, cl: Clause, np: NounPhrase, head: str) -> tuple[Action | None, Direction | None, float]:
         """Canonical action and direction from the verb class, its particles and the head noun.
 
         An explicit complement decides first ("push the door open", "turn the tap off", "put the lid
@@ -177,8 +178,7 @@ class _Resolver:
         part = np.action_part or cl.action_part
         d = np.direction or cl.direction
         verb = cl.verb
-        head = np.head[-1] if np.head else ""
-        button = head in lx.BUTTON_HEADS
+        button = head.rsplit(" ", 1)[-1] in lx.BUTTON_HEADS
         factor = 1.0
         if verb == "press" or (verb in ("push", "flip") and button and part not in ("open", "close")):
             act: Action | None = Action.PRESS
