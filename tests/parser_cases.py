@@ -628,6 +628,10 @@ GENERAL = _c("general", [
     ("hold the door open", D("open", "door")),
     ("lock the door", D(None, "door", conf="low")),
     ("grab the handle and pull it out", [D(None, "handle", conf="low"), D("open", "handle", direction="out", ref=0)]),
+    ("swing the door on the left shut and open the door on my right",
+     [D("close", "door", ("left",)), D("open", "door", ("right",), frame="user")]),
+    ("i'd like you to shut the lower right drawer", D("close", "drawer", ("bottom", "right"))),
+    ("push the drawer in a quarter of the way", D("close", "drawer", direction="in", mag=af(0.75))),
     ("open the topmost and bottommost drawers",
      [D("open", "drawer", ("top",), sup=True), D("open", "drawer", ("bottom",), sup=True)]),
 ])

@@ -57,6 +57,13 @@ class AmountReader:
         tag = self.g[i]
         return (tag == 0 and self.w[i].isalpha()) or bool(tag & lx.NP_CONT)
 
+    def noun_follows(self, i: int, n: int) -> bool:
+        """Like ``np_cont``, but "open"/"shut" count only before a noun ("on the left shut": a
+        complement, so "on the left" is a position; "on the left open door": a relation)."""
+        if not self.np_cont(i, n):
+            return False
+        return self.w[i] not in lx.STATE_ATTRIBUTES or self.np_cont(i + 1, n)
+
     def np_start(self, i: int, n: int) -> bool:
         if i >= n:
             return False

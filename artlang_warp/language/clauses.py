@@ -203,7 +203,8 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
         if content and tag & lx.VERB and i > a and i - 1 != verb_at and i + 1 < n and looks_like_verb(toks, i, n):
             # A verb right after a finished object starts a new clause even without "and".
             prev = g[i - 1]
-            if (prev == 0 or prev & (lx.NOUN | lx.PART | lx.DIGIT | lx.UNIT | lx.PRON | lx.AMT)) and not tag & lx.NOUN:
+            ends_phrase = prev == 0 or prev & (lx.NOUN | lx.PART | lx.DIGIT | lx.UNIT | lx.PRON | lx.AMT)
+            if ends_phrase and not prev & (lx.DET | lx.QUANT) and not tag & lx.NOUN:
                 if g[i + 1] & (lx.DET | lx.PRON | lx.QUANT | lx.PART) and (
                     not tag & lx.PART or light_clause is False and reader.amount(i + 1, n) is None
                 ):  # "leave the door open", "crack the window open a bit": complements, not verbs
@@ -386,7 +387,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                 continue
         if tag & (lx.PREP | lx.PART | lx.MARK) or tok in ("counter", "anti", "toward", "towards", "away"):
             m = lx.DIRECTION_PHRASES.match(w, i, b)
-            if m is not None and not (m[1] < b and (w[m[1]] == "of" or reader.np_cont(m[1], b))):
+            if m is not None and not (m[1] < b and (w[m[1]] == "of" or reader.noun_follows(m[1], b))):
                 side, frame = m[0]  # type: ignore[misc]
                 if side == "$2":
                     side = w[i + 2]
@@ -478,8 +479,8 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
 
 def _particle_after_object(reader: PhraseReader, i: int, b: int) -> bool:
     tok = reader.w[i]
-    if tok in lx.ATTACH_WORDS and reader.np_start(i + 1, b):
-        return False  # "in the cabinet": a relation, handled by the phrase reader
+    if tok in lx.ATTACH_WORDS and reader.np_start(i + 1, b) and not reader.amount_at(i + 1, b):
+        return False  # "in the cabinet": a relation; "in a quarter of the way": a particle
     if tok in ("left", "right", "back", "open", "closed", "shut") and reader.np_cont(i + 1, b):
         return False
     return True

@@ -352,7 +352,7 @@ class PhraseReader(AmountReader):
                 if m is not None and depth < self.max_depth and self._relation_ok(j, m[1], n):
                     rel, k = m
                     pos = lx.POSITION_PHRASES.match(w, j, n)
-                    if pos is not None and pos[1] >= k and not self.np_cont(pos[1], n):
+                    if pos is not None and pos[1] >= k and not self.noun_follows(pos[1], n):
                         j = self._position(np, j, pos)
                         continue
                     if k < n and self.np_start(k, n) and not self.is_number_start(k, n):
@@ -361,7 +361,7 @@ class PhraseReader(AmountReader):
                             j = got
                             continue
                 pos = lx.POSITION_PHRASES.match(w, j, n)
-                if pos is not None and not self.np_cont(pos[1], n):
+                if pos is not None and not self.noun_follows(pos[1], n):
                     j = self._position(np, j, pos)
                     continue
             break
