@@ -253,3 +253,30 @@ def test_cli_table(capsys) -> None:
 def test_cli_error_is_parse_error(capsys) -> None:
     with pytest.raises(ParseError):
         _run_cli(["   "], capsys)
+
+
+# ------------------------------------------------------------------------------------------------
+# Agreement with the procedural command dataset's ground-truth graphs (artlang_warp.data.commands),
+# written by a generator independent of the parser: commands the parser has never seen.
+
+def _key(d: dict) -> tuple:
+    m = d["magnitude"]
+    return (d["action"], d["head"], tuple(d["modifiers"]),
+            (d["ordinal"]["index"], d["ordinal"]["from"]) if d["ordinal"] else None, d["direction"], m["type"],
+            None if m["value"] is None else round(m["value"], 6), d["frame"], d["stage"], d["actionable"],
+            d["plural"])  # fmt: skip
+
+
+def test_agrees_with_procedural_dataset() -> None:
+    commands = pytest.importorskip("artlang_warp.data.commands")
+    records = commands.generate(seed=11, n_objects=12, n_commands=400)
+    assert len(records) >= 300
+    bad = []
+    for r in records:
+        got = parse(r["command"]).to_json()
+        same = [_key(d) for d in got["directives"]] == [_key(d) for d in r["graph"]["directives"]]
+        rels = sorted((x["source"], x["target"], x["relation"]) for x in got["relations"])
+        want = sorted((x["source"], x["target"], x["relation"]) for x in r["graph"]["relations"])
+        if not (same and rels == want):
+            bad.append(r["command"])
+    assert len(bad) <= 0.02 * len(records), bad[:10]
