@@ -4,7 +4,13 @@ Sec. "Open-Vocabulary Part Binding". The reference view is the view that sees th
 area. Each part k with geometry projects its area-weighted centroid to q_k; proposal j has box
 centre b_j and diagonal d_j, and costs (Eq. proposal_cost)
 
-    C_kj = ‖q_k − b_j‖² / d_j².
+    C_kj = ‖q_k − b_j‖² / d_j²  (+ λ_s ln²(s_k / d_j)).
+
+The bracketed size term, with s_k the diagonal of the part's visible pixels' bounding box and
+λ_s = ``SIZE_WEIGHT`` (0.05), is our addition: a handle centred on a drawer front projects to the
+drawer box's centre as well as to its own, so the centroid term alone ties them and the Hungarian
+solution may swap their names; the size term breaks such ties while adding under 0.03 for boxes
+within a factor 2 of the part's size. ``size_weight=0`` gives the bare Eq. proposal_cost.
 
 The static base is pinned to the base candidate (the best proposal that names a body): it can match
 only that one, and no other part can; without a base candidate it stays unmatched. Every part has a
@@ -40,6 +46,7 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = [
     "BINDING_COSTS",
     "BASE_NOUNS",
+    "SIZE_WEIGHT",
     "PartBinding",
     "BindingResult",
     "NamingScore",
@@ -57,6 +64,9 @@ BINDING_COSTS = ("centroid", "mask_iou", "feature")
 
 BASE_NOUNS = frozenset({"body", "base", "frame", "housing", "casing", "carcass", "chassis", "cabinet", "case"})
 """Head nouns that name a static base."""
+
+SIZE_WEIGHT = 0.05
+"""λ_s of the size term added to Eq. proposal_cost (see the module docstring)."""
 
 _FORBIDDEN = 1e6
 
@@ -216,8 +226,8 @@ def _box_pixel_range(box, W: int, H: int) -> tuple[int, int, int, int]:
 
 # ------------------------------------------------------------------------------------ costs
 def binding_costs(asset: Asset, names: Sequence[str], proposals: Sequence[Proposal], view: ViewImage, *,
-                  cost: str = "centroid", dense: np.ndarray | None = None, encoder: "TextEncoder | None" = None
-                  ) -> tuple[np.ndarray, np.ndarray]:
+                  cost: str = "centroid", dense: np.ndarray | None = None, encoder: "TextEncoder | None" = None,
+                  size_weight: float = SIZE_WEIGHT) -> tuple[np.ndarray, np.ndarray]:
     """((K, J) costs, (K,) visible pixel counts) of parts ``names`` against ``proposals``.
 
     Parts invisible in the view, and centroids behind the camera, get the forbidden cost 1e6.
@@ -239,6 +249,13 @@ def binding_costs(asset: Asset, names: Sequence[str], proposals: Sequence[Propos
         b = np.array([p.center for p in proposals])
         d2 = np.maximum(np.array([p.diagonal for p in proposals]) ** 2, 1e-12)
         C = ((q[:, None, :] - b[None, :, :]) ** 2).sum(-1) / d2[None, :]
+        if size_weight > 0:
+            sk = np.ones(K)
+            for i, k in enumerate(gidx):
+                rows, cols = np.nonzero(ids == k)
+                if rows.size:
+                    sk[i] = float(np.hypot(np.ptp(cols) + 1.0, np.ptp(rows) + 1.0))
+            C = C + size_weight * np.log(sk[:, None] / np.sqrt(d2)[None, :]) ** 2
         C[~ok] = _FORBIDDEN
     elif cost == "mask_iou":
         for i, k in enumerate(gidx):
@@ -277,7 +294,8 @@ def binding_costs(asset: Asset, names: Sequence[str], proposals: Sequence[Propos
 # ------------------------------------------------------------------------------------ matching
 def bind_parts(asset: Asset, proposals: Sequence[Proposal], view: ViewImage | "Camera", *, cost: str = "centroid",
                config: BindingConfig = DEFAULT_BINDING, dense: np.ndarray | None = None,
-               encoder: "TextEncoder | None" = None, reference_view: int | None = None) -> BindingResult:
+               encoder: "TextEncoder | None" = None, reference_view: int | None = None,
+               size_weight: float = SIZE_WEIGHT) -> BindingResult:
     """Match proposals of one view to the asset's parts (Eqs. proposal_cost, partial_matching, part_anchor).
 
     ``view`` is the reference view (a ViewImage, or a bare Camera for the asset at rest). Returns the
@@ -290,7 +308,8 @@ def bind_parts(asset: Asset, proposals: Sequence[Proposal], view: ViewImage | "C
     g = asset.graph
     names = [n for n, p in g.parts.items() if p.has_geometry]
     proposals = list(proposals)
-    C, counts = binding_costs(asset, names, proposals, view, cost=cost, dense=dense, encoder=encoder)
+    C, counts = binding_costs(asset, names, proposals, view, cost=cost, dense=dense, encoder=encoder,
+                              size_weight=size_weight)
     base = static_base(asset)
     jb = None
     if base is not None:
