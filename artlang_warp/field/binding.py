@@ -55,6 +55,7 @@ __all__ = [
     "base_candidate",
     "binding_costs",
     "bind_parts",
+    "match_with_dummies",
     "apply_binding",
     "naming_accuracy",
 ]
@@ -292,6 +293,30 @@ def binding_costs(asset: Asset, names: Sequence[str], proposals: Sequence[Propos
 
 
 # ------------------------------------------------------------------------------------ matching
+def match_with_dummies(C: np.ndarray, tau: float) -> list[int | None]:
+    """Minimum-cost partial matching of rows (parts) to columns (proposals) with private dummies.
+
+    Solves the Hungarian problem on [C | D], D = diag(τ) with every off-diagonal dummy forbidden
+    (Eq. partial_matching): each row takes one column or its own dummy, each column serves at most
+    one row. Returns, per row, the matched column or None (dummy). Entries ≥ 1e6 are forbidden.
+    """
+    from scipy.optimize import linear_sum_assignment
+
+    C = np.asarray(C, dtype=np.float64)
+    K, J = C.shape
+    if K == 0:
+        return []
+    aug = np.full((K, J + K), _FORBIDDEN)
+    aug[:, :J] = np.where(np.isfinite(C), np.minimum(C, _FORBIDDEN), _FORBIDDEN)
+    aug[np.arange(K), J + np.arange(K)] = tau
+    rows, cols = linear_sum_assignment(aug)
+    out: list[int | None] = [None] * K
+    for i, j in zip(rows.tolist(), cols.tolist()):
+        if j < J and C[i, j] < _FORBIDDEN:
+            out[i] = int(j)
+    return out
+
+
 def bind_parts(asset: Asset, proposals: Sequence[Proposal], view: ViewImage | "Camera", *, cost: str = "centroid",
                config: BindingConfig = DEFAULT_BINDING, dense: np.ndarray | None = None,
                encoder: "TextEncoder | None" = None, reference_view: int | None = None,
@@ -301,8 +326,6 @@ def bind_parts(asset: Asset, proposals: Sequence[Proposal], view: ViewImage | "C
     ``view`` is the reference view (a ViewImage, or a bare Camera for the asset at rest). Returns the
     matches; :func:`apply_binding` writes them into the asset.
     """
-    from scipy.optimize import linear_sum_assignment
-
     if not isinstance(view, ViewImage):
         view = ViewImage(camera=view, asset=asset)
     g = asset.graph
@@ -319,18 +342,13 @@ def bind_parts(asset: Asset, proposals: Sequence[Proposal], view: ViewImage | "C
         if jb is not None:
             C[:, jb] = _FORBIDDEN
             C[kb, jb] = 0.0
-    K, J = C.shape
     tau = float(config.tau_dummy)
-    aug = np.full((K, J + K), _FORBIDDEN)
-    aug[:, :J] = C
-    aug[np.arange(K), J + np.arange(K)] = tau
-    rows, cols = linear_sum_assignment(aug) if K else (np.zeros(0, int), np.zeros(0, int))
-    choice = dict(zip(rows.tolist(), cols.tolist()))
+    choice = match_with_dummies(C, tau)
     parts = {}
     for i, n in enumerate(names):
-        j = choice.get(i)
+        j = choice[i]
         movable = g.is_movable(n)
-        if j is not None and j < J and C[i, j] < _FORBIDDEN:
+        if j is not None:
             p = proposals[j]
             parts[n] = PartBinding(n, int(j), p.phrase, head_noun(p.phrase) or None, float(C[i, j]),
                                    int(counts[i]), movable)
