@@ -105,10 +105,13 @@ class RecoveryConfig:
     """
 
     trim: float = 0.9
-    """Fraction of nearest-neighbour matches kept by the trimmed ICP and the trimmed fit."""
-    start_angles_deg: tuple[float, ...] = tuple(float(a) for a in range(-165, 181, 15) if a != 0)
+    """Fraction of nearest-neighbour matches kept by each trimmed ICP step."""
+    fit_trim: float = 0.98
+    """Fraction of nearest-neighbour distances kept by the fit that ranks readings: looser trimming
+    would let a reading ignore a handle's posts or a knob's pointer (a few % of the surface)."""
+    start_angles_deg: tuple[float, ...] = tuple(float(a) for a in range(-150, 181, 30) if a != 0)
     """Start rotations about each candidate axis (frame axes, principal axes) of the multi-start ICP."""
-    screen_points: int = 128
+    screen_points: int = 96
     """Source samples with which every start is screened by one nearest-neighbour pass."""
     screen_keep: int = 10
     """Distinct screened starts that go on to the coarse ICP."""
@@ -116,29 +119,46 @@ class RecoveryConfig:
     """Source samples per start in the coarse multi-start stage."""
     coarse_iterations: int = 10
     """ICP iterations of the coarse stage."""
-    keep_candidates: int = 5
+    keep_candidates: int = 4
     """Distinct coarse optima refined and compared."""
     keep_ratio: float = 3.0
     """Coarse optima whose trimmed distance exceeds this × the best one are dropped before refinement."""
-    fine_points: int = 500
+    fine_points: int = 400
     """Source samples per candidate in the refinement stage."""
-    fine_iterations: int = 15
+    fine_iterations: int = 12
     """ICP iterations of the refinement stage."""
-    polish_points: int = 1200
+    polish_points: int = 1000
     """Source samples of the final (and the constrained joint-model) ICP runs of the chosen motion."""
-    polish_iterations: int = 25
+    polish_iterations: int = 20
     """ICP iterations of the final runs (every run stops once its step is below 1e-5 of the part's size)."""
-    fit_points: int = 2000
+    fit_points: int = 1000
     """Samples per direction queried by the symmetric fit (against all samples of the other state)."""
     distinct_separation: float = 0.1
     """Two motions are the same optimum when they put the part's samples within this RMS distance,
     as a fraction of the part's RMS radius."""
+    symmetry_ratio: float = 1.15
+    """A part is rotationally symmetric about a principal axis when a 90° or 120° turn about it moves
+    its samples onto themselves within this × floor (a turn of a round knob is invisible)."""
+    ambiguity_separation: float = 0.15
+    """A tied reading is another reading (not the same one, half converged) when it puts the part's
+    samples this RMS distance away, as a fraction of the part's RMS radius."""
     inlier_factor: float = 3.0
     """A sample is an inlier when its nearest neighbour after the motion is within this × floor."""
-    tie_rel: float = 0.15
+    tie_rel: float = 0.05
     """Fits within (1 + tie_rel) × best + tie_abs × floor are ties: geometry cannot separate them."""
-    tie_abs: float = 0.15
+    tie_abs: float = 0.05
     """See ``tie_rel`` (× floor)."""
+    share_rel: float = 0.25
+    """A touching, larger moving part's motion explains this part (a handle on a door: attach it) when
+    its fit is within (1 + share_rel) × this part's best + share_abs × the larger of the two floors."""
+    share_abs: float = 0.25
+    """See ``share_rel`` (× floor; the parent's motion is only as precise as its own floor)."""
+    share_distance: float = 0.5
+    """...and when ICP started from that motion stays within this × the larger floor of it (RMS over
+    the part's samples): a drawer next to one pulled 1 cm less drifts that centimetre away."""
+    share_size: float = 0.8
+    """...and when the part's extent is at most this × the other part's (handles, knobs, dials; not a
+    second drawer of the same size that happens to slide alike)."""
     model_rel: float = 0.1
     """A joint model (fixed, prismatic, revolute) explains the motion when its fit is within
     (1 + model_rel) × the free rigid fit + model_abs × floor; the simplest such model is chosen."""
@@ -149,12 +169,23 @@ class RecoveryConfig:
     axis) against the rotation angle (÷ π). Hinges lie on their part; symmetric readings do not."""
     translation_weight: float = 0.1
     """Plausibility prior: weight of the translation (÷ the part's RMS radius)."""
-    ambiguity_margin: float = 0.6
+    centre_weight: float = 0.5
+    """Plausibility prior: weight of a large turn about the part's own middle (1 − the mean resultant
+    length of the part's directions around the axis); hinges have their part on one side."""
+    alignment_weight: float = 0.5
+    """Plausibility prior: weight of 1 − |cos| between the axis and the nearest of the frame's and the
+    base's principal axes (joint axes of made objects follow the object's axes)."""
+    ambiguity_margin: float = 0.4
     """A tied, materially different reading whose plausibility is within this of the chosen one makes
-    the joint ambiguous (a symmetric knob spun by 45° scores 0.25 worse than no motion)."""
-    type_margin: float = 1.2
+    the joint ambiguous (a slab lid opened 150° also reads as a 180° flip about a tilted axis, 0.3
+    worse; opened 120° the flip is 0.55 worse and the hinge is trusted)."""
+    type_margin: float = 0.8
     """A tied reading of another joint type within this plausibility makes the joint ambiguous (a
     symmetric slab turned 180° about its edge equals a slide; both are reported, neither trusted)."""
+    flip_angle_deg: float = 150.0
+    """A tied reading turned from the chosen one by less than this reveals a symmetry of order three
+    or more (a round knob): the joint is ambiguous whatever the prior says. 180° flips are left to
+    the prior."""
     fit_ratio_good: float = 1.6
     """Fit ÷ floor at or below which the fit gets full confidence."""
     fit_ratio_bad: float = 4.0

@@ -36,12 +36,22 @@ from pathlib import Path
 from typing import Mapping
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from ..config import DEFAULT_RECOVERY, LIMITS, RecoveryConfig
 from ..errors import AssetError
-from .graph import ArticulationGraph, Frame, Joint, JointType, Part
-from .registration import Candidate, PairRegistration, Samples, motion_distance, sample_geometry, sampling_floor
-from .se3 import log_so3, prismatic_twist, revolute_twist
+from .graph import ArticulationGraph, Frame, Joint, JointType, Part, axis_name
+from .registration import (
+    Candidate,
+    PairRegistration,
+    Samples,
+    motion_distance,
+    rotation_angle,
+    self_symmetries,
+    sample_geometry,
+    sampling_floor,
+)
+from .se3 import exp_se3, log_so3, prismatic_twist, revolute_twist
 
 __all__ = [
     "RecoveredJoint",
@@ -65,9 +75,9 @@ class RecoveredJoint:
     """One recovered joint: the base → child motion between the two states and its screw reading."""
 
     child: str
-    """Child part name (the parent is the base)."""
+    """Child part name."""
     type: JointType
-    """Recovered joint type: revolute, prismatic or fixed."""
+    """Recovered joint type: revolute, prismatic or fixed (fixed also for a part attached to another)."""
     axis: np.ndarray
     """(3,) float64 unit axis in the base frame (zeros for a fixed joint); its sign makes the largest
     component positive, and ``magnitude`` carries the direction of motion."""
@@ -98,10 +108,12 @@ class RecoveredJoint:
     """Sampling floor of this part, metres: the fit a perfect alignment reaches."""
     alternatives: list[dict] = field(default_factory=list)
     """Other readings that fit as well (symmetric parts): type, axis, pivot, magnitude, fit."""
+    parent: str = ""
+    """Parent part: the base, or the moving part this one is rigidly attached to (a door's handle)."""
 
     def to_json(self) -> dict:
         return {
-            "name": self.name, "child": self.child, "type": self.type.value,
+            "name": self.name, "child": self.child, "parent": self.parent, "type": self.type.value,
             "axis": [float(x) for x in self.axis],
             "pivot": None if self.pivot is None else [float(x) for x in self.pivot],
             "magnitude": float(self.magnitude), "unit": self.type.unit,
@@ -135,6 +147,16 @@ class RecoveryResult:
             if j.child == child:
                 return j
         raise AssetError(f"no recovered joint for part {child!r}; parts: {[j.child for j in self.joints]}")
+
+    def driving(self, child: str) -> RecoveredJoint:
+        """The joint that moves ``child`` relative to the base: its own, or for a part attached to a
+        moving part (type fixed, parent not the base) the joint of the part it is attached to."""
+        j = self.joint(child)
+        seen = {child}
+        while j.parent != self.base and j.parent not in seen:
+            seen.add(j.parent)
+            j = self.joint(j.parent)
+        return j
 
     @property
     def low_confidence(self) -> list[str]:
@@ -194,6 +216,17 @@ def _axis_of(rotation: np.ndarray) -> np.ndarray:
 
 
 @dataclass
+class _Shared:
+    """The motion of an already recovered moving part, offered to the parts recovered after it."""
+
+    part: "_PartGeometry"
+    joint: RecoveredJoint
+    rotation: np.ndarray
+    translation: np.ndarray
+    score: float
+
+
+@dataclass
 class _Reading:
     cand: Candidate
     type: JointType | None  # None: a screw, no 1-DoF joint
@@ -201,6 +234,7 @@ class _Reading:
     pivot: np.ndarray | None
     magnitude: float
     score: float
+    shared: _Shared | None = None
 
 
 class _PartGeometry:
@@ -211,6 +245,19 @@ class _PartGeometry:
         self.centroid = s0.points.mean(axis=0)
         self.radius = float(np.sqrt(np.mean(np.sum((s0.points - self.centroid) ** 2, axis=1)))) or 1e-9
         self.probe = s0.points[: min(512, len(s0))]
+        self._tree: cKDTree | None = None
+        self.lo, self.hi = s0.points.min(axis=0), s0.points.max(axis=0)
+        self.extent = float(np.linalg.norm(self.hi - self.lo))
+
+    def touches(self, other: "_PartGeometry") -> bool:
+        """Whether the two parts are in contact at state 0 (within a few sampling floors)."""
+        gap = 3.0 * max(self.floor, other.floor)
+        if np.any(self.lo - gap > other.hi) or np.any(other.lo - gap > self.hi):
+            return False
+        if self._tree is None:
+            self._tree = cKDTree(self.s0.points)
+        d, _ = self._tree.query(other.s0.points, k=1, distance_upper_bound=gap, workers=1)
+        return bool(np.isfinite(d).any())
 
     def displacement(self, r: np.ndarray, t: np.ndarray) -> float:
         d = self.probe @ (r - np.eye(3)).T + t
@@ -229,7 +276,7 @@ def _read(c: Candidate, part: _PartGeometry, axes: np.ndarray, cfg: RecoveryConf
         if disp < 2.0 * part.floor:
             return _Reading(c, JointType.FIXED, np.zeros(3), None, 0.0, 0.0)
         u, _, mag = decompose_motion(c.rotation, c.translation, JointType.PRISMATIC)
-        score = theta / np.pi + cfg.translation_weight * abs(mag) / part.radius + (1.0 - _alignment(u, axes))
+        score = theta / np.pi + cfg.translation_weight * abs(mag) / part.radius + cfg.alignment_weight * (1.0 - _alignment(u, axes))
         return _Reading(c, JointType.PRISMATIC, u, None, mag, score)
     u0 = _axis_of(c.rotation)
     pitch = abs(float(c.translation @ u0))
@@ -238,7 +285,13 @@ def _read(c: Candidate, part: _PartGeometry, axes: np.ndarray, cfg: RecoveryConf
     dist = np.linalg.norm(rel - np.outer(rel @ u, u), axis=1)
     cen = part.probe - part.centroid
     r_perp = float(np.sqrt(np.mean(np.sum((cen - np.outer(cen @ u, u)) ** 2, axis=1)))) or part.radius
-    score = theta / np.pi + cfg.pivot_weight * float(dist.min()) / r_perp + (1.0 - _alignment(u, axes))
+    # A hinge has its part on one side; a turn about the part's own middle (the reading a flipped
+    # slab allows) surrounds the axis. Mean resultant length of the directions around the axis:
+    radial = (rel - np.outer(rel @ u, u)) / np.maximum(dist, 1e-12)[:, None]
+    one_sided = float(np.linalg.norm(radial.mean(axis=0)))
+    score = (theta / np.pi + cfg.pivot_weight * float(dist.min()) / r_perp
+             + cfg.centre_weight * (1.0 - one_sided) * min(1.0, theta / (np.pi / 2))
+             + cfg.alignment_weight * (1.0 - _alignment(u, axes)))
     jt: JointType | None = JointType.REVOLUTE
     if pitch > 0.05 * part.radius + 2.0 * part.floor:
         jt, score = None, score + 1.0
@@ -265,76 +318,66 @@ def _describe(rd: _Reading) -> str:
     return "fixed" if rd.type is JointType.FIXED else "screw"
 
 
+def _relative_angle(a: Candidate, b: Candidate) -> float:
+    return rotation_angle(a.rotation @ b.rotation.T)
+
+
 def _recover_part(part: _PartGeometry, reg: PairRegistration, axes: np.ndarray, frame_axes: np.ndarray,
-                  cfg: RecoveryConfig) -> RecoveredJoint:
+                  shared: list[_Shared], neighbours: list[tuple[_PartGeometry, PairRegistration]],
+                  cfg: RecoveryConfig) -> tuple[RecoveredJoint, _Reading]:
     floor = part.floor
-    ident = reg.evaluate(np.eye(3), np.zeros(3))
-    pool = reg.register(axes=frame_axes) + [ident]
-    readings = sorted((_read(c, part, axes, cfg) for c in _tied(pool, floor, cfg)), key=lambda rd: rd.score)
-    chosen = readings[0]
-    rigid = chosen.cand if chosen.type is JointType.FIXED else reg.refine(chosen.cand.rotation, chosen.cand.translation)
-    if rigid.fit > chosen.cand.fit:
-        rigid = chosen.cand
-    reasons: list[str] = []
-
-    # Joint model: the simplest of fixed / prismatic / revolute that explains the rigid motion.
-    accept = rigid.fit * (1.0 + cfg.model_rel) + cfg.model_abs * floor
-    model_conf = 1.0
-    if ident.fit <= accept:
-        jt, model = JointType.FIXED, ident
-        span = accept - rigid.fit
-        excess = (ident.fit - rigid.fit) / span if span > 0 else 0.0
-        model_conf = _ramp(excess, 1.0, 0.5)
-        if model_conf < 1.0:
-            reasons.append(f"barely distinguishable from a small motion ({ident.fit / floor:.2f}× floor "
-                           f"fixed vs {rigid.fit / floor:.2f}× moved)")
-    else:
-        shift = rigid.rotation @ part.centroid + rigid.translation - part.centroid
-        pris = reg.refine(np.eye(3), shift, mode="translation")
-        if pris.fit <= accept:
-            jt, model = JointType.PRISMATIC, pris
-        else:
-            u = _axis_of(rigid.rotation)
-            rev = reg.refine(rigid.rotation, rigid.translation - (rigid.translation @ u) * u, mode="zero_pitch")
-            if rev.fit <= accept:
-                jt, model = JointType.REVOLUTE, rev
-            else:
-                jt, model = (JointType.REVOLUTE, rev) if rev.fit <= pris.fit else (JointType.PRISMATIC, pris)
-                model_conf = _NOT_A_JOINT_CONFIDENCE
-                reasons.append(f"no single revolute or prismatic joint explains the motion "
-                               f"(best joint fit {model.fit / floor:.2f}× floor vs rigid {rigid.fit / floor:.2f}×)")
-
-    axis, pivot, magnitude = decompose_motion(model.rotation, model.translation, jt, near=part.centroid)
-
-    # Ambiguity: tied readings that move the part elsewhere and are about as plausible. Each suspect
-    # is polished first: a half-converged copy of the chosen optimum is not a second reading.
-    alternatives, ambiguous = [], []
     sep = cfg.distinct_separation * part.radius
-    tie_fit = min(rigid.fit, model.fit)
-    for rd in readings[1:]:
-        if motion_distance(rd.cand, rigid, part.probe) < sep:
-            continue
-        margin = cfg.type_margin if {rd.type, jt} == {JointType.PRISMATIC, JointType.REVOLUTE} else cfg.ambiguity_margin
-        if rd.type is not None and rd.score - chosen.score < margin and rd.type is not JointType.FIXED:
-            polished = reg.refine(rd.cand.rotation, rd.cand.translation)
-            if motion_distance(polished, rigid, part.probe) < sep:
+    ident = reg.evaluate(np.eye(3), np.zeros(3))
+    touching = [sh for sh in shared if part.touches(sh.part) and part.extent <= cfg.share_size * sh.part.extent]
+    own = reg.register(axes=frame_axes, about=[(sh.rotation, sh.translation) for sh in touching]) + [ident]
+    tied = _tied(own, floor, cfg)
+    best = min(c.fit for c in tied)
+    # A part that moves like a touching, larger moving part is attached to it: its own reading of
+    # that motion (a handle turning about a hinge half a metre away) gives way to the parent's. The
+    # parent's motion is only known to the parent's floor, hence the looser tolerance; touching
+    # matters (two buttons pressed alike are not attached to each other).
+    # ICP started from the parent's motion must stay within the parent's own precision of it: a
+    # neighbouring drawer pulled 2 cm further drifts off by those 2 cm and stays unattached.
+    readings = []
+    for sh in touching:
+        polished = reg.refine(sh.rotation, sh.translation, quick=True)
+        c = reg.evaluate(sh.rotation, sh.translation)
+        near = motion_distance(polished, c, part.probe) <= cfg.share_distance * max(floor, sh.part.floor)
+        if near and min(c.fit, polished.fit) <= best * (1.0 + cfg.share_rel) + cfg.share_abs * max(floor, sh.part.floor):
+            readings.append(_Reading(c, sh.joint.type, sh.joint.axis, sh.joint.pivot, sh.joint.magnitude, sh.score, sh))
+    readings += [rd for rd in (_read(c, part, axes, cfg) for c in tied)
+                 if all(motion_distance(rd.cand, o.cand, part.probe) >= sep for o in readings)]
+    readings.sort(key=lambda rd: rd.score)
+    ops, round_axes = self_symmetries(part.s0, floor, axes=frame_axes, rng=reg.rng, config=cfg)
+
+    chosen, settled = readings[0], False
+    while True:
+        reasons: list[str] = []
+        out = _settle(part, reg, chosen, readings, ident, ops, axes, reasons, cfg)
+        ambiguous = [rd for rd, amb in out["alternatives"] if amb]
+        if ambiguous and neighbours and not settled:
+            # Touching smaller parts (a door's handle) often break a symmetry the part alone has.
+            support = {id(rd): _support(rd.cand, part, neighbours, cfg) for rd in ambiguous}
+            mine = _support(out["rigid"], part, neighbours, cfg)
+            top = max(ambiguous, key=lambda rd: support[id(rd)])
+            if support[id(top)] > mine:
+                chosen, settled = top, True
                 continue
-            if polished.fit > tie_fit * (1.0 + cfg.tie_rel) + cfg.tie_abs * floor:
-                continue
-            rd = _read(polished, part, axes, cfg)
-        gap = rd.score - chosen.score
-        alt = {"type": None if rd.type is None else rd.type.value, "axis": rd.axis.tolist(),
-               "pivot": None if rd.pivot is None else rd.pivot.tolist(), "magnitude": float(rd.magnitude),
-               "fit": float(rd.cand.fit), "plausibility_gap": float(gap)}
-        alternatives.append(alt)
-        margin = cfg.type_margin if {rd.type, jt} == {JointType.PRISMATIC, JointType.REVOLUTE} else cfg.ambiguity_margin
-        if rd.type is not None and gap < margin:
-            ambiguous.append(_describe(rd))
+            if all(support[id(rd)] < mine for rd in ambiguous):
+                ambiguous = []
+        break
+    jt, model, rigid = out["type"], out["model"], out["rigid"]
     amb_conf = 1.0
     if ambiguous:
         amb_conf = _AMBIGUOUS_CONFIDENCE
-        reasons.append(f"symmetric part: {len(ambiguous)} other reading(s) fit as well (e.g. {ambiguous[0]})")
-
+        reasons.append(f"symmetric part: {len(ambiguous)} other reading(s) fit as well "
+                       f"(e.g. {_describe(ambiguous[0])})")
+    parent = "" if chosen.shared is None else chosen.shared.joint.child
+    for a in round_axes:
+        if jt is JointType.FIXED or (jt is JointType.REVOLUTE and abs(float(out["axis"] @ a)) > np.cos(np.deg2rad(10))):
+            amb_conf = _AMBIGUOUS_CONFIDENCE
+            reasons.append(f"round part (symmetric about {axis_name(a)}): a turn about that axis cannot be seen")
+            break
     fit_conf = _ramp(model.fit / floor, cfg.fit_ratio_bad, cfg.fit_ratio_good)
     if fit_conf < 1.0:
         reasons.append(f"poor fit: {model.fit / floor:.2f}× the sampling floor")
@@ -347,13 +390,135 @@ def _recover_part(part: _PartGeometry, reg: PairRegistration, axes: np.ndarray, 
         motion_conf = _ramp(disp / floor, 0.0, cfg.motion_snr_good)
         if motion_conf < 1.0:
             reasons.append(f"small motion: {disp / floor:.1f}× the sampling floor, axis poorly determined")
-    confidence = float(min(fit_conf, inl_conf, motion_conf, model_conf, amb_conf))
-    return RecoveredJoint(
-        child=part.name, type=jt, axis=axis, pivot=pivot, magnitude=float(magnitude),
+    parent_conf = 1.0 if chosen.shared is None else chosen.shared.joint.confidence
+    if parent_conf < 1.0:
+        reasons.append(f"moves with {parent!r}, whose joint has confidence {parent_conf:.2f}")
+    confidence = float(min(fit_conf, inl_conf, motion_conf, out["model_conf"], amb_conf, parent_conf))
+    rj = RecoveredJoint(
+        child=part.name, type=jt, axis=out["axis"], pivot=out["pivot"], magnitude=float(out["magnitude"]),
         rotation=rigid.rotation.copy(), translation=rigid.translation.copy(), rmse=float(model.rmse),
         inlier_fraction=float(model.inlier_fraction), confidence=confidence,
         low_confidence=confidence < cfg.low_confidence, reasons=reasons, fit=float(model.fit), floor=float(floor),
-        alternatives=alternatives)
+        alternatives=[_alt_json(rd) for rd, _ in out["alternatives"]], parent=parent)
+    return rj, chosen
+
+
+def _settle(part: _PartGeometry, reg: PairRegistration, chosen: _Reading, readings: list[_Reading],
+            ident: Candidate, ops: list[np.ndarray], axes: np.ndarray, reasons: list[str],
+            cfg: RecoveryConfig) -> dict:
+    """Joint model of the chosen reading and the alternatives that compete with it."""
+    if chosen.shared is not None:
+        rigid = model = chosen.cand
+        jt, axis, pivot, magnitude, model_conf = JointType.FIXED, np.zeros(3), None, 0.0, 1.0
+    else:
+        rigid = chosen.cand
+        if chosen.type is not JointType.FIXED:
+            polished = reg.refine(rigid.rotation, rigid.translation)
+            rigid = polished if polished.fit <= rigid.fit else rigid
+        jt, model, model_conf = _joint_model(part, reg, rigid, ident, reasons, cfg)
+        axis, pivot, magnitude = decompose_motion(model.rotation, model.translation, jt, near=part.centroid)
+    alternatives = _alternatives(part, reg, readings, chosen, rigid, model, jt, ops, axes, cfg)
+    return {"type": jt, "model": model, "rigid": rigid, "axis": axis, "pivot": pivot, "magnitude": magnitude,
+            "model_conf": model_conf, "alternatives": alternatives}
+
+
+def _support(motion: Candidate, part: _PartGeometry, neighbours: list[tuple[_PartGeometry, PairRegistration]],
+             cfg: RecoveryConfig) -> int:
+    """How many touching smaller parts this motion also explains (a handle on the door it reads)."""
+    count = 0
+    for geom, reg in neighbours:
+        c = reg.evaluate(motion.rotation, motion.translation)
+        if c.fit <= geom.floor * cfg.fit_ratio_good * (1.0 + cfg.share_rel) + cfg.share_abs * part.floor:
+            count += 1
+    return count
+
+
+def _alt_json(rd: _Reading) -> dict:
+    return {"type": None if rd.type is None else rd.type.value, "axis": rd.axis.tolist(),
+            "pivot": None if rd.pivot is None else rd.pivot.tolist(), "magnitude": float(rd.magnitude),
+            "fit": float(rd.cand.fit), "plausibility": float(rd.score)}
+
+
+def _joint_model(part: _PartGeometry, reg: PairRegistration, rigid: Candidate, ident: Candidate,
+                 reasons: list[str], cfg: RecoveryConfig) -> tuple[JointType, Candidate, float]:
+    """The simplest of fixed / prismatic / revolute whose fit explains the rigid motion; returns
+    (type, the model's fitted motion, a confidence factor for the choice)."""
+    floor = part.floor
+    accept = rigid.fit * (1.0 + cfg.model_rel) + cfg.model_abs * floor
+    if ident.fit <= accept:
+        span = accept - rigid.fit
+        excess = (ident.fit - rigid.fit) / span if span > 0 else 0.0
+        conf = _ramp(excess, 1.0, 0.5)
+        if conf < 1.0:
+            reasons.append(f"barely distinguishable from a small motion ({ident.fit / floor:.2f}× floor "
+                           f"fixed vs {rigid.fit / floor:.2f}× moved)")
+        return JointType.FIXED, ident, conf
+    shift = rigid.rotation @ part.centroid + rigid.translation - part.centroid
+    pris = reg.refine(np.eye(3), shift, mode="translation")
+    if pris.fit <= accept:
+        return JointType.PRISMATIC, pris, 1.0
+    u = _axis_of(rigid.rotation)
+    rev = reg.refine(rigid.rotation, rigid.translation - (rigid.translation @ u) * u, mode="zero_pitch")
+    if rev.fit <= accept:
+        return JointType.REVOLUTE, rev, 1.0
+    jt, model = (JointType.REVOLUTE, rev) if rev.fit <= pris.fit else (JointType.PRISMATIC, pris)
+    reasons.append(f"no single revolute or prismatic joint explains the motion "
+                   f"(best joint fit {model.fit / floor:.2f}× floor vs rigid {rigid.fit / floor:.2f}×)")
+    return jt, model, _NOT_A_JOINT_CONFIDENCE
+
+
+def _alternatives(part: _PartGeometry, reg: PairRegistration, readings: list[_Reading], chosen: _Reading,
+                  rigid: Candidate, model: Candidate, jt: JointType, ops: list[np.ndarray], axes: np.ndarray,
+                  cfg: RecoveryConfig) -> list[tuple[_Reading, bool]]:
+    """Readings that fit as well but move the part elsewhere, each with whether it makes the joint
+    ambiguous.
+
+    Two sources: the tied registrations (polished first: a half-converged copy of the chosen optimum
+    is not a second reading) and the chosen motion composed with each self-symmetry of the part
+    (``self_symmetries``: a slab door hinged on its left also reads as hinged on its right). An
+    alternative is ambiguous when it is a joint (not a screw) and either turns the part by less than
+    ``flip_angle_deg`` relative to the chosen reading (a symmetry of order ≥ 3: the turn cannot be
+    seen) or is within ``ambiguity_margin`` of its plausibility (``type_margin`` for a slide versus
+    a rotation). For a part attached to a moving part, readings are taken relative to that part.
+    """
+    floor = part.floor
+    sep = cfg.ambiguity_separation * part.radius
+    tie_fit = min(rigid.fit, model.fit)
+    kind = jt if chosen.shared is None else JointType.FIXED
+    base_score = chosen.score if chosen.shared is None else 0.0
+    cands: list[Candidate] = []
+    for rd in readings:
+        if rd is chosen or rd.shared is not None or motion_distance(rd.cand, rigid, part.probe) < sep:
+            continue
+        polished = reg.refine(rd.cand.rotation, rd.cand.translation, quick=True)
+        if polished.fit <= tie_fit * (1.0 + cfg.tie_rel) + cfg.tie_abs * floor:
+            cands.append(polished)
+    m = rigid.matrix()
+    for op in ops:
+        c = m @ op
+        cands.append(Candidate(c[:3, :3], c[:3, 3], rigid.fit))
+    out: list[tuple[_Reading, bool]] = []
+    for c in cands:
+        if motion_distance(c, rigid, part.probe) < sep or any(
+                motion_distance(c, o.cand if chosen.shared is None else _compose(chosen.cand, o.cand), part.probe) < sep
+                for o, _ in out):
+            continue
+        if chosen.shared is not None:  # relative to the parent: M_rel = M_parent⁻¹ M
+            r_p, t_p = chosen.cand.rotation, chosen.cand.translation
+            rel = Candidate(r_p.T @ c.rotation, r_p.T @ (c.translation - t_p), c.fit, c.inlier_fraction, c.rmse)
+            rd = _read(rel, part, axes, cfg)
+            turn = np.rad2deg(rel.angle)
+        else:
+            rd = _read(c, part, axes, cfg)
+            turn = np.rad2deg(_relative_angle(c, rigid))
+        margin = cfg.type_margin if {rd.type, kind} == {JointType.PRISMATIC, JointType.REVOLUTE} else cfg.ambiguity_margin
+        amb = rd.type is not None and (turn < cfg.flip_angle_deg or rd.score - base_score < margin)
+        out.append((rd, amb))
+    return out
+
+
+def _compose(parent: Candidate, rel: Candidate) -> Candidate:
+    return Candidate(parent.rotation @ rel.rotation, parent.rotation @ rel.translation + parent.translation, rel.fit)
 
 
 # --------------------------------------------------------------------------------- entry point
@@ -428,7 +593,8 @@ def _extent(s: Samples) -> float:
 
 def recover_articulation(state0: Mapping, state1: Mapping, *, base: str | None = None,
                          labels: Mapping[str, str] | None = None, frame: Frame | None = None, seed: int = 0,
-                         samples: int = 4000, config: RecoveryConfig = DEFAULT_RECOVERY) -> RecoveryResult:
+                         samples: int = 4000, attach: bool = True,
+                         config: RecoveryConfig = DEFAULT_RECOVERY) -> RecoveryResult:
     """Recover a star-shaped articulation graph from two observed states (Sec. "Semantic-Kinematic
     Asset Representation", mesh input).
 
@@ -439,6 +605,10 @@ def recover_articulation(state0: Mapping, state1: Mapping, *, base: str | None =
     0), q0 = 0, q1 = signed magnitude, limits [min(q0, q1), max(q0, q1)], rest 0 and the unit twist
     of Eq. joint_transform; ``Joint.confidence`` and ``attributes["low_confidence"]`` carry the
     confidence. ``labels`` ({part: phrase}) names parts. ``samples`` surface samples per part and state.
+
+    A part that moves exactly like a larger moving part (a handle on a door) is attached to it by a
+    fixed joint, so posing the door carries the handle; ``attach=False`` keeps the pure star and gives
+    such a part its own copy of the door's joint.
     """
     t_start = time.perf_counter()
     names = _check_states(state0, state1)
@@ -450,7 +620,8 @@ def recover_articulation(state0: Mapping, state1: Mapping, *, base: str | None =
     rng = np.random.default_rng(seed)
     s0 = {n: sample_geometry(state0[n], samples, rng) for n in names}
     s1 = {n: sample_geometry(state1[n], samples, rng) for n in names}
-    floors = {n: 0.5 * (sampling_floor(s0[n], rng, trim=config.trim) + sampling_floor(s1[n], rng, trim=config.trim))
+    floors = {n: 0.5 * (sampling_floor(s0[n], rng, trim=config.fit_trim)
+                     + sampling_floor(s1[n], rng, trim=config.fit_trim))
               for n in names}
     frame_axes = np.stack([frame.up, frame.front, frame.viewer_right])
     warnings: list[str] = []
@@ -486,22 +657,50 @@ def recover_articulation(state0: Mapping, state1: Mapping, *, base: str | None =
     _, vecs = np.linalg.eigh(c0.T @ c0)
     axes = np.concatenate([frame_axes, vecs.T])
 
-    joints: list[RecoveredJoint] = []
-    for n in names:
-        if n == base:
-            continue
-        part = _PartGeometry(n, s0[n], s1[n], floors[n])
-        rj = _recover_part(part, pairs[n], axes, frame_axes, config)
+    # Largest parts first, so a handle finds its door's motion already recovered.
+    recovered: dict[str, RecoveredJoint] = {}
+    shared: list[_Shared] = []
+    order = sorted((n for n in names if n != base), key=lambda n: -_extent(s0[n]))
+    geoms = {n: _PartGeometry(n, s0[n], s1[n], floors[n]) for n in order}
+    for i, n in enumerate(order):
+        part = geoms[n]
+        neighbours = [(geoms[m], pairs[m]) for m in order[i + 1:] if part.touches(geoms[m])]
+        rj, chosen = _recover_part(part, pairs[n], axes, frame_axes, shared, neighbours, config)
         rj.name = f"joint_{n}"
+        rj.parent = rj.parent or base
         if base_note:
             rj.reasons.append(base_note)
             rj.confidence = min(rj.confidence, _AMBIGUOUS_CONFIDENCE)
             rj.low_confidence = rj.confidence < config.low_confidence
-        joints.append(rj)
+        if chosen.shared is None and rj.type is not JointType.FIXED:
+            m = exp_se3(_twist(rj), rj.magnitude)
+            shared.append(_Shared(part, rj, m[:3, :3], m[:3, 3], chosen.score))
+        recovered[n] = rj
+    joints = [recovered[n] for n in names if n != base]
+    if not attach:
+        for rj in joints:
+            if rj.parent != base:
+                _detach(rj, recovered[rj.parent], base)
 
     graph = _build_graph(state0, names, base, joints, frame, labels)
     return RecoveryResult(graph=graph, joints=joints, base=base, base_motion=base_motion, warnings=warnings,
                           runtime_s=time.perf_counter() - t_start)
+
+
+def _twist(rj: RecoveredJoint) -> np.ndarray:
+    if rj.type is JointType.REVOLUTE:
+        return revolute_twist(rj.axis, rj.pivot)
+    if rj.type is JointType.PRISMATIC:
+        return prismatic_twist(rj.axis)
+    return np.zeros(6)
+
+
+def _detach(rj: RecoveredJoint, parent: RecoveredJoint, base: str) -> None:
+    """Star mode: an attached part gets a copy of its parent's joint to the base."""
+    rj.type, rj.axis, rj.pivot, rj.magnitude = parent.type, parent.axis.copy(), \
+        None if parent.pivot is None else parent.pivot.copy(), parent.magnitude
+    rj.reasons.append(f"moves with {parent.child!r}")
+    rj.parent = base
 
 
 def _part_from(name: str, geom, labels: Mapping[str, str] | None) -> Part:
@@ -524,18 +723,15 @@ def _build_graph(state0: Mapping, names: list[str], base: str, joints: list[Reco
     parts = [_part_from(n, state0[n], labels) for n in names]
     out = []
     for rj in joints:
-        if rj.type is JointType.REVOLUTE:
-            twist = revolute_twist(rj.axis, rj.pivot)
-        elif rj.type is JointType.PRISMATIC:
-            twist = prismatic_twist(rj.axis)
-        else:
-            twist = np.zeros(6)
+        twist = _twist(rj)
         q1 = rj.magnitude if rj.type is not JointType.FIXED else 0.0
         attrs = {"low_confidence": bool(rj.low_confidence), "recovery": {
             "reasons": list(rj.reasons), "fit": rj.fit, "floor": rj.floor, "rmse": rj.rmse,
             "inlier_fraction": rj.inlier_fraction}}
         lower, upper = (min(0.0, q1), max(0.0, q1)) if rj.type is not JointType.FIXED else (None, None)
-        out.append(Joint(name=rj.name, type=rj.type, parent=base, child=rj.child, twist=twist, J0=np.eye(4),
+        if rj.parent != base:
+            attrs["moves_with"] = rj.parent
+        out.append(Joint(name=rj.name, type=rj.type, parent=rj.parent, child=rj.child, twist=twist, J0=np.eye(4),
                          q0=0.0, q1=q1, lower=lower, upper=upper, rest=0.0, confidence=rj.confidence,
                          attributes=attrs))
     return ArticulationGraph(parts, out, frame=frame, root=base)

@@ -34,6 +34,7 @@ __all__ = [
     "motion_distance",
     "start_rotations",
     "PairRegistration",
+    "self_symmetries",
 ]
 
 
@@ -217,51 +218,57 @@ def icp(src: np.ndarray, tgt: Samples, tree: cKDTree, rotations: np.ndarray, tra
     active = np.ones(s, dtype=bool)
     keep = max(3, int(round(trim * m)))
     pp = 0.05  # weight of the point-to-point term, relative to point-to-plane
+    eye3, eye6 = np.eye(3), np.eye(6)
     for _ in range(iterations):
         ids = np.flatnonzero(active)
         if len(ids) == 0:
             break
-        x = np.einsum("sij,mj->smi", r[ids], src) + t[ids, None, :]
+        k_s = len(ids)
+        x = np.matmul(src, np.transpose(r[ids], (0, 2, 1))) + t[ids, None, :]
         d, nn = _query(tree, x.reshape(-1, 3))
-        d, nn = d.reshape(len(ids), m), nn.reshape(len(ids), m)
+        d, nn = d.reshape(k_s, m), nn.reshape(k_s, m)
         if keep < m:
             sel = np.argpartition(d, keep - 1, axis=1)[:, :keep]
+            rows = np.arange(k_s)[:, None]
+            xs, nn = x[rows, sel], nn[rows, sel]
         else:
-            sel = np.broadcast_to(np.arange(m), (len(ids), m))
-        xs = np.take_along_axis(x, sel[..., None], axis=1)
-        q = tgt.points[np.take_along_axis(nn, sel, axis=1)]
-        n = tgt.normals[np.take_along_axis(nn, sel, axis=1)]
+            xs = x
+        q = tgt.points[nn]
+        n = tgt.normals[nn]
         e = xs - q
-        res = np.einsum("ski,ski->sk", e, n)
+        res = np.sum(e * n, axis=2)
         rmse[ids] = np.sqrt(np.mean(res * res, axis=1))
         if mode == "translation":
-            h = np.einsum("ski,skj->sij", n, n) + pp * keep * np.eye(3)
-            g = np.einsum("ski,sk->si", n, res) + pp * e.sum(axis=1)
-            dt = -np.linalg.solve(h + 1e-9 * keep * np.eye(3), g[..., None])[..., 0]
+            h = np.matmul(np.transpose(n, (0, 2, 1)), n) + (pp + 1e-9) * keep * eye3
+            g = np.sum(n * res[..., None], axis=1) + pp * e.sum(axis=1)
+            dt = -np.linalg.solve(h, g[..., None])[..., 0]
             t[ids] += dt
             step = np.linalg.norm(dt, axis=1)
         else:
-            a = np.concatenate([np.cross(xs, n), n], axis=2)
-            h = np.einsum("ski,skj->sij", a, a)
-            g = np.einsum("ski,sk->si", a, res)
+            x0, x1, x2 = xs[..., 0], xs[..., 1], xs[..., 2]
+            n0, n1, n2 = n[..., 0], n[..., 1], n[..., 2]
+            a = np.stack([x1 * n2 - x2 * n1, x2 * n0 - x0 * n2, x0 * n1 - x1 * n0, n0, n1, n2], axis=2)
+            h = np.matmul(np.transpose(a, (0, 2, 1)), a)
+            g = np.sum(a * res[..., None], axis=1)
             # Point-to-point rows: e + (−[x]× ω + δt); J = [−[x]×, I].
-            xx = np.einsum("ski,skj->sij", xs, xs)
-            sq = np.einsum("ski,ski->s", xs, xs)
-            h_pp = np.zeros_like(h)
-            h_pp[:, :3, :3] = sq[:, None, None] * np.eye(3) - xx
+            xx = np.matmul(np.transpose(xs, (0, 2, 1)), xs)
+            sq = np.trace(xx, axis1=1, axis2=2)
             sx = xs.sum(axis=1)
-            hx = np.zeros((len(ids), 3, 3))
+            hx = np.zeros((k_s, 3, 3))
             hx[:, 0, 1], hx[:, 0, 2], hx[:, 1, 2] = -sx[:, 2], sx[:, 1], -sx[:, 0]
             hx[:, 1, 0], hx[:, 2, 0], hx[:, 2, 1] = sx[:, 2], -sx[:, 1], sx[:, 0]
-            h_pp[:, :3, 3:] = hx
-            h_pp[:, 3:, :3] = np.transpose(hx, (0, 2, 1))
-            h_pp[:, 3:, 3:] = keep * np.eye(3)
-            g_pp = np.concatenate([np.cross(xs, e).sum(axis=1), e.sum(axis=1)], axis=1)
-            hh = h + pp * h_pp + 1e-9 * keep * np.eye(6)
-            delta = -np.linalg.solve(hh, (g + pp * g_pp)[..., None])[..., 0]
+            h[:, :3, :3] += pp * (sq[:, None, None] * eye3 - xx)
+            h[:, :3, 3:] += pp * hx
+            h[:, 3:, :3] -= pp * hx
+            h[:, 3:, 3:] += pp * keep * eye3
+            e0, e1, e2 = e[..., 0], e[..., 1], e[..., 2]
+            g[:, :3] += pp * np.stack([(x1 * e2 - x2 * e1).sum(1), (x2 * e0 - x0 * e2).sum(1),
+                                       (x0 * e1 - x1 * e0).sum(1)], axis=1)
+            g[:, 3:] += pp * e.sum(axis=1)
+            delta = -np.linalg.solve(h + 1e-9 * keep * eye6, g[..., None])[..., 0]
             dr = exp_so3_batch(delta[:, :3])
             r[ids] = dr @ r[ids]
-            t[ids] = np.einsum("sij,sj->si", dr, t[ids]) + delta[:, 3:]
+            t[ids] = np.matmul(dr, t[ids][..., None])[..., 0] + delta[:, 3:]
             if mode == "zero_pitch":
                 t[ids] = _remove_pitch(r[ids], t[ids])
             step = np.linalg.norm(delta, axis=1)
@@ -303,20 +310,25 @@ def _trimmed_mean(d: np.ndarray, trim: float) -> float:
 
 def symmetric_fit(src: np.ndarray, rotation: np.ndarray, translation: np.ndarray, tgt_points: np.ndarray,
                   tgt_tree: cKDTree, *, trim: float, inlier_distance: float | None = None,
-                  src_probe: np.ndarray | None = None, tgt_probe: np.ndarray | None = None) -> tuple[float, float]:
+                  src_probe: np.ndarray | None = None, tgt_probe: np.ndarray | None = None,
+                  src_tree: cKDTree | None = None) -> tuple[float, float]:
     """(fit, inlier fraction) of the moved source against the target.
 
     fit = ½ (trimmed mean NN distance source→target + trimmed mean target→source), metres. Both
     directions are needed: a small part can sit inside a large one's samples with a perfect one-way
     distance. The inlier fraction counts samples of both directions within ``inlier_distance``.
     ``src_probe``/``tgt_probe`` (index arrays) restrict the queried points of each direction; the
-    matched side is always complete.
+    matched side is always complete. With ``src_tree`` (a KD-tree of the unmoved ``src``) the
+    target→source direction queries the target moved back by the inverse motion: the same distances,
+    no tree to build.
     """
-    x = src @ rotation.T + translation
-    qa = x if src_probe is None else x[src_probe]
+    qa = src if src_probe is None else src[src_probe]
     qb = tgt_points if tgt_probe is None else tgt_points[tgt_probe]
-    d1, _ = _query(tgt_tree, qa)
-    d2, _ = _query(cKDTree(x), qb)
+    d1, _ = _query(tgt_tree, qa @ rotation.T + translation)
+    if src_tree is None:
+        d2, _ = _query(cKDTree(src @ rotation.T + translation), qb)
+    else:
+        d2, _ = _query(src_tree, (qb - translation) @ rotation)
     fit = 0.5 * (_trimmed_mean(d1, trim) + _trimmed_mean(d2, trim))
     if inlier_distance is None:
         return fit, 1.0
@@ -324,7 +336,7 @@ def symmetric_fit(src: np.ndarray, rotation: np.ndarray, translation: np.ndarray
     return fit, inl
 
 
-def sampling_floor(samples: Samples, rng: np.random.Generator, *, trim: float) -> float:
+def sampling_floor(samples: Samples, rng: np.random.Generator, *, trim: float, probe_points: int = 1000) -> float:
     """The fit a perfect alignment reaches at this sampling density and noise, metres.
 
     Two random halves of one state's samples are two independent samplings of the same surface; their
@@ -336,8 +348,63 @@ def sampling_floor(samples: Samples, rng: np.random.Generator, *, trim: float) -
         return 0.0
     perm = rng.permutation(n)
     a, b = samples.points[perm[: n // 2]], samples.points[perm[n // 2:]]
-    fit, _ = symmetric_fit(a, np.eye(3), np.zeros(3), b, cKDTree(b), trim=trim)
+    probe = None if n // 2 <= probe_points else np.arange(probe_points)  # the halves are already shuffled
+    fit, _ = symmetric_fit(a, np.eye(3), np.zeros(3), b, cKDTree(b), trim=trim, src_probe=probe, tgt_probe=probe,
+                           src_tree=cKDTree(a))
     return fit / np.sqrt(2.0)
+
+
+def self_symmetries(samples: Samples, floor: float, *, axes: np.ndarray | None = None,
+                    rng: np.random.Generator,
+                    config: RecoveryConfig = DEFAULT_RECOVERY) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """Rigid motions that map the part onto itself: ((4, 4) transforms, axes of round symmetry).
+
+    Tested: 180° about each principal axis and each of ``axes`` through the centroid (a box, a slab:
+    the flips), and 90° or 120° about each principal axis (order 3, 4, 6 or round: a knob, a porthole
+    door). A round axis contributes every 30° turn about it. Each turn gets a translation-only ICP
+    first, since the sample centroid is off the true centre by ~radius/√N, which a flip doubles. A turn
+    is a symmetry when it then moves the samples onto themselves within ``symmetry_ratio`` × floor.
+    """
+    pts = samples.points
+    c = pts.mean(axis=0)
+    x = pts - c
+    count = max(200, config.fit_points // 2)
+    probe = None if len(x) <= count else np.sort(rng.choice(len(x), size=count, replace=False))
+    tree = cKDTree(x)
+    target = Samples(x, samples.normals)
+    xp = x if probe is None else x[probe]
+
+    def symmetric(axis: np.ndarray, deg: float) -> np.ndarray | None:
+        r = _axis_rotation(axis, np.deg2rad(deg))
+        _, t, _ = icp(xp, target, tree, r[None], np.zeros((1, 3)), iterations=4, trim=config.trim, mode="translation")
+        fit, _ = symmetric_fit(x, r, t[0], x, tree, trim=config.fit_trim, src_probe=probe, tgt_probe=probe,
+                               src_tree=tree)
+        if fit > config.symmetry_ratio * floor:
+            return None
+        out = np.eye(4)
+        out[:3, :3], out[:3, 3] = r, c + t[0] - r @ c
+        return out
+
+    e = _principal_axes(pts)
+    cand: list[np.ndarray] = []
+    # The object's axes first: a near-square slab's in-plane principal axes are arbitrary.
+    for a in ([] if axes is None else [np.asarray(v, float) for v in axes]) + [e[:, k] for k in range(3)]:
+        a = a / np.linalg.norm(a)
+        if all(abs(float(a @ b)) < 0.999 for b in cand):
+            cand.append(a)
+    ops = [m for m in (symmetric(a, 180.0) for a in cand) if m is not None]
+    round_axes = []
+    for k in range(3):
+        a = e[:, k]
+        if symmetric(a, 90.0) is not None or symmetric(a, 120.0) is not None:
+            round_axes.append(a)
+            for d in range(30, 360, 30):
+                if d != 180:
+                    m = np.eye(4)
+                    m[:3, :3] = _axis_rotation(a, np.deg2rad(d))
+                    m[:3, 3] = c - m[:3, :3] @ c
+                    ops.append(m)
+    return ops, round_axes
 
 
 # -------------------------------------------------------------------------------------- register
@@ -374,6 +441,7 @@ class PairRegistration:
         self.x = (src.points - self.c) / self.scale
         self.y = Samples((tgt.points - self.c) / self.scale, tgt.normals)
         self.tree = cKDTree(self.y.points)
+        self.src_tree = cKDTree(self.x)
         # Fixed probe subsets: every candidate is scored on the same points, so fits compare paired.
         self._src_probe = self._probe(len(self.x), config.fit_points)
         self._tgt_probe = self._probe(len(self.y.points), config.fit_points)
@@ -391,8 +459,8 @@ class PairRegistration:
     def _score(self, r: np.ndarray, t: np.ndarray, rmse: float) -> Candidate:
         cfg = self.config
         inlier_d = None if self.floor is None else cfg.inlier_factor * self.floor / self.scale
-        fit, inl = symmetric_fit(self.x, r, t, self.y.points, self.tree, trim=cfg.trim, inlier_distance=inlier_d,
-                                 src_probe=self._src_probe, tgt_probe=self._tgt_probe)
+        fit, inl = symmetric_fit(self.x, r, t, self.y.points, self.tree, trim=cfg.fit_trim, inlier_distance=inlier_d,
+                                 src_probe=self._src_probe, tgt_probe=self._tgt_probe, src_tree=self.src_tree)
         return Candidate(r.copy(), self._to_input(r, t), fit * self.scale, inl, rmse * self.scale)
 
     def _subset(self, count: int) -> np.ndarray:
@@ -404,13 +472,17 @@ class PairRegistration:
         r = np.asarray(rotation, np.float64)
         return self._score(r, self._to_normalised(r, np.asarray(translation, np.float64)), 0.0)
 
-    def refine(self, rotation: np.ndarray, translation: np.ndarray, *, mode: str = "rigid") -> Candidate:
-        """One ICP run (``mode`` as in ``icp``) from x ↦ R x + t on ``polish_points`` samples."""
+    def refine(self, rotation: np.ndarray, translation: np.ndarray, *, mode: str = "rigid",
+               quick: bool = False) -> Candidate:
+        """One ICP run (``mode`` as in ``icp``) from x ↦ R x + t on ``polish_points`` samples
+        (``quick``: the refinement stage's ``fine_points`` and ``fine_iterations``)."""
         cfg = self.config
         r0 = np.asarray(rotation, np.float64)
         t0 = self._to_normalised(r0, np.asarray(translation, np.float64))
-        r, t, rmse = icp(self._subset(cfg.polish_points), self.y, self.tree, r0[None], t0[None],
-                         iterations=cfg.polish_iterations, trim=cfg.trim, mode=mode)
+        points, iterations = (cfg.fine_points, cfg.fine_iterations) if quick else (cfg.polish_points,
+                                                                                  cfg.polish_iterations)
+        r, t, rmse = icp(self._subset(points), self.y, self.tree, r0[None], t0[None],
+                         iterations=iterations, trim=cfg.trim, mode=mode)
         return self._score(r[0], t[0], float(rmse[0]))
 
     def _ranked(self, pts: np.ndarray, rots: np.ndarray, trans: np.ndarray, keep: int) -> list[Candidate]:
@@ -429,11 +501,13 @@ class PairRegistration:
                     break
         return out
 
-    def register(self, *, axes: np.ndarray | None = None) -> list[Candidate]:
+    def register(self, *, axes: np.ndarray | None = None,
+                 about: list[tuple[np.ndarray, np.ndarray]] | None = None) -> list[Candidate]:
         """Multi-start trimmed ICP; distinct local optima, best fit first.
 
         Every start rotation (``start_rotations``) with the centroids aligned, plus the untouched
-        identity, is screened by one nearest-neighbour pass on ``screen_points`` samples; the
+        identity, plus (``about``) turns of the part about its own principal axes composed with each
+        given motion, is screened by one nearest-neighbour pass on ``screen_points`` samples; the
         ``screen_keep`` best distinct starts run ``coarse_iterations`` of ICP on ``coarse_points``
         samples; the ``keep_candidates`` best distinct results are refined on ``fine_points`` samples
         and ranked by ``symmetric_fit``.
@@ -444,6 +518,16 @@ class PairRegistration:
         trans = y.points.mean(axis=0)[None, :] - np.einsum("sij,j->si", rots, x.mean(axis=0))
         rots = np.concatenate([rots, np.eye(3)[None]])
         trans = np.concatenate([trans, np.zeros((1, 3))])
+        if about:
+            # Starts relative to given motions (a touching part's): M ∘ turn about our own axes, so
+            # a dial turned on a door that turned is found without covering all of SO(3).
+            e0 = _principal_axes(x)
+            spins = [_axis_rotation(e0[:, k], np.deg2rad(d)) for k in range(3) for d in cfg.start_angles_deg]
+            for r_m, t_m in about:
+                t_n = self._to_normalised(r_m, t_m)
+                extra = np.stack([r_m @ sp for sp in spins])
+                rots = np.concatenate([rots, extra])
+                trans = np.concatenate([trans, np.repeat(t_n[None], len(extra), axis=0)])
 
         # Screen every start with one nearest-neighbour pass, then run ICP from the best few.
         xs = self._subset(cfg.screen_points)

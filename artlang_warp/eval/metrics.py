@@ -163,7 +163,8 @@ def evaluate_recovery(result, truth: Mapping[str, GroundTruthJoint], state1: Map
                       count: int = CHAMFER_SAMPLES, seed: int = 0) -> dict:
     """Per-joint and object metrics of a ``RecoveryResult`` against the true motions.
 
-    ``truth`` maps child part names to ``GroundTruthJoint``; ``state1`` maps every part to its true
+    A part the recovery attached to a moving part is scored with that part's joint (its motion
+    relative to the base). ``truth`` maps child part names to ``GroundTruthJoint``; ``state1`` maps every part to its true
     geometry at state 1 (for the Chamfer distances; omitted → no CDs). Axis Ang is computed for every
     truly movable joint the recovery reports as movable, Axis Pos for revolute ones, Part Motion for
     every truly movable joint. Returns ``{"joints": [...], "cd_s", "cd_m", "cd_w"}`` (mm or None).
@@ -175,18 +176,20 @@ def evaluate_recovery(result, truth: Mapping[str, GroundTruthJoint], state1: Map
         if gt is None:
             continue
         gt_type = JointType(gt.type)
-        pred = joint_motion(rj.type, rj.axis, rj.pivot if rj.pivot is not None else np.zeros(3), rj.magnitude)
+        drv = result.driving(rj.child) if hasattr(result, "driving") else rj
+        pred = joint_motion(drv.type, drv.axis, drv.pivot if drv.pivot is not None else np.zeros(3), drv.magnitude)
         centroid = result.graph.parts[rj.child].vertices.mean(axis=0)
-        row = {"child": rj.child, "true_type": gt_type.value, "type": rj.type.value,
-               "type_ok": (rj.type is gt_type) or (rj.type.is_rotational and gt_type.is_rotational),
+        row = {"child": rj.child, "true_type": gt_type.value, "type": drv.type.value,
+               "attached_to": None if drv is rj else drv.child,
+               "type_ok": (drv.type is gt_type) or (drv.type.is_rotational and gt_type.is_rotational),
                "confidence": rj.confidence, "low_confidence": rj.low_confidence,
                "axis_ang": None, "axis_pos": None,
                "part_motion": part_motion_error(pred, gt.motion, gt_type, center=centroid),
                "motion_unit": "deg" if (gt_type.is_rotational or gt_type is JointType.FIXED) else "m"}
-        if gt_type is not JointType.FIXED and rj.type is not JointType.FIXED:
-            row["axis_ang"] = axis_angle_error(rj.axis, gt.axis)
-            if gt_type.is_rotational and rj.type.is_rotational and gt.pivot is not None:
-                row["axis_pos"] = axis_position_error(rj.axis, rj.pivot, gt.axis, gt.pivot)
+        if gt_type is not JointType.FIXED and drv.type is not JointType.FIXED:
+            row["axis_ang"] = axis_angle_error(drv.axis, gt.axis)
+            if gt_type.is_rotational and drv.type.is_rotational and gt.pivot is not None:
+                row["axis_pos"] = axis_position_error(drv.axis, drv.pivot, gt.axis, gt.pivot)
         rows.append(row)
     out = {"joints": rows, "cd_s": None, "cd_m": None, "cd_w": None}
     if state1 is None:
