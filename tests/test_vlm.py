@@ -216,12 +216,11 @@ def _bytes_to_unicode() -> list[str]:
     return [chr(c) for c in cs]
 
 
-@pytest.fixture(scope="module")
-def tiny_clip(tmp_path_factory):
-    """A randomly initialised tiny CLIP checkpoint with a character-level tokenizer, saved to disk."""
-    torch = pytest.importorskip("torch")
-    tf = pytest.importorskip("transformers")
-    d = tmp_path_factory.mktemp("tiny_clip")
+def make_tiny_clip(d):
+    """Save a randomly initialised tiny CLIP checkpoint with a character-level tokenizer in ``d``."""
+    import torch
+    import transformers as tf
+
     chars = _bytes_to_unicode()
     vocab = {c: i for i, c in enumerate(chars)}
     vocab.update({c + "</w>": len(chars) + i for i, c in enumerate(chars)})
@@ -240,6 +239,12 @@ def tiny_clip(tmp_path_factory):
     tf.CLIPModel(cfg).save_pretrained(d)
     tf.CLIPTokenizer(vocab=vocab, merges=[]).save_pretrained(d)
     return d
+
+
+@pytest.fixture(scope="module")
+def tiny_clip(tmp_path_factory):
+    pytest.importorskip("transformers")
+    return make_tiny_clip(tmp_path_factory.mktemp("tiny_clip"))
 
 
 def test_clip_adapter_text_and_dense(tiny_clip):
