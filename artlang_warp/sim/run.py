@@ -478,28 +478,31 @@ def _q_at(res: SimResult, t: float, joint: str) -> float:
 def directive_reports(result, sim: SimResult, *, seconds_per_stage: float = 1.0) -> list[dict]:
     """Reached against target per executed directive, in the joint's unit.
 
-    A directive's joint is read when its stage target stops being the commanded one: at the start of
-    the next stage that retargets the joint, else at the end of the run.
+    ``index`` is the directive's position in ``result.directives`` (plurals expand to several entries
+    with one id). Directive stages are 1-based. A directive's joint is read when its stage target
+    stops being the commanded one: at the start of the next stage that retargets the joint, else at
+    the end of the run.
     """
     stages = list(result.stage_configurations)
     out = []
-    for d in result.directives:
-        if _status(d) != "executed" or getattr(d, "joint", None) is None or getattr(d, "target", None) is None:
+    for index, d in enumerate(result.directives):
+        if _status(d) != "executed" or not getattr(d, "actionable", True):
             continue
-        joint = d.joint
-        tgt = d.target
-        value = float(tgt["value"] if isinstance(tgt, Mapping) else getattr(tgt, "value"))
+        joint, tgt = getattr(d, "joint", None), getattr(d, "target", None)
+        if joint is None or tgt is None:
+            continue
+        value = float(tgt["value"] if isinstance(tgt, Mapping) else tgt.value)
         stage = getattr(d, "stage", None)
         read_at = None
-        if isinstance(stage, int) and 0 <= stage < len(stages):
-            mine = stages[stage].get(joint, value)
-            for k in range(stage + 1, len(stages)):
+        if isinstance(stage, int) and 1 <= stage <= len(stages):
+            mine = stages[stage - 1].get(joint, value)
+            for k in range(stage, len(stages)):
                 if abs(stages[k].get(joint, mine) - mine) > 1e-12:
                     read_at = k * seconds_per_stage
                     break
         reached = sim.report(joint).reached if read_at is None else _q_at(sim, read_at, joint)
-        out.append({"id": getattr(d, "id", None), "joint": joint, "target": value, "reached": reached,
-                    "error": reached - value, "unit": sim.report(joint).unit})
+        out.append({"index": index, "id": getattr(d, "id", None), "part": getattr(d, "part", None), "joint": joint,
+                    "target": value, "reached": reached, "error": reached - value, "unit": sim.report(joint).unit})
     return out
 
 
