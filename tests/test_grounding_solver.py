@@ -94,3 +94,27 @@ def test_auto_switches_to_milp_for_large_problems(monkeypatch):
     sol = s.solve(p)
     assert sol.solver == "milp"
     assert sol.energy == pytest.approx(s.solve_enumerate(p).energy)
+
+
+def test_auto_with_pruning_is_exact_and_margins_are_conservative():
+    rng = np.random.default_rng(11)
+    for _ in range(200):
+        n = int(rng.integers(1, 5))
+        sizes = rng.integers(2, 8, size=n)
+        unary = [rng.normal(size=s) * rng.choice([0.1, 1.0, 3.0]) for s in sizes]
+        pairwise = []
+        for i in range(n):
+            for j in range(i + 1, n):
+                if rng.random() < 0.5:
+                    m = rng.normal(size=(sizes[i], sizes[j])) * 0.5
+                    for d in range(min(sizes[i], sizes[j]) - 1):
+                        m[d, d] = NEG  # capacity: not both on the same real option
+                    pairwise.append((i, j, m))
+        p = Problem(unary, pairwise)
+        exact, auto = solve_enumerate(p), solve(p)
+        assert auto.energy == pytest.approx(exact.energy, abs=1e-9)
+        assert p.energy(auto.assignment) == pytest.approx(exact.energy, abs=1e-9)
+        for i in range(n):
+            assert auto.margin(i) <= exact.margin(i) + 1e-9
+            if exact.margin(i) > 1e-9:
+                assert auto.assignment[i] == exact.assignment[i]

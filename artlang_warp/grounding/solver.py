@@ -22,8 +22,9 @@ import numpy as np
 
 __all__ = ["Problem", "Solution", "solve", "solve_enumerate", "solve_milp", "ENUMERATION_LIMIT"]
 
-ENUMERATION_LIMIT = 400_000
-"""Largest joint-assignment count solved by enumeration; larger problems go to the MILP."""
+ENUMERATION_LIMIT = 2_000_000
+"""Largest joint-assignment count (per independent component, after pruning) solved by enumeration;
+larger problems go to the MILP."""
 
 
 @dataclass
@@ -178,11 +179,178 @@ def solve_milp(p: Problem, *, marginal_options: int | None = None) -> Solution:
     return Solution(assign, energy, marg, "milp")
 
 
-def solve(p: Problem, *, method: str = "auto") -> Solution:
-    """Exact solve, choosing enumeration for small problems and the MILP for large ones."""
+def _components(p: Problem) -> list[list[int]]:
+    """Groups of variables linked by pairwise terms; groups are independent of each other."""
+    parent = list(range(len(p.unary)))
+
+    def find(a):
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+
+    for i, j, _ in p.pairwise:
+        parent[find(i)] = find(j)
+    groups: dict[int, list[int]] = {}
+    for v in range(len(p.unary)):
+        groups.setdefault(find(v), []).append(v)
+    return list(groups.values())
+
+
+def _greedy_energy(p: Problem) -> float:
+    """Energy of a feasible assignment (a lower bound on E*): greedy, falling back to all-null."""
+    best = p.energy([len(u) - 1 for u in p.unary])
+    assign = [len(u) - 1 for u in p.unary]
+    for i in sorted(range(len(p.unary)), key=lambda v: -float(np.max(p.unary[v]))):
+        for k in np.argsort(-p.unary[i], kind="stable"):
+            trial = list(assign)
+            trial[i] = int(k)
+            e = p.energy(trial)
+            if math.isfinite(e):
+                assign = trial
+                break
+    e = p.energy(assign)
+    return max(best, e) if math.isfinite(e) else best
+
+
+def _prune(p: Problem) -> tuple[Problem, list[np.ndarray], np.ndarray]:
+    """Drop options that cannot reach the energy of a known feasible assignment.
+
+    Returns the reduced problem, the kept option indices per variable, and per variable the upper
+    bound of every dropped option (−inf for kept ones). Null options are always kept.
+    """
+    lb = _greedy_energy(p)
+    keep = [np.ones(len(u), dtype=bool) for u in p.unary]
+    dropped_ub = [np.full(len(u), -math.inf) for u in p.unary]
+    for _ in range(3):
+        umax = [float(np.max(np.where(k, u, -math.inf))) for u, k in zip(p.unary, keep)]
+        pmax = []
+        for i, j, m in p.pairwise:
+            sub = np.where(keep[i][:, None] & keep[j][None, :], m, -math.inf)
+            pmax.append((np.max(sub, axis=1), np.max(sub, axis=0), float(np.max(sub))))
+        changed = False
+        total_u, total_p = sum(umax), sum(t[2] for t in pmax)
+        for v, u in enumerate(p.unary):
+            ub = u + (total_u - umax[v])
+            rest_p = total_p
+            for (i, j, _), (row, col, mx) in zip(p.pairwise, pmax):
+                if i == v:
+                    ub = ub + row
+                    rest_p -= mx
+                elif j == v:
+                    ub = ub + col
+                    rest_p -= mx
+            ub = ub + rest_p
+            drop = keep[v] & (ub < lb - 1e-12)
+            drop[len(u) - 1] = False
+            if drop.any():
+                dropped_ub[v][drop] = ub[drop]
+                keep[v] &= ~drop
+                changed = True
+        if not changed:
+            break
+    idx = [np.flatnonzero(k) for k in keep]
+    sub = Problem([u[k] for u, k in zip(p.unary, idx)],
+                  [(i, j, m[np.ix_(idx[i], idx[j])]) for i, j, m in p.pairwise])
+    return sub, idx, dropped_ub
+
+
+def _solve_component(p: Problem, method: str) -> tuple[Solution, list[np.ndarray], list[np.ndarray]]:
+    sub, idx, dropped_ub = _prune(p)
     count = 1
-    for s in p.sizes:
-        count *= s
-    if method == "enumerate" or (method == "auto" and count <= ENUMERATION_LIMIT):
-        return solve_enumerate(p)
-    return solve_milp(p, marginal_options=None if method == "milp" else 4)
+    for s_ in sub.sizes:
+        count *= s_
+    sol = solve_enumerate(sub) if count <= ENUMERATION_LIMIT else solve_milp(sub, marginal_options=4)
+    return sol, idx, dropped_ub
+
+
+def _merged_edges(p: Problem) -> dict[tuple[int, int], np.ndarray]:
+    """Pairwise terms summed per variable pair, oriented (i < j)."""
+    edges: dict[tuple[int, int], np.ndarray] = {}
+    for i, j, m in p.pairwise:
+        m = np.asarray(m, dtype=np.float64)
+        key, mm = ((i, j), m) if i < j else ((j, i), m.T)
+        edges[key] = edges[key] + mm if key in edges else mm.copy()
+    return edges
+
+
+def _solve_core(p: Problem, method: str) -> Solution:
+    """Solve one component: eliminate leaf variables by max-product, solve what remains, back-substitute.
+
+    Reference-only landmarks hang off their source by one relation edge; eliminating them exactly
+    (message μ(k) = max_x U_l[x] + M[k, x]) leaves only the actionable directives, whose capacity
+    constraints form a clique, for the enumeration or the MILP. Max-marginals of an eliminated leaf
+    follow from its parent's: MM_l(x) = max_k MM_s(k) − μ(k) + U_l[x] + M[k, x].
+    """
+    n = len(p.unary)
+    unary = [np.asarray(u, dtype=np.float64).copy() for u in p.unary]
+    edges = _merged_edges(p)
+    alive = set(range(n))
+    stack = []  # (leaf, parent, M oriented parent × leaf, leaf unary at elimination, message)
+    while len(alive) > 1:
+        degree = {v: 0 for v in alive}
+        for (i, j) in edges:
+            degree[i] += 1
+            degree[j] += 1
+        leaf = next((v for v in sorted(alive) if degree[v] == 1), None)
+        if leaf is None:
+            break
+        (i, j), m = next(((k, m) for k, m in edges.items() if leaf in k))
+        del edges[(i, j)]
+        parent, mm = (i, m) if j == leaf else (j, m.T)
+        ul = unary[leaf]
+        with np.errstate(invalid="ignore"):
+            msg = np.max(mm + ul[None, :], axis=1)
+        unary[parent] = unary[parent] + msg
+        stack.append((leaf, parent, mm, ul, msg))
+        alive.discard(leaf)
+    core = sorted(alive)
+    local = {v: t for t, v in enumerate(core)}
+    cp = Problem([unary[v] for v in core], [(local[i], local[j], m) for (i, j), m in edges.items()])
+    sol, idx, dropped_ub = _solve_component(cp, method)
+    assign = [0] * n
+    marg: list[np.ndarray] = [np.full(len(u), -math.inf) for u in p.unary]
+    cap = max((float(np.max(d)) for d in dropped_ub), default=-math.inf)
+    for t, v in enumerate(core):
+        assign[v] = int(idx[t][sol.assignment[t]])
+        m = dropped_ub[t].copy()
+        m[idx[t]] = sol.marginals[t]
+        # Any assignment that uses a dropped option has energy at most that option's bound, so the
+        # exact max-marginal of every option is at most max(pruned max-marginal, largest bound):
+        # raising the marginals to that cap keeps margins conservative (never above the exact ones).
+        marg[v] = np.maximum(m, cap)
+    for leaf, parent, mm, ul, msg in reversed(stack):
+        k = assign[parent]
+        assign[leaf] = int(np.argmax(mm[k] + ul))
+        with np.errstate(invalid="ignore"):
+            rest = np.where(np.isfinite(marg[parent]), marg[parent] - msg, -math.inf)
+            marg[leaf] = np.max(rest[:, None] + mm + ul[None, :], axis=0)
+    return Solution(assign, float(sol.energy), marg, sol.solver)
+
+
+def solve(p: Problem, *, method: str = "auto") -> Solution:
+    """Exact solve. ``auto`` splits the problem into independent components, eliminates leaf variables
+    exactly, drops options that provably cannot beat a feasible assignment (their bound still caps the
+    margin, so margins stay conservative), and enumerates what remains while it is small enough, else
+    solves it as a MILP. ``enumerate`` and ``milp`` force one exact method on the whole problem."""
+    if method != "auto":
+        return solve_enumerate(p) if method == "enumerate" else solve_milp(p)
+    n = len(p.unary)
+    assign = [0] * n
+    marg: list[np.ndarray] = [np.full(len(u), -math.inf) for u in p.unary]
+    solvers = set()
+    parts = []
+    for comp in _components(p):
+        local = {v: t for t, v in enumerate(comp)}
+        cp = Problem([p.unary[v] for v in comp],
+                     [(local[i], local[j], m) for i, j, m in p.pairwise if i in local])
+        sol = _solve_core(cp, method)
+        solvers.add(sol.solver)
+        parts.append((comp, sol))
+    total = sum(sol.energy for _, sol in parts)
+    for comp, sol in parts:
+        others = total - sol.energy
+        for t, v in enumerate(comp):
+            assign[v] = sol.assignment[t]
+            marg[v] = sol.marginals[t] + others
+    return Solution(assign, float(total), marg, "milp" if "milp" in solvers else "enumerate")
