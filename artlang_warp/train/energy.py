@@ -1,0 +1,202 @@
+"""The grounding energy with its weights factored out (Eqs. structured_assignment, null_score,
+relation_score), for learning.
+
+``ground`` scores an assignment k = (k_1 … k_n) of the directive variables to parts or their null
+nodes by
+
+    E(k) = Σ_i [k_i ≠ ∅] (λ_sem s_sem(i,k_i) + λ_sp s_sp(i,k_i) + λ_act s_act(i,k_i))
+         + Σ_i [k_i = ∅] (b_null + w_ent H_i + w_conf (1 − c_i))
+         + Σ_(i,j)∈R [k_i, k_j ≠ ∅] λ_R g_r · φ_r(k_i, k_j)
+
+under the hard assignment constraints (two actionable directives of one stage never share a part; a
+part is not its own landmark). Every term is linear in w = (λ_sem, λ_sp, λ_act, λ_R g_r, b_null,
+w_ent, w_conf), so E(k) = w · Φ(k) with Φ from ``artlang_warp.train.features``. ``energy_terms``
+computes the weight-free score arrays once per (asset, graph, state) with the functions of
+``grounding.scores`` and mirrors how ``grounding.ground`` turns directives into variables (anaphora
+tied to their referent, plurals expanded outside the assignment, capacity and exclusion pairs,
+relation edges between roots).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Mapping
+
+import numpy as np
+
+from ..config import DEFAULT_GROUNDING, GroundingConfig
+from ..grounding.scene import Scene, scene_for
+from ..grounding.scores import (
+    action_scores,
+    entropy,
+    relation_features,
+    semantic_scores,
+    softmax,
+    spatial_scores,
+)
+from ..grounding.solver import Problem
+from ..language.graph import DirectiveGraph, RelationType
+
+__all__ = ["EnergyTerms", "energy_terms", "weights_of", "config_from_weights", "build_problem", "WEIGHT_NAMES"]
+
+WEIGHT_NAMES = ("lambda_sem", "lambda_sp", "lambda_act", "g_1", "g_2", "g_3", "g_4", "g_5", "g_6",
+                "b_null", "w_ent", "w_conf")
+"""Order of the weight vector w; g_j stands for λ_R · g_r[j]."""
+
+NEG = -math.inf
+
+
+@dataclass
+class EnergyTerms:
+    """Weight-free score arrays of one grounding problem (V variables over K parts)."""
+
+    k: int
+    """Candidate part count K (option K is a variable's null node)."""
+    variables: list[int]
+    """Directive id of each variable, in ``ground``'s order."""
+    sem: np.ndarray
+    """(V, K) s_sem of each variable's directive."""
+    sp: np.ndarray
+    """(V, K) s_sp."""
+    act: np.ndarray
+    """(V, K) s_act summed over the actionable directives the variable carries (itself and the
+    anaphora tied to it); −inf where one of them cannot act on the part."""
+    entropy: np.ndarray
+    """(V,) H(softmax(s_sem / τ_s)) of the null node."""
+    doubt: np.ndarray
+    """(V,) 1 − c_i of the null node."""
+    capacity: list[tuple[int, int]] = field(default_factory=list)
+    """Variable pairs that may not take the same part."""
+    relations: list[tuple[int, int, np.ndarray]] = field(default_factory=list)
+    """(source variable, landmark variable, φ (K, K, 6)) per relation edge."""
+    scene: Scene | None = None
+
+    @property
+    def n(self) -> int:
+        return len(self.variables)
+
+
+def weights_of(config: GroundingConfig) -> np.ndarray:
+    """The 12-vector w of a config (λ_R folded into g)."""
+    g = np.asarray(config.g_r, dtype=np.float64) * config.lambda_rel
+    return np.concatenate([[config.lambda_sem, config.lambda_sp, config.lambda_act], g,
+                           [config.b_null, config.w_ent, config.w_conf]]).astype(np.float64)
+
+
+def config_from_weights(w: np.ndarray, base: GroundingConfig = DEFAULT_GROUNDING, **changes) -> GroundingConfig:
+    """A config carrying w (with λ_R = 1 and g_r = the learned λ_R g_r)."""
+    from dataclasses import replace
+
+    w = [float(x) for x in np.asarray(w, dtype=np.float64)]
+    return replace(base, lambda_sem=w[0], lambda_sp=w[1], lambda_act=w[2], lambda_rel=1.0, g_r=tuple(w[3:9]),
+                   b_null=w[9], w_ent=w[10], w_conf=w[11], **changes)
+
+
+def _root(graph: DirectiveGraph, i: int) -> int:
+    seen = set()
+    d = graph.directives[i]
+    while d.refers_to is not None and d.refers_to not in seen and 0 <= d.refers_to < len(graph.directives):
+        seen.add(d.id)
+        d = graph.directives[d.refers_to]
+    return d.id
+
+
+def energy_terms(asset, graph: DirectiveGraph, state: Mapping[str, float] | None = None, *, encoder,
+                 config: GroundingConfig = DEFAULT_GROUNDING, mode: str = "global",
+                 semantic_mode: str = "combined") -> EnergyTerms:
+    """The score arrays of ``ground(asset, graph, state, mode=mode)`` without its weights.
+
+    Only β, τ_f and τ_s of ``config`` enter (they shape the scores themselves); the learned weights
+    do not.
+    """
+    scene = scene_for(asset, encoder)
+    initial = asset.graph.configuration(state)
+    ds = graph.directives
+    n_dir = len(ds)
+    k = len(scene.names)
+    texts = [d.query_text for d in ds]
+    queries = encoder.encode(texts) if texts else np.zeros((0, encoder.dim), np.float32)
+    sem_all = semantic_scores(np.asarray(queries, np.float32), scene, config, mode=semantic_mode)
+    allowed = np.ones(k, dtype=bool)
+    sem, sp, act, ent, doubt = [], [], [], [], []
+    for i, d in enumerate(ds):
+        s = sem_all[i]
+        sem.append(s)
+        sp.append(spatial_scores(d, s, scene, asset.graph.frame, config, allowed))
+        act.append(action_scores(d, asset, scene, initial)[0] if d.actionable else np.zeros(k))
+        finite = s[np.isfinite(s)]
+        ent.append(entropy(softmax(finite, config.tau_s)) if finite.size else 0.0)
+        doubt.append(1.0 - float(d.confidence))
+    root = [_root(graph, i) for i in range(n_dir)]
+    plural = {i for i in range(n_dir) if ds[root[i]].plural and ds[i].actionable}
+    variables = [i for i in range(n_dir) if root[i] == i and i not in plural]
+    var_of = {i: v for v, i in enumerate(variables)}
+    v_act = []
+    for i in variables:
+        a = act[i].copy() if ds[i].actionable else np.zeros(k)
+        for t in range(n_dir):
+            if t != i and root[t] == i and t not in plural and ds[t].actionable:
+                a = a + act[t]
+        v_act.append(a)
+    capacity: list[tuple[int, int]] = []
+    relations: list[tuple[int, int, np.ndarray]] = []
+    if mode != "independent":
+        def stage_users(i):
+            return {ds[t].stage for t in range(n_dir) if root[t] == i and ds[t].actionable}
+
+        for a in range(len(variables)):
+            for b in range(a + 1, len(variables)):
+                ia, ib = variables[a], variables[b]
+                conflict = bool(stage_users(ia) & stage_users(ib))
+                excl = ib in ds[ia].exclude or ia in ds[ib].exclude or \
+                    any(root[x] in (ia, ib) for x in ds[ia].exclude + ds[ib].exclude if 0 <= x < n_dir)
+                if conflict or excl:
+                    capacity.append((a, b))
+        if mode == "global":
+            for rel in graph.relations:
+                s, t = root[rel.source], root[rel.target]
+                if s not in var_of or t not in var_of or s == t:
+                    continue
+                r = RelationType.NEXT_TO if rel.relation is RelationType.BETWEEN else rel.relation
+                phi = relation_features(scene, r, asset.graph.frame, rel.frame)
+                relations.append((var_of[s], var_of[t], phi))
+    V = len(variables)
+    pick = np.asarray(variables, dtype=np.int64)
+    return EnergyTerms(
+        k=k, variables=variables,
+        sem=np.asarray(sem, dtype=np.float64).reshape(n_dir, k)[pick] if V else np.zeros((0, k)),
+        sp=np.asarray(sp, dtype=np.float64).reshape(n_dir, k)[pick] if V else np.zeros((0, k)),
+        act=np.asarray(v_act, dtype=np.float64).reshape(V, k),
+        entropy=np.asarray([ent[i] for i in variables], dtype=np.float64),
+        doubt=np.asarray([doubt[i] for i in variables], dtype=np.float64),
+        capacity=capacity, relations=relations, scene=scene)
+
+
+def build_problem(terms: EnergyTerms, w: np.ndarray, *, loss: list[np.ndarray] | None = None) -> Problem:
+    """The assignment problem of ``terms`` under weights w; ``loss`` (per variable, (K+1,)) is added
+    to the unary terms for loss-augmented inference."""
+    w = np.asarray(w, dtype=np.float64)
+    k = terms.k
+    unary = []
+    with np.errstate(invalid="ignore"):
+        for v in range(terms.n):
+            u = w[0] * terms.sem[v] + w[1] * terms.sp[v] + w[2] * terms.act[v]
+            u = np.where(np.isneginf(terms.act[v]), NEG, u)
+            null = w[9] + w[10] * terms.entropy[v] + w[11] * terms.doubt[v]
+            u = np.append(u, null)
+            if loss is not None:
+                u = u + loss[v]
+            unary.append(u)
+    pairwise = []
+    for a, b in terms.capacity:
+        m = np.zeros((k + 1, k + 1))
+        m[np.arange(k), np.arange(k)] = NEG
+        pairwise.append((a, b, m))
+    for s, t, phi in terms.relations:
+        m = np.zeros((k + 1, k + 1))
+        p = phi @ w[3:9]
+        np.fill_diagonal(p, NEG)
+        m[:k, :k] = p
+        pairwise.append((s, t, m))
+    return Problem(unary, pairwise)
