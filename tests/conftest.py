@@ -28,3 +28,11 @@ def partnet_dir() -> Path:
     if not PARTNET_DIR.is_dir():
         pytest.skip("../shared/data/partnet_mobility is not present")
     return PARTNET_DIR
+
+
+from hypothesis import settings as _hyp_settings  # noqa: E402
+
+# CI runs derandomized so a clean checkout gives the same examples every time; local runs explore.
+_hyp_settings.register_profile("ci", derandomize=True, database=None)
+if os.environ.get("CI"):
+    _hyp_settings.load_profile("ci")

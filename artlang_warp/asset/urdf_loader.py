@@ -115,20 +115,38 @@ def _load_mesh_file(path: Path, scale) -> tuple[np.ndarray, np.ndarray]:
     if not np.all(np.isfinite(v)):
         raise AssetError(f"mesh {path.name} has non-finite vertex coordinates")
     if scale is not None:
-        v = v * np.asarray(scale, dtype=np.float64).reshape(-1)[:3] if np.size(scale) >= 3 else v * float(np.ravel(scale)[0])
+        sc = np.asarray(scale, dtype=np.float64).reshape(-1)
+        if sc.size not in (1, 3) or not np.all(np.isfinite(sc)) or np.any(sc == 0):
+            raise AssetError(f"mesh {path.name}: scale must be one or three finite non-zero numbers, got {sc.tolist()}")
+        v = v * (sc if sc.size == 3 else sc[0])
     return v, f
+
+
+def _positive(values, what: str) -> np.ndarray:
+    try:
+        arr = np.asarray(values, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        raise AssetError(f"{what} must be numbers, got {values!r}") from None
+    if arr.size == 0 or not np.all(np.isfinite(arr)) or np.any(arr <= 0):
+        raise AssetError(f"{what} must be finite and positive, got {arr.tolist()}")
+    return arr
 
 
 def _primitive(geometry) -> tuple[np.ndarray, np.ndarray] | None:
     import trimesh
 
     if geometry.box is not None:
-        m = trimesh.creation.box(extents=np.asarray(geometry.box.size, dtype=np.float64))
+        size = _positive(geometry.box.size, "box size")
+        if size.shape != (3,):
+            raise AssetError(f"box size needs three values, got {size.tolist()}")
+        m = trimesh.creation.box(extents=size)
     elif geometry.cylinder is not None:
-        m = trimesh.creation.cylinder(radius=float(geometry.cylinder.radius), height=float(geometry.cylinder.length),
-                                      sections=32)
+        r = _positive(geometry.cylinder.radius, "cylinder radius")[0]
+        h = _positive(geometry.cylinder.length, "cylinder length")[0]
+        m = trimesh.creation.cylinder(radius=float(r), height=float(h), sections=32)
     elif geometry.sphere is not None:
-        m = trimesh.creation.icosphere(subdivisions=2, radius=float(geometry.sphere.radius))
+        r = _positive(geometry.sphere.radius, "sphere radius")[0]
+        m = trimesh.creation.icosphere(subdivisions=2, radius=float(r))
     else:
         return None
     return np.asarray(m.vertices, np.float64), np.asarray(m.faces, np.int64)
