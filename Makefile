@@ -31,10 +31,14 @@ test: venv
 bench: venv
 	$(BIN)/python benchmarks/run_all.py
 
+# Fuzz the parser and the URDF loader with atheris; the seed corpora stay untouched (libFuzzer grows
+# a working copy under .cache/fuzz). FUZZ_RUNS scales both runs.
+FUZZ_RUNS ?= 20000
 fuzz: venv
-	$(BIN)/python -m pip install --quiet '.[fuzz]'
-	$(BIN)/python tests/fuzz/fuzz_parser.py -atheris_runs=20000 tests/fuzz/corpus/parser
-	$(BIN)/python tests/fuzz/fuzz_urdf.py -atheris_runs=5000 tests/fuzz/corpus/urdf
+	$(BIN)/python -m pip install --quiet -c constraints.txt '.[fuzz]'
+	rm -rf .cache/fuzz && mkdir -p .cache/fuzz && cp -r tests/fuzz/corpus/parser tests/fuzz/corpus/urdf .cache/fuzz/
+	$(BIN)/python tests/fuzz/fuzz_parser.py -atheris_runs=$(FUZZ_RUNS) .cache/fuzz/parser
+	$(BIN)/python tests/fuzz/fuzz_urdf.py -atheris_runs=$$(( $(FUZZ_RUNS) / 4 )) .cache/fuzz/urdf
 
 clean:
 	rm -rf $(VENV) .cache out
