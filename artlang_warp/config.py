@@ -113,11 +113,11 @@ class RecoveryConfig:
     """Start rotations about each candidate axis (frame axes, principal axes) of the multi-start ICP."""
     screen_points: int = 96
     """Source samples with which every start is screened by one nearest-neighbour pass."""
-    screen_keep: int = 10
+    screen_keep: int = 8
     """Distinct screened starts that go on to the coarse ICP."""
     coarse_points: int = 200
     """Source samples per start in the coarse multi-start stage."""
-    coarse_iterations: int = 10
+    coarse_iterations: int = 8
     """ICP iterations of the coarse stage."""
     keep_candidates: int = 4
     """Distinct coarse optima refined and compared."""
@@ -125,12 +125,12 @@ class RecoveryConfig:
     """Coarse optima whose trimmed distance exceeds this × the best one are dropped before refinement."""
     fine_points: int = 400
     """Source samples per candidate in the refinement stage."""
-    fine_iterations: int = 12
+    fine_iterations: int = 10
     """ICP iterations of the refinement stage."""
     polish_points: int = 1000
     """Source samples of the final (and the constrained joint-model) ICP runs of the chosen motion."""
     polish_iterations: int = 20
-    """ICP iterations of the final runs (every run stops once its step is below 1e-5 of the part's size)."""
+    """ICP iterations of the final runs (every run stops once its step is below 2e-4 of the part's size)."""
     fit_points: int = 1000
     """Samples per direction queried by the symmetric fit (against all samples of the other state)."""
     distinct_separation: float = 0.1
@@ -197,6 +197,10 @@ class RecoveryConfig:
     motion_snr_good: float = 20.0
     """Observed motion (RMS displacement of the part's samples) ÷ floor at which the axis estimate is
     trusted fully; below it the confidence falls linearly to zero at zero motion."""
+    resolution_good: float = 20.0
+    """A part read as fixed is trusted fully when its extent is at least this × its floor..."""
+    resolution_bad: float = 5.0
+    """...and not at all at this ×: under 5 mm noise a 3 cm button pressed by 4 mm looks still."""
     low_confidence: float = 0.5
     """Joints whose confidence is below this are flagged ``low_confidence``."""
 

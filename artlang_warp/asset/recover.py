@@ -345,8 +345,21 @@ def _recover_part(part: _PartGeometry, reg: PairRegistration, axes: np.ndarray, 
         near = motion_distance(polished, c, part.probe) <= cfg.share_distance * max(floor, sh.part.floor)
         if near and min(c.fit, polished.fit) <= best * (1.0 + cfg.share_rel) + cfg.share_abs * max(floor, sh.part.floor):
             readings.append(_Reading(c, sh.joint.type, sh.joint.axis, sh.joint.pivot, sh.joint.magnitude, sh.score, sh))
-    readings += [rd for rd in (_read(c, part, axes, cfg) for c in tied)
-                 if all(motion_distance(rd.cand, o.cand, part.probe) >= sep for o in readings)]
+    tie = best * (1.0 + cfg.tie_rel) + cfg.tie_abs * floor
+    own = sorted((_read(c, part, axes, cfg) for c in tied), key=lambda rd: rd.score)
+    valid = [rd.score for rd in own if rd.type is not None] + [rd.score for rd in readings]
+    bar = (min(valid) if valid else np.inf) + cfg.ambiguity_margin
+    for rd in own:
+        c = rd.cand
+        if rd.type is None and rd.score - 1.0 < bar:
+            # A hinge read a few degrees off (noise, few samples) has pitch; see whether a pure
+            # rotation nearby fits as well before calling it a screw.
+            u = _axis_of(c.rotation)
+            rev = reg.refine(c.rotation, c.translation - (c.translation @ u) * u, mode="zero_pitch", quick=True)
+            if rev.fit <= tie:
+                rd = _read(rev, part, axes, cfg)
+        if all(motion_distance(rd.cand, o.cand, part.probe) >= sep for o in readings):
+            readings.append(rd)
     readings.sort(key=lambda rd: rd.score)
     ops, round_axes = self_symmetries(part.s0, floor, axes=frame_axes, rng=reg.rng, config=cfg)
 
@@ -390,6 +403,13 @@ def _recover_part(part: _PartGeometry, reg: PairRegistration, axes: np.ndarray, 
         motion_conf = _ramp(disp / floor, 0.0, cfg.motion_snr_good)
         if motion_conf < 1.0:
             reasons.append(f"small motion: {disp / floor:.1f}× the sampling floor, axis poorly determined")
+    if jt is JointType.FIXED and chosen.shared is None:
+        # "Did not move" is only as good as the smallest motion that would have shown: about a floor.
+        res_conf = _ramp(part.extent / floor, cfg.resolution_bad, cfg.resolution_good)
+        motion_conf = min(motion_conf, res_conf)
+        if res_conf < 1.0:
+            reasons.append(f"coarse for its size: a motion under {1000 * floor:.1f} mm of this "
+                           f"{100 * part.extent:.1f} cm part would not show")
     parent_conf = 1.0 if chosen.shared is None else chosen.shared.joint.confidence
     if parent_conf < 1.0:
         reasons.append(f"moves with {parent!r}, whose joint has confidence {parent_conf:.2f}")
@@ -427,8 +447,9 @@ def _support(motion: Candidate, part: _PartGeometry, neighbours: list[tuple[_Par
     """How many touching smaller parts this motion also explains (a handle on the door it reads)."""
     count = 0
     for geom, reg in neighbours:
-        c = reg.evaluate(motion.rotation, motion.translation)
-        if c.fit <= geom.floor * cfg.fit_ratio_good * (1.0 + cfg.share_rel) + cfg.share_abs * part.floor:
+        # The sample order is random, so the first samples are a fair probe of the neighbour.
+        if reg.distance(motion.rotation, motion.translation) <= (
+                geom.floor * cfg.fit_ratio_good * (1.0 + cfg.share_rel) + cfg.share_abs * part.floor):
             count += 1
     return count
 
@@ -487,9 +508,10 @@ def _alternatives(part: _PartGeometry, reg: PairRegistration, readings: list[_Re
     kind = jt if chosen.shared is None else JointType.FIXED
     base_score = chosen.score if chosen.shared is None else 0.0
     cands: list[Candidate] = []
-    for rd in readings:
-        if rd is chosen or rd.shared is not None or motion_distance(rd.cand, rigid, part.probe) < sep:
-            continue
+    # The most plausible few: a round part ties with dozens of turns, and a handful tells as much.
+    rivals = [rd for rd in readings if rd is not chosen and rd.shared is None
+              and motion_distance(rd.cand, rigid, part.probe) >= sep][: cfg.keep_candidates]
+    for rd in rivals:
         polished = reg.refine(rd.cand.rotation, rd.cand.translation, quick=True)
         if polished.fit <= tie_fit * (1.0 + cfg.tie_rel) + cfg.tie_abs * floor:
             cands.append(polished)
@@ -497,9 +519,14 @@ def _alternatives(part: _PartGeometry, reg: PairRegistration, readings: list[_Re
     for op in ops:
         c = m @ op
         cands.append(Candidate(c[:3, :3], c[:3, 3], rigid.fit))
+    if chosen.shared is None and jt is not JointType.REVOLUTE:
+        # The free registration itself, when the simpler model explains the data as well but moves
+        # the part elsewhere: a bar handle turned about its own length reads as a slide in noise.
+        cands.append(rigid)
+    anchor = model if chosen.shared is None else rigid
     out: list[tuple[_Reading, bool]] = []
     for c in cands:
-        if motion_distance(c, rigid, part.probe) < sep or any(
+        if motion_distance(c, anchor, part.probe) < sep or any(
                 motion_distance(c, o.cand if chosen.shared is None else _compose(chosen.cand, o.cand), part.probe) < sep
                 for o, _ in out):
             continue
@@ -510,7 +537,7 @@ def _alternatives(part: _PartGeometry, reg: PairRegistration, readings: list[_Re
             turn = np.rad2deg(rel.angle)
         else:
             rd = _read(c, part, axes, cfg)
-            turn = np.rad2deg(_relative_angle(c, rigid))
+            turn = np.rad2deg(_relative_angle(c, anchor))
         margin = cfg.type_margin if {rd.type, kind} == {JointType.PRISMATIC, JointType.REVOLUTE} else cfg.ambiguity_margin
         amb = rd.type is not None and (turn < cfg.flip_angle_deg or rd.score - base_score < margin)
         out.append((rd, amb))

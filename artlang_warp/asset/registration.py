@@ -81,16 +81,17 @@ class Candidate:
 
 
 # --------------------------------------------------------------------------------------- sampling
-def estimate_normals(points: np.ndarray, k: int = 16) -> np.ndarray:
+def estimate_normals(points: np.ndarray, k: int = 10) -> np.ndarray:
     """Unoriented unit normals of a point cloud: smallest principal direction of each k-neighbourhood."""
     pts = np.asarray(points, dtype=np.float64)
     n = len(pts)
     if n < 3:
         return np.tile([0.0, 0.0, 1.0], (n, 1))
     k = int(min(k, n))
-    _, idx = cKDTree(pts).query(pts, k=k, workers=-1)
-    nb = pts[idx] - pts[idx].mean(axis=1, keepdims=True)
-    cov = np.einsum("nki,nkj->nij", nb, nb)
+    _, idx = cKDTree(pts).query(pts, k=k, workers=1)
+    nb = pts[idx]
+    nb -= nb.mean(axis=1, keepdims=True)
+    cov = np.matmul(np.transpose(nb, (0, 2, 1)), nb)
     _, vecs = np.linalg.eigh(cov)
     return vecs[:, :, 0]
 
@@ -100,13 +101,13 @@ def sample_geometry(geometry, count: int, rng: np.random.Generator) -> Samples:
 
     ``geometry`` is a ``trimesh.Trimesh``, a ``(vertices, faces)`` pair, or an (N, 3) point array.
     A point cloud with more than ``count`` points is subsampled without replacement; its normals are
-    estimated from 16 nearest neighbours.
+    estimated from 10 nearest neighbours.
     """
     verts, faces = _as_arrays(geometry)
     if faces is None or len(faces) == 0:
-        if len(verts) > count:
-            verts = verts[rng.choice(len(verts), size=count, replace=False)]
-        return Samples(verts.copy(), estimate_normals(verts))
+        # Shuffled even when all points are kept: callers probe "the first k samples".
+        verts = verts[rng.permutation(len(verts))[:count]]
+        return Samples(verts, estimate_normals(verts))
     tri = verts[faces]
     cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
     area2 = np.linalg.norm(cross, axis=1)
@@ -200,7 +201,7 @@ def start_rotations(src: np.ndarray, tgt: np.ndarray, *, axes: np.ndarray | None
 
 # --------------------------------------------------------------------------------------------- ICP
 def icp(src: np.ndarray, tgt: Samples, tree: cKDTree, rotations: np.ndarray, translations: np.ndarray, *,
-        iterations: int, trim: float, mode: str = "rigid", tol: float = 1e-5) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        iterations: int, trim: float, mode: str = "rigid", tol: float = 2e-4) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Batched trimmed point-to-plane ICP from S starts; returns (R (S,3,3), t (S,3), rmse (S,)).
 
     ``mode`` constrains the motion: "rigid" (6 DoF), "translation" (R stays the start's rotation)
@@ -376,6 +377,9 @@ def self_symmetries(samples: Samples, floor: float, *, axes: np.ndarray | None =
 
     def symmetric(axis: np.ndarray, deg: float) -> np.ndarray | None:
         r = _axis_rotation(axis, np.deg2rad(deg))
+        d, _ = _query(tree, xp @ r.T)
+        if _trimmed_mean(d, config.fit_trim) > 4.0 * floor:  # clearly not: spare the ICP
+            return None
         _, t, _ = icp(xp, target, tree, r[None], np.zeros((1, 3)), iterations=4, trim=config.trim, mode="translation")
         fit, _ = symmetric_fit(x, r, t[0], x, tree, trim=config.fit_trim, src_probe=probe, tgt_probe=probe,
                                src_tree=tree)
@@ -386,6 +390,7 @@ def self_symmetries(samples: Samples, floor: float, *, axes: np.ndarray | None =
         return out
 
     e = _principal_axes(pts)
+    spread = np.sqrt(np.maximum(np.linalg.eigvalsh(x.T @ x / len(x))[::-1], 0.0))
     cand: list[np.ndarray] = []
     # The object's axes first: a near-square slab's in-plane principal axes are arbitrary.
     for a in ([] if axes is None else [np.asarray(v, float) for v in axes]) + [e[:, k] for k in range(3)]:
@@ -396,6 +401,10 @@ def self_symmetries(samples: Samples, floor: float, *, axes: np.ndarray | None =
     round_axes = []
     for k in range(3):
         a = e[:, k]
+        # Order ≥ 3 about an axis makes the spread across it the same in every direction.
+        i, j = [m for m in range(3) if m != k]
+        if abs(spread[i] - spread[j]) > 0.15 * max(spread[i], spread[j]):
+            continue
         if symmetric(a, 90.0) is not None or symmetric(a, 120.0) is not None:
             round_axes.append(a)
             for d in range(30, 360, 30):
@@ -471,6 +480,14 @@ class PairRegistration:
         """Score a given motion without moving it."""
         r = np.asarray(rotation, np.float64)
         return self._score(r, self._to_normalised(r, np.asarray(translation, np.float64)), 0.0)
+
+    def distance(self, rotation: np.ndarray, translation: np.ndarray, *, points: int = 300) -> float:
+        """One-way trimmed mean NN distance (metres) of ``points`` source samples moved by x ↦ R x + t:
+        a cheap check of whether a motion explains this part at all."""
+        r = np.asarray(rotation, np.float64)
+        t = self._to_normalised(r, np.asarray(translation, np.float64))
+        d, _ = _query(self.tree, self.x[: min(points, len(self.x))] @ r.T + t)
+        return _trimmed_mean(d, self.config.fit_trim) * self.scale
 
     def refine(self, rotation: np.ndarray, translation: np.ndarray, *, mode: str = "rigid",
                quick: bool = False) -> Candidate:
