@@ -24,8 +24,6 @@ from artlang_warp.errors import SimulationError  # noqa: E402
 from artlang_warp.sim import (SimConfig, build_model, clip_targets, clip_targets_reference,  # noqa: E402
                               export_outcome, simulate, simulate_batch, stage_waypoints)
 
-pytestmark = pytest.mark.slow
-
 DEG = math.pi / 180.0
 DOOR_TOL = 1.0 * DEG
 DRAWER_TOL = 0.005
@@ -88,6 +86,7 @@ def test_stage_waypoints_refuses_out_of_range_and_fixed(cabinet):
 
 
 # ------------------------------------------------------------------------------------------- reach
+@pytest.mark.slow
 def test_door_and_drawer_reach_targets(cabinet, cabinet_run, cabinet_targets):
     res = cabinet_run
     assert res.finite and res.solver == "mujoco_cpu" and res.source == "direct"
@@ -109,6 +108,7 @@ def test_door_and_drawer_reach_targets(cabinet, cabinet_run, cabinet_targets):
     assert json.loads(json.dumps(res.to_json()))["finite"] is True
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not partnet_ids(), reason="../shared/data/partnet_mobility is not present")
 def test_partnet_door_and_drawer_reach_targets(partnet_dir):
     asset = load_asset(partnet_dir / "44781")
@@ -121,6 +121,7 @@ def test_partnet_door_and_drawer_reach_targets(partnet_dir):
     assert res.finite
 
 
+@pytest.mark.slow
 def test_drawer_at_its_stop_stays_inside_the_limit(cabinet, cabinet_model):
     drawer = _joint_of(cabinet, "right drawer")
     upper = cabinet.graph.joint(drawer).upper
@@ -131,6 +132,7 @@ def test_drawer_at_its_stop_stays_inside_the_limit(cabinet, cabinet_model):
 
 
 # -------------------------------------------------------------------------- no motion without action
+@pytest.mark.slow
 def test_abstained_and_rejected_directives_produce_no_motion(cabinet, cabinet_model):
     from artlang_warp.grounding import DirectiveResult, GroundingResult, Status, Target
 
@@ -155,6 +157,7 @@ def test_abstained_and_rejected_directives_produce_no_motion(cabinet, cabinet_mo
         assert drift < 1e-4, (rep.joint, drift)
 
 
+@pytest.mark.slow
 def test_grounded_command_reaches_and_rejection_does_not_move(cabinet, cabinet_model):
     from artlang_warp.encoders import HashingTextEncoder
     from artlang_warp.grounding import Status, ground
@@ -173,6 +176,7 @@ def test_grounded_command_reaches_and_rejection_does_not_move(cabinet, cabinet_m
 
 
 # ------------------------------------------------------------------------------------ build paths
+@pytest.mark.slow
 def test_urdf_and_usd_exports_simulate_like_the_direct_model(cabinet, cabinet_run, cabinet_targets, tmp_path):
     for source in ("urdf", "usd"):
         res = simulate(cabinet, cabinet_targets, source=source, record=False, config=cabinet_run.config)
@@ -182,6 +186,7 @@ def test_urdf_and_usd_exports_simulate_like_the_direct_model(cabinet, cabinet_ru
 
 
 # ----------------------------------------------------------------------------------------- batch
+@pytest.mark.slow
 def test_batch_of_door_angles_matches_single_runs(cabinet, cabinet_model):
     door = _joint_of(cabinet, "left door")
     angles = [10 * DEG, 35 * DEG, 60 * DEG, 90 * DEG, 110 * DEG]
@@ -197,6 +202,7 @@ def test_batch_of_door_angles_matches_single_runs(cabinet, cabinet_model):
 
 
 # --------------------------------------------------------------------------------------- exports
+@pytest.mark.slow
 def test_outcome_exports_record_state_and_motion_and_load_in_newton(cabinet, cabinet_run, cabinet_targets,
                                                                      tmp_path):
     import newton
@@ -232,6 +238,7 @@ def test_outcome_exports_record_state_and_motion_and_load_in_newton(cabinet, cab
 
 
 # ------------------------------------------------------------------------------------------- CLI
+@pytest.mark.slow
 def test_cli_simulate_json_and_animated_usd(tmp_path, capsys):
     from artlang_warp.cli.main import main
 
@@ -249,6 +256,7 @@ def test_cli_simulate_json_and_animated_usd(tmp_path, capsys):
 
 
 # -------------------------------------------------------------------------- every PartNet object
+@pytest.mark.slow
 @pytest.mark.parametrize("pid", partnet_ids() or ["none"])
 def test_partnet_builds_loads_back_and_holds_still(pid, partnet_dir, tmp_path):
     """Direct model, URDF and USD exports loaded back: same FK as ours, and at rest nothing moves."""

@@ -110,7 +110,8 @@ def clip_targets_reference(t: float, waypoints: np.ndarray, stage_seconds: float
     return q, qd
 
 
-def clip_targets(t: float, waypoints: np.ndarray, stage_seconds: float, *, device=None) -> tuple[np.ndarray, np.ndarray]:
+def clip_targets(t: float, waypoints: np.ndarray, stage_seconds: float, *,
+                 device=None) -> tuple[np.ndarray, np.ndarray]:
     """The clip kernel evaluated once at time ``t`` (for tests against the reference): (q, qd) of shape (W, J)."""
     from ..kernels._warp import resolve_device
 
@@ -126,8 +127,9 @@ def clip_targets(t: float, waypoints: np.ndarray, stage_seconds: float, *, devic
     idx = wp.array(np.arange(n_j, dtype=np.int32), dtype=wp.int32, device=dev)
     q = wp.zeros(n_w * n_j, dtype=float, device=dev)
     qd = wp.zeros(n_w * n_j, dtype=float, device=dev)
-    wp.launch(_clip_targets, dim=(n_w, n_j), inputs=[step, 0, dt, float(stage_seconds), wp.array(w, device=dev), idx, idx,
-                                                    n_j, n_j], outputs=[q, qd], device=dev)
+    wp.launch(_clip_targets, dim=(n_w, n_j),
+              inputs=[step, 0, dt, float(stage_seconds), wp.array(w, device=dev), idx, idx, n_j, n_j],
+              outputs=[q, qd], device=dev)
     return q.numpy().reshape(n_w, n_j), qd.numpy().reshape(n_w, n_j)
 
 
@@ -300,7 +302,8 @@ class Stepper:
         self.dt = cfg.dt
         w = np.asarray(waypoints, dtype=np.float64)
         if w.shape[0] != sim.world_count or w.shape[2] != sim.joint_count:
-            raise SimulationError(f"waypoints {w.shape} do not match {sim.world_count} worlds × {sim.joint_count} joints")
+            raise SimulationError(f"waypoints {w.shape} do not match {sim.world_count} worlds × "
+                                  f"{sim.joint_count} joints")
         if seconds_per_stage <= 0:
             raise SimulationError(f"seconds per stage must be positive, got {seconds_per_stage}")
         self.waypoints = w
@@ -339,12 +342,21 @@ class Stepper:
         self.steps = 0
         self.graph = None
         cuda = str(dev).startswith("cuda")
-        want_graph = cuda and cfg.substeps % 2 == 0 if use_graph is None else use_graph
+        # an odd substep count would leave the newest state in the other buffer after each replay
+        want_graph = (use_graph is None or use_graph) and cfg.substeps % 2 == 0
         self._device_clock = bool(want_graph and cuda)
         if self._device_clock:
-            with wp.ScopedCapture(device=dev) as capture:
-                self._substeps()
-            self.graph = capture.graph
+            states = (self.state_0, self.state_1)
+            try:
+                with wp.ScopedCapture(device=dev) as capture:
+                    self._substeps()
+                self.graph = capture.graph
+            except Exception as exc:  # a solver path that cannot be captured still runs, launch by launch
+                import warnings
+
+                warnings.warn(f"CUDA graph capture failed ({exc}); stepping without a graph", RuntimeWarning)
+                self.graph, self._device_clock = None, False
+                self.state_0, self.state_1 = states
 
     def _substeps(self) -> None:
         # Time is step_counter (on the device, advanced by a kernel, so a captured graph replays it)
@@ -364,8 +376,8 @@ class Stepper:
             if self.solver_name == "xpbd":  # XPBD only advances body poses
                 self.newton.eval_ik(model, self.state_0, self.state_0.joint_q, self.state_0.joint_qd)
             wp.launch(_track_joints, dim=(n_w, n_j),
-                      inputs=[self.step_counter, offset, self.dt, self.state_0.joint_q, self.q_index, sim.coords_per_world,
-                              self.lower, self.upper, self.goal, self.tolerance],
+                      inputs=[self.step_counter, offset, self.dt, self.state_0.joint_q, self.q_index,
+                              sim.coords_per_world, self.lower, self.upper, self.goal, self.tolerance],
                       outputs=[self.violation, self.last_outside, self.nonfinite], device=dev)
             if self._device_clock:
                 wp.launch(_advance_step, dim=1, inputs=[], outputs=[self.step_counter], device=dev)
