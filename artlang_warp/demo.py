@@ -100,8 +100,13 @@ def observed_states(seed_tess: int = 1):
 
 
 def run_demo(out: str | Path = "out/demo", *, device: str = "cpu", quick: bool = False, progress: bool = True,
-             encoder=None) -> DemoReport:
-    """Run the whole pipeline; write pictures, exports, ``summary.json`` and ``index.html`` under ``out``."""
+             encoder=None, noise: str = "none") -> DemoReport:
+    """Run the whole pipeline; write pictures, exports, ``summary.json`` and ``index.html`` under ``out``.
+
+    ``noise`` is the simulated VLM's noise level ("none", "default", "heavy"); the demo shows the
+    pipeline with clean proposals by default, and ``benchmarks/bench_binding.py`` measures how naming
+    degrades with noise.
+    """
     from .asset.recover import recover_articulation
     from .encoders import default_text_encoder
     from .field import label_asset
@@ -129,9 +134,9 @@ def run_demo(out: str | Path = "out/demo", *, device: str = "cpu", quick: bool =
             for name, t in truth.items():
                 part = asset.graph.parts[name]
                 part.label, part.attributes["fine_label"], part.attributes["noun"] = t["label"], t["fine_label"], t["noun"]
-            lab = label_asset(asset, views=4 if quick else 8, noise="default", seed=0, distill=True,
+            lab = label_asset(asset, views=4 if quick else 8, noise=noise, seed=0, distill=True,
                               steps=60 if quick else None, device=device, encoder=encoder, progress=False)
-            report.binding = lab.to_json() if hasattr(lab, "to_json") else {}
+            report.binding = lab.to_json()
             asset.save(out / "asset")
         with steps.step("ground"):
             results = []
@@ -176,10 +181,11 @@ def run_demo(out: str | Path = "out/demo", *, device: str = "cpu", quick: bool =
 
 def _pictures(asset, results, rec, lab, out: Path, device: str, quick: bool):
     from .viz import abstention_picture, before_after_picture, sweep_picture
-    from .field import binding_picture
+    from .viz.binding_picture import binding_picture
 
     pics = []
-    ref = binding_picture(asset, lab, out / "00_reference_view.png", device=device)
+    ref = out / "00_reference_view.png"
+    binding_picture(asset, lab.binding, ref, device=device)
     pics.append(("reference view: proposals and bound names", ref))
     for i, (cap, cmd, res) in enumerate(results, 1):
         pics.append((f"{cap}: \"{cmd}\"", before_after_picture(asset, res, out / f"{i:02d}_command.png", device=device)))
