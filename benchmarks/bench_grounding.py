@@ -9,7 +9,8 @@ the parser tables are built by an untimed first call). "ground" takes the parsed
 the forward kinematics of the configuration the grounding produced. The goal row counts commands on
 assets with at most 16 parts and at most 3 directives. The solver comparison builds each command's
 assignment problem (``train.energy.build_problem`` with the default weights, the same problem
-``ground`` solves) and times ``solve_enumerate`` and ``solve_milp`` (full max-marginals) on it.
+``ground`` solves) and times ``solve_enumerate`` and ``solve_milp`` (full max-marginals) on it; the two
+must reach the same optimum energy and margins (tied optima may differ in the assignment).
 """
 
 from __future__ import annotations
@@ -97,8 +98,13 @@ def run(quick: bool = False, repeats: int | None = None) -> dict:
         a = solve_milp(p)
         t_milp = (time.perf_counter() - t0) * 1e3
         b = solve_enumerate(p)
+        # ties (an ambiguous directive) may pick different optima: compare the optimum and the margins
+        margins_a = [a.margin(i) for i in range(len(p.unary))]
+        margins_b = [b.margin(i) for i in range(len(p.unary))]
+        agree = abs(a.energy - b.energy) < 1e-6 and np.allclose(margins_a, margins_b, atol=1e-6)
         solver_rows.append({"variables": len(p.unary), "options": int(np.prod(p.sizes)), "enumerate_ms": t_enum,
-                            "milp_ms": t_milp, "agree": a.assignment == b.assignment})
+                            "milp_ms": t_milp, "agree": bool(agree),
+                            "same_assignment": a.assignment == b.assignment})
     med = lambda xs: float(statistics.median(xs)) if xs else float("nan")  # noqa: E731
     out = {
         "machine": {"platform": platform.platform(), "processor": platform.processor() or platform.machine(),
@@ -136,7 +142,7 @@ def markdown(res: dict) -> str:
               f"| exact enumeration | {so['enumerate_ms']:.3f} |",
               f"| MILP (PuLP/CBC, all max-marginals) | {so['milp_ms']:.1f} |",
               f"| speed-up (median of per-problem ratios) | {so['speedup_median']:.0f}× |",
-              f"| same assignment on all {so['problems']} problems | {so['agree']} |"]
+              f"| same optimum and margins on all {so['problems']} problems | {so['agree']} |"]
     return "\n".join(lines) + "\n"
 
 

@@ -541,10 +541,32 @@ def run_protocol(*, seed: int = 0, quick: bool = False, trained: GroundingConfig
     step("runtime")
     out["partnet"] = _partnet_tables(partnet_ids, seed=seed, quick=quick, encoder=encoder, assets=assets,
                                      ours=ours, seed_cfg=seed_cfg)
+    out["endpoint"] = _endpoint_table(specs, out["partnet"].get("specs", []), assets)
     step("partnet")
     out["seconds"] = time.perf_counter() - t_start
     if bar is not None:
         bar.close()
+    return out
+
+
+def _endpoint_table(test_specs: Sequence[str], partnet_specs: Sequence[str], assets: AssetCache) -> dict:
+    """Open/closed endpoint accuracy (Eq. endpoint_classifier) of the seed's and the learned weights on
+    the test objects and the PartNet objects (ground truth: ``train.svm.endpoint_dataset``)."""
+    from ..config import DEFAULT_ACTUATION
+    from ..train.svm import endpoint_dataset, endpoint_report, load_trained_actuation
+
+    try:
+        learned = load_trained_actuation().endpoint_weights
+    except (OSError, ValueError):
+        learned = None
+    out = {}
+    for name, specs in (("procedural test objects", test_specs), ("PartNet-Mobility", partnet_specs)):
+        if not specs:
+            continue
+        X, y = endpoint_dataset([assets(s) for s in specs])
+        out[name] = {"seed weights": endpoint_report(X, y, DEFAULT_ACTUATION.endpoint_weights)}
+        if learned is not None:
+            out[name]["learned"] = endpoint_report(X, y, learned)
     return out
 
 
@@ -586,6 +608,7 @@ def _partnet_tables(ids, *, seed, quick, encoder, assets, ours, seed_cfg) -> dic
         per_obj.setdefault(e.object, []).append(e)
     return {
         "objects": len({r["object"] for r in recs}), "commands": len(recs),
+        "specs": sorted({f"partnet:{i}" for i in ids}),
         "grounding": {"ours": {k: accuracy(v) for k, v in subsets(e_ours).items()},
                       "seed weights": {k: accuracy(v) for k, v in subsets(e_seed).items()}},
         "command_breakdown": {"ours": breakdown(e_ours), "seed weights": breakdown(e_seed)},

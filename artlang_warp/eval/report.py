@@ -82,6 +82,24 @@ def render_markdown(res: dict, plots: dict[str, str]) -> str:
         tr = w.get("training", {})
         if tr:
             L.append(f"\n{tr.get('summary', '')}\n")
+            if tr.get("runs"):
+                L.append(_table(["C", "cutting-plane iterations", "seconds", "γ (val)", "val accuracy",
+                                 "val false abstention"],
+                                [[r["C"], r["iterations"], r["seconds"], r["gamma"], r["val_accuracy"],
+                                  r["val_false_abstention"]] for r in tr["runs"]]))
+            if tr.get("calibration"):
+                L.append("\nγ calibration on the validation split (chosen C):\n")
+                L.append(_table(["γ", "accuracy", "correct abstention", "false abstention"],
+                                [[r["gamma"], r["accuracy"], r["correct_abstention"], r["false_abstention"]]
+                                 for r in tr["calibration"]]))
+            ep = tr.get("endpoint")
+            if ep:
+                L.append("\nEndpoint classifier (two-way cross-entropy): "
+                         f"train {ep['train']['joints']} joints, accuracy {_f(ep['train']['accuracy'])}; test "
+                         f"{ep['test']['joints']} joints, accuracy {_f(ep['test']['accuracy'])} (decisive "
+                         f"{_f(ep['test']['decisive'])}); seed weights on test: accuracy "
+                         f"{_f(ep['test_seed_weights']['accuracy'])}.\n")
+        L.append("")
 
     L.append("## Grounding ablations (Table supp_grounding_ablations)\n")
     L.append("Accuracy over actionable ground-truth directives (status right, and part right for executed ones).\n")
@@ -178,6 +196,15 @@ def render_markdown(res: dict, plots: dict[str, str]) -> str:
         L.append("")
         L.append(_table(["object", "commands", "accuracy", "complete command"],
                         [[k, v["commands"], v["accuracy"], v["complete_command"]] for k, v in pn["per_object"].items()]))
+
+    ep = res.get("endpoint") or {}
+    if ep:
+        L.append("\n## Endpoint classifier (Eq. endpoint_classifier)\n")
+        rows = []
+        for where, d in ep.items():
+            for who, v in d.items():
+                rows.append([where, who, v["joints"], v["accuracy"], v["decisive"]])
+        L.append(_table(["objects", "weights", "joints", "accuracy", "decisive (margin ≥ 0.1)"], rows))
 
     L.append("\n## Goals\n")
     abl = res["grounding_ablations"]

@@ -26,8 +26,8 @@ from .svm import (
 __all__ = ["train_all", "main"]
 
 
-def train_all(*, seed: int = 0, C_grid: Sequence[float] = (10.0, 100.0, 1000.0), out=WEIGHTS_PATH,
-              n_objects: int = 100, n_commands: int = 9000, max_iter: int = 80, rounds: int = 2,
+def train_all(*, seed: int = 0, C_grid: Sequence[float] = (10.0, 100.0, 1000.0, 3000.0, 10000.0), out=WEIGHTS_PATH,
+              n_objects: int = 100, n_commands: int = 9000, max_iter: int = 150, rounds: int = 2,
               records: list[dict] | None = None, encoder=None, progress: bool = True, log=print) -> dict:
     """Train every learned weight on the dataset of ``seed`` and write them to ``out``.
 
@@ -102,7 +102,7 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m artlang_warp.train", description=__doc__)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", default=str(WEIGHTS_PATH))
-    p.add_argument("--C", type=float, nargs="+", default=[10.0, 100.0, 1000.0])
+    p.add_argument("--C", type=float, nargs="+", default=[10.0, 100.0, 1000.0, 3000.0, 10000.0])
     p.add_argument("--objects", type=int, default=100)
     p.add_argument("--commands", type=int, default=9000)
     args = p.parse_args(argv)
