@@ -136,7 +136,7 @@ class RecoveryConfig:
     distinct_separation: float = 0.1
     """Two motions are the same optimum when they put the part's samples within this RMS distance,
     as a fraction of the part's RMS radius."""
-    symmetry_ratio: float = 1.15
+    symmetry_ratio: float = 1.2
     """A part is rotationally symmetric about a principal axis when a 90° or 120° turn about it moves
     its samples onto themselves within this × floor (a turn of a round knob is invisible)."""
     ambiguity_separation: float = 0.15
@@ -148,6 +148,9 @@ class RecoveryConfig:
     """Fits within (1 + tie_rel) × best + tie_abs × floor are ties: geometry cannot separate them."""
     tie_abs: float = 0.05
     """See ``tie_rel`` (× floor)."""
+    contact_reach: float = 0.03
+    """Two parts touch (may be attached, may vouch for each other's reading) when within three
+    floors or this × the larger part's extent (PartNet handles float 2 cm off a 1.4 m door)."""
     share_rel: float = 0.25
     """A touching, larger moving part's motion explains this part (a handle on a door: attach it) when
     its fit is within (1 + share_rel) × this part's best + share_abs × the larger of the two floors."""

@@ -205,6 +205,27 @@ def test_whole_object_moved_between_observations(cabinet_states):
     _check_drawer(res.joint("drawer"))
 
 
+def test_handle_is_attached_to_its_door(cabinet_states):
+    s0, s1, motions = cabinet_states
+    handle = _box([0.02, 0.035, 0.12], [0.28, -0.2, 0.68])
+    s0 = dict(s0, handle=handle)
+    s1 = dict(s1, handle=handle.copy().apply_transform(motions["door"]).subdivide())
+    res = recover_articulation(s0, s1)
+    j = res.joint("handle")
+    assert j.type is JointType.FIXED and j.parent == "door" and not j.low_confidence, j.reasons
+    assert res.driving("handle") is res.joint("door")
+    g = res.graph
+    assert g.parent_joint("handle").parent == "door" and g.parent_joint("handle").attributes["moves_with"] == "door"
+    door = g.parent_joint("door")
+    posed = g.posed_vertices({door.name: door.q1})
+    truth = handle.vertices @ motions["door"][:3, :3].T + motions["door"][:3, 3]
+    assert np.abs(posed["handle"] - truth).max() < 0.005
+    star = recover_articulation(s0, s1, attach=False)
+    h = star.joint("handle")
+    assert h.parent == "body" and h.type is JointType.REVOLUTE
+    assert axis_position_error(h.axis, h.pivot, DOOR_AXIS, DOOR_PIVOT) < PIVOT_TOL_M
+
+
 def test_symmetric_slab_door_prefers_the_hinge_on_its_edge():
     """A plain slab fits four readings equally; the plausibility prior keeps the edge hinge."""
     body = _box([0.4, 0.6, 1.0], [-0.2, 0.25, 0.5])

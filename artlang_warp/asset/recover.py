@@ -3,28 +3,39 @@
 The seed: "with mesh input, where both states are provided as meshes, each joint is recovered by a
 correspondence-free registration of the two states" (Sec. "Semantic-Kinematic Asset Representation").
 Each part's rigid motion relative to the base comes from ``artlang_warp.asset.registration``
-(multi-start trimmed point-to-plane ICP); this module chooses between the readings a symmetric part
-allows, fits the simplest joint model that explains the motion, decomposes it into the twist of
-Eq. joint_transform, scores a confidence, and builds the star-shaped ``ArticulationGraph``.
+(multi-start trimmed point-to-plane ICP, symmetry-aware starts); this module chooses between the
+readings a symmetric part allows, fits the simplest joint model that explains the motion, decomposes
+it into the twist of Eq. joint_transform, scores a confidence and builds the ``ArticulationGraph``.
 
-Decisions and their thresholds (all in ``artlang_warp.config.RecoveryConfig``; "floor" is the fit two
-independent samplings of the same surface reach, see ``registration.sampling_floor``):
+Every threshold below is a field of ``artlang_warp.config.RecoveryConfig``. "Floor" is the fit that
+two independent samplings of the same surface reach (``registration.sampling_floor``): it grows with
+noise and sparse sampling, so one set of thresholds serves clean meshes and 5 mm noisy scans.
 
-* Ties: registered readings whose fit is within ``(1 + tie_rel) × best + tie_abs × floor`` are
-  geometrically indistinguishable. Among them the most plausible wins: plausibility =
-  angle/π + ``pivot_weight`` × (axis offset from the part ÷ the part's radius about the axis) +
-  ``translation_weight`` × (translation ÷ part radius) + (1 − alignment of the axis with the frame's
-  or the base's principal axes) + 1 for a screw that is neither a rotation nor a slide. Less motion,
-  hinges on their part, axes along the object's axes.
-* Joint type: the fixed (identity), prismatic (translation-only ICP) and revolute (zero-pitch ICP)
-  models are tried in that order; the first whose fit is within ``(1 + model_rel) × rigid fit +
-  model_abs × floor`` is the joint type. When none is, the best of the two movable models is kept and
-  the joint is flagged.
-* Confidence is the minimum of: fit quality (fit ÷ floor between ``fit_ratio_good`` and
-  ``fit_ratio_bad``), inlier fraction (between ``inlier_bad`` and ``inlier_good``), observed motion
-  (RMS displacement ÷ floor, full at ``motion_snr_good``), the fixed model's margin, and 0.25 when a
-  tied, materially different reading is nearly as plausible (``ambiguity_margin``; ``type_margin``
-  for a slide versus a rotation). Joints below ``low_confidence`` are flagged and say why.
+1. Base: the largest part that the identity explains (fit ≤ ``fit_ratio_good`` × floor), unless
+   named. If it moved anyway (the whole object was carried), its own motion is registered and every
+   other motion is taken relative to it.
+2. Readings: registered motions whose fit is within ``(1 + tie_rel) × best + tie_abs × floor`` are
+   geometrically tied. Parts go largest first; a part that moves like a touching, larger moving part
+   (``share_*``) is attached to it by a fixed joint (a handle on a door). Among tied readings the most
+   plausible wins (the motion plausibility prior, lower is better): angle/π + ``pivot_weight`` ×
+   axis offset from the part + ``centre_weight`` × (a large turn about the part's own middle) +
+   ``translation_weight`` × slide length + ``alignment_weight`` × misalignment of the axis with the
+   frame's and the base's axes, + 1 for a screw that is neither a turn nor a slide.
+3. Joint type: fixed (identity), prismatic (translation-only ICP) and revolute (zero-pitch ICP) are
+   tried in that order; the first whose fit is within ``(1 + model_rel) × rigid fit + model_abs ×
+   floor`` is the joint type. Revolute: unit axis from log R, pivot from (I − R) p = t⊥ by least
+   squares (well posed although I − R is singular along the axis). Magnitude: the angle or length.
+4. Ambiguity: the chosen motion composed with each self-symmetry of the part
+   (``registration.self_symmetries``) and the other tied registrations are alternative readings. One
+   that is a joint and turns the part by less than ``flip_angle_deg`` relative to the chosen one, or
+   scores within ``ambiguity_margin`` (``type_margin`` for slide versus turn), makes the joint
+   ambiguous, unless touching smaller parts (a door's handle) fit one reading and not the other. A
+   round part that is fixed or turns about its own axis is always ambiguous (a knob's turn is invisible).
+5. Confidence is the minimum of: fit ÷ floor (``fit_ratio_good`` → 1, ``fit_ratio_bad`` → 0), inlier
+   fraction (``inlier_good``/``inlier_bad``), observed motion ÷ floor (``motion_snr_good``), for a fixed
+   part its extent ÷ floor (``resolution_good``/``resolution_bad``), the fixed model's margin, 0.3
+   when no 1-DoF joint explains the motion, 0.25 when ambiguous, and the parent's confidence for an
+   attached part. Joints below ``low_confidence`` are flagged and list their reasons.
 """
 
 from __future__ import annotations
@@ -249,9 +260,10 @@ class _PartGeometry:
         self.lo, self.hi = s0.points.min(axis=0), s0.points.max(axis=0)
         self.extent = float(np.linalg.norm(self.hi - self.lo))
 
-    def touches(self, other: "_PartGeometry") -> bool:
-        """Whether the two parts are in contact at state 0 (within a few sampling floors)."""
-        gap = 3.0 * max(self.floor, other.floor)
+    def touches(self, other: "_PartGeometry", *, reach: float = 0.03) -> bool:
+        """Whether the two parts are in contact at state 0: within three sampling floors or ``reach``
+        × the larger extent (PartNet handles float a couple of centimetres off their doors)."""
+        gap = max(3.0 * max(self.floor, other.floor), reach * max(self.extent, other.extent))
         if np.any(self.lo - gap > other.hi) or np.any(other.lo - gap > self.hi):
             return False
         if self._tree is None:
@@ -328,7 +340,8 @@ def _recover_part(part: _PartGeometry, reg: PairRegistration, axes: np.ndarray, 
     floor = part.floor
     sep = cfg.distinct_separation * part.radius
     ident = reg.evaluate(np.eye(3), np.zeros(3))
-    touching = [sh for sh in shared if part.touches(sh.part) and part.extent <= cfg.share_size * sh.part.extent]
+    touching = [sh for sh in shared
+                if part.touches(sh.part, reach=cfg.contact_reach) and part.extent <= cfg.share_size * sh.part.extent]
     own = reg.register(axes=frame_axes, about=[(sh.rotation, sh.translation) for sh in touching]) + [ident]
     tied = _tied(own, floor, cfg)
     best = min(c.fit for c in tied)
@@ -368,12 +381,14 @@ def _recover_part(part: _PartGeometry, reg: PairRegistration, axes: np.ndarray, 
         reasons: list[str] = []
         out = _settle(part, reg, chosen, readings, ident, ops, axes, reasons, cfg)
         ambiguous = [rd for rd, amb in out["alternatives"] if amb]
-        if ambiguous and neighbours and not settled:
-            # Touching smaller parts (a door's handle) often break a symmetry the part alone has.
-            support = {id(rd): _support(rd.cand, part, neighbours, cfg) for rd in ambiguous}
+        rivals = [rd for rd, _ in out["alternatives"] if rd.type is not None]
+        if rivals and neighbours:
+            # Touching smaller parts (a door's handle) often break a symmetry the part alone has:
+            # a reading that carries them along beats one that leaves them behind, plausible or not.
+            support = {id(rd): _support(rd.cand, part, neighbours, cfg) for rd in rivals}
             mine = _support(out["rigid"], part, neighbours, cfg)
-            top = max(ambiguous, key=lambda rd: support[id(rd)])
-            if support[id(top)] > mine:
+            top = max(rivals, key=lambda rd: support[id(rd)])
+            if support[id(top)] > mine and not settled:
                 chosen, settled = top, True
                 continue
             if all(support[id(rd)] < mine for rd in ambiguous):
@@ -386,6 +401,10 @@ def _recover_part(part: _PartGeometry, reg: PairRegistration, axes: np.ndarray, 
         reasons.append(f"symmetric part: {len(ambiguous)} other reading(s) fit as well "
                        f"(e.g. {_describe(ambiguous[0])})")
     parent = "" if chosen.shared is None else chosen.shared.joint.child
+    if len(round_axes) >= 2 and jt is not JointType.FIXED:
+        amb_conf = _AMBIGUOUS_CONFIDENCE
+        reasons.append("round about two axes (a ball at this resolution): its turn cannot be read, "
+                       "so neither can the joint")
     for a in round_axes:
         if jt is JointType.FIXED or (jt is JointType.REVOLUTE and abs(float(out["axis"] @ a)) > np.cos(np.deg2rad(10))):
             amb_conf = _AMBIGUOUS_CONFIDENCE
@@ -435,7 +454,8 @@ def _settle(part: _PartGeometry, reg: PairRegistration, chosen: _Reading, readin
         if chosen.type is not JointType.FIXED:
             polished = reg.refine(rigid.rotation, rigid.translation)
             rigid = polished if polished.fit <= rigid.fit else rigid
-        jt, model, model_conf = _joint_model(part, reg, rigid, ident, reasons, cfg)
+        turning = chosen.type is JointType.REVOLUTE and rigid.angle * part.radius > 5.0 * part.floor
+        jt, model, model_conf = _joint_model(part, reg, rigid, ident, reasons, cfg, turning=turning)
         axis, pivot, magnitude = decompose_motion(model.rotation, model.translation, jt, near=part.centroid)
     alternatives = _alternatives(part, reg, readings, chosen, rigid, model, jt, ops, axes, cfg)
     return {"type": jt, "model": model, "rigid": rigid, "axis": axis, "pivot": pivot, "magnitude": magnitude,
@@ -461,9 +481,10 @@ def _alt_json(rd: _Reading) -> dict:
 
 
 def _joint_model(part: _PartGeometry, reg: PairRegistration, rigid: Candidate, ident: Candidate,
-                 reasons: list[str], cfg: RecoveryConfig) -> tuple[JointType, Candidate, float]:
-    """The simplest of fixed / prismatic / revolute whose fit explains the rigid motion; returns
-    (type, the model's fitted motion, a confidence factor for the choice)."""
+                 reasons: list[str], cfg: RecoveryConfig, *, turning: bool = False) -> tuple[JointType, Candidate, float]:
+    """The simplest of fixed / prismatic / revolute whose fit explains the rigid motion (revolute
+    before prismatic when ``turning``: the chosen reading is a clear turn); returns (type, the model's
+    fitted motion, a confidence factor for the choice)."""
     floor = part.floor
     accept = rigid.fit * (1.0 + cfg.model_rel) + cfg.model_abs * floor
     if ident.fit <= accept:
@@ -475,13 +496,27 @@ def _joint_model(part: _PartGeometry, reg: PairRegistration, rigid: Candidate, i
                            f"fixed vs {rigid.fit / floor:.2f}× moved)")
         return JointType.FIXED, ident, conf
     shift = rigid.rotation @ part.centroid + rigid.translation - part.centroid
-    pris = reg.refine(np.eye(3), shift, mode="translation")
-    if pris.fit <= accept:
-        return JointType.PRISMATIC, pris, 1.0
     u = _axis_of(rigid.rotation)
-    rev = reg.refine(rigid.rotation, rigid.translation - (rigid.translation @ u) * u, mode="zero_pitch")
-    if rev.fit <= accept:
-        return JointType.REVOLUTE, rev, 1.0
+    fits = {}
+
+    def prismatic() -> Candidate:
+        fits[JointType.PRISMATIC] = reg.refine(np.eye(3), shift, mode="translation")
+        return fits[JointType.PRISMATIC]
+
+    def revolute() -> Candidate:
+        t0 = rigid.translation - (rigid.translation @ u) * u
+        fits[JointType.REVOLUTE] = reg.refine(rigid.rotation, t0, mode="zero_pitch")
+        return fits[JointType.REVOLUTE]
+
+    # A clear turn is read as a turn first: a slide that fits as loosely is another reading (a
+    # slab turned 180° about its edge), not a simplification of this one.
+    order = [(JointType.PRISMATIC, prismatic), (JointType.REVOLUTE, revolute)]
+    if turning:
+        order.reverse()
+    for jt, fit in order:
+        if fit().fit <= accept:
+            return jt, fits[jt], 1.0
+    pris, rev = fits[JointType.PRISMATIC], fits[JointType.REVOLUTE]
     jt, model = (JointType.REVOLUTE, rev) if rev.fit <= pris.fit else (JointType.PRISMATIC, pris)
     reasons.append(f"no single revolute or prismatic joint explains the motion "
                    f"(best joint fit {model.fit / floor:.2f}× floor vs rigid {rigid.fit / floor:.2f}×)")
@@ -691,7 +726,7 @@ def recover_articulation(state0: Mapping, state1: Mapping, *, base: str | None =
     geoms = {n: _PartGeometry(n, s0[n], s1[n], floors[n]) for n in order}
     for i, n in enumerate(order):
         part = geoms[n]
-        neighbours = [(geoms[m], pairs[m]) for m in order[i + 1:] if part.touches(geoms[m])]
+        neighbours = [(geoms[m], pairs[m]) for m in order[i + 1:] if part.touches(geoms[m], reach=config.contact_reach)]
         rj, chosen = _recover_part(part, pairs[n], axes, frame_axes, shared, neighbours, config)
         rj.name = f"joint_{n}"
         rj.parent = rj.parent or base

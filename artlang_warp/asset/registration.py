@@ -403,7 +403,7 @@ def self_symmetries(samples: Samples, floor: float, *, axes: np.ndarray | None =
         a = e[:, k]
         # Order ≥ 3 about an axis makes the spread across it the same in every direction.
         i, j = [m for m in range(3) if m != k]
-        if abs(spread[i] - spread[j]) > 0.15 * max(spread[i], spread[j]):
+        if abs(spread[i] - spread[j]) > 0.35 * max(spread[i], spread[j]):
             continue
         if symmetric(a, 90.0) is not None or symmetric(a, 120.0) is not None:
             round_axes.append(a)

@@ -29,6 +29,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--samples", metavar="N", type=int, default=4000, help="surface samples per part and state")
     p.add_argument("--seed", metavar="N", type=int, default=0, help="seed of the surface sampling")
     p.add_argument("--name", metavar="NAME", help="asset name (default: the output folder's name)")
+    p.add_argument("--star", action="store_true",
+                   help="joint every part to the base (default: a part moving with a larger touching part, "
+                        "such as a door's handle, is fixed to it)")
     p.add_argument("--json", action="store_true", help="print the recovery report as JSON")
 
 
@@ -52,7 +55,7 @@ def run(args) -> int:
     labels = load_labels(args.labels) or None
     frame = Frame(up=args.up, front=args.front)
     result = recover_articulation(state0, state1, base=args.base, labels=labels, frame=frame, seed=args.seed,
-                                  samples=args.samples)
+                                  samples=args.samples, attach=not args.star)
     out = Path(args.out)
     report = result.to_json()
     asset = Asset(graph=result.graph, name=args.name or out.name, source=f"recover:{args.state0}|{args.state1}",
