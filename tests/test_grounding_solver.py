@@ -118,3 +118,13 @@ def test_auto_with_pruning_is_exact_and_margins_are_conservative():
             assert auto.margin(i) <= exact.margin(i) + 1e-9
             if exact.margin(i) > 1e-9:
                 assert auto.assignment[i] == exact.assignment[i]
+
+
+def test_near_ties_keep_exact_marginals_for_the_question():
+    # Two options 0.002 apart and many far below: the runner-up must keep its exact max-marginal.
+    u = np.array([1.0, 0.998] + [0.3] * 8 + [0.2])
+    sol = solve(Problem([u]))
+    assert sol.assignment == [0]
+    assert sol.margin(0) == pytest.approx(0.002)
+    order = np.argsort(-sol.marginals[0], kind="stable")
+    assert list(order[:2]) == [0, 1]

@@ -22,6 +22,10 @@ import numpy as np
 
 __all__ = ["Problem", "Solution", "solve", "solve_enumerate", "solve_milp", "ENUMERATION_LIMIT"]
 
+PRUNE_SLACK = 1.0
+"""Options whose bound is within this of a feasible assignment's energy are never pruned, so margins and
+candidate rankings below it stay exact (γ and the question's window are far smaller)."""
+
 ENUMERATION_LIMIT = 2_000_000
 """Largest joint-assignment count (per independent component, after pruning) solved by enumeration;
 larger problems go to the MILP."""
@@ -214,7 +218,7 @@ def _greedy_energy(p: Problem) -> float:
 
 
 def _prune(p: Problem) -> tuple[Problem, list[np.ndarray], np.ndarray]:
-    """Drop options that cannot reach the energy of a known feasible assignment.
+    """Drop options that cannot come within ``PRUNE_SLACK`` of the energy of a known feasible assignment.
 
     Returns the reduced problem, the kept option indices per variable, and per variable the upper
     bound of every dropped option (−inf for kept ones). Null options are always kept.
@@ -241,7 +245,7 @@ def _prune(p: Problem) -> tuple[Problem, list[np.ndarray], np.ndarray]:
                     ub = ub + col
                     rest_p -= mx
             ub = ub + rest_p
-            drop = keep[v] & (ub < lb - 1e-12)
+            drop = keep[v] & (ub < lb - PRUNE_SLACK)
             drop[len(u) - 1] = False
             if drop.any():
                 dropped_ub[v][drop] = ub[drop]
