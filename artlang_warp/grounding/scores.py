@@ -179,7 +179,8 @@ def relation_features(scene: Scene, rel: RelationType, frame_obj, frame: Frame) 
 
     For directional relations with direction u (above: up, left_of: −right, ...):
       φ₁ normalised centroid offset along u: ⟨x_k − x_l, u⟩ / |x_k − x_l| (1 = straight along u),
-      φ₂ box separation along u: (min_k⟨·,u⟩ − max_l⟨·,u⟩) / (extent_k + extent_l), clipped to [−1, 1],
+      φ₂ box order along u: with s = 2 (min_k⟨·,u⟩ − max_l⟨·,u⟩) / (extent_k + extent_l), φ₂ = 1 − ½·min(s, 1)
+         when the source lies beyond the landmark (s ≥ −0.1: adjacent scores highest), else max(s, −1),
     for proximity relations (next_to, between, attached_to):
       φ₁ = 1 − |x_k − x_l| / s, φ₂ = 1 − 4·gap(k, l) / s, with s the asset's size (attached_to adds 1
       to φ₂ for parts adjacent in the articulation graph),
@@ -209,7 +210,9 @@ def relation_features(scene: Scene, rel: RelationType, frame_obj, frame: Frame) 
         corners_hi = hi @ np.where(u > 0, u, 0) + lo @ np.where(u < 0, u, 0)  # box max along u
         ext = corners_hi - corners_lo
         sep = (corners_lo[:, None] - corners_hi[None, :]) / np.maximum(ext[:, None] + ext[None, :], 1e-9) * 2.0
-        phi[..., 1] = np.clip(sep, -1.0, 1.0)
+        # Satisfied (beyond the landmark, touching within 10 %) scores 1 for an adjacent part and falls
+        # to 0.5 with the gap: "the drawer above the bottom drawer" is the next one up, not the top one.
+        phi[..., 1] = np.where(sep >= -0.1, 1.0 - 0.5 * np.clip(sep, 0.0, 1.0), np.clip(sep, -1.0, 0.0))
         perp = delta - along[..., None] * u
         phi[..., 5] = -np.linalg.norm(perp, axis=-1) / s
     else:
