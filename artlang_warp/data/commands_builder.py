@@ -125,7 +125,8 @@ class CommandBuilder:
         return cmd.state[p.joint]
 
     def q_now(self, cmd: CommandSpec, p: PartView) -> float:
-        return cmd.state.get(p.joint, 0.0)
+        """The joint value the command starts from (its state, else rest)."""
+        return cmd.state.get(p.joint, p.rest)
 
     # -- magnitudes (Eq. typed_target)
     def magnitude(self, cmd: CommandSpec, d: DirectiveSpec, p: PartView, mtype: str) -> str | None:
@@ -214,7 +215,8 @@ class CommandBuilder:
             if mtype == "relative_metric":
                 val = self.choice([30, 45, 60, 90, 120, 180])
                 value = math.radians(val)
-                q = p.q0
+                q = self.q_now(cmd, p)
+                # without a stated direction either sense is a fair reading
                 targets = [t for t in (q + u * value, q - u * value) if p.contains(t)]
                 if not targets:
                     return None
@@ -222,6 +224,8 @@ class CommandBuilder:
                 d.targets = targets
                 return self.choice([f"by {val} degrees", f"{val} degrees"])
             if mtype == "absolute_metric":
+                if abs(p.rest - p.q0) > 1e-9:
+                    return None  # "to 45 degrees" is read from the first observed state, here not the rest
                 val = self.choice([30, 45, 60, 90])
                 value = math.radians(val)
                 targets = [p.q0 + u * value]

@@ -118,6 +118,9 @@ class PartView:
     """(3,) box corners at rest."""
     parent: str | None = None
     """Part this one is rigidly mounted on (a handle's door), None when none."""
+    rest: float = 0.0
+    """Joint value at rest (0 clamped into the supported interval): where a command without a state
+    starts."""
     own_joint: bool = True
     """False when the driving joint belongs to a parent part (handles)."""
 
@@ -301,7 +304,9 @@ def view_from_asset(asset, spec: str) -> ObjectView:
             if procedural:
                 if j.name in open_state:
                     qo, qc = (j.q1, j.q0) if open_state[j.name] == 1 else (j.q0, j.q1)
-            elif noun in OPENABLE_NOUNS or noun in ("leg", "blade"):
+            elif noun in OPENABLE_NOUNS:
+                # doors, drawers and lids rest closed; folding parts (knife blades, glasses legs) often
+                # rest open, so they get no open/closed reading here
                 a, b = j.q0, j.q1
                 qc, qo = (a, b) if abs(a) <= abs(b) else (b, a)
         parent = None
@@ -315,7 +320,7 @@ def view_from_asset(asset, spec: str) -> ObjectView:
             q1=0.0 if j is None else float(j.q1), q_closed=qc, q_open=qo,
             lower=None if j is None else j.lower, upper=None if j is None else j.upper,
             centroid=v.mean(0), lo=v.min(0), hi=v.max(0), parent=parent,
-            own_joint=j is not None and j.child == name)
+            own_joint=j is not None and j.child == name, rest=0.0 if j is None else float(rest[j.name]))
     if not procedural:
         names = geometric_labels([p for p in parts.values() if p.movable], frame.viewer_right, frame.up)
         for n, lab in names.items():
@@ -452,7 +457,8 @@ def relation_target(view: ObjectView, noun: str, rel: RelationType, landmark: Pa
     Directional relations: among the candidates lying beyond the landmark along the direction (their
     near face past the landmark's far face, less 30% of their own extent), the one nearest the landmark
     by centroid, when the next is at least 1.3 times as far. ``next_to``: the nearest candidate by box
-    gap with the same rule. ``attached_to``: the candidate mounted on the landmark. Returns
+    gap with the same rule, among those in the landmark's row (boxes overlapping by half in height)
+    when there are any. ``attached_to``: the candidate mounted on the landmark. Returns
     (part or None when no unique answer, whether other candidates also lay in the direction).
     """
     cands = [p for p in view.by_noun(noun) if p.name != landmark.name and p.name not in exclude
@@ -475,7 +481,12 @@ def relation_target(view: ObjectView, noun: str, rel: RelationType, landmark: Pa
         pool = beyond
         dist = [float(np.linalg.norm(p.centroid - landmark.centroid)) for p in pool]
     elif rel is RelationType.NEXT_TO:
-        pool = cands
+        # "next to" means side by side: candidates in the landmark's row when there are any
+        def overlap(p):
+            a = max(min(p.hi @ view.up, landmark.hi @ view.up) - max(p.lo @ view.up, landmark.lo @ view.up), 0.0)
+            return a / max(min(abs((p.hi - p.lo) @ view.up), abs((landmark.hi - landmark.lo) @ view.up)), 1e-9)
+
+        pool = [p for p in cands if overlap(p) >= 0.5] or cands
         dist = [float(np.linalg.norm(np.maximum(0, np.maximum(p.lo - landmark.hi, landmark.lo - p.hi))))
                 + 0.25 * float(np.linalg.norm(p.centroid - landmark.centroid)) for p in pool]
     else:

@@ -76,7 +76,7 @@ def render_markdown(res: dict, plots: dict[str, str]) -> str:
                 ["λ_act", g["lambda_act"], sw["lambda_act"]], ["λ_R", g["lambda_rel"], 1.0]]
         rows += [[f"g_r[{i}]", g["g_r"][i], sw["g_r"][i]] for i in range(6)]
         rows += [["b_null", g["b_null"], sw["b_null"]], ["w_ent", g["w_ent"], "—"], ["w_conf", g["w_conf"], "—"],
-                 ["γ", g["gamma"], "—"]]
+                 ["γ", f"{g['gamma']:g}", "—"]]
         rows += [[f"endpoint w[{i}]", v, "—"] for i, v in enumerate(w["actuation"]["endpoint_weights"])]
         L.append(_table(["weight", "learned", "seed"], rows))
         tr = w.get("training", {})
@@ -85,12 +85,12 @@ def render_markdown(res: dict, plots: dict[str, str]) -> str:
             if tr.get("runs"):
                 L.append(_table(["C", "cutting-plane iterations", "seconds", "γ (val)", "val accuracy",
                                  "val false abstention"],
-                                [[r["C"], r["iterations"], r["seconds"], r["gamma"], r["val_accuracy"],
+                                [[f"{r['C']:g}", r["iterations"], f"{r['seconds']:.0f}", f"{r['gamma']:g}", r["val_accuracy"],
                                   r["val_false_abstention"]] for r in tr["runs"]]))
             if tr.get("calibration"):
                 L.append("\nγ calibration on the validation split (chosen C):\n")
                 L.append(_table(["γ", "accuracy", "correct abstention", "false abstention"],
-                                [[r["gamma"], r["accuracy"], r["correct_abstention"], r["false_abstention"]]
+                                [[f"{r['gamma']:g}", r["accuracy"], r["correct_abstention"], r["false_abstention"]]
                                  for r in tr["calibration"]]))
             ep = tr.get("endpoint")
             if ep:
