@@ -52,6 +52,10 @@ class GroundingConfig:
     """τ_s, temperature of the semantic softmax whose entropy feeds the null node (Eq. null_score)."""
     gamma: float = 0.005
     """γ, structured-margin threshold below which a directive abstains (Eq. structured_margin)."""
+    field_tie: float = 0.02
+    """Dense-field scores of parts bound to the same phrase that differ by less than this are
+    distillation noise, not evidence: they are averaged before the semantic score (Eq. semantic_score),
+    so same-noun siblings tie and the margin test abstains unless space or relations separate them."""
 
 
 @dataclass(frozen=True)

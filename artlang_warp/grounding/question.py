@@ -59,7 +59,12 @@ def clarifying_question(noun: str, indices: list[int], scene: Scene, frame_obj, 
     noun = noun or "part"
     # List the options in reading order along the separating axis ("the left door or the right door").
     rank = {q: i for i, q in enumerate(["left", "bottom", "back", "middle", "right", "top", "front"])}
-    quals = sorted(quals, key=lambda q: (rank.get(q, 3), q))
+
+    def reading_order(q: str):
+        first = q.split(" ", 1)[0]
+        return (rank.get(q, 3), _ORD.index(first) if first in _ORD else 0, q)
+
+    quals = sorted(quals, key=reading_order)
     opts = [_describe(noun, q) for q in quals]
     if len(opts) == 1:
         return f"Do you mean {opts[0]}?"

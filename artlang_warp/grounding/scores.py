@@ -78,11 +78,27 @@ def semantic_scores(queries: np.ndarray, scene: Scene, cfg: GroundingConfig, *, 
         pooled = np.asarray(pool_logsumexp(queries.astype(np.float32), feats, weights, ids, len(scene.names),
                                            tau=cfg.tau_f, device="cpu"), dtype=np.float64)
         dense = np.where(np.isfinite(pooled), pooled, anchor)
+        dense = _tie_siblings(dense, scene.anchor_texts, cfg.field_tie)
     if mode == "anchor":
         return anchor.astype(np.float64)
     if mode == "field":
         return np.asarray(dense, dtype=np.float64)
     return cfg.beta * anchor + (1.0 - cfg.beta) * dense
+
+
+def _tie_siblings(dense: np.ndarray, anchor_texts: list[str], tol: float) -> np.ndarray:
+    """Average the field scores of parts with the same anchor phrase when they differ by less than ``tol``."""
+    out = dense.copy()
+    groups: dict[str, list[int]] = {}
+    for i, t in enumerate(anchor_texts):
+        groups.setdefault(t, []).append(i)
+    for idx in groups.values():
+        if len(idx) < 2:
+            continue
+        block = out[:, idx]
+        close = (block.max(axis=1) - block.min(axis=1)) < tol
+        out[np.ix_(close, idx)] = block[close].mean(axis=1, keepdims=True)
+    return out
 
 
 def semantic_center(sem: np.ndarray, scene: Scene, cfg: GroundingConfig) -> tuple[np.ndarray, np.ndarray]:
