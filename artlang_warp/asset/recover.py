@@ -382,6 +382,8 @@ def _recover_part(part: _PartGeometry, reg: PairRegistration, axes: np.ndarray, 
         out = _settle(part, reg, chosen, readings, ident, ops, axes, reasons, cfg)
         ambiguous = [rd for rd, amb in out["alternatives"] if amb]
         rivals = [rd for rd, _ in out["alternatives"] if rd.type is not None]
+        support: dict[int, int] = {}
+        mine = 0
         if rivals and neighbours:
             # Touching smaller parts (a door's handle) often break a symmetry the part alone has:
             # a reading that carries them along beats one that leaves them behind, plausible or not.
@@ -393,6 +395,13 @@ def _recover_part(part: _PartGeometry, reg: PairRegistration, axes: np.ndarray, 
                 continue
             if all(support[id(rd)] < mine for rd in ambiguous):
                 ambiguous = []
+        # A symmetric reading the registration did not return may be the more plausible one (a
+        # pressed square button found flipped 180° also reads as the plain press).
+        better = [rd for rd in rivals if chosen.shared is None and rd.score < chosen.score - 0.05
+                  and support.get(id(rd), 0) >= mine]
+        if better and not settled:
+            chosen, settled = min(better, key=lambda rd: rd.score), True
+            continue
         break
     jt, model, rigid = out["type"], out["model"], out["rigid"]
     amb_conf = 1.0
