@@ -12,8 +12,9 @@ drawer box's centre as well as to its own, so the centroid term alone ties them 
 solution may swap their names; the size term breaks such ties while adding under 0.03 for boxes
 within a factor 2 of the part's size. ``size_weight=0`` gives the bare Eq. proposal_cost.
 
-The static base is pinned to the base candidate (the best proposal that names a body): it can match
-only that one, and no other part can; without a base candidate it stays unmatched. Every part has a
+The static base is pinned to the base candidate (of the proposals that name a body, the one that fits
+it best): it can match only that one, and no other part can; without a base candidate it stays
+unmatched. Every part has a
 private dummy at cost τ_dummy (Eq. partial_matching), so the Hungarian assignment
 (``scipy.optimize.linear_sum_assignment``) over [C | diag(τ_dummy)] matches a part only at a cost
 below τ_dummy, leaves proposals free to stay unused, and never forces a part onto a wrong box. A
@@ -178,9 +179,12 @@ def choose_reference_view(asset: Asset, cameras: Sequence["Camera"], *, state: M
     return int(np.argmax(scores)), views
 
 
-def base_candidate(proposals: Sequence[Proposal], *, extra_nouns: Sequence[str] = ()) -> int | None:
-    """The proposal the static base is pinned to: the highest-scoring one whose head noun names a base
-    (``BASE_NOUNS`` or ``extra_nouns``, e.g. the category's noun), else None.
+def base_candidate(proposals: Sequence[Proposal], *, extra_nouns: Sequence[str] = (),
+                   costs: np.ndarray | None = None) -> int | None:
+    """The proposal the static base is pinned to, among those whose head noun names a base
+    (``BASE_NOUNS`` or ``extra_nouns``, e.g. the category's noun): the one that fits the base best
+    (lowest ``costs[j]``, the base's row of the cost matrix, when given), then the highest score.
+    None when no proposal names a base.
 
     No fallback on box size: the largest box is often a door covering the front, and pinning the base
     to it would both misname the base and take the door's box away.
@@ -189,7 +193,8 @@ def base_candidate(proposals: Sequence[Proposal], *, extra_nouns: Sequence[str] 
     named = [j for j, p in enumerate(proposals) if p.noun in nouns]
     if not named:
         return None
-    return max(named, key=lambda j: (proposals[j].score, _area(proposals[j].box_xyxy)))
+    fit = (lambda j: float(costs[j])) if costs is not None else (lambda j: 0.0)
+    return min(named, key=lambda j: (fit(j), -proposals[j].score, -_area(proposals[j].box_xyxy)))
 
 
 def _area(b) -> float:
@@ -336,8 +341,8 @@ def bind_parts(asset: Asset, proposals: Sequence[Proposal], view: ViewImage | "C
     base = static_base(asset)
     jb = None
     if base is not None:
-        jb = base_candidate(proposals, extra_nouns=category_words(asset).split()[-1:])
         kb = names.index(base)
+        jb = base_candidate(proposals, extra_nouns=category_words(asset).split()[-1:], costs=C[kb])
         C[kb, :] = _FORBIDDEN
         if jb is not None:
             C[:, jb] = _FORBIDDEN
