@@ -456,9 +456,9 @@ def relation_target(view: ObjectView, noun: str, rel: RelationType, landmark: Pa
 
     Directional relations: among the candidates lying beyond the landmark along the direction (their
     near face past the landmark's far face, less 30% of their own extent), the one nearest the landmark
-    by centroid, when the next is at least 1.3 times as far. ``next_to``: the nearest candidate by box
-    gap with the same rule, among those in the landmark's row (boxes overlapping by half in height)
-    when there are any. ``attached_to``: the candidate mounted on the landmark. Returns
+    by centroid, when the next is at least 1.3 times as far. ``next_to``: the one candidate touching the
+    landmark (box gap ≤ 2% of the object's size) — none when two touch it, as in the middle of a row
+    or in a grid — or, when none touches, the nearest by gap with the 1.3 rule. ``attached_to``: the candidate mounted on the landmark. Returns
     (part or None when no unique answer, whether other candidates also lay in the direction).
     """
     cands = [p for p in view.by_noun(noun) if p.name != landmark.name and p.name not in exclude
@@ -481,14 +481,14 @@ def relation_target(view: ObjectView, noun: str, rel: RelationType, landmark: Pa
         pool = beyond
         dist = [float(np.linalg.norm(p.centroid - landmark.centroid)) for p in pool]
     elif rel is RelationType.NEXT_TO:
-        # "next to" means side by side: candidates in the landmark's row when there are any
-        def overlap(p):
-            a = max(min(p.hi @ view.up, landmark.hi @ view.up) - max(p.lo @ view.up, landmark.lo @ view.up), 0.0)
-            return a / max(min(abs((p.hi - p.lo) @ view.up), abs((landmark.hi - landmark.lo) @ view.up)), 1e-9)
-
-        pool = [p for p in cands if overlap(p) >= 0.5] or cands
-        dist = [float(np.linalg.norm(np.maximum(0, np.maximum(p.lo - landmark.hi, landmark.lo - p.hi))))
-                + 0.25 * float(np.linalg.norm(p.centroid - landmark.centroid)) for p in pool]
+        gaps = [float(np.linalg.norm(np.maximum(0, np.maximum(p.lo - landmark.hi, landmark.lo - p.hi)))) for p in cands]
+        touching = [p for p, g in zip(cands, gaps) if g <= 0.02 * view.size]
+        if len(touching) > 1:
+            return None, True  # two neighbours (a row's middle, a grid): "next to" names neither
+        if touching:
+            return touching[0], len(cands) > 1
+        pool = cands
+        dist = [g + 0.25 * float(np.linalg.norm(p.centroid - landmark.centroid)) for p, g in zip(cands, gaps)]
     else:
         return None, False
     if not pool:
