@@ -94,7 +94,7 @@ def test_sparse_backward_matches_autograd(box):
     raw = Wd @ ref_theta
     ref = 1 - (torch.nn.functional.normalize(raw, dim=1, eps=1e-8) * torch.from_numpy(targets)).sum() / len(targets)
     ref.backward()
-    assert float(loss) == pytest.approx(float(ref), rel=1e-5)
+    assert float(loss.detach()) == pytest.approx(float(ref.detach()), rel=1e-5)
     np.testing.assert_allclose(theta.grad.numpy(), ref_theta.grad.numpy(), rtol=1e-4, atol=1e-7)
 
 
