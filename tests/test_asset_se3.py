@@ -198,3 +198,16 @@ def test_matrix_to_rpy_at_gimbal_lock(pitch):
     rpy = matrix_to_rpy(r)
     assert rpy[0] == 0.0
     np.testing.assert_allclose(rpy_to_matrix(rpy), r, atol=1e-12)
+
+
+@pytest.mark.parametrize("a, b", [((1, 0, 0), (-1, 0, 0)), ((0, 0, 1), (0, 0, -1)), ((0, 0, 1), (0, 0, 1)),
+                                  ((0.3, -0.2, 0.9), (1, 2, 3)), ((0, 1, 0), (0, 0, 1))])
+def test_rotation_between_maps_a_onto_b(a, b):
+    from artlang_warp.asset.se3 import rotation_between
+
+    r = rotation_between(a, b)
+    a = np.asarray(a, float) / np.linalg.norm(a)
+    b = np.asarray(b, float) / np.linalg.norm(b)
+    np.testing.assert_allclose(r @ a, b, atol=1e-12)
+    np.testing.assert_allclose(r.T @ r, np.eye(3), atol=1e-12)
+    assert np.linalg.det(r) == pytest.approx(1.0)

@@ -23,6 +23,7 @@ __all__ = [
     "revolute_twist",
     "prismatic_twist",
     "twist_axis_point",
+    "rotation_between",
 ]
 
 _SMALL = 1e-6
@@ -188,3 +189,21 @@ def twist_axis_point(xi: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
     if nw < 1e-12:
         return v / max(float(np.linalg.norm(v)), 1e-300), None
     return w / nw, np.cross(w, v) / (nw * nw)
+
+
+def rotation_between(a, b) -> np.ndarray:
+    """The smallest rotation R with R·â = b̂ (3×3); for opposite vectors, a half turn about the
+    coordinate axis least aligned with ``a``."""
+    a = np.asarray(a, dtype=np.float64)
+    b = np.asarray(b, dtype=np.float64)
+    a = a / np.linalg.norm(a)
+    b = b / np.linalg.norm(b)
+    c = float(np.dot(a, b))
+    if c > 1.0 - 1e-12:
+        return np.eye(3)
+    if c < -1.0 + 1e-12:
+        p = np.cross(a, np.eye(3)[int(np.argmin(np.abs(a)))])
+        p /= np.linalg.norm(p)
+        return 2.0 * np.outer(p, p) - np.eye(3)
+    v = np.cross(a, b)
+    return exp_so3(v / np.linalg.norm(v) * np.arctan2(np.linalg.norm(v), c))

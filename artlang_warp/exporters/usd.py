@@ -22,7 +22,7 @@ import numpy as np
 
 from ..asset.graph import JointType
 from ..asset.model import Asset
-from ..asset.se3 import transform_inverse
+from ..asset.se3 import rotation_between, transform_inverse
 from ..errors import ArtLangError, ExportError
 from ..io import atomic_path
 from .layout import export_layout, mass_properties
@@ -33,37 +33,6 @@ DRIVE_STIFFNESS = {"rad": 200.0, "m": 2000.0}
 """Drive stiffness per joint unit: N·m/rad for rotational joints, N/m for prismatic ones."""
 DRIVE_DAMPING = {"rad": 20.0, "m": 200.0}
 """Drive damping per joint unit: N·m·s/rad and N·s/m."""
-
-
-def _rotation_x_to(axis: np.ndarray) -> np.ndarray:
-    """A rotation R with R·x̂ = axis (the USD joint axis is X in the joint frame)."""
-    a = axis / np.linalg.norm(axis)
-    x = np.array([1.0, 0.0, 0.0])
-    c = float(np.dot(x, a))
-    if c > 1 - 1e-12:
-        return np.eye(3)
-    if c < -1 + 1e-12:
-        return np.diag([-1.0, -1.0, 1.0])
-    v = np.cross(x, a)
-    s = np.linalg.norm(v)
-    k = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]]) / s
-    ang = math.atan2(s, c)
-    return np.eye(3) + math.sin(ang) * k + (1 - math.cos(ang)) * (k @ k)
-
-
-def _up_rotation(up: np.ndarray) -> np.ndarray:
-    """Rotation taking the asset's up direction onto +Z."""
-    z = np.array([0.0, 0.0, 1.0])
-    c = float(np.dot(up, z))
-    if c > 1 - 1e-12:
-        return np.eye(3)
-    if c < -1 + 1e-12:
-        return np.diag([1.0, -1.0, -1.0])
-    v = np.cross(up, z)
-    s = np.linalg.norm(v)
-    k = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]]) / s
-    ang = math.atan2(s, c)
-    return np.eye(3) + math.sin(ang) * k + (1 - math.cos(ang)) * (k @ k)
 
 
 def _quatf(r: np.ndarray):
@@ -105,7 +74,7 @@ def _author(stage, asset: Asset, *, state: Mapping[str, float] | None, clip: Seq
     rp.CreateAttribute("artlang:frameFront", Sdf.ValueTypeNames.String).Set(fr["front"])
     rp.CreateAttribute("artlang:source", Sdf.ValueTypeNames.String).Set(asset.source or "")
     up_rot = np.eye(4)
-    up_rot[:3, :3] = _up_rotation(g.frame.up)
+    up_rot[:3, :3] = rotation_between(g.frame.up, (0.0, 0.0, 1.0))
     if not np.allclose(up_rot, np.eye(4)):
         root.AddTransformOp().Set(_matrix4d(up_rot))
 
@@ -167,10 +136,10 @@ def _author(stage, asset: Asset, *, state: Mapping[str, float] | None, clip: Seq
             align = np.eye(3)
         elif j.type.is_rotational:
             usd_j = UsdPhysics.RevoluteJoint.Define(stage, path)
-            align = _rotation_x_to(lay.axes[j.name])
+            align = rotation_between((1.0, 0.0, 0.0), lay.axes[j.name])
         else:
             usd_j = UsdPhysics.PrismaticJoint.Define(stage, path)
-            align = _rotation_x_to(lay.axes[j.name])
+            align = rotation_between((1.0, 0.0, 0.0), lay.axes[j.name])
         usd_j.CreateBody0Rel().SetTargets([Sdf.Path(body_paths[j.parent])])
         usd_j.CreateBody1Rel().SetTargets([Sdf.Path(body_paths[j.child])])
         usd_j.CreateLocalPos0Attr(Gf.Vec3f(*[float(c) for c in o[:3, 3]]))

@@ -32,7 +32,7 @@ import numpy as np
 from ..asset.graph import JointType
 from ..asset.labels import sanitize_name
 from ..asset.model import Asset
-from ..asset.se3 import transform_inverse
+from ..asset.se3 import rotation_between, transform_inverse
 from ..errors import SimulationError
 from ..exporters.layout import DEFAULT_DENSITY, export_layout, mass_properties
 
@@ -271,21 +271,6 @@ class SimModel:
         return out
 
 
-def _rotation_to_z(up: np.ndarray) -> np.ndarray:
-    """A rotation taking ``up`` onto +Z (the same one the USD exporter applies to its root prim)."""
-    z = np.array([0.0, 0.0, 1.0])
-    c = float(np.dot(up, z))
-    if c > 1 - 1e-12:
-        return np.eye(3)
-    if c < -1 + 1e-12:
-        return np.diag([1.0, -1.0, -1.0])
-    v = np.cross(up, z)
-    s = np.linalg.norm(v)
-    k = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]]) / s
-    ang = math.atan2(s, c)
-    return np.eye(3) + math.sin(ang) * k + (1 - math.cos(ang)) * (k @ k)
-
-
 def _wp_transform(wp, t: np.ndarray):
     q = wp.quat_from_matrix(wp.mat33(*[float(x) for x in t[:3, :3].reshape(-1)]))
     return wp.transform(wp.vec3(*[float(x) for x in t[:3, 3]]), q)
@@ -314,7 +299,7 @@ def _direct_builder(newton, wp, asset: Asset, config: SimConfig):
     lay = export_layout(g)
     root = _root_name(asset)
     up = np.eye(4)
-    up[:3, :3] = _rotation_to_z(g.frame.up)
+    up[:3, :3] = rotation_between(g.frame.up, (0.0, 0.0, 1.0))
     b = newton.ModelBuilder(up_axis=newton.Axis.Z, gravity=(0.0, 0.0, -config.gravity))
     body = {}
     order = _dfs_joints(g)
@@ -366,7 +351,7 @@ def _file_builder(newton, wp, asset: Asset, config: SimConfig, source: str, path
     b.default_joint_cfg.effort_limit = config.effort_limit
     if source == "urdf":
         up = np.eye(4)
-        up[:3, :3] = _rotation_to_z(asset.graph.frame.up)
+        up[:3, :3] = rotation_between(asset.graph.frame.up, (0.0, 0.0, 1.0))
         b.add_urdf(str(path), xform=_wp_transform(wp, up), floating=False, enable_self_collisions=False)
     else:
         b.add_usd(str(path), floating=False)
@@ -507,7 +492,7 @@ def body_world_transforms(sim: SimModel, state, world: int = 0) -> dict[str, np.
     """
     lay = export_layout(sim.asset.graph)
     up = np.eye(4)
-    up[:3, :3] = _rotation_to_z(sim.asset.graph.frame.up)
+    up[:3, :3] = rotation_between(sim.asset.graph.frame.up, (0.0, 0.0, 1.0))
     up_inv = transform_inverse(up)
     labels = list(sim.model.body_label)
     body_q = state.body_q.numpy()
