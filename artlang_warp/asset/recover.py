@@ -556,8 +556,14 @@ def _alternatives(part: _PartGeometry, reg: PairRegistration, readings: list[_Re
     rivals = [rd for rd in readings if rd is not chosen and rd.shared is None
               and motion_distance(rd.cand, rigid, part.probe) >= sep][: cfg.keep_candidates]
     for rd in rivals:
+        tie = tie_fit * (1.0 + cfg.tie_rel) + cfg.tie_abs * floor
         polished = reg.refine(rd.cand.rotation, rd.cand.translation, quick=True)
-        if polished.fit <= tie_fit * (1.0 + cfg.tie_rel) + cfg.tie_abs * floor:
+        if _read(polished, part, axes, cfg).type is None:  # a hinge read a little off, as in _recover_part
+            u = _axis_of(polished.rotation)
+            rev = reg.refine(polished.rotation, polished.translation - (polished.translation @ u) * u,
+                             mode="zero_pitch", quick=True)
+            polished = rev if rev.fit <= tie else polished
+        if polished.fit <= tie:
             cands.append(polished)
     m = rigid.matrix()
     for op in ops:
