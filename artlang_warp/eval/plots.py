@@ -19,15 +19,16 @@ def _canvas(width: int, height: int):
     return img, ImageDraw.Draw(img)
 
 
-def _axes(draw, box, xlim, ylim, xlabel, ylabel, title, ticks=5):
+def _axes(draw, box, xlim, ylim, xlabel, ylabel, title, ticks=5, xticks=True):
     x0, y0, x1, y1 = box
     draw.rectangle(box, outline=(0, 0, 0))
     for i in range(ticks + 1):
         fx = i / ticks
         xv = xlim[0] + fx * (xlim[1] - xlim[0])
         px = x0 + fx * (x1 - x0)
-        draw.line([(px, y1), (px, y1 + 4)], fill=(0, 0, 0))
-        draw.text((px - 10, y1 + 6), f"{xv:.2g}", fill=(0, 0, 0))
+        if xticks:
+            draw.line([(px, y1), (px, y1 + 4)], fill=(0, 0, 0))
+            draw.text((px - 10, y1 + 6), f"{xv:.2g}", fill=(0, 0, 0))
         yv = ylim[0] + fx * (ylim[1] - ylim[0])
         py = y1 - fx * (y1 - y0)
         draw.line([(x0 - 4, py), (x0, py)], fill=(0, 0, 0))
@@ -77,7 +78,7 @@ def bar_plot(path, labels: Sequence[str], values: Sequence[float], *, title: str
     """One PNG bar chart (optional symmetric error bars)."""
     img, draw = _canvas(*size)
     box = (60, 40, size[0] - 20, size[1] - 80)
-    _axes(draw, box, (0, len(labels)), ylim, "", ylabel, title)
+    _axes(draw, box, (0, len(labels)), ylim, "", ylabel, title, xticks=False)
     n = max(len(labels), 1)
     width = (box[2] - box[0]) / n
     for i, (lab, v) in enumerate(zip(labels, values)):
@@ -89,7 +90,8 @@ def bar_plot(path, labels: Sequence[str], values: Sequence[float], *, title: str
             e = errors[i] / (ylim[1] - ylim[0]) * (box[3] - box[1])
             xm = (xa + xb) / 2
             draw.line([(xm, top - e), (xm, top + e)], fill=(0, 0, 0), width=1)
-        draw.text((xa, box[3] + 6 + 12 * (i % 3)), str(lab)[:18], fill=(0, 0, 0))
+        draw.text((xa, box[3] + 6 + 12 * (i % 2)), str(lab)[:18], fill=(0, 0, 0))
+        draw.text((xa + 2, top - 14), f"{v:.3f}", fill=(0, 0, 0))
     path = Path(path)
     img.save(path)
     return path

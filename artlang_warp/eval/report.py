@@ -242,7 +242,7 @@ def _plots(res: dict, out: Path) -> dict[str, str]:
         plots["risk_coverage"] = "risk_coverage.png"
         abl = res["grounding_ablations"]
         names = [k for k in abl]
-        bar_plot(out / "grounding_ablations.png", [n.split(" [")[0][:12] + ("*" if "seed" in n else "") for n in names],
+        bar_plot(out / "grounding_ablations.png", [n.split(" [")[0][:18] + (" *" if "seed" in n else "") for n in names],
                  [abl[n]["All"]["accuracy"] for n in names], title="Grounding accuracy (All); * = seed weights",
                  ylabel="accuracy")
         plots["grounding_ablations"] = "grounding_ablations.png"
