@@ -87,6 +87,10 @@ class Bench:
         return _Threads()
 
     def add(self, name, size, warp_s, torch_s, *, bytes_=None, flops=None, torch_1t_s=None, note="", check=None):
+        torch_default_s = torch_s
+        if torch_1t_s is not None:
+            # the best torch: on a small shared CPU one thread can beat the default thread count
+            torch_s = min(torch_s, torch_1t_s)
         row = {
             "kernel": name,
             "size": size,
@@ -103,6 +107,7 @@ class Bench:
         }
         if torch_1t_s is not None:
             row["torch_1thread_ms"] = torch_1t_s * 1e3
+            row["torch_default_threads_ms"] = torch_default_s * 1e3
         if row["warp_GBps"] and self.ceilings.get("copy_GBps"):
             row["warp_pct_copy"] = 100 * row["warp_GBps"] / self.ceilings["copy_GBps"]
         if row["warp_GFLOPps"] and self.ceilings.get("matmul_GFLOPps"):
@@ -192,7 +197,11 @@ def _bench_pool_dtype(b: Bench, f, queries, weights, ids, K, tau, label, torch_p
     fsw, wsw, isw = (wp.from_torch(x) for x in (fs, ws, is_))
     tw_s = b.time(lambda: pool_logsumexp(qw, fsw, wsw, isw, K, tau=tau, device=b.dev, return_warp=True))
     tt_s = b.time(lambda: torch_pool(queries, fs, ws, is_))
-    b.add("pool_logsumexp fwd f32, shuffled ids", size, tw_s, tt_s, bytes_=nbytes, flops=2 * N * D * Q)
+    t1_s = None
+    if b.tdev.type == "cpu":
+        with b.torch_threads(1):
+            t1_s = b.time(lambda: torch_pool(queries, fs, ws, is_))
+    b.add("pool_logsumexp fwd f32, shuffled ids", size, tw_s, tt_s, bytes_=nbytes, flops=2 * N * D * Q, torch_1t_s=t1_s)
 
     # forward + backward w.r.t. queries and features through the torch bridges
     def warp_fb():
@@ -206,7 +215,12 @@ def _bench_pool_dtype(b: Bench, f, queries, weights, ids, K, tau, label, torch_p
         torch_pool(qq, ff, weights, ids).sum().backward()
 
     twb, ttb = b.time(warp_fb), b.time(torch_fb)
-    b.add("pool_logsumexp fwd+bwd f32 (grad q, f)", size, twb, ttb, bytes_=3 * N * D * 4 + 2 * N * 8, flops=6 * N * D * Q)
+    t1b = None
+    if b.tdev.type == "cpu":
+        with b.torch_threads(1):
+            t1b = b.time(torch_fb)
+    b.add("pool_logsumexp fwd+bwd f32 (grad q, f)", size, twb, ttb, bytes_=3 * N * D * 4 + 2 * N * 8,
+          flops=6 * N * D * Q, torch_1t_s=t1b)  # fmt: skip
 
 
 # ---- skinning -------------------------------------------------------------------------------------
@@ -421,7 +435,7 @@ def _fmt(x, nd=2):
     return str(x)
 
 
-HEADER = "| kernel | size | Warp ms | torch ms | torch/Warp | Warp GB/s (% copy) | Warp GFLOP/s (% matmul) | notes |"
+HEADER = "| kernel | size | Warp ms | best torch ms | torch/Warp | Warp GB/s (% copy) | Warp GFLOP/s (% matmul) | notes |"
 
 
 def _row_line(r):
@@ -429,7 +443,7 @@ def _row_line(r):
     gf = "–" if r["warp_GFLOPps"] is None else f"{r['warp_GFLOPps']:.1f} ({r.get('warp_pct_matmul', 0):.1f}%)"
     notes = [r["note"]] if r["note"] else []
     if r.get("torch_1thread_ms"):
-        notes.append(f"torch 1 thread {r['torch_1thread_ms']:.1f} ms")
+        notes.append(f"torch {r['torch_default_threads_ms']:.1f} ms with its default threads, {r['torch_1thread_ms']:.1f} ms with 1")
     if r.get("max_abs_diff") is not None:
         notes.append(f"max |Warp−torch| {r['max_abs_diff']:.1e}")
     return (
@@ -481,16 +495,28 @@ def main(argv=None) -> int:
     load_start = os.getloadavg()[0] if hasattr(os, "getloadavg") else None
     print(HEADER)
     t0 = time.perf_counter()
-    if "ceilings" in sections:
-        bench_ceilings(b, args.quick)
-    if "pooling" in sections:
-        bench_pooling(b, args.quick)
-    if "skinning" in sections:
-        bench_skinning(b, args.quick)
-    if "raster" in sections:
-        bench_raster(b, args.quick)
-    if "distill" in sections:
-        bench_distillation(b, args.quick)
+    failures = {}
+    steps = [
+        ("ceilings", bench_ceilings),
+        ("pooling", bench_pooling),
+        ("skinning", bench_skinning),
+        ("raster", bench_raster),
+        ("distill", bench_distillation),
+    ]
+    for name, fn in steps:
+        if name not in sections:
+            continue
+        # one failing section must not cost the others' numbers in an unattended run
+        try:
+            fn(b, args.quick)
+        except Exception as exc:  # noqa: BLE001
+            import traceback
+
+            traceback.print_exc()
+            failures[name] = f"{type(exc).__name__}: {exc}"
+        finally:
+            if b.tdev.type == "cuda":
+                torch.cuda.empty_cache()
     if b.dev.is_cpu:
         name = platform.processor() or platform.machine()
         try:
@@ -516,6 +542,7 @@ def main(argv=None) -> int:
         "ceilings": b.ceilings,
         "rows": b.rows,
         "extra": b.extra,
+        "failures": failures,
     }
     out = Path(args.out) if args.out else ROOT / "benchmarks" / "out" / f"kernels_{args.device.replace(':', '')}.json"
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -524,6 +551,9 @@ def main(argv=None) -> int:
     print()
     print(markdown(report))
     print(f"wrote {out} and {out.with_suffix('.md')} in {report['wall_s']:.0f} s")
+    if failures:
+        print("FAILED sections:", json.dumps(failures, indent=1))
+        return 1
     return 0
 
 
