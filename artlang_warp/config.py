@@ -16,6 +16,8 @@ __all__ = [
     "Limits",
     "RecoveryConfig",
     "DEFAULT_GROUNDING",
+    "SEED_GROUNDING",
+    "SEED_ACTUATION",
     "DEFAULT_BINDING",
     "DEFAULT_FIELD",
     "DEFAULT_ACTUATION",
@@ -224,8 +226,35 @@ class Limits:
     max_urdf_bytes: int = 50_000_000
 
 
-DEFAULT_GROUNDING = GroundingConfig()
-DEFAULT_ACTUATION = ActuationConfig()
+SEED_GROUNDING = GroundingConfig()
+"""The seed paper's grounding weights, as printed in the paper."""
+SEED_ACTUATION = ActuationConfig()
+"""The seed's actuation settings with hand-set endpoint weights."""
+
+
+def _trained(seed_grounding: GroundingConfig, seed_actuation: ActuationConfig):
+    """The learned weights shipped in ``train/weights_v1.json`` (structural SVM, Eq. training_objective,
+    γ calibrated on validation), over the seed's values; the seed's values when the file is absent."""
+    import json
+    from dataclasses import replace
+    from pathlib import Path
+
+    path = Path(__file__).with_name("train") / "weights_v1.json"
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+        if doc.get("format") != "artlang_warp.weights" or doc.get("version") != 1:
+            return seed_grounding, seed_actuation
+        gw, aw = doc["grounding"], doc["actuation"]
+        grounding = replace(seed_grounding, **{k: (tuple(float(x) for x in v) if k == "g_r" else float(v))
+                                               for k, v in gw.items()})
+        actuation = replace(seed_actuation, endpoint_weights=tuple(float(x) for x in aw["endpoint_weights"]))
+    except (OSError, ValueError, KeyError, TypeError):
+        return seed_grounding, seed_actuation
+    return grounding, actuation
+
+
+DEFAULT_GROUNDING, DEFAULT_ACTUATION = _trained(SEED_GROUNDING, SEED_ACTUATION)
+"""The defaults every stage uses: the learned weights (see ``SEED_GROUNDING`` for the paper's)."""
 DEFAULT_BINDING = BindingConfig()
 DEFAULT_FIELD = FieldConfig()
 LIMITS = Limits()

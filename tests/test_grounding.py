@@ -53,7 +53,8 @@ def test_two_identical_doors_abstain_with_both_candidates_and_a_question(cabinet
 
 
 def test_relation_with_reference_only_landmark(cabinet):
-    res = cabinet.ground("open the drawer below the left door")
+    # In 44781 the drawer sits above the two doors.
+    res = cabinet.ground("open the drawer above the left door")
     act = _only(res)
     assert (act.status, act.part) == (Status.EXECUTED, "link_2")
     landmark = _only(res, actionable=False)
@@ -136,7 +137,7 @@ def test_ordinals_count_from_the_named_end():
 
 
 def test_solvers_agree_on_grounding(cabinet):
-    for cmd in ["open the drawer below the left door", "open the left door and the drawer", "open the door"]:
+    for cmd in ["open the drawer above the left door", "open the left door and the drawer", "open the door"]:
         a = ground(cabinet, cmd, solver="enumerate").to_json()
         b = ground(cabinet, cmd, solver="milp").to_json()
         a.pop("solver"), b.pop("solver")

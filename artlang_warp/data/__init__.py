@@ -1,4 +1,5 @@
-"""Procedural data: seeded articulated household objects with ground-truth spatial labels."""
+"""Procedural data: seeded articulated household objects with ground-truth spatial labels, and the
+procedural command dataset (``artlang_warp.data.commands``)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""Evaluation: the seed's articulation metrics (Axis Ang, Axis Pos, Part Motion, Chamfer distances)."""
+"""Evaluation: the seed's articulation metrics (Axis Ang, Axis Pos, Part Motion, Chamfer distances) and
+the grounding protocol behind ``artlang eval`` (imported on first use: it loads the dataset tools)."""
 
 from .metrics import (
     CHAMFER_SAMPLES,
@@ -12,7 +13,27 @@ from .metrics import (
     surface_samples,
 )
 
+_PROTOCOL = {"run_protocol", "evaluate_record", "evaluate_records", "calibrate_gamma"}
+
+
+def __getattr__(name: str):
+    if name in _PROTOCOL:
+        from . import protocol
+
+        return getattr(protocol, name)
+    if name == "write_report":
+        from .report import write_report
+
+        return write_report
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
 __all__ = [
+    "run_protocol",
+    "evaluate_record",
+    "evaluate_records",
+    "calibrate_gamma",
+    "write_report",
     "CHAMFER_SAMPLES",
     "GroundTruthJoint",
     "axis_angle_error",

@@ -24,7 +24,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from ..config import DEFAULT_GROUNDING, GroundingConfig
+from ..config import DEFAULT_GROUNDING, SEED_GROUNDING, GroundingConfig
 
 __all__ = [
     "TARGET_TOL",
@@ -444,7 +444,7 @@ def run_protocol(*, seed: int = 0, quick: bool = False, trained: GroundingConfig
             trained = load_trained_config()
         except (OSError, ValueError):
             trained = None
-    seed_cfg = DEFAULT_GROUNDING
+    seed_cfg = SEED_GROUNDING
     ours = trained or seed_cfg
     ours_name = "Ours (trained)" if trained is not None else "Ours (seed defaults)"
     records = generate(seed, n_objects=20 if quick else 100, n_commands=400 if quick else 9000)
@@ -552,7 +552,7 @@ def run_protocol(*, seed: int = 0, quick: bool = False, trained: GroundingConfig
 def _endpoint_table(test_specs: Sequence[str], partnet_specs: Sequence[str], assets: AssetCache) -> dict:
     """Open/closed endpoint accuracy (Eq. endpoint_classifier) of the seed's and the learned weights on
     the test objects and the PartNet objects (ground truth: ``train.svm.endpoint_dataset``)."""
-    from ..config import DEFAULT_ACTUATION
+    from ..config import SEED_ACTUATION
     from ..train.svm import endpoint_dataset, endpoint_report, load_trained_actuation
 
     try:
@@ -564,7 +564,7 @@ def _endpoint_table(test_specs: Sequence[str], partnet_specs: Sequence[str], ass
         if not specs:
             continue
         X, y = endpoint_dataset([assets(s) for s in specs])
-        out[name] = {"seed weights": endpoint_report(X, y, DEFAULT_ACTUATION.endpoint_weights)}
+        out[name] = {"seed weights": endpoint_report(X, y, SEED_ACTUATION.endpoint_weights)}
         if learned is not None:
             out[name]["learned"] = endpoint_report(X, y, learned)
     return out

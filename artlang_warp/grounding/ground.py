@@ -324,7 +324,7 @@ def _actuate(r: DirectiveResult, node: _Node, opt: int, asset: Asset, scene: Sce
     q_open = dec.q_open(j) if known else None
     sense = int(node.sense[opt])
     if d.action is Action.PRESS and known:
-        sense = -1 if dec.open_state == 1 else 1  # pressing pushes towards the housed (closed) end
+        sense = -1  # pressing pushes towards the housed (closed) end; convert_target maps σ = −1 there
     out = convert_target(d, j, start[jn], q_closed=q_closed, q_open=q_open, sense=sense, what=what)
     if out.value is None:
         r.status, r.reason = Status.REJECTED, out.reason

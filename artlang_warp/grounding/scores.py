@@ -69,7 +69,7 @@ def semantic_scores(queries: np.ndarray, scene: Scene, cfg: GroundingConfig, *, 
     a part without a distilled field uses its anchor broadcast over its surface (LSE = ⟨t, a⟩).
     ``mode`` "anchor" or "field" keeps one term (the ablation of Table supp_anchor_field).
     """
-    anchor = queries @ scene.anchors.T  # (Q, K)
+    anchor = (queries @ scene.anchors.T).astype(np.float64)  # (Q, K); energies are float64 from here on
     dense = anchor
     if scene.field_pool is not None and mode != "anchor":
         from ..kernels import pool_logsumexp

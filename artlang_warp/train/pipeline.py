@@ -11,7 +11,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..config import DEFAULT_ACTUATION, DEFAULT_GROUNDING
+from ..config import SEED_ACTUATION, SEED_GROUNDING
 from .energy import WEIGHT_NAMES, config_from_weights
 from .svm import (
     WEIGHTS_PATH,
@@ -63,15 +63,15 @@ def train_all(*, seed: int = 0, C_grid: Sequence[float] = (10.0, 100.0, 1000.0, 
         runs.append({"C": C, "w": res.w, "gamma": gamma, "val": best, "calibration": rows,
                      "iterations": len(res.history), "seconds": res.seconds, "final": res.history[-1]})
     best_run = max(runs, key=lambda r: (round(r["val"]["accuracy"], 6), -r["C"]))
-    grounding = config_from_weights(best_run["w"], DEFAULT_GROUNDING, gamma=best_run["gamma"])
-    seed_val = evaluate_records(val, encoder=encoder, assets=assets, config=DEFAULT_GROUNDING)
+    grounding = config_from_weights(best_run["w"], SEED_GROUNDING, gamma=best_run["gamma"])
+    seed_val = evaluate_records(val, encoder=encoder, assets=assets, config=SEED_GROUNDING)
 
     train_objs = sorted({r["object"] for r in train})
     test_objs = sorted({r["object"] for r in split_records(records, "test")})
     X, y = endpoint_dataset([assets(s) for s in train_objs])
     w_end, fit = train_endpoint(X, y)
     Xt, yt = endpoint_dataset([assets(s) for s in test_objs])
-    actuation = replace(DEFAULT_ACTUATION, endpoint_weights=tuple(float(v) for v in w_end))
+    actuation = replace(SEED_ACTUATION, endpoint_weights=tuple(float(v) for v in w_end))
     summary = {
         "dataset_seed": seed, "objects": n_objects, "commands": len(records), "train_commands": len(train),
         "examples": len(examples), "C": best_run["C"], "gamma": best_run["gamma"],
@@ -83,7 +83,7 @@ def train_all(*, seed: int = 0, C_grid: Sequence[float] = (10.0, 100.0, 1000.0, 
         "val_accuracy_seed_weights": accuracy(seed_val),
         "val_false_abstention_seed_weights": abstention_rates(seed_val)["false_abstention"],
         "endpoint": {"train": fit, "test": endpoint_report(Xt, yt, w_end),
-                     "test_seed_weights": endpoint_report(Xt, yt, DEFAULT_ACTUATION.endpoint_weights)},
+                     "test_seed_weights": endpoint_report(Xt, yt, SEED_ACTUATION.endpoint_weights)},
         "seconds": round(time.perf_counter() - t0, 1),
     }
     summary["summary"] = (

@@ -29,7 +29,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from ..config import DEFAULT_ACTUATION, DEFAULT_GROUNDING, ActuationConfig, GroundingConfig
+from ..config import DEFAULT_ACTUATION, DEFAULT_GROUNDING, SEED_ACTUATION, SEED_GROUNDING, ActuationConfig, GroundingConfig
 from ..grounding.solver import solve_enumerate
 from .energy import WEIGHT_NAMES, EnergyTerms, build_problem, config_from_weights, energy_terms, weights_of
 from .features import FEATURE_DIM, features
@@ -193,7 +193,7 @@ def train_ssvm(examples: Sequence[Example], *, C: float = 10.0, eps: float = 1e-
                rounds: int = 3, w0: np.ndarray | None = None, progress: Callable | None = None) -> SSVMResult:
     """1-slack cutting-plane structural SVM (see the module docstring)."""
     t0 = time.perf_counter()
-    w = weights_of(DEFAULT_GROUNDING) if w0 is None else np.asarray(w0, dtype=np.float64).copy()
+    w = weights_of(SEED_GROUNDING) if w0 is None else np.asarray(w0, dtype=np.float64).copy()
     n = len(examples)
     if n == 0:
         raise ValueError("no training examples")
@@ -284,7 +284,7 @@ def train_endpoint(X: np.ndarray, y: np.ndarray, *, l2: float = 1e-2, w0=None) -
         grad = 10.0 * np.einsum("ns,nsd->d", grad_logit, Xs) / len(ys)
         return ce + l2 * float(w @ w), grad + 2 * l2 * w
 
-    w_init = np.asarray(DEFAULT_ACTUATION.endpoint_weights if w0 is None else w0, dtype=np.float64)
+    w_init = np.asarray(SEED_ACTUATION.endpoint_weights if w0 is None else w0, dtype=np.float64)
     res = minimize(f, w_init, jac=True, method="L-BFGS-B")
     return res.x, endpoint_report(X, y, res.x) | {"loss": float(res.fun)}
 
@@ -328,7 +328,7 @@ def load_weights(path=None) -> dict:
     return doc
 
 
-def load_trained_config(path=None, base: GroundingConfig = DEFAULT_GROUNDING) -> GroundingConfig:
+def load_trained_config(path=None, base: GroundingConfig = SEED_GROUNDING) -> GroundingConfig:
     """The learned grounding weights (and calibrated γ) as a ``GroundingConfig``."""
     gw = load_weights(path)["grounding"]
     return replace(base, lambda_sem=float(gw["lambda_sem"]), lambda_sp=float(gw["lambda_sp"]),
@@ -337,7 +337,7 @@ def load_trained_config(path=None, base: GroundingConfig = DEFAULT_GROUNDING) ->
                    w_ent=float(gw["w_ent"]), w_conf=float(gw["w_conf"]), gamma=float(gw["gamma"]))
 
 
-def load_trained_actuation(path=None, base: ActuationConfig = DEFAULT_ACTUATION) -> ActuationConfig:
+def load_trained_actuation(path=None, base: ActuationConfig = SEED_ACTUATION) -> ActuationConfig:
     """The learned endpoint-classifier weights as an ``ActuationConfig``."""
     aw = load_weights(path)["actuation"]
     return replace(base, endpoint_weights=tuple(float(x) for x in aw["endpoint_weights"]))
