@@ -56,12 +56,13 @@ def reference(q, f, w, ids, K, tau):
 
 @pytest.fixture(params=["serial", "chunked"])
 def launch_mode(request, monkeypatch):
-    """'chunked' forces the GPU launch shape (many short chunks, 32 replicas) on every device, so the
-    run-length flushing and replica reduction are tested on the CPU too."""
+    """'chunked' forces the GPU launch shapes (one row per thread, many short chunks, replicas) on
+    every device, so the GPU kernels, run-length flushing and replica reduction run on the CPU too."""
     if request.param == "chunked":
         monkeypatch.setattr(pooling_module, "_chunk_for", lambda N, other, dev, lo, hi, cpu_chunk=None: 7)
         monkeypatch.setattr(pooling_module, "_launch_shape", lambda N, dev, rows: (5, max(1, -(-N // 5)), 4))
         monkeypatch.setattr(pooling_module, "_column_threads", lambda dev, columns: columns)
+        monkeypatch.setattr(pooling_module, "_rows_per_thread", lambda dev: 1)
     return request.param
 
 

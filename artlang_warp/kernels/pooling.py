@@ -79,6 +79,60 @@ def _pool_logits_kernel(
 
 
 @wp.kernel
+def _pool_logits_rows4_kernel(
+    # inputs
+    features: wp.array2d(dtype=Any),
+    query_blocks: wp.array2d(dtype=wp.mat44),
+    inv_tau: float,
+    # outputs
+    logits_out: wp.array2d(dtype=float),
+):
+    # CPU variant: four rows per thread share each pair of query-block loads, which is what bounds a
+    # single scalar core (one row per thread loads 36 floats per 32 multiply-adds)
+    qb, t = wp.tid()
+    ga = 2 * qb
+    last = features.shape[0] - 1
+    n0 = 4 * t
+    n1 = wp.min(n0 + 1, last)
+    n2 = wp.min(n0 + 2, last)
+    n3 = wp.min(n0 + 3, last)
+    a0 = wp.vec4(0.0)
+    a1 = wp.vec4(0.0)
+    a2 = wp.vec4(0.0)
+    a3 = wp.vec4(0.0)
+    b0 = wp.vec4(0.0)
+    b1 = wp.vec4(0.0)
+    b2 = wp.vec4(0.0)
+    b3 = wp.vec4(0.0)
+    for c in range(features.shape[1]):
+        ma = query_blocks[ga, c]
+        mb = query_blocks[ga + 1, c]
+        f0 = _as_float4(features[n0, c])
+        f1 = _as_float4(features[n1, c])
+        f2 = _as_float4(features[n2, c])
+        f3 = _as_float4(features[n3, c])
+        a0 += ma * f0
+        b0 += mb * f0
+        a1 += ma * f1
+        b1 += mb * f1
+        a2 += ma * f2
+        b2 += mb * f2
+        a3 += ma * f3
+        b3 += mb * f3
+    q0 = 4 * ga
+    for j in range(wp.static(4)):
+        logits_out[q0 + j, n0] = a0[j] * inv_tau
+        logits_out[q0 + 4 + j, n0] = b0[j] * inv_tau
+        # clamped rows past the end recompute the last row; writing it again is harmless
+        logits_out[q0 + j, n1] = a1[j] * inv_tau
+        logits_out[q0 + 4 + j, n1] = b1[j] * inv_tau
+        logits_out[q0 + j, n2] = a2[j] * inv_tau
+        logits_out[q0 + 4 + j, n2] = b2[j] * inv_tau
+        logits_out[q0 + j, n3] = a3[j] * inv_tau
+        logits_out[q0 + 4 + j, n3] = b3[j] * inv_tau
+
+
+@wp.kernel
 def _segment_max_kernel(
     # inputs
     logits: wp.array2d(dtype=float),
@@ -256,6 +310,38 @@ def _pool_grad_features_kernel(
 
 
 @wp.kernel
+def _pool_grad_features_rows4_kernel(
+    # inputs
+    query_blocks: wp.array2d(dtype=wp.mat44),
+    grad_dots: wp.array2d(dtype=wp.vec4),
+    # outputs
+    grad_features_out: wp.array2d(dtype=wp.vec4),
+):
+    # CPU variant of _pool_grad_features_kernel: four rows per thread share each block load
+    t = wp.tid()
+    last = grad_features_out.shape[0] - 1
+    n0 = 4 * t
+    n1 = wp.min(n0 + 1, last)
+    n2 = wp.min(n0 + 2, last)
+    n3 = wp.min(n0 + 3, last)
+    for c in range(query_blocks.shape[1]):
+        g0 = wp.vec4(0.0)
+        g1 = wp.vec4(0.0)
+        g2 = wp.vec4(0.0)
+        g3 = wp.vec4(0.0)
+        for b in range(query_blocks.shape[0]):
+            m = query_blocks[b, c]
+            g0 += grad_dots[n0, b] * m
+            g1 += grad_dots[n1, b] * m
+            g2 += grad_dots[n2, b] * m
+            g3 += grad_dots[n3, b] * m
+        grad_features_out[n0, c] = g0
+        grad_features_out[n1, c] = g1
+        grad_features_out[n2, c] = g2
+        grad_features_out[n3, c] = g3
+
+
+@wp.kernel
 def _prototype_sums_kernel(
     # inputs
     features: wp.array2d(dtype=Any),
@@ -303,7 +389,7 @@ def _normalize_rows_kernel(
         rows_out[k, c] = rows[k, c] * inv
 
 
-for _kernel in (_pool_logits_kernel, _pool_grad_queries_kernel, _prototype_sums_kernel):
+for _kernel in (_pool_logits_kernel, _pool_logits_rows4_kernel, _pool_grad_queries_kernel, _prototype_sums_kernel):
     # declare both storage types up front so the module compiles once, not once per new dtype
     for _dtype in (wp.vec4, _vec4h):
         wp.overload(_kernel, {"features": wp.array2d(dtype=_dtype)})
@@ -407,6 +493,12 @@ def _chunk_for(N: int, other_threads: int, device, lo: int, hi: int, cpu_chunk: 
     return int(min(hi, max(lo, -(-N // chunks))))
 
 
+def _rows_per_thread(device) -> int:
+    """Feature rows per thread in the dot-product kernels: 4 on the CPU (register blocking for one
+    scalar core), 1 on a GPU (more threads in flight, query loads are broadcasts there)."""
+    return 4 if device.is_cpu else 1
+
+
 def _column_threads(device, columns: int) -> int:
     """Threads per feature row in the feature-gradient kernel: one per column on a GPU, one on the CPU."""
     return 1 if device.is_cpu else columns
@@ -452,9 +544,13 @@ def _pool_forward(queries, features, weights, part_ids, part_count: int, tau: fl
     if Q == 0 or K == 0 or N == 0:
         return state
     chunk, chunks, replicas = _launch_shape(N, device, Q)
+    if _rows_per_thread(device) == 4:
+        kernel, threads = _pool_logits_rows4_kernel, -(-N // 4)
+    else:
+        kernel, threads = _pool_logits_kernel, N
     wp.launch(
-        _pool_logits_kernel,
-        dim=(Qp // QUERY_BLOCK, N),
+        kernel,
+        dim=(Qp // QUERY_BLOCK, threads),
         inputs=[feats, qrows, 1.0 / float(tau)],
         outputs=[logits],
         device=device,
@@ -512,7 +608,15 @@ def _pool_backward(state: _PoolState, grad_pooled: wp.array, need_queries: bool,
             )
     if need_features:
         gf = (wp.empty if Q else wp.zeros)((N, D4), dtype=wp.vec4, device=dev)  # the kernel writes every row
-        if Q and N:
+        if Q and N and _rows_per_thread(dev) == 4:
+            wp.launch(
+                _pool_grad_features_rows4_kernel,
+                dim=-(-N // 4),
+                inputs=[state.queries, grad_dots4],
+                outputs=[gf],
+                device=dev,
+            )
+        elif Q and N:
             stride = _column_threads(dev, D4)
             wp.launch(
                 _pool_grad_features_kernel,
