@@ -347,10 +347,9 @@ def _recover_part(part: _PartGeometry, reg: PairRegistration, axes: np.ndarray, 
     best = min(c.fit for c in tied)
     # A part that moves like a touching, larger moving part is attached to it: its own reading of
     # that motion (a handle turning about a hinge half a metre away) gives way to the parent's. The
-    # parent's motion is only known to the parent's floor, hence the looser tolerance; touching
-    # matters (two buttons pressed alike are not attached to each other).
-    # ICP started from the parent's motion must stay within the parent's own precision of it: a
-    # neighbouring drawer pulled 2 cm further drifts off by those 2 cm and stays unattached.
+    # parent's motion is only known to the parent's floor, hence the looser fit tolerance; ICP
+    # started from it must stay within that precision (a neighbouring drawer pulled 2 cm further
+    # drifts those 2 cm away); touching matters (two buttons pressed alike stay apart).
     readings = []
     for sh in touching:
         polished = reg.refine(sh.rotation, sh.translation, quick=True)
