@@ -521,12 +521,14 @@ def run_protocol(*, seed: int = 0, quick: bool = False, trained: GroundingConfig
     if _field_available(assets, specs):
         out["anchor_field"] = {m: {"accuracy": accuracy(run(test, ours, semantic_mode=m))} for m in ("combined", "anchor", "field")}
     else:
-        out["anchor_field"] = {"not_run": "no test asset carries a distilled dense field (artlang_warp.field provides no "
-                                          "distillation yet), so the field term equals the anchor term"}
-    out["binding_variants"] = {"not_run": "proposal binding (artlang_warp.field) is not implemented yet"}
+        out["anchor_field"] = {"not_run": "the test objects are not distilled inside this report (the field term "
+                                          "equals the anchor term); the constructed anchor-/field-decisive probes "
+                                          "are measured by benchmarks/bench_binding.py (benchmarks/RESULTS_field.md)"}
+    out["binding_variants"] = {"not_run": "binding variants (centroid, mask IoU, feature similarity) are measured "
+                                          "by benchmarks/bench_binding.py, not inside this report"}
     out["ablation"] = {"not_run": "L-Sem / L-Spat / L-M need rendered held-out views with name-bucket masks and the "
-                                  "NaiveCLIP / NoSpatial / NaiveWarp variants of the field pipeline, which "
-                                  "artlang_warp.field does not provide yet"}
+                                  "NaiveCLIP / NoSpatial / NaiveWarp variants of the field pipeline; those "
+                                  "variants are not built yet"}
     step("variants")
     views = [object_view(s) for s in specs]
     paras = paraphrase_set(views, seed=seed, per_object=2 if quick else 12, variants=3 if quick else 4)
