@@ -139,9 +139,12 @@ def _segment_max_kernel(
     weights: wp.array(dtype=float),
     part_ids: wp.array(dtype=wp.int32),
     chunk: int,
+    exclusive: int,
     # outputs
     max_out: wp.array3d(dtype=float),
 ):
+    # exclusive != 0: this thread is the only writer of its replica (one chunk per replica, as on
+    # the CPU), so plain read-modify-writes replace the atomics that unsorted part ids make costly
     q, c = wp.tid()
     r = c % max_out.shape[0]
     start = c * chunk
@@ -153,13 +156,19 @@ def _segment_max_kernel(
             k = part_ids[n]
             if k != run_part:
                 if run_part >= 0:
-                    wp.atomic_max(max_out, r, q, run_part, run_max)
+                    if exclusive != 0:
+                        max_out[r, q, run_part] = wp.max(max_out[r, q, run_part], run_max)
+                    else:
+                        wp.atomic_max(max_out, r, q, run_part, run_max)
                 run_part = k
                 run_max = logits[q, n]
             else:
                 run_max = wp.max(run_max, logits[q, n])
     if run_part >= 0:
-        wp.atomic_max(max_out, r, q, run_part, run_max)
+        if exclusive != 0:
+            max_out[r, q, run_part] = wp.max(max_out[r, q, run_part], run_max)
+        else:
+            wp.atomic_max(max_out, r, q, run_part, run_max)
 
 
 @wp.kernel
@@ -176,6 +185,28 @@ def _reduce_max_replicas_kernel(
     max_out[q, k] = m
 
 
+@wp.func
+def _flush_sum(
+    sum_out: wp.array3d(dtype=float),
+    area_out: wp.array2d(dtype=float),
+    r: int,
+    q: int,
+    k: int,
+    run_sum: float,
+    run_area: float,
+    exclusive: int,
+):
+    # area is accumulated once, by the query-0 threads (threads of other queries see the same samples)
+    if exclusive != 0:
+        sum_out[r, q, k] = sum_out[r, q, k] + run_sum
+        if q == 0:
+            area_out[r, k] = area_out[r, k] + run_area
+    else:
+        wp.atomic_add(sum_out, r, q, k, run_sum)
+        if q == 0:
+            wp.atomic_add(area_out, r, k, run_area)
+
+
 @wp.kernel
 def _segment_expsum_kernel(
     # inputs
@@ -184,6 +215,7 @@ def _segment_expsum_kernel(
     part_ids: wp.array(dtype=wp.int32),
     seg_max: wp.array2d(dtype=float),
     chunk: int,
+    exclusive: int,
     # outputs
     sum_out: wp.array3d(dtype=float),
     area_out: wp.array2d(dtype=float),
@@ -201,18 +233,14 @@ def _segment_expsum_kernel(
             k = part_ids[n]
             if k != run_part:
                 if run_part >= 0:
-                    wp.atomic_add(sum_out, r, q, run_part, run_sum)
-                    if q == 0:
-                        wp.atomic_add(area_out, r, run_part, run_area)
+                    _flush_sum(sum_out, area_out, r, q, run_part, run_sum, run_area, exclusive)
                 run_part = k
                 run_sum = float(0.0)
                 run_area = float(0.0)
             run_sum += a * wp.exp(logits[q, n] - seg_max[q, k])
             run_area += a
     if run_part >= 0:
-        wp.atomic_add(sum_out, r, q, run_part, run_sum)
-        if q == 0:
-            wp.atomic_add(area_out, r, run_part, run_area)
+        _flush_sum(sum_out, area_out, r, q, run_part, run_sum, run_area, exclusive)
 
 
 @wp.kernel
@@ -556,14 +584,17 @@ def _pool_forward(queries, features, weights, part_ids, part_count: int, tau: fl
         device=device,
     )
     max_rep = wp.full((replicas, Q, K), value=-np.inf, dtype=float, device=device)
-    wp.launch(_segment_max_kernel, dim=(Q, chunks), inputs=[logits, w, ids, chunk], outputs=[max_rep], device=device)
+    exclusive = int(replicas >= chunks)
+    wp.launch(
+        _segment_max_kernel, dim=(Q, chunks), inputs=[logits, w, ids, chunk, exclusive], outputs=[max_rep], device=device
+    )
     wp.launch(_reduce_max_replicas_kernel, dim=(Q, K), inputs=[max_rep], outputs=[seg_max], device=device)
     sum_rep = wp.zeros((replicas, Q, K), dtype=float, device=device)
     area_rep = wp.zeros((replicas, K), dtype=float, device=device)
     wp.launch(
         _segment_expsum_kernel,
         dim=(Q, chunks),
-        inputs=[logits, w, ids, seg_max, chunk],
+        inputs=[logits, w, ids, seg_max, chunk, exclusive],
         outputs=[sum_rep, area_rep],
         device=device,
     )
