@@ -329,7 +329,9 @@ def render_features(raster: RasterResult, faces, vertex_features, *, device=None
 
     Args:
         raster: visibility of the view (from :func:`rasterize`).
-        faces: (F, 3) int32, the faces ``raster`` was rendered with.
+        faces: (F, 3) int32, the faces ``raster`` was rendered with. A Warp array (or a read-only
+            numpy array) is uploaded and checked once per raster and reused by later calls, which is
+            what a distillation loop wants; a writable numpy array is re-sent every call.
         vertex_features: (V, D) float32 per-vertex features, 1 ≤ D ≤ 1024; numpy, or a Warp array on
             ``device``. With a Warp array that has ``requires_grad``, the launches are recorded on the
             active ``wp.Tape`` and the gradient w.r.t. the features is exact (see the module docstring
