@@ -279,7 +279,8 @@ def timing_table(timing: dict) -> list[str]:
     lines = ["| asset | renderer | samples | steps | optimisation s | ms/step | setup s |",
              "|---|---|---:|---:|---:|---:|---:|"]
     for r in timing["rows"]:
-        lines.append(f"| {r['asset']} | {r['renderer']} | {r['samples']} | {r['steps']} | {r['seconds']:.2f} | "
+        name = f"partnet:{r['asset']}" if str(r["asset"]).isdigit() else r["asset"]
+        lines.append(f"| {name} | {r['renderer']} | {r['samples']} | {r['steps']} | {r['seconds']:.2f} | "
                      f"{r['seconds_per_step'] * 1e3:.1f} | {r['setup_seconds']:.2f} |")
     secs = [r["seconds"] + r["setup_seconds"] for r in timing["rows"]]
     lines += ["", f"Mean per asset (optimisation + setup): {np.mean(secs):.1f} s, median {np.median(secs):.1f} s."]
@@ -320,6 +321,11 @@ def write_results(doc: dict, path: Path) -> None:
         if gpu.is_file():
             g = json.loads(gpu.read_text())
             lines += ["", f"GPU ({g['machine']}):", ""] + timing_table(g["timing"])
+        else:
+            lines += ["", "GPU: not measured yet. On a CUDA machine with the package installed, "
+                          "`python benchmarks/bench_binding.py --sections timing --device cuda:0 --encoder hashing` "
+                          "writes `benchmarks/out/bench_binding_cuda.json` (Warp-kernel and sparse renderers); "
+                          "`python benchmarks/bench_binding.py --report-only` then adds it here."]
         lines.append("")
     if "probes" in doc:
         p = doc["probes"]
@@ -345,7 +351,12 @@ def main(argv=None) -> int:
     ap.add_argument("--encoder", choices=["minilm", "hashing"], default="minilm")
     ap.add_argument("--no-results", action="store_true", help="do not rewrite RESULTS_field.md")
     ap.add_argument("--merge", action="store_true", help="keep the other sections of the existing JSON")
+    ap.add_argument("--report-only", action="store_true", help="rewrite RESULTS_field.md from the saved JSON")
     args = ap.parse_args(argv)
+    if args.report_only:
+        write_results(json.loads((OUT / "bench_binding.json").read_text(encoding="utf-8")),
+                      ROOT / "benchmarks" / "RESULTS_field.md")
+        return 0
     sections = set(args.sections.split(","))
     encoder = HashingTextEncoder(384) if args.encoder == "hashing" else default_text_encoder()
     import torch
