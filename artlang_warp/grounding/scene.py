@@ -83,7 +83,7 @@ def scene_for(asset: Asset, encoder: TextEncoder) -> Scene:
     """The cached Scene of an asset for an encoder (recomputed when labels or the encoder change)."""
     g = asset.graph
     key = (encoder.name, tuple((n, p.label) for n, p in g.parts.items()), g.frame.to_json()["up"],
-           g.frame.to_json()["front"])
+           g.frame.to_json()["front"], id(asset.arrays.get("field/features")))
     cache = getattr(asset, "_scene_cache", None)
     if cache is not None and cache[0] == key:
         return cache[1]
@@ -98,18 +98,29 @@ def scene_for(asset: Asset, encoder: TextEncoder) -> Scene:
     scene = Scene(names=names, centroids=cents, lo=lo, hi=hi, movable=np.array([j is not None for j in joints]),
                   joints=joints, anchors=np.asarray(anchors, np.float32), anchor_texts=texts,
                   endpoints=classify_endpoints(g), graph_distance=dist, size=size,
-                  field_pool=_field_pool(asset, names))
+                  field_pool=_field_pool(asset, names, encoder))
     scene.extras["static"] = static_parts(g)
     object.__setattr__(asset, "_scene_cache", (key, scene))
     return scene
 
 
-def _field_pool(asset: Asset, names: list[str]):
-    """(features (N, d), weights (N,), part index into ``names`` (N,)) of a distilled field, if any."""
+def _field_pool(asset: Asset, names: list[str], encoder: TextEncoder):
+    """(features (N, d), weights (N,), part index into ``names`` (N,)) of a distilled field, if any.
+
+    A field distilled in another encoder's text space is not comparable with this encoder's queries:
+    it is ignored (with a warning) rather than mixed in.
+    """
     a = asset.arrays
     if "field/features" not in a or "field/part_names" not in a:
         return None
     feats = np.asarray(a["field/features"])
+    made_with = (asset.meta.get("field") or {}).get("encoder")
+    if (made_with is not None and made_with != encoder.name) or feats.ndim != 2 or feats.shape[1] != encoder.dim:
+        import warnings
+
+        warnings.warn(f"the asset's field was distilled with encoder {made_with!r} ({feats.shape[-1]}-d); grounding "
+                      f"with {encoder.name!r} ({encoder.dim}-d) uses the part anchors only", stacklevel=3)
+        return None
     weights = np.asarray(a.get("field/weights", np.ones(len(feats))), np.float32)
     part_names = [str(x) for x in np.asarray(a["field/part_names"])]
     sample_part = np.asarray(a["field/part_ids"], np.int64)
