@@ -82,7 +82,7 @@ def _pool_logits_kernel(
 def _pool_logits_rows4_kernel(
     # inputs
     features: wp.array2d(dtype=Any),
-    query_blocks: wp.array2d(dtype=wp.mat44),
+    query_blocks_t: wp.array2d(dtype=wp.mat44),
     inv_tau: float,
     # outputs
     logits_out: wp.array2d(dtype=float),
@@ -105,20 +105,23 @@ def _pool_logits_rows4_kernel(
     b2 = wp.vec4(0.0)
     b3 = wp.vec4(0.0)
     for c in range(features.shape[1]):
-        ma = query_blocks[ga, c]
-        mb = query_blocks[ga + 1, c]
+        # blocks are transposed here (rows = components): M f = Σ_j f_j M[j, :] is four
+        # scalar-times-vector products per row, which the compiler turns into SIMD
+        ma = query_blocks_t[ga, c]
+        mb = query_blocks_t[ga + 1, c]
         f0 = _as_float4(features[n0, c])
         f1 = _as_float4(features[n1, c])
         f2 = _as_float4(features[n2, c])
         f3 = _as_float4(features[n3, c])
-        a0 += ma * f0
-        b0 += mb * f0
-        a1 += ma * f1
-        b1 += mb * f1
-        a2 += ma * f2
-        b2 += mb * f2
-        a3 += ma * f3
-        b3 += mb * f3
+        for j in range(wp.static(4)):
+            a0 += f0[j] * ma[j]
+            b0 += f0[j] * mb[j]
+            a1 += f1[j] * ma[j]
+            b1 += f1[j] * mb[j]
+            a2 += f2[j] * ma[j]
+            b2 += f2[j] * mb[j]
+            a3 += f3[j] * ma[j]
+            b3 += f3[j] * mb[j]
     q0 = 4 * ga
     for j in range(wp.static(4)):
         logits_out[q0 + j, n0] = a0[j] * inv_tau
@@ -359,10 +362,15 @@ def _pool_grad_features_rows4_kernel(
         g3 = wp.vec4(0.0)
         for b in range(query_blocks.shape[0]):
             m = query_blocks[b, c]
-            g0 += grad_dots[n0, b] * m
-            g1 += grad_dots[n1, b] * m
-            g2 += grad_dots[n2, b] * m
-            g3 += grad_dots[n3, b] * m
+            d0 = grad_dots[n0, b]
+            d1 = grad_dots[n1, b]
+            d2 = grad_dots[n2, b]
+            d3 = grad_dots[n3, b]
+            for r in range(wp.static(4)):  # scalar × block row: SIMD-friendly (see the forward)
+                g0 += d0[r] * m[r]
+                g1 += d1[r] * m[r]
+                g2 += d2[r] * m[r]
+                g3 += d3[r] * m[r]
         grad_features_out[n0, c] = g0
         grad_features_out[n1, c] = g1
         grad_features_out[n2, c] = g2
@@ -492,6 +500,14 @@ def _query_blocks(queries, D: int, device) -> tuple[wp.array, int]:
     return arr.view(wp.mat44), Q
 
 
+def _transposed_blocks(blocks: wp.array) -> wp.array:
+    """The (G, D4) mat44 query blocks with every block transposed (rows = components)."""
+    import torch
+
+    t = wp.to_torch(blocks).transpose(-1, -2).contiguous()
+    return wp.from_torch(t, dtype=wp.mat44)
+
+
 def query_gradient_to_rows(blocks: np.ndarray, Q: int, D: int):
     """(G, D4, 4, 4) gradient blocks (numpy or torch) back to (Q, D) rows."""
     G, D4 = blocks.shape[:2]
@@ -573,13 +589,13 @@ def _pool_forward(queries, features, weights, part_ids, part_count: int, tau: fl
         return state
     chunk, chunks, replicas = _launch_shape(N, device, Q)
     if _rows_per_thread(device) == 4:
-        kernel, threads = _pool_logits_rows4_kernel, -(-N // 4)
+        kernel, threads, blocks = _pool_logits_rows4_kernel, -(-N // 4), _transposed_blocks(qrows)
     else:
-        kernel, threads = _pool_logits_kernel, N
+        kernel, threads, blocks = _pool_logits_kernel, N, qrows
     wp.launch(
         kernel,
         dim=(Qp // QUERY_BLOCK, threads),
-        inputs=[feats, qrows, 1.0 / float(tau)],
+        inputs=[feats, blocks, 1.0 / float(tau)],
         outputs=[logits],
         device=device,
     )
