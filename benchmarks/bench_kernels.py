@@ -445,7 +445,7 @@ def _row_line(r):
     if r.get("torch_1thread_ms"):
         notes.append(f"torch {r['torch_default_threads_ms']:.1f} ms with its default threads, {r['torch_1thread_ms']:.1f} ms with 1")
     if r.get("max_abs_diff") is not None:
-        notes.append(f"max |Warp−torch| {r['max_abs_diff']:.1e}")
+        notes.append(f"max \\|Warp−torch\\| {r['max_abs_diff']:.1e}")
     return (
         f"| {r['kernel']} | {r['size']} | {_fmt(r['warp_ms'])} | {_fmt(r['torch_ms'])} | "
         f"{_fmt(r['torch_over_warp'])} | {gb} | {gf} | {'; '.join(notes)} |"
