@@ -6,7 +6,7 @@ Config objects are frozen dataclasses: build a modified copy with ``dataclasses.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 __all__ = [
     "GroundingConfig",

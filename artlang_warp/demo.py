@@ -7,7 +7,6 @@ in Newton → export language-annotated URDF and USD (with the motion clip) → 
 
 from __future__ import annotations
 
-import json
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -111,8 +110,7 @@ def run_demo(out: str | Path = "out/demo", *, device: str = "cpu", quick: bool =
     from .encoders import default_text_encoder
     from .field import label_asset
     from .sim import SimConfig, build_model, export_outcome, simulate
-    from .viz import abstention_picture, before_after_picture, contact_sheet, sweep_picture, write_index
-    from .viz.render import draw_text_block, render_asset, save_png
+    from .viz import contact_sheet, write_index
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

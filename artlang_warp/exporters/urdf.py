@@ -10,7 +10,6 @@ place; a failure leaves no file behind.
 from __future__ import annotations
 
 import json
-import math
 import os
 import shutil
 import tempfile
@@ -20,7 +19,6 @@ from typing import Mapping
 
 import numpy as np
 
-from ..asset.graph import JointType
 from ..asset.model import Asset
 from ..asset.se3 import matrix_to_rpy
 from ..errors import ArtLangError, ExportError

@@ -13,8 +13,6 @@ Labels: ``SemanticsLabelsAPI:class`` (``semantics:labels:class``) plus ``artlang
 from __future__ import annotations
 
 import math
-import shutil
-import tempfile
 from pathlib import Path
 from typing import Mapping, Sequence
 

@@ -168,7 +168,6 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
                 pairwise.append((var_of[s], var_of[t], m))
     sol = solve(Problem(unary, pairwise), method=solver)
 
-    results: list[DirectiveResult] = []
     chosen: dict[int, int | None] = {}
     by_dir: dict[int, DirectiveResult] = {}
     for v, i in enumerate(variables):
