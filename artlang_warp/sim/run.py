@@ -229,7 +229,7 @@ def stage_waypoints(asset: Asset, targets, state: Mapping[str, float] | None = N
 
     ``targets`` is a grounding result (its initial and per-stage configurations), one ``{joint: q}``
     dict (one stage) or a list of such dicts (one stage each, cumulative). Values outside a joint's
-    supported interval are refused: grounding clamps, so an out-of-range explicit target is a bug.
+    supported interval are refused: grounding never emits one (it rejects instead), so such a target is a caller error.
     """
     g = asset.graph
     if _is_grounding_result(targets):
