@@ -13,7 +13,7 @@ from typing import Iterable, Mapping
 import numpy as np
 
 from ..errors import AssetError
-from .se3 import exp_se3, transform_inverse, twist_axis_point
+from .se3 import exp_se3, twist_axis_point
 
 __all__ = ["JointType", "Part", "Joint", "Frame", "ArticulationGraph", "parse_axis", "axis_name"]
 
@@ -407,6 +407,3 @@ class ArticulationGraph:
             q0[i] = j.q0
             joint_names[i] = j.name
         return {"parents": parents, "twists": twists, "J0": j0, "q0": q0, "order": order, "joints": joint_names}
-
-    def local_inverse(self, part: str, values: Mapping[str, float] | None = None) -> np.ndarray:
-        return transform_inverse(self.fk(values)[part])

@@ -212,6 +212,12 @@ class Slot:
     """Fine-grained noun phrase override ("freezer door")."""
 
 
+def _slot_layout(slot: "Slot", noun: str) -> dict:
+    """The PartSpec fields a front part takes from its slot: sibling group and grid position."""
+    return {"group": slot.group or noun, "row": slot.row, "n_rows": slot.n_rows, "col": slot.col,
+            "n_cols": slot.n_cols, "h_word": slot.h_word}
+
+
 def slot_pockets(slots: list[Slot], bounds, *, wall: float, divider: float) -> dict[int, tuple]:
     """Pocket rectangles (r0, r1, z0, z1) per slot index; inset by ``wall`` at the bounds, half a
     divider elsewhere. Slots of kind "panel" get none."""
@@ -339,12 +345,7 @@ def add_door(
             raw=raw,
             parent=parent,
             joint=joint,
-            group=slot.group or noun,
-            row=slot.row,
-            n_rows=slot.n_rows,
-            col=slot.col,
-            n_cols=slot.n_cols,
-            h_word=slot.h_word,
+            **_slot_layout(slot, noun),
             attributes={"hinge": slot.hinge, "extent": (x1 - x0, r1 - r0, z1 - z0)},
         )
     )
@@ -411,12 +412,7 @@ def add_drawer(
             raw=raw,
             parent=parent,
             joint=joint,
-            group=slot.group or noun,
-            row=slot.row,
-            n_rows=slot.n_rows,
-            col=slot.col,
-            n_cols=slot.n_cols,
-            h_word=slot.h_word,
+            **_slot_layout(slot, noun),
             attributes={"extent": (thickness, r1 - r0, z1 - z0), "tray_depth": tray_front - tray_back},
         )
     )

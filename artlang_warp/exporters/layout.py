@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..asset.graph import ArticulationGraph, Joint
+from ..asset.graph import ArticulationGraph
 from ..asset.labels import sanitize_name
 from ..asset.se3 import transform_inverse
 
@@ -104,6 +104,3 @@ def mass_properties(vertices: np.ndarray, faces: np.ndarray, *, density: float =
     inertia = np.diag([ext[1] ** 2 + ext[2] ** 2, ext[0] ** 2 + ext[2] ** 2, ext[0] ** 2 + ext[1] ** 2]) * mass / 12.0
     return mass, (lo + hi) * 0.5, inertia
 
-
-def joint_limits(j: Joint) -> tuple[float | None, float | None]:
-    return j.lower, j.upper
