@@ -216,7 +216,6 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
             r.candidates, r.question, r.reason = list(base.candidates), base.question, base.reason
         by_dir[t] = r
         chosen[t] = opt if r.status is Status.EXECUTED else None
-    order = list(range(n_dir))
     # Actuation, stage by stage from the configuration the previous stage left.
     config_now = dict(initial)
     stage_cfgs = []
@@ -224,9 +223,9 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
     for stage in sorted({nd.d.stage for nd in nodes}) or [1]:
         start = dict(config_now)
         used_joints: set[str] = set()
-        taken = {chosen[i] for i in order if chosen.get(i) is not None and nodes[i].d.stage == stage
+        taken = {chosen[i] for i in range(n_dir) if chosen.get(i) is not None and nodes[i].d.stage == stage
                  and nodes[i].d.actionable}
-        for i in order:
+        for i in range(n_dir):
             node = nodes[i]
             if node.d.stage != stage:
                 continue
@@ -334,10 +333,10 @@ def _actuate(r: DirectiveResult, node: _Node, opt: int, asset: Asset, scene: Sce
 
 
 def _expand_plural(node: _Node, source: _Node, asset: Asset, scene: Scene, start: dict, config_now: dict,
-                   used: set[str], taken: set, act_cfg: ActuationConfig) -> list[DirectiveResult]:
+                   used: set[str], taken: set[int], act_cfg: ActuationConfig) -> list[DirectiveResult]:
     """A plural directive ("all drawers", "both doors", "them") acts on every matching part."""
     d = node.d
-    members = _plural_members(source, {t for t in taken if t is not None})
+    members = _plural_members(source, taken)
     members = [m for m in members if np.isfinite(node.act[m])]
     best_u = max((float(source.unary_without_action[m]) for m in members), default=-math.inf)
     if not members or best_u < source.null:
