@@ -15,6 +15,7 @@ __all__ = [
     "ActuationConfig",
     "Limits",
     "RecoveryConfig",
+    "AlignmentConfig",
     "DEFAULT_GROUNDING",
     "SEED_GROUNDING",
     "SEED_ACTUATION",
@@ -23,6 +24,7 @@ __all__ = [
     "DEFAULT_ACTUATION",
     "LIMITS",
     "DEFAULT_RECOVERY",
+    "DEFAULT_ALIGNMENT",
 ]
 
 
@@ -215,6 +217,32 @@ class RecoveryConfig:
 
 
 @dataclass(frozen=True)
+class AlignmentConfig:
+    """Protocol of the language-alignment metrics L-Sem, L-Spat and L-M (the seed's Sec.
+    "Language-Alignment Metrics", Table ablation), in the mesh-input setting."""
+
+    trajectory_s: tuple[float, ...] = (-1.0, -0.5, 0.0, 0.5, 1.0)
+    """Normalized joint coordinates s (0: first observed state, 1: second) at which L-M compares poses."""
+    chamfer_samples: int = 10_000
+    """Surface samples of the moving parts for the trajectory Chamfer distance."""
+    heldout_azimuths_deg: tuple[float, ...] = (-67.5, -22.5, 22.5, 67.5)
+    """Azimuths of the held-out views from the asset's front; the distillation orbit uses multiples of
+    360°/K (45° for K = 8), so none of these coincides with a training view."""
+    heldout_elevations_deg: tuple[float, ...] = (10.0, 40.0)
+    """Elevations of the held-out views (the distillation orbit is at 25°)."""
+    heldout_size: int = 128
+    """Side of the held-out renders, pixels."""
+    noise: str = "default"
+    """Noise level of the simulated VLM (proposals and dense maps)."""
+    distill_views: int = 8
+    """Orbit views K of the distillation."""
+    distill_size: int = 64
+    """Side of the distillation renders inside the evaluation (the ``artlang label`` default is 128)."""
+    distill_samples: int = 2048
+    """Surface samples carrying the field inside the evaluation."""
+
+
+@dataclass(frozen=True)
 class Limits:
     """Bounds on untrusted input (issue: reliability). Raising them is an explicit user choice."""
 
@@ -259,6 +287,7 @@ DEFAULT_BINDING = BindingConfig()
 DEFAULT_FIELD = FieldConfig()
 LIMITS = Limits()
 DEFAULT_RECOVERY = RecoveryConfig()
+DEFAULT_ALIGNMENT = AlignmentConfig()
 
 
 @dataclass(frozen=True)

@@ -182,7 +182,7 @@ def _pick(asset, command: str, encoder, mode: str, rng) -> str:
 
     scene = scene_for(asset, encoder)
     text = parse(command).directives[0].query_text
-    s = semantic_scores(encoder.encode([text]), scene, DEFAULT_GROUNDING, mode=mode)[0]
+    s = semantic_scores(encoder.encode([text]), scene, DEFAULT_GROUNDING, mode=mode, texts=[text])[0]
     best = np.flatnonzero(s >= s.max() - 1e-6)
     return scene.names[int(rng.choice(best))]
 

@@ -384,6 +384,13 @@ RELATIONS = _c("relations", [
     ("open the shelf in the fridge", [D("open", "shelf"), L("fridge")], [R(0, 1, "attached_to")]),
     ("press the button on the microwave", [D("press", "button"), L("microwave")], [R(0, 1, "attached_to")]),
     ("open the handle of the left door", [D("open", "handle"), L("door", ("left",))], [R(0, 1, "attached_to")]),
+    # A component compound: the side words and the ordinal before it name the host part.
+    ("open the middle door handle", [D("open", "handle"), L("door", ("middle",))], [R(0, 1, "attached_to")]),
+    ("pull the second drawer handle from the top",
+     [D("open", "handle", conf="mid"), L("drawer", ordinal=(2, "top"))], [R(0, 1, "attached_to")]),
+    ("open the top drawer handle on the left",
+     [D("open", "handle", ("left",)), L("drawer", ("top",))], [R(0, 1, "attached_to")]),
+    ("turn the left burner knob", D("turn", "burner knob", ("left",))),
     ("open the left door with the round knob", [D("open", "door", ("left",)), L("knob", attrs=("round",))],
      [R(0, 1, "attached_to")]),
     ("open the left door's handle", [D("open", "handle", frame="object"), L("door", ("left",))],

@@ -64,7 +64,7 @@ def _nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: TextEncod
            state: dict[str, float], semantic_mode: str) -> list[_Node]:
     texts = [d.query_text for d in graph.directives]
     queries = encoder.encode(texts) if texts else np.zeros((0, encoder.dim), np.float32)
-    sem_all = semantic_scores(np.asarray(queries, np.float32), scene, cfg, mode=semantic_mode)
+    sem_all = semantic_scores(np.asarray(queries, np.float32), scene, cfg, mode=semantic_mode, texts=texts)
     k = len(scene.names)
     allowed = np.ones(k, dtype=bool)
     nodes = []

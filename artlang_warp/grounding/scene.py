@@ -29,9 +29,13 @@ def anchor_text(label: str | None) -> str:
         g = parse(label)
     except ParseError:
         return label
-    if len(g.directives) != 1:
+    ds = g.directives
+    if len(ds) == 2 and not ds[1].actionable and ds[0].query_text and ds[1].query_text and any(
+            r.source == 0 and r.target == 1 and r.relation.value == "attached_to" for r in g.relations):
+        return f"{ds[1].query_text} {ds[0].query_text}"  # "top drawer handle" → "drawer handle"
+    if len(ds) != 1:
         return label
-    return g.directives[0].query_text or label
+    return ds[0].query_text or label
 
 
 @dataclass

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import math
 
+from typing import Sequence
+
 import numpy as np
 
 from ..asset.graph import JointType
@@ -62,12 +64,16 @@ def entropy(p: np.ndarray) -> float:
     return float(-(p * np.log(p)).sum())
 
 
-def semantic_scores(queries: np.ndarray, scene: Scene, cfg: GroundingConfig, *, mode: str = "combined") -> np.ndarray:
+def semantic_scores(queries: np.ndarray, scene: Scene, cfg: GroundingConfig, *, mode: str = "combined",
+                    texts: Sequence[str] | None = None) -> np.ndarray:
     """s_sem(i, k) = β⟨t_i, a_k⟩ + (1 − β) τ_f LSE_{x∈k}⟨t_i, f(x)⟩/τ_f (Eq. semantic_score).
 
     The LSE is the area-weighted dense pooling of the pooling kernel over the part's field samples;
     a part without a distilled field uses its anchor broadcast over its surface (LSE = ⟨t, a⟩).
     ``mode`` "anchor" or "field" keeps one term (the ablation of Table supp_anchor_field).
+    ``texts`` are the query phrases: a query that is exactly the anchor phrase of same-anchor siblings
+    ("door" among three doors) carries no word the field could tell them apart by, so their field
+    scores are averaged whatever their spread (the field decides "the glass door", not "the door").
     """
     anchor = (queries @ scene.anchors.T).astype(np.float64)  # (Q, K); energies are float64 from here on
     dense = anchor
@@ -78,7 +84,7 @@ def semantic_scores(queries: np.ndarray, scene: Scene, cfg: GroundingConfig, *, 
         pooled = np.asarray(pool_logsumexp(queries.astype(np.float32), feats, weights, ids, len(scene.names),
                                            tau=cfg.tau_f, device="cpu"), dtype=np.float64)
         dense = np.where(np.isfinite(pooled), pooled, anchor)
-        dense = _tie_siblings(dense, scene.anchor_texts, cfg.field_tie)
+        dense = _tie_siblings(dense, scene.anchor_texts, cfg.field_tie, texts)
     if mode == "anchor":
         return anchor.astype(np.float64)
     if mode == "field":
@@ -86,17 +92,22 @@ def semantic_scores(queries: np.ndarray, scene: Scene, cfg: GroundingConfig, *, 
     return cfg.beta * anchor + (1.0 - cfg.beta) * dense
 
 
-def _tie_siblings(dense: np.ndarray, anchor_texts: list[str], tol: float) -> np.ndarray:
-    """Average the field scores of parts with the same anchor phrase when they differ by less than ``tol``."""
+def _tie_siblings(dense: np.ndarray, anchor_texts: list[str], tol: float,
+                  texts: Sequence[str] | None = None) -> np.ndarray:
+    """Average the field scores of parts with the same anchor phrase when they differ by less than
+    ``tol``, or for any spread when the query phrase is that anchor phrase."""
     out = dense.copy()
     groups: dict[str, list[int]] = {}
     for i, t in enumerate(anchor_texts):
         groups.setdefault(t, []).append(i)
-    for idx in groups.values():
+    named = [" ".join(str(t).lower().split()) for t in texts] if texts is not None else None
+    for anchor, idx in groups.items():
         if len(idx) < 2:
             continue
         block = out[:, idx]
         close = (block.max(axis=1) - block.min(axis=1)) < tol
+        if named is not None:
+            close |= np.array([q == anchor for q in named], dtype=bool)
         out[np.ix_(close, idx)] = block[close].mean(axis=1, keepdims=True)
     return out
 

@@ -235,6 +235,13 @@ TIME_WORDS = frozenset({"second", "seconds", "sec", "secs", "s", "minute", "minu
 
 COPULAS = frozenset({"is", "are", "be", "'s", "stays", "remains", "was", "being"})
 
+COMPONENT_NOUNS = frozenset({"handle", "knob", "pull", "latch", "lock", "hinge", "grip", "catch"})
+"""Nouns of small parts mounted on a larger one: in "the left door handle" the side word picks the door."""
+COMPONENT_HOSTS = frozenset({"door", "drawer", "lid", "flap", "hatch", "cover", "panel", "gate", "window",
+                             "shutter"})  # fmt: skip
+"""Parts that carry components: "the left door handle" is the handle on the left door, while "the left
+burner knob" stays a knob (knobs sit on a panel, not on the burner)."""
+
 STACKED_HEADS = frozenset({"drawer", "shelf", "tray", "rack", "basket", "bin", "compartment", "tier",
                            "level", "layer", "deck", "crisper", "rung", "slot"})  # fmt: skip
 """Heads that usually form a vertical stack: their default ordinal counts from the top."""

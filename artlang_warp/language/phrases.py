@@ -230,8 +230,10 @@ class PhraseReader(AmountReader):
             np.head_plural = np.head_plural or was_plural
         elif not (np.mods or np.ord_index is not None or np.attrs or np.one or np.quant or np.other or opened):
             return None
+        pre = (list(np.mods), np.sup, np.ord_index)
         j = self._post_head(np, j, n, depth)
         np.end = j
+        _split_component(np, *pre)
         return np, j
 
     def _is_head_word(self, j: int, n: int, np: NounPhrase, opened: bool) -> bool:
@@ -448,6 +450,27 @@ class PhraseReader(AmountReader):
     def _replace(dst: NounPhrase, src: NounPhrase) -> None:
         for s in NounPhrase.__slots__:
             setattr(dst, s, getattr(src, s))
+
+
+def _split_component(np: NounPhrase, mods: list[str], sup: bool, ord_index: int | None) -> None:
+    """"the left door handle" → "the handle attached to the left door": in a compound whose head is a
+    component on a host part, the side words and the ordinal before it (``mods``, ``sup``,
+    ``ord_index``, read before the head) describe the host; words after it stay with the component."""
+    if (len(np.head) < 2 or np.head[-1] not in lx.COMPONENT_NOUNS or np.head[-2] not in lx.COMPONENT_HOSTS
+            or not (mods or ord_index is not None) or np.landmark):
+        return
+    lm = NounPhrase(np.start)
+    lm.end = np.end
+    lm.head = np.head[:-1]
+    lm.landmark = True
+    lm.mods, lm.sup, lm.frame = list(mods), sup, np.frame
+    if ord_index is not None:
+        lm.ord_index, lm.ord_from, lm.ord_last, lm.indexed = np.ord_index, np.ord_from, np.ord_last, np.indexed
+        np.ord_index, np.ord_from, np.ord_last, np.indexed = None, None, False, False
+    np.head = np.head[-1:]
+    np.mods = np.mods[len(mods):]
+    np.sup = bool(np.mods) and np.sup
+    np.rels.insert(0, (RelationType.ATTACHED_TO, lm, None))
 
 
 def share_heads(nps: list[NounPhrase]) -> None:

@@ -117,7 +117,7 @@ def energy_terms(asset, graph: DirectiveGraph, state: Mapping[str, float] | None
     k = len(scene.names)
     texts = [d.query_text for d in ds]
     queries = encoder.encode(texts) if texts else np.zeros((0, encoder.dim), np.float32)
-    sem_all = semantic_scores(np.asarray(queries, np.float32), scene, config, mode=semantic_mode)
+    sem_all = semantic_scores(np.asarray(queries, np.float32), scene, config, mode=semantic_mode, texts=texts)
     allowed = np.ones(k, dtype=bool)
     sem, sp, act, ent, doubt = [], [], [], [], []
     for i, d in enumerate(ds):
