@@ -41,34 +41,21 @@ sys.path.insert(0, str(ROOT))
 
 import numpy as np  # noqa: E402
 
-from artlang_warp.asset import load_asset  # noqa: E402
 from artlang_warp.data import CATEGORIES  # noqa: E402
 from artlang_warp.encoders import HashingTextEncoder, default_text_encoder  # noqa: E402
-from artlang_warp.encoders.vlm import CONFUSABLE_NOUNS, NoiseConfig, PartTerms, SimulatedVLM, part_terms  # noqa: E402
-from artlang_warp.field import (  # noqa: E402
-    NamingScore,
-    bind_parts,
-    choose_reference_view,
-    distill_field,
-    field_arrays,
-    label_asset,
-    naming_accuracy,
-    view_cameras,
+from artlang_warp.encoders.vlm import SimulatedVLM  # noqa: E402
+from artlang_warp.eval.field_tables import (  # noqa: E402
+    LEVELS,
+    SEED_TABLE,
+    VARIANTS,
+    _load,
+    anchor_field_probes,
+    naming_variants,
 )
+from artlang_warp.field import distill_field  # noqa: E402
 
 PARTNET = ROOT.parent / "shared" / "data" / "partnet_mobility"
 OUT = ROOT / "benchmarks" / "out"
-LEVELS = ("none", "default", "heavy")
-VARIANTS = {  # name → (cost, size_weight)
-    "centroid (Eq. proposal_cost + size term)": ("centroid", None),
-    "centroid, bare Eq. proposal_cost": ("centroid", 0.0),
-    "mask IoU": ("mask_iou", None),
-    "feature similarity": ("feature", None),
-}
-SEED_TABLE = {"anchor-decisive": (1.000, 0.520, 0.760), "field-decisive": (0.000, 1.000, 0.500),
-              "consistent": (1.000, 1.000, 1.000)}
-"""The seed's Table supp_anchor_field as (field-only, anchor-only, combined) per probe set, in the order the
-issue lists them; the third row is read as the set where both cues agree."""
 
 
 def _procedural(count: int) -> list[str]:
@@ -79,43 +66,6 @@ def _partnet() -> list[str]:
     if not PARTNET.is_dir():
         return []
     return [str(p) for p in sorted(PARTNET.iterdir()) if (p / "mobility.urdf").is_file()]
-
-
-def _load(src: str):
-    import warnings
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return load_asset(src)
-
-
-# ------------------------------------------------------------------------------------ naming
-def bench_naming(encoder, procedural: int, partnet_seeds: int) -> dict:
-    datasets = {"procedural": [(s, i) for i, s in enumerate(_procedural(procedural))],
-                "partnet": [(s, k) for s in _partnet() for k in range(partnet_seeds)]}
-    out: dict = {}
-    for dname, items in datasets.items():
-        if not items:
-            continue
-        scores = {v: {lvl: NamingScore(0, 0, 0, 0) for lvl in LEVELS} for v in VARIANTS}
-        t0 = time.perf_counter()
-        for src, seed in items:
-            asset = _load(src)
-            truth = {n: t.noun for n, t in part_terms(asset).items()}
-            ref, views = choose_reference_view(asset, view_cameras(asset, 8, size=256))
-            view = views[ref]
-            for lvl in LEVELS:
-                vlm = SimulatedVLM(asset, encoder=encoder, noise=lvl, seed=seed)
-                props = vlm.propose(view)
-                dense = vlm.encode_dense(view)
-                for vname, (cost, sw) in VARIANTS.items():
-                    kw = {} if sw is None else {"size_weight": sw}
-                    res = bind_parts(asset, props, view, cost=cost, dense=dense, encoder=encoder, **kw)
-                    scores[vname][lvl] = scores[vname][lvl] + naming_accuracy(res, truth)
-        out[dname] = {"runs": len(items), "seconds": time.perf_counter() - t0,
-                      "variants": {v: {lvl: {k: val for k, val in s.to_json().items() if k != "wrong"}
-                                       for lvl, s in d.items()} for v, d in scores.items()}}
-    return out
 
 
 # ------------------------------------------------------------------------------------ timing
@@ -149,105 +99,6 @@ def warp_cpu_step(asset_src: str = "procedural:cabinet:3", steps: int = 2) -> di
     vlm = SimulatedVLM(asset, encoder=HashingTextEncoder(384), noise="default", seed=0)
     res = distill_field(asset, vlm, views=8, steps=steps, renderer="warp", device="cpu")
     return {"asset": asset_src, "steps": steps, "seconds_per_step": res.seconds / steps}
-
-
-# ------------------------------------------------------------------------------------ probes
-ATTRS = ("glass", "wicker", "mirrored", "red", "louvred", "metal")
-PROBE_SIBLINGS = ["procedural:cabinet:3", "procedural:wardrobe:7", "procedural:dresser:1", "procedural:oven:5",
-                  "procedural:filing_cabinet:8"]
-PROBE_UNIQUE = ["procedural:microwave:4", "procedural:nightstand:3", "procedural:washing_machine:10",
-                "procedural:safe:15", "procedural:toilet:13", "procedural:oven:2"]
-
-
-def _oracle_bind(src: str, encoder):
-    asset = _load(src)
-    label_asset(asset, encoder=encoder, noise="none", distill=False, progress=False)
-    return asset
-
-
-def _distill_with(asset, terms: dict, encoder, *, size: int, device: str, seed: int):
-    dense_noise = NoiseConfig(feature_noise=0.5, boundary_blur=1.0)
-    vlm = SimulatedVLM(asset, encoder=encoder, noise=dense_noise, seed=seed, terms=terms)
-    res = distill_field(asset, vlm, views=8, image_size=size, device=device, seed=seed)
-    asset.arrays.update(field_arrays(res))
-    asset.__dict__.pop("_scene_cache", None)
-    return res
-
-
-def _pick(asset, command: str, encoder, mode: str, rng) -> str:
-    from artlang_warp.config import DEFAULT_GROUNDING
-    from artlang_warp.grounding import scene_for
-    from artlang_warp.grounding.scores import semantic_scores
-    from artlang_warp.language import parse
-
-    scene = scene_for(asset, encoder)
-    text = parse(command).directives[0].query_text
-    s = semantic_scores(encoder.encode([text]), scene, DEFAULT_GROUNDING, mode=mode, texts=[text])[0]
-    best = np.flatnonzero(s >= s.max() - 1e-6)
-    return scene.names[int(rng.choice(best))]
-
-
-def bench_probes(encoder, *, size: int, device: str, quick: bool = False) -> dict:
-    rng = np.random.default_rng(0)
-    modes = ("field", "anchor", "combined")
-    probes: dict[str, list] = {"anchor-decisive": [], "field-decisive": [], "consistent": []}
-    seconds = 0.0
-    for src in PROBE_SIBLINGS[:2] if quick else PROBE_SIBLINGS:  # same-noun siblings: anchors tie, the field carries the attribute
-        asset = _oracle_bind(src, encoder)
-        terms = part_terms(asset)
-        g = asset.graph
-        groups: dict[str, list[str]] = {}
-        for n, t in terms.items():
-            if g.is_movable(n) and asset.graph.parts[n].label == t.noun:
-                groups.setdefault(t.noun, []).append(n)
-        noun, members = max(groups.items(), key=lambda kv: (len(kv[1]), kv[0]))
-        members = members[: len(ATTRS)]
-        new = dict(terms)
-        for attr, n in zip(ATTRS, members):
-            new[n] = PartTerms(noun, f"{attr} {terms[n].phrase}")
-        seconds += _distill_with(asset, new, encoder, size=size, device=device, seed=1).seconds
-        for attr, n in zip(ATTRS, members):
-            cmd = f"open the {attr} {noun}"
-            probes["anchor-decisive"].append({"asset": src, "command": cmd, "target": n, "siblings": len(members),
-                                              **{m: _pick(asset, cmd, encoder, m, rng) == n for m in modes}})
-    for src in PROBE_UNIQUE[:2] if quick else PROBE_UNIQUE:
-        base = _oracle_bind(src, encoder)
-        terms = part_terms(base)
-        g = base.graph
-        nouns = [terms[n].noun for n in terms if g.is_movable(n)]
-        unique = [n for n in terms if g.is_movable(n) and nouns.count(terms[n].noun) == 1
-                  and base.graph.parts[n].label == terms[n].noun]
-        # consistent: anchors and field both right
-        seconds += _distill_with(base, terms, encoder, size=size, device=device, seed=2).seconds
-        for n in unique:
-            cmd = f"open the {terms[n].noun}"
-            probes["consistent"].append({"asset": src, "command": cmd, "target": n,
-                                         **{m: _pick(base, cmd, encoder, m, rng) == n for m in modes}})
-        # field-decisive: a distractor's field matches the query, the target's field is confused
-        pair = None
-        for t in unique:
-            alts = CONFUSABLE_NOUNS.get(terms[t].noun)
-            if not alts:
-                continue
-            others = [d for d in terms if g.is_movable(d) and d != t and terms[d].noun != terms[t].noun
-                      and t not in g.path_to_root(d)]
-            if others:
-                pair = (t, others[0], alts[0])
-                break
-        if pair is None:
-            continue
-        t, d, alt = pair
-        asset = _oracle_bind(src, encoder)
-        new = dict(terms)
-        new[d] = PartTerms(terms[t].noun, terms[t].phrase)
-        new[t] = PartTerms(alt, terms[t].phrase.replace(terms[t].noun, alt))
-        seconds += _distill_with(asset, new, encoder, size=size, device=device, seed=3).seconds
-        cmd = f"open the {terms[t].noun}"
-        probes["field-decisive"].append({"asset": src, "command": cmd, "target": t, "distractor": d,
-                                         **{m: _pick(asset, cmd, encoder, m, rng) == t for m in modes}})
-    acc = {k: {m: float(np.mean([p[m] for p in v])) if v else float("nan") for m in modes} | {"count": len(v)}
-           for k, v in probes.items()}
-    return {"accuracy": acc, "probes": probes, "distill_seconds": seconds, "image_size": size}
 
 
 # ------------------------------------------------------------------------------------ report
@@ -375,7 +226,8 @@ def main(argv=None) -> int:
     OUT.mkdir(parents=True, exist_ok=True)
     if "naming" in sections:
         print("naming accuracy ...")
-        doc["naming"] = bench_naming(encoder, 6 if args.quick else 50, 1 if args.quick else 3)
+        doc["naming"] = naming_variants(encoder, {"procedural": [(s, i) for i, s in enumerate(_procedural(6 if args.quick else 50))],
+                                                "partnet": [(s, k) for s in _partnet() for k in range(1 if args.quick else 3)]})
         print("\n".join(naming_table(doc["naming"])))
     if "timing" in sections:
         print("distillation time ...")
@@ -388,7 +240,7 @@ def main(argv=None) -> int:
         print("\n".join(timing_table(doc["timing"])))
     if "probes" in sections:
         print("anchor / field / combined probes ...")
-        doc["probes"] = bench_probes(encoder, size=64 if args.quick else 96, device=args.device, quick=args.quick)
+        doc["probes"] = anchor_field_probes(encoder, size=64 if args.quick else 96, device=args.device, quick=args.quick)
         print("\n".join(probe_table(doc["probes"])))
     json_path.write_text(json.dumps(doc, indent=1, default=float), encoding="utf-8")
     if args.device == "cpu" and not args.no_results and not args.quick:

@@ -7,8 +7,9 @@ is recovered (:func:`~artlang_warp.asset.recover.recover_articulation`), its par
 distilled from the simulated VLM at the default noise (:func:`~artlang_warp.field.label_asset`), and
 then it is scored against the ground truth:
 
-* **L-Sem**: name-bucket mask IoU over held-out rendered views. The buckets are the object's
-  ground-truth nouns ("door", "drawer", "handle", "body"); in each held-out view the true mask of a
+* **L-Sem**: name-bucket mask IoU over held-out rendered views. The buckets are the head nouns of
+  the object's ground-truth part phrases ("door", "drawer", "handle"; a base is named as its phrase
+  names it: "body", "desk", "toilet"); in each held-out view the true mask of a
   bucket is the pixels of the parts with that noun, the predicted mask the pixels the method gives
   that noun. IoU = |P ∩ T| / |P ∪ T| for every (view, bucket) with a non-empty union, averaged per
   object, then over objects.
@@ -131,9 +132,12 @@ def case_for(spec: str, partnet_dir: str | Path | None = None) -> AlignmentCase:
         _, cat, seed = spec.split(":")
         return procedural_case(cat, int(seed))
     if spec.startswith("partnet:"):
+        import os
+
         from ..data.commands import _default_partnet
 
-        return partnet_case(Path(partnet_dir or _default_partnet()) / spec.split(":", 1)[1])
+        root = partnet_dir or os.environ.get("ARTLANG_PARTNET_DIR") or _default_partnet()
+        return partnet_case(Path(root) / spec.split(":", 1)[1])
     return partnet_case(spec)
 
 
@@ -265,12 +269,13 @@ def semantic_alignment(mi: MeshInput, *, encoder: TextEncoder, cfg: AlignmentCon
                        seed: int = 0) -> dict:
     """L-Sem (and L-Spat where ``spatial_names`` {true part: name} is given) of Ours, NaiveCLIP and
     NoSpatial on the held-out views of ``mi`` (see the module docstring)."""
-    from ..encoders.vlm import ViewImage
+    from ..encoders.vlm import ViewImage, head_noun
 
     asset, vlm = mi.asset, mi.extras["vlm"]
     names = asset.graph.part_names
-    nouns = sorted({t.noun for t in mi.terms.values()})
-    noun_of = np.array([nouns.index(mi.terms[n].noun) if n in mi.terms else -1 for n in names] + [-1])
+    true_noun = {n: head_noun(t.phrase) or t.noun for n, t in mi.terms.items()}
+    nouns = sorted(set(true_noun.values()))
+    noun_of = np.array([nouns.index(true_noun[n]) if n in true_noun else -1 for n in names] + [-1])
     ours_noun = _part_nouns(asset, nouns, encoder, config)
     ours_noun_of = np.array([ours_noun.get(n, -1) for n in names] + [-1])
     noun_vecs = encoder.encode(nouns)

@@ -24,7 +24,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from ..config import DEFAULT_GROUNDING, SEED_GROUNDING, GroundingConfig
+from ..config import DEFAULT_ALIGNMENT, DEFAULT_GROUNDING, SEED_GROUNDING, GroundingConfig
 
 __all__ = [
     "TARGET_TOL",
@@ -342,10 +342,6 @@ def _ms(xs: Sequence[float]) -> float:
     return float(np.median(xs)) if len(xs) else float("nan")
 
 
-def _field_available(assets: AssetCache, specs: Sequence[str]) -> bool:
-    return any("field/features" in (assets(s).arrays or {}) for s in specs)
-
-
 def runtime_table(records: Sequence[dict], *, encoder, assets: AssetCache, config: GroundingConfig,
                   repeats: int = 3, limit: int = 300) -> dict:
     """Median per-stage latency with warm caches: parse, ground (parsed graph in), actuate (the pose of
@@ -415,7 +411,6 @@ def run_protocol(*, seed: int = 0, quick: bool = False, trained: GroundingConfig
     from ..data.commands import (
         dataset_stats,
         generate,
-        generate_for_view,
         object_view,
         paraphrase_set,
         split_records,
@@ -518,17 +513,20 @@ def run_protocol(*, seed: int = 0, quick: bool = False, trained: GroundingConfig
                             "seed weights": risk_coverage(run(test, replace(seed_cfg, gamma=-math.inf)))}
     step("abstention")
     specs = sorted({r["object"] for r in test})
-    if _field_available(assets, specs):
-        out["anchor_field"] = {m: {"accuracy": accuracy(run(test, ours, semantic_mode=m))} for m in ("combined", "anchor", "field")}
-    else:
-        out["anchor_field"] = {"not_run": "the test objects are not distilled inside this report (the field term "
-                                          "equals the anchor term); the constructed anchor-/field-decisive probes "
-                                          "are measured by benchmarks/bench_binding.py (benchmarks/RESULTS_field.md)"}
-    out["binding_variants"] = {"not_run": "binding variants (centroid, mask IoU, feature similarity) are measured "
-                                          "by benchmarks/bench_binding.py, not inside this report"}
-    out["ablation"] = {"not_run": "L-Sem / L-Spat / L-M need rendered held-out views with name-bucket masks and the "
-                                  "NaiveCLIP / NoSpatial / NaiveWarp variants of the field pipeline; those "
-                                  "variants are not built yet"}
+    pn_specs = _partnet_specs(partnet_ids, quick)
+    from .alignment import ablation_table, quick_config
+    from .field_tables import anchor_field_probes, naming_variants
+
+    out["anchor_field"] = anchor_field_probes(encoder, size=48 if quick else 96, quick=quick)
+    out["binding_variants"] = naming_variants(
+        encoder, {"procedural test objects": [(s, k) for k, s in enumerate(specs[:2] if quick else specs)],
+                  "PartNet-Mobility": [(s, k) for k, s in enumerate(pn_specs)]})
+    a_cfg = quick_config() if quick else DEFAULT_ALIGNMENT
+    out["ablation"] = {"procedural test objects": ablation_table(specs[:1] if quick else specs, encoder=encoder,
+                                                                seed=seed, cfg=a_cfg, steps=10 if quick else None)}
+    if pn_specs:
+        out["ablation"]["PartNet-Mobility"] = ablation_table(pn_specs[:1] if quick else pn_specs, encoder=encoder,
+                                                             seed=seed, cfg=a_cfg, steps=10 if quick else None)
     step("variants")
     views = [object_view(s) for s in specs]
     paras = paraphrase_set(views, seed=seed, per_object=2 if quick else 12, variants=3 if quick else 4)
@@ -576,6 +574,20 @@ def _cfg_json(c: GroundingConfig) -> dict:
     return {"lambda_sem": c.lambda_sem, "lambda_sp": c.lambda_sp, "lambda_act": c.lambda_act,
             "lambda_rel": c.lambda_rel, "g_r": list(c.g_r), "b_null": c.b_null, "w_ent": c.w_ent,
             "w_conf": c.w_conf, "gamma": c.gamma}
+
+
+def _partnet_specs(ids, quick: bool) -> list[str]:
+    """``partnet:ID`` specs of the PartNet-Mobility objects (``ids``, else all under the data folder)."""
+    import os
+    from pathlib import Path
+
+    from ..data.commands import _default_partnet
+
+    root = Path(os.environ.get("ARTLANG_PARTNET_DIR", _default_partnet()))
+    if ids is None:
+        ids = sorted(p.name for p in root.iterdir() if (p / "mobility.urdf").is_file()) if root.is_dir() else []
+    ids = list(ids)[:2] if quick else list(ids)
+    return [f"partnet:{i}" for i in ids]
 
 
 def _partnet_tables(ids, *, seed, quick, encoder, assets, ours, seed_cfg) -> dict:

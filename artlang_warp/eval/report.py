@@ -149,15 +149,7 @@ def render_markdown(res: dict, plots: dict[str, str]) -> str:
     if "risk_coverage" in plots:
         L.append(f"\n![risk-coverage]({plots['risk_coverage']})\n")
 
-    for key, title in (("anchor_field", "Anchor vs field (Table supp_anchor_field)"),
-                       ("binding_variants", "Binding variants (Table supp_binding_variants)"),
-                       ("ablation", "Language-alignment ablation (Table ablation: L-Sem, L-Spat, L-M)")):
-        L.append(f"\n## {title}\n")
-        v = res[key]
-        if "not_run" in v:
-            L.append(f"Not run: {v['not_run']}.\n")
-        else:
-            L.append(_table(["variant", "accuracy"], [[k, x["accuracy"]] for k, x in v.items()]))
+    L += _field_sections(res, seed)
 
     L.append("\n## Paraphrase normalisation (Table supp_nl_normalize)\n")
     L.append(_table(["commands", "count", "normalised to the canonical meaning", "grounding accuracy", "complete command"],
@@ -219,7 +211,7 @@ def render_markdown(res: dict, plots: dict[str, str]) -> str:
          _goal(amb_ours["correct_abstention"], goals["correct_abstention"])],
         ["false abstention (stress set)", amb_ours["false_abstention"],
          _goal(amb_ours["false_abstention"], goals["false_abstention_max"], at_most=True)],
-        ["L-Sem / L-Spat (mesh input)", "—", "not measured (Table ablation not run)"],
+        *_alignment_goals(res, goals),
         ["ground latency, ≤ 16 parts, ≤ 3 directives (ms)", rt["ground_ms_small"],
          _goal(rt["ground_ms_small"], goals["ground_ms_max"], at_most=True)],
     ]))
@@ -228,6 +220,78 @@ def render_markdown(res: dict, plots: dict[str, str]) -> str:
         L.append("\n## Known limitations\n")
         L += [f"- {n}" for n in notes]
     return "\n".join(L) + "\n"
+
+
+SEED_ANCHOR_FIELD = {"anchor-decisive": (1.000, 0.520, 0.760), "field-decisive": (0.000, 1.000, 0.500),
+                     "consistent": (1.000, 1.000, 1.000)}
+"""The seed's Table supp_anchor_field as (field-only, anchor-only, combined) per probe set."""
+
+
+def _field_sections(res: dict, seed: dict) -> list[str]:
+    """Tables supp_anchor_field, supp_binding_variants and ablation."""
+    L = ["\n## Anchor vs field (Table supp_anchor_field)\n"]
+    af = res["anchor_field"]
+    if "not_run" in af:
+        L.append(f"Not run: {af['not_run']}.\n")
+    else:
+        L.append("Grounding accuracy of the semantic score (Eq. semantic_score) with one term or both, on constructed "
+                 "probes over distilled fields: same-noun siblings told apart only by an attribute the field "
+                 "carries (anchor-decisive), a distractor whose field matches the query (field-decisive), and "
+                 f"probes where both cues agree; renders {af['image_size']}², default-noise dense maps.\n")
+        acc = af["accuracy"]
+        L.append(_table(["probe set", "probes", "field-only", "anchor-only", "combined", "seed (field / anchor / combined)"],
+                        [[k, acc[k]["count"], acc[k]["field"], acc[k]["anchor"], acc[k]["combined"],
+                          " / ".join(f"{x:.3f}" for x in SEED_ANCHOR_FIELD[k])] for k in SEED_ANCHOR_FIELD if k in acc]))
+    L.append("\n## Binding variants (Table supp_binding_variants)\n")
+    bv = res["binding_variants"]
+    if "not_run" in bv:
+        L.append(f"Not run: {bv['not_run']}.\n")
+    else:
+        L.append("Naming accuracy of the binding (movable parts with a ground-truth noun named with it; a wrong "
+                 "noun and a generic label both count as not correct) per matching cost, at the simulated VLM's "
+                 "noise levels.\n")
+        for where, d in bv.items():
+            variants = d["variants"]
+            levels = list(next(iter(variants.values())))
+            L.append(f"\n{where} ({d['runs']} objects):\n")
+            L.append(_table(["cost"] + [f"{lv} (wrong)" for lv in levels],
+                            [[v] + [f"{_f(x[lv]['accuracy'])} ({x[lv]['named_wrong']})" for lv in levels]
+                             for v, x in variants.items()]))
+    L.append("\n## Language-alignment ablation (Table ablation: L-Sem, L-Spat, L-M)\n")
+    ab = res["ablation"]
+    if "not_run" in ab:
+        L.append(f"Not run: {ab['not_run']}.\n")
+        return L
+    first = next(iter(ab.values()))
+    pr = first["protocol"]
+    L.append("Mesh-input setting: each object given as two observed states (independent tessellations, neutral "
+             "part names), articulation recovered, parts bound and field distilled from the simulated VLM at "
+             f"noise '{pr['noise']}' (distillation: {pr['distill']['views']} views, {pr['distill']['size']}², "
+             f"{pr['distill']['samples']} samples, {_steps(pr['distill']['steps'])}). L-Sem / L-Spat: name-bucket mask "
+             f"IoU over {pr['heldout_views']} held-out views ({pr['heldout_size']}²) with the true nouns / "
+             "spatial names as buckets; L-M: trajectory Chamfer (mm) of the moving parts at s ∈ "
+             f"{{{', '.join(f'{x:g}' for x in pr['trajectory_s'])}}}, lower is better. "
+             "See `artlang_warp/eval/alignment.py` for the exact definitions and the variants.\n")
+    for where, d in ab.items():
+        L.append(f"\n{where} ({d['objects']} objects):\n")
+        rows = [[v, d["summary"][v]["l_sem"], d["summary"][v]["l_spat"], d["summary"][v]["l_m"]] for v in d["summary"]]
+        if where.startswith("procedural"):
+            rows.append(["seed (Ours, mesh input)", seed.get("l_sem_mesh"), seed.get("l_spat_mesh"), None])
+        L.append(_table(["variant", "L-Sem ↑", "L-Spat ↑", "L-M (mm) ↓"], rows))
+    return L
+
+
+def _steps(steps) -> str:
+    return f"{steps} Adam steps" if isinstance(steps, int) else str(steps)
+
+
+def _alignment_goals(res: dict, goals: dict) -> list[list]:
+    d = (res.get("ablation") or {}).get("procedural test objects")
+    if not d:
+        return [["L-Sem / L-Spat (mesh input)", "—", "not measured"]]
+    ours = d["summary"]["Ours"]
+    return [["L-Sem (mesh input, default noise)", ours["l_sem"], _goal(ours["l_sem"], goals["l_sem_mesh"])],
+            ["L-Spat (mesh input, default noise)", ours["l_spat"], _goal(ours["l_spat"], goals["l_spat_mesh"])]]
 
 
 def _plots(res: dict, out: Path) -> dict[str, str]:

@@ -15,6 +15,7 @@ import numpy as np
 from ..asset.graph import JointType
 from ..config import GroundingConfig
 from ..language.graph import Action, Direction, Directive, Frame, MagnitudeType, RelationType, Side
+from ..encoders.vlm import GENERIC_LABEL
 from .scene import Scene
 
 __all__ = [
@@ -71,7 +72,8 @@ def semantic_scores(queries: np.ndarray, scene: Scene, cfg: GroundingConfig, *, 
     The LSE is the area-weighted dense pooling of the pooling kernel over the part's field samples;
     a part without a distilled field uses its anchor broadcast over its surface (LSE = ⟨t, a⟩).
     ``mode`` "anchor" or "field" keeps one term (the ablation of Table supp_anchor_field).
-    ``texts`` are the query phrases: a query that is exactly the anchor phrase of same-anchor siblings
+    A part the binding left unnamed (anchor phrase "part") has no anchor evidence: where a field exists
+    its score is the field term alone. ``texts`` are the query phrases: a query that is exactly the anchor phrase of same-anchor siblings
     ("door" among three doors) carries no word the field could tell them apart by, so their field
     scores are averaged whatever their spread (the field decides "the glass door", not "the door").
     """
@@ -89,7 +91,11 @@ def semantic_scores(queries: np.ndarray, scene: Scene, cfg: GroundingConfig, *, 
         return anchor.astype(np.float64)
     if mode == "field":
         return np.asarray(dense, dtype=np.float64)
-    return cfg.beta * anchor + (1.0 - cfg.beta) * dense
+    mixed = cfg.beta * anchor + (1.0 - cfg.beta) * dense
+    if scene.field_pool is not None:  # an unbound part's anchor ψ("part") says nothing: its field speaks alone
+        generic = np.array([t == GENERIC_LABEL for t in scene.anchor_texts], dtype=bool)
+        mixed[:, generic] = dense[:, generic]
+    return mixed
 
 
 def _tie_siblings(dense: np.ndarray, anchor_texts: list[str], tol: float,
@@ -149,7 +155,8 @@ def spatial_scores(d: Directive, sem: np.ndarray, scene: Scene, frame_obj, cfg: 
     For a side modifier with direction u the score is the offset ⟨x_k − c, u⟩ normalised by the
     spread of the soft candidate set along u (so siblings span about [−1, 1]); superlatives double it.
     "middle" scores nearness to the centre of the set's box along the axes the other modifiers leave free. Ordinals rank the candidate
-    set's members along the counted-from direction and score −|rank − index|.
+    set's members along the counted-from direction and score −|rank − index|. A part outside the
+    candidate set scores at most what its best member scores.
     """
     k = len(scene.names)
     out = np.zeros(k)
@@ -191,6 +198,10 @@ def spatial_scores(d: Directive, sem: np.ndarray, scene: Scene, frame_obj, cfg: 
         score = np.where(members, -np.abs(ranks - d.ordinal.index) / n * 2.0, -2.0)
         score = np.where(members & (ranks == d.ordinal.index), 1.0, score)
         out += score
+    if members.any() and not members.all():
+        # Space ranks the candidate set; a part outside it (a door beside a grid of buttons) may not
+        # outscore the best member on space alone.
+        out = np.where(members, out, np.minimum(out, out[members].max()))
     return out
 
 
