@@ -126,19 +126,22 @@ def partnet_case(path: str | Path) -> AlignmentCase:
     return AlignmentCase(f"partnet:{Path(path).name}", g, q0, q1, s0, s1, part_terms(asset), None)
 
 
+def partnet_path(spec: str, partnet_dir: str | Path | None = None) -> Path:
+    """The folder of ``partnet:ID``: under ``partnet_dir``, else $ARTLANG_PARTNET_DIR, else ../shared's."""
+    import os
+
+    from ..data.commands import _default_partnet
+
+    root = partnet_dir or os.environ.get("ARTLANG_PARTNET_DIR") or _default_partnet()
+    return Path(root) / spec.split(":", 1)[1]
+
+
 def case_for(spec: str, partnet_dir: str | Path | None = None) -> AlignmentCase:
-    """``procedural:CATEGORY:SEED``, ``partnet:ID`` (under ``partnet_dir``) or a PartNet folder path."""
+    """``procedural:CATEGORY:SEED``, ``partnet:ID`` (see :func:`partnet_path`) or a PartNet folder path."""
     if spec.startswith("procedural:"):
         _, cat, seed = spec.split(":")
         return procedural_case(cat, int(seed))
-    if spec.startswith("partnet:"):
-        import os
-
-        from ..data.commands import _default_partnet
-
-        root = partnet_dir or os.environ.get("ARTLANG_PARTNET_DIR") or _default_partnet()
-        return partnet_case(Path(root) / spec.split(":", 1)[1])
-    return partnet_case(spec)
+    return partnet_case(partnet_path(spec, partnet_dir) if spec.startswith("partnet:") else spec)
 
 
 @dataclass

@@ -51,10 +51,11 @@ def _load(src: str):
     import warnings
 
     from ..asset import load_asset
+    from .alignment import partnet_path
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        return load_asset(src)
+        return load_asset(partnet_path(src) if src.startswith("partnet:") else src)
 
 
 # ------------------------------------------------------------------------------------ naming
