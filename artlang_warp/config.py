@@ -175,6 +175,15 @@ class RecoveryConfig:
     (1 + model_rel) × the free rigid fit + model_abs × floor; the simplest such model is chosen."""
     model_abs: float = 0.25
     """See ``model_rel`` (× floor)."""
+    snap_deg: float = 5.0
+    """Axis snapping: a revolute or prismatic axis within this many degrees of one of the frame's or
+    the base's principal axes is re-read about that axis (0 turns snapping off)..."""
+    snap_rel: float = 0.05
+    """...and the snapped motion replaces the free one when its fit is within (1 + snap_rel) × the
+    free model's fit + snap_abs × floor: a round door turned about its hinge fits the same whatever
+    spin about its normal ICP lands on, and the object's own axis is the reading to keep."""
+    snap_abs: float = 0.1
+    """See ``snap_rel`` (× floor)."""
     pivot_weight: float = 0.5
     """Plausibility prior: weight of the axis's offset from the part (÷ the part's radius about the
     axis) against the rotation angle (÷ π). Hinges lie on their part; symmetric readings do not."""

@@ -241,6 +241,39 @@ def test_symmetric_slab_door_prefers_the_hinge_on_its_edge():
     assert not j.low_confidence, j.reasons  # ...but the edge hinge wins clearly
 
 
+@pytest.mark.parametrize("spec", [("washing_machine", 90), ("toilet", 13)])
+def test_axes_snap_to_the_object_axes(spec):
+    """Round doors and lids fit almost the same whatever small spin about their normal ICP lands on;
+    snapping re-reads each hinge about the object's axis it is within a few degrees of."""
+    from dataclasses import replace
+
+    from artlang_warp.config import DEFAULT_RECOVERY
+    from artlang_warp.data.procedural import generate
+
+    pa = generate(*spec)
+    s0, s1 = pa.states(independent=True)
+    truth = {j.child: pa.graph.joint_world(j, pa.state_configurations[0])[0] for j in pa.graph.movable_joints}
+    errors = {}
+    for snap in (0.0, DEFAULT_RECOVERY.snap_deg):
+        res = recover_articulation(s0, s1, frame=pa.graph.frame, config=replace(DEFAULT_RECOVERY, snap_deg=snap))
+        errors[snap] = {j.child: axis_angle_error(j.axis, truth[j.child]) for j in res.joints
+                        if j.child in truth and j.type is not JointType.FIXED}
+    assert max(errors[0.0].values()) > 0.05  # the free reading is a little off...
+    assert max(errors[DEFAULT_RECOVERY.snap_deg].values()) < 0.01  # ...the snapped one is exact
+
+
+def test_a_truly_tilted_hinge_is_not_snapped():
+    body = _box([0.4, 0.6, 1.0], [-0.2, 0.25, 0.5])
+    door = _box([0.02, 0.5, 1.0], [0.01, 0.25, 0.5])
+    pivot = np.array([0.02, 0.0, 0.0])
+    tilt = np.array([np.sin(np.deg2rad(3.0)), 0.0, np.cos(np.deg2rad(3.0))])
+    m = exp_se3(revolute_twist(tilt, pivot), np.deg2rad(70))
+    s0 = {"body": body, "door": door}
+    s1 = {"body": body.subdivide(), "door": door.copy().apply_transform(m).subdivide()}
+    j = recover_articulation(s0, s1).joint("door")
+    assert axis_angle_error(j.axis, tilt) < 0.5 < axis_angle_error(j.axis, [0, 0, 1])
+
+
 def test_spun_round_knob_is_flagged_not_silently_wrong():
     body = _box([0.4, 0.6, 0.6], [-0.2, 0.0, 0.3])
     knob = trimesh.creation.cylinder(radius=0.03, height=0.02, sections=48)

@@ -23,8 +23,11 @@ noise and sparse sampling, so one set of thresholds serves clean meshes and 5 mm
    frame's and the base's axes, + 1 for a screw that is neither a turn nor a slide.
 3. Joint type: fixed (identity), prismatic (translation-only ICP) and revolute (zero-pitch ICP) are
    tried in that order; the first whose fit is within ``(1 + model_rel) × rigid fit + model_abs ×
-   floor`` is the joint type. Revolute: unit axis from log R, pivot from (I − R) p = t⊥ by least
-   squares (well posed although I − R is singular along the axis). Magnitude: the angle or length.
+   floor`` is the joint type. An axis within ``snap_deg`` of a frame or base axis is re-read about
+   that axis when the snapped motion fits as well (``snap_axis``: a symmetric part's free reading
+   carries an invisible spin that tilts its axis). Revolute: unit axis from log R, pivot from
+   (I − R) p = t⊥ by least squares (well posed although I − R is singular along the axis).
+   Magnitude: the angle or length.
 4. Ambiguity: the chosen motion composed with each self-symmetry of the part
    (``registration.self_symmetries``) and the other tied registrations are alternative readings. One
    that is a joint and turns the part by less than ``flip_angle_deg`` relative to the chosen one, or
@@ -462,6 +465,7 @@ def _settle(part: _PartGeometry, reg: PairRegistration, chosen: _Reading, readin
             rigid = polished if polished.fit <= rigid.fit else rigid
         turning = chosen.type is JointType.REVOLUTE and rigid.angle * part.radius > 5.0 * part.floor
         jt, model, model_conf = _joint_model(part, reg, rigid, ident, reasons, cfg, turning=turning)
+        model = snap_axis(part.centroid, part.floor, reg, model, jt, axes, cfg)
         axis, pivot, magnitude = decompose_motion(model.rotation, model.translation, jt, near=part.centroid)
     alternatives = _alternatives(part, reg, readings, chosen, rigid, model, jt, ops, axes, cfg)
     return {"type": jt, "model": model, "rigid": rigid, "axis": axis, "pivot": pivot, "magnitude": magnitude,
@@ -527,6 +531,47 @@ def _joint_model(part: _PartGeometry, reg: PairRegistration, rigid: Candidate, i
     reasons.append(f"no single revolute or prismatic joint explains the motion "
                    f"(best joint fit {model.fit / floor:.2f}× floor vs rigid {rigid.fit / floor:.2f}×)")
     return jt, model, _NOT_A_JOINT_CONFIDENCE
+
+
+def snap_axis(centroid: np.ndarray, floor: float, reg: PairRegistration, model: Candidate, jt: JointType,
+              axes: np.ndarray, cfg: RecoveryConfig) -> Candidate:
+    """Step 3b, axis snapping: the joint model re-read about the nearest of ``axes`` (the frame's and
+    the base's principal axes) when that axis is within ``snap_deg`` and the snapped motion fits as
+    well (``snap_rel``, ``snap_abs``); otherwise ``model`` unchanged.
+
+    Revolute: the angle θ about the snapped axis a nearest R (θ = argmax tr(R_a(θ)ᵀ R)), pivot p from (I − R_a(θ)) p = (R − R_a) c + t
+    in the least-squares sense (c: the part's centroid), i.e. the line about which R_a moves the part
+    closest to the free motion. Prismatic: the translation projected on a.
+    """
+    if jt not in (JointType.REVOLUTE, JointType.PRISMATIC) or cfg.snap_deg <= 0 or len(axes) == 0:
+        return model
+    r, t = model.rotation, model.translation
+    if jt is JointType.REVOLUTE:
+        w = log_so3(r)
+        if float(np.linalg.norm(w)) < 1e-9:
+            return model
+        u = w / np.linalg.norm(w)
+    else:
+        if float(np.linalg.norm(t)) < 1e-12:
+            return model
+        u = t / np.linalg.norm(t)
+    cos = axes @ u
+    k = int(np.argmax(np.abs(cos)))
+    a = axes[k] * np.sign(cos[k])
+    off = float(np.degrees(np.arccos(np.clip(abs(cos[k]), -1.0, 1.0))))
+    if off > cfg.snap_deg or off < 1e-9:
+        return model
+    if jt is JointType.REVOLUTE:
+        vee = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
+        theta = float(np.arctan2(vee @ a, np.trace(r) - a @ r @ a))  # argmax_θ tr(R_a(θ)ᵀ R)
+        ra = exp_se3(np.concatenate([np.zeros(3), a * theta]))[:3, :3]
+        rhs = (r - ra) @ centroid + t
+        rhs = rhs - (rhs @ a) * a
+        p, *_ = np.linalg.lstsq(np.eye(3) - ra, rhs, rcond=1e-8)
+        snapped = reg.evaluate(ra, (np.eye(3) - ra) @ p)
+    else:
+        snapped = reg.evaluate(np.eye(3), (t @ a) * a)
+    return snapped if snapped.fit <= model.fit * (1.0 + cfg.snap_rel) + cfg.snap_abs * floor else model
 
 
 def _alternatives(part: _PartGeometry, reg: PairRegistration, readings: list[_Reading], chosen: _Reading,

@@ -283,7 +283,9 @@ def semantic_alignment(mi: MeshInput, *, encoder: TextEncoder, cfg: AlignmentCon
     ours_noun_of = np.array([ours_noun.get(n, -1) for n in names] + [-1])
     noun_vecs = encoder.encode(nouns)
     spat = None
-    if spatial_names:
+    if spatial_names:  # a bare-noun label names the part as its phrase does ("body" of a desk → "desk")
+        spatial_names = {t: (true_noun[n] if spatial_names[t] == mi.terms[n].noun else spatial_names[t])
+                         for n, t in mi.true_name.items() if t in spatial_names and n in mi.terms}
         phrases = sorted({spatial_names[mi.true_name[n]] for n in names if mi.true_name.get(n) in spatial_names})
         spat_of = np.array([phrases.index(spatial_names[mi.true_name[n]]) if mi.true_name.get(n) in spatial_names
                             else -1 for n in names] + [-1])

@@ -47,6 +47,7 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = [
     "BINDING_COSTS",
     "BASE_NOUNS",
+    "OBJECT_NOUNS",
     "SIZE_WEIGHT",
     "PartBinding",
     "BindingResult",
@@ -66,6 +67,12 @@ BINDING_COSTS = ("centroid", "mask_iou", "feature")
 
 BASE_NOUNS = frozenset({"body", "base", "frame", "housing", "casing", "carcass", "chassis", "cabinet", "case"})
 """Head nouns that name a static base."""
+OBJECT_NOUNS = frozenset({"cupboard", "fridge", "refrigerator", "freezer", "oven", "microwave", "dishwasher", "washer",
+                          "dryer", "machine", "wardrobe", "closet", "dresser", "desk", "table", "chest", "box", "bin",
+                          "can", "laptop", "computer", "safe", "toilet", "nightstand", "stove", "range", "locker",
+                          "suitcase", "stapler"})  # fmt: skip
+"""Head nouns that name a whole object ("a beech desk"): a proposal naming the object is the base's,
+also when the asset does not know its own category (a mesh-input asset)."""
 
 SIZE_WEIGHT = 0.05
 """λ_s of the size term added to Eq. proposal_cost (see the module docstring)."""
@@ -342,7 +349,7 @@ def bind_parts(asset: Asset, proposals: Sequence[Proposal], view: ViewImage | "C
     jb = None
     if base is not None:
         kb = names.index(base)
-        jb = base_candidate(proposals, extra_nouns=category_words(asset).split()[-1:], costs=C[kb])
+        jb = base_candidate(proposals, extra_nouns=(*OBJECT_NOUNS, *category_words(asset).split()[-1:]), costs=C[kb])
         C[kb, :] = _FORBIDDEN
         if jb is not None:
             C[:, jb] = _FORBIDDEN
