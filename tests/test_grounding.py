@@ -128,6 +128,18 @@ def test_procedural_spatial_names_pick_their_part():
     assert checked >= 12
 
 
+def test_component_compounds_name_the_component_on_the_host(cabinet):
+    # Procedural cabinet: separate handle parts, one per door but the right one.
+    a = load_asset("procedural:cabinet:3")
+    for phrase, part in (("middle door handle", "middle_door_handle"), ("left door handle", "left_door_handle"),
+                         ("handle of the middle door", "middle_door_handle")):
+        d = _only(a.ground(f"open the {phrase}"))
+        assert (d.status, d.part) == (Status.EXECUTED, part), (phrase, d.to_json())
+    # PartNet 44781 models its handles inside the door meshes: the left door's handle is the left door.
+    d = _only(cabinet.ground("open the left door handle"))
+    assert (d.status, d.part, d.joint) == (Status.EXECUTED, "link_1", "joint_1")
+
+
 def test_ordinals_count_from_the_named_end():
     a = load_asset("procedural:nightstand:1")
     top = _only(a.ground("open the top drawer")).part

@@ -22,6 +22,7 @@ from ..config import DEFAULT_ACTUATION, DEFAULT_GROUNDING, ActuationConfig, Grou
 from ..encoders.text import TextEncoder, default_text_encoder
 from ..errors import GroundingError
 from ..language.graph import Action, Directive, DirectiveGraph, RelationType
+from ..language.lexicon import COMPONENT_NOUNS
 from .question import clarifying_question
 from .result import DirectiveResult, GroundingResult, Status, Target
 from .scene import Scene, scene_for
@@ -162,7 +163,8 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
                 r = rel.relation
                 if r is RelationType.BETWEEN:
                     r = RelationType.NEXT_TO
-                p = relation_scores(scene, r, asset.graph.frame, rel.frame, config) * config.lambda_rel
+                own = r is RelationType.ATTACHED_TO and nodes[s].d.head in COMPONENT_NOUNS
+                p = relation_scores(scene, r, asset.graph.frame, rel.frame, config, allow_self=own) * config.lambda_rel
                 m = np.zeros((k + 1, k + 1))
                 m[:k, :k] = p
                 pairwise.append((var_of[s], var_of[t], m))

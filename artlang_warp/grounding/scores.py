@@ -265,10 +265,14 @@ def relation_features(scene: Scene, rel: RelationType, frame_obj, frame: Frame) 
     return phi
 
 
-def relation_scores(scene: Scene, rel: RelationType, frame_obj, frame: Frame, cfg: GroundingConfig) -> np.ndarray:
-    """P(k, l) = g_r · φ(k, l) (Eq. relation_score); −inf on the diagonal (a part is not its own landmark)."""
+def relation_scores(scene: Scene, rel: RelationType, frame_obj, frame: Frame, cfg: GroundingConfig, *,
+                    allow_self: bool = False) -> np.ndarray:
+    """P(k, l) = g_r · φ(k, l) (Eq. relation_score); −inf on the diagonal (a part is not its own
+    landmark) unless ``allow_self``: a component ("the handle of the left door") may be modelled inside
+    its host's mesh, and then the host is its own component, scored by φ(k, k) like any attachment."""
     p = relation_features(scene, rel, frame_obj, frame) @ np.asarray(cfg.g_r, dtype=np.float64)
-    np.fill_diagonal(p, NEG)
+    if not allow_self:
+        np.fill_diagonal(p, NEG)
     return p
 
 

@@ -453,11 +453,11 @@ class PhraseReader(AmountReader):
 
 
 def _split_component(np: NounPhrase, mods: list[str], sup: bool, ord_index: int | None) -> None:
-    """"the left door handle" → "the handle attached to the left door": in a compound whose head is a
-    component on a host part, the side words and the ordinal before it (``mods``, ``sup``,
-    ``ord_index``, read before the head) describe the host; words after it stay with the component."""
-    if (len(np.head) < 2 or np.head[-1] not in lx.COMPONENT_NOUNS or np.head[-2] not in lx.COMPONENT_HOSTS
-            or not (mods or ord_index is not None) or np.landmark):
+    """"the left door handle" → "the handle attached to the left door": a compound whose head is a
+    component on a host part names the component on that host ("the door handle" is the handle on
+    the door, not a door); the side words and the ordinal before it (``mods``, ``sup``, ``ord_index``,
+    read before the head) describe the host, words after it stay with the component."""
+    if len(np.head) < 2 or np.head[-1] not in lx.COMPONENT_NOUNS or np.head[-2] not in lx.COMPONENT_HOSTS or np.landmark:
         return
     lm = NounPhrase(np.start)
     lm.end = np.end
