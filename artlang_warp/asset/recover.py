@@ -28,6 +28,9 @@ noise and sparse sampling, so one set of thresholds serves clean meshes and 5 mm
    carries an invisible spin that tilts its axis). Revolute: unit axis from log R, pivot from
    (I − R) p = t⊥ by least squares (well posed although I − R is singular along the axis).
    Magnitude: the angle or length.
+   A round part also gets the readings about each frame or base axis that take its round axis and
+   centroid where the observation puts them (``_aligned_readings``): its free reading may carry an
+   invisible spin that tilts the axis far from the hinge.
 4. Ambiguity: the chosen motion composed with each self-symmetry of the part
    (``registration.self_symmetries``) and the other tied registrations are alternative readings. One
    that is a joint and turns the part by less than ``flip_angle_deg`` relative to the chosen one, or
@@ -375,6 +378,11 @@ def _recover_part(part: _PartGeometry, reg: PairRegistration, axes: np.ndarray, 
             readings.append(rd)
     readings.sort(key=lambda rd: rd.score)
     ops, round_axes = self_symmetries(part.s0, floor, axes=frame_axes, rng=reg.rng, config=cfg)
+    if round_axes and readings:
+        for rd in _aligned_readings(part, reg, min(readings, key=lambda r: r.cand.fit), round_axes, axes, tie, cfg):
+            if all(motion_distance(rd.cand, o.cand, part.probe) >= sep for o in readings):
+                readings.append(rd)
+        readings.sort(key=lambda rd: rd.score)
 
     chosen, settled = readings[0], False
     while True:
@@ -449,6 +457,43 @@ def _recover_part(part: _PartGeometry, reg: PairRegistration, axes: np.ndarray, 
         low_confidence=confidence < cfg.low_confidence, reasons=reasons, fit=float(model.fit), floor=float(floor),
         alternatives=[_alt_json(rd) for rd, _ in out["alternatives"]], parent=parent)
     return rj, chosen
+
+
+def _aligned_readings(part: _PartGeometry, reg: PairRegistration, free: _Reading, round_axes: list[np.ndarray],
+                      axes: np.ndarray, tie: float, cfg: RecoveryConfig) -> list[_Reading]:
+    """Readings of a round part about the object's axes (step 2b).
+
+    A part round about n (a disk lid, a porthole door) shows only where n and its centroid go: its
+    free reading carries an invisible spin about n and may turn about any tilted axis. For each of
+    ``axes`` a, the turn about a that takes n₀ where the free motion takes it (±, when a makes the
+    same angle with both, within ``snap_deg``) and the centroid where it goes is another reading of
+    the same observation; those that fit within ``tie`` join the readings for the prior to weigh.
+    """
+    out: list[_Reading] = []
+    r0, t0 = free.cand.rotation, free.cand.translation
+    c0 = part.centroid
+    c1 = r0 @ c0 + t0
+    tol = float(np.sin(np.deg2rad(cfg.snap_deg)))
+    eye = np.eye(3)
+    for n0 in round_axes:
+        for a in axes:
+            for n1 in (r0 @ n0, -(r0 @ n0)):
+                if abs(float(a @ n0) - float(a @ n1)) > tol:
+                    continue
+                p0, p1 = n0 - (a @ n0) * a, n1 - (a @ n1) * a
+                if min(np.linalg.norm(p0), np.linalg.norm(p1)) < 0.2:
+                    continue  # n lies almost along a: the turn is the invisible spin itself
+                theta = float(np.arctan2(a @ np.cross(p0, p1), p0 @ p1))
+                if abs(theta) < np.deg2rad(2.0):
+                    continue
+                ra = exp_se3(np.concatenate([np.zeros(3), a * theta]))[:3, :3]
+                rhs = c1 - ra @ c0
+                rhs = rhs - (rhs @ a) * a
+                pivot, *_ = np.linalg.lstsq(eye - ra, rhs, rcond=1e-8)
+                cand = reg.evaluate(ra, (eye - ra) @ pivot)
+                if cand.fit <= tie:
+                    out.append(_read(cand, part, axes, cfg))
+    return out
 
 
 def _settle(part: _PartGeometry, reg: PairRegistration, chosen: _Reading, readings: list[_Reading],
