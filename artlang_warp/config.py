@@ -175,6 +175,10 @@ class RecoveryConfig:
     (1 + model_rel) × the free rigid fit + model_abs × floor; the simplest such model is chosen."""
     model_abs: float = 0.25
     """See ``model_rel`` (× floor)."""
+    half_turn_deg: float = 10.0
+    """A turn within this of 180° looks the same both ways round: its sense is the one whose half-way
+    pose sweeps less of the part into the base's box (a door opens away from its cabinet), and the
+    joint is flagged when the two senses sweep alike."""
     snap_deg: float = 5.0
     """Axis snapping: a revolute or prismatic axis within this many degrees of one of the frame's or
     the base's principal axes is re-read about that axis (0 turns snapping off)..."""

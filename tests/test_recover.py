@@ -262,6 +262,20 @@ def test_axes_snap_to_the_object_axes(spec):
     assert max(errors[DEFAULT_RECOVERY.snap_deg].values()) < 0.01  # ...the snapped one is exact
 
 
+def test_a_half_turn_opens_away_from_the_body(partnet_dir):
+    """PartNet 12036's fridge doors turn 180°: ±180° end in the same place, and the recovered sweep is
+    the one that keeps each door out of the body (half-way poses match the true ones)."""
+    from artlang_warp.eval.alignment import partnet_case
+
+    case = partnet_case(partnet_dir / "12036")
+    res = recover_articulation(case.state0, case.state1, frame=case.graph.frame, seed=8)
+    half_true = case.graph.posed_vertices({j: 0.5 * (case.q0[j] + case.q1[j]) for j in case.q0})
+    half = res.graph.posed_vertices({j.name: 0.5 * j.magnitude for j in res.joints if j.type is JointType.REVOLUTE})
+    for door in ("link_0", "link_1"):
+        assert abs(abs(res.driving(door).magnitude) - np.pi) < np.deg2rad(1)
+        assert np.abs(half[door] - half_true[door]).max() < 0.01, door
+
+
 def test_a_truly_tilted_hinge_is_not_snapped():
     body = _box([0.4, 0.6, 1.0], [-0.2, 0.25, 0.5])
     door = _box([0.02, 0.5, 1.0], [0.01, 0.25, 0.5])

@@ -31,6 +31,8 @@ noise and sparse sampling, so one set of thresholds serves clean meshes and 5 mm
    A round part also gets the readings about each frame or base axis that take its round axis and
    centroid where the observation puts them (``_aligned_readings``): its free reading may carry an
    invisible spin that tilts the axis far from the hinge.
+   A turn within ``half_turn_deg`` of 180° reads the same both ways round: its sense is the one
+   whose half-way pose sweeps less of the part into the base's box (``_half_turn_sense``).
 4. Ambiguity: the chosen motion composed with each self-symmetry of the part
    (``registration.self_symmetries``) and the other tied registrations are alternative readings. One
    that is a joint and turns the part by less than ``flip_angle_deg`` relative to the chosen one, or
@@ -836,6 +838,9 @@ def recover_articulation(state0: Mapping, state1: Mapping, *, base: str | None =
             rj.reasons.append(base_note)
             rj.confidence = min(rj.confidence, _AMBIGUOUS_CONFIDENCE)
             rj.low_confidence = rj.confidence < config.low_confidence
+        if chosen.shared is None and rj.type is JointType.REVOLUTE and \
+                abs(rj.magnitude) > np.pi - np.deg2rad(config.half_turn_deg):
+            _half_turn_sense(rj, part, s0[base], config)
         if chosen.shared is None and rj.type is not JointType.FIXED:
             m = exp_se3(_twist(rj), rj.magnitude)
             shared.append(_Shared(part, rj, m[:3, :3], m[:3, 3], chosen.score))
@@ -849,6 +854,29 @@ def recover_articulation(state0: Mapping, state1: Mapping, *, base: str | None =
     graph = _build_graph(state0, names, base, joints, frame, labels)
     return RecoveryResult(graph=graph, joints=joints, base=base, base_motion=base_motion, warnings=warnings,
                           runtime_s=time.perf_counter() - t_start)
+
+
+def _half_turn_sense(rj: RecoveredJoint, part: _PartGeometry, base: Samples, cfg: RecoveryConfig) -> None:
+    """Step 3c: the sense of a turn of about 180°, which the two end states cannot tell (a fridge door
+    turned ±180° ends in the same place). Each sense is posed half-way; the one that sweeps the
+    smaller fraction of the part's samples into the base's bounding box wins (a door opens away from
+    its body). When both sweep alike (within 0.1) the joint is flagged."""
+    lo, hi = base.points.min(axis=0) + part.floor, base.points.max(axis=0) - part.floor
+    u, p = rj.axis, rj.pivot
+    other = rj.magnitude - np.sign(rj.magnitude) * 2.0 * np.pi
+
+    def swept(mag: float) -> float:
+        r = exp_se3(np.concatenate([np.zeros(3), u * (0.5 * mag)]))[:3, :3]
+        x = (part.probe - p) @ r.T + p
+        return float(np.mean(np.all((x > lo) & (x < hi), axis=1)))
+
+    now, alt = swept(rj.magnitude), swept(other)
+    if alt < now - 0.1:
+        rj.magnitude = float(other)
+    elif abs(alt - now) <= 0.1:
+        rj.reasons.append("a half turn: which way round it turned cannot be read from the two states")
+        rj.confidence = min(rj.confidence, _AMBIGUOUS_CONFIDENCE)
+        rj.low_confidence = rj.confidence < cfg.low_confidence
 
 
 def _twist(rj: RecoveredJoint) -> np.ndarray:
