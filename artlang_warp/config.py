@@ -179,9 +179,10 @@ class RecoveryConfig:
     """A turn within this of 180° looks the same both ways round: its sense is the one whose half-way
     pose sweeps less of the part into the base's box (a door opens away from its cabinet), and the
     joint is flagged when the two senses sweep alike."""
-    snap_deg: float = 5.0
+    snap_deg: float = 10.0
     """Axis snapping: a revolute or prismatic axis within this many degrees of one of the frame's or
-    the base's principal axes is re-read about that axis (0 turns snapping off)..."""
+    the base's principal axes is re-read about that axis (0 turns snapping off); the fit test below
+    keeps a truly tilted hinge, whose snapped reading moves the part visibly off its observed pose..."""
     snap_rel: float = 0.05
     """...and the snapped motion replaces the free one when its fit is within (1 + snap_rel) × the
     free model's fit + snap_abs × floor: a round door turned about its hinge fits the same whatever
