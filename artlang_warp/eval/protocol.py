@@ -444,7 +444,6 @@ def run_protocol(*, seed: int = 0, quick: bool = False, trained: GroundingConfig
     ours_name = "Ours (trained)" if trained is not None else "Ours (seed defaults)"
     records = generate(seed, n_objects=20 if quick else 100, n_commands=400 if quick else 9000)
     test = split_records(records, "test")
-    val = split_records(records, "val")
     step("dataset")
     out: dict = {"seed": seed, "quick": quick, "ours": ours_name,
                  "configs": {"ours": _cfg_json(ours), "seed": _cfg_json(seed_cfg)},

@@ -7,15 +7,14 @@ candidate parts of a ``Scene``; −inf marks an impossible choice.
 from __future__ import annotations
 
 import math
-
 from typing import Sequence
 
 import numpy as np
 
 from ..asset.graph import JointType
 from ..config import GroundingConfig
-from ..language.graph import Action, Direction, Directive, Frame, MagnitudeType, RelationType, Side
 from ..encoders.vlm import GENERIC_LABEL
+from ..language.graph import Action, Direction, Directive, Frame, MagnitudeType, RelationType, Side
 from .scene import Scene
 
 __all__ = [
