@@ -44,11 +44,11 @@ import numpy as np  # noqa: E402
 from artlang_warp.data import CATEGORIES  # noqa: E402
 from artlang_warp.encoders import HashingTextEncoder, default_text_encoder  # noqa: E402
 from artlang_warp.encoders.vlm import SimulatedVLM  # noqa: E402
+from artlang_warp.eval.alignment import load_quietly as _load  # noqa: E402
 from artlang_warp.eval.field_tables import (  # noqa: E402
     LEVELS,
     SEED_TABLE,
     VARIANTS,
-    _load,
     anchor_field_probes,
     naming_variants,
 )

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import platform
 import sys
 import time
@@ -121,27 +120,15 @@ def procedural_cases(count: int):
 
 
 def partnet_cases(limit: int | None):
-    import trimesh
-
-    from artlang_warp.asset import load_asset
+    from artlang_warp.eval.alignment import partnet_case
 
     if not PARTNET.is_dir():
         return
     ids = sorted(p.name for p in PARTNET.iterdir() if (p / "mobility.urdf").is_file())[:limit]
     for oid in ids:
-        g = load_asset(PARTNET / oid).graph
-        q0, q1 = {}, {}
-        for j in g.movable_joints:
-            if j.type is JointType.CONTINUOUS and (j.lower is None or j.upper is None):
-                q0[j.name], q1[j.name] = 0.0, math.pi / 2
-            else:
-                q0[j.name], q1[j.name] = j.q0, j.q1
-        v0, v1 = g.posed_vertices(q0), g.posed_vertices(q1)
-        keep = [n for n, p in g.parts.items() if p.has_geometry]
-        s0 = {n: trimesh.Trimesh(v0[n], g.parts[n].faces, process=False) for n in keep}
-        s1 = {n: trimesh.Trimesh(v1[n], g.parts[n].faces, process=False) for n in keep}
-        truth = {n: t for n, t in truth_of(g, q0, q1).items() if n in keep}
-        yield f"partnet:{oid}", s0, s1, truth, g.frame
+        case = partnet_case(PARTNET / oid)
+        truth = {n: t for n, t in truth_of(case.graph, case.q0, case.q1).items() if n in case.state0}
+        yield case.name, case.state0, case.state1, truth, case.graph.frame
 
 
 def summarize(cases: list[dict]) -> dict:

@@ -84,9 +84,12 @@ class AlignmentCase:
     """Part name → true spatial name ("left door"), when the source has them."""
 
 
-def _quiet_load(src):
+def load_quietly(src):
+    """``load_asset(src)`` with its warnings silenced; ``partnet:ID`` resolves through :func:`partnet_path`."""
     from ..asset import load_asset
 
+    if isinstance(src, str) and src.startswith("partnet:"):
+        src = partnet_path(src)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         return load_asset(src)
@@ -100,7 +103,7 @@ def procedural_case(category: str, seed: int) -> AlignmentCase:
     pa = generate(category, seed)
     s0, s1 = pa.states(independent=True)
     q0, q1 = pa.state_configurations
-    asset = _quiet_load(f"procedural:{category}:{seed}")
+    asset = load_quietly(f"procedural:{category}:{seed}")
     return AlignmentCase(f"procedural:{category}:{seed}", pa.graph, q0, q1, s0, s1, part_terms(asset),
                          dict(pa.labels))
 
@@ -111,7 +114,7 @@ def partnet_case(path: str | Path) -> AlignmentCase:
 
     from ..encoders.vlm import part_terms
 
-    asset = _quiet_load(Path(path))
+    asset = load_quietly(Path(path))
     g = asset.graph
     q0, q1 = {}, {}
     for j in g.movable_joints:

@@ -29,6 +29,7 @@ from ..field import (
     naming_accuracy,
     view_cameras,
 )
+from .alignment import load_quietly
 
 __all__ = ["LEVELS", "VARIANTS", "SEED_TABLE", "naming_variants", "anchor_field_probes", "PROBE_SIBLINGS",
            "PROBE_UNIQUE"]
@@ -47,17 +48,6 @@ issue lists them; the third row is read as the set where both cues agree."""
 
 
 
-def _load(src: str):
-    import warnings
-
-    from ..asset import load_asset
-    from .alignment import partnet_path
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return load_asset(partnet_path(src) if src.startswith("partnet:") else src)
-
-
 # ------------------------------------------------------------------------------------ naming
 def naming_variants(encoder, datasets: dict[str, list[tuple[str, int]]], *, levels=LEVELS) -> dict:
     """Naming accuracy per binding cost and noise level; ``datasets`` maps a name to (asset, seed) pairs."""
@@ -68,7 +58,7 @@ def naming_variants(encoder, datasets: dict[str, list[tuple[str, int]]], *, leve
         scores = {v: {lvl: NamingScore(0, 0, 0, 0) for lvl in levels} for v in VARIANTS}
         t0 = time.perf_counter()
         for src, seed in items:
-            asset = _load(src)
+            asset = load_quietly(src)
             truth = {n: t.noun for n, t in part_terms(asset).items()}
             ref, views = choose_reference_view(asset, view_cameras(asset, 8, size=256))
             view = views[ref]
@@ -95,7 +85,7 @@ PROBE_UNIQUE = ["procedural:microwave:4", "procedural:nightstand:3", "procedural
 
 
 def _oracle_bind(src: str, encoder):
-    asset = _load(src)
+    asset = load_quietly(src)
     label_asset(asset, encoder=encoder, noise="none", distill=False, progress=False)
     return asset
 

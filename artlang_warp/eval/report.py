@@ -222,13 +222,10 @@ def render_markdown(res: dict, plots: dict[str, str]) -> str:
     return "\n".join(L) + "\n"
 
 
-SEED_ANCHOR_FIELD = {"anchor-decisive": (1.000, 0.520, 0.760), "field-decisive": (0.000, 1.000, 0.500),
-                     "consistent": (1.000, 1.000, 1.000)}
-"""The seed's Table supp_anchor_field as (field-only, anchor-only, combined) per probe set."""
-
-
 def _field_sections(res: dict, seed: dict) -> list[str]:
     """Tables supp_anchor_field, supp_binding_variants and ablation."""
+    from .field_tables import SEED_TABLE
+
     L = ["\n## Anchor vs field (Table supp_anchor_field)\n"]
     af = res["anchor_field"]
     if "not_run" in af:
@@ -241,7 +238,7 @@ def _field_sections(res: dict, seed: dict) -> list[str]:
         acc = af["accuracy"]
         L.append(_table(["probe set", "probes", "field-only", "anchor-only", "combined", "seed (field / anchor / combined)"],
                         [[k, acc[k]["count"], acc[k]["field"], acc[k]["anchor"], acc[k]["combined"],
-                          " / ".join(f"{x:.3f}" for x in SEED_ANCHOR_FIELD[k])] for k in SEED_ANCHOR_FIELD if k in acc]))
+                          " / ".join(f"{x:.3f}" for x in SEED_TABLE[k])] for k in SEED_TABLE if k in acc]))
     L.append("\n## Binding variants (Table supp_binding_variants)\n")
     bv = res["binding_variants"]
     if "not_run" in bv:

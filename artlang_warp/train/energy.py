@@ -26,6 +26,7 @@ from typing import Mapping
 import numpy as np
 
 from ..config import DEFAULT_GROUNDING, GroundingConfig
+from ..grounding.ground import _root
 from ..grounding.scene import Scene, scene_for
 from ..grounding.scores import (
     action_scores,
@@ -91,15 +92,6 @@ def config_from_weights(w: np.ndarray, base: GroundingConfig = DEFAULT_GROUNDING
     w = [float(x) for x in np.asarray(w, dtype=np.float64)]
     return replace(base, lambda_sem=w[0], lambda_sp=w[1], lambda_act=w[2], lambda_rel=1.0, g_r=tuple(w[3:9]),
                    b_null=w[9], w_ent=w[10], w_conf=w[11], **changes)
-
-
-def _root(graph: DirectiveGraph, i: int) -> int:
-    seen = set()
-    d = graph.directives[i]
-    while d.refers_to is not None and d.refers_to not in seen and 0 <= d.refers_to < len(graph.directives):
-        seen.add(d.id)
-        d = graph.directives[d.refers_to]
-    return d.id
 
 
 def energy_terms(asset, graph: DirectiveGraph, state: Mapping[str, float] | None = None, *, encoder,

@@ -9,8 +9,6 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Sequence
 
-import numpy as np
-
 from ..config import SEED_ACTUATION, SEED_GROUNDING
 from .energy import WEIGHT_NAMES, config_from_weights
 from .svm import (
