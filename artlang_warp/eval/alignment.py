@@ -43,7 +43,7 @@ from __future__ import annotations
 import math
 import time
 import warnings
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable, Mapping, Sequence
 
@@ -52,10 +52,12 @@ from scipy.spatial import cKDTree
 
 from ..asset.graph import ArticulationGraph, JointType
 from ..asset.model import Asset
+from ..asset.registration import sample_geometry
 from ..asset.se3 import transform_inverse
 from ..config import DEFAULT_ALIGNMENT, DEFAULT_GROUNDING, AlignmentConfig, GroundingConfig
 from ..encoders.text import TextEncoder
-from ..encoders.vlm import PartTerms
+from ..encoders.vlm import PartTerms, SimulatedVLM, _unit_rows
+from .metrics import chamfer_points
 
 __all__ = ["VARIANTS", "AlignmentCase", "MeshInput", "case_for", "mesh_input", "heldout_cameras",
            "bucket_ious", "semantic_alignment", "trajectory_chamfer", "ablation_table"]
@@ -158,16 +160,16 @@ class MeshInput:
     """Neutral part name → true part name."""
     terms: dict[str, PartTerms]
     """Neutral part name → true terms (what the simulated VLM sees)."""
+    vlm: SimulatedVLM
+    """The VLM the parts were bound and the field distilled with (its dense maps serve NaiveCLIP)."""
     label_seconds: float = 0.0
     recover_seconds: float = 0.0
-    extras: dict = field(default_factory=dict)
 
 
 def mesh_input(case: AlignmentCase, *, encoder: TextEncoder, seed: int = 0, cfg: AlignmentConfig = DEFAULT_ALIGNMENT,
                steps: int | None = None, device: str = "cpu") -> MeshInput:
     """Recover, bind and distill ``case`` from its two states under neutral part names."""
     from ..asset.recover import recover_articulation
-    from ..encoders.vlm import SimulatedVLM
     from ..field import label_asset
 
     order = list(case.state0)
@@ -183,30 +185,18 @@ def mesh_input(case: AlignmentCase, *, encoder: TextEncoder, seed: int = 0, cfg:
     label_asset(asset, vlm=vlm, views=cfg.distill_views, seed=seed, steps=steps, device=device, encoder=encoder,
                 progress=False, image_size=cfg.distill_size, sample_count=cfg.distill_samples)
     t2 = time.perf_counter()
-    return MeshInput(asset, rec, {v: k for k, v in neutral.items()}, terms, label_seconds=t2 - t1,
-                     recover_seconds=t1 - t0, extras={"vlm": vlm})
+    return MeshInput(asset, rec, {v: k for k, v in neutral.items()}, terms, vlm, label_seconds=t2 - t1,
+                     recover_seconds=t1 - t0)
 
 
 # ----------------------------------------------------------------------------- L-Sem / L-Spat
 def heldout_cameras(asset: Asset, cfg: AlignmentConfig = DEFAULT_ALIGNMENT) -> list:
     """Held-out views: the azimuths × elevations of ``cfg`` around the asset's up axis, from its front."""
-    from ..kernels import Camera
+    from ..field import view_cameras
 
-    v, _, _ = asset.graph.posed_mesh()
-    center = 0.5 * (v.min(0) + v.max(0))
-    radius = max(float(np.linalg.norm(v - center, axis=1).max()), 1e-6)
-    fov = 40.0
-    distance = 1.05 * radius / math.sin(math.radians(fov) / 2)
-    up, front = asset.graph.frame.up, asset.graph.frame.front
-    side = np.cross(up, front)
-    cams = []
-    for el in cfg.heldout_elevations_deg:
-        for az in cfg.heldout_azimuths_deg:
-            a, e = math.radians(az), math.radians(el)
-            d = math.cos(e) * (math.cos(a) * front + math.sin(a) * side) + math.sin(e) * up
-            cams.append(Camera.look_at(center + distance * d, center, up, fov_deg=fov, width=cfg.heldout_size,
-                                       height=cfg.heldout_size, near=max(1e-4, 0.01 * distance)))
-    return cams
+    azs = cfg.heldout_azimuths_deg
+    return [cam for el in cfg.heldout_elevations_deg
+            for cam in view_cameras(asset, len(azs), size=cfg.heldout_size, elevation_deg=el, azimuths_deg=azs)]
 
 
 def bucket_ious(truth: np.ndarray, predicted: Sequence[np.ndarray]) -> list[float]:
@@ -221,14 +211,9 @@ def bucket_ious(truth: np.ndarray, predicted: Sequence[np.ndarray]) -> list[floa
     return out
 
 
-def _unit(x: np.ndarray) -> np.ndarray:
-    n = np.linalg.norm(x, axis=-1, keepdims=True)
-    return np.where(n > 0, x / np.where(n > 0, n, 1.0), 0.0)
-
-
 def _pixel_buckets(feats: np.ndarray, texts: np.ndarray) -> np.ndarray:
     """(H, W) index of the most similar text per pixel, −1 where the VLM sees nothing."""
-    sims = _unit(feats) @ _unit(texts).T
+    sims = _unit_rows(feats) @ _unit_rows(texts).T
     lab = np.argmax(sims, axis=-1)
     return np.where(np.linalg.norm(feats, axis=-1) > 0, lab, -1)
 
@@ -277,7 +262,7 @@ def semantic_alignment(mi: MeshInput, *, encoder: TextEncoder, cfg: AlignmentCon
     NoSpatial on the held-out views of ``mi`` (see the module docstring)."""
     from ..encoders.vlm import ViewImage, head_noun
 
-    asset, vlm = mi.asset, mi.extras["vlm"]
+    asset, vlm = mi.asset, mi.vlm
     names = asset.graph.part_names
     true_noun = {n: head_noun(t.phrase) or t.noun for n, t in mi.terms.items()}
     nouns = sorted(set(true_noun.values()))
@@ -347,13 +332,7 @@ def _moving_samples(case: AlignmentCase, count: int, seed: int) -> dict[str, np.
     return out
 
 
-def _chamfer_mm(a: np.ndarray, b: np.ndarray) -> float:
-    d_ab, _ = cKDTree(b).query(a, workers=-1)
-    d_ba, _ = cKDTree(a).query(b, workers=-1)
-    return float(500.0 * (d_ab.mean() + d_ba.mean()))
-
-
-def _at(graph: ArticulationGraph, q0: Mapping[str, float], q1: Mapping[str, float], s: float) -> dict[str, float]:
+def _at(q0: Mapping[str, float], q1: Mapping[str, float], s: float) -> dict[str, float]:
     return {j: q0[j] + s * (q1[j] - q0[j]) for j in q0}
 
 
@@ -372,20 +351,18 @@ def trajectory_chamfer(mi: MeshInput, case: AlignmentCase, *, cfg: AlignmentConf
     rng = np.random.default_rng([seed, 5])
     offsets = {}
     for n, p in pts.items():  # NaiveWarp: offset to the nearest state-1 sample of the same part
-        from ..asset.registration import sample_geometry
-
         target = sample_geometry(case.state1[n], max(len(p), 2000), rng).points
         _, idx = cKDTree(target).query(p, workers=-1)
         offsets[n] = target[idx] - p
     per_s: dict[str, dict[str, float]] = {"Ours": {}, "NaiveWarp": {}}
     for s in cfg.trajectory_s:
-        ft, fr = g.fk(_at(g, case.q0, case.q1, s)), rg.fk(_at(rg, rq0, rq1, s))
+        ft, fr = g.fk(_at(case.q0, case.q1, s)), rg.fk(_at(rq0, rq1, s))
         true = np.concatenate([p @ (ft[n] @ transform_inverse(f0[n]))[:3, :3].T
                                + (ft[n] @ transform_inverse(f0[n]))[:3, 3] for n, p in pts.items()])
         ours = np.concatenate([p @ fr[neutral[n]][:3, :3].T + fr[neutral[n]][:3, 3] for n, p in pts.items()])
         warp = np.concatenate([p + s * offsets[n] for n, p in pts.items()])
-        per_s["Ours"][f"{s:g}"] = _chamfer_mm(ours, true)
-        per_s["NaiveWarp"][f"{s:g}"] = _chamfer_mm(warp, true)
+        per_s["Ours"][f"{s:g}"] = chamfer_points(ours, true)
+        per_s["NaiveWarp"][f"{s:g}"] = chamfer_points(warp, true)
     return {"Ours": float(np.mean(list(per_s["Ours"].values()))),
             "NaiveWarp": float(np.mean(list(per_s["NaiveWarp"].values()))),
             "per_s": per_s, "moving_parts": len(pts)}

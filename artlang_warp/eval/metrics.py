@@ -27,6 +27,7 @@ from ..errors import ArtLangError
 
 __all__ = [
     "CHAMFER_SAMPLES",
+    "chamfer_points",
     "GroundTruthJoint",
     "axis_angle_error",
     "axis_position_error",
@@ -120,6 +121,11 @@ def chamfer_distance(a, b, *, count: int = CHAMFER_SAMPLES, seed: int = 0) -> fl
     pb = surface_samples(b, count, seed=seed + 1)
     if len(pa) == 0 or len(pb) == 0:
         raise ArtLangError("Chamfer distance needs two non-empty shapes")
+    return chamfer_points(pa, pb)
+
+
+def chamfer_points(pa: np.ndarray, pb: np.ndarray) -> float:
+    """Symmetric Chamfer distance in millimetres between two point sets in metres (see ``chamfer_distance``)."""
     d_ab, _ = cKDTree(pb).query(pa, workers=-1)
     d_ba, _ = cKDTree(pa).query(pb, workers=-1)
     return float(500.0 * (d_ab.mean() + d_ba.mean()))

@@ -228,37 +228,27 @@ def _field_sections(res: dict, seed: dict) -> list[str]:
 
     L = ["\n## Anchor vs field (Table supp_anchor_field)\n"]
     af = res["anchor_field"]
-    if "not_run" in af:
-        L.append(f"Not run: {af['not_run']}.\n")
-    else:
-        L.append("Grounding accuracy of the semantic score (Eq. semantic_score) with one term or both, on constructed "
-                 "probes over distilled fields: same-noun siblings told apart only by an attribute the field "
-                 "carries (anchor-decisive), a distractor whose field matches the query (field-decisive), and "
-                 f"probes where both cues agree; renders {af['image_size']}², default-noise dense maps.\n")
-        acc = af["accuracy"]
-        L.append(_table(["probe set", "probes", "field-only", "anchor-only", "combined", "seed (field / anchor / combined)"],
-                        [[k, acc[k]["count"], acc[k]["field"], acc[k]["anchor"], acc[k]["combined"],
-                          " / ".join(f"{x:.3f}" for x in SEED_TABLE[k])] for k in SEED_TABLE if k in acc]))
+    L.append("Grounding accuracy of the semantic score (Eq. semantic_score) with one term or both, on constructed "
+             "probes over distilled fields: same-noun siblings told apart only by an attribute the field "
+             "carries (anchor-decisive), a distractor whose field matches the query (field-decisive), and "
+             f"probes where both cues agree; renders {af['image_size']}², default-noise dense maps.\n")
+    acc = af["accuracy"]
+    L.append(_table(["probe set", "probes", "field-only", "anchor-only", "combined", "seed (field / anchor / combined)"],
+                    [[k, acc[k]["count"], acc[k]["field"], acc[k]["anchor"], acc[k]["combined"],
+                      " / ".join(f"{x:.3f}" for x in SEED_TABLE[k])] for k in SEED_TABLE if k in acc]))
     L.append("\n## Binding variants (Table supp_binding_variants)\n")
-    bv = res["binding_variants"]
-    if "not_run" in bv:
-        L.append(f"Not run: {bv['not_run']}.\n")
-    else:
-        L.append("Naming accuracy of the binding (movable parts with a ground-truth noun named with it; a wrong "
-                 "noun and a generic label both count as not correct) per matching cost, at the simulated VLM's "
-                 "noise levels.\n")
-        for where, d in bv.items():
-            variants = d["variants"]
-            levels = list(next(iter(variants.values())))
-            L.append(f"\n{where} ({d['runs']} objects):\n")
-            L.append(_table(["cost"] + [f"{lv} (wrong)" for lv in levels],
-                            [[v] + [f"{_f(x[lv]['accuracy'])} ({x[lv]['named_wrong']})" for lv in levels]
-                             for v, x in variants.items()]))
+    L.append("Naming accuracy of the binding (movable parts with a ground-truth noun named with it; a wrong "
+             "noun and a generic label both count as not correct) per matching cost, at the simulated VLM's "
+             "noise levels.\n")
+    for where, d in res["binding_variants"].items():
+        variants = d["variants"]
+        levels = list(next(iter(variants.values())))
+        L.append(f"\n{where} ({d['runs']} objects):\n")
+        L.append(_table(["cost"] + [f"{lv} (wrong)" for lv in levels],
+                        [[v] + [f"{_f(x[lv]['accuracy'])} ({x[lv]['named_wrong']})" for lv in levels]
+                         for v, x in variants.items()]))
     L.append("\n## Language-alignment ablation (Table ablation: L-Sem, L-Spat, L-M)\n")
     ab = res["ablation"]
-    if "not_run" in ab:
-        L.append(f"Not run: {ab['not_run']}.\n")
-        return L
     first = next(iter(ab.values()))
     pr = first["protocol"]
     L.append("Mesh-input setting: each object given as two observed states (independent tessellations, neutral "
@@ -283,10 +273,7 @@ def _steps(steps) -> str:
 
 
 def _alignment_goals(res: dict, goals: dict) -> list[list]:
-    d = (res.get("ablation") or {}).get("procedural test objects")
-    if not d:
-        return [["L-Sem / L-Spat (mesh input)", "—", "not measured"]]
-    ours = d["summary"]["Ours"]
+    ours = res["ablation"]["procedural test objects"]["summary"]["Ours"]
     return [["L-Sem (mesh input, default noise)", ours["l_sem"], _goal(ours["l_sem"], goals["l_sem_mesh"])],
             ["L-Spat (mesh input, default noise)", ours["l_spat"], _goal(ours["l_spat"], goals["l_spat_mesh"])]]
 

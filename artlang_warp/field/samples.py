@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Mapping
+from typing import Mapping, Sequence
 
 import numpy as np
 
@@ -159,11 +159,12 @@ def field_samples(asset: Asset, *, count: int = 4096, max_points: int = 200_000)
 
 
 def view_cameras(asset: Asset, count: int, *, size: int = 128, elevation_deg: float = 25.0, fov_deg: float = 40.0,
-                 state: Mapping[str, float] | None = None) -> list:
+                 state: Mapping[str, float] | None = None, azimuths_deg: Sequence[float] | None = None) -> list:
     """``count`` orbit cameras around the asset at ``state`` (rest by default), the first in front of it.
 
     They circle the asset's up axis ``elevation_deg`` above its horizon, all looking at the centre of
-    its bounding box, far enough that its bounding sphere fills the square ``size`` × ``size`` image.
+    its bounding box, far enough that its bounding sphere fills the square ``size`` × ``size`` image;
+    ``azimuths_deg`` places them at those azimuths from the front instead of evenly.
     """
     from ..kernels import orbit_cameras
 
@@ -177,4 +178,5 @@ def view_cameras(asset: Asset, count: int, *, size: int = 128, elevation_deg: fl
     distance = 1.05 * radius / math.sin(math.radians(fov_deg) / 2)
     frame = asset.graph.frame
     return orbit_cameras(center, distance, count, elevation_deg=elevation_deg, up=frame.up, front=frame.front,
-                         fov_deg=fov_deg, width=size, height=size, near=max(1e-4, 0.01 * distance))
+                         fov_deg=fov_deg, width=size, height=size, near=max(1e-4, 0.01 * distance),
+                         azimuths_deg=azimuths_deg)

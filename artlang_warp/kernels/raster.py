@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
 import warp as wp
@@ -139,14 +140,19 @@ def orbit_cameras(
     width: int = 256,
     height: int = 256,
     near: float = 1e-3,
+    azimuths_deg: Sequence[float] | None = None,
 ) -> list[Camera]:
     """``count`` cameras evenly spaced in azimuth around ``up`` through ``center``, all looking at it.
 
     The first camera stands on the ``front`` side (default: the world axis least aligned with
     ``up``, +X for a Z-up asset, matching REP-103's front), ``elevation_deg`` above the horizon.
+    ``azimuths_deg`` (``count`` values, degrees from the front towards up × front) replaces the even
+    spacing.
     """
     if count < 1:
         raise KernelError(f"orbit_cameras needs count >= 1, got {count}")
+    if azimuths_deg is not None and len(azimuths_deg) != count:
+        raise KernelError(f"orbit_cameras: {len(azimuths_deg)} azimuths for {count} cameras")
     center = np.asarray(center, dtype=np.float64)
     up = np.asarray(up, dtype=np.float64)
     up = up / np.linalg.norm(up)
@@ -161,7 +167,7 @@ def orbit_cameras(
     el = math.radians(elevation_deg)
     cams = []
     for i in range(count):
-        az = 2 * math.pi * i / count
+        az = 2 * math.pi * i / count if azimuths_deg is None else math.radians(azimuths_deg[i])
         direction = math.cos(el) * (math.cos(az) * front + math.sin(az) * side) + math.sin(el) * up
         cams.append(
             Camera.look_at(center + radius * direction, center, up, fov_deg=fov_deg, width=width, height=height, near=near)
