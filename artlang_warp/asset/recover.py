@@ -69,7 +69,7 @@ from .registration import (
     sampling_floor,
 )
 from .recover_io import MESH_SUFFIXES, load_state, split_labelled_mesh, split_point_cloud  # noqa: F401 (public here too)
-from .se3 import exp_se3, log_so3, prismatic_twist, revolute_twist
+from .se3 import exp_se3, exp_so3, log_so3, prismatic_twist, revolute_twist
 
 __all__ = [
     "RecoveredJoint",
@@ -476,7 +476,6 @@ def _aligned_readings(part: _PartGeometry, reg: PairRegistration, free: _Reading
     c0 = part.centroid
     c1 = r0 @ c0 + t0
     tol = float(np.sin(np.deg2rad(cfg.snap_deg)))
-    eye = np.eye(3)
     for n0 in round_axes:
         for a in axes:
             for n1 in (r0 @ n0, -(r0 @ n0)):
@@ -488,11 +487,7 @@ def _aligned_readings(part: _PartGeometry, reg: PairRegistration, free: _Reading
                 theta = float(np.arctan2(a @ np.cross(p0, p1), p0 @ p1))
                 if abs(theta) < np.deg2rad(2.0):
                     continue
-                ra = exp_se3(np.concatenate([np.zeros(3), a * theta]))[:3, :3]
-                rhs = c1 - ra @ c0
-                rhs = rhs - (rhs @ a) * a
-                pivot, *_ = np.linalg.lstsq(eye - ra, rhs, rcond=1e-8)
-                cand = reg.evaluate(ra, (eye - ra) @ pivot)
+                cand = _turn_about(reg, a, theta, c0, c1)
                 if cand.fit <= tie:
                     out.append(_read(cand, part, axes, cfg))
     return out
@@ -580,6 +575,16 @@ def _joint_model(part: _PartGeometry, reg: PairRegistration, rigid: Candidate, i
     return jt, model, _NOT_A_JOINT_CONFIDENCE
 
 
+def _turn_about(reg: PairRegistration, a: np.ndarray, theta: float, c0: np.ndarray, c1: np.ndarray) -> Candidate:
+    """The turn by θ about a line along ``a`` that takes the point c0 nearest c1 (pivot from
+    (I − R_a(θ)) p = (c1 − R_a(θ) c0)⊥ in the least-squares sense), scored by ``reg``."""
+    ra = exp_so3(a * theta)
+    rhs = c1 - ra @ c0
+    rhs = rhs - (rhs @ a) * a
+    pivot, *_ = np.linalg.lstsq(np.eye(3) - ra, rhs, rcond=1e-8)
+    return reg.evaluate(ra, (np.eye(3) - ra) @ pivot)
+
+
 def snap_axis(centroid: np.ndarray, floor: float, reg: PairRegistration, model: Candidate, jt: JointType,
               axes: np.ndarray, cfg: RecoveryConfig) -> Candidate:
     """Step 3b, axis snapping: the joint model re-read about the nearest of ``axes`` (the frame's and
@@ -611,11 +616,7 @@ def snap_axis(centroid: np.ndarray, floor: float, reg: PairRegistration, model: 
     if jt is JointType.REVOLUTE:
         vee = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
         theta = float(np.arctan2(vee @ a, np.trace(r) - a @ r @ a))  # argmax_θ tr(R_a(θ)ᵀ R)
-        ra = exp_se3(np.concatenate([np.zeros(3), a * theta]))[:3, :3]
-        rhs = (r - ra) @ centroid + t
-        rhs = rhs - (rhs @ a) * a
-        p, *_ = np.linalg.lstsq(np.eye(3) - ra, rhs, rcond=1e-8)
-        snapped = reg.evaluate(ra, (np.eye(3) - ra) @ p)
+        snapped = _turn_about(reg, a, theta, centroid, r @ centroid + t)
     else:
         snapped = reg.evaluate(np.eye(3), (t @ a) * a)
     return snapped if snapped.fit <= model.fit * (1.0 + cfg.snap_rel) + cfg.snap_abs * floor else model
@@ -866,7 +867,7 @@ def _half_turn_sense(rj: RecoveredJoint, part: _PartGeometry, base: Samples, cfg
     other = rj.magnitude - np.sign(rj.magnitude) * 2.0 * np.pi
 
     def swept(mag: float) -> float:
-        r = exp_se3(np.concatenate([np.zeros(3), u * (0.5 * mag)]))[:3, :3]
+        r = exp_so3(u * (0.5 * mag))
         x = (part.probe - p) @ r.T + p
         return float(np.mean(np.all((x > lo) & (x < hi), axis=1)))
 
