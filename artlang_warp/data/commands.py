@@ -249,13 +249,28 @@ def object_view(spec: str) -> ObjectView:
     if spec.startswith("partnet:"):
         from ..asset.load import load_asset as _load
 
-        path = Path(os.environ.get("ARTLANG_PARTNET_DIR", _default_partnet())) / spec.split(":", 1)[1]
-        return view_from_asset(_load(path), spec)
+        return view_from_asset(_load(partnet_path(spec)), spec)
     return view_from_asset(load_asset(spec), spec)
 
 
 def _default_partnet() -> str:
     return str(Path(__file__).resolve().parents[2].parent / "shared" / "data" / "partnet_mobility")
+
+
+def partnet_root() -> Path:
+    """The PartNet-Mobility folder: ``$ARTLANG_PARTNET_DIR``, else ../shared/data/partnet_mobility."""
+    return Path(os.environ.get("ARTLANG_PARTNET_DIR", _default_partnet()))
+
+
+def partnet_ids(root: str | os.PathLike | None = None) -> list[str]:
+    """The object ids (folders with a ``mobility.urdf``) under ``root`` (default :func:`partnet_root`)."""
+    root = Path(root) if root is not None else partnet_root()
+    return sorted(p.name for p in root.iterdir() if (p / "mobility.urdf").is_file()) if root.is_dir() else []
+
+
+def partnet_path(spec: str, root: str | os.PathLike | None = None) -> Path:
+    """The folder of ``partnet:ID`` under ``root`` (default :func:`partnet_root`)."""
+    return (Path(root) if root is not None else partnet_root()) / spec.split(":", 1)[1]
 
 
 def generate(seed: int = 0, *, n_objects: int = 100, n_commands: int = 9000, progress: bool = False) -> list[dict]:

@@ -87,8 +87,9 @@ class AlignmentCase:
 
 
 def load_quietly(src):
-    """``load_asset(src)`` with its warnings silenced; ``partnet:ID`` resolves through :func:`partnet_path`."""
+    """``load_asset(src)`` with its warnings silenced; ``partnet:ID`` resolves through ``data.commands.partnet_path``."""
     from ..asset import load_asset
+    from ..data.commands import partnet_path
 
     if isinstance(src, str) and src.startswith("partnet:"):
         src = partnet_path(src)
@@ -131,18 +132,11 @@ def partnet_case(path: str | Path) -> AlignmentCase:
     return AlignmentCase(f"partnet:{Path(path).name}", g, q0, q1, s0, s1, part_terms(asset), None)
 
 
-def partnet_path(spec: str, partnet_dir: str | Path | None = None) -> Path:
-    """The folder of ``partnet:ID``: under ``partnet_dir``, else $ARTLANG_PARTNET_DIR, else ../shared's."""
-    import os
-
-    from ..data.commands import _default_partnet
-
-    root = partnet_dir or os.environ.get("ARTLANG_PARTNET_DIR") or _default_partnet()
-    return Path(root) / spec.split(":", 1)[1]
-
-
 def case_for(spec: str, partnet_dir: str | Path | None = None) -> AlignmentCase:
-    """``procedural:CATEGORY:SEED``, ``partnet:ID`` (see :func:`partnet_path`) or a PartNet folder path."""
+    """``procedural:CATEGORY:SEED``, ``partnet:ID`` (under ``partnet_dir``, default
+    ``data.commands.partnet_root()``) or a PartNet folder path."""
+    from ..data.commands import partnet_path
+
     if spec.startswith("procedural:"):
         _, cat, seed = spec.split(":")
         return procedural_case(cat, int(seed))

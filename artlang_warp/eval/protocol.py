@@ -100,12 +100,9 @@ class AssetCache:
             from ..asset import load_asset
 
             if spec.startswith("partnet:"):
-                from ..data.commands import _default_partnet
-                import os
-                from pathlib import Path
+                from ..data.commands import partnet_path
 
-                root = Path(os.environ.get("ARTLANG_PARTNET_DIR", _default_partnet()))
-                a = load_asset(root / spec.split(":", 1)[1])
+                a = load_asset(partnet_path(spec))
             else:
                 a = load_asset(spec)
             self._assets[spec] = a
@@ -538,7 +535,7 @@ def run_protocol(*, seed: int = 0, quick: bool = False, trained: GroundingConfig
     out["runtime"] = runtime_table(test, encoder=encoder, assets=assets, config=ours, repeats=1 if quick else 3,
                                    limit=40 if quick else 400)
     step("runtime")
-    out["partnet"] = _partnet_tables(partnet_ids, seed=seed, quick=quick, encoder=encoder, assets=assets,
+    out["partnet"] = _partnet_tables(pn_specs, seed=seed, quick=quick, encoder=encoder, assets=assets,
                                      ours=ours, seed_cfg=seed_cfg)
     out["endpoint"] = _endpoint_table(specs, out["partnet"].get("specs", []), assets)
     step("partnet")
@@ -577,35 +574,21 @@ def _cfg_json(c: GroundingConfig) -> dict:
 
 def _partnet_specs(ids, quick: bool) -> list[str]:
     """``partnet:ID`` specs of the PartNet-Mobility objects (``ids``, else all under the data folder)."""
-    import os
-    from pathlib import Path
+    from ..data.commands import partnet_ids
 
-    from ..data.commands import _default_partnet
-
-    root = Path(os.environ.get("ARTLANG_PARTNET_DIR", _default_partnet()))
-    if ids is None:
-        ids = sorted(p.name for p in root.iterdir() if (p / "mobility.urdf").is_file()) if root.is_dir() else []
-    ids = list(ids)[:2] if quick else list(ids)
-    return [f"partnet:{i}" for i in ids]
+    ids = partnet_ids() if ids is None else list(ids)
+    return [f"partnet:{i}" for i in (ids[:2] if quick else ids)]
 
 
-def _partnet_tables(ids, *, seed, quick, encoder, assets, ours, seed_cfg) -> dict:
-    """The grounding metrics on commands generated over the PartNet-Mobility objects in ../shared."""
-    from ..data.commands import _default_partnet, generate_for_view
+def _partnet_tables(specs: Sequence[str], *, seed, quick, encoder, assets, ours, seed_cfg) -> dict:
+    """The grounding metrics on commands generated over the PartNet-Mobility objects ``specs``."""
+    from ..data.commands import generate_for_view, partnet_root
     from ..data.commands_templates import view_from_asset
-    import os
-    from pathlib import Path
 
-    root = Path(os.environ.get("ARTLANG_PARTNET_DIR", _default_partnet()))
-    if ids is None:
-        ids = sorted(p.name for p in root.iterdir() if (p / "mobility.urdf").is_file()) if root.is_dir() else []
-    if quick:
-        ids = list(ids)[:2]
-    if not ids:
-        return {"not_run": f"no PartNet-Mobility objects under {root}"}
+    if not specs:
+        return {"not_run": f"no PartNet-Mobility objects under {partnet_root()}"}
     recs = []
-    for k, i in enumerate(ids):
-        spec = f"partnet:{i}"
+    for k, spec in enumerate(specs):
         view = view_from_asset(assets(spec), spec)
         rs = generate_for_view(view, 12 if quick else 40, int(np.random.default_rng([seed, 7, k]).integers(2**31)),
                                allow_press=False)
@@ -621,7 +604,7 @@ def _partnet_tables(ids, *, seed, quick, encoder, assets, ours, seed_cfg) -> dic
         per_obj.setdefault(e.object, []).append(e)
     return {
         "objects": len({r["object"] for r in recs}), "commands": len(recs),
-        "specs": sorted({f"partnet:{i}" for i in ids}),
+        "specs": sorted(set(specs)),
         "grounding": {"ours": {k: accuracy(v) for k, v in subsets(e_ours).items()},
                       "seed weights": {k: accuracy(v) for k, v in subsets(e_seed).items()}},
         "command_breakdown": {"ours": breakdown(e_ours), "seed weights": breakdown(e_seed)},
