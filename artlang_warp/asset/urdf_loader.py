@@ -185,6 +185,8 @@ def _joint_from_urdf(j) -> Joint:
     if not np.all(np.isfinite(origin)):
         raise AssetError(f"joint {j.name!r}: origin has non-finite values")
     axis = np.array([1.0, 0.0, 0.0]) if j.axis is None else np.asarray(j.axis, dtype=np.float64)
+    if axis.shape != (3,):
+        raise AssetError(f"joint {j.name!r}: axis must have three components, got {axis.tolist()}")
     n = float(np.linalg.norm(axis))
     if jtype is not JointType.FIXED and (not math.isfinite(n) or n < 1e-9):
         raise AssetError(f"joint {j.name!r}: axis {axis.tolist()} is zero-length or non-finite")
