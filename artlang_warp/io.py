@@ -1,4 +1,5 @@
-"""Atomic file and folder writes: a failed write never leaves a partial output behind."""
+"""Atomic file and folder writes (a failed write never leaves a partial output behind), and JSON input files
+read with one clear error."""
 
 from __future__ import annotations
 
@@ -10,7 +11,8 @@ import tempfile
 from pathlib import Path
 from typing import Iterator
 
-__all__ = ["atomic_write_bytes", "atomic_write_text", "atomic_write_json", "atomic_path", "atomic_dir", "dumps_json"]
+__all__ = ["atomic_write_bytes", "atomic_write_text", "atomic_write_json", "atomic_path", "atomic_dir", "dumps_json",
+           "read_json_file"]
 
 
 def _fsync_dir(path: Path) -> None:
@@ -69,6 +71,23 @@ def dumps_json(obj, *, indent: int | None = 2) -> str:
 
 def atomic_write_json(path: str | os.PathLike, obj, *, indent: int | None = 2) -> Path:
     return atomic_write_text(path, dumps_json(obj, indent=indent))
+
+
+def read_json_file(path: str | os.PathLike, what: str, error: type[Exception] | None = None, *,
+                   max_bytes: int | None = None):
+    """The JSON document in ``path`` (a ``what`` file: "labels", "state", "proposals"), or one ``error``
+    (default ``ArtLangError``) saying that the file is missing, larger than ``max_bytes`` or not JSON."""
+    if error is None:
+        from .errors import ArtLangError as error
+    path = Path(path)
+    try:
+        if max_bytes is not None and path.stat().st_size > max_bytes:
+            raise error(f"{what} file {path} is larger than {max_bytes // 1_000_000} MB")
+        return json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise error(f"{what} file not found: {path}") from None
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise error(f"{what} file {path} is not valid JSON: {exc}") from None
 
 
 @contextlib.contextmanager

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import json
 import re
 from pathlib import Path
 from typing import Mapping
 
 from ..errors import AssetError
+from ..io import read_json_file
 
 __all__ = ["normalize_label", "load_labels", "sanitize_name"]
 
@@ -40,13 +40,7 @@ def load_labels(labels: Mapping[str, str] | str | Path | None) -> dict[str, str]
     if labels is None:
         return {}
     if isinstance(labels, (str, Path)):
-        path = Path(labels)
-        try:
-            data = json.loads(path.read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            raise AssetError(f"labels file not found: {path}") from None
-        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-            raise AssetError(f"labels file {path} is not valid JSON: {exc}") from None
+        data = read_json_file(labels, "labels", AssetError)
     else:
         data = labels
     if not isinstance(data, Mapping):

@@ -3,13 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
-from pathlib import Path
 
 from ..asset import Asset, load_asset
 from ..errors import ArtLangError, AssetError
-from ..io import dumps_json
+from ..io import dumps_json, read_json_file
 
 __all__ = ["add_asset_arguments", "asset_from_args", "read_state", "print_json", "add_state_argument"]
 
@@ -46,12 +44,7 @@ def asset_from_args(args) -> Asset:
 def read_state(path: str | None) -> dict[str, float] | None:
     if path is None:
         return None
-    try:
-        data = json.loads(Path(path).read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise ArtLangError(f"state file not found: {path}") from None
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ArtLangError(f"state file {path} is not valid JSON: {exc}") from None
+    data = read_json_file(path, "state")
     if not isinstance(data, dict) or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
                                              for v in data.values()):
         raise ArtLangError(f"state file {path} must hold {{joint_name: number}}")

@@ -17,7 +17,6 @@ checkpoints; any detector can supply proposals through the JSON format of :func:
 
 from __future__ import annotations
 
-import json
 import math
 import re
 import zlib
@@ -29,6 +28,7 @@ import numpy as np
 
 from ..config import LIMITS
 from ..errors import ArtLangError
+from ..io import read_json_file
 from .text import TextEncoder, default_text_encoder
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -568,14 +568,7 @@ def read_proposals(path: str | Path) -> ProposalSet:
     at most 200 characters; boxes finite with x1 > x0 and y1 > y0; scores in [0, 1].
     """
     path = Path(path)
-    try:
-        if path.stat().st_size > 16_000_000:
-            raise ArtLangError(f"proposals file {path} is larger than 16 MB")
-        doc = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise ArtLangError(f"proposals file not found: {path}") from None
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ArtLangError(f"proposals file {path} is not valid JSON: {exc}") from None
+    doc = read_json_file(path, "proposals", max_bytes=16_000_000)
     try:
         return proposals_from_json(doc)
     except ArtLangError as exc:
