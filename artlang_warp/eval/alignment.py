@@ -250,8 +250,7 @@ def _part_nouns(asset: Asset, nouns: Sequence[str], encoder: TextEncoder, config
 
 
 def semantic_alignment(mi: MeshInput, *, encoder: TextEncoder, cfg: AlignmentConfig = DEFAULT_ALIGNMENT,
-                       config: GroundingConfig = DEFAULT_GROUNDING, spatial_names: Mapping[str, str] | None = None,
-                       seed: int = 0) -> dict:
+                       config: GroundingConfig = DEFAULT_GROUNDING, spatial_names: Mapping[str, str] | None = None) -> dict:
     """L-Sem (and L-Spat where ``spatial_names`` {true part: name} is given) of Ours, NaiveCLIP and
     NoSpatial on the held-out views of ``mi`` (see the module docstring)."""
     from ..encoders.vlm import ViewImage, head_noun
@@ -351,8 +350,8 @@ def trajectory_chamfer(mi: MeshInput, case: AlignmentCase, *, cfg: AlignmentConf
     per_s: dict[str, dict[str, float]] = {"Ours": {}, "NaiveWarp": {}}
     for s in cfg.trajectory_s:
         ft, fr = g.fk(_at(case.q0, case.q1, s)), rg.fk(_at(rq0, rq1, s))
-        true = np.concatenate([p @ (ft[n] @ transform_inverse(f0[n]))[:3, :3].T
-                               + (ft[n] @ transform_inverse(f0[n]))[:3, 3] for n, p in pts.items()])
+        moved = {n: ft[n] @ transform_inverse(f0[n]) for n in pts}  # state 0 → s, true joints
+        true = np.concatenate([p @ moved[n][:3, :3].T + moved[n][:3, 3] for n, p in pts.items()])
         ours = np.concatenate([p @ fr[neutral[n]][:3, :3].T + fr[neutral[n]][:3, 3] for n, p in pts.items()])
         warp = np.concatenate([p + s * offsets[n] for n, p in pts.items()])
         per_s["Ours"][f"{s:g}"] = chamfer_points(ours, true)
@@ -372,19 +371,17 @@ def ablation_table(specs: Sequence[str], *, encoder: TextEncoder, seed: int = 0,
     for i, spec in enumerate(specs):
         case = case_for(spec, partnet_dir)
         mi = mesh_input(case, encoder=encoder, seed=seed + i, cfg=cfg, steps=steps)
-        sem = semantic_alignment(mi, encoder=encoder, cfg=cfg, config=config, spatial_names=case.spatial,
-                                 seed=seed + i)
+        sem = semantic_alignment(mi, encoder=encoder, cfg=cfg, config=config, spatial_names=case.spatial)
         lm = trajectory_chamfer(mi, case, cfg=cfg, seed=seed + i)
-        rows.append({"object": spec, "parts": len(case.state0), "l_sem": sem["l_sem"], "l_spat": sem["l_spat"],
+        # Each variant changes one stage; the others score as Ours.
+        rows.append({"object": spec, "parts": len(case.state0),
+                     "l_sem": {**sem["l_sem"], "NaiveWarp": sem["l_sem"]["Ours"]},
+                     "l_spat": None if sem["l_spat"] is None else {**sem["l_spat"], "NaiveWarp": sem["l_spat"]["Ours"]},
                      "l_m": {"Ours": lm["Ours"], "NaiveCLIP": lm["Ours"], "NoSpatial": lm["Ours"],
                              "NaiveWarp": lm["NaiveWarp"]},
                      "l_m_per_s": lm["per_s"], "moving_parts": lm["moving_parts"],
                      "low_confidence_joints": len(mi.recovery.low_confidence),
-                     "naming": mi.asset.meta.get("binding", {}).get("naming"),
                      "seconds": {"recover": mi.recover_seconds, "label": mi.label_seconds}})
-        rows[-1]["l_sem"]["NaiveWarp"] = rows[-1]["l_sem"]["Ours"]
-        if rows[-1]["l_spat"] is not None:
-            rows[-1]["l_spat"]["NaiveWarp"] = rows[-1]["l_spat"]["Ours"]
         if progress is not None:
             progress(spec)
 
