@@ -23,7 +23,7 @@ def anchor_text(label: str | None) -> str:
     if not label:
         return "part"
     from ..errors import ParseError
-    from ..language import parse
+    from ..language import RelationType, parse
 
     try:
         g = parse(label)
@@ -31,7 +31,7 @@ def anchor_text(label: str | None) -> str:
         return label
     ds = g.directives
     if len(ds) == 2 and not ds[1].actionable and ds[0].query_text and ds[1].query_text and any(
-            r.source == 0 and r.target == 1 and r.relation.value == "attached_to" for r in g.relations):
+            r.source == 0 and r.target == 1 and r.relation is RelationType.ATTACHED_TO for r in g.relations):
         return f"{ds[1].query_text} {ds[0].query_text}"  # "top drawer handle" → "drawer handle"
     if len(ds) != 1:
         return label
