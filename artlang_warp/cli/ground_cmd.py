@@ -33,13 +33,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def print_result_table(res, extra: dict | None = None) -> None:
     print(f"command: {res.command}")
-    print(f"{'#':>2} {'stage':>5} {'status':<10} {'part':<14} {'joint':<14} {'target':>10}  note")
+    wp = max([14] + [len(str(d.part)) for d in res.directives])  # columns widen for long names
+    wj = max([14] + [len(str(d.joint)) for d in res.directives])
+    print(f"{'#':>2} {'stage':>5} {'status':<10} {'part':<{wp}} {'joint':<{wj}} {'target':>10}  note")
     for d in res.directives:
         tgt = "-" if d.target is None else format_value(d.target.value, d.target.unit)
         note = d.question or d.reason or ("landmark" if not d.actionable else "")
         if extra and (d.id, d.part) in extra:
             note = (note + " " + extra[(d.id, d.part)]).strip()
-        print(f"{d.id:>2} {d.stage:>5} {d.status.value:<10} {str(d.part or '-'):<14} {str(d.joint or '-'):<14} "
+        print(f"{d.id:>2} {d.stage:>5} {d.status.value:<10} {str(d.part or '-'):<{wp}} {str(d.joint or '-'):<{wj}} "
               f"{tgt:>10}  {note}")
 
 
