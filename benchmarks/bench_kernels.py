@@ -36,6 +36,7 @@ def parse_args(argv=None):
     p.add_argument("--out", default=None, help="JSON path (default benchmarks/out/kernels_<device>.json)")
     p.add_argument("--repeats", type=int, default=None, help="timed repeats per measurement")
     p.add_argument("--only", default="ceilings,pooling,skinning,raster,distill", help="comma-separated sections")
+    p.add_argument("--tile-sweep", action="store_true", help="on CUDA, also time the pooling under several tile shapes")
     return p.parse_args(argv)
 
 
@@ -50,6 +51,7 @@ class Bench:
         self.dev = resolve_device(device)
         self.tdev = torch.device("cpu" if self.dev.is_cpu else str(self.dev))
         self.repeats = repeats
+        self.tile_sweep = False
         self.rows: list[dict] = []
         self.ceilings: dict = {}
         self.extra: dict = {}
@@ -73,6 +75,22 @@ class Bench:
             ts.append(time.perf_counter() - t0)
         return statistics.median(ts)
 
+    def kernel_times(self, fn) -> dict | None:
+        """Device time per Warp kernel (ms, summed by name) over one synchronised call of ``fn``;
+        None on the CPU, where Warp records no activity."""
+        if self.dev.is_cpu:
+            return None
+        wp = self.wp
+        self.sync()
+        wp.timing_begin(cuda_filter=wp.TIMING_KERNEL | wp.TIMING_MEMCPY | wp.TIMING_MEMSET)
+        fn()
+        self.sync()
+        per: dict[str, float] = {}
+        for r in wp.timing_end():
+            name = r.name.removeprefix("forward kernel ")
+            per[name] = per.get(name, 0.0) + r.elapsed
+        return {"total_ms": sum(per.values()), "kernels_ms": dict(sorted(per.items(), key=lambda kv: -kv[1]))}
+
     def torch_threads(self, n):
         torch = self.torch
 
@@ -86,7 +104,8 @@ class Bench:
 
         return _Threads()
 
-    def add(self, name, size, warp_s, torch_s, *, bytes_=None, flops=None, torch_1t_s=None, note="", check=None):
+    def add(self, name, size, warp_s, torch_s, *, bytes_=None, flops=None, torch_1t_s=None, note="", check=None,
+            kernels=None):
         torch_default_s = torch_s
         if torch_1t_s is not None:
             # the best torch: on a small shared CPU one thread can beat the default thread count
@@ -105,11 +124,19 @@ class Bench:
             "note": note,
             "max_abs_diff": check,
         }
+        if kernels:
+            # Warp device time alone (no host work, allocation or validation): what bounds the kernels
+            row["warp_kernels_ms"] = kernels["total_ms"]
+            row["warp_kernels"] = kernels["kernels_ms"]
+            if bytes_:
+                row["warp_kernels_GBps"] = bytes_ / (kernels["total_ms"] * 1e-3) / 1e9
         if torch_1t_s is not None:
             row["torch_1thread_ms"] = torch_1t_s * 1e3
             row["torch_default_threads_ms"] = torch_default_s * 1e3
         if row["warp_GBps"] and self.ceilings.get("copy_GBps"):
             row["warp_pct_copy"] = 100 * row["warp_GBps"] / self.ceilings["copy_GBps"]
+            if row.get("warp_kernels_GBps"):
+                row["warp_kernels_pct_copy"] = 100 * row["warp_kernels_GBps"] / self.ceilings["copy_GBps"]
         if row["warp_GFLOPps"] and self.ceilings.get("matmul_GFLOPps"):
             row["warp_pct_matmul"] = 100 * row["warp_GFLOPps"] / self.ceilings["matmul_GFLOPps"]
         self.rows.append(row)
@@ -181,7 +208,8 @@ def _bench_pool_dtype(b: Bench, f, queries, weights, ids, K, tau, label, torch_p
     ref = torch_pool(queries, f, weights, ids)
     out = wp.to_torch(pool_logsumexp(qw, fw, ww, iw, K, tau=tau, device=b.dev, return_warp=True))
     diff = float((out - ref).abs().max())
-    tw = b.time(lambda: pool_logsumexp(qw, fw, ww, iw, K, tau=tau, device=b.dev, return_warp=True))
+    warp_fwd = lambda: pool_logsumexp(qw, fw, ww, iw, K, tau=tau, device=b.dev, return_warp=True)  # noqa: E731
+    tw = b.time(warp_fwd)
     tt = b.time(lambda: torch_pool(queries, f, weights, ids))
     t1 = None
     if b.tdev.type == "cpu":
@@ -189,19 +217,28 @@ def _bench_pool_dtype(b: Bench, f, queries, weights, ids, K, tau, label, torch_p
             t1 = b.time(lambda: torch_pool(queries, f, weights, ids))
     nbytes = N * D * f.element_size() + N * 8 + Q * D * 4 + Q * K * 4
     size = f"N={N} D={D} Q={Q} K={K}"
-    b.add(f"pool_logsumexp fwd {label}", size, tw, tt, bytes_=nbytes, flops=2 * N * D * Q, torch_1t_s=t1, check=diff)
+    b.add(f"pool_logsumexp fwd {label}", size, tw, tt, bytes_=nbytes, flops=2 * N * D * Q, torch_1t_s=t1, check=diff,
+          kernels=b.kernel_times(warp_fwd))  # fmt: skip
+    if not b.dev.is_cpu:
+        with _untiled_pooling():
+            # the one-thread-per-row product kernels of the CPU path, launched on the GPU: the
+            # side-by-side measure of what the tile kernels gain
+            b.add(f"pool_logsumexp fwd {label}, one thread per row", size, b.time(warp_fwd), tt, bytes_=nbytes,
+                  flops=2 * N * D * Q, kernels=b.kernel_times(warp_fwd))  # fmt: skip
     if label != "f32":
         return
     perm = torch.randperm(N, generator=g).to(b.tdev)
     fs, ws, is_ = f[perm].contiguous(), weights[perm].contiguous(), ids[perm].contiguous()
     fsw, wsw, isw = (wp.from_torch(x) for x in (fs, ws, is_))
-    tw_s = b.time(lambda: pool_logsumexp(qw, fsw, wsw, isw, K, tau=tau, device=b.dev, return_warp=True))
+    warp_shuffled = lambda: pool_logsumexp(qw, fsw, wsw, isw, K, tau=tau, device=b.dev, return_warp=True)  # noqa: E731
+    tw_s = b.time(warp_shuffled)
     tt_s = b.time(lambda: torch_pool(queries, fs, ws, is_))
     t1_s = None
     if b.tdev.type == "cpu":
         with b.torch_threads(1):
             t1_s = b.time(lambda: torch_pool(queries, fs, ws, is_))
-    b.add("pool_logsumexp fwd f32, shuffled ids", size, tw_s, tt_s, bytes_=nbytes, flops=2 * N * D * Q, torch_1t_s=t1_s)
+    b.add("pool_logsumexp fwd f32, shuffled ids", size, tw_s, tt_s, bytes_=nbytes, flops=2 * N * D * Q, torch_1t_s=t1_s,
+          kernels=b.kernel_times(warp_shuffled))  # fmt: skip
 
     # forward + backward w.r.t. queries and features through the torch bridges
     def warp_fb():
@@ -219,8 +256,51 @@ def _bench_pool_dtype(b: Bench, f, queries, weights, ids, K, tau, label, torch_p
     if b.tdev.type == "cpu":
         with b.torch_threads(1):
             t1b = b.time(torch_fb)
-    b.add("pool_logsumexp fwd+bwd f32 (grad q, f)", size, twb, ttb, bytes_=3 * N * D * 4 + 2 * N * 8,
-          flops=6 * N * D * Q, torch_1t_s=t1b)  # fmt: skip
+    fb_bytes = 3 * N * D * 4 + 2 * N * 8
+    b.add("pool_logsumexp fwd+bwd f32 (grad q, f)", size, twb, ttb, bytes_=fb_bytes,
+          flops=6 * N * D * Q, torch_1t_s=t1b, kernels=b.kernel_times(warp_fb))  # fmt: skip
+    if not b.dev.is_cpu:
+        with _untiled_pooling():
+            b.add("pool_logsumexp fwd+bwd f32, one thread per row", size, b.time(warp_fb), ttb, bytes_=fb_bytes,
+                  flops=6 * N * D * Q, kernels=b.kernel_times(warp_fb))  # fmt: skip
+        if b.tile_sweep:
+            _tile_sweep(b, warp_fwd, warp_fb, size, nbytes, fb_bytes, ttb, tt)
+
+
+def _untiled_pooling():
+    import contextlib
+
+    from artlang_warp.kernels import pooling
+
+    @contextlib.contextmanager
+    def ctx():
+        old = pooling.TILED
+        pooling.TILED = False
+        try:
+            yield
+        finally:
+            pooling.TILED = old
+
+    return ctx()
+
+
+def _tile_sweep(b: Bench, warp_fwd, warp_fb, size, nbytes, fb_bytes, tt_fwd, tt_fb):
+    """Forward and forward+backward under a few tile shapes (each compiles its own kernels)."""
+    from artlang_warp.kernels import pooling
+    from artlang_warp.kernels.pooling_tiles import TileShape
+
+    default = pooling.TILE_SHAPE
+    shapes = [TileShape(64, 64, 256), TileShape(128, 32, 128), TileShape(32, 128, 128), TileShape(128, 64, 256)]
+    try:
+        for shape in shapes:
+            pooling.TILE_SHAPE = shape
+            tag = f"tiles {shape.rows}×{shape.columns}, {shape.block_dim} threads"
+            b.add(f"pool_logsumexp fwd f32, {tag}", size, b.time(warp_fwd), tt_fwd, bytes_=nbytes,
+                  kernels=b.kernel_times(warp_fwd))  # fmt: skip
+            b.add(f"pool_logsumexp fwd+bwd f32, {tag}", size, b.time(warp_fb), tt_fb, bytes_=fb_bytes,
+                  kernels=b.kernel_times(warp_fb))  # fmt: skip
+    finally:
+        pooling.TILE_SHAPE = default
 
 
 # ---- skinning -------------------------------------------------------------------------------------
@@ -273,8 +353,17 @@ def bench_skinning(b: Bench, quick: bool):
         with b.torch_threads(1):
             t1 = b.time(lambda: skin_torch(*tt_args))
     nbytes = 2 * B * V * 12 + V * 28 + B * K * (4 + 64) + K * (4 + 24 + 64 + 4)
-    b.add("skin (vertices+normals)", f"B={B} V={V} K={K}", tw, tt, bytes_=nbytes, flops=B * V * 36,
-          torch_1t_s=t1, check=diff)  # fmt: skip
+    size = f"B={B} V={V} K={K}"
+    b.add("skin (vertices+normals)", size, tw, tt, bytes_=nbytes, flops=B * V * 36, torch_1t_s=t1, check=diff,
+          kernels=b.kernel_times(run_warp))  # fmt: skip
+    # the batch-actuation loop: chain arrays on the device and outputs reused (skin(..., out=))
+    chain = [wp.array(a, device=d) for a in (parents, twists, J0, q0)]
+
+    def run_warp_into():
+        return skin(*chain, qw, vw, iw, nw, device=d, out=res)
+
+    b.add("skin (vertices+normals), device chain, out= buffers", size, b.time(run_warp_into), tt, bytes_=nbytes,
+          flops=B * V * 36, kernels=b.kernel_times(run_warp_into))  # fmt: skip
 
 
 # ---- rasterization ----------------------------------------------------------------------------------
@@ -446,6 +535,10 @@ def _row_line(r):
         notes.append(f"torch {r['torch_default_threads_ms']:.1f} ms with its default threads, {r['torch_1thread_ms']:.1f} ms with 1")
     if r.get("max_abs_diff") is not None:
         notes.append(f"max \\|Warp−torch\\| {r['max_abs_diff']:.1e}")
+    if r.get("warp_kernels_ms"):
+        top = ", ".join(f"{k.split('_cuda')[0]} {v:.3f}" for k, v in list(r["warp_kernels"].items())[:3])
+        notes.append(f"Warp kernels alone {r['warp_kernels_ms']:.2f} ms = {r.get('warp_kernels_GBps') or 0:.0f} GB/s "
+                     f"({r.get('warp_kernels_pct_copy', 0):.0f}% copy): {top}")
     return (
         f"| {r['kernel']} | {r['size']} | {_fmt(r['warp_ms'])} | {_fmt(r['torch_ms'])} | "
         f"{_fmt(r['torch_over_warp'])} | {gb} | {gf} | {'; '.join(notes)} |"
@@ -491,6 +584,7 @@ def main(argv=None) -> int:
     init_warp()
     repeats = args.repeats or ((2 if args.quick else 3) if args.device == "cpu" else (5 if args.quick else 20))
     b = Bench(args.device, repeats)
+    b.tile_sweep = args.tile_sweep
     sections = set(args.only.split(","))
     load_start = os.getloadavg()[0] if hasattr(os, "getloadavg") else None
     print(HEADER)

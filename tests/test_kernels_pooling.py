@@ -35,6 +35,10 @@ PROTO_ATOL = 1e-5
 """Absolute tolerance of the unit prototypes."""
 
 
+SMALL_TILES = pooling_module._tiles.TileShape(rows=16, columns=8, block_dim=32, row_tiles_per_block=3)
+"""Tile extents for the 'tiled' launch mode on the test sizes."""
+
+
 def make_case(rng, N, D, Q, K, *, single=True, dtype=np.float32):
     """Unit features; part K-1 left empty, part 0 a single sample (when K allows)."""
     f = rng.normal(size=(N, D))
@@ -54,15 +58,21 @@ def reference(q, f, w, ids, K, tau):
     return pool_logsumexp_reference(t(q), t(f.astype(np.float64)), t(w), torch.tensor(ids), K, tau=tau).numpy()
 
 
-@pytest.fixture(params=["serial", "chunked"])
+@pytest.fixture(params=["serial", "chunked", "tiled"])
 def launch_mode(request, monkeypatch):
-    """'chunked' forces the GPU launch shapes (one row per thread, many short chunks, replicas) on
-    every device, so the GPU kernels, run-length flushing and replica reduction run on the CPU too."""
+    """'chunked' forces the GPU launch shapes of the segment reductions (many short chunks, replicas)
+    and the one-row-per-thread product kernels on every device; 'tiled' forces the tile kernels of the
+    CUDA path, with small tiles so that even small cases span several partial row, column and query
+    tiles. Together they run every kernel of the GPU path on the CPU too."""
     if request.param == "chunked":
         monkeypatch.setattr(pooling_module, "_chunk_for", lambda N, other, dev, lo, hi, cpu_chunk=None: 7)
         monkeypatch.setattr(pooling_module, "_launch_shape", lambda N, dev, rows: (5, max(1, -(-N // 5)), 4))
         monkeypatch.setattr(pooling_module, "_column_threads", lambda dev, columns: columns)
         monkeypatch.setattr(pooling_module, "_rows_per_thread", lambda dev: 1)
+        monkeypatch.setattr(pooling_module, "TILED", False)
+    elif request.param == "tiled":
+        monkeypatch.setattr(pooling_module, "TILED", True)
+        monkeypatch.setattr(pooling_module, "TILE_SHAPE", SMALL_TILES)
     return request.param
 
 
@@ -166,7 +176,7 @@ def test_torch_twin_gradient_matches_finite_differences():
 
 
 @pytest.mark.parametrize("device", DEVICES)
-def test_pool_gradient_matches_finite_differences(device):
+def test_pool_gradient_matches_finite_differences(device, launch_mode):
     rng = np.random.default_rng(21)
     q, f, w, ids = make_case(rng, 40, 6, 2, 3, single=False)
     tau = 0.2
@@ -191,7 +201,7 @@ def test_pool_gradient_matches_finite_differences(device):
 
 
 @pytest.mark.parametrize("device", DEVICES)
-def test_pool_float16_feature_gradients(device):
+def test_pool_float16_feature_gradients(device, launch_mode):
     rng = np.random.default_rng(6)
     q, f, w, ids = make_case(rng, 120, 10, 3, 4, dtype=np.float16)
     G = rng.normal(size=(3, 4))

@@ -203,3 +203,25 @@ def test_invalid_inputs_raise_kernel_error():
     if not HAS_CUDA:
         with pytest.raises(KernelError, match="CUDA"):
             part_transforms(parents, twists, J0, q0, q, device="cuda:0")
+
+
+@pytest.mark.parametrize("device", DEVICES)
+def test_skin_writes_into_out_buffers(device):
+    rng = np.random.default_rng(11)
+    chain = random_chain(rng, 5, 3)
+    verts = rng.uniform(-1, 1, (40, 3))
+    ids = rng.integers(0, 5, 40).astype(np.int32)
+    normals = rng.normal(size=(40, 3))
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    first = skin(*chain, verts, ids, normals, device=device, return_warp=True)
+    _, v_ref, n_ref = skin_reference(*chain, verts, ids, normals)
+    first.vertices.fill_(wp.vec3(np.nan, np.nan, np.nan))  # every element must be written again
+    again = skin(*chain, verts, ids, normals, device=device, out=first)
+    assert again.vertices is first.vertices and again.normals is first.normals
+    np.testing.assert_allclose(again.vertices.numpy(), v_ref, atol=SKIN_ATOL)
+    np.testing.assert_allclose(again.normals.numpy(), n_ref, atol=SKIN_ATOL)
+    smaller = skin(*chain[:4], chain[4][:2], verts, ids, normals, device=device, return_warp=True)
+    with pytest.raises(KernelError, match=r"out\.transforms.*shape \(3, 5\)"):
+        skin(*chain, verts, ids, normals, device=device, out=smaller)
+    with pytest.raises(KernelError, match=r"out\.normals"):
+        skin(*chain, verts, ids, normals, device=device, out=skin(*chain, verts, ids, device=device, return_warp=True))

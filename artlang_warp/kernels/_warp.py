@@ -132,8 +132,7 @@ def to_warp(
             t = t.to(allowed_torch[0])
         t = t.contiguous()
         if t.is_cuda:
-            # Warp launches on its own stream; make torch's pending writes visible to it.
-            torch.cuda.current_stream(t.device).synchronize()
+            _after_torch_stream(t, device)
         return wp.from_torch(t, requires_grad=False)
     try:
         a = np.asarray(x)
@@ -154,6 +153,15 @@ def to_warp(
         raise KernelError(f"{name}: expected a floating-point array, got {a.dtype}")
     a = np.ascontiguousarray(a, dtype=want)
     return wp.array(a, dtype=target, device=device)
+
+
+def _after_torch_stream(t, device: wp.Device) -> None:
+    """Order Warp's current stream on ``device`` after torch's pending work on ``t``'s device (a
+    device-side wait, not a host synchronisation; nothing to do when both use the same stream)."""
+    torch_stream = wp.stream_from_torch(t.device)
+    warp_stream = wp.get_stream(device)
+    if torch_stream.cuda_stream != warp_stream.cuda_stream:
+        warp_stream.wait_stream(torch_stream)
 
 
 def _check_shape(name: str, got: tuple[int, ...], want: tuple[int | None, ...]) -> None:

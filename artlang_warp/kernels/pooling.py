@@ -13,8 +13,11 @@ Eq. part_prototype: p_k = normalize(Σ_{x∈k} a_x v_x f_x) with visibility v_x 
 given); the weighting sets the direction only, since the sum is L2-normalised. Empty parts (or parts
 of zero total weight) get the zero row.
 
-Layout: features are read as 4-wide vectors (float32 or float16 storage, D padded to a multiple of 4
-with zeros, which changes no dot product) and every feature row is read once for a block of 8 queries.
+Layout: features are stored float32 or float16, D padded to a multiple of 4 with zeros (which
+changes no dot product). On a GPU the matrix products (logits and both gradients) run as
+block-cooperative tile kernels (:mod:`artlang_warp.kernels.pooling_tiles`): a block loads a tile of
+consecutive feature rows together, so the loads coalesce. On the CPU, where a launch runs on one
+thread, each thread reads 4-wide vectors of four rows for a block of 8 queries (register blocking).
 Segment reductions accumulate runs of equal part id in registers and flush them with atomics into a
 few replicas, so part ids need not be sorted (sorted ids are fastest).
 """
@@ -33,12 +36,18 @@ import warp as wp
 
 from artlang_warp.config import DEFAULT_GROUNDING
 from artlang_warp.errors import KernelError
+from artlang_warp.kernels import pooling_tiles as _tiles
 from artlang_warp.kernels._warp import check_index_range, check_nonnegative, is_torch_tensor, resolve_device, to_warp
 
 __all__ = ["pool_logsumexp", "part_prototypes"]
 
 QUERY_BLOCK = 8
 """Queries handled per thread: each feature row is loaded once per block of this many queries."""
+TILED: bool | None = None
+"""Whether the matrix products run as tile kernels: None = on CUDA devices only (the default);
+True / False force one path on every device (the tests use this to check both on the CPU)."""
+TILE_SHAPE = _tiles.DEFAULT_TILE_SHAPE
+"""Tile extents of the CUDA path (see :class:`artlang_warp.kernels.pooling_tiles.TileShape`)."""
 _vec4h = wp.vec4h
 _NEG_INF = wp.constant(-wp.inf)
 
@@ -435,7 +444,7 @@ for _kernel in (_pool_logits_kernel, _pool_logits_rows4_kernel, _pool_grad_queri
 
 
 def _feature_rows(features, device) -> tuple[wp.array, int, int]:
-    """(N, D) float32/float16 features as an (N, ceil(D/4)) vec4 / vec4h array (zero padded)."""
+    """(N, D) float32/float16 features as an (N, 4·ceil(D/4)) float32 / float16 array (zero padded)."""
     if is_torch_tensor(features):
         import torch
 
@@ -470,49 +479,51 @@ def _feature_rows(features, device) -> tuple[wp.array, int, int]:
         arr = to_warp(a, "features", dtype=wp.float32, allow=(wp.float16,), shape=(N, None), device=device)
     if N and D == 0:
         raise KernelError("features: feature dimension must be at least 1")
-    vec = wp.vec4 if arr.dtype == wp.float32 else _vec4h
-    return arr.reshape((N, arr.shape[1] // 4, 4)).view(vec), N, D
+    return arr, N, D
 
 
-def _query_blocks(queries, D: int, device) -> tuple[wp.array, int]:
-    """(Q, D) queries as float32 (ceil(Q/8)·2, ceil(D/4)) 4×4 blocks, zero padded.
+def _as_vec4(rows: wp.array) -> wp.array:
+    """An (N, 4·D4) float32 / float16 array viewed as (N, D4) vec4 / vec4h."""
+    N, Dp = rows.shape
+    return rows.reshape((N, Dp // 4, 4)).view(wp.vec4 if rows.dtype == wp.float32 else _vec4h)
 
-    Block [g, c] holds queries 4g..4g+3 as rows and components 4c..4c+3 as columns.
-    """
+
+def _query_rows(queries, D: int, device):
+    """(Q, D) queries as a float32 (8·ceil(Q/8), 4·ceil(D/4)) torch tensor or numpy array, zero padded."""
     if isinstance(queries, wp.array) or is_torch_tensor(queries):
         import torch
 
         t = wp.to_torch(queries) if isinstance(queries, wp.array) else queries.detach()
         if t.ndim != 2 or t.shape[1] != D:
             raise KernelError(f"queries: expected shape (Q, {D}), got {tuple(t.shape)}")
-        Q = t.shape[0]
-        t = torch.nn.functional.pad(t.float(), (0, (-D) % 4, 0, (-Q) % QUERY_BLOCK))
-        t = t.reshape(t.shape[0] // 4, 4, t.shape[1] // 4, 4).permute(0, 2, 1, 3).contiguous()
-        arr = to_warp(t, "queries", dtype=wp.float32, shape=(None, None, 4, 4), device=device)
-    else:
-        a = np.asarray(queries, dtype=np.float32)
-        if a.ndim != 2 or a.shape[1] != D:
-            raise KernelError(f"queries: expected shape (Q, {D}), got {a.shape}")
-        Q = a.shape[0]
-        a = np.pad(a, ((0, (-Q) % QUERY_BLOCK), (0, (-D) % 4)))
-        a = np.ascontiguousarray(a.reshape(a.shape[0] // 4, 4, a.shape[1] // 4, 4).transpose(0, 2, 1, 3))
-        arr = to_warp(a, "queries", dtype=wp.float32, shape=(None, None, 4, 4), device=device)
-    return arr.view(wp.mat44), Q
+        return torch.nn.functional.pad(t.float(), (0, (-D) % 4, 0, (-t.shape[0]) % QUERY_BLOCK)), t.shape[0]
+    a = np.asarray(queries, dtype=np.float32)
+    if a.ndim != 2 or a.shape[1] != D:
+        raise KernelError(f"queries: expected shape (Q, {D}), got {a.shape}")
+    return np.pad(a, ((0, (-a.shape[0]) % QUERY_BLOCK), (0, (-D) % 4))), a.shape[0]
+
+
+def _query_operand(queries, D: int, device, tiled: bool) -> tuple[wp.array, int]:
+    """The queries as the kernels of one path read them: (Qp, Dp) float32 rows for the tile kernels,
+    else (Qp/4, Dp/4) 4×4 blocks, block [g, c] holding queries 4g..4g+3 (rows) × components 4c..4c+3."""
+    rows, Q = _query_rows(queries, D, device)
+    if tiled:
+        return to_warp(rows.contiguous() if hasattr(rows, "contiguous") else rows, "queries",
+                       dtype=wp.float32, shape=(None, None), device=device), Q  # fmt: skip
+    Qp, Dp = rows.shape
+    blocks = rows.reshape(Qp // 4, 4, Dp // 4, 4)
+    blocks = blocks.permute(0, 2, 1, 3).contiguous() if hasattr(blocks, "permute") else np.ascontiguousarray(blocks.transpose(0, 2, 1, 3))
+    return to_warp(blocks, "queries", dtype=wp.float32, shape=(None, None, 4, 4), device=device).view(wp.mat44), Q
 
 
 def _transposed_blocks(blocks: wp.array) -> wp.array:
     """The (G, D4) mat44 query blocks with every block transposed (rows = components)."""
-    import torch
-
     t = wp.to_torch(blocks).transpose(-1, -2).contiguous()
     return wp.from_torch(t, dtype=wp.mat44)
 
 
-def query_gradient_to_rows(blocks: np.ndarray, Q: int, D: int):
-    """(G, D4, 4, 4) gradient blocks (numpy or torch) back to (Q, D) rows."""
-    G, D4 = blocks.shape[:2]
-    rows = blocks.transpose(1, 2) if hasattr(blocks, "permute") else blocks.transpose(0, 2, 1, 3)
-    return rows.reshape(4 * G, 4 * D4)[:Q, :D]
+def _use_tiles(device) -> bool:
+    return device.is_cuda if TILED is None else bool(TILED)
 
 
 def _segments(weights, part_ids, N: int, part_count: int, device, name="weights"):
@@ -561,7 +572,9 @@ class _PoolState:
     """Device buffers of one pooling forward pass, kept by the torch bridge for the backward."""
 
     features: wp.array
+    """(N, Dp) float32 / float16 feature rows, D zero padded to Dp = 4·ceil(D/4)."""
     queries: wp.array
+    """The queries as the path's kernels read them (see :func:`_query_operand`)."""
     weights: wp.array
     part_ids: wp.array
     logits: wp.array
@@ -571,34 +584,39 @@ class _PoolState:
     query_count: int
     feature_dim: int
     device: Any
+    tiled: bool
 
 
 def _pool_forward(queries, features, weights, part_ids, part_count: int, tau: float, device) -> _PoolState:
     if not (isinstance(tau, (float, int)) and np.isfinite(tau) and tau > 0):
         raise KernelError(f"tau must be a positive finite number, got {tau!r}")
-    feats, N, D = _feature_rows(features, device)
-    qrows, Q = _query_blocks(queries, D, device)
+    rows, N, D = _feature_rows(features, device)
+    tiled = _use_tiles(device)
+    qarr, Q = _query_operand(queries, D, device, tiled)
     w, ids = _segments(weights, part_ids, N, part_count, device)
-    Qp, K = 4 * qrows.shape[0], part_count
+    Qp, K = (qarr.shape[0] if tiled else 4 * qarr.shape[0]), part_count
     logits = wp.empty((Qp, N), dtype=float, device=device)
     seg_max = wp.full((max(Q, 1), K), value=-np.inf, dtype=float, device=device)
     seg_sum = wp.zeros((max(Q, 1), K), dtype=float, device=device)
     pooled = wp.full((Q, K), value=-np.inf, dtype=float, device=device)
-    state = _PoolState(feats, qrows, w, ids, logits, seg_max, seg_sum, pooled, Q, D, device)
+    state = _PoolState(rows, qarr, w, ids, logits, seg_max, seg_sum, pooled, Q, D, device, tiled)
     if Q == 0 or K == 0 or N == 0:
         return state
-    chunk, chunks, replicas = _launch_shape(N, device, Q)
-    if _rows_per_thread(device) == 4:
-        kernel, threads, blocks = _pool_logits_rows4_kernel, -(-N // 4), _transposed_blocks(qrows)
+    if tiled:
+        _tiles.launch_logits(rows, qarr, 1.0 / float(tau), logits, TILE_SHAPE, device)
     else:
-        kernel, threads, blocks = _pool_logits_kernel, N, qrows
-    wp.launch(
-        kernel,
-        dim=(Qp // QUERY_BLOCK, threads),
-        inputs=[feats, blocks, 1.0 / float(tau)],
-        outputs=[logits],
-        device=device,
-    )
+        if _rows_per_thread(device) == 4:
+            kernel, threads, blocks = _pool_logits_rows4_kernel, -(-N // 4), _transposed_blocks(qarr)
+        else:
+            kernel, threads, blocks = _pool_logits_kernel, N, qarr
+        wp.launch(
+            kernel,
+            dim=(Qp // QUERY_BLOCK, threads),
+            inputs=[_as_vec4(rows), blocks, 1.0 / float(tau)],
+            outputs=[logits],
+            device=device,
+        )
+    chunk, chunks, replicas = _launch_shape(N, device, Q)
     max_rep = wp.full((replicas, Q, K), value=-np.inf, dtype=float, device=device)
     exclusive = int(replicas >= chunks)
     wp.launch(
@@ -625,13 +643,19 @@ def _pool_forward(queries, features, weights, part_ids, part_count: int, tau: fl
 
 
 def _pool_backward(state: _PoolState, grad_pooled: wp.array, need_queries: bool, need_features: bool):
-    """Gradients w.r.t. the queries, as (G, D4) mat44 blocks (see :func:`query_gradient_to_rows`),
-    and w.r.t. the features, as (N, D4) vec4 rows; both zero padded."""
+    """Gradients w.r.t. the queries and the features, as zero-padded float32 torch tensors of shape
+    (Qp, Dp) and (N, Dp) (None where not needed); the torch bridge slices them to (Q, D) and (N, D).
+
+    Hand-written: the forward's carried sums would give a wrong automatic adjoint.
+    """
+    import torch
+
     dev = state.device
+    tdev = torch.device("cpu" if dev.is_cpu else f"cuda:{dev.ordinal}")
     Q = state.query_count
-    N, D4 = state.features.shape
-    G = state.queries.shape[0]
-    grad_dots = wp.zeros((N, 4 * G), dtype=float, device=dev)
+    N, Dp = state.features.shape
+    Qp = state.logits.shape[0]
+    grad_dots = wp.zeros((N, Qp), dtype=float, device=dev)
     if Q and N and state.seg_max.shape[1]:
         wp.launch(
             _pool_grad_dots_kernel,
@@ -640,39 +664,66 @@ def _pool_backward(state: _PoolState, grad_pooled: wp.array, need_queries: bool,
             outputs=[grad_dots],
             device=dev,
         )
-    grad_dots4 = grad_dots.reshape((N, G, 4)).view(wp.vec4)
     gq = gf = None
     if need_queries:
-        gq = wp.zeros((G, D4), dtype=wp.mat44, device=dev)
+        gq = torch.zeros((Qp, Dp), dtype=torch.float32, device=tdev)
         if Q and N:
-            chunk = _chunk_for(N, G // 2 * D4, dev, 64, 4096, cpu_chunk=64)
-            wp.launch(
-                _pool_grad_queries_kernel,
-                dim=(G // 2, -(-N // chunk), D4),
-                inputs=[state.features, grad_dots4, chunk],
-                outputs=[gq],
-                device=dev,
-            )
+            _grad_queries(state, grad_dots, gq)
     if need_features:
-        gf = (wp.empty if Q else wp.zeros)((N, D4), dtype=wp.vec4, device=dev)  # the kernel writes every row
-        if Q and N and _rows_per_thread(dev) == 4:
-            wp.launch(
-                _pool_grad_features_rows4_kernel,
-                dim=-(-N // 4),
-                inputs=[state.queries, grad_dots4],
-                outputs=[gf],
-                device=dev,
-            )
-        elif Q and N:
-            stride = _column_threads(dev, D4)
-            wp.launch(
-                _pool_grad_features_kernel,
-                dim=(N, stride),
-                inputs=[state.queries, grad_dots4, stride],
-                outputs=[gf],
-                device=dev,
-            )
+        # torch owns the buffer (its caching allocator), and the kernels write every row
+        gf = (torch.empty if Q else torch.zeros)((N, Dp), dtype=torch.float32, device=tdev)
+        if Q and N:
+            _grad_features(state, grad_dots, gf)
     return gq, gf
+
+
+def _grad_queries(state: _PoolState, grad_dots: wp.array, out) -> None:
+    """out (Qp, Dp) += grad_dotsᵀ F: grad t_q = Σ_x g_qx f_x."""
+    dev = state.device
+    if state.tiled:
+        _tiles.launch_grad_queries(state.features, grad_dots, wp.from_torch(out), TILE_SHAPE, dev)
+        return
+    N, Dp = state.features.shape
+    G, D4 = state.queries.shape
+    blocks = wp.zeros((G, D4), dtype=wp.mat44, device=dev)
+    chunk = _chunk_for(N, G // 2 * D4, dev, 64, 4096, cpu_chunk=64)
+    wp.launch(
+        _pool_grad_queries_kernel,
+        dim=(G // 2, -(-N // chunk), D4),
+        inputs=[_as_vec4(state.features), grad_dots.reshape((N, G, 4)).view(wp.vec4), chunk],
+        outputs=[blocks],
+        device=dev,
+    )
+    out.copy_(wp.to_torch(blocks).transpose(1, 2).reshape(out.shape))
+
+
+def _grad_features(state: _PoolState, grad_dots: wp.array, out) -> None:
+    """out (N, Dp) = grad_dots T: grad f_x = Σ_q g_qx t_q."""
+    dev = state.device
+    if state.tiled:
+        _tiles.launch_grad_features(grad_dots, state.queries, wp.from_torch(out), TILE_SHAPE, dev)
+        return
+    N, Dp = out.shape
+    G, D4 = state.queries.shape
+    grad_dots4 = grad_dots.reshape((N, G, 4)).view(wp.vec4)
+    gf = wp.from_torch(out.view(N, D4, 4), dtype=wp.vec4)
+    if _rows_per_thread(dev) == 4:
+        wp.launch(
+            _pool_grad_features_rows4_kernel,
+            dim=-(-N // 4),
+            inputs=[state.queries, grad_dots4],
+            outputs=[gf],
+            device=dev,
+        )
+    else:
+        stride = _column_threads(dev, D4)
+        wp.launch(
+            _pool_grad_features_kernel,
+            dim=(N, stride),
+            inputs=[state.queries, grad_dots4, stride],
+            outputs=[gf],
+            device=dev,
+        )
 
 
 def pool_logsumexp(
@@ -725,7 +776,8 @@ def part_prototypes(features, weights, part_ids, part_count: int, *, visibility=
         sample of positive weight.
     """
     dev = resolve_device(device)
-    feats, N, D = _feature_rows(features, dev)
+    rows, N, D = _feature_rows(features, dev)
+    feats = _as_vec4(rows)
     w, ids = _segments(weights, part_ids, N, part_count, dev)
     if visibility is None:
         vis = wp.full(N, value=1.0, dtype=float, device=dev)

@@ -143,9 +143,22 @@ def _prepare_chain(parents, twists, J0, q0, q, device):
     return parents_w, twists_w, j0_w.view(wp.mat44), q0_w, q_w
 
 
-def _launch_transforms(parents_w, twists_w, j0_w, q0_w, q_w, device) -> wp.array:
+def _check_out(out: SkinResult, B: int, K: int, V: int, with_normals: bool, device):
+    want = [("transforms", out.transforms, (B, K), wp.mat44), ("vertices", out.vertices, (B, V), wp.vec3)]
+    if with_normals:
+        want.append(("normals", out.normals, (B, V), wp.vec3))
+    for name, arr, shape, dtype in want:
+        if not isinstance(arr, wp.array) or arr.dtype != dtype or tuple(arr.shape) != shape:
+            got = f"{wp.types.type_repr(arr.dtype)} {tuple(arr.shape)}" if isinstance(arr, wp.array) else type(arr).__name__
+            raise KernelError(f"out.{name}: expected a Warp {wp.types.type_repr(dtype)} array of shape {shape}, got {got}")
+        if arr.device != device or not arr.is_contiguous:
+            raise KernelError(f"out.{name}: must be a contiguous array on {device}")
+    normals = out.normals if with_normals else wp.empty((0, 0), dtype=wp.vec3, device=device)
+    return out.transforms, out.vertices, normals
+
+
+def _launch_transforms(parents_w, twists_w, j0_w, q0_w, q_w, transforms, device) -> wp.array:
     B, K = q_w.shape
-    transforms = wp.empty((B, K), dtype=wp.mat44, device=device)
     if B and K:
         wp.launch(
             _part_transforms_kernel,
@@ -175,7 +188,8 @@ def part_transforms(parents, twists, J0, q0, q, *, device=None, return_warp: boo
     """
     dev = resolve_device(device)
     chain = _prepare_chain(parents, twists, J0, q0, q, dev)
-    transforms = _launch_transforms(*chain, dev)
+    B, K = chain[4].shape
+    transforms = _launch_transforms(*chain, wp.empty((B, K), dtype=wp.mat44, device=dev), dev)
     if return_warp:
         return transforms
     return transforms.numpy().reshape(*transforms.shape, 4, 4)
@@ -193,6 +207,7 @@ def skin(
     *,
     device=None,
     return_warp: bool = False,
+    out: SkinResult | None = None,
 ) -> SkinResult:
     """Pose V canonical vertices (and normals) for B configurations (Eqs. forward_kinematics, point_kinematic_map).
 
@@ -205,6 +220,9 @@ def skin(
         normals: (V, 3) unit normals in the same local frames, or None.
         return_warp: return Warp arrays (transforms (B, K) mat44, vertices/normals (B, V) vec3) on
             ``device`` for chaining into further kernels, instead of numpy.
+        out: Warp buffers to write into instead of allocating (a previous ``return_warp=True``
+            result of the same sizes, e.g. in a loop over command batches); the result then holds
+            these same arrays. Implies ``return_warp``.
 
     Returns:
         SkinResult with transforms (B, K, 4, 4), vertices (B, V, 3) and normals (B, V, 3) or None.
@@ -222,10 +240,15 @@ def skin(
     else:
         normals_w = wp.empty(0, dtype=wp.vec3, device=dev)
 
-    transforms = _launch_transforms(*chain, dev)
-    B = transforms.shape[0]
-    verts_out = wp.empty((B, V), dtype=wp.vec3, device=dev)
-    normals_out = wp.empty((B, V) if with_normals else (0, 0), dtype=wp.vec3, device=dev)
+    B = chain[4].shape[0]
+    if out is None:
+        transforms = wp.empty((B, K), dtype=wp.mat44, device=dev)
+        verts_out = wp.empty((B, V), dtype=wp.vec3, device=dev)
+        normals_out = wp.empty((B, V) if with_normals else (0, 0), dtype=wp.vec3, device=dev)
+    else:
+        transforms, verts_out, normals_out = _check_out(out, B, K, V, with_normals, dev)
+        return_warp = True
+    _launch_transforms(*chain, transforms, dev)
     if B and V:
         wp.launch(
             _skin_vertices_kernel,

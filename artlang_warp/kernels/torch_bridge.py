@@ -92,13 +92,12 @@ class _PoolLogSumExpFunction(torch.autograd.Function):
         Q, D = state.query_count, state.feature_dim
         with _on_torch_stream(grad_out):
             g = wp.from_torch(grad_out.detach().to(torch.float32).contiguous())
-            gq4, gf4 = _pooling._pool_backward(state, g, need_q, need_f)
-            gq = gf = None
-            # the tensors keep their Warp arrays alive, so the (N, D) feature gradient is not copied
-            if need_q:
-                gq = _pooling.query_gradient_to_rows(wp.to_torch(gq4), Q, D).to(ctx.dtypes[0])
-            if need_f:
-                gf = wp.to_torch(gf4).reshape(gf4.shape[0], -1)[:, :D].to(ctx.dtypes[1])
+            gq, gf = _pooling._pool_backward(state, g, need_q, need_f)
+            # slices of torch-owned buffers: the (N, D) feature gradient is not copied
+            if gq is not None:
+                gq = gq[:Q, :D].to(ctx.dtypes[0])
+            if gf is not None:
+                gf = gf[:, :D].to(ctx.dtypes[1])
         return gq, gf, None, None, None, None
 
 
