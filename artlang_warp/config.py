@@ -189,6 +189,14 @@ class RecoveryConfig:
     spin about its normal ICP lands on, and the object's own axis is the reading to keep."""
     snap_abs: float = 0.1
     """See ``snap_rel`` (× floor)."""
+    polish_step: float = 2.0
+    """Hinge polish (``recover.polish_turn``): first step of the compass search over the pivot and
+    angle of a revolute joint, × floor; halved after each round without a better fit."""
+    polish_min_step: float = 0.25
+    """Hinge polish: the search stops once its step is below this × floor."""
+    polish_gain: float = 0.05
+    """Hinge polish: the polished hinge replaces the registered one only when it lowers the fit by
+    more than this × floor (smaller gains are sampling noise and would move exact hinges)."""
     pivot_weight: float = 0.5
     """Plausibility prior: weight of the axis's offset from the part (÷ the part's radius about the
     axis) against the rotation angle (÷ π). Hinges lie on their part; symmetric readings do not."""

@@ -241,6 +241,34 @@ def test_symmetric_slab_door_prefers_the_hinge_on_its_edge():
     assert not j.low_confidence, j.reasons  # ...but the edge hinge wins clearly
 
 
+def test_hinge_polish_recovers_a_door_slid_in_its_own_plane():
+    """Noisy scans of a thick slab door: a motion whose hinge line sits 2.5 cm off (the door slid
+    along its own width in state 1, which trimmed point-to-plane ICP barely feels) is polished back
+    onto the hinge, and a correct motion stays put."""
+    from artlang_warp.asset.recover import polish_turn
+    from artlang_warp.asset.registration import PairRegistration, sample_geometry, sampling_floor
+    from artlang_warp.config import DEFAULT_RECOVERY as cfg
+
+    rng = np.random.default_rng(4)
+    door = _box([0.055, 0.5, 1.7], [0.0275, 0.25, 0.85])
+    pivot, angle = np.array([0.055, 0.0, 0.0]), np.deg2rad(105.0)
+    m = exp_se3(revolute_twist([0, 0, 1], pivot), angle)
+    clouds = [trimesh.sample.sample_surface(door, 4000, seed=i)[0] + rng.normal(0, 0.005, (4000, 3)) for i in range(2)]
+    clouds[1] = clouds[1] @ m[:3, :3].T + m[:3, 3]
+    s0, s1 = (sample_geometry(c, 4000, rng) for c in clouds)
+    floor = 0.5 * (sampling_floor(s0, rng, trim=cfg.fit_trim) + sampling_floor(s1, rng, trim=cfg.fit_trim))
+    reg = PairRegistration(s0, s1, rng=rng, floor=floor, config=cfg)
+    width_1 = m[:3, :3] @ np.array([0.0, 1.0, 0.0])  # the door's width direction at state 1
+    for offset, tol in ((0.025, 0.005), (-0.025, 0.005), (0.0, 0.005)):
+        start = reg.evaluate(m[:3, :3], m[:3, 3] + offset * width_1)
+        polished = polish_turn(reg, start, s0.points, floor, cfg)
+        assert polished.fit <= start.fit
+        u, p, mag = decompose_motion(polished.rotation, polished.translation, "revolute")
+        assert axis_angle_error(u, [0, 0, 1]) < 1e-6  # the axis is held
+        assert axis_position_error(u, p, [0, 0, 1], pivot) < tol, (offset, p)
+        assert abs(np.rad2deg(abs(mag)) - 105.0) < MOTION_TOL_DEG
+
+
 @pytest.mark.parametrize("spec", [("washing_machine", 90), ("toilet", 13)])
 def test_axes_snap_to_the_object_axes(spec):
     """Round doors and lids fit almost the same whatever small spin about their normal ICP lands on;

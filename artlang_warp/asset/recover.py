@@ -31,6 +31,9 @@ noise and sparse sampling, so one set of thresholds serves clean meshes and 5 mm
    A round part also gets the readings about each frame or base axis that take its round axis and
    centroid where the observation puts them (``_aligned_readings``): its free reading may carry an
    invisible spin that tilts the axis far from the hinge.
+   The revolute model finally reported is polished (``polish_turn``): a compass search over its
+   hinge line and angle, by the fit that keeps the slab edges trimmed ICP drops (a door slid in its
+   own plane), kept when it lowers the fit by more than ``polish_gain`` × floor.
    A turn within ``half_turn_deg`` of 180° reads the same both ways round: its sense is the one
    whose half-way pose sweeps less of the part into the base's box (``_half_turn_sense``).
 4. Ambiguity: the chosen motion composed with each self-symmetry of the part
@@ -510,6 +513,12 @@ def _settle(part: _PartGeometry, reg: PairRegistration, chosen: _Reading, readin
         model = snap_axis(part.centroid, part.floor, reg, model, jt, axes, cfg)
         axis, pivot, magnitude = decompose_motion(model.rotation, model.translation, jt, near=part.centroid)
     alternatives = _alternatives(part, reg, readings, chosen, rigid, model, jt, ops, axes, cfg)
+    if chosen.shared is None and jt is JointType.REVOLUTE:
+        # The readings are weighed as registered; the hinge line reported is the polished one.
+        polished = polish_turn(reg, model, part.probe, part.floor, cfg)
+        if polished.fit < model.fit - cfg.polish_gain * part.floor:
+            model = polished
+            axis, pivot, magnitude = decompose_motion(model.rotation, model.translation, jt, near=part.centroid)
     return {"type": jt, "model": model, "rigid": rigid, "axis": axis, "pivot": pivot, "magnitude": magnitude,
             "model_conf": model_conf, "alternatives": alternatives}
 
@@ -620,6 +629,58 @@ def snap_axis(centroid: np.ndarray, floor: float, reg: PairRegistration, model: 
     else:
         snapped = reg.evaluate(np.eye(3), (t @ a) * a)
     return snapped if snapped.fit <= model.fit * (1.0 + cfg.snap_rel) + cfg.snap_abs * floor else model
+
+
+def polish_turn(reg: PairRegistration, model: Candidate, points: np.ndarray, floor: float,
+                cfg: RecoveryConfig) -> Candidate:
+    """Step 3c, hinge polish: a compass search over the hinge line and angle of a revolute model,
+    its axis held; the model itself unless a move lowers the fit.
+
+    Trimmed point-to-plane ICP barely feels a thin slab (a door) sliding in its own plane: the edge
+    samples that would resist are the ones its trimming drops, so it can stop with the hinge line
+    centimetres off. The fit that ranks readings keeps far more of the distances (``fit_trim``) and
+    still sees the edges. The search moves the part's state-1 pose, not the pivot, along the
+    principal directions of the moved part ⊥ u (a door's width and its normal, which the fit weighs
+    very differently) and turns it about the hinge; a state-1 offset Δ ⊥ u is the pivot change
+    δ = (I − R)⁺ Δ of the motion of Eq. joint_transform about the line (u, p): x ↦ R x + (I − R) p.
+    ``points``: the part's state-0 samples.
+    """
+    w = log_so3(model.rotation)
+    theta = float(np.linalg.norm(w))
+    if theta < np.deg2rad(2.0) or cfg.polish_step <= 0:
+        return model
+    u = w / theta
+    centroid = points.mean(axis=0)
+    _, pivot, _ = decompose_motion(model.rotation, model.translation, JointType.REVOLUTE, near=centroid)
+    moved = points @ model.rotation.T + model.translation
+    rel = moved - moved.mean(axis=0)
+    rel -= np.outer(rel @ u, u)
+    _, vecs = np.linalg.eigh(rel.T @ rel)
+    dirs = [v - (v @ u) * u for v in vecs.T[1:]]  # the two largest: they span the plane ⊥ u
+    reach = float(np.sqrt(np.mean(np.sum(rel * rel, axis=1)))) or 1.0
+
+    def at(p: np.ndarray, th: float) -> Candidate:
+        r = exp_so3(u * th)
+        return reg.evaluate(r, (np.eye(3) - r) @ p)
+
+    best = model
+    step = cfg.polish_step * floor
+    for _ in range(64):  # each round either moves (the fit drops) or halves the step
+        if step < cfg.polish_min_step * floor:
+            break
+        improved = False
+        r = exp_so3(u * theta)
+        lift = np.linalg.pinv(np.eye(3) - r, rcond=1e-8)  # state-1 offset ⊥ u → pivot change
+        moves = [(lift @ (sgn * step * d), 0.0) for d in dirs for sgn in (1.0, -1.0)]
+        moves += [(np.zeros(3), sgn * step / reach) for sgn in (1.0, -1.0)]
+        for dp, dth in moves:
+            c = at(pivot + dp, theta + dth)
+            if c.fit < best.fit:
+                best, pivot, theta, improved = c, pivot + dp, theta + dth, True
+                break
+        if not improved:
+            step *= 0.5
+    return best
 
 
 def _alternatives(part: _PartGeometry, reg: PairRegistration, readings: list[_Reading], chosen: _Reading,
