@@ -220,10 +220,9 @@ def _bench_pool_dtype(b: Bench, f, queries, weights, ids, K, tau, label, torch_p
     b.add(f"pool_logsumexp fwd {label}", size, tw, tt, bytes_=nbytes, flops=2 * N * D * Q, torch_1t_s=t1, check=diff,
           kernels=b.kernel_times(warp_fwd))  # fmt: skip
     if not b.dev.is_cpu:
-        with _untiled_pooling():
-            # the one-thread-per-row product kernels of the CPU path, launched on the GPU: the
-            # side-by-side measure of what the tile kernels gain
-            b.add(f"pool_logsumexp fwd {label}, one thread per row", size, b.time(warp_fwd), tt, bytes_=nbytes,
+        with _other_pooling_path() as other:
+            # the product kernels of the other path (tile kernels / one thread per row), side by side
+            b.add(f"pool_logsumexp fwd {label}, {other}", size, b.time(warp_fwd), tt, bytes_=nbytes,
                   flops=2 * N * D * Q, kernels=b.kernel_times(warp_fwd))  # fmt: skip
     if label != "f32":
         return
@@ -260,14 +259,16 @@ def _bench_pool_dtype(b: Bench, f, queries, weights, ids, K, tau, label, torch_p
     b.add("pool_logsumexp fwd+bwd f32 (grad q, f)", size, twb, ttb, bytes_=fb_bytes,
           flops=6 * N * D * Q, torch_1t_s=t1b, kernels=b.kernel_times(warp_fb))  # fmt: skip
     if not b.dev.is_cpu:
-        with _untiled_pooling():
-            b.add("pool_logsumexp fwd+bwd f32, one thread per row", size, b.time(warp_fb), ttb, bytes_=fb_bytes,
+        with _other_pooling_path() as other:
+            b.add(f"pool_logsumexp fwd+bwd f32, {other}", size, b.time(warp_fb), ttb, bytes_=fb_bytes,
                   flops=6 * N * D * Q, kernels=b.kernel_times(warp_fb))  # fmt: skip
         if b.tile_sweep:
             _tile_sweep(b, warp_fwd, warp_fb, size, nbytes, fb_bytes, ttb, tt)
 
 
-def _untiled_pooling():
+def _other_pooling_path():
+    """Context that switches the CUDA pooling to the path it does not take by default (tile kernels
+    or one thread per row) and yields that path's name for the row label."""
     import contextlib
 
     from artlang_warp.kernels import pooling
@@ -275,9 +276,9 @@ def _untiled_pooling():
     @contextlib.contextmanager
     def ctx():
         old = pooling.TILED
-        pooling.TILED = False
+        pooling.TILED = not bool(old)
         try:
-            yield
+            yield "tile kernels" if pooling.TILED else "one thread per row"
         finally:
             pooling.TILED = old
 
@@ -289,7 +290,8 @@ def _tile_sweep(b: Bench, warp_fwd, warp_fb, size, nbytes, fb_bytes, tt_fwd, tt_
     from artlang_warp.kernels import pooling
     from artlang_warp.kernels.pooling_tiles import TileShape
 
-    default = pooling.TILE_SHAPE
+    default, tiled = pooling.TILE_SHAPE, pooling.TILED
+    pooling.TILED = True
     shapes = [TileShape(64, 64, 256), TileShape(128, 32, 128), TileShape(32, 128, 128), TileShape(128, 64, 256)]
     try:
         for shape in shapes:
@@ -300,7 +302,7 @@ def _tile_sweep(b: Bench, warp_fwd, warp_fb, size, nbytes, fb_bytes, tt_fwd, tt_
             b.add(f"pool_logsumexp fwd+bwd f32, {tag}", size, b.time(warp_fb), tt_fb, bytes_=fb_bytes,
                   kernels=b.kernel_times(warp_fb))  # fmt: skip
     finally:
-        pooling.TILE_SHAPE = default
+        pooling.TILE_SHAPE, pooling.TILED = default, tiled
 
 
 # ---- skinning -------------------------------------------------------------------------------------

@@ -14,10 +14,11 @@ given); the weighting sets the direction only, since the sum is L2-normalised. E
 of zero total weight) get the zero row.
 
 Layout: features are stored float32 or float16, D padded to a multiple of 4 with zeros (which
-changes no dot product). On a GPU the matrix products (logits and both gradients) run as
-block-cooperative tile kernels (:mod:`artlang_warp.kernels.pooling_tiles`): a block loads a tile of
-consecutive feature rows together, so the loads coalesce. On the CPU, where a launch runs on one
-thread, each thread reads 4-wide vectors of four rows for a block of 8 queries (register blocking).
+changes no dot product). The matrix products run one thread per sample row (on the CPU, where a
+launch runs on one thread, four rows in 4-wide vectors for a block of 8 queries). With ``TILED`` set, the matrix products
+(logits and both gradients) run instead as block-cooperative tile kernels
+(:mod:`artlang_warp.kernels.pooling_tiles`): a block loads a tile of consecutive feature rows
+together, so the loads coalesce on a GPU.
 Segment reductions accumulate runs of equal part id in registers and flush them with atomics into a
 few replicas, so part ids need not be sorted (sorted ids are fastest).
 """
@@ -43,9 +44,11 @@ __all__ = ["pool_logsumexp", "part_prototypes"]
 
 QUERY_BLOCK = 8
 """Queries handled per thread: each feature row is loaded once per block of this many queries."""
-TILED: bool | None = None
-"""Whether the matrix products run as tile kernels: None = on CUDA devices only (the default);
-True / False force one path on every device (the tests use this to check both on the CPU)."""
+TILED: bool | None = False
+"""Whether the matrix products run as tile kernels: False (the default) = one thread per row on
+every device, the path measured on the H100 in ``benchmarks/RESULTS.md``; True = tile kernels on
+every device; None = tile kernels on CUDA devices only. The tile kernels are checked on the CPU
+by the tests (both paths, values and gradients) but not yet timed on a GPU, hence opt-in."""
 TILE_SHAPE = _tiles.DEFAULT_TILE_SHAPE
 """Tile extents of the CUDA path (see :class:`artlang_warp.kernels.pooling_tiles.TileShape`)."""
 _vec4h = wp.vec4h
