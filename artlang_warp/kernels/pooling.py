@@ -15,8 +15,8 @@ of zero total weight) get the zero row.
 
 Layout: features are stored float32 or float16, D padded to a multiple of 4 with zeros (which
 changes no dot product). The matrix products run one thread per sample row (on the CPU, where a
-launch runs on one thread, four rows in 4-wide vectors for a block of 8 queries). With ``TILED`` set, the matrix products
-(logits and both gradients) run instead as block-cooperative tile kernels
+launch runs on one thread, four rows in 4-wide vectors for a block of 8 queries). With ``TILED``
+set, the matrix products (logits and both gradients) run instead as block-cooperative tile kernels
 (:mod:`artlang_warp.kernels.pooling_tiles`): a block loads a tile of consecutive feature rows
 together, so the loads coalesce on a GPU.
 Segment reductions accumulate runs of equal part id in registers and flush them with atomics into a
@@ -491,7 +491,7 @@ def _as_vec4(rows: wp.array) -> wp.array:
     return rows.reshape((N, Dp // 4, 4)).view(wp.vec4 if rows.dtype == wp.float32 else _vec4h)
 
 
-def _query_rows(queries, D: int, device):
+def _query_rows(queries, D: int):
     """(Q, D) queries as a float32 (8·ceil(Q/8), 4·ceil(D/4)) torch tensor or numpy array, zero padded."""
     if isinstance(queries, wp.array) or is_torch_tensor(queries):
         import torch
@@ -509,7 +509,7 @@ def _query_rows(queries, D: int, device):
 def _query_operand(queries, D: int, device, tiled: bool) -> tuple[wp.array, int]:
     """The queries as the kernels of one path read them: (Qp, Dp) float32 rows for the tile kernels,
     else (Qp/4, Dp/4) 4×4 blocks, block [g, c] holding queries 4g..4g+3 (rows) × components 4c..4c+3."""
-    rows, Q = _query_rows(queries, D, device)
+    rows, Q = _query_rows(queries, D)
     if tiled:
         return to_warp(rows.contiguous() if hasattr(rows, "contiguous") else rows, "queries",
                        dtype=wp.float32, shape=(None, None), device=device), Q  # fmt: skip
@@ -654,7 +654,7 @@ def _pool_backward(state: _PoolState, grad_pooled: wp.array, need_queries: bool,
     import torch
 
     dev = state.device
-    tdev = torch.device("cpu" if dev.is_cpu else f"cuda:{dev.ordinal}")
+    tdev = wp.device_to_torch(dev)
     Q = state.query_count
     N, Dp = state.features.shape
     Qp = state.logits.shape[0]
