@@ -14,6 +14,7 @@ Markdown table and writes it as JSON (and .md) under ``--out``. Sizes: the issue
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import platform
@@ -220,7 +221,8 @@ def _bench_pool_dtype(b: Bench, f, queries, weights, ids, K, tau, label, torch_p
     b.add(f"pool_logsumexp fwd {label}", size, tw, tt, bytes_=nbytes, flops=2 * N * D * Q, torch_1t_s=t1, check=diff,
           kernels=b.kernel_times(warp_fwd))  # fmt: skip
     if not b.dev.is_cpu:
-        with _other_pooling_path() as other:
+        settings, other = _other_pooling_path(b)
+        with settings:
             # the product kernels of the other path (tile kernels / one thread per row), side by side
             b.add(f"pool_logsumexp fwd {label}, {other}", size, b.time(warp_fwd), tt, bytes_=nbytes,
                   flops=2 * N * D * Q, kernels=b.kernel_times(warp_fwd))  # fmt: skip
@@ -259,50 +261,49 @@ def _bench_pool_dtype(b: Bench, f, queries, weights, ids, K, tau, label, torch_p
     b.add("pool_logsumexp fwd+bwd f32 (grad q, f)", size, twb, ttb, bytes_=fb_bytes,
           flops=6 * N * D * Q, torch_1t_s=t1b, kernels=b.kernel_times(warp_fb))  # fmt: skip
     if not b.dev.is_cpu:
-        with _other_pooling_path() as other:
+        settings, other = _other_pooling_path(b)
+        with settings:
             b.add(f"pool_logsumexp fwd+bwd f32, {other}", size, b.time(warp_fb), ttb, bytes_=fb_bytes,
                   flops=6 * N * D * Q, kernels=b.kernel_times(warp_fb))  # fmt: skip
         if b.tile_sweep:
             _tile_sweep(b, warp_fwd, warp_fb, size, nbytes, fb_bytes, ttb, tt)
 
 
-def _other_pooling_path():
-    """Context that switches the CUDA pooling to the path it does not take by default (tile kernels
-    or one thread per row) and yields that path's name for the row label."""
-    import contextlib
-
+@contextlib.contextmanager
+def _pooling_settings(**values):
+    """Set module settings of ``artlang_warp.kernels.pooling`` (TILED, TILE_SHAPE) for a block."""
     from artlang_warp.kernels import pooling
 
-    @contextlib.contextmanager
-    def ctx():
-        old = pooling.TILED
-        pooling.TILED = not bool(old)
-        try:
-            yield "tile kernels" if pooling.TILED else "one thread per row"
-        finally:
-            pooling.TILED = old
+    old = {k: getattr(pooling, k) for k in values}
+    for k, v in values.items():
+        setattr(pooling, k, v)
+    try:
+        yield
+    finally:
+        for k, v in old.items():
+            setattr(pooling, k, v)
 
-    return ctx()
+
+def _other_pooling_path(b: Bench):
+    """The pooling path this device does not take by default, as (settings, row label)."""
+    from artlang_warp.kernels import pooling
+
+    tiles = not pooling._use_tiles(b.dev)
+    return _pooling_settings(TILED=tiles), "tile kernels" if tiles else "one thread per row"
 
 
 def _tile_sweep(b: Bench, warp_fwd, warp_fb, size, nbytes, fb_bytes, tt_fwd, tt_fb):
     """Forward and forward+backward under a few tile shapes (each compiles its own kernels)."""
-    from artlang_warp.kernels import pooling
     from artlang_warp.kernels.pooling_tiles import TileShape
 
-    default, tiled = pooling.TILE_SHAPE, pooling.TILED
-    pooling.TILED = True
     shapes = [TileShape(64, 64, 256), TileShape(128, 32, 128), TileShape(32, 128, 128), TileShape(128, 64, 256)]
-    try:
-        for shape in shapes:
-            pooling.TILE_SHAPE = shape
+    for shape in shapes:
+        with _pooling_settings(TILED=True, TILE_SHAPE=shape):
             tag = f"tiles {shape.rows}×{shape.columns}, {shape.block_dim} threads"
             b.add(f"pool_logsumexp fwd f32, {tag}", size, b.time(warp_fwd), tt_fwd, bytes_=nbytes,
                   kernels=b.kernel_times(warp_fwd))  # fmt: skip
             b.add(f"pool_logsumexp fwd+bwd f32, {tag}", size, b.time(warp_fb), tt_fb, bytes_=fb_bytes,
                   kernels=b.kernel_times(warp_fb))  # fmt: skip
-    finally:
-        pooling.TILE_SHAPE, pooling.TILED = default, tiled
 
 
 # ---- skinning -------------------------------------------------------------------------------------
