@@ -100,7 +100,7 @@ def test_part_transforms_match_reference(device, K, B):
 
 
 @pytest.mark.parametrize("device", DEVICES)
-@pytest.mark.parametrize("K,B,V", [(1, 1, 1), (5, 3, 257), (12, 16, 4000)])
+@pytest.mark.parametrize("K,B,V", [(1, 1, 1), (5, 3, 257), (6, 13, 500), (12, 16, 4000)])
 def test_skin_matches_reference(device, K, B, V):
     rng = np.random.default_rng(V)
     chain = random_chain(rng, K, B)

@@ -104,15 +104,26 @@ def _skin_vertices_kernel(
     part_ids: wp.array(dtype=wp.int32),
     normals: wp.array(dtype=wp.vec3),
     with_normals: int,
+    batch_chunk: int,
     # outputs
     vertices_out: wp.array2d(dtype=wp.vec3),
     normals_out: wp.array2d(dtype=wp.vec3),
 ):
-    b, v = wp.tid()
-    T = transforms[b, part_ids[v]]
-    vertices_out[b, v] = wp.transform_point(T, vertices[v])
+    # One thread moves vertex v for the configurations [c·batch_chunk, (c+1)·batch_chunk): the
+    # vertex, its normal and its part id are read once for all of them.
+    c, v = wp.tid()
+    k = part_ids[v]
+    x = vertices[v]
+    n = wp.vec3()
     if with_normals != 0:
-        normals_out[b, v] = wp.transform_vector(T, normals[v])
+        n = normals[v]
+    for j in range(batch_chunk):
+        b = c * batch_chunk + j
+        if b < transforms.shape[0]:
+            T = transforms[b, k]
+            vertices_out[b, v] = wp.transform_point(T, x)
+            if with_normals != 0:
+                normals_out[b, v] = wp.transform_vector(T, n)
 
 
 @dataclass
@@ -155,6 +166,17 @@ def _check_out(out: SkinResult, B: int, K: int, V: int, with_normals: bool, devi
             raise KernelError(f"out.{name}: must be a contiguous array on {device}")
     normals = out.normals if with_normals else wp.empty((0, 0), dtype=wp.vec3, device=device)
     return out.transforms, out.vertices, normals
+
+
+BATCH_CHUNK_CPU = 8
+"""Configurations one CPU thread poses per vertex (the vertex, normal and part id are loaded once
+for all of them): 1.5× faster than one per thread on the 2-core CPU (B = 1024, V = 100k)."""
+
+
+def _batch_chunk(device, B: int) -> int:
+    """Configurations per thread of the skinning launch: BATCH_CHUNK_CPU on the CPU; 1 on CUDA
+    devices (the launch timed on the H100, where (B, V) threads keep the card full)."""
+    return 1 if device.is_cuda else max(1, min(BATCH_CHUNK_CPU, B))
 
 
 def _launch_transforms(parents_w, twists_w, j0_w, q0_w, q_w, transforms, device) -> wp.array:
@@ -211,8 +233,9 @@ def skin(
 ) -> SkinResult:
     """Pose V canonical vertices (and normals) for B configurations (Eqs. forward_kinematics, point_kinematic_map).
 
-    The launch grid is (B, V), batch index first; each thread moves one vertex by its part's world
-    transform. See :func:`part_transforms` for the chain arguments.
+    The launch grid is (⌈B / c⌉, V), batch index first; each thread moves one vertex by its part's
+    world transform for c consecutive configurations (c = 1 on CUDA, ``BATCH_CHUNK_CPU`` on the CPU).
+    See :func:`part_transforms` for the chain arguments.
 
     Args:
         vertices: (V, 3) vertices, each in its part's LOCAL link frame.
@@ -250,10 +273,11 @@ def skin(
         return_warp = True
     _launch_transforms(*chain, transforms, dev)
     if B and V:
+        chunk = _batch_chunk(dev, B)
         wp.launch(
             _skin_vertices_kernel,
-            dim=(B, V),
-            inputs=[transforms, verts_w.view(wp.vec3), ids_w, normals_w, int(with_normals)],
+            dim=(-(-B // chunk), V),
+            inputs=[transforms, verts_w.view(wp.vec3), ids_w, normals_w, int(with_normals), chunk],
             outputs=[verts_out, normals_out],
             device=dev,
         )
