@@ -87,6 +87,30 @@ def _np_dtype(wp_scalar: Any) -> np.dtype:
     return np.dtype(wp.dtype_to_numpy(wp_scalar))
 
 
+HOST_NUMPY_MIN_BYTES = 16 << 20
+"""Host outputs at least this large are allocated by NumPy (see :func:`output_array`)."""
+
+
+def output_array(shape, dtype, device: wp.Device, *, zero: bool = False, requires_grad: bool = False) -> wp.array:
+    """``wp.empty`` (or ``wp.zeros``) for a kernel output; large CPU buffers come from NumPy.
+
+    NumPy asks Linux for transparent huge pages on large allocations (``madvise``), Warp's host
+    allocator does not; a kernel writing a fresh 2 GB output then takes one page fault per 2 MiB
+    instead of per 4 KiB. On this project's 2-core VM first-touching 2 GB costs 0.25 s that way and
+    1.2–1.9 s from ``wp.empty``. The Warp array wraps the NumPy buffer (no copy) and keeps it alive.
+    """
+    if not device.is_cpu:
+        return (wp.zeros if zero else wp.empty)(shape, dtype=dtype, device=device, requires_grad=requires_grad)
+    shape = (shape,) if isinstance(shape, int) else tuple(shape)
+    inner = tuple(getattr(dtype, "_shape_", ()))
+    scalar = getattr(dtype, "_wp_scalar_type_", {float: wp.float32, int: wp.int32, bool: wp.bool}.get(dtype, dtype))
+    np_dtype = _np_dtype(scalar)
+    if int(np.prod(shape + inner)) * np_dtype.itemsize < HOST_NUMPY_MIN_BYTES:
+        return (wp.zeros if zero else wp.empty)(shape, dtype=dtype, device=device, requires_grad=requires_grad)
+    buf = (np.zeros if zero else np.empty)(shape + inner, np_dtype)
+    return wp.array(buf, dtype=dtype, shape=shape, copy=False, device=device, requires_grad=requires_grad)
+
+
 def to_warp(
     x: Any,
     name: str,

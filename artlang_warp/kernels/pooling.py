@@ -38,7 +38,14 @@ import warp as wp
 from artlang_warp.config import DEFAULT_GROUNDING
 from artlang_warp.errors import KernelError
 from artlang_warp.kernels import pooling_tiles as _tiles
-from artlang_warp.kernels._warp import check_index_range, check_nonnegative, is_torch_tensor, resolve_device, to_warp
+from artlang_warp.kernels._warp import (
+    check_index_range,
+    check_nonnegative,
+    is_torch_tensor,
+    output_array,
+    resolve_device,
+    to_warp,
+)
 
 __all__ = ["pool_logsumexp", "part_prototypes"]
 
@@ -598,7 +605,7 @@ def _pool_forward(queries, features, weights, part_ids, part_count: int, tau: fl
     qarr, Q = _query_operand(queries, D, device, tiled)
     w, ids = _segments(weights, part_ids, N, part_count, device)
     Qp, K = (qarr.shape[0] if tiled else 4 * qarr.shape[0]), part_count
-    logits = wp.empty((Qp, N), dtype=float, device=device)
+    logits = output_array((Qp, N), float, device)
     seg_max = wp.full((max(Q, 1), K), value=-np.inf, dtype=float, device=device)
     seg_sum = wp.zeros((max(Q, 1), K), dtype=float, device=device)
     pooled = wp.full((Q, K), value=-np.inf, dtype=float, device=device)
@@ -658,7 +665,7 @@ def _pool_backward(state: _PoolState, grad_pooled: wp.array, need_queries: bool,
     Q = state.query_count
     N, Dp = state.features.shape
     Qp = state.logits.shape[0]
-    grad_dots = wp.zeros((N, Qp), dtype=float, device=dev)
+    grad_dots = output_array((N, Qp), float, dev, zero=True)
     if Q and N and state.seg_max.shape[1]:
         wp.launch(
             _pool_grad_dots_kernel,
@@ -673,8 +680,12 @@ def _pool_backward(state: _PoolState, grad_pooled: wp.array, need_queries: bool,
         if Q and N:
             _grad_queries(state, grad_dots, gq)
     if need_features:
-        # torch owns the buffer (its caching allocator), and the kernels write every row
-        gf = (torch.empty if Q else torch.zeros)((N, Dp), dtype=torch.float32, device=tdev)
+        # torch owns the buffer (its caching allocator; NumPy's huge-page one on the CPU, see
+        # output_array), and the kernels write every row
+        if dev.is_cpu:
+            gf = torch.from_numpy(output_array((N, Dp), float, dev, zero=not Q).numpy())
+        else:
+            gf = (torch.empty if Q else torch.zeros)((N, Dp), dtype=torch.float32, device=tdev)
         if Q and N:
             _grad_features(state, grad_dots, gf)
     return gq, gf

@@ -31,7 +31,7 @@ import warp as wp
 
 from artlang_warp.errors import KernelError
 from artlang_warp.kernels import raster_kernels as _rk
-from artlang_warp.kernels._warp import check_index_range, resolve_device, to_warp
+from artlang_warp.kernels._warp import check_index_range, output_array, resolve_device, to_warp
 
 __all__ = ["Camera", "RasterResult", "rasterize", "render_features", "render_rgb", "orbit_cameras"]
 
@@ -370,9 +370,9 @@ def render_features(raster: RasterResult, faces, vertex_features, *, device=None
     requires_grad = as_warp and vertex_features.requires_grad
     if requires_grad:
         feats_w = vertex_features  # keep the caller's array so its .grad receives the gradient
-    raw = wp.zeros((H, W, D), dtype=float, device=dev, requires_grad=requires_grad)
+    raw = output_array((H, W, D), float, dev, zero=True, requires_grad=requires_grad)
     sum_sq = wp.zeros((H, W), dtype=float, device=dev, requires_grad=requires_grad)
-    out = wp.empty((H, W, D), dtype=float, device=dev, requires_grad=requires_grad)
+    out = output_array((H, W, D), float, dev, requires_grad=requires_grad)
     stride = _channel_threads(dev, D)
     dims = (H, W, stride)
     if H * W:

@@ -32,7 +32,7 @@ import numpy as np
 import warp as wp
 
 from artlang_warp.errors import KernelError
-from artlang_warp.kernels._warp import check_index_range, resolve_device, to_warp
+from artlang_warp.kernels._warp import check_index_range, output_array, resolve_device, to_warp
 
 __all__ = ["SkinResult", "skin", "part_transforms"]
 
@@ -211,7 +211,7 @@ def part_transforms(parents, twists, J0, q0, q, *, device=None, return_warp: boo
     dev = resolve_device(device)
     chain = _prepare_chain(parents, twists, J0, q0, q, dev)
     B, K = chain[4].shape
-    transforms = _launch_transforms(*chain, wp.empty((B, K), dtype=wp.mat44, device=dev), dev)
+    transforms = _launch_transforms(*chain, output_array((B, K), wp.mat44, dev), dev)
     if return_warp:
         return transforms
     return transforms.numpy().reshape(*transforms.shape, 4, 4)
@@ -265,9 +265,9 @@ def skin(
 
     B = chain[4].shape[0]
     if out is None:
-        transforms = wp.empty((B, K), dtype=wp.mat44, device=dev)
-        verts_out = wp.empty((B, V), dtype=wp.vec3, device=dev)
-        normals_out = wp.empty((B, V) if with_normals else (0, 0), dtype=wp.vec3, device=dev)
+        transforms = output_array((B, K), wp.mat44, dev)
+        verts_out = output_array((B, V), wp.vec3, dev)
+        normals_out = output_array((B, V) if with_normals else (0, 0), wp.vec3, dev)
     else:
         transforms, verts_out, normals_out = _check_out(out, B, K, V, with_normals, dev)
         return_warp = True
