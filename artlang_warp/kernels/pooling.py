@@ -15,7 +15,9 @@ of zero total weight) get the zero row.
 
 Layout: features are stored float32 or float16, D padded to a multiple of 4 with zeros (which
 changes no dot product). The matrix products run one thread per sample row (on the CPU, where a
-launch runs on one thread, four rows in 4-wide vectors for a block of 8 queries). With ``TILED``
+launch runs on one thread, four rows per thread with 8-wide accumulators, 8 queries or, for the
+feature gradient when D is a multiple of 8, 8 components, so that each update is one AVX
+multiply-add). With ``TILED``
 set, the matrix products (logits and both gradients) run instead as block-cooperative tile kernels
 (:mod:`artlang_warp.kernels.pooling_tiles`): a block loads a tile of consecutive feature rows
 together, so the loads coalesce on a GPU.
@@ -59,6 +61,7 @@ by the tests (both paths, values and gradients) but not yet timed on a GPU, henc
 TILE_SHAPE = _tiles.DEFAULT_TILE_SHAPE
 """Tile extents of the CUDA path (see :class:`artlang_warp.kernels.pooling_tiles.TileShape`)."""
 _vec4h = wp.vec4h
+_vec8 = wp.types.vector(length=QUERY_BLOCK, dtype=wp.float32)
 _NEG_INF = wp.constant(-wp.inf)
 
 
@@ -101,57 +104,42 @@ def _pool_logits_kernel(
 def _pool_logits_rows4_kernel(
     # inputs
     features: wp.array2d(dtype=Any),
-    query_blocks_t: wp.array2d(dtype=wp.mat44),
+    query_columns: wp.array2d(dtype=_vec8),
     inv_tau: float,
     # outputs
     logits_out: wp.array2d(dtype=float),
 ):
-    # CPU variant: four rows per thread share each pair of query-block loads, which is what bounds a
-    # single scalar core (one row per thread loads 36 floats per 32 multiply-adds)
+    # CPU variant: four rows per thread share each load of 8 queries' component d, and the
+    # accumulators are 8-wide (8 queries of a row), so each scalar-times-vector update is one AVX
+    # multiply-add; one row per thread would load 8 query floats per 8 multiply-adds
     qb, t = wp.tid()
-    ga = 2 * qb
     last = features.shape[0] - 1
     n0 = 4 * t
     n1 = wp.min(n0 + 1, last)
     n2 = wp.min(n0 + 2, last)
     n3 = wp.min(n0 + 3, last)
-    a0 = wp.vec4(0.0)
-    a1 = wp.vec4(0.0)
-    a2 = wp.vec4(0.0)
-    a3 = wp.vec4(0.0)
-    b0 = wp.vec4(0.0)
-    b1 = wp.vec4(0.0)
-    b2 = wp.vec4(0.0)
-    b3 = wp.vec4(0.0)
+    a0 = _vec8(0.0)
+    a1 = _vec8(0.0)
+    a2 = _vec8(0.0)
+    a3 = _vec8(0.0)
     for c in range(features.shape[1]):
-        # blocks are transposed here (rows = components): M f = Σ_j f_j M[j, :] is four
-        # scalar-times-vector products per row, which the compiler turns into SIMD
-        ma = query_blocks_t[ga, c]
-        mb = query_blocks_t[ga + 1, c]
         f0 = _as_float4(features[n0, c])
         f1 = _as_float4(features[n1, c])
         f2 = _as_float4(features[n2, c])
         f3 = _as_float4(features[n3, c])
         for j in range(wp.static(4)):
-            a0 += f0[j] * ma[j]
-            b0 += f0[j] * mb[j]
-            a1 += f1[j] * ma[j]
-            b1 += f1[j] * mb[j]
-            a2 += f2[j] * ma[j]
-            b2 += f2[j] * mb[j]
-            a3 += f3[j] * ma[j]
-            b3 += f3[j] * mb[j]
-    q0 = 4 * ga
-    for j in range(wp.static(4)):
+            w = query_columns[qb, 4 * c + j]
+            a0 += f0[j] * w
+            a1 += f1[j] * w
+            a2 += f2[j] * w
+            a3 += f3[j] * w
+    q0 = QUERY_BLOCK * qb
+    for j in range(wp.static(QUERY_BLOCK)):
         logits_out[q0 + j, n0] = a0[j] * inv_tau
-        logits_out[q0 + 4 + j, n0] = b0[j] * inv_tau
         # clamped rows past the end recompute the last row; writing it again is harmless
         logits_out[q0 + j, n1] = a1[j] * inv_tau
-        logits_out[q0 + 4 + j, n1] = b1[j] * inv_tau
         logits_out[q0 + j, n2] = a2[j] * inv_tau
-        logits_out[q0 + 4 + j, n2] = b2[j] * inv_tau
         logits_out[q0 + j, n3] = a3[j] * inv_tau
-        logits_out[q0 + 4 + j, n3] = b3[j] * inv_tau
 
 
 @wp.kernel
@@ -342,6 +330,37 @@ def _pool_grad_queries_kernel(
 
 
 @wp.kernel
+def _pool_grad_queries_x8_kernel(
+    # inputs
+    features: wp.array2d(dtype=Any),
+    grad_dots: wp.array2d(dtype=_vec8),
+    chunk: int,
+    # outputs
+    grad_columns_out: wp.array2d(dtype=_vec8),
+):
+    # CPU variant: grad t_q[d] for 8 queries at once, one 8-wide multiply-add per feature component
+    qb, c, d4 = wp.tid()
+    start = c * chunk
+    end = wp.min(start + chunk, features.shape[0])
+    a0 = _vec8(0.0)
+    a1 = _vec8(0.0)
+    a2 = _vec8(0.0)
+    a3 = _vec8(0.0)
+    for n in range(start, end):
+        f = _as_float4(features[n, d4])
+        g = grad_dots[n, qb]
+        a0 += f[0] * g
+        a1 += f[1] * g
+        a2 += f[2] * g
+        a3 += f[3] * g
+    d = 4 * d4
+    wp.atomic_add(grad_columns_out, qb, d, a0)
+    wp.atomic_add(grad_columns_out, qb, d + 1, a1)
+    wp.atomic_add(grad_columns_out, qb, d + 2, a2)
+    wp.atomic_add(grad_columns_out, qb, d + 3, a3)
+
+
+@wp.kernel
 def _pool_grad_features_kernel(
     # inputs
     query_blocks: wp.array2d(dtype=wp.mat44),
@@ -390,6 +409,44 @@ def _pool_grad_features_rows4_kernel(
                 g1 += d1[r] * m[r]
                 g2 += d2[r] * m[r]
                 g3 += d3[r] * m[r]
+        grad_features_out[n0, c] = g0
+        grad_features_out[n1, c] = g1
+        grad_features_out[n2, c] = g2
+        grad_features_out[n3, c] = g3
+
+
+@wp.kernel
+def _pool_grad_features_rows4x8_kernel(
+    # inputs
+    query_rows: wp.array2d(dtype=_vec8),
+    grad_dots: wp.array2d(dtype=_vec8),
+    # outputs
+    grad_features_out: wp.array2d(dtype=_vec8),
+):
+    # CPU variant for D a multiple of 8: four rows per thread share each load of 8 components of
+    # a query, and the accumulators are 8 components wide (one AVX multiply-add per update)
+    t = wp.tid()
+    last = grad_features_out.shape[0] - 1
+    n0 = 4 * t
+    n1 = wp.min(n0 + 1, last)
+    n2 = wp.min(n0 + 2, last)
+    n3 = wp.min(n0 + 3, last)
+    for c in range(grad_features_out.shape[1]):
+        g0 = _vec8(0.0)
+        g1 = _vec8(0.0)
+        g2 = _vec8(0.0)
+        g3 = _vec8(0.0)
+        for b in range(grad_dots.shape[1]):
+            d0 = grad_dots[n0, b]
+            d1 = grad_dots[n1, b]
+            d2 = grad_dots[n2, b]
+            d3 = grad_dots[n3, b]
+            for j in range(wp.static(QUERY_BLOCK)):
+                w = query_rows[QUERY_BLOCK * b + j, c]
+                g0 += d0[j] * w
+                g1 += d1[j] * w
+                g2 += d2[j] * w
+                g3 += d3[j] * w
         grad_features_out[n0, c] = g0
         grad_features_out[n1, c] = g1
         grad_features_out[n2, c] = g2
@@ -526,10 +583,12 @@ def _query_operand(queries, D: int, device, tiled: bool) -> tuple[wp.array, int]
     return to_warp(blocks, "queries", dtype=wp.float32, shape=(None, None, 4, 4), device=device).view(wp.mat44), Q
 
 
-def _transposed_blocks(blocks: wp.array) -> wp.array:
-    """The (G, D4) mat44 query blocks with every block transposed (rows = components)."""
-    t = wp.to_torch(blocks).transpose(-1, -2).contiguous()
-    return wp.from_torch(t, dtype=wp.mat44)
+def _query_columns(blocks: wp.array) -> wp.array:
+    """The (G, D4) mat44 query blocks as (G/2, Dp) 8-vectors: [b, d] = component d of queries 8b..8b+7."""
+    G, D4 = blocks.shape
+    t = wp.to_torch(blocks).view(G // 2, 2, D4, 4, 4)  # (block pair, block, c, query, component)
+    t = t.permute(0, 2, 4, 1, 3).reshape(G // 2, 4 * D4, QUERY_BLOCK).contiguous()
+    return wp.from_torch(t, dtype=_vec8)
 
 
 def _use_tiles(device) -> bool:
@@ -616,7 +675,7 @@ def _pool_forward(queries, features, weights, part_ids, part_count: int, tau: fl
         _tiles.launch_logits(rows, qarr, 1.0 / float(tau), logits, TILE_SHAPE, device)
     else:
         if _rows_per_thread(device) == 4:
-            kernel, threads, blocks = _pool_logits_rows4_kernel, -(-N // 4), _transposed_blocks(qarr)
+            kernel, threads, blocks = _pool_logits_rows4_kernel, -(-N // 4), _query_columns(qarr)
         else:
             kernel, threads, blocks = _pool_logits_kernel, N, qarr
         wp.launch(
@@ -699,8 +758,19 @@ def _grad_queries(state: _PoolState, grad_dots: wp.array, out) -> None:
         return
     N, Dp = state.features.shape
     G, D4 = state.queries.shape
-    blocks = wp.zeros((G, D4), dtype=wp.mat44, device=dev)
     chunk = _chunk_for(N, G // 2 * D4, dev, 64, 4096, cpu_chunk=64)
+    if _rows_per_thread(dev) == 4:
+        columns = wp.zeros((G // 2, Dp), dtype=_vec8, device=dev)
+        wp.launch(
+            _pool_grad_queries_x8_kernel,
+            dim=(G // 2, -(-N // chunk), D4),
+            inputs=[_as_vec4(state.features), grad_dots.reshape((N, G // 2, 8)).view(_vec8), chunk],
+            outputs=[columns],
+            device=dev,
+        )
+        out.copy_(wp.to_torch(columns).transpose(1, 2).reshape(out.shape))
+        return
+    blocks = wp.zeros((G, D4), dtype=wp.mat44, device=dev)
     wp.launch(
         _pool_grad_queries_kernel,
         dim=(G // 2, -(-N // chunk), D4),
@@ -721,7 +791,16 @@ def _grad_features(state: _PoolState, grad_dots: wp.array, out) -> None:
     G, D4 = state.queries.shape
     grad_dots4 = grad_dots.reshape((N, G, 4)).view(wp.vec4)
     gf = wp.from_torch(out.view(N, D4, 4), dtype=wp.vec4)
-    if _rows_per_thread(dev) == 4:
+    if _rows_per_thread(dev) == 4 and Dp % 8 == 0:
+        rows = wp.to_torch(state.queries).view(G, D4, 4, 4).permute(0, 2, 1, 3).reshape(G * 4, Dp // 8, 8)
+        wp.launch(
+            _pool_grad_features_rows4x8_kernel,
+            dim=-(-N // 4),
+            inputs=[wp.from_torch(rows.contiguous(), dtype=_vec8), grad_dots.reshape((N, G // 2, 8)).view(_vec8)],
+            outputs=[wp.from_torch(out.view(N, Dp // 8, 8), dtype=_vec8)],
+            device=dev,
+        )
+    elif _rows_per_thread(dev) == 4:
         wp.launch(
             _pool_grad_features_rows4_kernel,
             dim=-(-N // 4),
