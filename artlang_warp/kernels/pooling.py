@@ -15,12 +15,11 @@ of zero total weight) get the zero row.
 
 Layout: features are stored float32 or float16, D padded to a multiple of 4 with zeros (which
 changes no dot product). The matrix products run one thread per sample row (on the CPU, where a
-launch runs on one thread, four rows per thread with 8-wide accumulators, 8 queries or, for the
-feature gradient when D is a multiple of 8, 8 components, so that each update is one AVX
-multiply-add). With ``TILED``
-set, the matrix products (logits and both gradients) run instead as block-cooperative tile kernels
-(:mod:`artlang_warp.kernels.pooling_tiles`): a block loads a tile of consecutive feature rows
-together, so the loads coalesce on a GPU.
+launch runs on one thread, four rows per thread with 8-wide accumulators: 8 queries for the logits,
+8 components for the feature gradient when D is a multiple of 8, so that each update is one AVX
+multiply-add). With ``TILED`` set, the matrix products (logits and both gradients) run instead as
+block-cooperative tile kernels (:mod:`artlang_warp.kernels.pooling_tiles`): a block loads a tile of
+consecutive feature rows together, so the loads coalesce on a GPU.
 Segment reductions accumulate runs of equal part id in registers and flush them with atomics into a
 few replicas, so part ids need not be sorted (sorted ids are fastest).
 """
@@ -327,37 +326,6 @@ def _pool_grad_queries_kernel(
         acc_b += wp.outer(grad_dots[n, ga + 1], f)
     wp.atomic_add(grad_blocks_out, ga, d4, acc_a)
     wp.atomic_add(grad_blocks_out, ga + 1, d4, acc_b)
-
-
-@wp.kernel
-def _pool_grad_queries_x8_kernel(
-    # inputs
-    features: wp.array2d(dtype=Any),
-    grad_dots: wp.array2d(dtype=_vec8),
-    chunk: int,
-    # outputs
-    grad_columns_out: wp.array2d(dtype=_vec8),
-):
-    # CPU variant: grad t_q[d] for 8 queries at once, one 8-wide multiply-add per feature component
-    qb, c, d4 = wp.tid()
-    start = c * chunk
-    end = wp.min(start + chunk, features.shape[0])
-    a0 = _vec8(0.0)
-    a1 = _vec8(0.0)
-    a2 = _vec8(0.0)
-    a3 = _vec8(0.0)
-    for n in range(start, end):
-        f = _as_float4(features[n, d4])
-        g = grad_dots[n, qb]
-        a0 += f[0] * g
-        a1 += f[1] * g
-        a2 += f[2] * g
-        a3 += f[3] * g
-    d = 4 * d4
-    wp.atomic_add(grad_columns_out, qb, d, a0)
-    wp.atomic_add(grad_columns_out, qb, d + 1, a1)
-    wp.atomic_add(grad_columns_out, qb, d + 2, a2)
-    wp.atomic_add(grad_columns_out, qb, d + 3, a3)
 
 
 @wp.kernel
@@ -759,17 +727,6 @@ def _grad_queries(state: _PoolState, grad_dots: wp.array, out) -> None:
     N, Dp = state.features.shape
     G, D4 = state.queries.shape
     chunk = _chunk_for(N, G // 2 * D4, dev, 64, 4096, cpu_chunk=64)
-    if _rows_per_thread(dev) == 4:
-        columns = wp.zeros((G // 2, Dp), dtype=_vec8, device=dev)
-        wp.launch(
-            _pool_grad_queries_x8_kernel,
-            dim=(G // 2, -(-N // chunk), D4),
-            inputs=[_as_vec4(state.features), grad_dots.reshape((N, G // 2, 8)).view(_vec8), chunk],
-            outputs=[columns],
-            device=dev,
-        )
-        out.copy_(wp.to_torch(columns).transpose(1, 2).reshape(out.shape))
-        return
     blocks = wp.zeros((G, D4), dtype=wp.mat44, device=dev)
     wp.launch(
         _pool_grad_queries_kernel,
