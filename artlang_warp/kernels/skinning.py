@@ -175,7 +175,7 @@ for all of them): 1.5× faster than one per thread on the 2-core CPU (B = 1024, 
 
 def _batch_chunk(device, B: int) -> int:
     """Configurations per thread of the skinning launch: BATCH_CHUNK_CPU on the CPU; 1 on CUDA
-    devices (the launch timed on the H100, where (B, V) threads keep the card full)."""
+    devices, where (B, V) threads keep the card full (the launch shape timed on the H100)."""
     return 1 if device.is_cuda else max(1, min(BATCH_CHUNK_CPU, B))
 
 
