@@ -349,50 +349,14 @@ def _pool_grad_features_kernel(
 @wp.kernel
 def _pool_grad_features_rows4_kernel(
     # inputs
-    query_blocks: wp.array2d(dtype=wp.mat44),
-    grad_dots: wp.array2d(dtype=wp.vec4),
-    # outputs
-    grad_features_out: wp.array2d(dtype=wp.vec4),
-):
-    # CPU variant of _pool_grad_features_kernel: four rows per thread share each block load
-    t = wp.tid()
-    last = grad_features_out.shape[0] - 1
-    n0 = 4 * t
-    n1 = wp.min(n0 + 1, last)
-    n2 = wp.min(n0 + 2, last)
-    n3 = wp.min(n0 + 3, last)
-    for c in range(query_blocks.shape[1]):
-        g0 = wp.vec4(0.0)
-        g1 = wp.vec4(0.0)
-        g2 = wp.vec4(0.0)
-        g3 = wp.vec4(0.0)
-        for b in range(query_blocks.shape[0]):
-            m = query_blocks[b, c]
-            d0 = grad_dots[n0, b]
-            d1 = grad_dots[n1, b]
-            d2 = grad_dots[n2, b]
-            d3 = grad_dots[n3, b]
-            for r in range(wp.static(4)):  # scalar × block row: SIMD-friendly (see the forward)
-                g0 += d0[r] * m[r]
-                g1 += d1[r] * m[r]
-                g2 += d2[r] * m[r]
-                g3 += d3[r] * m[r]
-        grad_features_out[n0, c] = g0
-        grad_features_out[n1, c] = g1
-        grad_features_out[n2, c] = g2
-        grad_features_out[n3, c] = g3
-
-
-@wp.kernel
-def _pool_grad_features_rows4x8_kernel(
-    # inputs
-    query_rows: wp.array2d(dtype=_vec8),
+    query_rows: wp.array2d(dtype=Any),
     grad_dots: wp.array2d(dtype=_vec8),
     # outputs
-    grad_features_out: wp.array2d(dtype=_vec8),
+    grad_features_out: wp.array2d(dtype=Any),
 ):
-    # CPU variant for D a multiple of 8: four rows per thread share each load of 8 components of
-    # a query, and the accumulators are 8 components wide (one AVX multiply-add per update)
+    # CPU variant of _pool_grad_features_kernel: four rows per thread share each load of a query's
+    # components, W at a time (W = 8 when D is a multiple of 8, else 4; query_rows and the output are
+    # (·, Dp/W) W-vectors), so each update is one W-wide multiply-add
     t = wp.tid()
     last = grad_features_out.shape[0] - 1
     n0 = 4 * t
@@ -400,10 +364,10 @@ def _pool_grad_features_rows4x8_kernel(
     n2 = wp.min(n0 + 2, last)
     n3 = wp.min(n0 + 3, last)
     for c in range(grad_features_out.shape[1]):
-        g0 = _vec8(0.0)
-        g1 = _vec8(0.0)
-        g2 = _vec8(0.0)
-        g3 = _vec8(0.0)
+        g0 = type(query_rows[0, c])(0.0)
+        g1 = type(g0)(0.0)
+        g2 = type(g0)(0.0)
+        g3 = type(g0)(0.0)
         for b in range(grad_dots.shape[1]):
             d0 = grad_dots[n0, b]
             d1 = grad_dots[n1, b]
@@ -746,23 +710,14 @@ def _grad_features(state: _PoolState, grad_dots: wp.array, out) -> None:
         return
     N, Dp = out.shape
     G, D4 = state.queries.shape
-    grad_dots4 = grad_dots.reshape((N, G, 4)).view(wp.vec4)
-    gf = wp.from_torch(out.view(N, D4, 4), dtype=wp.vec4)
-    if _rows_per_thread(dev) == 4 and Dp % 8 == 0:
-        rows = wp.to_torch(state.queries).view(G, D4, 4, 4).permute(0, 2, 1, 3).reshape(G * 4, Dp // 8, 8)
-        wp.launch(
-            _pool_grad_features_rows4x8_kernel,
-            dim=-(-N // 4),
-            inputs=[wp.from_torch(rows.contiguous(), dtype=_vec8), grad_dots.reshape((N, G // 2, 8)).view(_vec8)],
-            outputs=[wp.from_torch(out.view(N, Dp // 8, 8), dtype=_vec8)],
-            device=dev,
-        )
-    elif _rows_per_thread(dev) == 4:
+    if _rows_per_thread(dev) == 4:
+        width, vec = (8, _vec8) if Dp % 8 == 0 else (4, wp.vec4)
+        rows = wp.to_torch(state.queries).view(G, D4, 4, 4).permute(0, 2, 1, 3).reshape(G * 4, Dp // width, width)
         wp.launch(
             _pool_grad_features_rows4_kernel,
             dim=-(-N // 4),
-            inputs=[state.queries, grad_dots4],
-            outputs=[gf],
+            inputs=[wp.from_torch(rows.contiguous(), dtype=vec), grad_dots.reshape((N, G // 2, 8)).view(_vec8)],
+            outputs=[wp.from_torch(out.view(N, Dp // width, width), dtype=vec)],
             device=dev,
         )
     else:
@@ -770,8 +725,8 @@ def _grad_features(state: _PoolState, grad_dots: wp.array, out) -> None:
         wp.launch(
             _pool_grad_features_kernel,
             dim=(N, stride),
-            inputs=[state.queries, grad_dots4, stride],
-            outputs=[gf],
+            inputs=[state.queries, grad_dots.reshape((N, G, 4)).view(wp.vec4), stride],
+            outputs=[wp.from_torch(out.view(N, D4, 4), dtype=wp.vec4)],
             device=dev,
         )
 
