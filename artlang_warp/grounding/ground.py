@@ -23,6 +23,7 @@ from ..encoders.text import TextEncoder, default_text_encoder
 from ..errors import GroundingError
 from ..language.graph import Action, Directive, DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
+from .arrangement import RELATION_WORDS, describe, landmark_parts, relation_holds
 from .question import clarifying_question
 from .result import DirectiveResult, GroundingResult, Status, Target
 from .scene import Scene, scene_for
@@ -203,6 +204,8 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
         else:
             chosen[i] = None
             by_dir[i] = _null_result(node, scene, asset, margin)
+    if mode == "global" and math.isfinite(config.gamma):  # γ = −∞ is a forced choice: nothing abstains
+        _enforce_arrangements(graph, nodes, root, var_of, unary, sol.assignment, chosen, by_dir, scene, asset, config)
     # Tied directives copy their referent's outcome (with their own action and stage).
     for t in range(n_dir):
         if t in by_dir or t in plural or root[t] not in by_dir:
@@ -242,6 +245,54 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
         stage_cfgs.append(dict(config_now))
     final_results.sort(key=lambda r: r.id)
     return GroundingResult(graph.command, final_results, initial, stage_cfgs, parsed=graph, solver=sol.solver)
+
+
+def _enforce_arrangements(graph: DirectiveGraph, nodes: list[_Node], root: list[int], var_of: dict[int, int],
+                          unary: list[np.ndarray], assignment, chosen: dict, by_dir: dict, scene: Scene, asset: Asset,
+                          cfg: GroundingConfig) -> None:
+    """Abstain where the arrangement a relation describes is not on the asset (see ``arrangement``)."""
+    k = len(scene.names)
+    for rel in graph.relations:
+        s, t = root[rel.source], root[rel.target]
+        if s not in var_of or t not in var_of or s == t:
+            continue
+        base, u_s = by_dir[s], unary[var_of[s]]
+        if base.status is Status.EXECUTED:
+            sources = [chosen[s]]
+        elif base.status is Status.ABSTAINED and assignment[var_of[s]] < k:
+            sources = [scene.names.index(c) for c in base.candidates]
+        elif base.status is Status.ABSTAINED and u_s[:k].max() > u_s[k]:
+            sources = landmark_parts(u_s[:k], cfg.gamma)  # its null won, yet its words fit parts
+        else:
+            continue
+        u_t = unary[var_of[t]]
+        if not u_t[:k].max() > u_t[k]:
+            continue  # the landmark's words match no part: its own result says so
+        marks = landmark_parts(u_t[:k], cfg.gamma)
+        r = RelationType.NEXT_TO if rel.relation is RelationType.BETWEEN else rel.relation
+        if any(relation_holds(scene, r, asset.graph.frame, rel.frame, a, b) for a in sources for b in marks):
+            continue
+        src, mark = nodes[s].d, nodes[t].d
+        words = f"{src.head} {RELATION_WORDS[rel.relation]} {describe(mark)}"
+        options = list(sources[:2])
+        if r is RelationType.ATTACHED_TO and src.head in COMPONENT_NOUNS and len(marks) == 1 \
+                and np.isfinite(nodes[s].act[marks[0]]):
+            options.insert(0, marks[0])  # "open the right door handle" on a door without one: the door
+        options = list(dict.fromkeys(options))
+        out = _result(src, Status.ABSTAINED, scene, asset, None, base.margin)
+        out.candidates = [scene.names[o] for o in options]
+        out.reason = f"no {words} on this asset"
+        out.question = f"I found no {words}. Did you mean {' or '.join(_what(asset, scene, o) for o in options)}?"
+        by_dir[s], chosen[s] = out, None
+        if not mark.actionable:
+            if len(marks) == 1:
+                gap = float(u_t[marks[0]] - np.max(np.delete(u_t, marks[0])))
+                by_dir[t], chosen[t] = _result(mark, Status.EXECUTED, scene, asset, marks[0], gap), marks[0]
+            elif chosen.get(t) not in marks:
+                lm = _result(mark, Status.ABSTAINED, scene, asset, None, by_dir[t].margin)
+                lm.candidates = [scene.names[o] for o in marks]
+                lm.reason, lm.question = out.reason, out.question
+                by_dir[t], chosen[t] = lm, None
 
 
 def _blocked_referent(node: _Node, opt: int, k: int) -> int | None:

@@ -62,6 +62,8 @@ class Scene:
     """Endpoint decision per movable joint."""
     graph_distance: np.ndarray
     """(K, K) joint count on the tree path between parts."""
+    lineal: np.ndarray
+    """(K, K) bool: one part lies on the other's path to the root (a part is lineal to itself)."""
     size: float
     """Diagonal of the whole asset's box at rest (m): the scale of spatial normalisations."""
     field_pool: object | None = None
@@ -97,11 +99,14 @@ def scene_for(asset: Asset, encoder: TextEncoder) -> Scene:
     texts = [anchor_text(g.parts[n].label) for n in names]
     anchors = encoder.encode(texts) if names else np.zeros((0, encoder.dim), np.float32)
     dist = np.array([[g.graph_distance(a, b) for b in names] for a in names], dtype=np.float64).reshape(len(names), -1)
+    paths = [set(g.path_to_root(n)) for n in names]
+    lineal = np.array([[a in pb or b in pa for b, pb in zip(names, paths)] for a, pa in zip(names, paths)],
+                      dtype=bool).reshape(len(names), -1)
     allv = np.concatenate([lo, hi]) if len(names) else np.zeros((2, 3))
     size = float(np.linalg.norm(allv.max(0) - allv.min(0))) or 1.0
     scene = Scene(names=names, centroids=cents, lo=lo, hi=hi, movable=np.array([j is not None for j in joints]),
                   joints=joints, anchors=np.asarray(anchors, np.float32), anchor_texts=texts,
-                  endpoints=classify_endpoints(g), graph_distance=dist, size=size,
+                  endpoints=classify_endpoints(g), graph_distance=dist, lineal=lineal, size=size,
                   field_pool=_field_pool(asset, names, encoder))
     scene.extras["static"] = static_parts(g)
     object.__setattr__(asset, "_scene_cache", (key, scene))

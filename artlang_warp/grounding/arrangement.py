@@ -1,0 +1,88 @@
+"""Does the asset hold the arrangement a command describes? The check after the structured assignment.
+
+The relation term of Eq. structured_assignment is soft: it ranks pairs of parts, and a pair that
+breaks the relation only loses energy. When the described arrangement is not on the asset at all
+("the right door handle" on a cabinet whose right door has no handle), the best assignment still
+picks something: a handle on another door, or another door as the landmark. Executing it acts on a
+part the user did not mean. So after the solve, every relation edge whose source executed is checked:
+
+* the landmark's own words pick the parts L = {l : U(t, l) ≥ max U(t, ·) − γ} (its unary term, ties
+  kept; the relation may choose among them but not move the landmark off its words), and
+* the relation must hold, as a fact of the geometry and the kinematic tree, between the source's part
+  and some part of L (``relation_holds``).
+
+When it does not, the source abstains and says which arrangement it could not find, naming what the
+words alone would have picked ("I found no handle on the right door. Did you mean the right door or
+the top drawer handle?"); a landmark that its words name alone is reported on that part.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..language.graph import Directive, Frame, RelationType
+from .scene import Scene
+from .scores import relation_features
+
+__all__ = ["relation_holds", "landmark_parts", "describe", "RELATION_WORDS"]
+
+RELATION_WORDS = {
+    RelationType.LEFT_OF: "left of", RelationType.RIGHT_OF: "right of", RelationType.ABOVE: "above",
+    RelationType.BELOW: "below", RelationType.IN_FRONT_OF: "in front of", RelationType.BEHIND: "behind",
+    RelationType.ATTACHED_TO: "on", RelationType.NEXT_TO: "next to", RelationType.BETWEEN: "between",
+}
+"""How a relation reads in a question: "no handle *on* the right door"."""
+
+MOUNT_GAP = 0.01
+"""Largest box gap, as a fraction of the asset's size, at which two parts that are not on one path
+to the root still count as mounted on each other (a button on a separate control panel)."""
+
+_ORDINALS = ("first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth", "tenth")
+_DIRECTIONAL = frozenset({RelationType.LEFT_OF, RelationType.RIGHT_OF, RelationType.ABOVE, RelationType.BELOW,
+                          RelationType.IN_FRONT_OF, RelationType.BEHIND})
+
+
+def _mounted(scene: Scene, k: int, l: int) -> bool:
+    """Part k sits on part l: their boxes touch and k's centroid lies inside l's box on two axes."""
+    lo, hi = scene.lo, scene.hi
+    gap = np.linalg.norm(np.maximum(0.0, np.maximum(lo[k] - hi[l], lo[l] - hi[k])))
+    if gap > MOUNT_GAP * scene.size:
+        return False
+    c = scene.centroids[k]
+    inside = (c >= lo[l] - MOUNT_GAP * scene.size) & (c <= hi[l] + MOUNT_GAP * scene.size)
+    return int(inside.sum()) >= 2
+
+
+def relation_holds(scene: Scene, rel: RelationType, frame_obj, frame: Frame, k: int, l: int) -> bool:
+    """Whether source part k stands in ``rel`` to landmark part l, as a fact rather than a score.
+
+    Directional relations hold when k's centroid lies on the named side of l's (φ₁ of Eq.
+    relation_score is positive). ``attached_to`` ("on", "of", "in", "with") holds for a part and
+    itself (a component modelled inside its host's mesh), for parts on one path to the root (the
+    handle on the drawer, the drawer in the cabinet) and for parts mounted on each other
+    (``_mounted``). Proximity (next to, between) only ranks, so it always holds.
+    """
+    if rel in _DIRECTIONAL:
+        return bool(relation_features(scene, rel, frame_obj, frame)[k, l, 0] > 0.0)
+    if rel is RelationType.ATTACHED_TO:
+        return bool(k == l or scene.lineal[k, l] or _mounted(scene, k, l) or _mounted(scene, l, k))
+    return True
+
+
+def landmark_parts(unary: np.ndarray, gamma: float) -> list[int]:
+    """The parts a directive's own words pick: within γ of its best unary score (ties kept)."""
+    if len(unary) == 0 or not np.isfinite(unary).any():
+        return []
+    best = float(np.max(unary))
+    return [int(i) for i in np.flatnonzero(unary >= best - max(gamma, 0.0))]
+
+
+def describe(d: Directive) -> str:
+    """The referring expression of a directive on its own: "the right door", "the second drawer from the top"."""
+    words = list(d.modifiers) + list(d.attributes) + [d.head]
+    phrase = " ".join(w for w in words if w)
+    if d.ordinal is not None:
+        n = d.ordinal.index
+        nth = _ORDINALS[n - 1] if 1 <= n <= len(_ORDINALS) else f"{n}th"
+        phrase = f"{nth} {phrase} from the {d.ordinal.from_.value}"
+    return f"the {phrase}"

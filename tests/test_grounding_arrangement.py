@@ -1,0 +1,120 @@
+"""Commands that describe an arrangement the asset does not have abstain instead of acting elsewhere."""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import replace
+
+import pytest
+
+from artlang_warp.asset import load_asset
+from artlang_warp.config import DEFAULT_GROUNDING
+from artlang_warp.grounding import Status, ground, scene_for
+from artlang_warp.grounding.arrangement import describe, relation_holds
+from artlang_warp.language import RelationType, parse
+from artlang_warp.language.graph import Frame
+
+HOSTS = re.compile(r"(left|right|middle|top|bottom) (door|drawer)")
+
+
+def _actionable(res):
+    ds = [d for d in res.directives if d.actionable]
+    assert len(ds) == 1, res.to_json()
+    return ds[0]
+
+
+def _landmark(res):
+    ds = [d for d in res.directives if not d.actionable]
+    assert len(ds) == 1, res.to_json()
+    return ds[0]
+
+
+@pytest.mark.parametrize("category", ["cabinet", "wardrobe", "fridge", "dresser", "nightstand"])
+def test_handle_of_a_named_host_opens_its_handle_or_abstains(category):
+    """Over many generated assets: "open the <side> door handle" acts on the handle mounted on that
+    door when it has one, and otherwise abstains, moving nothing and naming the door it looked on."""
+    seen = {True: 0, False: 0}
+    for seed in range(10):
+        asset = load_asset(f"procedural:{category}:{seed}")
+        parts = asset.graph.parts
+        for name, part in parts.items():
+            if not HOSTS.fullmatch(part.label or ""):
+                continue
+            handles = [n for n, p in parts.items() if (p.label or "").endswith("handle")
+                       and name in asset.graph.path_to_root(n)]
+            res = asset.ground(f"open the {part.label} handle")
+            d = _actionable(res)
+            seen[bool(handles)] += 1
+            if handles:
+                assert d.status is Status.EXECUTED and d.part in handles, (seed, part.label, res.to_json())
+            else:
+                assert d.status is Status.ABSTAINED, (seed, part.label, res.to_json())
+                assert f"no handle on the {part.label}" in d.question
+                assert res.configuration == asset.graph.rest_configuration()
+                assert _landmark(res).part == name
+    assert seen[True] > 0
+
+
+def test_missing_handle_offers_the_host_and_the_nearest_reading():
+    asset = load_asset("procedural:fridge:4")  # its doors have no handles, its drawers do
+    res = asset.ground("open the right door handle")
+    d = _actionable(res)
+    assert d.status is Status.ABSTAINED
+    assert d.candidates[0] == "right_door"
+    assert d.question.startswith("I found no handle on the right door. Did you mean the right door or the ")
+    # the same words with a handle that is there still execute
+    assert _actionable(asset.ground("open the top drawer handle")).status is Status.EXECUTED
+
+
+def test_directional_relation_that_does_not_hold_abstains(partnet_dir):
+    cabinet = load_asset(partnet_dir / "44781")  # the drawer sits above the two doors
+    res = cabinet.ground("open the drawer below the left door")
+    d = _actionable(res)
+    assert d.status is Status.ABSTAINED
+    assert "no drawer below the left door" in d.question
+    assert res.configuration == cabinet.graph.rest_configuration()
+    assert _actionable(cabinet.ground("open the drawer above the left door")).status is Status.EXECUTED
+
+
+def test_landmark_that_exists_is_not_called_missing():
+    """No drawer lies below any door of this cabinet: both directives say so, neither asks for the door."""
+    asset = load_asset("procedural:cabinet:0")
+    res = asset.ground("open the drawer below the door")
+    for d in res.directives:
+        assert d.status is Status.ABSTAINED
+        assert d.question.startswith("I found no drawer below the door.")
+
+
+def test_forced_choice_never_abstains():
+    """γ = −∞ (the alignment metrics' forced choice) keeps the best assignment, arrangement or not."""
+    asset = load_asset("procedural:fridge:4")
+    forced = replace(DEFAULT_GROUNDING, gamma=-math.inf)
+    d = _actionable(ground(asset, "open the right door handle", config=forced))
+    assert d.status is Status.EXECUTED
+
+
+def test_relation_holds_follows_the_tree_and_the_geometry():
+    asset = load_asset("procedural:cabinet:0")
+    from artlang_warp.encoders.text import default_text_encoder
+
+    scene = scene_for(asset, default_text_encoder())
+    i = {n: k for k, n in enumerate(scene.names)}
+    on = RelationType.ATTACHED_TO
+    frame = asset.graph.frame
+
+    def holds(rel, a, b):
+        return relation_holds(scene, rel, frame, Frame.CAMERA, i[a], i[b])
+
+    assert holds(on, "left_door_handle", "left_door") and holds(on, "left_door", "left_door_handle")
+    assert holds(on, "left_door_handle", "body") and holds(on, "left_door", "left_door")
+    assert not holds(on, "left_door_handle", "right_door")
+    left, right = (holds(RelationType.LEFT_OF, "left_door", "right_door"),
+                   holds(RelationType.LEFT_OF, "right_door", "left_door"))
+    assert left != right  # exactly one side holds
+    assert holds(RelationType.NEXT_TO, "left_door", "right_drawer")  # proximity only ranks
+
+
+def test_describe_reads_like_the_command():
+    g = parse("open the second drawer from the top below the left door")
+    assert [describe(d) for d in g.directives] == ["the second drawer from the top", "the left door"]
