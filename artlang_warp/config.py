@@ -56,6 +56,10 @@ class GroundingConfig:
     """τ_s, temperature of the semantic softmax whose entropy feeds the null node (Eq. null_score)."""
     gamma: float = 0.005
     """γ, structured-margin threshold below which a directive abstains (Eq. structured_margin)."""
+    object_match: float = 0.6
+    """An open/close phrase whose cosine similarity to one of the object's names (its category, its
+    static parts' labels) is at least this, and higher than to any moving part's anchor, names the
+    whole object ("open the fridge") and is grounded on the object's doors, lids and drawers."""
     field_tie: float = 0.02
     """Dense-field scores of parts bound to the same phrase that differ by less than this are
     distillation noise, not evidence: they are averaged before the semantic score (Eq. semantic_score),

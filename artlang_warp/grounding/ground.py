@@ -29,6 +29,7 @@ from .result import DirectiveResult, GroundingResult, Status, Target
 from .scene import Scene, scene_for
 from .scores import action_scores, null_score, relation_scores, semantic_scores, spatial_scores
 from .solver import Problem, solve
+from .whole import names_object, opening_parts
 
 __all__ = ["ground", "actuate", "ground_many", "MODES"]
 
@@ -70,8 +71,12 @@ def _nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: TextEncod
     k = len(scene.names)
     allowed = np.ones(k, dtype=bool)
     nodes = []
+    openings = opening_parts(scene)
     for i, d in enumerate(graph.directives):
         sem = sem_all[i]
+        if d.actionable and d.action in (Action.OPEN, Action.CLOSE) and not d.plural and d.refers_to is None \
+                and openings.any() and names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match):
+            sem = _opening_scores(scene, openings, encoder, cfg, semantic_mode, float(sem.min()))
         sp = spatial_scores(d, sem, scene, asset.graph.frame, cfg, allowed)
         if d.actionable:
             act, reasons, sense = action_scores(d, asset, scene, state)
@@ -79,6 +84,15 @@ def _nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: TextEncod
             act, reasons, sense = np.zeros(k), [None] * k, np.ones(k)
         nodes.append(_Node(d, sem, sp, act, reasons, sense, null_score(sem, d.confidence, cfg), cfg))
     return nodes
+
+
+def _opening_scores(scene: Scene, openings: np.ndarray, encoder: TextEncoder, cfg: GroundingConfig,
+                    semantic_mode: str, floor: float) -> np.ndarray:
+    """Semantic scores of a phrase that names the whole object: each opening scores as its own anchor
+    phrase would ("door" on a door), every other part the phrase's lowest score (see ``whole``)."""
+    nouns = sorted({scene.anchor_texts[o] for o in np.flatnonzero(openings)})
+    by_noun = semantic_scores(np.asarray(encoder.encode(nouns), np.float32), scene, cfg, mode=semantic_mode, texts=nouns)
+    return np.where(openings, by_noun.max(axis=0), floor)
 
 
 def _root(graph: DirectiveGraph, i: int) -> int:

@@ -50,13 +50,25 @@ def _describe(noun: str, qual: str) -> str:
 def clarifying_question(noun: str, indices: list[int], scene: Scene, frame_obj, frame: Frame = Frame.CAMERA) -> str:
     """E.g. "Which door: the left door or the right door?"; by name when the candidates differ in kind."""
     texts = [scene.anchor_texts[i] for i in indices]
-    if len(set(texts)) == len(texts) and len(texts) > 1:
-        opts = [f"the {t}" for t in texts]
+    if len(set(texts)) > 1 and len(texts) > 1:
+        # Different kinds: name each by what it is, with a qualifier among its own kind ("the left
+        # door, the right door or the drawer").
+        opts = []
+        for text in dict.fromkeys(texts):
+            group = [i for i, t in zip(indices, texts) if t == text]
+            opts += _phrases(text, group, scene, frame_obj, frame)
         return f"Which do you mean: {', '.join(opts[:-1])} or {opts[-1]}?"
-    quals = qualifiers(indices, scene, frame_obj, frame)
-    if texts and len(set(texts)) == 1 and texts[0] != "part":
+    if texts and texts[0] != "part":
         noun = texts[0]  # name the candidates by what they are, not by what was asked
-    noun = noun or "part"
+    opts = _phrases(noun or "part", indices, scene, frame_obj, frame)
+    if len(opts) == 1:
+        return f"Do you mean {opts[0]}?"
+    return f"Which {noun or 'part'}: {', '.join(opts[:-1])} or {opts[-1]}?"
+
+
+def _phrases(noun: str, indices: list[int], scene: Scene, frame_obj, frame: Frame) -> list[str]:
+    """"the left door", "the right door": the candidates of one kind, in reading order."""
+    quals = qualifiers(indices, scene, frame_obj, frame)
     # List the options in reading order along the separating axis ("the left door or the right door").
     rank = {q: i for i, q in enumerate(["left", "bottom", "back", "middle", "right", "top", "front"])}
 
@@ -64,8 +76,4 @@ def clarifying_question(noun: str, indices: list[int], scene: Scene, frame_obj, 
         first = q.split(" ", 1)[0]
         return (rank.get(q, 3), _ORD.index(first) if first in _ORD else 0, q)
 
-    quals = sorted(quals, key=reading_order)
-    opts = [_describe(noun, q) for q in quals]
-    if len(opts) == 1:
-        return f"Do you mean {opts[0]}?"
-    return f"Which {noun}: {', '.join(opts[:-1])} or {opts[-1]}?"
+    return [_describe(noun, q) for q in sorted(quals, key=reading_order)]

@@ -1,0 +1,79 @@
+"""Commands that name the whole object: "open the fridge", "close the laptop", "open the microwave halfway".
+
+People open a microwave, not its door. The words name the object, and its body is static, so
+grounding on the words alone rejects the command ("the microwave body: it is fixed") or finds no
+part ("I could not find the fridge"). Here an open/close directive whose phrase names the object
+rather than one of its moving parts is grounded on the object's openings instead: its movable doors,
+lids, drawers and flaps. Then the structured margin decides as usual. One opening executes
+("open the microwave" opens its door). Several abstain with a question that names them ("Which
+door: the left door or the right door?").
+
+A phrase names the object when it matches one of the object's names (its category, the asset's
+name, the labels of its static parts without "body"/"base") by cosine similarity ≥
+``GroundingConfig.object_match``, matches that name better than it matches any movable part's
+anchor, and does not end in the last word of a movable part's anchor ("the fridge door" is a door).
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+
+from ..asset.model import Asset
+from ..encoders.text import TextEncoder
+from .scene import Scene
+
+__all__ = ["OPENING_NOUNS", "object_names", "opening_parts", "names_object"]
+
+OPENING_NOUNS = frozenset({"door", "drawer", "lid", "flap", "hatch", "cover", "gate", "window", "shutter", "screen"})
+"""Last words of the anchor phrases of parts that open and close the object."""
+
+_BODY_WORDS = frozenset({"body", "base", "frame", "housing", "main", "part", "shell", "case", "carcass"})
+
+
+def _words(text: str) -> str:
+    text = re.sub(r"([a-z])([A-Z])", r"\1 \2", str(text))  # "TrashCan" → "Trash Can"
+    words = [w for w in re.split(r"[^A-Za-z]+", text.lower()) if w and w not in ("partnet", "procedural", "asset")]
+    return " ".join(words)
+
+
+def object_names(asset: Asset, scene: Scene) -> list[str]:
+    """What the object may be called: its category, the asset's name, its static parts' labels minus
+    body words ("refrigerator body" → "refrigerator"); empty when nothing names it."""
+    found = [_words(asset.meta.get("category") or ""), _words(asset.name)]
+    for name, movable in zip(scene.names, scene.movable):
+        label = asset.graph.parts[name].label
+        if not movable and label:
+            found.append(" ".join(w for w in _words(label).split() if w not in _BODY_WORDS))
+    return list(dict.fromkeys(n for n in found if n))
+
+
+def opening_parts(scene: Scene) -> np.ndarray:
+    """(K,) bool: movable parts whose anchor phrase ends in an opening noun ("door", "top drawer")."""
+    return np.array([bool(m) and t.split()[-1] in OPENING_NOUNS if t else False
+                     for t, m in zip(scene.anchor_texts, scene.movable)], dtype=bool)
+
+
+def _name_vectors(scene: Scene, names: list[str], encoder: TextEncoder) -> np.ndarray:
+    key = ("object_names", encoder.name, tuple(names))
+    cached = scene.extras.get("object_names")
+    if cached is None or cached[0] != key:
+        cached = scene.extras["object_names"] = (key, np.asarray(encoder.encode(names), np.float64))
+    return cached[1]
+
+
+def names_object(phrase: str, query: np.ndarray, asset: Asset, scene: Scene, encoder: TextEncoder,
+                 threshold: float) -> bool:
+    """Whether a phrase (and its unit-norm embedding) names the whole object rather than a moving part."""
+    names = object_names(asset, scene)
+    if not names or not phrase:
+        return False
+    last = phrase.split()[-1]
+    if any(t and t.split()[-1] == last for t, m in zip(scene.anchor_texts, scene.movable) if m):
+        return False  # "the fridge door": a door, whatever the embedding says
+    q = np.asarray(query, np.float64)
+    to_object = float(np.max(_name_vectors(scene, names, encoder) @ q))
+    moving = scene.movable
+    to_part = float(np.max(scene.anchors[moving].astype(np.float64) @ q)) if moving.any() else -1.0
+    return to_object >= threshold and to_object > to_part

@@ -1,0 +1,86 @@
+"""'Open the microwave': a phrase that names the whole object acts on its doors, lids and drawers."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from artlang_warp.asset import load_asset
+from artlang_warp.encoders.text import default_text_encoder
+from artlang_warp.grounding import Status, scene_for
+from artlang_warp.grounding.whole import names_object, object_names, opening_parts
+
+CATEGORIES = {"microwave": "microwave", "laptop": "laptop", "dishwasher": "dishwasher", "oven": "oven",
+              "box": "box", "trash_can": "trash can", "safe": "safe", "fridge": "fridge", "cabinet": "cabinet",
+              "washing_machine": "washing machine"}
+
+
+def _actionable(res):
+    ds = [d for d in res.directives if d.actionable]
+    assert len(ds) == 1, res.to_json()
+    return ds[0]
+
+
+@pytest.mark.parametrize("category", sorted(CATEGORIES))
+def test_open_the_object_opens_its_only_opening_or_asks_which(category):
+    counts = {"one": 0, "several": 0}
+    for seed in range(4):
+        asset = load_asset(f"procedural:{category}:{seed}")
+        scene = scene_for(asset, default_text_encoder())
+        openings = {scene.names[i] for i, o in enumerate(opening_parts(scene)) if o}
+        res = asset.ground(f"open the {CATEGORIES[category]}")
+        d = _actionable(res)
+        assert openings, category
+        if len(openings) == 1:
+            counts["one"] += 1
+            assert (d.status, d.part) == (Status.EXECUTED, next(iter(openings))), res.to_json()
+            assert d.target.openness == pytest.approx(1.0)
+        else:
+            counts["several"] += 1
+            assert d.status is not Status.REJECTED, res.to_json()
+            if d.status is Status.ABSTAINED:
+                assert set(d.candidates) <= openings and len(d.candidates) >= 2
+                assert d.question.startswith("Which")
+            else:
+                assert d.part in openings
+    assert sum(counts.values()) == 4
+
+
+def test_real_microwave_and_dishwasher(partnet_dir):
+    microwave = load_asset(partnet_dir / "7167")  # a door and two knobs on a fixed body
+    opened = _actionable(microwave.ground("open the microwave"))
+    assert (opened.status, opened.part, opened.target.openness) == (Status.EXECUTED, "link_0", pytest.approx(1.0))
+    closed = _actionable(microwave.ground("close the microwave", state={"joint_0": opened.target.value}))
+    assert closed.status is Status.EXECUTED and closed.target.openness == pytest.approx(0.0)
+    dishwasher = load_asset(partnet_dir / "12553")
+    d = _actionable(dishwasher.ground("open the dishwasher halfway"))
+    assert (d.status, d.part) == (Status.EXECUTED, "link_0")
+    assert d.target.value == pytest.approx(math.pi / 4)
+
+
+def test_a_part_named_after_the_object_stays_a_part():
+    asset = load_asset("procedural:fridge:0")
+    enc = default_text_encoder()
+    scene = scene_for(asset, enc)
+    assert "fridge" in object_names(asset, scene)
+    phrases = ["fridge", "refrigerator", "fridge door", "door", "handle"]
+    got = [names_object(p, v, asset, scene, enc, 0.6) for p, v in zip(phrases, enc.encode(phrases))]
+    assert got == [True, True, False, False, False]
+    door = _actionable(asset.ground("open the fridge door"))
+    assert door.status is Status.ABSTAINED and door.question == "Which door: the left door or the right door?"
+
+
+def test_without_a_name_for_the_object_nothing_changes():
+    asset = load_asset("procedural:microwave:0")
+    asset.meta["category"] = None
+    asset.name = "asset"
+    d = _actionable(asset.ground("open the microwave"))
+    assert d.status is Status.ABSTAINED and d.question.startswith("I could not find the microwave")
+
+
+def test_question_over_different_kinds_qualifies_within_each_kind():
+    asset = load_asset("procedural:cabinet:0")  # three doors and two drawers
+    d = _actionable(asset.ground("open the cabinet"))
+    assert d.status is Status.ABSTAINED
+    assert d.question.startswith("Which do you mean: the left door, the middle door, the right door")
