@@ -178,3 +178,14 @@ def test_cli_ground_bad_state_is_one_line(partnet_dir, tmp_path, capsys):
     rc = main(["ground", str(partnet_dir / "44781"), "open the door", "--state", str(bad)])
     err = capsys.readouterr().err
     assert rc == 2 and err.count("\n") == 1 and "no_such_joint" in err
+
+
+def test_parts_side_by_side_tie_whatever_their_meshes():
+    """dresser 0: the top-left drawer's handle is its own part, the top-right one's is in the drawer's
+    mesh, so their surface centroids differ by a centimetre; "the top drawer" is still either."""
+    dresser = load_asset("procedural:dresser:0")
+    d = _only(dresser.ground("open the top drawer"))
+    assert d.status is Status.ABSTAINED
+    assert set(d.candidates) == {"top_left_drawer", "top_right_drawer"}
+    assert _only(dresser.ground("open the top left drawer")).part == "top_left_drawer"
+    assert _only(dresser.ground("open the top right drawer")).part == "top_right_drawer"

@@ -131,6 +131,30 @@ def _members(sem: np.ndarray, allowed: np.ndarray, tol: float = 0.05) -> np.ndar
     return s >= s[np.isfinite(s)].max() - tol
 
 
+SIDE_TIE = 0.05
+"""Members whose positions along a side direction differ by less than this fraction of the set's
+spread stand side by side: a handle merged into one drawer's mesh moves its surface centroid by a
+centimetre, which must not make it "the top drawer" of a row of two."""
+
+
+def _snap(proj: np.ndarray, members: np.ndarray, tol: float) -> np.ndarray:
+    """Members' projections with runs closer than ``tol`` (gap to the previous one) replaced by the
+    run's mean, so that parts side by side tie exactly."""
+    out = proj.copy()
+    idx = np.flatnonzero(members)
+    if idx.size < 2:
+        return out
+    order = idx[np.argsort(proj[idx], kind="stable")]
+    run = [order[0]]
+    for i in order[1:]:
+        if proj[i] - proj[run[-1]] > tol:
+            out[run] = proj[run].mean()
+            run = []
+        run.append(i)
+    out[run] = proj[run].mean()
+    return out
+
+
 def _ranks(proj: np.ndarray, members: np.ndarray, tol: float) -> np.ndarray:
     """1-based rank of each member along a projection (largest first); equal positions share a rank."""
     ranks = np.zeros(len(proj), dtype=np.int64)
@@ -172,6 +196,7 @@ def spatial_scores(d: Directive, sem: np.ndarray, scene: Scene, frame_obj, cfg: 
             u = axes[name] * sign
             proj = (x - c) @ u
             spread = max(float(np.max(np.abs(proj[members]))) if members.any() else 0.0, floor)
+            proj = _snap(proj, members, SIDE_TIE * spread)
             out += np.clip(proj / spread, -2.0, 2.0) * (2.0 if d.superlative else 1.0)
         elif mod in ("middle", "inner", "outer"):
             # Nearness to the centre of the candidate set's box, over the axes the other modifiers
