@@ -84,3 +84,31 @@ def test_question_over_different_kinds_qualifies_within_each_kind():
     d = _actionable(asset.ground("open the cabinet"))
     assert d.status is Status.ABSTAINED
     assert d.question.startswith("Which do you mean: the left door, the middle door, the right door")
+
+
+def test_object_words_in_front_of_a_part_noun_are_dropped(partnet_dir):
+    """'the microwave door' is the door, not the body labelled 'microwave body'."""
+    d = _actionable(load_asset(partnet_dir / "7167").ground("open the microwave door please"))
+    assert (d.status, d.part) == (Status.EXECUTED, "link_0")
+    d = _actionable(load_asset(partnet_dir / "12553").ground("open the dishwasher door halfway"))
+    assert (d.status, d.part, d.target.value) == (Status.EXECUTED, "link_0", pytest.approx(math.pi / 4))
+
+
+def test_dataset_category_answers_to_its_everyday_name(partnet_dir):
+    cabinet = load_asset(partnet_dir / "44781")  # PartNet-Mobility "StorageFurniture"
+    d = _actionable(cabinet.ground("open the cabinet"))
+    assert d.status is Status.ABSTAINED
+    assert d.question == "Which do you mean: the left door, the right door or the drawer?"
+
+
+def test_everything_means_every_part_that_can_do_it(partnet_dir):
+    desk = load_asset(partnet_dir / "23807")
+    opened = {j.name: j.q1 for j in desk.graph.movable_joints}
+    res = desk.ground("close everything", state=opened)
+    assert {d.part for d in res.directives if d.status is Status.EXECUTED} == {"link_0", "link_1", "link_2", "link_3"}
+    assert all(d.target.openness == pytest.approx(0.0) for d in res.directives)
+    oven = load_asset("procedural:oven:0")  # a door with a handle fixed to it, and two knobs
+    res = oven.ground("open everything")
+    assert [(d.status, d.part) for d in res.directives] == [(Status.EXECUTED, "door")]
+    # a pronoun with nothing to refer to is not "everything"
+    assert [d.status for d in oven.ground("open them").directives] == [Status.ABSTAINED]

@@ -21,7 +21,7 @@ from ..asset.model import Asset
 from ..config import DEFAULT_ACTUATION, DEFAULT_GROUNDING, ActuationConfig, GroundingConfig
 from ..encoders.text import TextEncoder, default_text_encoder
 from ..errors import GroundingError
-from ..language.graph import Action, Directive, DirectiveGraph, RelationType
+from ..language.graph import GENERIC_HEAD, Action, Directive, DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
 from .arrangement import RELATION_WORDS, describe, landmark_parts, relation_holds
 from .question import clarifying_question
@@ -29,7 +29,7 @@ from .result import DirectiveResult, GroundingResult, Status, Target
 from .scene import Scene, scene_for
 from .scores import action_scores, null_score, relation_scores, semantic_scores, spatial_scores
 from .solver import Problem, solve
-from .whole import names_object, opening_parts
+from .whole import names_object, opening_parts, without_object_words
 
 __all__ = ["ground", "actuate", "ground_many", "MODES"]
 
@@ -65,7 +65,7 @@ class _Node:
 
 def _nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: TextEncoder, cfg: GroundingConfig,
            state: dict[str, float], semantic_mode: str) -> list[_Node]:
-    texts = [d.query_text for d in graph.directives]
+    texts = [without_object_words(d.query_text, asset, scene, encoder, cfg.object_match) for d in graph.directives]
     queries = encoder.encode(texts) if texts else np.zeros((0, encoder.dim), np.float32)
     sem_all = semantic_scores(np.asarray(queries, np.float32), scene, cfg, mode=semantic_mode, texts=texts)
     k = len(scene.names)
@@ -399,14 +399,43 @@ def _actuate(r: DirectiveResult, node: _Node, opt: int, asset: Asset, scene: Sce
     used.add(jn)
 
 
+_EVERYTHING_WORDS = frozenset({"everything", "all", "every", "each", "anything", "whole", "entire"})
+
+
+def _means_everything(d: Directive) -> bool:
+    """ "close everything", "open all of it": a plural without a noun or antecedent names every part."""
+    return d.plural and d.head == GENERIC_HEAD and d.refers_to is None and \
+        bool(_EVERYTHING_WORDS & set(d.text.lower().split()))
+
+
+def _one_per_joint(members: list[int], asset: Asset, scene: Scene) -> list[int]:
+    """One part per driving joint, the joint's own child first (the door, not the handle fixed to it)."""
+    def own(m):
+        return asset.graph.joint(scene.joints[m]).child != scene.names[m]
+
+    out, seen = [], set()
+    for m in sorted(members, key=own):
+        if scene.joints[m] not in seen:
+            seen.add(scene.joints[m])
+            out.append(m)
+    return out
+
+
 def _expand_plural(node: _Node, source: _Node, asset: Asset, scene: Scene, start: dict, config_now: dict,
                    used: set[str], taken: set[int], act_cfg: ActuationConfig) -> list[DirectiveResult]:
     """A plural directive ("all drawers", "both doors", "them") acts on every matching part."""
     d = node.d
-    members = _plural_members(source, taken)
-    members = [m for m in members if np.isfinite(node.act[m])]
+    everything = _means_everything(source.d)
+    if everything:
+        members = [m for m in range(len(scene.names)) if m not in taken and np.isfinite(node.act[m])]
+        if d.action in (Action.OPEN, Action.CLOSE):  # everything that opens: skip knobs and buttons
+            known = {j for j, e in scene.endpoints.items() if e.margin >= act_cfg.endpoint_margin}
+            members = [m for m in members if scene.joints[m] in known]
+        members = _one_per_joint(members, asset, scene)
+    else:
+        members = [m for m in _plural_members(source, taken) if np.isfinite(node.act[m])]
     best_u = max((float(source.unary_without_action[m]) for m in members), default=-math.inf)
-    if not members or best_u < source.null:
+    if not members or (best_u < source.null and not everything):
         r = _null_result(node, scene, asset, None)
         return [r]
     want = source.d.count

@@ -8,6 +8,9 @@ lids, drawers and flaps. Then the structured margin decides as usual. One openin
 ("open the microwave" opens its door). Several abstain with a question that names them ("Which
 door: the left door or the right door?").
 
+The object's name in front of a part's noun is dropped from the semantic query ("the microwave
+door" → "door"): otherwise the phrase matches the static body labelled "microwave body" best.
+
 A phrase names the object when it matches one of the object's names (its category, the asset's
 name, the labels of its static parts without "body"/"base") by cosine similarity ≥
 ``GroundingConfig.object_match``, matches that name better than it matches any movable part's
@@ -24,10 +27,19 @@ from ..asset.model import Asset
 from ..encoders.text import TextEncoder
 from .scene import Scene
 
-__all__ = ["OPENING_NOUNS", "object_names", "opening_parts", "names_object"]
+__all__ = ["OPENING_NOUNS", "object_names", "opening_parts", "names_object", "without_object_words"]
 
 OPENING_NOUNS = frozenset({"door", "drawer", "lid", "flap", "hatch", "cover", "gate", "window", "shutter", "screen"})
 """Last words of the anchor phrases of parts that open and close the object."""
+
+EVERYDAY_NAMES = {
+    "storage furniture": ("cabinet", "cupboard", "dresser", "wardrobe", "chest of drawers", "nightstand"),
+    "kitchen pot": ("pot",), "eyeglasses": ("glasses",), "trash can": ("bin", "trash bin", "garbage can"),
+    "washing machine": ("washer",), "refrigerator": ("fridge",), "table": ("desk",),
+    "coffee machine": ("coffee maker",), "filing cabinet": ("file cabinet", "cabinet"),
+}
+"""What people call objects of a category whose dataset name they would not say (PartNet-Mobility's
+"StorageFurniture" is a cabinet)."""
 
 _BODY_WORDS = frozenset({"body", "base", "frame", "housing", "main", "part", "shell", "case", "carcass"})
 
@@ -41,7 +53,8 @@ def _words(text: str) -> str:
 def object_names(asset: Asset, scene: Scene) -> list[str]:
     """What the object may be called: its category, the asset's name, its static parts' labels minus
     body words ("refrigerator body" → "refrigerator"); empty when nothing names it."""
-    found = [_words(asset.meta.get("category") or ""), _words(asset.name)]
+    category = _words(asset.meta.get("category") or "")
+    found = [category, *EVERYDAY_NAMES.get(category, ()), _words(asset.name)]
     for name, movable in zip(scene.names, scene.movable):
         label = asset.graph.parts[name].label
         if not movable and label:
@@ -77,3 +90,16 @@ def names_object(phrase: str, query: np.ndarray, asset: Asset, scene: Scene, enc
     moving = scene.movable
     to_part = float(np.max(scene.anchors[moving].astype(np.float64) @ q)) if moving.any() else -1.0
     return to_object >= threshold and to_object > to_part
+
+
+def without_object_words(phrase: str, asset: Asset, scene: Scene, encoder: TextEncoder, threshold: float) -> str:
+    """``phrase`` without leading words that name the object when the rest ends in a movable part's
+    noun: "microwave door" → "door", "fridge door handle" → "door handle"; otherwise unchanged."""
+    words = phrase.split()
+    if len(words) < 2 or not any(t and t.split()[-1] == words[-1] for t, m in zip(scene.anchor_texts, scene.movable) if m):
+        return phrase
+    for j in range(len(words) - 1, 0, -1):
+        prefix = " ".join(words[:j])
+        if names_object(prefix, np.asarray(encoder.encode([prefix])[0]), asset, scene, encoder, threshold):
+            return " ".join(words[j:])
+    return phrase
