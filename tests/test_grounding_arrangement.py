@@ -118,3 +118,18 @@ def test_relation_holds_follows_the_tree_and_the_geometry():
 def test_describe_reads_like_the_command():
     g = parse("open the second drawer from the top below the left door")
     assert [describe(d) for d in g.directives] == ["the second drawer from the top", "the left door"]
+
+
+def test_plural_landmark_is_the_whole_group(partnet_dir):
+    """101773: three knobs in a row, then five buttons to their right. "Right of the knobs" is
+    beyond the whole row, and the button next to it fits best."""
+    oven = load_asset(partnet_dir / "101773")
+    res = oven.ground("press the button to the right of the knobs")
+    assert (_actionable(res).status, _actionable(res).part) == (Status.EXECUTED, "link_4")
+    marks = [d for d in res.directives if not d.actionable]
+    assert sorted(d.part for d in marks) == ["link_1", "link_2", "link_3"]
+    assert all(d.status is Status.EXECUTED for d in marks)
+    cabinet = load_asset(partnet_dir / "44781")  # the drawer sits above both doors
+    assert _actionable(cabinet.ground("open the drawer above the doors")).part == "link_2"
+    d = _actionable(cabinet.ground("open the drawer below the doors"))
+    assert d.status is Status.ABSTAINED and d.question.startswith("I found no drawer below the doors.")

@@ -77,9 +77,20 @@ def landmark_parts(unary: np.ndarray, gamma: float) -> list[int]:
     return [int(i) for i in np.flatnonzero(unary >= best - max(gamma, 0.0))]
 
 
+def _plural(noun: str) -> str:
+    """English plural of a head noun's last word ("door" → "doors", "shelf" → "shelves")."""
+    if noun.endswith(("s", "x", "ch", "sh")):
+        return noun + "es"
+    if noun.endswith("f"):
+        return noun[:-1] + "ves"
+    if noun.endswith("y") and noun[-2:-1] not in "aeiou":
+        return noun[:-1] + "ies"
+    return noun + "s"
+
+
 def describe(d: Directive) -> str:
     """The referring expression of a directive on its own: "the right door", "the second drawer from the top"."""
-    words = list(d.modifiers) + list(d.attributes) + [d.head]
+    words = list(d.modifiers) + list(d.attributes) + [_plural(d.head) if d.plural else d.head]
     phrase = " ".join(w for w in words if w)
     if d.ordinal is not None:
         n = d.ordinal.index

@@ -24,6 +24,7 @@ from ..errors import GroundingError
 from ..language.graph import GENERIC_HEAD, Action, Directive, DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
 from .arrangement import RELATION_WORDS, describe, landmark_parts, relation_holds
+from .groups import with_group
 from .question import clarifying_question
 from .result import DirectiveResult, GroundingResult, Status, Target
 from .scene import Scene, scene_for
@@ -144,7 +145,8 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
     k = len(scene.names)
     root = [_root(graph, i) for i in range(n_dir)]
     plural = {i for i in range(n_dir) if nodes[root[i]].d.plural and nodes[i].d.actionable}
-    variables = [i for i in range(n_dir) if root[i] == i and i not in plural]
+    groups = _group_landmarks(nodes, root) if mode == "global" else {}
+    variables = [i for i in range(n_dir) if root[i] == i and i not in plural and i not in groups]
     var_of = {i: v for v, i in enumerate(variables)}
 
     # Unary terms; tied anaphora add their action compatibility to the referent's variable.
@@ -173,11 +175,15 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
         if mode == "global":
             for rel in graph.relations:
                 s, t = root[rel.source], root[rel.target]
-                if s not in var_of or t not in var_of or s == t:
-                    continue
                 r = rel.relation
                 if r is RelationType.BETWEEN:
                     r = RelationType.NEXT_TO
+                if s in var_of and groups.get(t):  # a plural landmark: one box, a unary term on the source
+                    p = relation_scores(with_group(scene, groups[t]), r, asset.graph.frame, rel.frame, config)
+                    unary[var_of[s]][:k] += p[:k, k] * config.lambda_rel
+                    continue
+                if s not in var_of or t not in var_of or s == t:
+                    continue
                 own = r is RelationType.ATTACHED_TO and nodes[s].d.head in COMPONENT_NOUNS
                 p = relation_scores(scene, r, asset.graph.frame, rel.frame, config, allow_self=own) * config.lambda_rel
                 m = np.zeros((k + 1, k + 1))
@@ -219,7 +225,8 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
             chosen[i] = None
             by_dir[i] = _null_result(node, scene, asset, margin)
     if mode == "global" and math.isfinite(config.gamma):  # γ = −∞ is a forced choice: nothing abstains
-        _enforce_arrangements(graph, nodes, root, var_of, unary, sol.assignment, chosen, by_dir, scene, asset, config)
+        _enforce_arrangements(graph, nodes, root, var_of, groups, unary, sol.assignment, chosen, by_dir, scene,
+                              asset, config)
     # Tied directives copy their referent's outcome (with their own action and stage).
     for t in range(n_dir):
         if t in by_dir or t in plural or root[t] not in by_dir:
@@ -248,6 +255,9 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
             node = nodes[i]
             if node.d.stage != stage:
                 continue
+            if root[i] in groups:
+                final_results += _group_results(node, groups[root[i]], scene, asset)
+                continue
             if i in plural:
                 final_results += _expand_plural(node, nodes[root[i]], asset, scene, start, config_now,
                                                 used_joints, taken, actuation)
@@ -261,16 +271,38 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
     return GroundingResult(graph.command, final_results, initial, stage_cfgs, parsed=graph, solver=sol.solver)
 
 
+def _group_landmarks(nodes: list[_Node], root: list[int]) -> dict[int, list[int]]:
+    """Reference-only plural landmarks ("the knobs") and their members; empty when nothing matches."""
+    out = {}
+    for i, node in enumerate(nodes):
+        if root[i] != i or not node.d.plural or node.d.actionable or _means_everything(node.d) or any(
+                root[t] == i and nodes[t].d.actionable for t in range(len(nodes))):
+            continue
+        members = [m for m in _plural_members(node, set()) if np.isfinite(node.sem[m])]
+        best = max((float(node.unary_without_action[m]) for m in members), default=-math.inf)
+        out[i] = members if best >= node.null else []
+    return out
+
+
+def _group_results(node: _Node, members: list[int], scene: Scene, asset: Asset) -> list[DirectiveResult]:
+    """One executed reference per member of a plural landmark, or why nothing matched."""
+    if not members:
+        return [_null_result(node, scene, asset, None)]
+    return [_result(node.d, Status.EXECUTED, scene, asset, m, None) for m in sorted(members, key=lambda m: scene.names[m])]
+
+
 def _enforce_arrangements(graph: DirectiveGraph, nodes: list[_Node], root: list[int], var_of: dict[int, int],
-                          unary: list[np.ndarray], assignment, chosen: dict, by_dir: dict, scene: Scene, asset: Asset,
-                          cfg: GroundingConfig) -> None:
+                          groups: dict[int, list[int]], unary: list[np.ndarray], assignment, chosen: dict,
+                          by_dir: dict, scene: Scene, asset: Asset, cfg: GroundingConfig) -> None:
     """Abstain where the arrangement a relation describes is not on the asset (see ``arrangement``)."""
     k = len(scene.names)
     for rel in graph.relations:
         s, t = root[rel.source], root[rel.target]
-        if s not in var_of or t not in var_of or s == t:
+        group = groups.get(t)
+        if s not in var_of or (t not in var_of and not group) or s == t:
             continue
-        base, u_s = by_dir[s], unary[var_of[s]]
+        node = nodes[s]  # its words alone: a plural landmark's relation term is in the solver's unary
+        base, u_s = by_dir[s], np.append(node.unary if node.d.actionable else node.unary_without_action, node.null)
         if base.status is Status.EXECUTED:
             sources = [chosen[s]]
         elif base.status is Status.ABSTAINED and assignment[var_of[s]] < k:
@@ -279,12 +311,17 @@ def _enforce_arrangements(graph: DirectiveGraph, nodes: list[_Node], root: list[
             sources = landmark_parts(u_s[:k], cfg.gamma)  # its null won, yet its words fit parts
         else:
             continue
-        u_t = unary[var_of[t]]
-        if not u_t[:k].max() > u_t[k]:
-            continue  # the landmark's words match no part: its own result says so
-        marks = landmark_parts(u_t[:k], cfg.gamma)
         r = RelationType.NEXT_TO if rel.relation is RelationType.BETWEEN else rel.relation
-        if any(relation_holds(scene, r, asset.graph.frame, rel.frame, a, b) for a in sources for b in marks):
+        if group:
+            u_t, marks, where = None, [], with_group(scene, group)
+            holds = any(relation_holds(where, r, asset.graph.frame, rel.frame, a, k) for a in sources)
+        else:
+            u_t = unary[var_of[t]]
+            if not u_t[:k].max() > u_t[k]:
+                continue  # the landmark's words match no part: its own result says so
+            marks = landmark_parts(u_t[:k], cfg.gamma)
+            holds = any(relation_holds(scene, r, asset.graph.frame, rel.frame, a, b) for a in sources for b in marks)
+        if holds:
             continue
         src, mark = nodes[s].d, nodes[t].d
         words = f"{src.head} {RELATION_WORDS[rel.relation]} {describe(mark)}"
@@ -298,7 +335,7 @@ def _enforce_arrangements(graph: DirectiveGraph, nodes: list[_Node], root: list[
         out.reason = f"no {words} on this asset"
         out.question = f"I found no {words}. Did you mean {' or '.join(_what(asset, scene, o) for o in options)}?"
         by_dir[s], chosen[s] = out, None
-        if not mark.actionable:
+        if not mark.actionable and not group:
             if len(marks) == 1:
                 gap = float(u_t[marks[0]] - np.max(np.delete(u_t, marks[0])))
                 by_dir[t], chosen[t] = _result(mark, Status.EXECUTED, scene, asset, marks[0], gap), marks[0]
