@@ -66,6 +66,11 @@ def axis_name(v: np.ndarray) -> str:
     return ",".join(f"{c:.6g}" for c in v)
 
 
+def _cross3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a × b for two 3-vectors (``np.cross`` costs tens of microseconds; grounding calls this often)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
 @dataclass
 class Frame:
     """The canonical frame of an asset, in its base frame: which way is up and which way the front faces.
@@ -89,12 +94,12 @@ class Frame:
     @property
     def viewer_right(self) -> np.ndarray:
         """(3,) the viewer's right, standing in front of the object and looking at it: up × front."""
-        return np.cross(self.up, self.front)
+        return _cross3(self.up, self.front)
 
     @property
     def object_right(self) -> np.ndarray:
         """(3,) the object's own right ("its right"), the mirror of the viewer's: front × up."""
-        return np.cross(self.front, self.up)
+        return _cross3(self.front, self.up)
 
     def to_json(self) -> dict:
         return {"up": axis_name(self.up), "front": axis_name(self.front)}

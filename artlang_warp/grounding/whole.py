@@ -53,13 +53,19 @@ def _words(text: str) -> str:
 def object_names(asset: Asset, scene: Scene) -> list[str]:
     """What the object may be called: its category, the asset's name, its static parts' labels minus
     body words ("refrigerator body" → "refrigerator"); empty when nothing names it."""
+    key = (asset.meta.get("category"), asset.name)
+    cached = scene.extras.get("object_names_of")
+    if cached is not None and cached[0] == key:
+        return cached[1]
     category = _words(asset.meta.get("category") or "")
     found = [category, *EVERYDAY_NAMES.get(category, ()), _words(asset.name)]
     for name, movable in zip(scene.names, scene.movable):
         label = asset.graph.parts[name].label
         if not movable and label:
             found.append(" ".join(w for w in _words(label).split() if w not in _BODY_WORDS))
-    return list(dict.fromkeys(n for n in found if n))
+    names = list(dict.fromkeys(n for n in found if n))
+    scene.extras["object_names_of"] = (key, names)
+    return names
 
 
 def opening_parts(scene: Scene) -> np.ndarray:
