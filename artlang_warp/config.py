@@ -56,7 +56,7 @@ class GroundingConfig:
     """τ_s, temperature of the semantic softmax whose entropy feeds the null node (Eq. null_score)."""
     gamma: float = 0.005
     """γ, structured-margin threshold below which a directive abstains (Eq. structured_margin)."""
-    object_match: float = 0.6
+    object_match: float = 0.85
     """An open/close phrase whose cosine similarity to one of the object's names (its category, its
     static parts' labels) is at least this, and higher than to any moving part's anchor, names the
     whole object ("open the fridge") and is grounded on the object's doors, lids and drawers."""

@@ -499,6 +499,12 @@ PLURALS = _c("plurals", [
      [D("open", "door", ("left",)), D("open", "door", ("right",), act=False, neg=True)]),
     ("open all drawers except the top one",
      [D("open", "drawer", plural=True, excl=(1,)), D("open", "drawer", ("top",), act=False, neg=True)]),
+    ("open all doors but the left one",
+     [D("open", "door", plural=True, excl=(1,)), D("open", "door", ("left",), act=False, neg=True)]),
+    ("open everything but the drawers",
+     [D("open", "part", plural=True, excl=(1,)), D("open", "drawer", plural=True, act=False, neg=True)]),
+    ("open both doors but the drawer too",
+     [D("open", "door", plural=True), D("open", "drawer")]),
     ("don't open the drawer", D("open", "drawer", act=False, neg=True)),
     ("do not close the fridge", D("close", "fridge", act=False, neg=True)),
 ])

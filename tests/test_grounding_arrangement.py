@@ -50,7 +50,7 @@ def test_handle_of_a_named_host_opens_its_handle_or_abstains(category):
                 assert d.status is Status.EXECUTED and d.part in handles, (seed, part.label, res.to_json())
             else:
                 assert d.status is Status.ABSTAINED, (seed, part.label, res.to_json())
-                assert f"no handle on the {part.label}" in d.question
+                assert f"no handle attached to the {part.label}" in d.question
                 assert res.configuration == asset.graph.rest_configuration()
                 assert _landmark(res).part == name
     assert seen[True] > 0
@@ -62,7 +62,7 @@ def test_missing_handle_offers_the_host_and_the_nearest_reading():
     d = _actionable(res)
     assert d.status is Status.ABSTAINED
     assert d.candidates[0] == "right_door"
-    assert d.question.startswith("I found no handle on the right door. Did you mean the right door or the ")
+    assert d.question.startswith("I found no handle attached to the right door. Did you mean the right door or the ")
     # the same words with a handle that is there still execute
     assert _actionable(asset.ground("open the top drawer handle")).status is Status.EXECUTED
 
@@ -133,3 +133,37 @@ def test_plural_landmark_is_the_whole_group(partnet_dir):
     assert _actionable(cabinet.ground("open the drawer above the doors")).part == "link_2"
     d = _actionable(cabinet.ground("open the drawer below the doors"))
     assert d.status is Status.ABSTAINED and d.question.startswith("I found no drawer below the doors.")
+
+
+def test_a_side_relation_does_not_make_the_words_fit():
+    """oven 0 has a door and knobs but no drawer: the door below the knobs is not "the drawer"."""
+    oven = load_asset("procedural:oven:0")
+    d = _actionable(oven.ground("open the drawer below the knobs"))
+    assert d.status is Status.ABSTAINED and d.question.startswith("I could not find the drawer")
+    assert oven.ground("open the drawer below the knobs").configuration == oven.graph.rest_configuration()
+
+
+@pytest.mark.parametrize("spec, command", [
+    ("procedural:nightstand:0", "open the drawer left of the drawers"),  # one column: none is left of it
+    ("23807", "open the drawer left of the top drawer"),  # the next drawer is 2 mm to the left, below it
+])
+def test_a_column_has_nothing_beside_it(spec, command, partnet_dir):
+    asset = load_asset(spec if spec.startswith("procedural") else partnet_dir / spec)
+    res = asset.ground(command)
+    assert _actionable(res).status is Status.ABSTAINED, res.to_json()
+    assert res.configuration == asset.graph.rest_configuration()
+
+
+def test_arrangement_questions_tell_the_options_apart(partnet_dir):
+    oven = load_asset(partnet_dir / "101773")  # five buttons in a row above the door
+    d = _actionable(oven.ground("press the button below the door"))
+    options = d.question.split("Did you mean ", 1)[1].rstrip("?").split(" or ")
+    assert len(options) == len(set(options)) >= 2
+    assert all(o.endswith("button from the left") for o in options)
+
+
+def test_reference_to_a_plural_order_does_not_crash():
+    cabinet = load_asset("procedural:cabinet:0")
+    res = cabinet.ground("open the drawers then close the door next to them")
+    opened = {d.part for d in res.directives if d.actionable and d.status is Status.EXECUTED and d.stage == 1}
+    assert opened == {"left_drawer", "right_drawer"}

@@ -7,6 +7,7 @@ import math
 import pytest
 
 from artlang_warp.asset import load_asset
+from artlang_warp.config import DEFAULT_GROUNDING
 from artlang_warp.encoders.text import default_text_encoder
 from artlang_warp.grounding import Status, scene_for
 from artlang_warp.grounding.whole import names_object, object_names, opening_parts
@@ -65,7 +66,7 @@ def test_a_part_named_after_the_object_stays_a_part():
     scene = scene_for(asset, enc)
     assert "fridge" in object_names(asset, scene)
     phrases = ["fridge", "refrigerator", "fridge door", "door", "handle"]
-    got = [names_object(p, v, asset, scene, enc, 0.6) for p, v in zip(phrases, enc.encode(phrases))]
+    got = [names_object(p, v, asset, scene, enc, DEFAULT_GROUNDING.object_match) for p, v in zip(phrases, enc.encode(phrases))]
     assert got == [True, True, False, False, False]
     door = _actionable(asset.ground("open the fridge door"))
     assert door.status is Status.ABSTAINED and door.question == "Which door: the left door or the right door?"
@@ -112,3 +113,35 @@ def test_everything_means_every_part_that_can_do_it(partnet_dir):
     assert [(d.status, d.part) for d in res.directives] == [(Status.EXECUTED, "door")]
     # a pronoun with nothing to refer to is not "everything"
     assert [d.status for d in oven.ground("open them").directives] == [Status.ABSTAINED]
+
+
+def test_everything_respects_exclusions_and_the_other_orders():
+    cabinet = load_asset("procedural:cabinet:0")  # three doors, two drawers
+    opened = {j.name: j.q1 for j in cabinet.graph.movable_joints}
+    res = cabinet.ground("close everything except the left door", state=opened)
+    assert res.configuration["left_door_joint"] == opened["left_door_joint"]
+    assert all(res.configuration[j] == 0.0 for j in opened if j != "left_door_joint")
+    res = cabinet.ground("close everything and open the left door", state=opened)
+    assert not [d for d in res.directives if d.status is Status.REJECTED]
+    assert res.configuration["left_door_joint"] > 0 and res.configuration["middle_door_joint"] == 0.0
+    res = cabinet.ground("open everything but the drawers")
+    assert {d.part for d in res.directives if d.actionable and d.status is Status.EXECUTED} == \
+        {"left_door", "middle_door", "right_door"}
+    dresser = load_asset("procedural:dresser:0")
+    res = dresser.ground("open all drawers but the top ones")
+    moved = {d.part for d in res.directives if d.actionable and d.status is Status.EXECUTED}
+    assert moved and not {"top_left_drawer", "top_right_drawer"} & moved
+    d = _actionable(load_asset("procedural:microwave:0").ground("press everything"))
+    assert d.status is Status.ABSTAINED and d.question == "Which part should I press?"
+
+
+@pytest.mark.parametrize("spec, command, status, part", [
+    ("procedural:wardrobe:0", "pull out the shelf", Status.REJECTED, "shelf"),  # a fixed part, not the object
+    ("46108", "open the drawer", Status.ABSTAINED, None),  # four doors, no drawer
+    ("103100", "open the stapler body", Status.EXECUTED, "link_0"),  # a moving part named like the object
+    ("procedural:microwave:0", "close the oven", Status.ABSTAINED, None),  # another object's name
+])
+def test_only_the_objects_own_names_name_it(spec, command, status, part, partnet_dir):
+    asset = load_asset(spec if spec.startswith("procedural") else partnet_dir / spec)
+    d = _actionable(asset.ground(command))
+    assert (d.status, d.part) == (status, part), d

@@ -12,8 +12,8 @@ part the user did not mean. So after the solve, every relation edge whose source
   and some part of L (``relation_holds``).
 
 When it does not, the source abstains and says which arrangement it could not find, naming what the
-words alone would have picked ("I found no handle on the right door. Did you mean the right door or
-the top drawer handle?"); a landmark that its words name alone is reported on that part.
+words alone would have picked ("I found no handle attached to the right door. Did you mean the right
+door or the top drawer handle?"); a landmark that its words name alone is reported on that part.
 """
 
 from __future__ import annotations
@@ -24,21 +24,27 @@ from ..language.graph import Directive, Frame, RelationType
 from .scene import Scene
 from .scores import relation_features
 
-__all__ = ["relation_holds", "landmark_parts", "describe", "RELATION_WORDS"]
+__all__ = ["relation_holds", "landmark_parts", "describe", "RELATION_WORDS", "DIRECTIONAL"]
 
 RELATION_WORDS = {
     RelationType.LEFT_OF: "left of", RelationType.RIGHT_OF: "right of", RelationType.ABOVE: "above",
     RelationType.BELOW: "below", RelationType.IN_FRONT_OF: "in front of", RelationType.BEHIND: "behind",
-    RelationType.ATTACHED_TO: "on", RelationType.NEXT_TO: "next to", RelationType.BETWEEN: "between",
+    RelationType.ATTACHED_TO: "attached to", RelationType.NEXT_TO: "next to", RelationType.BETWEEN: "between",
 }
-"""How a relation reads in a question: "no handle *on* the right door"."""
+"""How a relation reads in a question: "no handle *attached to* the right door" ("attached to" reads
+right for "on", "of" and "with" alike)."""
+
+SIDE_MIN_COS = 0.3
+"""A directional relation holds when the source's centroid lies within about 70° of the named
+direction from the landmark's (cos ≥ this): a drawer 2 mm to the left of the one above it is not
+"left of" it."""
 
 MOUNT_GAP = 0.01
 """Largest box gap, as a fraction of the asset's size, at which two parts that are not on one path
 to the root still count as mounted on each other (a button on a separate control panel)."""
 
 _ORDINALS = ("first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth", "tenth")
-_DIRECTIONAL = frozenset({RelationType.LEFT_OF, RelationType.RIGHT_OF, RelationType.ABOVE, RelationType.BELOW,
+DIRECTIONAL = frozenset({RelationType.LEFT_OF, RelationType.RIGHT_OF, RelationType.ABOVE, RelationType.BELOW,
                           RelationType.IN_FRONT_OF, RelationType.BEHIND})
 
 
@@ -56,14 +62,14 @@ def _mounted(scene: Scene, k: int, l: int) -> bool:
 def relation_holds(scene: Scene, rel: RelationType, frame_obj, frame: Frame, k: int, l: int) -> bool:
     """Whether source part k stands in ``rel`` to landmark part l, as a fact rather than a score.
 
-    Directional relations hold when k's centroid lies on the named side of l's (φ₁ of Eq.
-    relation_score is positive). ``attached_to`` ("on", "of", "in", "with") holds for a part and
+    Directional relations hold when k's centroid lies towards the named side of l's (φ₁ of Eq.
+    relation_score at least ``SIDE_MIN_COS``). ``attached_to`` ("on", "of", "in", "with") holds for a part and
     itself (a component modelled inside its host's mesh), for parts on one path to the root (the
     handle on the drawer, the drawer in the cabinet) and for parts mounted on each other
     (``_mounted``). Proximity (next to, between) only ranks, so it always holds.
     """
-    if rel in _DIRECTIONAL:
-        return bool(relation_features(scene, rel, frame_obj, frame)[k, l, 0] > 0.0)
+    if rel in DIRECTIONAL:
+        return bool(relation_features(scene, rel, frame_obj, frame)[k, l, 0] >= SIDE_MIN_COS)
     if rel is RelationType.ATTACHED_TO:
         return bool(k == l or scene.lineal[k, l] or _mounted(scene, k, l) or _mounted(scene, l, k))
     return True

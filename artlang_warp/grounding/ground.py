@@ -23,9 +23,9 @@ from ..encoders.text import TextEncoder, default_text_encoder
 from ..errors import GroundingError
 from ..language.graph import GENERIC_HEAD, Action, Directive, DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
-from .arrangement import RELATION_WORDS, describe, landmark_parts, relation_holds
+from .arrangement import DIRECTIONAL, RELATION_WORDS, describe, landmark_parts, relation_holds
 from .groups import with_group
-from .question import clarifying_question
+from .question import clarifying_question, part_phrases
 from .result import DirectiveResult, GroundingResult, Status, Target
 from .scene import Scene, scene_for
 from .scores import action_scores, null_score, relation_scores, semantic_scores, spatial_scores
@@ -145,7 +145,7 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
     k = len(scene.names)
     root = [_root(graph, i) for i in range(n_dir)]
     plural = {i for i in range(n_dir) if nodes[root[i]].d.plural and nodes[i].d.actionable}
-    groups = _group_landmarks(nodes, root) if mode == "global" else {}
+    groups = _group_landmarks(graph, nodes, root) if mode == "global" else {}
     variables = [i for i in range(n_dir) if root[i] == i and i not in plural and i not in groups]
     var_of = {i: v for v, i in enumerate(variables)}
 
@@ -180,7 +180,9 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
                     r = RelationType.NEXT_TO
                 if s in var_of and groups.get(t):  # a plural landmark: one box, a unary term on the source
                     p = relation_scores(with_group(scene, groups[t]), r, asset.graph.frame, rel.frame, config)
-                    unary[var_of[s]][:k] += p[:k, k] * config.lambda_rel
+                    p = p[:k, k] * config.lambda_rel
+                    p[groups[t]] = NEG  # "the drawer left of the drawers" is not one of them
+                    unary[var_of[s]][:k] += p
                     continue
                 if s not in var_of or t not in var_of or s == t:
                     continue
@@ -212,7 +214,7 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
         elif opt < k:
             chosen[i] = None
             ranked = [int(o) for o in np.argsort(-marg[:k], kind="stable")
-                      if np.isfinite(marg[o]) and marg[o] >= sol.energy - max(10 * config.gamma, 0.05)][:4]
+                      if np.isfinite(marg[o]) and marg[o] >= sol.energy - max(10 * config.gamma, 0.05)][:6]
             if len(ranked) < 2:
                 ranked = [int(o) for o in np.argsort(-marg[:k], kind="stable") if np.isfinite(marg[o])][:2]
             q = clarifying_question(d.head, ranked, scene, asset.graph.frame, d.frame)
@@ -255,12 +257,19 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
             node = nodes[i]
             if node.d.stage != stage:
                 continue
-            if root[i] in groups:
-                final_results += _group_results(node, groups[root[i]], scene, asset)
+            if root[i] in groups or i not in by_dir and i not in plural:
+                # a plural landmark, or a reference back to a plural order ("the door next to them")
+                members = groups.get(root[i]) or _plural_members(nodes[root[i]], set())
+                final_results += _group_results(node, members, scene, asset)
                 continue
             if i in plural:
+                excl = set()
+                for x in nodes[root[i]].d.exclude + node.d.exclude:
+                    if 0 <= x < n_dir:  # "except the top one", "but the drawers"
+                        excl |= set(groups.get(root[x], [])) | ({chosen[root[x]]} - {None} if root[x] in chosen else set())
+                related = any(root[r.source] == root[i] for r in graph.relations)
                 final_results += _expand_plural(node, nodes[root[i]], asset, scene, start, config_now,
-                                                used_joints, taken, actuation)
+                                                used_joints, taken, excl, related, actuation)
                 continue
             r = by_dir[i]
             if r.status is Status.EXECUTED and node.d.actionable:
@@ -271,16 +280,23 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
     return GroundingResult(graph.command, final_results, initial, stage_cfgs, parsed=graph, solver=sol.solver)
 
 
-def _group_landmarks(nodes: list[_Node], root: list[int]) -> dict[int, list[int]]:
-    """Reference-only plural landmarks ("the knobs") and their members; empty when nothing matches."""
+def _group_landmarks(graph: DirectiveGraph, nodes: list[_Node], root: list[int]) -> dict[int, list[int]]:
+    """Reference-only plurals that name a group, and their members: landmarks of directional relations
+    only ("right of the knobs": beyond the row) and exclusions ("all doors but the left ones").
+    "On the handles", "next to the doors" mean any one member, so those stay one-part variables, as
+    does a plural whose words match nothing clearly."""
     out = {}
     for i, node in enumerate(nodes):
         if root[i] != i or not node.d.plural or node.d.actionable or _means_everything(node.d) or any(
                 root[t] == i and nodes[t].d.actionable for t in range(len(nodes))):
             continue
+        rels = [r.relation for r in graph.relations if root[r.target] == i]
+        excluded = any(i in (root[x] for x in nd.d.exclude if 0 <= x < len(nodes)) for nd in nodes)
+        if not excluded and (not rels or not all(r in DIRECTIONAL for r in rels)):
+            continue
         members = [m for m in _plural_members(node, set()) if np.isfinite(node.sem[m])]
-        best = max((float(node.unary_without_action[m]) for m in members), default=-math.inf)
-        out[i] = members if best >= node.null else []
+        if len(members) > 1 and max(float(node.unary_without_action[m]) for m in members) >= node.null:
+            out[i] = members
     return out
 
 
@@ -311,6 +327,13 @@ def _enforce_arrangements(graph: DirectiveGraph, nodes: list[_Node], root: list[
             sources = landmark_parts(u_s[:k], cfg.gamma)  # its null won, yet its words fit parts
         else:
             continue
+        if rel.relation is not RelationType.ATTACHED_TO and assignment[var_of[s]] < k and \
+                all(u_s[a] < u_s[k] for a in sources):
+            # The relation chose parts the words do not fit ("the drawer below the knobs" on an oven
+            # without drawers picked its door): nothing on the asset matches. (Attachment may: in
+            # "the right drawer handle" it is what makes "handle" the drawer's handle.)
+            by_dir[s], chosen[s] = _null_result(node, scene, asset, base.margin), None
+            continue
         r = RelationType.NEXT_TO if rel.relation is RelationType.BETWEEN else rel.relation
         if group:
             u_t, marks, where = None, [], with_group(scene, group)
@@ -320,6 +343,9 @@ def _enforce_arrangements(graph: DirectiveGraph, nodes: list[_Node], root: list[
             if not u_t[:k].max() > u_t[k]:
                 continue  # the landmark's words match no part: its own result says so
             marks = landmark_parts(u_t[:k], cfg.gamma)
+            lm = nodes[t].d
+            if chosen.get(t) is not None and not lm.modifiers and lm.ordinal is None:
+                marks.append(chosen[t])  # a bare noun names a kind: the relation may pick the member
             holds = any(relation_holds(scene, r, asset.graph.frame, rel.frame, a, b) for a in sources for b in marks)
         if holds:
             continue
@@ -333,7 +359,9 @@ def _enforce_arrangements(graph: DirectiveGraph, nodes: list[_Node], root: list[
         out = _result(src, Status.ABSTAINED, scene, asset, None, base.margin)
         out.candidates = [scene.names[o] for o in options]
         out.reason = f"no {words} on this asset"
-        out.question = f"I found no {words}. Did you mean {' or '.join(_what(asset, scene, o) for o in options)}?"
+        labels = [asset.graph.parts[n].label or a for n, a in zip(scene.names, scene.anchor_texts)]
+        named = part_phrases(options, scene, asset.graph.frame, src.frame, names=labels, among_all=True)
+        out.question = f"I found no {words}. Did you mean {' or '.join(named)}?"
         by_dir[s], chosen[s] = out, None
         if not mark.actionable and not group:
             if len(marks) == 1:
@@ -407,7 +435,8 @@ def _actuate(r: DirectiveResult, node: _Node, opt: int, asset: Asset, scene: Sce
     d = node.d
     jn = scene.joints[opt]
     j = asset.graph.joint(jn)
-    what = d.text if d.text and d.text.lower() not in ("it", "them", "that", "this") else _what(asset, scene, opt)
+    named = d.text and d.text.lower() not in ("it", "them", "that", "this") and not _means_everything(d)
+    what = d.text if named else _what(asset, scene, opt)
     if d.action is None:
         r.status, r.reason = Status.ABSTAINED, f"I do not know how to '{d.verb or 'do that'}'"
         r.question = f"What should I do with {what}: open, close, turn or press it?"
@@ -440,9 +469,9 @@ _EVERYTHING_WORDS = frozenset({"everything", "all", "every", "each", "anything",
 
 
 def _means_everything(d: Directive) -> bool:
-    """ "close everything", "open all of it": a plural without a noun or antecedent names every part."""
-    return d.plural and d.head == GENERIC_HEAD and d.refers_to is None and \
-        bool(_EVERYTHING_WORDS & set(d.text.lower().split()))
+    """ "close everything", "open all of it": a plural without a noun, antecedent or qualifier."""
+    return d.plural and d.head == GENERIC_HEAD and d.refers_to is None and not d.modifiers and \
+        d.ordinal is None and bool(_EVERYTHING_WORDS & set(d.text.lower().split()))
 
 
 def _one_per_joint(members: list[int], asset: Asset, scene: Scene) -> list[int]:
@@ -459,18 +488,26 @@ def _one_per_joint(members: list[int], asset: Asset, scene: Scene) -> list[int]:
 
 
 def _expand_plural(node: _Node, source: _Node, asset: Asset, scene: Scene, start: dict, config_now: dict,
-                   used: set[str], taken: set[int], act_cfg: ActuationConfig) -> list[DirectiveResult]:
-    """A plural directive ("all drawers", "both doors", "them") acts on every matching part."""
+                   used: set[str], taken: set[int], excluded: set[int], related: bool,
+                   act_cfg: ActuationConfig) -> list[DirectiveResult]:
+    """A plural directive ("all drawers", "both doors", "them") acts on every matching part, except
+    the parts it excludes ("except the top one") and the joints other directives of the stage move."""
     d = node.d
-    everything = _means_everything(source.d)
-    if everything:
-        members = [m for m in range(len(scene.names)) if m not in taken and np.isfinite(node.act[m])]
-        if d.action in (Action.OPEN, Action.CLOSE):  # everything that opens: skip knobs and buttons
-            known = {j for j, e in scene.endpoints.items() if e.margin >= act_cfg.endpoint_margin}
-            members = [m for m in members if scene.joints[m] in known]
-        members = _one_per_joint(members, asset, scene)
+    busy = {scene.joints[m] for m in taken | excluded}
+    everything = _means_everything(source.d) and not related
+    if everything and d.action not in (Action.OPEN, Action.CLOSE):
+        r = _result(d, Status.ABSTAINED, scene, asset, None, None)
+        r.reason = f"'{d.text}' is understood with open and close only"
+        r.question = f"Which part should I {d.verb or (d.action.value if d.action else 'move')}?"
+        return [r]
+    if everything:  # everything that opens and closes: doors, lids, drawers with known ends
+        known = {j for j, e in scene.endpoints.items() if e.margin >= act_cfg.endpoint_margin}
+        openings = opening_parts(scene)
+        members = [m for m in range(len(scene.names)) if openings[m] and scene.joints[m] in known]
     else:
-        members = [m for m in _plural_members(source, taken) if np.isfinite(node.act[m])]
+        members = _plural_members(source, set())
+    members = _one_per_joint([m for m in members if np.isfinite(node.act[m]) and scene.joints[m] not in busy],
+                             asset, scene)
     best_u = max((float(source.unary_without_action[m]) for m in members), default=-math.inf)
     if not members or (best_u < source.null and not everything):
         r = _null_result(node, scene, asset, None)

@@ -8,7 +8,7 @@ from ..language.graph import Frame
 from .scene import Scene
 from .scores import frame_axes
 
-__all__ = ["qualifiers", "clarifying_question"]
+__all__ = ["qualifiers", "clarifying_question", "part_phrases"]
 
 _WORDS = {"right": ("left", "right"), "up": ("bottom", "top"), "front": ("back", "front")}
 _ORD = ["first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth", "tenth"]
@@ -51,12 +51,7 @@ def clarifying_question(noun: str, indices: list[int], scene: Scene, frame_obj, 
     """E.g. "Which door: the left door or the right door?"; by name when the candidates differ in kind."""
     texts = [scene.anchor_texts[i] for i in indices]
     if len(set(texts)) > 1 and len(texts) > 1:
-        # Different kinds: name each by what it is, with a qualifier among its own kind ("the left
-        # door, the right door or the drawer").
-        opts = []
-        for text in dict.fromkeys(texts):
-            group = [i for i, t in zip(indices, texts) if t == text]
-            opts += _phrases(text, group, scene, frame_obj, frame)
+        opts = part_phrases(indices, scene, frame_obj, frame)
         return f"Which do you mean: {', '.join(opts[:-1])} or {opts[-1]}?"
     if texts and texts[0] != "part":
         noun = texts[0]  # name the candidates by what they are, not by what was asked
@@ -64,6 +59,28 @@ def clarifying_question(noun: str, indices: list[int], scene: Scene, frame_obj, 
     if len(opts) == 1:
         return f"Do you mean {opts[0]}?"
     return f"Which {noun or 'part'}: {', '.join(opts[:-1])} or {opts[-1]}?"
+
+
+def part_phrases(indices: list[int], scene: Scene, frame_obj, frame: Frame = Frame.CAMERA,
+                 names: list[str] | None = None, *, among_all: bool = False) -> list[str]:
+    """How to name each of several parts so a person can tell them apart: by what it is (``names``,
+    one per scene part, default the anchor phrases), with a qualifier among those of the same name
+    ("the left door", "the right door", "the drawer"). ``among_all`` qualifies each part among all the
+    scene's parts of its name ("the second button from the left" of five), where that tells the
+    listed ones apart."""
+    names = scene.anchor_texts if names is None else names
+    texts = [names[i] for i in indices]
+    opts = []
+    for text in dict.fromkeys(texts):
+        group = [i for i, t in zip(indices, texts) if t == text]
+        every = [i for i, t in enumerate(names) if t == text]
+        if among_all and len(every) > len(group):
+            quals = dict(zip(every, qualifiers(every, scene, frame_obj, frame)))
+            if len({quals[i] for i in group}) == len(group):
+                opts += [_describe(text, quals[i]) for i in group]
+                continue
+        opts += _phrases(text, group, scene, frame_obj, frame)
+    return opts
 
 
 def _phrases(noun: str, indices: list[int], scene: Scene, frame_obj, frame: Frame) -> list[str]:

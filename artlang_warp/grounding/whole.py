@@ -11,8 +11,9 @@ door: the left door or the right door?").
 The object's name in front of a part's noun is dropped from the semantic query ("the microwave
 door" → "door"): otherwise the phrase matches the static body labelled "microwave body" best.
 
-A phrase names the object when it matches one of the object's names (its category, the asset's
-name, the labels of its static parts without "body"/"base") by cosine similarity ≥
+A phrase names the object when it matches one of the object's names (its category and the everyday
+names of a dataset category, the asset's name, the labels of its static body parts without
+"body"/"base") by cosine similarity ≥
 ``GroundingConfig.object_match``, matches that name better than it matches any movable part's
 anchor, and does not end in the last word of a movable part's anchor ("the fridge door" is a door).
 """
@@ -37,6 +38,8 @@ EVERYDAY_NAMES = {
     "kitchen pot": ("pot",), "eyeglasses": ("glasses",), "trash can": ("bin", "trash bin", "garbage can"),
     "washing machine": ("washer",), "refrigerator": ("fridge",), "table": ("desk",),
     "coffee machine": ("coffee maker",), "filing cabinet": ("file cabinet", "cabinet"),
+    "cabinet": ("cupboard",), "wardrobe": ("closet",), "nightstand": ("bedside table",),
+    "dresser": ("chest of drawers",), "toilet": ("loo",), "laptop": ("notebook", "computer"),
 }
 """What people call objects of a category whose dataset name they would not say (PartNet-Mobility's
 "StorageFurniture" is a cabinet)."""
@@ -60,9 +63,9 @@ def object_names(asset: Asset, scene: Scene) -> list[str]:
     category = _words(asset.meta.get("category") or "")
     found = [category, *EVERYDAY_NAMES.get(category, ()), _words(asset.name)]
     for name, movable in zip(scene.names, scene.movable):
-        label = asset.graph.parts[name].label
-        if not movable and label:
-            found.append(" ".join(w for w in _words(label).split() if w not in _BODY_WORDS))
+        words = _words(asset.graph.parts[name].label or "").split()
+        if not movable and _BODY_WORDS & set(words):  # "refrigerator body", not "shelf"
+            found.append(" ".join(w for w in words if w not in _BODY_WORDS))
     names = list(dict.fromkeys(n for n in found if n))
     scene.extras["object_names_of"] = (key, names)
     return names
@@ -102,6 +105,8 @@ def without_object_words(phrase: str, asset: Asset, scene: Scene, encoder: TextE
     """``phrase`` without leading words that name the object when the rest ends in a movable part's
     noun: "microwave door" → "door", "fridge door handle" → "door handle"; otherwise unchanged."""
     words = phrase.split()
+    if phrase in {t for t, m in zip(scene.anchor_texts, scene.movable) if m}:
+        return phrase  # "stapler body" is the name of a moving part
     if len(words) < 2 or not any(t and t.split()[-1] == words[-1] for t, m in zip(scene.anchor_texts, scene.movable) if m):
         return phrase
     for j in range(len(words) - 1, 0, -1):

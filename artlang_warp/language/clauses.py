@@ -220,6 +220,21 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
     return out
 
 
+def _but_excepts(last: NounPhrase, w: list[str], i: int, b: int) -> bool:
+    """Whether "but" at ``i`` means "except": after a plural or quantifier and before a phrase of the
+    same kind ("all doors but the left one", "everything but the drawers"), not "both doors but the
+    drawer too"."""
+    if not (last.quant is not None or last.head_plural) or i + 1 >= b:
+        return False
+    if w[i + 1] not in ("the", "this", "that", "these", "those", "its"):
+        return False
+    ahead = w[i + 1:min(b, i + 7)]
+    if any(a in ("too", "also") for a in ahead):
+        return False
+    kind = {h.rstrip("s") for h in last.head}
+    return not last.head or any(a in ("one", "ones") or a.rstrip("s") in kind for a in ahead)
+
+
 def read_clause(reader: PhraseReader, cl: Clause) -> None:
     """Fill a clause from its tokens: verb and particles, then the body of phrases and amounts."""
     toks = reader.t
@@ -358,6 +373,10 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                     disj = True
                     for np in open_nps:
                         np.disjunct = True
+                if tok == "but" and open_nps and _but_excepts(open_nps[-1], w, i, b):
+                    neg_next = except_next = True  # "all doors but the left one": except
+                    i += 1
+                    continue
                 if open_nps:
                     open_nps[-1].conj_after = True
                 if tok == "but" and i + 1 < b and w[i + 1] == "not":
