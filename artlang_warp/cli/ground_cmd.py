@@ -36,9 +36,11 @@ def print_result_table(res, extra: dict | None = None) -> None:
     wp = max([14] + [len(str(d.part)) for d in res.directives])  # columns widen for long names
     wj = max([14] + [len(str(d.joint)) for d in res.directives])
     print(f"{'#':>2} {'stage':>5} {'status':<10} {'part':<{wp}} {'joint':<{wj}} {'target':>10}  note")
+    parsed = res.parsed.directives if res.parsed is not None else []
     for d in res.directives:
         tgt = "-" if d.target is None else format_value(d.target.value, d.target.unit)
-        note = d.question or d.reason or ("landmark" if not d.actionable else "")
+        negated = d.id < len(parsed) and parsed[d.id].negated
+        note = d.question or d.reason or (("excluded" if negated else "landmark") if not d.actionable else "")
         if extra and (d.id, d.part) in extra:
             note = (note + " " + extra[(d.id, d.part)]).strip()
         print(f"{d.id:>2} {d.stage:>5} {d.status.value:<10} {str(d.part or '-'):<{wp}} {str(d.joint or '-'):<{wj}} "
