@@ -167,3 +167,14 @@ def test_reference_to_a_plural_order_does_not_crash():
     res = cabinet.ground("open the drawers then close the door next to them")
     opened = {d.part for d in res.directives if d.actionable and d.status is Status.EXECUTED and d.stage == 1}
     assert opened == {"left_drawer", "right_drawer"}
+
+
+@pytest.mark.parametrize("spec, command, part", [
+    ("procedural:desk:3", "pull the handle between the top left drawer handle and the bottom left drawer handle",
+     "middle_left_drawer_handle"),
+    ("procedural:nightstand:1", "pull the handle above the bottom drawer", "top_drawer_handle"),  # a bare "handle"
+    ("procedural:dishwasher:1", "open the door below the top rack", "door"),  # the door is 29 cm nearer, 7 cm lower
+])
+def test_arrangements_that_are_there_execute(spec, command, part):
+    d = _actionable(load_asset(spec).ground(command))
+    assert (d.status, d.part) == (Status.EXECUTED, part), d

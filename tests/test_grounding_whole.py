@@ -145,3 +145,17 @@ def test_only_the_objects_own_names_name_it(spec, command, status, part, partnet
     asset = load_asset(spec if spec.startswith("procedural") else partnet_dir / spec)
     d = _actionable(asset.ground(command))
     assert (d.status, d.part) == (status, part), d
+
+
+def test_a_part_the_object_lacks_is_not_found_rather_than_fixed(partnet_dir):
+    d = _actionable(load_asset(partnet_dir / "7167").ground("open the microwave drawer"))
+    assert d.status is Status.ABSTAINED and d.question.startswith("I could not find the microwave drawer")
+
+
+def test_an_exclusion_that_names_nothing_stops_the_plural():
+    cabinet = load_asset("procedural:cabinet:0")
+    res = cabinet.ground("open everything except the left one")
+    assert res.configuration == cabinet.graph.rest_configuration()
+    assert _actionable(res).question == "Which part should I leave out?"
+    res = cabinet.ground("open both drawers but the left one")  # "both" counts before the exception
+    assert [(d.status, d.part) for d in res.directives if d.actionable] == [(Status.EXECUTED, "right_drawer")]

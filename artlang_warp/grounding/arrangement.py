@@ -22,7 +22,7 @@ import numpy as np
 
 from ..language.graph import Directive, Frame, RelationType
 from .scene import Scene
-from .scores import relation_features
+from .scores import _REL_AXIS, frame_axes
 
 __all__ = ["relation_holds", "landmark_parts", "describe", "RELATION_WORDS", "DIRECTIONAL"]
 
@@ -59,17 +59,30 @@ def _mounted(scene: Scene, k: int, l: int) -> bool:
     return int(inside.sum()) >= 2
 
 
+def _side_cos(scene: Scene, rel: RelationType, frame_obj, frame: Frame, k: int, l: int) -> float:
+    """Cosine between the offset from l's centroid to k's and the relation's direction, in the view
+    plane: depth does not count for above/below/left/right (a door 29 cm in front of a rack and 7 cm
+    lower is below it), height does not count for in front of/behind."""
+    axes = frame_axes(frame_obj, frame)
+    name, sign = _REL_AXIS[rel]
+    drop = axes["up"] if name == "front" else axes["front"]
+    delta = scene.centroids[k] - scene.centroids[l]
+    delta = delta - (delta @ drop) * drop
+    norm = float(np.linalg.norm(delta))
+    return float(delta @ (axes[name] * sign)) / norm if norm > 1e-9 else 0.0
+
+
 def relation_holds(scene: Scene, rel: RelationType, frame_obj, frame: Frame, k: int, l: int) -> bool:
     """Whether source part k stands in ``rel`` to landmark part l, as a fact rather than a score.
 
-    Directional relations hold when k's centroid lies towards the named side of l's (φ₁ of Eq.
-    relation_score at least ``SIDE_MIN_COS``). ``attached_to`` ("on", "of", "in", "with") holds for a part and
+    Directional relations hold when k's centroid lies towards the named side of l's in the view
+    plane (φ₁ of Eq. relation_score without depth, at least ``SIDE_MIN_COS``). ``attached_to`` ("on", "of", "in", "with") holds for a part and
     itself (a component modelled inside its host's mesh), for parts on one path to the root (the
     handle on the drawer, the drawer in the cabinet) and for parts mounted on each other
     (``_mounted``). Proximity (next to, between) only ranks, so it always holds.
     """
     if rel in DIRECTIONAL:
-        return bool(relation_features(scene, rel, frame_obj, frame)[k, l, 0] >= SIDE_MIN_COS)
+        return _side_cos(scene, rel, frame_obj, frame, k, l) >= SIDE_MIN_COS
     if rel is RelationType.ATTACHED_TO:
         return bool(k == l or scene.lineal[k, l] or _mounted(scene, k, l) or _mounted(scene, l, k))
     return True

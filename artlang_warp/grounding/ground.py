@@ -263,10 +263,12 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
                 final_results += _group_results(node, members, scene, asset)
                 continue
             if i in plural:
-                excl = set()
+                excl: set[int] | None = set()
                 for x in nodes[root[i]].d.exclude + node.d.exclude:
-                    if 0 <= x < n_dir:  # "except the top one", "but the drawers"
-                        excl |= set(groups.get(root[x], [])) | ({chosen[root[x]]} - {None} if root[x] in chosen else set())
+                    if not 0 <= x < n_dir:
+                        continue
+                    got = set(groups.get(root[x], [])) | ({chosen.get(root[x])} - {None})
+                    excl = None if not got or excl is None else excl | got  # "except the top one"
                 related = any(root[r.source] == root[i] for r in graph.relations)
                 final_results += _expand_plural(node, nodes[root[i]], asset, scene, start, config_now,
                                                 used_joints, taken, excl, related, actuation)
@@ -327,8 +329,9 @@ def _enforce_arrangements(graph: DirectiveGraph, nodes: list[_Node], root: list[
             sources = landmark_parts(u_s[:k], cfg.gamma)  # its null won, yet its words fit parts
         else:
             continue
+        head = node.d.head.split()[-1] if node.d.head else ""
         if rel.relation is not RelationType.ATTACHED_TO and assignment[var_of[s]] < k and \
-                all(u_s[a] < u_s[k] for a in sources):
+                all(u_s[a] < u_s[k] and scene.anchor_texts[a].split()[-1:] != [head] for a in sources):
             # The relation chose parts the words do not fit ("the drawer below the knobs" on an oven
             # without drawers picked its door): nothing on the asset matches. (Attachment may: in
             # "the right drawer handle" it is what makes "handle" the drawer's handle.)
@@ -488,12 +491,17 @@ def _one_per_joint(members: list[int], asset: Asset, scene: Scene) -> list[int]:
 
 
 def _expand_plural(node: _Node, source: _Node, asset: Asset, scene: Scene, start: dict, config_now: dict,
-                   used: set[str], taken: set[int], excluded: set[int], related: bool,
+                   used: set[str], taken: set[int], excluded: set[int] | None, related: bool,
                    act_cfg: ActuationConfig) -> list[DirectiveResult]:
     """A plural directive ("all drawers", "both doors", "them") acts on every matching part, except
     the parts it excludes ("except the top one") and the joints other directives of the stage move."""
     d = node.d
-    busy = {scene.joints[m] for m in taken | excluded}
+    if excluded is None:  # "everything except the left one" where nothing is the left one
+        r = _result(d, Status.ABSTAINED, scene, asset, None, None)
+        r.reason = f"cannot tell what '{d.text}' leaves out"
+        r.question = "Which part should I leave out?"
+        return [r]
+    busy = {scene.joints[m] for m in taken}
     everything = _means_everything(source.d) and not related
     if everything and d.action not in (Action.OPEN, Action.CLOSE):
         r = _result(d, Status.ABSTAINED, scene, asset, None, None)
@@ -512,13 +520,18 @@ def _expand_plural(node: _Node, source: _Node, asset: Asset, scene: Scene, start
     if not members or (best_u < source.null and not everything):
         r = _null_result(node, scene, asset, None)
         return [r]
-    want = source.d.count
+    want = source.d.count  # "both drawers but the left one": both counts before the exception
     if want is not None and want != len(members):
         r = _result(d, Status.ABSTAINED, scene, asset, None, None)
         r.candidates = [scene.names[m] for m in members]
         r.reason = f"'{d.text}' asks for {want} parts but {len(members)} match"
-        r.question = f"There are {len(members)} matching parts ({', '.join(r.candidates)}); which {want} do you mean?"
+        r.question = (f"There {'is' if len(members) == 1 else 'are'} {len(members)} matching "
+                      f"part{'' if len(members) == 1 else 's'} ({', '.join(r.candidates)}); which {want} do you mean?")
         return [r]
+    left_out = {scene.joints[m] for m in excluded}
+    members = [m for m in members if scene.joints[m] not in left_out]
+    if not members:
+        return [_null_result(node, scene, asset, None)]
     out = []
     for m in sorted(members, key=lambda m: scene.names[m]):
         r = _result(d, Status.EXECUTED, scene, asset, m, None)

@@ -102,13 +102,12 @@ def names_object(phrase: str, query: np.ndarray, asset: Asset, scene: Scene, enc
 
 
 def without_object_words(phrase: str, asset: Asset, scene: Scene, encoder: TextEncoder, threshold: float) -> str:
-    """``phrase`` without leading words that name the object when the rest ends in a movable part's
-    noun: "microwave door" → "door", "fridge door handle" → "door handle"; otherwise unchanged."""
+    """``phrase`` without leading words that name the object: "microwave door" → "door", "fridge door
+    handle" → "door handle", "microwave drawer" → "drawer" (which a microwave may not have: then that
+    is what grounding says, instead of matching the fixed "microwave body"); otherwise unchanged."""
     words = phrase.split()
-    if phrase in {t for t, m in zip(scene.anchor_texts, scene.movable) if m}:
+    if len(words) < 2 or phrase in {t for t, m in zip(scene.anchor_texts, scene.movable) if m}:
         return phrase  # "stapler body" is the name of a moving part
-    if len(words) < 2 or not any(t and t.split()[-1] == words[-1] for t, m in zip(scene.anchor_texts, scene.movable) if m):
-        return phrase
     for j in range(len(words) - 1, 0, -1):
         prefix = " ".join(words[:j])
         if names_object(prefix, np.asarray(encoder.encode([prefix])[0]), asset, scene, encoder, threshold):
