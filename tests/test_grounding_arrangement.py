@@ -178,3 +178,12 @@ def test_reference_to_a_plural_order_does_not_crash():
 def test_arrangements_that_are_there_execute(spec, command, part):
     d = _actionable(load_asset(spec).ground(command))
     assert (d.status, d.part) == (Status.EXECUTED, part), d
+
+
+def test_between_is_checked_on_both_landmarks():
+    cabinet = load_asset("procedural:cabinet:0")  # three doors in a row under two drawers
+    res = cabinet.ground("open the door between the left door and the right door")
+    assert (_actionable(res).status, _actionable(res).part) == (Status.EXECUTED, "middle_door")
+    d = _actionable(cabinet.ground("open the drawer between the left door and the right door"))
+    assert d.status is Status.ABSTAINED
+    assert d.question.startswith("I found no drawer between the left door and the right door.")

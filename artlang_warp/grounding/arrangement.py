@@ -24,7 +24,7 @@ from ..language.graph import Directive, Frame, RelationType
 from .scene import Scene
 from .scores import _REL_AXIS, frame_axes
 
-__all__ = ["relation_holds", "landmark_parts", "describe", "RELATION_WORDS", "DIRECTIONAL"]
+__all__ = ["relation_holds", "lies_between", "landmark_parts", "describe", "RELATION_WORDS", "DIRECTIONAL"]
 
 RELATION_WORDS = {
     RelationType.LEFT_OF: "left of", RelationType.RIGHT_OF: "right of", RelationType.ABOVE: "above",
@@ -79,13 +79,35 @@ def relation_holds(scene: Scene, rel: RelationType, frame_obj, frame: Frame, k: 
     plane (φ₁ of Eq. relation_score without depth, at least ``SIDE_MIN_COS``). ``attached_to`` ("on", "of", "in", "with") holds for a part and
     itself (a component modelled inside its host's mesh), for parts on one path to the root (the
     handle on the drawer, the drawer in the cabinet) and for parts mounted on each other
-    (``_mounted``). Proximity (next to, between) only ranks, so it always holds.
+    (``_mounted``). "Next to" only ranks, so it always holds; "between" is checked on its two
+    landmarks together (``lies_between``).
     """
     if rel in DIRECTIONAL:
         return _side_cos(scene, rel, frame_obj, frame, k, l) >= SIDE_MIN_COS
     if rel is RelationType.ATTACHED_TO:
         return bool(k == l or scene.lineal[k, l] or _mounted(scene, k, l) or _mounted(scene, l, k))
     return True
+
+
+BETWEEN_BAND = (0.1, 0.5)
+"""A part lies between two others when, in the view plane, its centroid projects onto the segment
+joining theirs at least this far (first value, as a fraction of the segment) from either end, and
+lies off the segment by at most the second value times its length."""
+
+
+def lies_between(scene: Scene, frame_obj, frame: Frame, k: int, a: int, b: int) -> bool:
+    """Whether part k stands between parts a and b (``BETWEEN_BAND``), depth ignored."""
+    axes = frame_axes(frame_obj, frame)
+    plane = np.stack([axes["right"], axes["up"]])
+    p, pa, pb = (plane @ scene.centroids[i] for i in (k, a, b))
+    seg = pb - pa
+    n2 = float(seg @ seg)
+    if n2 < 1e-12 or k in (a, b):
+        return False
+    t = float((p - pa) @ seg) / n2
+    off = float(np.linalg.norm(p - pa - t * seg)) / np.sqrt(n2)
+    end, width = BETWEEN_BAND
+    return end <= t <= 1.0 - end and off <= width
 
 
 def landmark_parts(unary: np.ndarray, gamma: float) -> list[int]:

@@ -23,7 +23,7 @@ from ..encoders.text import TextEncoder, default_text_encoder
 from ..errors import GroundingError
 from ..language.graph import GENERIC_HEAD, Action, Directive, DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
-from .arrangement import DIRECTIONAL, RELATION_WORDS, describe, landmark_parts, relation_holds
+from .arrangement import DIRECTIONAL, RELATION_WORDS, describe, landmark_parts, lies_between, relation_holds
 from .groups import with_group
 from .question import clarifying_question, part_phrases
 from .result import DirectiveResult, GroundingResult, Status, Target
@@ -342,18 +342,26 @@ def _enforce_arrangements(graph: DirectiveGraph, nodes: list[_Node], root: list[
             u_t, marks, where = None, [], with_group(scene, group)
             holds = any(relation_holds(where, r, asset.graph.frame, rel.frame, a, k) for a in sources)
         else:
-            u_t = unary[var_of[t]]
-            if not u_t[:k].max() > u_t[k]:
+            u_t, marks = _marks(t, unary[var_of[t]], nodes, chosen, k, cfg)
+            if u_t is None:
                 continue  # the landmark's words match no part: its own result says so
-            marks = landmark_parts(u_t[:k], cfg.gamma)
-            lm = nodes[t].d
-            if chosen.get(t) is not None and not lm.modifiers and lm.ordinal is None:
-                marks.append(chosen[t])  # a bare noun names a kind: the relation may pick the member
             holds = any(relation_holds(scene, r, asset.graph.frame, rel.frame, a, b) for a in sources for b in marks)
-        if holds:
-            continue
         src, mark = nodes[s].d, nodes[t].d
         words = f"{src.head} {RELATION_WORDS[rel.relation]} {describe(mark)}"
+        if rel.relation is RelationType.BETWEEN:  # two edges from one source: check the pair once
+            other = next((root[q.target] for q in graph.relations if q.relation is RelationType.BETWEEN
+                          and root[q.source] == s and root[q.target] != t and root[q.target] in var_of), None)
+            if other is None or other < t:
+                continue
+            u_o, marks_o = _marks(other, unary[var_of[other]], nodes, chosen, k, cfg)
+            if u_o is None:
+                continue
+            holds = any(lies_between(scene, asset.graph.frame, rel.frame, a, b, c)
+                        for a in sources for b in marks for c in marks_o)
+            words = f"{src.head} between {describe(mark)} and {describe(nodes[other].d)}"
+            marks = []  # two landmarks: neither is re-pointed below
+        if holds:
+            continue
         options = list(sources[:2])
         if r is RelationType.ATTACHED_TO and src.head in COMPONENT_NOUNS and len(marks) == 1 \
                 and np.isfinite(nodes[s].act[marks[0]]):
@@ -366,7 +374,7 @@ def _enforce_arrangements(graph: DirectiveGraph, nodes: list[_Node], root: list[
         named = part_phrases(options, scene, asset.graph.frame, src.frame, names=labels, among_all=True)
         out.question = f"I found no {words}. Did you mean {' or '.join(named)}?"
         by_dir[s], chosen[s] = out, None
-        if not mark.actionable and not group:
+        if not mark.actionable and not group and marks:
             if len(marks) == 1:
                 gap = float(u_t[marks[0]] - np.max(np.delete(u_t, marks[0])))
                 by_dir[t], chosen[t] = _result(mark, Status.EXECUTED, scene, asset, marks[0], gap), marks[0]
@@ -375,6 +383,18 @@ def _enforce_arrangements(graph: DirectiveGraph, nodes: list[_Node], root: list[
                 lm.candidates = [scene.names[o] for o in marks]
                 lm.reason, lm.question = out.reason, out.question
                 by_dir[t], chosen[t] = lm, None
+
+
+def _marks(t: int, u_t: np.ndarray, nodes: list[_Node], chosen: dict, k: int, cfg: GroundingConfig):
+    """(unary, parts) a landmark's own words pick (see ``arrangement.landmark_parts``); (None, [])
+    when they match no part. A bare noun names a kind, so the relation may pick its member."""
+    if not u_t[:k].max() > u_t[k]:
+        return None, []
+    marks = landmark_parts(u_t[:k], cfg.gamma)
+    lm = nodes[t].d
+    if chosen.get(t) is not None and not lm.modifiers and lm.ordinal is None:
+        marks.append(chosen[t])
+    return u_t, marks
 
 
 def _blocked_referent(node: _Node, opt: int, k: int) -> int | None:
