@@ -356,8 +356,11 @@ def _enforce_arrangements(graph: DirectiveGraph, nodes: list[_Node], root: list[
             u_o, marks_o = _marks(other, unary[var_of[other]], nodes, chosen, k, cfg)
             if u_o is None:
                 continue
-            holds = any(lies_between(scene, asset.graph.frame, rel.frame, a, b, c)
-                        for a in sources for b in marks for c in marks_o)
+            pairs = [(b, c) for b in marks for c in marks_o if b != c]
+            # Both landmarks on one part (a misread "centre drawer"): nothing to test, the score ranked.
+            same = chosen.get(t) is not None and chosen.get(t) == chosen.get(other)
+            holds = same or not pairs or any(lies_between(scene, asset.graph.frame, rel.frame, a, b, c)
+                                             for a in sources for b, c in pairs)
             words = f"{src.head} between {describe(mark)} and {describe(nodes[other].d)}"
             marks = []  # two landmarks: neither is re-pointed below
         if holds:
