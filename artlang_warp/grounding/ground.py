@@ -337,7 +337,9 @@ def _enforce_arrangements(graph: DirectiveGraph, nodes: list[_Node], root: list[
             # "the right drawer handle" it is what makes "handle" the drawer's handle.)
             by_dir[s], chosen[s] = _null_result(node, scene, asset, base.margin), None
             continue
-        r = RelationType.NEXT_TO if rel.relation is RelationType.BETWEEN else rel.relation
+        r = rel.relation
+        src, mark = nodes[s].d, nodes[t].d
+        words = f"{src.head} {RELATION_WORDS[r]} {describe(mark)}"
         if group:
             u_t, marks, where = None, [], with_group(scene, group)
             holds = any(relation_holds(where, r, asset.graph.frame, rel.frame, a, k) for a in sources)
@@ -345,24 +347,23 @@ def _enforce_arrangements(graph: DirectiveGraph, nodes: list[_Node], root: list[
             u_t, marks = _marks(t, unary[var_of[t]], nodes, chosen, k, cfg)
             if u_t is None:
                 continue  # the landmark's words match no part: its own result says so
-            holds = any(relation_holds(scene, r, asset.graph.frame, rel.frame, a, b) for a in sources for b in marks)
-        src, mark = nodes[s].d, nodes[t].d
-        words = f"{src.head} {RELATION_WORDS[rel.relation]} {describe(mark)}"
-        if rel.relation is RelationType.BETWEEN:  # two edges from one source: check the pair once
-            other = next((root[q.target] for q in graph.relations if q.relation is RelationType.BETWEEN
-                          and root[q.source] == s and root[q.target] != t and root[q.target] in var_of), None)
-            if other is None or other < t:
-                continue
-            u_o, marks_o = _marks(other, unary[var_of[other]], nodes, chosen, k, cfg)
-            if u_o is None:
-                continue
-            pairs = [(b, c) for b in marks for c in marks_o if b != c]
-            # Both landmarks on one part (a misread "centre drawer"): nothing to test, the score ranked.
-            same = chosen.get(t) is not None and chosen.get(t) == chosen.get(other)
-            holds = same or not pairs or any(lies_between(scene, asset.graph.frame, rel.frame, a, b, c)
-                                             for a in sources for b, c in pairs)
-            words = f"{src.head} between {describe(mark)} and {describe(nodes[other].d)}"
-            marks = []  # two landmarks: neither is re-pointed below
+            if r is not RelationType.BETWEEN:
+                holds = any(relation_holds(scene, r, asset.graph.frame, rel.frame, a, b) for a in sources for b in marks)
+            else:  # two edges from one source: check the pair once
+                other = next((root[q.target] for q in graph.relations if q.relation is RelationType.BETWEEN
+                              and root[q.source] == s and root[q.target] != t and root[q.target] in var_of), None)
+                if other is None or other < t:
+                    continue
+                u_o, marks_o = _marks(other, unary[var_of[other]], nodes, chosen, k, cfg)
+                if u_o is None:
+                    continue
+                pairs = [(b, c) for b in marks for c in marks_o if b != c]
+                # Both landmarks on one part (a misread "centre drawer"): nothing to test, the score ranked.
+                same = chosen.get(t) is not None and chosen.get(t) == chosen.get(other)
+                holds = same or not pairs or any(lies_between(scene, asset.graph.frame, rel.frame, a, b, c)
+                                                 for a in sources for b, c in pairs)
+                words = f"{src.head} between {describe(mark)} and {describe(nodes[other].d)}"
+                marks = []  # two landmarks: neither is re-pointed below
         if holds:
             continue
         options = list(sources[:2])

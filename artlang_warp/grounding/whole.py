@@ -85,16 +85,17 @@ def _name_vectors(scene: Scene, names: list[str], encoder: TextEncoder) -> np.nd
     return cached[1]
 
 
-def names_object(phrase: str, query: np.ndarray, asset: Asset, scene: Scene, encoder: TextEncoder,
+def names_object(phrase: str, query: np.ndarray | None, asset: Asset, scene: Scene, encoder: TextEncoder,
                  threshold: float) -> bool:
-    """Whether a phrase (and its unit-norm embedding) names the whole object rather than a moving part."""
+    """Whether a phrase (and its unit-norm embedding, encoded here when None) names the whole object
+    rather than a moving part."""
     names = object_names(asset, scene)
     if not names or not phrase:
         return False
     last = phrase.split()[-1]
     if any(t and t.split()[-1] == last for t, m in zip(scene.anchor_texts, scene.movable) if m):
         return False  # "the fridge door": a door, whatever the embedding says
-    q = np.asarray(query, np.float64)
+    q = np.asarray(encoder.encode([phrase])[0] if query is None else query, np.float64)
     to_object = float(np.max(_name_vectors(scene, names, encoder) @ q))
     moving = scene.movable
     to_part = float(np.max(scene.anchors[moving].astype(np.float64) @ q)) if moving.any() else -1.0
@@ -110,6 +111,6 @@ def without_object_words(phrase: str, asset: Asset, scene: Scene, encoder: TextE
         return phrase  # "stapler body" is the name of a moving part
     for j in range(len(words) - 1, 0, -1):
         prefix = " ".join(words[:j])
-        if names_object(prefix, np.asarray(encoder.encode([prefix])[0]), asset, scene, encoder, threshold):
+        if names_object(prefix, None, asset, scene, encoder, threshold):
             return " ".join(words[j:])
     return phrase
