@@ -24,7 +24,7 @@ from ..language.graph import Directive, Frame, RelationType
 from .scene import Scene
 from .scores import _REL_AXIS, frame_axes
 
-__all__ = ["relation_holds", "lies_between", "landmark_parts", "describe", "RELATION_WORDS", "DIRECTIONAL"]
+__all__ = ["relation_holds", "in_line", "lies_between", "landmark_parts", "describe", "RELATION_WORDS", "DIRECTIONAL"]
 
 RELATION_WORDS = {
     RelationType.LEFT_OF: "left of", RelationType.RIGHT_OF: "right of", RelationType.ABOVE: "above",
@@ -87,6 +87,19 @@ def relation_holds(scene: Scene, rel: RelationType, frame_obj, frame: Frame, k: 
     if rel is RelationType.ATTACHED_TO:
         return bool(k == l or scene.lineal[k, l] or _mounted(scene, k, l) or _mounted(scene, l, k))
     return True
+
+
+def in_line(scene: Scene, rel: RelationType, frame_obj, frame: Frame, k: int, l: int) -> bool:
+    """Whether parts k and l are in one column (above/below, in front/behind) or one row (left/right):
+    the centroid of one lies within the other's extent across the relation's direction, in the view
+    plane. "The drawers above the left door" are those of its column, not every drawer within the
+    70° of ``SIDE_MIN_COS``."""
+    axes = frame_axes(frame_obj, frame)
+    name, _ = _REL_AXIS[rel]
+    across = axes["up"] if name == "right" else axes["right"]
+    half = 0.5 * np.abs(scene.hi - scene.lo) @ np.abs(across)
+    c = scene.centroids @ across
+    return bool(abs(c[k] - c[l]) <= max(half[k], half[l]))
 
 
 BETWEEN_BAND = (0.1, 0.5)

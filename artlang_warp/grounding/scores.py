@@ -43,7 +43,7 @@ MODIFIER_AXES = {
 def frame_axes(scene_frame, frame: Frame) -> dict[str, np.ndarray]:
     """Unit "right", "up", "front" vectors of a directive frame in the base frame.
 
-    camera/user: the viewer's right (front × up); object: the object's own right (up × front).
+    camera/user: the viewer's right (up × front); object: the object's own right (front × up).
     """
     right = scene_frame.object_right if frame is Frame.OBJECT else scene_frame.viewer_right
     return {"right": right, "up": scene_frame.up, "front": scene_frame.front}

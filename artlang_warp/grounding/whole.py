@@ -26,9 +26,11 @@ import numpy as np
 
 from ..asset.model import Asset
 from ..encoders.text import TextEncoder
+from ..language.graph import GENERIC_HEAD, Directive
 from .scene import Scene
 
-__all__ = ["OPENING_NOUNS", "object_names", "opening_parts", "names_object", "without_object_words"]
+__all__ = ["OPENING_NOUNS", "object_names", "opening_parts", "names_object", "without_object_words",
+           "means_everything"]
 
 OPENING_NOUNS = frozenset({"door", "drawer", "lid", "flap", "hatch", "cover", "gate", "window", "shutter", "screen"})
 """Last words of the anchor phrases of parts that open and close the object."""
@@ -114,3 +116,12 @@ def without_object_words(phrase: str, asset: Asset, scene: Scene, encoder: TextE
         if names_object(prefix, None, asset, scene, encoder, threshold):
             return " ".join(words[j:])
     return phrase
+
+
+_EVERYTHING_WORDS = frozenset({"everything", "all", "every", "each", "anything", "whole", "entire"})
+
+
+def means_everything(d: Directive) -> bool:
+    """ "close everything", "open all of it": a plural without a noun, antecedent or qualifier."""
+    return d.plural and d.head == GENERIC_HEAD and d.refers_to is None and not d.modifiers and \
+        d.ordinal is None and bool(_EVERYTHING_WORDS & set(d.text.lower().split()))

@@ -95,7 +95,7 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
     i = 0
 
     def close(end: int, kind: str, start: int) -> None:
-        nonlocal a, key, max_key, content, pending, sub_key, light_clause
+        nonlocal a, key, max_key, content, pending, light_clause
         if content:
             out.append(Clause(a, end, key))
         if content and pending is not None and kind in ("seq", "same", "comma"):
@@ -475,6 +475,8 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                 np, i = got
                 np.neg = neg_next or cl.neg
                 np.except_ = except_next
+                prev = open_nps[-1] if open_nps else None
+                np.except_and = not except_next and prev is not None and prev.conj_after and (prev.except_ or prev.except_and)
                 np.disjunct = disj
                 neg_next = except_next = False
                 if post_seen:

@@ -135,10 +135,18 @@ class _Resolver:
         group: list[Directive] = []
         for np in cl.nps:
             made = self._emit_top(np, cl, stage, base)
-            if np.except_:
-                for d in group:
-                    if d.plural:
-                        d.exclude.extend(m.id for m in made)
+            sets = [d for d in group if d.plural and not d.negated]
+            # "everything except the left door and the right door": a conjunct of an exception is
+            # excepted too when it can be a member of the set ("all doors except the left one and
+            # the drawer" still opens the drawer).
+            excepted = np.except_ or np.except_and and bool(made) and all(
+                any(d.head == GENERIC_HEAD or d.head.split()[-1:] == m.head.split()[-1:] for d in sets) for m in made)
+            if excepted and not np.except_:
+                for m in made:
+                    m.negated, m.actionable = True, False
+            if excepted:
+                for d in sets:
+                    d.exclude.extend(m.id for m in made)
             group.extend(made)
         acted = [d for d in group if d.actionable]
         if acted:

@@ -32,7 +32,7 @@ class NounPhrase:
         "start", "end", "head", "head_plural", "mods", "sup", "attrs", "ord_index", "ord_from",
         "ord_last", "quant", "count", "frame", "owner", "pron", "other", "one", "rels", "neg",
         "amount", "direction", "dir_frame", "action_part", "conj_after", "disjunct", "landmark",
-        "except_", "indexed",
+        "except_", "except_and", "indexed",
     )  # fmt: skip
 
     def __init__(self, start: int) -> None:
@@ -63,6 +63,7 @@ class NounPhrase:
         self.disjunct = False
         self.landmark = False
         self.except_ = False
+        self.except_and = False  # joined by "and"/"or" to an exception: "except the left door and the right one"
         self.indexed = False  # the ordinal is a digit index ("drawer 2")
 
     @property

@@ -12,7 +12,7 @@ under the hard assignment constraints (two actionable directives of one stage ne
 part is not its own landmark). Every term is linear in w = (λ_sem, λ_sp, λ_act, λ_R g_r, b_null,
 w_ent, w_conf), so E(k) = w · Φ(k) with Φ from ``artlang_warp.train.features``. ``energy_terms``
 computes the weight-free score arrays once per (asset, graph, state) with the functions of
-``grounding.scores`` and mirrors how ``grounding.ground`` turns directives into variables (anaphora
+``grounding.scores`` and mirrors how ``grounding.ground`` (and ``grounding.nodes``) turns directives into variables (anaphora
 tied to their referent, plurals expanded outside the assignment, capacity and exclusion pairs,
 relation edges between roots).
 """
@@ -26,7 +26,7 @@ from typing import Mapping
 import numpy as np
 
 from ..config import DEFAULT_GROUNDING, GroundingConfig
-from ..grounding.ground import _root
+from ..grounding.nodes import root_of
 from ..grounding.scene import Scene, scene_for
 from ..grounding.scores import (
     action_scores,
@@ -120,7 +120,7 @@ def energy_terms(asset, graph: DirectiveGraph, state: Mapping[str, float] | None
         finite = s[np.isfinite(s)]
         ent.append(entropy(softmax(finite, config.tau_s)) if finite.size else 0.0)
         doubt.append(1.0 - float(d.confidence))
-    root = [_root(graph, i) for i in range(n_dir)]
+    root = [root_of(graph, i) for i in range(n_dir)]
     plural = {i for i in range(n_dir) if ds[root[i]].plural and ds[i].actionable}
     variables = [i for i in range(n_dir) if root[i] == i and i not in plural]
     var_of = {i: v for v, i in enumerate(variables)}

@@ -1,0 +1,84 @@
+"""One node per directive: its unary terms over the scene's parts (Sec. "Directive Graph and Structured
+Grounding"): U(i, k) = λ_sem s_sem + λ_sp s_sp + λ_act s_act and the null score ν_i (Eq. null_score)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..asset.model import Asset
+from ..config import GroundingConfig
+from ..encoders.text import TextEncoder
+from ..language.graph import Action, Directive, DirectiveGraph
+from .scene import Scene
+from .scores import action_scores, null_score, semantic_scores, spatial_scores
+from .whole import names_object, opening_parts, without_object_words
+
+__all__ = ["Node", "build_nodes", "root_of"]
+
+
+@dataclass
+class Node:
+    """Scores of one directive over the scene's parts."""
+
+    d: Directive
+    sem: np.ndarray
+    sp: np.ndarray
+    act: np.ndarray
+    act_reasons: list
+    sense: np.ndarray
+    null: float
+    cfg: GroundingConfig
+
+    @property
+    def unary(self) -> np.ndarray:
+        c = self.cfg
+        return c.lambda_sem * self.sem + c.lambda_sp * self.sp + c.lambda_act * self.act
+
+    @property
+    def unary_without_action(self) -> np.ndarray:
+        c = self.cfg
+        return c.lambda_sem * self.sem + c.lambda_sp * self.sp
+
+
+def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: TextEncoder, cfg: GroundingConfig,
+                state: dict[str, float], semantic_mode: str) -> list[Node]:
+    texts = [without_object_words(d.query_text, asset, scene, encoder, cfg.object_match) for d in graph.directives]
+    queries = encoder.encode(texts) if texts else np.zeros((0, encoder.dim), np.float32)
+    sem_all = semantic_scores(np.asarray(queries, np.float32), scene, cfg, mode=semantic_mode, texts=texts)
+    k = len(scene.names)
+    allowed = np.ones(k, dtype=bool)
+    nodes = []
+    openings = opening_parts(scene)
+    for i, d in enumerate(graph.directives):
+        sem = sem_all[i]
+        if d.actionable and d.action in (Action.OPEN, Action.CLOSE) and not d.plural and d.refers_to is None \
+                and openings.any() and names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match):
+            sem = _opening_scores(scene, openings, encoder, cfg, semantic_mode, float(sem.min()))
+        sp = spatial_scores(d, sem, scene, asset.graph.frame, cfg, allowed)
+        if d.actionable:
+            act, reasons, sense = action_scores(d, asset, scene, state)
+        else:
+            act, reasons, sense = np.zeros(k), [None] * k, np.ones(k)
+        nodes.append(Node(d, sem, sp, act, reasons, sense, null_score(sem, d.confidence, cfg), cfg))
+    return nodes
+
+
+def _opening_scores(scene: Scene, openings: np.ndarray, encoder: TextEncoder, cfg: GroundingConfig,
+                    semantic_mode: str, floor: float) -> np.ndarray:
+    """Semantic scores of a phrase that names the whole object: each opening scores as its own anchor
+    phrase would ("door" on a door), every other part the phrase's lowest score (see ``whole``)."""
+    nouns = sorted({scene.anchor_texts[o] for o in np.flatnonzero(openings)})
+    by_noun = semantic_scores(np.asarray(encoder.encode(nouns), np.float32), scene, cfg, mode=semantic_mode, texts=nouns)
+    return np.where(openings, by_noun.max(axis=0), floor)
+
+
+def root_of(graph: DirectiveGraph, i: int) -> int:
+    """Follow anaphora links to the directive that carries the referring expression."""
+    seen = set()
+    d = graph.directives[i]
+    while d.refers_to is not None and d.refers_to not in seen and 0 <= d.refers_to < len(graph.directives):
+        seen.add(d.id)
+        d = graph.directives[d.refers_to]
+    return d.id

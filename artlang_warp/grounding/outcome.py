@@ -1,0 +1,94 @@
+"""Directive results: executed, abstained or rejected with its reason and question, and the joint
+target an executed directive sets (Eq. typed_target, inside the supported interval)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..actuation.targets import convert_target
+from ..asset.model import Asset
+from ..config import ActuationConfig
+from ..language.graph import Action, Directive
+from .nodes import Node
+from .result import DirectiveResult, Status, Target
+from .scene import Scene
+from .whole import means_everything
+
+__all__ = ["part_name", "result", "null_result", "actuate_part"]
+
+
+def part_name(asset: Asset, scene: Scene, opt: int) -> str:
+    label = asset.graph.parts[scene.names[opt]].label
+    return f"the {label}" if label else f"part {scene.names[opt]}"
+
+
+def result(d: Directive, status: Status, scene: Scene, asset: Asset, opt: int | None, margin) -> DirectiveResult:
+    part = None if opt is None else scene.names[opt]
+    joint = None if opt is None or not d.actionable else scene.joints[opt]
+    return DirectiveResult(
+        id=d.id, text=d.text, action=None if d.action is None else d.action.value, status=status, part=part,
+        joint=joint, target=None, stage=d.stage, margin=None if margin is None or not math.isfinite(margin) else float(margin),
+        candidates=[] if part is None else [part], actionable=d.actionable,
+        label=None if part is None else asset.graph.parts[part].label)
+
+
+def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResult:
+    """A directive whose null node won: rejected when the part exists but cannot do the action, else
+    abstained because nothing on the asset matches."""
+    d = node.d
+    u = node.unary_without_action
+    best = int(np.argmax(u))
+    if d.actionable and not np.isfinite(node.act[best]) and u[best] > node.null:
+        r = result(d, Status.REJECTED, scene, asset, best, margin)
+        r.joint = scene.joints[best]
+        r.reason = f"{part_name(asset, scene, best)}: {node.act_reasons[best]}"
+        return r
+    r = result(d, Status.ABSTAINED, scene, asset, None, margin)
+    ranked = [int(o) for o in np.argsort(-node.sem, kind="stable")][:3]
+    r.candidates = [scene.names[o] for o in ranked]
+    names = list(dict.fromkeys(scene.anchor_texts[o] for o in ranked))
+    if d.action is None and d.actionable:
+        r.reason = f"I do not know how to '{d.verb or 'do that'}'"
+        r.question = f"What should I do with {d.text}: open, close, turn or press it?"
+    else:
+        r.reason = f"nothing on this asset matches '{d.text}'"
+        r.question = (f"I could not find {d.text}. Did you mean "
+                      + (" or ".join(f"the {n}" for n in names[:3]) if names else "another part") + "?")
+    return r
+
+
+def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: Scene, start: dict,
+                 config_now: dict, used: set[str], act_cfg: ActuationConfig) -> None:
+    d = node.d
+    jn = scene.joints[opt]
+    j = asset.graph.joint(jn)
+    named = d.text and d.text.lower() not in ("it", "them", "that", "this") and not means_everything(d)
+    what = d.text if named else part_name(asset, scene, opt)
+    if d.action is None:
+        r.status, r.reason = Status.ABSTAINED, f"I do not know how to '{d.verb or 'do that'}'"
+        r.question = f"What should I do with {what}: open, close, turn or press it?"
+        return
+    if jn in used:
+        r.status, r.reason = Status.REJECTED, f"{what} is already being moved in this stage"
+        return
+    dec = scene.endpoints.get(jn)
+    known = dec is not None and dec.margin >= act_cfg.endpoint_margin
+    if d.action in (Action.OPEN, Action.CLOSE) and not known:
+        r.status = Status.ABSTAINED
+        r.reason = f"cannot tell which way {what} opens (endpoint margin {0.0 if dec is None else dec.margin:.2f})"
+        r.question = f"Which position of {what} is open?"
+        return
+    q_closed = dec.q_closed(j) if known else None
+    q_open = dec.q_open(j) if known else None
+    sense = int(node.sense[opt])
+    if d.action is Action.PRESS and known:
+        sense = -1  # pressing pushes towards the housed (closed) end; convert_target maps σ = −1 there
+    out = convert_target(d, j, start[jn], q_closed=q_closed, q_open=q_open, sense=sense, what=what)
+    if out.value is None:
+        r.status, r.reason = Status.REJECTED, out.reason
+        return
+    r.target = Target(out.value, out.openness, j.unit)
+    config_now[jn] = out.value
+    used.add(jn)

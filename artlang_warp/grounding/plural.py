@@ -1,0 +1,237 @@
+"""Plural phrases: orders on a group ("open all drawers", "both doors", "them", "close everything")
+act on every matching part, and plural landmarks ("the button right of the knobs") stand for their
+whole group."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..asset.model import Asset
+from ..config import ActuationConfig
+from ..language.graph import Action, DirectiveGraph, RelationType
+from .arrangement import DIRECTIONAL, RELATION_WORDS, describe, in_line, lies_between, relation_holds
+from .groups import with_group
+from .nodes import Node
+from .outcome import actuate_part, null_result, result
+from .question import part_phrases
+from .result import DirectiveResult, Status
+from .scene import Scene
+from .whole import means_everything, opening_parts
+
+__all__ = ["plural_members", "group_landmarks", "group_results", "expand_plural", "relation_filter"]
+
+NEXT_TO_BAND = 0.05
+"""A member of a plural is "next to" a landmark when its box gap to it is within this fraction of the
+asset's size of the nearest member's gap ("the doors next to the middle door": its two neighbours)."""
+
+
+def plural_members(node: Node, taken: set[int]) -> list[int]:
+    ok = np.isfinite(node.act) & np.isfinite(node.sem)
+    if not ok.any():
+        return []
+    best = float(node.sem[ok].max())
+    members = ok & (node.sem >= best - 0.05)
+    if node.d.modifiers or node.d.ordinal is not None:
+        sp_best = float(node.sp[members].max())
+        members &= node.sp >= sp_best - 0.5
+    return [int(i) for i in np.flatnonzero(members) if int(i) not in taken]
+
+
+def group_landmarks(graph: DirectiveGraph, nodes: list[Node], root: list[int]) -> dict[int, list[int]]:
+    """Reference-only plurals that name a group, and their members: landmarks of directional relations
+    only ("right of the knobs": beyond the row) and exclusions ("all doors but the left ones").
+    "On the handles", "next to the doors" mean any one member, so those stay one-part variables, as
+    does a plural whose words match nothing clearly."""
+    out = {}
+    for i, node in enumerate(nodes):
+        if root[i] != i or not node.d.plural or node.d.actionable or means_everything(node.d) or any(
+                root[t] == i and nodes[t].d.actionable for t in range(len(nodes))):
+            continue
+        rels = [r.relation for r in graph.relations if root[r.target] == i]
+        excluded = any(i in (root[x] for x in nd.d.exclude if 0 <= x < len(nodes)) for nd in nodes)
+        if not excluded and (not rels or not all(r in DIRECTIONAL for r in rels)):
+            continue
+        members = [m for m in plural_members(node, set()) if np.isfinite(node.sem[m])]
+        if len(members) > 1 and max(float(node.unary_without_action[m]) for m in members) >= node.null:
+            out[i] = members
+    return out
+
+
+def group_results(node: Node, members: list[int], scene: Scene, asset: Asset) -> list[DirectiveResult]:
+    """One executed reference per member of a plural landmark, or why nothing matched."""
+    if not members:
+        return [null_result(node, scene, asset, None)]
+    return [result(node.d, Status.EXECUTED, scene, asset, m, None) for m in sorted(members, key=lambda m: scene.names[m])]
+
+
+def one_per_joint(members: list[int], asset: Asset, scene: Scene) -> list[int]:
+    """One part per driving joint, the joint's own child first (the door, not the handle fixed to it)."""
+    def own(m):
+        return asset.graph.joint(scene.joints[m]).child != scene.names[m]
+
+    out, seen = [], set()
+    for m in sorted(members, key=own):
+        if scene.joints[m] not in seen:
+            seen.add(scene.joints[m])
+            out.append(m)
+    return out
+
+
+def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: dict, config_now: dict,
+                  used: set[str], taken: set[int], excluded: set[int] | None, keep: "RelationFilter",
+                  act_cfg: ActuationConfig) -> list[DirectiveResult]:
+    """A plural directive ("all drawers", "both doors", "them") acts on every matching part that stands
+    in its relations (``keep``: "the doors left of the right door"), except the parts it excludes
+    ("except the top one") and the joints other directives of the stage move."""
+    d = node.d
+    if keep.question is not None:  # its landmark is not one part: ask about that first
+        r = result(d, Status.ABSTAINED, scene, asset, None, None)
+        r.reason, r.question = keep.reason, keep.question
+        return [r]
+    if excluded is None:  # "everything except the left one" where nothing is the left one
+        r = result(d, Status.ABSTAINED, scene, asset, None, None)
+        r.reason = f"cannot tell what '{d.text}' leaves out"
+        r.question = "Which part should I leave out?"
+        return [r]
+    busy = {scene.joints[m] for m in taken}
+    everything = means_everything(source.d)
+    if everything and d.action not in (Action.OPEN, Action.CLOSE):
+        r = result(d, Status.ABSTAINED, scene, asset, None, None)
+        r.reason = f"'{d.text}' is understood with open and close only"
+        r.question = f"Which part should I {d.verb or (d.action.value if d.action else 'move')}?"
+        return [r]
+    if everything:  # everything that opens and closes: doors, lids, drawers with known ends
+        known = {j for j, e in scene.endpoints.items() if e.margin >= act_cfg.endpoint_margin}
+        openings = opening_parts(scene)
+        members = [m for m in range(len(scene.names)) if openings[m] and scene.joints[m] in known]
+    else:
+        members = plural_members(source, set())
+    members = one_per_joint([m for m in members if np.isfinite(node.act[m]) and scene.joints[m] not in busy],
+                            asset, scene)
+    best_u = max((float(source.unary_without_action[m]) for m in members), default=-math.inf)
+    if not members or (best_u < source.null and not everything):
+        r = null_result(node, scene, asset, None)
+        return [r]
+    if keep.tests:
+        kept = keep.apply(members, scene, asset)
+        if not kept:
+            r = result(d, Status.ABSTAINED, scene, asset, None, None)
+            r.candidates = [scene.names[m] for m in members]
+            r.reason = f"no {keep.words} on this asset"
+            named = part_phrases(members, scene, asset.graph.frame, d.frame, among_all=True)
+            listed = named[0] if len(named) == 1 else f"{', '.join(named[:-1])} or {named[-1]}"
+            r.question = f"I found no {keep.words}. Did you mean {listed}?"
+            return [r]
+        members = kept
+    want = source.d.count  # "both drawers but the left one": both counts before the exception
+    if want is not None and want != len(members):
+        r = result(d, Status.ABSTAINED, scene, asset, None, None)
+        r.candidates = [scene.names[m] for m in members]
+        r.reason = f"'{d.text}' asks for {want} parts but {len(members)} match"
+        r.question = (f"There {'is' if len(members) == 1 else 'are'} {len(members)} matching "
+                      f"part{'' if len(members) == 1 else 's'} ({', '.join(r.candidates)}); which {want} do you mean?")
+        return [r]
+    left_out = {scene.joints[m] for m in excluded}
+    members = [m for m in members if scene.joints[m] not in left_out]
+    if not members:
+        return [null_result(node, scene, asset, None)]
+    out = []
+    for m in sorted(members, key=lambda m: scene.names[m]):
+        r = result(d, Status.EXECUTED, scene, asset, m, None)
+        actuate_part(r, node, m, asset, scene, start, config_now, used, act_cfg)
+        out.append(r)
+    return out
+
+
+@dataclass
+class RelationFilter:
+    """The relations a plural order's parts must stand in, as facts (``arrangement``), or why its
+    landmark cannot be told (``reason``, ``question``)."""
+
+    tests: list = field(default_factory=list)
+    """(relation, frame, landmark parts, group?) per relation; "between" as (BETWEEN, frame, pairs, False)."""
+    words: str = ""
+    reason: str | None = None
+    question: str | None = None
+
+    def apply(self, members: list[int], scene: Scene, asset: Asset) -> list[int]:
+        """The members that pass every test. A side relation keeps the members in the landmark's
+        column or row (``in_line``) where any is, else every member on that side."""
+        keep = list(members)
+        for rel, frame, marks, group in self.tests:
+            if rel is RelationType.BETWEEN:
+                keep = [m for m in keep if any(lies_between(scene, asset.graph.frame, frame, m, a, b) for a, b in marks)]
+            elif rel is RelationType.NEXT_TO:
+                near = _nearest(scene, members, marks)
+                keep = [m for m in keep if m in near]
+            elif rel in DIRECTIONAL:
+                where, marks = (with_group(scene, marks), [len(scene.names)]) if group else (scene, marks)
+                side = [(m, l) for m in keep if m not in marks for l in marks
+                        if relation_holds(where, rel, asset.graph.frame, frame, m, l)]
+                lined = [m for m, l in side if in_line(where, rel, asset.graph.frame, frame, m, l)]
+                keep = list(dict.fromkeys(lined or [m for m, _ in side]))
+            else:
+                keep = [m for m in keep if any(relation_holds(scene, rel, asset.graph.frame, frame, m, l) for l in marks)]
+        return keep
+
+
+def _nearest(scene: Scene, members: list[int], marks: list[int]) -> set[int]:
+    """The members nearest each landmark part (box gap within ``NEXT_TO_BAND`` of the nearest)."""
+    out = set()
+    lo, hi = scene.lo, scene.hi
+    for l in marks:
+        others = [m for m in members if m != l]
+        if not others:
+            continue
+        gaps = np.array([np.linalg.norm(np.maximum(0.0, np.maximum(lo[m] - hi[l], lo[l] - hi[m]))) for m in others])
+        out |= {m for m, g in zip(others, gaps) if g <= gaps.min() + NEXT_TO_BAND * scene.size}
+    return out
+
+
+def relation_filter(src: int, graph: DirectiveGraph, nodes: list[Node], root: list[int], groups: dict,
+                    chosen: dict, by_dir: dict) -> RelationFilter:
+    """What the relations of plural order ``src`` ("open the doors below the drawers") ask of its parts.
+
+    A landmark stands for the part it was grounded on, or for every member when it is plural ("the
+    drawers below the doors": below the row as one box, see ``groups``; "the handles on the doors":
+    on any of them). A landmark that is neither (ambiguous, or not found) leaves nothing to test
+    against, so the order asks what the landmark asks."""
+    out = RelationFilter()
+    words = []
+    between = []
+    for rel in graph.relations:
+        if root[rel.source] != src:
+            continue
+        t = root[rel.target]
+        mark = nodes[t].d
+        if t in groups:
+            marks, group = groups[t], rel.relation in DIRECTIONAL
+        elif mark.plural:
+            marks, group = plural_members(nodes[t], set()), rel.relation in DIRECTIONAL
+        elif chosen.get(t) is not None:
+            marks, group = [chosen[t]], False
+        else:
+            base = by_dir.get(t)
+            out.reason = f"cannot tell which {mark.head} '{nodes[src].d.text}' is relative to"
+            out.question = base.question if base is not None and base.question else f"Which {mark.head} do you mean?"
+            return out
+        if not marks:
+            out.reason = f"nothing on this asset matches '{mark.text}'"
+            out.question = f"I could not find {mark.text}. Which part do you mean?"
+            return out
+        if rel.relation is RelationType.BETWEEN:
+            between.append((marks, describe(mark)))
+            continue
+        out.tests.append((rel.relation, rel.frame, marks, group and len(marks) > 1))
+        words.append(f"{RELATION_WORDS[rel.relation]} {describe(mark)}")
+    if len(between) >= 2:
+        (m1, w1), (m2, w2) = between[:2]
+        frame = next(r.frame for r in graph.relations if root[r.source] == src and r.relation is RelationType.BETWEEN)
+        out.tests.append((RelationType.BETWEEN, frame, [(a, b) for a in m1 for b in m2 if a != b], False))
+        words.append(f"between {w1} and {w2}")
+    src_d = nodes[src].d
+    out.words = f"{describe(src_d)[4:]} {' and '.join(words)}"
+    return out

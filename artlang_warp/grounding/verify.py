@@ -1,0 +1,113 @@
+"""After the exact assignment: every relation whose source acts is checked as a fact of the asset's
+geometry and tree (see ``arrangement``); where the arrangement is not on the asset the directive
+abstains with a question instead of acting on the nearest fit."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..asset.model import Asset
+from ..config import GroundingConfig
+from ..language.graph import DirectiveGraph, RelationType
+from ..language.lexicon import COMPONENT_NOUNS
+from .arrangement import RELATION_WORDS, describe, landmark_parts, lies_between, relation_holds
+from .groups import with_group
+from .nodes import Node
+from .outcome import null_result, result
+from .question import part_phrases
+from .result import Status
+from .scene import Scene
+
+__all__ = ["enforce_arrangements"]
+
+
+def enforce_arrangements(graph: DirectiveGraph, nodes: list[Node], root: list[int], var_of: dict[int, int],
+                          groups: dict[int, list[int]], unary: list[np.ndarray], assignment, chosen: dict,
+                          by_dir: dict, scene: Scene, asset: Asset, cfg: GroundingConfig) -> None:
+    """Abstain where the arrangement a relation describes is not on the asset (see ``arrangement``)."""
+    k = len(scene.names)
+    for rel in graph.relations:
+        s, t = root[rel.source], root[rel.target]
+        group = groups.get(t)
+        if s not in var_of or (t not in var_of and not group) or s == t:
+            continue
+        node = nodes[s]  # its words alone: a plural landmark's relation term is in the solver's unary
+        base, u_s = by_dir[s], np.append(node.unary if node.d.actionable else node.unary_without_action, node.null)
+        if base.status is Status.EXECUTED:
+            sources = [chosen[s]]
+        elif base.status is Status.ABSTAINED and assignment[var_of[s]] < k:
+            sources = [scene.names.index(c) for c in base.candidates]
+        elif base.status is Status.ABSTAINED and u_s[:k].max() > u_s[k]:
+            sources = landmark_parts(u_s[:k], cfg.gamma)  # its null won, yet its words fit parts
+        else:
+            continue
+        head = node.d.head.split()[-1] if node.d.head else ""
+        if rel.relation is not RelationType.ATTACHED_TO and assignment[var_of[s]] < k and \
+                all(u_s[a] < u_s[k] and scene.anchor_texts[a].split()[-1:] != [head] for a in sources):
+            # The relation chose parts the words do not fit ("the drawer below the knobs" on an oven
+            # without drawers picked its door): nothing on the asset matches. (Attachment may: in
+            # "the right drawer handle" it is what makes "handle" the drawer's handle.)
+            by_dir[s], chosen[s] = null_result(node, scene, asset, base.margin), None
+            continue
+        r = rel.relation
+        src, mark = nodes[s].d, nodes[t].d
+        words = f"{src.head} {RELATION_WORDS[r]} {describe(mark)}"
+        if group:
+            u_t, marks, where = None, [], with_group(scene, group)
+            holds = any(relation_holds(where, r, asset.graph.frame, rel.frame, a, k) for a in sources)
+        else:
+            u_t, marks = _marks(t, unary[var_of[t]], nodes, chosen, k, cfg)
+            if u_t is None:
+                continue  # the landmark's words match no part: its own result says so
+            if r is not RelationType.BETWEEN:
+                holds = any(relation_holds(scene, r, asset.graph.frame, rel.frame, a, b) for a in sources for b in marks)
+            else:  # two edges from one source: check the pair once
+                other = next((root[q.target] for q in graph.relations if q.relation is RelationType.BETWEEN
+                              and root[q.source] == s and root[q.target] != t and root[q.target] in var_of), None)
+                if other is None or other < t:
+                    continue
+                u_o, marks_o = _marks(other, unary[var_of[other]], nodes, chosen, k, cfg)
+                if u_o is None:
+                    continue
+                pairs = [(b, c) for b in marks for c in marks_o if b != c]
+                # Both landmarks on one part (a misread "centre drawer"): nothing to test, the score ranked.
+                same = chosen.get(t) is not None and chosen.get(t) == chosen.get(other)
+                holds = same or not pairs or any(lies_between(scene, asset.graph.frame, rel.frame, a, b, c)
+                                                 for a in sources for b, c in pairs)
+                words = f"{src.head} between {describe(mark)} and {describe(nodes[other].d)}"
+                marks = []  # two landmarks: neither is re-pointed below
+        if holds:
+            continue
+        options = list(sources[:2])
+        if r is RelationType.ATTACHED_TO and src.head in COMPONENT_NOUNS and len(marks) == 1 \
+                and np.isfinite(nodes[s].act[marks[0]]):
+            options.insert(0, marks[0])  # "open the right door handle" on a door without one: the door
+        options = list(dict.fromkeys(options))
+        out = result(src, Status.ABSTAINED, scene, asset, None, base.margin)
+        out.candidates = [scene.names[o] for o in options]
+        out.reason = f"no {words} on this asset"
+        labels = [asset.graph.parts[n].label or a for n, a in zip(scene.names, scene.anchor_texts)]
+        named = part_phrases(options, scene, asset.graph.frame, src.frame, names=labels, among_all=True)
+        out.question = f"I found no {words}. Did you mean {' or '.join(named)}?"
+        by_dir[s], chosen[s] = out, None
+        if not mark.actionable and not group and marks:
+            if len(marks) == 1:
+                gap = float(u_t[marks[0]] - np.max(np.delete(u_t, marks[0])))
+                by_dir[t], chosen[t] = result(mark, Status.EXECUTED, scene, asset, marks[0], gap), marks[0]
+            elif chosen.get(t) not in marks:
+                lm = result(mark, Status.ABSTAINED, scene, asset, None, by_dir[t].margin)
+                lm.candidates = [scene.names[o] for o in marks]
+                lm.reason, lm.question = out.reason, out.question
+                by_dir[t], chosen[t] = lm, None
+
+
+def _marks(t: int, u_t: np.ndarray, nodes: list[Node], chosen: dict, k: int, cfg: GroundingConfig):
+    """(unary, parts) a landmark's own words pick (see ``arrangement.landmark_parts``); (None, [])
+    when they match no part. A bare noun names a kind, so the relation may pick its member."""
+    if not u_t[:k].max() > u_t[k]:
+        return None, []
+    marks = landmark_parts(u_t[:k], cfg.gamma)
+    lm = nodes[t].d
+    if chosen.get(t) is not None and not lm.modifiers and lm.ordinal is None:
+        marks.append(chosen[t])
+    return u_t, marks

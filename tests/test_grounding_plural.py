@@ -1,0 +1,115 @@
+"""Plural orders act on exactly the parts their words and relations name, and leave out every part an
+exception names ("open all the doors left of the right door", "everything except A and B")."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from artlang_warp.asset import load_asset
+from artlang_warp.grounding import Status
+
+SIDES = {"left of": ("right", -1.0), "right of": ("right", 1.0), "above": ("up", 1.0), "below": ("up", -1.0)}
+
+
+def _moved(asset, res):
+    rest = asset.graph.rest_configuration()
+    cfg = res.configuration
+    return {j for j in cfg if not np.isclose(cfg[j], rest[j])}
+
+
+def _executed(res):
+    return {d.part for d in res.directives if d.actionable and d.status is Status.EXECUTED}
+
+
+def _axes(asset):
+    frame = asset.graph.frame
+    return {"up": np.asarray(frame.up, float), "right": np.asarray(frame.viewer_right, float)}
+
+
+def _labelled(asset, kind):
+    g = asset.graph
+    movable = {j.child for j in g.movable_joints}
+    return {n: p.label for n, p in g.parts.items() if p.label and p.label.endswith(kind) and n in movable}
+
+
+@pytest.mark.parametrize("category", ["cabinet", "wardrobe", "dresser", "fridge", "nightstand"])
+def test_plural_with_a_side_relation_keeps_only_parts_on_that_side(category):
+    """Over generated assets: every part that "open all the <kind>s <side> the <landmark>" moves lies on
+    that side of the landmark (centroids, in the asset's own view frame), the landmark itself never
+    moves, and when no part of the kind is on that side nothing moves and the order asks."""
+    checked = {"acted": 0, "asked": 0}
+    for seed in range(6):
+        asset = load_asset(f"procedural:{category}:{seed}")
+        axes = _axes(asset)
+        where = {n: np.asarray(v).mean(axis=0) for n, v in asset.graph.posed_vertices().items()}
+        for kind in ("door", "drawer"):
+            members = _labelled(asset, kind)
+            if len(members) < 2:
+                continue
+            labels = list(members.values())
+            for mark, label in members.items():
+                if labels.count(label) != 1:
+                    continue
+                for words, (axis, sign) in SIDES.items():
+                    res = asset.ground(f"open all the {kind}s {words} the {label}")
+                    acted = _executed(res)
+                    assert mark not in acted, (seed, words, label, res.to_json())
+                    for part in acted:
+                        offset = (where[part] - where[mark]) @ axes[axis] * sign
+                        assert offset > 0, (seed, words, label, part, res.to_json())
+                    if acted:
+                        checked["acted"] += 1
+                    else:
+                        checked["asked"] += 1
+                        assert not _moved(asset, res), res.to_json()
+                        order = next(d for d in res.directives if d.actionable)
+                        assert order.status is Status.ABSTAINED and order.question, res.to_json()
+    assert checked["acted"] > 0 and checked["asked"] > 0, checked
+
+
+def test_plural_relation_keeps_the_landmarks_column():
+    """"The drawers above the left door" are the drawer over it, not every drawer of the row."""
+    asset = load_asset("procedural:cabinet:1")
+    res = asset.ground("open the left door and the drawers above it")
+    labels = {asset.graph.parts[p].label for p in _executed(res)}
+    assert labels == {"left door", "left drawer"}, res.to_json()
+    res = asset.ground("open all the doors left of the right door")
+    assert {asset.graph.parts[p].label for p in _executed(res)} == {"left door", "middle door"}
+
+
+def test_plural_below_a_group_is_below_the_whole_row():
+    asset = load_asset("procedural:cabinet:1")
+    res = asset.ground("open the doors below the drawers")
+    assert {asset.graph.parts[p].label for p in _executed(res) if p} >= {"left door", "middle door", "right door"}
+
+
+def test_plural_with_an_ambiguous_landmark_asks_about_the_landmark():
+    asset = load_asset("procedural:cabinet:1")  # three drawers: "the drawer" is any of them
+    res = asset.ground("open the doors below the drawer")
+    order = next(d for d in res.directives if d.actionable)
+    assert order.status is Status.ABSTAINED and "Which drawer" in order.question
+    assert not _moved(asset, res)
+
+
+@pytest.mark.parametrize("command, kept", [
+    ("open everything except the left door and the right door", {"left door", "right door"}),
+    ("open all doors except the left one and the middle one", {"left door", "middle door"}),
+    ("open all the doors but the left door or the right door", {"left door", "right door"}),
+])
+def test_every_conjunct_of_an_exception_stays_put(command, kept):
+    asset = load_asset("procedural:cabinet:1")
+    res = asset.ground(command)
+    g = asset.graph
+    moved = {g.joint(j).child for j in _moved(asset, res)}
+    moved_labels = {g.parts[p].label for p in moved}
+    assert not moved_labels & kept, res.to_json()
+    assert moved_labels, res.to_json()
+
+
+def test_a_conjunct_of_another_kind_is_a_new_order():
+    """"All doors except the left one and the top drawer": a drawer is not one of the doors, so it opens."""
+    asset = load_asset("procedural:cabinet:1")
+    res = asset.ground("open all the doors except the left one and the middle drawer")
+    labels = {asset.graph.parts[p].label for p in _executed(res)}
+    assert labels == {"middle door", "right door", "middle drawer"}, res.to_json()
