@@ -113,3 +113,4 @@ def test_a_conjunct_of_another_kind_is_a_new_order():
     res = asset.ground("open all the doors except the left one and the middle drawer")
     labels = {asset.graph.parts[p].label for p in _executed(res)}
     assert labels == {"middle door", "right door", "middle drawer"}, res.to_json()
+

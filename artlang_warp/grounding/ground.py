@@ -84,10 +84,15 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
         def stage_users(i):
             return {(nodes[t].d.stage) for t in range(n_dir) if root[t] == i and nodes[t].d.actionable}
 
+        between: dict[int, set[int]] = {}  # "between A and B": A and B are two parts
+        for rel in graph.relations:
+            if rel.relation is RelationType.BETWEEN:
+                between.setdefault(root[rel.source], set()).add(root[rel.target])
+        apart = {frozenset((x, y)) for ts in between.values() for x in ts for y in ts if x != y}
         for a in range(len(variables)):
             for b in range(a + 1, len(variables)):
                 ia, ib = variables[a], variables[b]
-                conflict = bool(stage_users(ia) & stage_users(ib))
+                conflict = bool(stage_users(ia) & stage_users(ib)) or frozenset((ia, ib)) in apart
                 excl = ib in nodes[ia].d.exclude or ia in nodes[ib].d.exclude or \
                     any(root[x] in (ia, ib) for x in nodes[ia].d.exclude + nodes[ib].d.exclude if 0 <= x < n_dir)
                 if conflict or excl:

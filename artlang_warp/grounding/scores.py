@@ -137,6 +137,24 @@ spread stand side by side: a handle merged into one drawer's mesh moves its surf
 centimetre, which must not make it "the top drawer" of a row of two."""
 
 
+SPANNING_SET = 0.6
+"""A candidate set whose boxes span at least this fraction of the object's extent along an axis is
+centred on the object there, not on itself: the centre drawer of a desk with one pedestal is the one
+over the knee-hole, while the middle knob of a row on one side of a panel is the row's middle one."""
+
+
+def _middle_of(idx: np.ndarray, scene: Scene, u: np.ndarray) -> float:
+    """Where "middle" is along unit axis u for the candidate parts ``idx`` (see ``SPANNING_SET``)."""
+    mp = scene.centroids[idx] @ u
+    lo, hi = np.minimum(scene.lo @ u, scene.hi @ u), np.maximum(scene.lo @ u, scene.hi @ u)
+    whole = float(hi.max() - lo.min())
+    own = 0.5 * (float(mp.max()) + float(mp.min()))
+    if whole <= 0.0 or float(hi[idx].max() - lo[idx].min()) < SPANNING_SET * whole:
+        return own
+    centre = 0.5 * (float(hi.max()) + float(lo.min()))
+    return centre if float(mp.min()) <= centre <= float(mp.max()) else own
+
+
 def _snap(proj: np.ndarray, members: np.ndarray, tol: float) -> np.ndarray:
     """Members' projections with runs closer than ``tol`` (gap to the previous one) replaced by the
     run's mean, so that parts side by side tie exactly."""
@@ -203,14 +221,14 @@ def spatial_scores(d: Directive, sem: np.ndarray, scene: Scene, frame_obj, cfg: 
             # leave free ("the middle left drawer": left picks the column, middle the row).
             used = {MODIFIER_AXES[m][0] for m in d.modifiers if m in MODIFIER_AXES}
             free = [n for n in ("right", "up") if n not in used] or ["front"]
-            pts = x[members] if members.any() else x
+            idx = np.flatnonzero(members) if members.any() else np.arange(k)
+            pts = x[idx]
             # One scale for all free axes (the set's largest half-extent), so "the centre drawer" of a
             # desk is the horizontally central one even though it sits higher than the pedestals' middle.
             half = max([0.5 * float(np.ptp(pts @ axes[n])) for n in free] + [floor])
             dist2 = np.zeros(k)
             for name in free:
-                mp = pts @ axes[name]
-                dist2 += ((x @ axes[name] - 0.5 * (float(mp.max()) + float(mp.min()))) / half) ** 2
+                dist2 += ((x @ axes[name] - _middle_of(idx, scene, axes[name])) / half) ** 2
             dist = np.clip(np.sqrt(dist2), 0.0, 2.0)
             out += dist if mod == "outer" else -dist
     if d.ordinal is not None:
