@@ -114,3 +114,32 @@ def test_a_conjunct_of_another_kind_is_a_new_order():
     labels = {asset.graph.parts[p].label for p in _executed(res)}
     assert labels == {"middle door", "right door", "middle drawer"}, res.to_json()
 
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_counted_side_plural_takes_the_best_placed(seed):
+    """"The top two drawers" of a column are its two highest; "all except the bottom two" the rest."""
+    asset = load_asset(f"procedural:filing_cabinet:{seed}")
+    movable = {j.child for j in asset.graph.movable_joints}
+    drawers = [n for n, p in asset.graph.parts.items()
+               if n in movable and "drawer" in (p.label or "") and "handle" not in p.label]
+    assert len(drawers) >= 3
+    height = {n: np.asarray(v).mean(axis=0) @ np.asarray(asset.graph.frame.up, float)
+              for n, v in asset.graph.posed_vertices().items() if n in drawers}
+    ranked = sorted(drawers, key=height.get, reverse=True)
+    res = asset.ground("open the top two drawers")
+    assert _executed(res) == set(ranked[:2]), res.to_json()
+    res = asset.ground("open all drawers except the bottom two")
+    assert _executed(res) == set(ranked[:-2]), res.to_json()
+
+
+def test_a_count_the_asset_cannot_meet_asks_with_grid_names():
+    asset = load_asset("procedural:dresser:0")  # two columns of three drawers
+    res = asset.ground("open the two left drawers")
+    (order,) = [d for d in res.directives if d.actionable]
+    assert order.status is Status.ABSTAINED and not _moved(asset, res)
+    assert order.question == ("Which 2 do you mean: the top left drawer, the middle left drawer or the "
+                              "bottom left drawer?")
+    res = asset.ground("open the drawer")
+    (order,) = [d for d in res.directives if d.actionable]
+    assert order.question.startswith("Which drawer: the top left drawer, the top right drawer, the middle left")

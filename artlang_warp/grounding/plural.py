@@ -28,13 +28,34 @@ NEXT_TO_BAND = 0.05
 asset's size of the nearest member's gap ("the doors next to the middle door": its two neighbours)."""
 
 
-def plural_members(node: Node, taken: set[int]) -> list[int]:
+COUNT_CUT = 0.2
+"""A counted plural with a side word ("the top two drawers") takes the N best-placed parts when the
+N-th is placed better than the next by at least this much spatial score (siblings span about
+[−1, 1]); a tie at the cut leaves the count unmet, and the order asks."""
+
+
+def _kind_members(node: Node) -> np.ndarray:
+    """(K,) bool: the parts the plural's words name (near-ties of the best semantic score) that can act."""
     ok = np.isfinite(node.act) & np.isfinite(node.sem)
     if not ok.any():
+        return ok
+    return ok & (node.sem >= float(node.sem[ok].max()) - 0.05)
+
+
+def plural_members(node: Node, taken: set[int]) -> list[int]:
+    """The parts a plural phrase names: its kind, narrowed by its side words and count ("the top two
+    drawers": the two highest, see ``COUNT_CUT``; "the left drawers": those near the leftmost)."""
+    members = _kind_members(node)
+    if not members.any():
         return []
-    best = float(node.sem[ok].max())
-    members = ok & (node.sem >= best - 0.05)
-    if node.d.modifiers or node.d.ordinal is not None:
+    idx = np.flatnonzero(members)
+    want = node.d.count
+    spatial = bool(node.d.modifiers) or node.d.ordinal is not None
+    if spatial and want is not None and 0 < want < len(idx):
+        order = idx[np.argsort(-node.sp[idx], kind="stable")]
+        if node.sp[order[want - 1]] - node.sp[order[want]] >= COUNT_CUT:
+            return [int(i) for i in order[:want] if int(i) not in taken]
+    if spatial:
         sp_best = float(node.sp[members].max())
         members &= node.sp >= sp_best - 0.5
     return [int(i) for i in np.flatnonzero(members) if int(i) not in taken]
@@ -128,11 +149,17 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
         members = kept
     want = source.d.count  # "both drawers but the left one": both counts before the exception
     if want is not None and want != len(members):
+        kind = one_per_joint([int(m) for m in np.flatnonzero(_kind_members(source)) if scene.joints[m] not in busy],
+                             asset, scene)
+        options = members if len(members) > want else kind
         r = result(d, Status.ABSTAINED, scene, asset, None, None)
-        r.candidates = [scene.names[m] for m in members]
+        r.candidates = [scene.names[m] for m in options]
         r.reason = f"'{d.text}' asks for {want} parts but {len(members)} match"
-        r.question = (f"There {'is' if len(members) == 1 else 'are'} {len(members)} matching "
-                      f"part{'' if len(members) == 1 else 's'} ({', '.join(r.candidates)}); which {want} do you mean?")
+        named = part_phrases(options, scene, asset.graph.frame, d.frame, among_all=True)
+        listed = named[0] if len(named) == 1 else f"{', '.join(named[:-1])} or {named[-1]}"
+        r.question = (f"Which {want} do you mean: {listed}?" if len(options) > want else
+                      f"I found {len(options)}, not {want}: {listed}. Should I {d.verb or 'move'} "
+                      f"{'it' if len(options) == 1 else 'them'}?")
         return [r]
     left_out = {scene.joints[m] for m in excluded}
     members = [m for m in members if scene.joints[m] not in left_out]

@@ -29,7 +29,7 @@ from ..encoders.text import TextEncoder
 from ..language.graph import GENERIC_HEAD, Directive
 from .scene import Scene
 
-__all__ = ["OPENING_NOUNS", "object_names", "opening_parts", "names_object", "without_object_words",
+__all__ = ["OPENING_NOUNS", "plain_words", "object_names", "opening_parts", "names_object", "without_object_words",
            "means_everything"]
 
 OPENING_NOUNS = frozenset({"door", "drawer", "lid", "flap", "hatch", "cover", "gate", "window", "shutter", "screen"})
@@ -49,7 +49,8 @@ EVERYDAY_NAMES = {
 _BODY_WORDS = frozenset({"body", "base", "frame", "housing", "main", "part", "shell", "case", "carcass"})
 
 
-def _words(text: str) -> str:
+def plain_words(text: str) -> str:
+    """Lower-case words of a name or category ("TrashCan" → "trash can", "partnet_7167" → "")."""
     text = re.sub(r"([a-z])([A-Z])", r"\1 \2", str(text))  # "TrashCan" → "Trash Can"
     words = [w for w in re.split(r"[^A-Za-z]+", text.lower()) if w and w not in ("partnet", "procedural", "asset")]
     return " ".join(words)
@@ -62,10 +63,10 @@ def object_names(asset: Asset, scene: Scene) -> list[str]:
     cached = scene.extras.get("object_names_of")
     if cached is not None and cached[0] == key:
         return cached[1]
-    category = _words(asset.meta.get("category") or "")
-    found = [category, *EVERYDAY_NAMES.get(category, ()), _words(asset.name)]
+    category = plain_words(asset.meta.get("category") or "")
+    found = [category, *EVERYDAY_NAMES.get(category, ()), plain_words(asset.name)]
     for name, movable in zip(scene.names, scene.movable):
-        words = _words(asset.graph.parts[name].label or "").split()
+        words = plain_words(asset.graph.parts[name].label or "").split()
         if not movable and _BODY_WORDS & set(words):  # "refrigerator body", not "shelf"
             found.append(" ".join(w for w in words if w not in _BODY_WORDS))
     names = list(dict.fromkeys(n for n in found if n))

@@ -447,8 +447,11 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                 continue
         if tag & lx.PART and tok in lx.PARTICLES and _particle_after_object(reader, i, b):
             code = lx.PARTICLES[tok]
+            excepted = [np for np in open_nps if np.except_ or np.except_and]
             if code in ("left", "right") and open_nps and cl.verb not in MOTION_VERBS:
                 _side_as(cl, open_nps, code, None)
+            elif excepted and open_nps[-1] in excepted:
+                pass  # "open the drawers but the top one stays shut": the state of what is left out
             else:
                 for t in open_nps or [cl]:
                     _set_particle(t, code)

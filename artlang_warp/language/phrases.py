@@ -164,6 +164,13 @@ class PhraseReader(AmountReader):
                         j = parsed[1]
                         opened = True
                         continue
+                if parsed is not None and np.mods and np.ord_index is None and not self.np_cont(nxt, n) \
+                        and (nxt >= n or w[nxt] not in UNITS):
+                    val = parsed[0].value  # "the bottom two": a count whose noun is left out
+                    if math.isfinite(val) and float(val).is_integer() and 2 <= val <= 100:
+                        np.count, np.one, np.head_plural = int(val), True, True
+                        j = nxt
+                        break
                 if w[j] not in lx.PRO_ONE:
                     break
             if tok in lx.SUPERLATIVE_PREFIX and j + 1 < n and g[j + 1] & lx.MOD and not np.head:
@@ -219,7 +226,8 @@ class PhraseReader(AmountReader):
             break
         if j == i:
             return None
-        coordinated = j < n and w[j] in lx.CONJ_WORDS  # "the top, middle and bottom drawers"
+        # "the top, middle and bottom drawers"; not "the top, thanks"
+        coordinated = j + 1 < n and w[j] in lx.CONJ_WORDS and (self.np_start(j + 1, n) or bool(g[j + 1] & lx.MOD))
         if not np.head and np.mods and not (np.one or np.ord_index is not None or np.attrs or np.quant or np.other
                                             or coordinated):
             prev = w[j - 1]

@@ -1,0 +1,56 @@
+"""What people call a part that its label names otherwise: a laptop's "lid" is its screen, a pair of
+glasses' "leg" is an arm, a faucet's "switch" is its handle.
+
+The text encoder scores "screen" against "lid" at cosine 0.3: no better than against "dial". So
+"open the laptop screen" found nothing on a laptop whose lid is labelled "lid". For the object
+categories below, a query whose last word is an everyday name of a part kind the asset has (and no
+part of the asset is itself named by that word) is grounded as that part kind: "screen" → "lid".
+The table is per category because the words are: a "screen" is not a lid on a microwave.
+"""
+
+from __future__ import annotations
+
+from ..asset.model import Asset
+from .scene import Scene
+from .whole import EVERYDAY_NAMES, plain_words
+
+__all__ = ["EVERYDAY_PART_NAMES", "as_part_kind"]
+
+EVERYDAY_PART_NAMES: dict[str, dict[str, tuple[str, ...]]] = {
+    "laptop": {"lid": ("screen", "display", "monitor", "lcd")},
+    "eyeglasses": {"leg": ("arm", "temple", "earpiece")},
+    "faucet": {"switch": ("handle", "lever", "tap", "valve")},
+    "kitchen pot": {"lid": ("cover", "top")},
+    "trash can": {"lid": ("cover", "top", "flap")},
+    "box": {"lid": ("cover", "top", "flap")},
+    "toilet": {"lid": ("cover",)},
+    "stapler": {"lid": ("top", "arm", "head")},
+    "washing machine": {"door": ("hatch", "porthole", "window")},
+    "camera": {"lens": ("zoom", "zoom ring", "focus ring")},
+}
+"""Category → part kind (the last word of its anchor phrase) → what people call it."""
+
+
+def _category(asset: Asset) -> str:
+    category = plain_words(asset.meta.get("category") or "")
+    if category in EVERYDAY_PART_NAMES:
+        return category
+    return next((c for c, names in EVERYDAY_NAMES.items() if category in names and c in EVERYDAY_PART_NAMES),
+                category)
+
+
+def as_part_kind(phrase: str, asset: Asset, scene: Scene) -> str:
+    """``phrase`` with an everyday part name replaced by the part kind it means on this asset
+    ("screen" → "lid" on a laptop, "the left arm" of glasses → "left leg"); otherwise unchanged."""
+    table = EVERYDAY_PART_NAMES.get(_category(asset))
+    if not table or not phrase:
+        return phrase
+    kinds = {t.split()[-1] for t, m in zip(scene.anchor_texts, scene.movable) if m and t}
+    named = {w for t in scene.anchor_texts for w in t.split()}
+    for kind, names in table.items():
+        if kind not in kinds:
+            continue
+        for name in sorted(names, key=len, reverse=True):
+            if (phrase == name or phrase.endswith(" " + name)) and not set(name.split()) <= named:
+                return phrase[: len(phrase) - len(name)] + kind
+    return phrase

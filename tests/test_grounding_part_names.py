@@ -1,0 +1,45 @@
+"""Everyday part names: "the laptop screen" is the laptop's lid, "the arms" of glasses are its legs."""
+
+from __future__ import annotations
+
+import pytest
+
+from artlang_warp.asset import load_asset
+from artlang_warp.grounding import Status
+from artlang_warp.grounding.part_names import as_part_kind
+from artlang_warp.grounding.scene import scene_for
+from artlang_warp.encoders.text import default_text_encoder
+
+
+def _acted(res):
+    return [d for d in res.directives if d.actionable]
+
+
+@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("command", ["open the laptop screen", "open the screen", "raise the display"])
+def test_laptop_screen_is_its_lid(seed, command):
+    asset = load_asset(f"procedural:laptop:{seed}")
+    (d,) = _acted(asset.ground(command))
+    assert d.status is Status.EXECUTED and d.label == "lid", d
+    closed = asset.ground("close the screen")
+    assert _acted(closed)[0].label == "lid"
+
+
+def test_everyday_names_are_per_category():
+    """A microwave has no "screen" to stand for: the word is left alone and nothing matches it."""
+    asset = load_asset("procedural:microwave:0")
+    scene = scene_for(asset, default_text_encoder())
+    assert as_part_kind("screen", asset, scene) == "screen"
+    (d,) = _acted(asset.ground("open the screen"))
+    assert d.status is Status.ABSTAINED
+
+
+def test_a_part_named_by_the_word_keeps_it():
+    asset = load_asset("procedural:laptop:0")
+    scene = scene_for(asset, default_text_encoder())
+    assert as_part_kind("screen", asset, scene) == "lid"
+    assert as_part_kind("left screen", asset, scene) == "left lid"
+    lid = next(n for n, p in asset.graph.parts.items() if p.label == "lid")
+    asset.graph.parts[lid].label = "screen"
+    scene = scene_for(asset, default_text_encoder())
+    assert as_part_kind("screen", asset, scene) == "screen"
