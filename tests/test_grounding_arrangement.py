@@ -159,7 +159,10 @@ def test_arrangement_questions_tell_the_options_apart(partnet_dir):
     d = _actionable(oven.ground("press the button below the door"))
     options = d.question.split("Did you mean ", 1)[1].rstrip("?").split(" or ")
     assert len(options) == len(set(options)) >= 2
-    assert all(o.endswith("button from the left") for o in options)
+    # Each option, said back, names one button of the row, and a different one each time.
+    chosen = [_actionable(oven.ground(f"press {o}")) for o in options]
+    assert all(c.status is Status.EXECUTED for c in chosen), [c.question for c in chosen]
+    assert len({c.part for c in chosen}) == len(options)
 
 
 def test_reference_to_a_plural_order_does_not_crash():

@@ -21,13 +21,14 @@ from ..encoders.text import TextEncoder, default_text_encoder
 from ..errors import GroundingError
 from ..language.graph import DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
+from .arrangement import DIRECTIONAL
 from .groups import with_group
 from .nodes import Node, build_nodes, root_of
 from .outcome import actuate_part, null_result, part_name, result
 from .plural import expand_plural, group_landmarks, group_results, plural_members, relation_filter
 from .question import clarifying_question
 from .result import DirectiveResult, GroundingResult, Status
-from .scene import scene_for
+from .scene import moves_with, scene_for
 from .scores import relation_scores
 from .solver import Problem, solve
 from .verify import enforce_arrangements
@@ -113,8 +114,12 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
                     continue
                 if s not in var_of or t not in var_of or s == t:
                     continue
+                if nodes[t].whole and r is RelationType.ATTACHED_TO:
+                    continue  # every part is on the object: "the handle on the fridge" is "the handle"
                 own = r is RelationType.ATTACHED_TO and nodes[s].d.head in COMPONENT_NOUNS
                 p = relation_scores(scene, r, asset.graph.frame, rel.frame, config, allow_self=own) * config.lambda_rel
+                if rel.relation in DIRECTIONAL or rel.relation is RelationType.BETWEEN:
+                    p[moves_with(scene)] = NEG  # "the drawer below the top drawer" is not its handle
                 m = np.zeros((k + 1, k + 1))
                 m[:k, :k] = p
                 pairwise.append((var_of[s], var_of[t], m))
@@ -155,7 +160,7 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
             by_dir[i] = null_result(node, scene, asset, margin)
     if mode == "global" and math.isfinite(config.gamma):  # γ = −∞ is a forced choice: nothing abstains
         enforce_arrangements(graph, nodes, root, var_of, groups, unary, sol.assignment, chosen, by_dir, scene,
-                              asset, config)
+                             asset, config, encoder)
     # Tied directives copy their referent's outcome (with their own action and stage).
     for t in range(n_dir):
         if t in by_dir or t in plural or root[t] not in by_dir:

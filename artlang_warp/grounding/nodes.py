@@ -31,6 +31,8 @@ class Node:
     sense: np.ndarray
     null: float
     cfg: GroundingConfig
+    whole: bool = False
+    """A landmark that names the whole object ("the handle on the fridge"): everything is on it."""
 
     @property
     def unary(self) -> np.ndarray:
@@ -55,15 +57,20 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
     openings = opening_parts(scene)
     for i, d in enumerate(graph.directives):
         sem = sem_all[i]
+        whole = False
         if d.actionable and d.action in (Action.OPEN, Action.CLOSE) and not d.plural and d.refers_to is None \
                 and openings.any() and names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match):
             sem = _opening_scores(scene, openings, encoder, cfg, semantic_mode, float(sem.min()))
+        elif not d.actionable and not d.negated and d.refers_to is None and not scene.movable.all() \
+                and names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match):
+            sem = np.where(scene.movable, sem, 1.0)  # a landmark that names the object: its fixed body
+            whole = True
         sp = spatial_scores(d, sem, scene, asset.graph.frame, cfg, allowed)
         if d.actionable:
             act, reasons, sense = action_scores(d, asset, scene, state)
         else:
             act, reasons, sense = np.zeros(k), [None] * k, np.ones(k)
-        nodes.append(Node(d, sem, sp, act, reasons, sense, null_score(sem, d.confidence, cfg), cfg))
+        nodes.append(Node(d, sem, sp, act, reasons, sense, null_score(sem, d.confidence, cfg), cfg, whole))
     return nodes
 
 

@@ -12,6 +12,7 @@ from ..asset.model import Asset
 from ..config import ActuationConfig
 from ..language.graph import Action, Directive
 from .nodes import Node
+from .question import clarifying_question
 from .result import DirectiveResult, Status, Target
 from .scene import Scene
 from .whole import means_everything
@@ -46,6 +47,16 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
         r.reason = f"{part_name(asset, scene, best)}: {node.act_reasons[best]}"
         return r
     r = result(d, Status.ABSTAINED, scene, asset, None, margin)
+    head = d.head.split()[-1:] if d.head else []
+    finite = np.isfinite(node.sem) & (np.isfinite(node.act) if d.actionable else True)
+    ties = [int(o) for o in np.flatnonzero(finite & (node.sem >= node.sem[finite].max() - 0.05))] if finite.any() else []
+    if d.action is not None and len(ties) > 1 and all(scene.anchor_texts[o].split()[-1:] == head for o in ties):
+        # Several parts of the kind named ("pull the handle" among three drawer handles): the null
+        # node won on their tie, and the question is which one, not what else was meant.
+        r.candidates = [scene.names[o] for o in ties]
+        r.reason = "ambiguous: several parts fit equally well"
+        r.question = clarifying_question(d.head, ties[:6], scene, asset.graph.frame, d.frame)
+        return r
     ranked = [int(o) for o in np.argsort(-node.sem, kind="stable")][:3]
     r.candidates = [scene.names[o] for o in ranked]
     names = list(dict.fromkeys(scene.anchor_texts[o] for o in ranked))

@@ -5,12 +5,14 @@ from __future__ import annotations
 import numpy as np
 
 from ..language.graph import Frame
-from .scene import Scene
+from ..language.lexicon import COMPONENT_NOUNS
+from .scene import Scene, moves_with
 from .scores import frame_axes
 
 __all__ = ["qualifiers", "clarifying_question", "part_phrases"]
 
 _WORDS = {"right": ("left", "right"), "up": ("bottom", "top"), "front": ("back", "front")}
+_ENDS = {"right": ("leftmost", "rightmost"), "up": ("bottom", "top"), "front": ("backmost", "frontmost")}
 _ORD = ["first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth", "tenth"]
 
 
@@ -37,6 +39,20 @@ def _word(level: int, n: int, low: str, high: str) -> str:
     return f"{_ORD[min(level, 9)]} from the {low}"
 
 
+def _end_word(level: int, n: int, axis: str) -> str:
+    """Like ``_word``, with the ends named ("bottom", "leftmost") and the others counted from the
+    nearer end ("second from the top") however many levels there are."""
+    low, high = _WORDS[axis]
+    if n < 4:
+        return _word(level, n, low, high)
+    if level in (0, n - 1):
+        return _ENDS[axis][0 if level == 0 else 1]
+    down = n - 1 - level
+    if level == down:
+        return "middle"
+    return f"{_ORD[min(level, 9)]} from the {low}" if level < down else f"{_ORD[min(down, 9)]} from the {high}"
+
+
 def _grid_words(words: dict[str, str]) -> str | None:
     """"top" + "left" → "top left"; "second from the bottom" + "left" → "second left from the bottom";
     None for two ordinals."""
@@ -47,8 +63,8 @@ def _grid_words(words: dict[str, str]) -> str | None:
     if not counted:
         return " ".join(ordered)
     first, rest = counted[0].split(" from the ", 1)
-    others = " ".join(w for w in ordered if w is not counted[0])
-    return f"{first} {others} from the {rest}"
+    words = [first, *(w for w in ordered if w is not counted[0])]
+    return f"{' '.join(words)} from the {rest}"
 
 
 def qualifiers(indices: list[int], scene: Scene, frame_obj, frame: Frame = Frame.CAMERA) -> list[str]:
@@ -72,15 +88,18 @@ def _qualify(indices: list[int], scene: Scene, frame_obj, frame: Frame) -> tuple
     if n_first < n:
         second, n_second = _levels(pts @ axes[names[1]], tol)
         if n_second > 1 and len(set(zip(first.tolist(), second.tolist()))) == n:
-            out = [_grid_words({names[0]: _word(int(a), n_first, *_WORDS[names[0]]),
-                                names[1]: _word(int(b), n_second, *_WORDS[names[1]])}) for a, b in zip(first, second)]
-            if all(out):
+            # A row word for every cell ("top", "second from the bottom": the ends by name), a column
+            # word only where the row has several ("the top left drawer" over a column of full-width ones).
+            shared = np.bincount(first, minlength=n_first)
+            out = [_grid_words({names[0]: _end_word(int(a), n_first, names[0]),
+                                names[1]: _word(int(b), n_second, *_WORDS[names[1]]) if shared[a] > 1 else ""})
+                   for a, b in zip(first, second)]
+            if all(out) and len(set(out)) == n:
                 return out, True
     proj = pts @ axes[names[0]]
-    low, high = _WORDS[names[0]]
     out = [""] * n
     for rank, i in enumerate(np.argsort(proj, kind="stable")):
-        out[i] = _word(rank, n, low, high)
+        out[i] = _end_word(rank, n, names[0])
     return out, False
 
 
@@ -101,7 +120,8 @@ def clarifying_question(noun: str, indices: list[int], scene: Scene, frame_obj, 
         return f"Which do you mean: {', '.join(opts[:-1])} or {opts[-1]}?"
     if texts and texts[0] != "part":
         noun = texts[0]  # name the candidates by what they are, not by what was asked
-    opts = _phrases(noun or "part", indices, scene, frame_obj, frame)
+    # Qualified among every part of the kind, so an answer in the question's words names the same part.
+    opts = part_phrases(indices, scene, frame_obj, frame, among_all=True)
     if len(opts) == 1:
         return f"Do you mean {opts[0]}?"
     return f"Which {noun or 'part'}: {', '.join(opts[:-1])} or {opts[-1]}?"
@@ -120,6 +140,10 @@ def part_phrases(indices: list[int], scene: Scene, frame_obj, frame: Frame = Fra
     for text in dict.fromkeys(texts):
         group = [i for i, t in zip(indices, texts) if t == text]
         every = [i for i, t in enumerate(names) if t == text]
+        by_host = _by_host(text, group, scene, frame_obj, frame)
+        if by_host is not None:
+            opts += by_host
+            continue
         if among_all and len(every) > len(group):
             quals = dict(zip(every, qualifiers(every, scene, frame_obj, frame)))
             if len({quals[i] for i in group}) == len(group):
@@ -127,6 +151,32 @@ def part_phrases(indices: list[int], scene: Scene, frame_obj, frame: Frame = Fra
                 continue
         opts += _phrases(text, group, scene, frame_obj, frame)
     return opts
+
+
+def _by_host(text: str, group: list[int], scene: Scene, frame_obj, frame: Frame) -> list[str] | None:
+    """Components named by their host ("the middle door handle": the handle on the middle door), where
+    each is the only one of its kind on a host of the kind its name says; None otherwise. A handle
+    qualified among handles ("the left door handle" for the leftmost handle) would name the handle on
+    the left door instead."""
+    words = text.split()
+    if len(words) < 2 or words[-1] not in COMPONENT_NOUNS or len(group) < 2:
+        return None
+    kind, host_kind = words[-1], " ".join(words[:-1])
+    together = moves_with(scene)
+    hosts = {}
+    for i in group:
+        on = [h for h in np.flatnonzero(together[i]) if h != i and scene.anchor_texts[h] == host_kind]
+        if len(on) != 1:
+            return None
+        hosts[i] = int(on[0])
+    if len(set(hosts.values())) != len(group):
+        return None
+    every_host = [h for h, t in enumerate(scene.anchor_texts) if t == host_kind]
+    quals = dict(zip(every_host, qualifiers(every_host, scene, frame_obj, frame)))
+    if len({quals[h] for h in hosts.values()}) != len(group):
+        return None
+    of = {h: i for i, h in hosts.items()}
+    return [_describe(f"{host_kind} {kind}", quals[h]) for h in _rows_first(list(of), scene, frame_obj, frame)]
 
 
 def _rows_first(indices: list[int], scene: Scene, frame_obj, frame: Frame) -> list[int]:
@@ -149,11 +199,12 @@ def _phrases(noun: str, indices: list[int], scene: Scene, frame_obj, frame: Fram
     if grid:
         at = {i: q for i, q in zip(indices, quals)}
         return [_describe(noun, at[i]) for i in _rows_first(indices, scene, frame_obj, frame)]
-    # List the options in reading order along the separating axis ("the left door or the right door").
-    rank = {q: i for i, q in enumerate(["left", "bottom", "back", "middle", "right", "top", "front"])}
-
-    def reading_order(q: str):
-        first = q.split(" ", 1)[0]
-        return (rank.get(q, 3), _ORD.index(first) if first in _ORD else 0, q)
-
-    return [_describe(noun, q) for q in sorted(quals, key=reading_order)]
+    # List the options in reading order along the separating axis ("the left door or the right door",
+    # "the top drawer, the middle drawer or the bottom drawer").
+    at = {i: q for i, q in zip(indices, quals)}
+    axes = frame_axes(frame_obj, frame)
+    pts = scene.centroids[indices]
+    name = max(("right", "up", "front"), key=lambda a: float(np.ptp(pts @ axes[a])))
+    sign = -1.0 if name == "right" else 1.0  # left to right; top to bottom; front to back
+    order = np.argsort(sign * -(pts @ axes[name]), kind="stable")
+    return [_describe(noun, at[indices[i]]) for i in order]

@@ -11,7 +11,7 @@ from ..asset.model import Asset
 from ..asset.sampling import triangle_areas
 from ..encoders.text import TextEncoder
 
-__all__ = ["Scene", "scene_for", "anchor_text"]
+__all__ = ["Scene", "scene_for", "anchor_text", "moves_with"]
 
 
 def anchor_text(label: str | None) -> str:
@@ -69,6 +69,17 @@ class Scene:
     field_pool: object | None = None
     """Dense-field pooling data (features, weights, part ids) when the asset has a distilled field."""
     extras: dict = field(default_factory=dict)
+
+
+def moves_with(scene: "Scene") -> np.ndarray:
+    """(K, K) bool: the two parts are driven by one joint (a drawer and the handle fixed to it), so
+    one cannot stand beside, above or between the other."""
+    cached = scene.extras.get("moves_with")
+    if cached is None or cached.shape[0] != len(scene.joints):
+        ids = {name: i for i, name in enumerate(dict.fromkeys(x for x in scene.joints if x is not None))}
+        j = np.array([ids.get(x, -1) for x in scene.joints])
+        cached = scene.extras["moves_with"] = (j[:, None] == j[None, :]) & (j[:, None] >= 0)
+    return cached
 
 
 def _geometry(asset: Asset, names: list[str]):

@@ -8,6 +8,7 @@ import numpy as np
 
 from ..asset.model import Asset
 from ..config import GroundingConfig
+from ..encoders.text import TextEncoder
 from ..language.graph import DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
 from .arrangement import RELATION_WORDS, describe, landmark_parts, lies_between, relation_holds
@@ -17,13 +18,14 @@ from .outcome import null_result, result
 from .question import part_phrases
 from .result import Status
 from .scene import Scene
+from .whole import names_object
 
 __all__ = ["enforce_arrangements"]
 
 
 def enforce_arrangements(graph: DirectiveGraph, nodes: list[Node], root: list[int], var_of: dict[int, int],
                           groups: dict[int, list[int]], unary: list[np.ndarray], assignment, chosen: dict,
-                          by_dir: dict, scene: Scene, asset: Asset, cfg: GroundingConfig) -> None:
+                          by_dir: dict, scene: Scene, asset: Asset, cfg: GroundingConfig, encoder: TextEncoder) -> None:
     """Abstain where the arrangement a relation describes is not on the asset (see ``arrangement``)."""
     k = len(scene.names)
     for rel in graph.relations:
@@ -52,13 +54,18 @@ def enforce_arrangements(graph: DirectiveGraph, nodes: list[Node], root: list[in
         r = rel.relation
         src, mark = nodes[s].d, nodes[t].d
         words = f"{src.head} {RELATION_WORDS[r]} {describe(mark)}"
+        repoint = []  # (landmark, its unary, the parts its own words pick)
         if group:
             u_t, marks, where = None, [], with_group(scene, group)
             holds = any(relation_holds(where, r, asset.graph.frame, rel.frame, a, k) for a in sources)
         else:
             u_t, marks = _marks(t, unary[var_of[t]], nodes, chosen, k, cfg)
-            if u_t is None:
-                continue  # the landmark's words match no part: its own result says so
+            if u_t is None:  # the landmark's words match no part
+                if chosen.get(t) is not None and not mark.actionable and not _kind_present(mark, scene) and \
+                        not names_object(mark.query_text, None, asset, scene, encoder, cfg.object_match):
+                    _no_landmark(s, t, nodes, sources, by_dir, chosen, scene, asset)
+                continue
+            repoint.append((t, u_t, marks))
             if r is not RelationType.BETWEEN:
                 holds = any(relation_holds(scene, r, asset.graph.frame, rel.frame, a, b) for a in sources for b in marks)
             else:  # two edges from one source: check the pair once
@@ -68,6 +75,9 @@ def enforce_arrangements(graph: DirectiveGraph, nodes: list[Node], root: list[in
                     continue
                 u_o, marks_o = _marks(other, unary[var_of[other]], nodes, chosen, k, cfg)
                 if u_o is None:
+                    if chosen.get(other) is not None and not nodes[other].d.actionable and \
+                            not _kind_present(nodes[other].d, scene):
+                        _no_landmark(s, other, nodes, sources, by_dir, chosen, scene, asset)
                     continue
                 pairs = [(b, c) for b in marks for c in marks_o if b != c]
                 # Both landmarks on one part (a misread "centre drawer"): nothing to test, the score ranked.
@@ -75,10 +85,11 @@ def enforce_arrangements(graph: DirectiveGraph, nodes: list[Node], root: list[in
                 holds = same or not pairs or any(lies_between(scene, asset.graph.frame, rel.frame, a, b, c)
                                                  for a in sources for b, c in pairs)
                 words = f"{src.head} between {describe(mark)} and {describe(nodes[other].d)}"
-                marks = []  # two landmarks: neither is re-pointed below
+                repoint.append((other, u_o, marks_o))
         if holds:
             continue
-        options = list(sources[:2])
+        named_marks = {m for _, _, ms in repoint for m in ms}
+        options = [o for o in sources if o not in named_marks][:2]
         if r is RelationType.ATTACHED_TO and src.head in COMPONENT_NOUNS and len(marks) == 1 \
                 and np.isfinite(nodes[s].act[marks[0]]):
             options.insert(0, marks[0])  # "open the right door handle" on a door without one: the door
@@ -88,17 +99,46 @@ def enforce_arrangements(graph: DirectiveGraph, nodes: list[Node], root: list[in
         out.reason = f"no {words} on this asset"
         labels = [asset.graph.parts[n].label or a for n, a in zip(scene.names, scene.anchor_texts)]
         named = part_phrases(options, scene, asset.graph.frame, src.frame, names=labels, among_all=True)
-        out.question = f"I found no {words}. Did you mean {' or '.join(named)}?"
+        out.question = (f"I found no {words}. Did you mean {' or '.join(named)}?" if named else
+                        f"I found no {words}. Which {src.head} do you mean?")
         by_dir[s], chosen[s] = out, None
-        if not mark.actionable and not group and marks:
-            if len(marks) == 1:
-                gap = float(u_t[marks[0]] - np.max(np.delete(u_t, marks[0])))
-                by_dir[t], chosen[t] = result(mark, Status.EXECUTED, scene, asset, marks[0], gap), marks[0]
-            elif chosen.get(t) not in marks:
-                lm = result(mark, Status.ABSTAINED, scene, asset, None, by_dir[t].margin)
-                lm.candidates = [scene.names[o] for o in marks]
+        for lt, u_l, ms in repoint:  # each landmark on what its own words pick
+            lm_d = nodes[lt].d
+            if lm_d.actionable or not ms:
+                continue
+            if len(ms) == 1:
+                gap = float(u_l[ms[0]] - np.max(np.delete(u_l, ms[0])))
+                by_dir[lt], chosen[lt] = result(lm_d, Status.EXECUTED, scene, asset, ms[0], gap), ms[0]
+            elif chosen.get(lt) not in ms:
+                lm = result(lm_d, Status.ABSTAINED, scene, asset, None, by_dir[lt].margin)
+                lm.candidates = [scene.names[o] for o in ms]
                 lm.reason, lm.question = out.reason, out.question
-                by_dir[t], chosen[t] = lm, None
+                by_dir[lt], chosen[lt] = lm, None
+
+
+def _kind_present(d, scene: Scene) -> bool:
+    """Some part's anchor ends in the directive's head noun: "the handle" among three drawer handles
+    names a kind that is there, whatever its null node says on their tie."""
+    head = d.head.split()[-1:] if d.head else []
+    return bool(head) and any(t.split()[-1:] == head for t in scene.anchor_texts)
+
+
+def _no_landmark(s: int, t: int, nodes: list[Node], sources: list[int], by_dir: dict, chosen: dict,
+                 scene: Scene, asset: Asset) -> None:
+    """Only the relation put landmark t on a part ("the right door handle" on a desk without doors
+    put "door" on the desk's body): the landmark is not on the asset, and its source abstains."""
+    mark, src = nodes[t].d, nodes[s].d
+    lm = null_result(nodes[t], scene, asset, by_dir[t].margin)
+    if lm.question and mark.text:  # "the right door handle" is the compound's text: name the door
+        lm.question = lm.question.replace(f"find {mark.text}", f"find {describe(mark)}")
+    by_dir[t], chosen[t] = lm, None
+    out = result(src, Status.ABSTAINED, scene, asset, None, by_dir[s].margin)
+    out.candidates = [scene.names[o] for o in sources[:2]]
+    out.reason = f"nothing on this asset matches '{mark.text}'"
+    labels = [asset.graph.parts[n].label or a for n, a in zip(scene.names, scene.anchor_texts)]
+    named = part_phrases(sources[:2], scene, asset.graph.frame, src.frame, names=labels, among_all=True)
+    out.question = f"I could not find {describe(mark)}." + (f" Did you mean {' or '.join(named)}?" if named else "")
+    by_dir[s], chosen[s] = out, None
 
 
 def _marks(t: int, u_t: np.ndarray, nodes: list[Node], chosen: dict, k: int, cfg: GroundingConfig):

@@ -27,7 +27,8 @@ import numpy as np
 
 from ..config import DEFAULT_GROUNDING, GroundingConfig
 from ..grounding.nodes import root_of
-from ..grounding.scene import Scene, scene_for
+from ..grounding.arrangement import DIRECTIONAL
+from ..grounding.scene import Scene, moves_with, scene_for
 from ..grounding.scores import (
     action_scores,
     entropy,
@@ -38,6 +39,7 @@ from ..grounding.scores import (
 )
 from ..grounding.solver import Problem
 from ..language.graph import DirectiveGraph, RelationType
+from ..language.lexicon import COMPONENT_NOUNS
 
 __all__ = ["EnergyTerms", "energy_terms", "weights_of", "config_from_weights", "build_problem", "WEIGHT_NAMES"]
 
@@ -69,8 +71,9 @@ class EnergyTerms:
     """(V,) 1 − c_i of the null node."""
     capacity: list[tuple[int, int]] = field(default_factory=list)
     """Variable pairs that may not take the same part."""
-    relations: list[tuple[int, int, np.ndarray]] = field(default_factory=list)
-    """(source variable, landmark variable, φ (K, K, 6)) per relation edge."""
+    relations: list[tuple[int, int, np.ndarray, np.ndarray]] = field(default_factory=list)
+    """(source variable, landmark variable, φ (K, K, 6), allowed (K, K) bool) per relation edge: a part
+    is not its own landmark, nor beside one it moves with (``scene.moves_with``)."""
     scene: Scene | None = None
 
     @property
@@ -132,15 +135,20 @@ def energy_terms(asset, graph: DirectiveGraph, state: Mapping[str, float] | None
                 a = a + act[t]
         v_act.append(a)
     capacity: list[tuple[int, int]] = []
-    relations: list[tuple[int, int, np.ndarray]] = []
+    relations: list[tuple[int, int, np.ndarray, np.ndarray]] = []
     if mode != "independent":
         def stage_users(i):
             return {ds[t].stage for t in range(n_dir) if root[t] == i and ds[t].actionable}
 
+        between: dict[int, set[int]] = {}  # the two landmarks of "between" are two parts
+        for rel in graph.relations:
+            if rel.relation is RelationType.BETWEEN:
+                between.setdefault(root[rel.source], set()).add(root[rel.target])
+        apart = {frozenset((x, y)) for ts in between.values() for x in ts for y in ts if x != y}
         for a in range(len(variables)):
             for b in range(a + 1, len(variables)):
                 ia, ib = variables[a], variables[b]
-                conflict = bool(stage_users(ia) & stage_users(ib))
+                conflict = bool(stage_users(ia) & stage_users(ib)) or frozenset((ia, ib)) in apart
                 excl = ib in ds[ia].exclude or ia in ds[ib].exclude or \
                     any(root[x] in (ia, ib) for x in ds[ia].exclude + ds[ib].exclude if 0 <= x < n_dir)
                 if conflict or excl:
@@ -152,7 +160,12 @@ def energy_terms(asset, graph: DirectiveGraph, state: Mapping[str, float] | None
                     continue
                 r = RelationType.NEXT_TO if rel.relation is RelationType.BETWEEN else rel.relation
                 phi = relation_features(scene, r, asset.graph.frame, rel.frame)
-                relations.append((var_of[s], var_of[t], phi))
+                # a component may be modelled inside its host's mesh ("the left door handle")
+                own = r is RelationType.ATTACHED_TO and ds[s].head in COMPONENT_NOUNS
+                allowed = np.ones((k, k), dtype=bool) if own else ~np.eye(k, dtype=bool)
+                if rel.relation in DIRECTIONAL or rel.relation is RelationType.BETWEEN:
+                    allowed &= ~moves_with(scene)
+                relations.append((var_of[s], var_of[t], phi, allowed))
     V = len(variables)
     pick = np.asarray(variables, dtype=np.int64)
     return EnergyTerms(
@@ -185,10 +198,9 @@ def build_problem(terms: EnergyTerms, w: np.ndarray, *, loss: list[np.ndarray] |
         m = np.zeros((k + 1, k + 1))
         m[np.arange(k), np.arange(k)] = NEG
         pairwise.append((a, b, m))
-    for s, t, phi in terms.relations:
+    for s, t, phi, allowed in terms.relations:
         m = np.zeros((k + 1, k + 1))
-        p = phi @ w[3:9]
-        np.fill_diagonal(p, NEG)
+        p = np.where(allowed, phi @ w[3:9], NEG)
         m[:k, :k] = p
         pairwise.append((s, t, m))
     return Problem(unary, pairwise)

@@ -47,10 +47,10 @@ def features(terms: EnergyTerms, assignment: Sequence[int]) -> np.ndarray | None
     for x, y in terms.capacity:
         if a[x] == a[y] and a[x] != k:
             return None
-    for s, t, rel in terms.relations:
+    for s, t, rel, allowed in terms.relations:
         if a[s] == k or a[t] == k:
             continue
-        if a[s] == a[t]:
+        if not allowed[a[s], a[t]]:
             return None
         phi[3:9] += rel[a[s], a[t]]
     return phi

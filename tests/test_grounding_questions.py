@@ -1,0 +1,41 @@
+"""A clarifying question is an answer key: each option, said back as a command, acts on the part it
+names, and the options name different parts."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+
+from artlang_warp.asset import load_asset
+from artlang_warp.grounding import Status
+
+VERB = {"door": "open", "drawer": "open", "lid": "open", "button": "press", "handle": "pull", "knob": "turn"}
+
+
+def _order(res):
+    (d,) = [d for d in res.directives if d.actionable]
+    return d
+
+
+@pytest.mark.parametrize("category", ["cabinet", "dresser", "desk", "wardrobe", "microwave", "fridge",
+                                      "washing_machine", "oven"])
+def test_question_options_round_trip(category):
+    asked = 0
+    for seed in range(4):
+        asset = load_asset(f"procedural:{category}:{seed}")
+        kinds = {(p.label or "").split()[-1] for p in asset.graph.parts.values()} & set(VERB)
+        for kind in sorted(kinds):
+            verb = VERB[kind]
+            d = _order(asset.ground(f"{verb} the {kind}"))
+            if d.status is not Status.ABSTAINED or not (d.question or "").startswith("Which"):
+                continue
+            options = re.split(r", | or ", d.question.split(": ", 1)[1].rstrip("?"))
+            if len(options) != len(d.candidates):
+                continue  # a long list is cut short
+            amount = " by 30 degrees" if verb == "turn" else ""
+            answers = [_order(asset.ground(f"{verb} {o}{amount}")) for o in options]
+            assert all(a.status is Status.EXECUTED for a in answers), (seed, d.question, [a.question for a in answers])
+            assert sorted(a.part for a in answers) == sorted(d.candidates), (seed, d.question)
+            asked += 1
+    assert asked > 0
