@@ -100,6 +100,6 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
     if out.value is None:
         r.status, r.reason = Status.REJECTED, out.reason
         return
-    r.target = Target(out.value, out.openness, j.unit)
-    config_now[jn] = out.value
+    r.target = Target(out.value + 0.0, out.openness, j.unit)  # + 0.0: no "-0.0" in results
+    config_now[jn] = out.value + 0.0
     used.add(jn)
