@@ -65,8 +65,10 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
         r.question = f"What should I do with {d.text}: open, close, turn or press it?"
     else:
         r.reason = f"nothing on this asset matches '{d.text}'"
+        listed = [f"the {n}" for n in names[:3]]
         r.question = (f"I could not find {d.text}. Did you mean "
-                      + (" or ".join(f"the {n}" for n in names[:3]) if names else "another part") + "?")
+                      + (", ".join(listed[:-1]) + " or " + listed[-1] if len(listed) > 1 else
+                         listed[0] if listed else "another part") + "?")
     return r
 
 
