@@ -10,11 +10,12 @@ import numpy as np
 from ..actuation.targets import convert_target
 from ..asset.model import Asset
 from ..config import ActuationConfig
-from ..language.graph import Action, Directive
+from ..language.graph import GENERIC_HEAD, Action, Directive
 from .nodes import Node
 from .question import clarifying_question
 from .result import DirectiveResult, Status, Target
 from .scene import Scene
+from .scores import spatial_scores
 from .whole import means_everything
 
 __all__ = ["part_name", "result", "null_result", "actuate_part"]
@@ -57,6 +58,23 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
         r.reason = "ambiguous: several parts fit equally well"
         r.question = clarifying_question(d.head, ties[:6], scene, asset.graph.frame, d.frame)
         return r
+    if d.actionable and d.action is not None and d.head == GENERIC_HEAD:
+        # "open the one on the right" with nothing before it: the parts that could do it, one per joint.
+        movers = [int(o) for o in np.flatnonzero(scene.movable & np.isfinite(node.act))]
+        own = {scene.joints[o]: o for o in movers}  # the part each joint drives, not what is fixed to it
+        own.update({scene.joints[o]: o for o in movers if asset.graph.joint(scene.joints[o]).child == scene.names[o]})
+        movers = list(own.values())
+        if movers and (d.modifiers or d.ordinal is not None):  # "on the right": among the movers
+            among = np.full(len(scene.names), -np.inf)
+            among[movers] = 1.0
+            sp = spatial_scores(d, among, scene, asset.graph.frame, node.cfg, np.isfinite(among))
+            best = max(float(sp[o]) for o in movers)
+            movers = [o for o in movers if sp[o] >= best - 0.5]
+        if 1 <= len(movers) <= 6:
+            r.candidates = [scene.names[o] for o in movers]
+            r.reason = f"'{d.text}' names no kind of part"
+            r.question = clarifying_question(GENERIC_HEAD, movers, scene, asset.graph.frame, d.frame)
+            return r
     ranked = [int(o) for o in np.argsort(-node.sem, kind="stable")][:3]
     r.candidates = [scene.names[o] for o in ranked]
     names = list(dict.fromkeys(scene.anchor_texts[o] for o in ranked))

@@ -116,7 +116,7 @@ def clarifying_question(noun: str, indices: list[int], scene: Scene, frame_obj, 
     """E.g. "Which door: the left door or the right door?"; by name when the candidates differ in kind."""
     texts = [scene.anchor_texts[i] for i in indices]
     if len(set(texts)) > 1 and len(texts) > 1:
-        opts = part_phrases(indices, scene, frame_obj, frame)
+        opts = part_phrases(indices, scene, frame_obj, frame, among_all=True)
         return f"Which do you mean: {', '.join(opts[:-1])} or {opts[-1]}?"
     if texts and texts[0] != "part":
         noun = texts[0]  # name the candidates by what they are, not by what was asked
