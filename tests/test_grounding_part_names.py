@@ -43,3 +43,25 @@ def test_a_part_named_by_the_word_keeps_it():
     asset.graph.parts[lid].label = "screen"
     scene = scene_for(asset, default_text_encoder())
     assert as_part_kind("screen", asset, scene) == "screen"
+
+
+@pytest.mark.parametrize("command", ["open the detergent drawer", "open the soap drawer"])
+def test_a_compound_word_no_part_has_does_not_hide_the_kind(command):
+    """The washer's one drawer is "the detergent drawer"; the extra word is in no part's name."""
+    asset = load_asset("procedural:washing_machine:0")
+    (d,) = _acted(asset.ground(command))
+    assert d.status is Status.EXECUTED and d.label == "drawer", d
+
+
+def test_a_compound_word_a_part_has_still_counts():
+    from artlang_warp.grounding.part_names import without_unknown_compounds
+
+    asset = load_asset("procedural:fridge:0")
+    scene = scene_for(asset, default_text_encoder())
+    assert without_unknown_compounds("freezer door", "freezer door", scene) == "door"
+    left = next(n for n, p in asset.graph.parts.items() if p.label == "left door")
+    asset.graph.parts[left].label = "freezer door"
+    scene = scene_for(asset, default_text_encoder())
+    assert without_unknown_compounds("freezer door", "freezer door", scene) == "freezer door"
+    (d,) = _acted(asset.ground("open the freezer door"))
+    assert d.status is Status.EXECUTED and d.part == left

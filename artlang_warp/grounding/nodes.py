@@ -11,7 +11,7 @@ from ..asset.model import Asset
 from ..config import GroundingConfig
 from ..encoders.text import TextEncoder
 from ..language.graph import Action, Directive, DirectiveGraph
-from .part_names import as_part_kind
+from .part_names import as_part_kind, without_unknown_compounds
 from .scene import Scene
 from .scores import action_scores, null_score, semantic_scores, spatial_scores
 from .whole import names_object, opening_parts, without_object_words
@@ -47,7 +47,8 @@ class Node:
 
 def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: TextEncoder, cfg: GroundingConfig,
                 state: dict[str, float], semantic_mode: str) -> list[Node]:
-    texts = [as_part_kind(without_object_words(d.query_text, asset, scene, encoder, cfg.object_match), asset, scene)
+    texts = [without_unknown_compounds(as_part_kind(without_object_words(d.query_text, asset, scene, encoder,
+                                                                         cfg.object_match), asset, scene), d.head, scene)
              for d in graph.directives]
     queries = encoder.encode(texts) if texts else np.zeros((0, encoder.dim), np.float32)
     sem_all = semantic_scores(np.asarray(queries, np.float32), scene, cfg, mode=semantic_mode, texts=texts)

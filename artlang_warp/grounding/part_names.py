@@ -14,7 +14,7 @@ from ..asset.model import Asset
 from .scene import Scene
 from .whole import EVERYDAY_NAMES, plain_words
 
-__all__ = ["EVERYDAY_PART_NAMES", "as_part_kind"]
+__all__ = ["EVERYDAY_PART_NAMES", "as_part_kind", "without_unknown_compounds"]
 
 EVERYDAY_PART_NAMES: dict[str, dict[str, tuple[str, ...]]] = {
     "laptop": {"lid": ("screen", "display", "monitor", "lcd")},
@@ -54,3 +54,21 @@ def as_part_kind(phrase: str, asset: Asset, scene: Scene) -> str:
             if (phrase == name or phrase.endswith(" " + name)) and not set(name.split()) <= named:
                 return phrase[: len(phrase) - len(name)] + kind
     return phrase
+
+
+def without_unknown_compounds(phrase: str, head: str, scene: Scene) -> str:
+    """``phrase`` without the leading words of a compound head that no part's name has, when its last
+    word names a kind of moving part: "the detergent drawer" of a washer whose one drawer is labelled
+    "drawer" is that drawer (the word cannot tell its parts apart, it only lowers every score below
+    the null node's). Attributes ("glass") stay for the field; a word some part's name has
+    ("freezer" with a "freezer door") stays."""
+    words, heads = phrase.split(), head.split()
+    if len(heads) < 2 or len(words) < len(heads) or words[-len(heads):] != heads:
+        return phrase
+    kinds = {t.split()[-1] for t, m in zip(scene.anchor_texts, scene.movable) if m and t}
+    if heads[-1] not in kinds:
+        return phrase
+    known = {w for t in scene.anchor_texts for w in t.split()}
+    kept = [w for w in heads[:-1] if w in known]
+    return " ".join([*words[: len(words) - len(heads)], *kept, heads[-1]])
+
