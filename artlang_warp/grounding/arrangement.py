@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..language.graph import Directive, Frame, RelationType
-from .scene import Scene
+from .scene import Scene, moves_with
 from .scores import _REL_AXIS, frame_axes
 
 __all__ = ["relation_holds", "in_line", "lies_between", "landmark_parts", "describe", "RELATION_WORDS", "DIRECTIONAL"]
@@ -75,15 +75,15 @@ def _side_cos(scene: Scene, rel: RelationType, frame_obj, frame: Frame, k: int, 
 def relation_holds(scene: Scene, rel: RelationType, frame_obj, frame: Frame, k: int, l: int) -> bool:
     """Whether source part k stands in ``rel`` to landmark part l, as a fact rather than a score.
 
-    Directional relations hold when k's centroid lies towards the named side of l's in the view
-    plane (φ₁ of Eq. relation_score without depth, at least ``SIDE_MIN_COS``). ``attached_to`` ("on", "of", "in", "with") holds for a part and
+    Directional relations hold when k and l do not move with one joint and k's centroid lies
+    towards the named side of l's in the view plane (φ₁ of Eq. relation_score without depth, at least ``SIDE_MIN_COS``). ``attached_to`` ("on", "of", "in", "with") holds for a part and
     itself (a component modelled inside its host's mesh), for parts on one path to the root (the
     handle on the drawer, the drawer in the cabinet) and for parts mounted on each other
     (``_mounted``). "Next to" only ranks, so it always holds; "between" is checked on its two
     landmarks together (``lies_between``).
     """
-    if rel in DIRECTIONAL:
-        return _side_cos(scene, rel, frame_obj, frame, k, l) >= SIDE_MIN_COS
+    if rel in DIRECTIONAL:  # a drawer's own handle is not below, above or beside it
+        return not moves_with(scene)[k, l] and _side_cos(scene, rel, frame_obj, frame, k, l) >= SIDE_MIN_COS
     if rel is RelationType.ATTACHED_TO:
         return bool(k == l or scene.lineal[k, l] or _mounted(scene, k, l) or _mounted(scene, l, k))
     return True
@@ -115,7 +115,7 @@ def lies_between(scene: Scene, frame_obj, frame: Frame, k: int, a: int, b: int) 
     p, pa, pb = (plane @ scene.centroids[i] for i in (k, a, b))
     seg = pb - pa
     n2 = float(seg @ seg)
-    if n2 < 1e-12 or k in (a, b):
+    if n2 < 1e-12 or k in (a, b) or moves_with(scene)[k, a] or moves_with(scene)[k, b]:
         return False
     t = float((p - pa) @ seg) / n2
     off = float(np.linalg.norm(p - pa - t * seg)) / np.sqrt(n2)

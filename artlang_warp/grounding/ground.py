@@ -21,14 +21,13 @@ from ..encoders.text import TextEncoder, default_text_encoder
 from ..errors import GroundingError
 from ..language.graph import DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
-from .arrangement import DIRECTIONAL
 from .groups import with_group
 from .nodes import Node, build_nodes, root_of
 from .outcome import actuate_part, null_result, part_name, result
 from .plural import expand_plural, group_landmarks, group_results, plural_members, relation_filter
 from .question import clarifying_question
 from .result import DirectiveResult, GroundingResult, Status
-from .scene import moves_with, scene_for
+from .scene import scene_for
 from .scores import relation_scores
 from .solver import Problem, solve
 from .verify import enforce_arrangements
@@ -118,8 +117,6 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
                     continue  # every part is on the object: "the handle on the fridge" is "the handle"
                 own = r is RelationType.ATTACHED_TO and nodes[s].d.head in COMPONENT_NOUNS
                 p = relation_scores(scene, r, asset.graph.frame, rel.frame, config, allow_self=own) * config.lambda_rel
-                if rel.relation in DIRECTIONAL or rel.relation is RelationType.BETWEEN:
-                    p[moves_with(scene)] = NEG  # "the drawer below the top drawer" is not its handle
                 m = np.zeros((k + 1, k + 1))
                 m[:k, :k] = p
                 pairwise.append((var_of[s], var_of[t], m))

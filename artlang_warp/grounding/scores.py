@@ -264,7 +264,7 @@ def relation_features(scene: Scene, rel: RelationType, frame_obj, frame: Frame) 
     for proximity relations (next_to, between, attached_to):
       φ₁ = 1 − |x_k − x_l| / s, φ₂ = 1 − 4·gap(k, l) / s, with s the asset's size (attached_to adds 1
       to φ₂ for parts adjacent in the articulation graph, and scores two parts on one kinematic chain
-      by the ideal φ₁ = 1, φ₂ = 1 (+1), φ₃ = 0, φ₄ = 1),
+      by the ideal φ₁ = 1, φ₂ = 1 (+1), φ₄ = 1 and φ₃ averaged over the pairs of one kind),
     and for all: φ₃ log size ratio log(diag_k / diag_l), φ₄ box IoU, φ₅ −min(graph distance, 4) / 4,
     φ₆ −|perpendicular centroid offset| / s. Oriented so that "satisfied" is positive.
     """
@@ -307,14 +307,21 @@ def relation_features(scene: Scene, rel: RelationType, frame_obj, frame: Frame) 
     phi[..., 4] = -np.minimum(scene.graph_distance, 4.0) / 4.0
     if rel is RelationType.ATTACHED_TO:
         # Parts on one kinematic chain are attached as a fact of the tree: they take the ideal
-        # geometry (no distance, no gap, one box) and differ only by tree distance, so the shape of
-        # one drawer's handle cannot pick it out of three alike ("the drawer handle" then asks).
+        # geometry (no distance, no gap, one box) and differ only by tree distance and by kind, so the
+        # size or placement of one drawer's handle cannot pick it out of three ("the drawer handle"
+        # then asks).
         chain = scene.lineal & ~np.eye(k, dtype=bool)
         adjacent = (scene.graph_distance == 1).astype(np.float64)
         phi[..., 0] = np.where(chain, 1.0, phi[..., 0])
         phi[..., 1] = np.where(chain, 1.0 + adjacent, phi[..., 1])
-        phi[..., 2] = np.where(chain, 0.0, phi[..., 2])
         phi[..., 3] = np.where(chain, 1.0, phi[..., 3])
+        # the size ratio, averaged over the chain pairs of one kind ("drawer handle" on "drawer")
+        kinds: dict[tuple[str, str], list[tuple[int, int]]] = {}
+        for a, b in zip(*np.nonzero(chain)):
+            kinds.setdefault((scene.anchor_texts[a], scene.anchor_texts[b]), []).append((int(a), int(b)))
+        for pairs in kinds.values():
+            rows, cols = np.array(pairs).T
+            phi[rows, cols, 2] = phi[rows, cols, 2].mean()
     return phi
 
 

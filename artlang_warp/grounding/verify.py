@@ -17,7 +17,7 @@ from .nodes import Node
 from .outcome import null_result, result
 from .question import part_phrases
 from .result import Status
-from .scene import Scene
+from .scene import Scene, moves_with
 from .whole import names_object
 
 __all__ = ["enforce_arrangements"]
@@ -28,10 +28,16 @@ def enforce_arrangements(graph: DirectiveGraph, nodes: list[Node], root: list[in
                           by_dir: dict, scene: Scene, asset: Asset, cfg: GroundingConfig, encoder: TextEncoder) -> None:
     """Abstain where the arrangement a relation describes is not on the asset (see ``arrangement``)."""
     k = len(scene.names)
+    hosts: dict[int, list[int]] = {}  # landmarks of compounds: the part each is attached to
+    for rel in graph.relations:
+        s, t = root[rel.source], root[rel.target]
+        if rel.relation is RelationType.ATTACHED_TO and not nodes[s].d.actionable and chosen.get(t) is not None:
+            hosts.setdefault(s, []).append(chosen[t])
+    settled: set[int] = set()  # sources an arrangement check has already answered for
     for rel in graph.relations:
         s, t = root[rel.source], root[rel.target]
         group = groups.get(t)
-        if s not in var_of or (t not in var_of and not group) or s == t:
+        if s not in var_of or (t not in var_of and not group) or s == t or s in settled:
             continue
         node = nodes[s]  # its words alone: a plural landmark's relation term is in the solver's unary
         base, u_s = by_dir[s], np.append(node.unary if node.d.actionable else node.unary_without_action, node.null)
@@ -44,26 +50,28 @@ def enforce_arrangements(graph: DirectiveGraph, nodes: list[Node], root: list[in
         else:
             continue
         head = node.d.head.split()[-1] if node.d.head else ""
-        if rel.relation is not RelationType.ATTACHED_TO and assignment[var_of[s]] < k and \
+        if rel.relation is not RelationType.ATTACHED_TO and assignment[var_of[s]] < k and sources and \
                 all(u_s[a] < u_s[k] and scene.anchor_texts[a].split()[-1:] != [head] for a in sources):
             # The relation chose parts the words do not fit ("the drawer below the knobs" on an oven
             # without drawers picked its door): nothing on the asset matches. (Attachment may: in
             # "the right drawer handle" it is what makes "handle" the drawer's handle.)
             by_dir[s], chosen[s] = null_result(node, scene, asset, base.margin), None
+            settled.add(s)
             continue
         r = rel.relation
         src, mark = nodes[s].d, nodes[t].d
-        words = f"{src.head} {RELATION_WORDS[r]} {describe(mark)}"
+        words = f"{src.head} {RELATION_WORDS[r]} {_named(t, nodes, hosts)}"
         repoint = []  # (landmark, its unary, the parts its own words pick)
         if group:
             u_t, marks, where = None, [], with_group(scene, group)
             holds = any(relation_holds(where, r, asset.graph.frame, rel.frame, a, k) for a in sources)
         else:
-            u_t, marks = _marks(t, unary[var_of[t]], nodes, chosen, k, cfg)
+            u_t, marks = _marks(t, unary[var_of[t]], nodes, chosen, k, cfg, scene, hosts)
             if u_t is None:  # the landmark's words match no part
                 if chosen.get(t) is not None and not mark.actionable and not _kind_present(mark, scene) and \
                         not names_object(mark.query_text, None, asset, scene, encoder, cfg.object_match):
                     _no_landmark(s, t, nodes, sources, by_dir, chosen, scene, asset)
+                    settled.add(s)
                 continue
             repoint.append((t, u_t, marks))
             if r is not RelationType.BETWEEN:
@@ -73,23 +81,25 @@ def enforce_arrangements(graph: DirectiveGraph, nodes: list[Node], root: list[in
                               and root[q.source] == s and root[q.target] != t and root[q.target] in var_of), None)
                 if other is None or other < t:
                     continue
-                u_o, marks_o = _marks(other, unary[var_of[other]], nodes, chosen, k, cfg)
+                u_o, marks_o = _marks(other, unary[var_of[other]], nodes, chosen, k, cfg, scene, hosts)
                 if u_o is None:
                     if chosen.get(other) is not None and not nodes[other].d.actionable and \
                             not _kind_present(nodes[other].d, scene):
                         _no_landmark(s, other, nodes, sources, by_dir, chosen, scene, asset)
+                        settled.add(s)
                     continue
                 pairs = [(b, c) for b in marks for c in marks_o if b != c]
                 # Both landmarks on one part (a misread "centre drawer"): nothing to test, the score ranked.
                 same = chosen.get(t) is not None and chosen.get(t) == chosen.get(other)
                 holds = same or not pairs or any(lies_between(scene, asset.graph.frame, rel.frame, a, b, c)
                                                  for a in sources for b, c in pairs)
-                words = f"{src.head} between {describe(mark)} and {describe(nodes[other].d)}"
+                words = f"{src.head} between {_named(t, nodes, hosts)} and {_named(other, nodes, hosts)}"
                 repoint.append((other, u_o, marks_o))
         if holds:
             continue
         named_marks = {m for _, _, ms in repoint for m in ms}
-        options = [o for o in sources if o not in named_marks][:2]
+        together = moves_with(scene)
+        options = [o for o in sources if o not in named_marks and not any(together[o, m] for m in named_marks)][:2]
         if r is RelationType.ATTACHED_TO and src.head in COMPONENT_NOUNS and len(marks) == 1 \
                 and np.isfinite(nodes[s].act[marks[0]]):
             options.insert(0, marks[0])  # "open the right door handle" on a door without one: the door
@@ -102,6 +112,7 @@ def enforce_arrangements(graph: DirectiveGraph, nodes: list[Node], root: list[in
         out.question = (f"I found no {words}. Did you mean {' or '.join(named)}?" if named else
                         f"I found no {words}. Which {src.head} do you mean?")
         by_dir[s], chosen[s] = out, None
+        settled.add(s)
         for lt, u_l, ms in repoint:  # each landmark on what its own words pick
             lm_d = nodes[lt].d
             if lm_d.actionable or not ms:
@@ -114,6 +125,35 @@ def enforce_arrangements(graph: DirectiveGraph, nodes: list[Node], root: list[in
                 lm.candidates = [scene.names[o] for o in ms]
                 lm.reason, lm.question = out.reason, out.question
                 by_dir[lt], chosen[lt] = lm, None
+    _follow_landmarks(graph, nodes, root, var_of, chosen, by_dir, scene, asset)
+
+
+def _follow_landmarks(graph: DirectiveGraph, nodes: list[Node], root: list[int], var_of: dict[int, int],
+                      chosen: dict, by_dir: dict, scene: Scene, asset: Asset) -> None:
+    """A directive placed by a landmark that itself found no part ("the door between the middle door
+    handle and ..." where the middle door has no handle) does not act either: it asks what the
+    landmark asks. Repeated along chains of landmarks."""
+    changed = True
+    while changed:
+        changed = False
+        for rel in graph.relations:
+            s, t = root[rel.source], root[rel.target]
+            if s == t or s not in var_of or t not in var_of or chosen.get(s) is None or nodes[t].d.actionable:
+                continue
+            mark = by_dir.get(t)
+            if mark is None or mark.status is Status.EXECUTED:
+                continue
+            out = result(nodes[s].d, Status.ABSTAINED, scene, asset, None, by_dir[s].margin)
+            out.candidates = [scene.names[chosen[s]]]
+            out.reason = f"its landmark '{nodes[t].d.text}' is not on this asset: {mark.reason}"
+            out.question = mark.question
+            by_dir[s], chosen[s] = out, None
+            changed = True
+
+
+def _named(t: int, nodes: list[Node], hosts: dict) -> str:
+    """How a landmark reads in a question: its words, or the whole compound ("the middle door handle")."""
+    return nodes[t].d.text if t in hosts and nodes[t].d.text else describe(nodes[t].d)
 
 
 def _kind_present(d, scene: Scene) -> bool:
@@ -141,13 +181,18 @@ def _no_landmark(s: int, t: int, nodes: list[Node], sources: list[int], by_dir: 
     by_dir[s], chosen[s] = out, None
 
 
-def _marks(t: int, u_t: np.ndarray, nodes: list[Node], chosen: dict, k: int, cfg: GroundingConfig):
+def _marks(t: int, u_t: np.ndarray, nodes: list[Node], chosen: dict, k: int, cfg: GroundingConfig, scene: Scene,
+           hosts: dict[int, list[int]]):
     """(unary, parts) a landmark's own words pick (see ``arrangement.landmark_parts``); (None, [])
     when they match no part. A bare noun names a kind, so the relation may pick its member."""
     if not u_t[:k].max() > u_t[k]:
+        if chosen.get(t) is not None and _kind_present(nodes[t].d, scene):
+            return u_t, [chosen[t]]  # "handle" ties across handles; its own attachment placed it
         return None, []
     marks = landmark_parts(u_t[:k], cfg.gamma)
     lm = nodes[t].d
     if chosen.get(t) is not None and not lm.modifiers and lm.ordinal is None:
         marks.append(chosen[t])
+    if hosts.get(t):  # "the middle door handle": a handle on the middle door, not any handle
+        marks = [m for m in marks if any(m == h or scene.lineal[m, h] for h in hosts[t])] or marks
     return u_t, marks

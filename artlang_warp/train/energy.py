@@ -27,8 +27,7 @@ import numpy as np
 
 from ..config import DEFAULT_GROUNDING, GroundingConfig
 from ..grounding.nodes import root_of
-from ..grounding.arrangement import DIRECTIONAL
-from ..grounding.scene import Scene, moves_with, scene_for
+from ..grounding.scene import Scene, scene_for
 from ..grounding.scores import (
     action_scores,
     entropy,
@@ -73,7 +72,7 @@ class EnergyTerms:
     """Variable pairs that may not take the same part."""
     relations: list[tuple[int, int, np.ndarray, np.ndarray]] = field(default_factory=list)
     """(source variable, landmark variable, φ (K, K, 6), allowed (K, K) bool) per relation edge: a part
-    is not its own landmark, nor beside one it moves with (``scene.moves_with``)."""
+    is not its own landmark, except a component in its host's mesh ("the left door handle")."""
     scene: Scene | None = None
 
     @property
@@ -163,8 +162,6 @@ def energy_terms(asset, graph: DirectiveGraph, state: Mapping[str, float] | None
                 # a component may be modelled inside its host's mesh ("the left door handle")
                 own = r is RelationType.ATTACHED_TO and ds[s].head in COMPONENT_NOUNS
                 allowed = np.ones((k, k), dtype=bool) if own else ~np.eye(k, dtype=bool)
-                if rel.relation in DIRECTIONAL or rel.relation is RelationType.BETWEEN:
-                    allowed &= ~moves_with(scene)
                 relations.append((var_of[s], var_of[t], phi, allowed))
     V = len(variables)
     pick = np.asarray(variables, dtype=np.int64)
