@@ -65,3 +65,15 @@ def test_a_compound_word_a_part_has_still_counts():
     assert without_unknown_compounds("freezer door", "freezer door", scene) == "freezer door"
     (d,) = _acted(asset.ground("open the freezer door"))
     assert d.status is Status.EXECUTED and d.part == left
+
+
+@pytest.mark.parametrize("spec, command", [
+    ("procedural:nightstand:2", "open the microwave door"),  # another object's door
+    ("procedural:nightstand:2", "open the cupboard door"),
+    ("procedural:cabinet:0", "open the chest of drawers"),  # not what this cabinet is called
+])
+def test_words_for_another_object_move_nothing(spec, command):
+    asset = load_asset(spec)
+    res = asset.ground(command)
+    assert all(d.status is not Status.EXECUTED for d in _acted(res)), res.to_json()
+    assert res.configuration == asset.graph.rest_configuration()

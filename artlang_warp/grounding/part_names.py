@@ -31,6 +31,14 @@ EVERYDAY_PART_NAMES: dict[str, dict[str, tuple[str, ...]]] = {
 """Category → part kind (the last word of its anchor phrase) → what people call it."""
 
 
+_OBJECT_WORDS = frozenset(w for c, names in EVERYDAY_NAMES.items() for n in (c, *names) for w in n.split()) | frozenset(
+    w for c in EVERYDAY_PART_NAMES for w in c.split()) | frozenset(
+    "microwave oven fridge dishwasher washer dryer cabinet cupboard closet wardrobe dresser desk "
+    "table laptop safe box bin toilet stove".split())
+"""Words that name objects: "the microwave door" on a nightstand names another object's door and is
+left for grounding to reject, not reduced to "door"."""
+
+
 def _category(asset: Asset) -> str:
     category = plain_words(asset.meta.get("category") or "")
     if category in EVERYDAY_PART_NAMES:
@@ -61,14 +69,14 @@ def without_unknown_compounds(phrase: str, head: str, scene: Scene) -> str:
     word names a kind of moving part: "the detergent drawer" of a washer whose one drawer is labelled
     "drawer" is that drawer (the word cannot tell its parts apart, it only lowers every score below
     the null node's). Attributes ("glass") stay for the field; a word some part's name has
-    ("freezer" with a "freezer door") stays."""
+    ("freezer" with a "freezer door") or that names an object (``_OBJECT_WORDS``) stays."""
     words, heads = phrase.split(), head.split()
     if len(heads) < 2 or len(words) < len(heads) or words[-len(heads):] != heads:
         return phrase
     kinds = {t.split()[-1] for t, m in zip(scene.anchor_texts, scene.movable) if m and t}
     if heads[-1] not in kinds:
         return phrase
-    known = {w for t in scene.anchor_texts for w in t.split()}
+    known = {w for t in scene.anchor_texts for w in t.split()} | _OBJECT_WORDS
     kept = [w for w in heads[:-1] if w in known]
     return " ".join([*words[: len(words) - len(heads)], *kept, heads[-1]])
 

@@ -50,11 +50,13 @@ def enforce_arrangements(graph: DirectiveGraph, nodes: list[Node], root: list[in
         else:
             continue
         head = node.d.head.split()[-1] if node.d.head else ""
-        if rel.relation is not RelationType.ATTACHED_TO and assignment[var_of[s]] < k and sources and \
+        lifts = rel.relation is not RelationType.ATTACHED_TO or head not in COMPONENT_NOUNS
+        if lifts and assignment[var_of[s]] < k and sources and \
                 all(u_s[a] < u_s[k] and scene.anchor_texts[a].split()[-1:] != [head] for a in sources):
             # The relation chose parts the words do not fit ("the drawer below the knobs" on an oven
-            # without drawers picked its door): nothing on the asset matches. (Attachment may: in
-            # "the right drawer handle" it is what makes "handle" the drawer's handle.)
+            # without drawers picked its door; "the chest of drawers" a drawer's handle): nothing on
+            # the asset matches. (Attachment may lift a component: in "the right drawer handle" it is
+            # what makes "handle" the drawer's handle.)
             by_dir[s], chosen[s] = null_result(node, scene, asset, base.margin), None
             settled.add(s)
             continue
