@@ -34,6 +34,7 @@ def enforce_arrangements(graph: DirectiveGraph, nodes: list[Node], root: list[in
         if rel.relation is RelationType.ATTACHED_TO and not nodes[s].d.actionable and chosen.get(t) is not None:
             hosts.setdefault(s, []).append(chosen[t])
     settled: set[int] = set()  # sources an arrangement check has already answered for
+    gone: set[int] = set()  # landmarks the checks found not on the asset
     for rel in graph.relations:
         s, t = root[rel.source], root[rel.target]
         group = groups.get(t)
@@ -59,6 +60,8 @@ def enforce_arrangements(graph: DirectiveGraph, nodes: list[Node], root: list[in
             # what makes "handle" the drawer's handle.)
             by_dir[s], chosen[s] = null_result(node, scene, asset, base.margin), None
             settled.add(s)
+            if not node.d.actionable:
+                gone.add(s)
             continue
         r = rel.relation
         src, mark = nodes[s].d, nodes[t].d
@@ -74,6 +77,7 @@ def enforce_arrangements(graph: DirectiveGraph, nodes: list[Node], root: list[in
                         not names_object(mark.query_text, None, asset, scene, encoder, cfg.object_match):
                     _no_landmark(s, t, nodes, sources, by_dir, chosen, scene, asset)
                     settled.add(s)
+                    gone.add(t)
                 continue
             repoint.append((t, u_t, marks))
             if r is not RelationType.BETWEEN:
@@ -89,6 +93,7 @@ def enforce_arrangements(graph: DirectiveGraph, nodes: list[Node], root: list[in
                             not _kind_present(nodes[other].d, scene):
                         _no_landmark(s, other, nodes, sources, by_dir, chosen, scene, asset)
                         settled.add(s)
+                        gone.add(other)
                     continue
                 pairs = [(b, c) for b in marks for c in marks_o if b != c]
                 # Both landmarks on one part (a misread "centre drawer"): nothing to test, the score ranked.
@@ -115,6 +120,8 @@ def enforce_arrangements(graph: DirectiveGraph, nodes: list[Node], root: list[in
                         f"I found no {words}. Which {src.head} do you mean?")
         by_dir[s], chosen[s] = out, None
         settled.add(s)
+        if not src.actionable:
+            gone.add(s)  # "the middle door handle" as a landmark, on a door without one
         for lt, u_l, ms in repoint:  # each landmark on what its own words pick
             lm_d = nodes[lt].d
             if lm_d.actionable or not ms:
@@ -127,14 +134,16 @@ def enforce_arrangements(graph: DirectiveGraph, nodes: list[Node], root: list[in
                 lm.candidates = [scene.names[o] for o in ms]
                 lm.reason, lm.question = out.reason, out.question
                 by_dir[lt], chosen[lt] = lm, None
-    _follow_landmarks(graph, nodes, root, var_of, chosen, by_dir, scene, asset)
+                gone.add(lt)
+    _follow_landmarks(graph, nodes, root, var_of, assignment, chosen, by_dir, scene, asset, gone)
 
 
 def _follow_landmarks(graph: DirectiveGraph, nodes: list[Node], root: list[int], var_of: dict[int, int],
-                      chosen: dict, by_dir: dict, scene: Scene, asset: Asset) -> None:
-    """A directive placed by a landmark that itself found no part ("the door between the middle door
-    handle and ..." where the middle door has no handle) does not act either: it asks what the
-    landmark asks. Repeated along chains of landmarks."""
+                      assignment, chosen: dict, by_dir: dict, scene: Scene, asset: Asset, gone: set[int]) -> None:
+    """A directive placed by a landmark that found no part ("the door between the middle door handle
+    and ..." where the middle door has no handle) does not act either: it asks what the landmark asks.
+    Repeated along chains of landmarks. A landmark that is merely ambiguous (the solver placed it, by
+    a margin under γ) leaves its source alone: the source's own margin already counts every placement."""
     changed = True
     while changed:
         changed = False
@@ -143,7 +152,7 @@ def _follow_landmarks(graph: DirectiveGraph, nodes: list[Node], root: list[int],
             if s == t or s not in var_of or t not in var_of or chosen.get(s) is None or nodes[t].d.actionable:
                 continue
             mark = by_dir.get(t)
-            if mark is None or mark.status is Status.EXECUTED:
+            if mark is None or mark.status is Status.EXECUTED or (t not in gone and assignment[var_of[t]] < len(scene.names)):
                 continue
             out = result(nodes[s].d, Status.ABSTAINED, scene, asset, None, by_dir[s].margin)
             out.candidates = [scene.names[chosen[s]]]
