@@ -22,7 +22,7 @@ from ..errors import GroundingError
 from ..language.graph import DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
 from .groups import with_group
-from .nodes import Node, build_nodes, root_of
+from .nodes import Node, apart_pairs, build_nodes, root_of
 from .outcome import actuate_part, null_result, part_name, result
 from .plural import expand_plural, group_landmarks, group_results, plural_members, relation_filter
 from .question import clarifying_question
@@ -84,11 +84,7 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
         def stage_users(i):
             return {(nodes[t].d.stage) for t in range(n_dir) if root[t] == i and nodes[t].d.actionable}
 
-        between: dict[int, set[int]] = {}  # "between A and B": A and B are two parts
-        for rel in graph.relations:
-            if rel.relation is RelationType.BETWEEN:
-                between.setdefault(root[rel.source], set()).add(root[rel.target])
-        apart = {frozenset((x, y)) for ts in between.values() for x in ts for y in ts if x != y}
+        apart = apart_pairs(graph, root)  # "between A and B": A and B are two parts
         for a in range(len(variables)):
             for b in range(a + 1, len(variables)):
                 ia, ib = variables[a], variables[b]

@@ -10,13 +10,13 @@ import numpy as np
 from ..asset.model import Asset
 from ..config import GroundingConfig
 from ..encoders.text import TextEncoder
-from ..language.graph import Action, Directive, DirectiveGraph
+from ..language.graph import Action, Directive, DirectiveGraph, RelationType
 from .part_names import as_part_kind, without_unknown_compounds
 from .scene import Scene
 from .scores import action_scores, null_score, semantic_scores, spatial_scores
 from .whole import names_object, opening_parts, without_object_words
 
-__all__ = ["Node", "build_nodes", "root_of"]
+__all__ = ["Node", "build_nodes", "root_of", "apart_pairs"]
 
 
 @dataclass
@@ -92,3 +92,12 @@ def root_of(graph: DirectiveGraph, i: int) -> int:
         seen.add(d.id)
         d = graph.directives[d.refers_to]
     return d.id
+
+
+def apart_pairs(graph: DirectiveGraph, root: list[int]) -> set[frozenset[int]]:
+    """Directive pairs that must take two parts: the landmarks of one "between A and B"."""
+    between: dict[int, set[int]] = {}
+    for rel in graph.relations:
+        if rel.relation is RelationType.BETWEEN:
+            between.setdefault(root[rel.source], set()).add(root[rel.target])
+    return {frozenset((x, y)) for ts in between.values() for x in ts for y in ts if x != y}

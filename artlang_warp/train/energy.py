@@ -26,7 +26,7 @@ from typing import Mapping
 import numpy as np
 
 from ..config import DEFAULT_GROUNDING, GroundingConfig
-from ..grounding.nodes import root_of
+from ..grounding.nodes import apart_pairs, root_of
 from ..grounding.scene import Scene, scene_for
 from ..grounding.scores import (
     action_scores,
@@ -139,11 +139,7 @@ def energy_terms(asset, graph: DirectiveGraph, state: Mapping[str, float] | None
         def stage_users(i):
             return {ds[t].stage for t in range(n_dir) if root[t] == i and ds[t].actionable}
 
-        between: dict[int, set[int]] = {}  # the two landmarks of "between" are two parts
-        for rel in graph.relations:
-            if rel.relation is RelationType.BETWEEN:
-                between.setdefault(root[rel.source], set()).add(root[rel.target])
-        apart = {frozenset((x, y)) for ts in between.values() for x in ts for y in ts if x != y}
+        apart = apart_pairs(graph, root)  # "between A and B": A and B are two parts
         for a in range(len(variables)):
             for b in range(a + 1, len(variables)):
                 ia, ib = variables[a], variables[b]
