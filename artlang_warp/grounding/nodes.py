@@ -47,9 +47,7 @@ class Node:
 
 def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: TextEncoder, cfg: GroundingConfig,
                 state: dict[str, float], semantic_mode: str) -> list[Node]:
-    texts = [without_unknown_compounds(as_part_kind(without_object_words(d.query_text, asset, scene, encoder,
-                                                                         cfg.object_match), asset, scene), d.head, scene)
-             for d in graph.directives]
+    texts = [_query(d, asset, scene, encoder, cfg) for d in graph.directives]
     queries = encoder.encode(texts) if texts else np.zeros((0, encoder.dim), np.float32)
     sem_all = semantic_scores(np.asarray(queries, np.float32), scene, cfg, mode=semantic_mode, texts=texts)
     k = len(scene.names)
@@ -73,6 +71,14 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
             act, reasons, sense = np.zeros(k), [None] * k, np.ones(k)
         nodes.append(Node(d, sem, sp, act, reasons, sense, null_score(sem, d.confidence, cfg), cfg, whole))
     return nodes
+
+
+def _query(d: Directive, asset: Asset, scene: Scene, encoder: TextEncoder, cfg: GroundingConfig) -> str:
+    """The semantic query of a directive on this asset: without the object's own name ("the microwave
+    door" → "door"), in the asset's part words ("screen" → "lid" on a laptop), without compound words no
+    part has ("detergent drawer" → "drawer")."""
+    text = without_object_words(d.query_text, asset, scene, encoder, cfg.object_match)
+    return without_unknown_compounds(as_part_kind(text, asset, scene), d.head, scene)
 
 
 def _opening_scores(scene: Scene, openings: np.ndarray, encoder: TextEncoder, cfg: GroundingConfig,

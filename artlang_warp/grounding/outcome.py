@@ -12,18 +12,31 @@ from ..asset.model import Asset
 from ..config import ActuationConfig
 from ..language.graph import GENERIC_HEAD, Action, Directive
 from .nodes import Node
-from .question import clarifying_question
+from .question import clarifying_question, spoken_list
 from .result import DirectiveResult, Status, Target
 from .scene import Scene
 from .scores import spatial_scores
 from .whole import means_everything
 
-__all__ = ["part_name", "result", "null_result", "actuate_part"]
+__all__ = ["part_name", "result", "null_result", "actuate_part", "one_per_joint"]
 
 
 def part_name(asset: Asset, scene: Scene, opt: int) -> str:
     label = asset.graph.parts[scene.names[opt]].label
     return f"the {label}" if label else f"part {scene.names[opt]}"
+
+
+def one_per_joint(members: list[int], asset: Asset, scene: Scene) -> list[int]:
+    """One part per driving joint, the joint's own child first (the door, not the handle fixed to it)."""
+    def own(m):
+        return asset.graph.joint(scene.joints[m]).child != scene.names[m]
+
+    out, seen = [], set()
+    for m in sorted(members, key=own):
+        if scene.joints[m] not in seen:
+            seen.add(scene.joints[m])
+            out.append(m)
+    return out
 
 
 def result(d: Directive, status: Status, scene: Scene, asset: Asset, opt: int | None, margin) -> DirectiveResult:
@@ -61,9 +74,8 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
     if d.actionable and d.action is not None and d.head == GENERIC_HEAD:
         # "open the one on the right" with nothing before it: the parts that could do it, one per joint.
         movers = [int(o) for o in np.flatnonzero(scene.movable & np.isfinite(node.act))]
-        own = {scene.joints[o]: o for o in movers}  # the part each joint drives, not what is fixed to it
-        own.update({scene.joints[o]: o for o in movers if asset.graph.joint(scene.joints[o]).child == scene.names[o]})
-        movers = list(own.values())
+        first = {j: n for n, j in enumerate(dict.fromkeys(scene.joints[o] for o in movers))}
+        movers = sorted(one_per_joint(movers, asset, scene), key=lambda o: first[scene.joints[o]])
         if movers and (d.modifiers or d.ordinal is not None):  # "on the right": among the movers
             among = np.full(len(scene.names), -np.inf)
             among[movers] = 1.0
@@ -84,9 +96,7 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
     else:
         r.reason = f"nothing on this asset matches '{d.text}'"
         listed = [f"the {n}" for n in names[:3]]
-        r.question = (f"I could not find {d.text}. Did you mean "
-                      + (", ".join(listed[:-1]) + " or " + listed[-1] if len(listed) > 1 else
-                         listed[0] if listed else "another part") + "?")
+        r.question = f"I could not find {d.text}. Did you mean {spoken_list(listed) if listed else 'another part'}?"
     return r
 
 

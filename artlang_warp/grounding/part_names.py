@@ -11,7 +11,7 @@ The table is per category because the words are: a "screen" is not a lid on a mi
 from __future__ import annotations
 
 from ..asset.model import Asset
-from .scene import Scene
+from .scene import Scene, moving_kinds
 from .whole import EVERYDAY_NAMES, plain_words
 
 __all__ = ["EVERYDAY_PART_NAMES", "as_part_kind", "without_unknown_compounds"]
@@ -53,10 +53,9 @@ def as_part_kind(phrase: str, asset: Asset, scene: Scene) -> str:
     table = EVERYDAY_PART_NAMES.get(_category(asset))
     if not table or not phrase:
         return phrase
-    kinds = {t.split()[-1] for t, m in zip(scene.anchor_texts, scene.movable) if m and t}
     named = {w for t in scene.anchor_texts for w in t.split()}
     for kind, names in table.items():
-        if kind not in kinds:
+        if kind not in moving_kinds(scene):
             continue
         for name in sorted(names, key=len, reverse=True):
             if (phrase == name or phrase.endswith(" " + name)) and not set(name.split()) <= named:
@@ -73,8 +72,7 @@ def without_unknown_compounds(phrase: str, head: str, scene: Scene) -> str:
     words, heads = phrase.split(), head.split()
     if len(heads) < 2 or len(words) < len(heads) or words[-len(heads):] != heads:
         return phrase
-    kinds = {t.split()[-1] for t, m in zip(scene.anchor_texts, scene.movable) if m and t}
-    if heads[-1] not in kinds:
+    if heads[-1] not in moving_kinds(scene):
         return phrase
     known = {w for t in scene.anchor_texts for w in t.split()} | _OBJECT_WORDS
     kept = [w for w in heads[:-1] if w in known]

@@ -15,8 +15,8 @@ from ..language.graph import Action, DirectiveGraph, RelationType
 from .arrangement import DIRECTIONAL, RELATION_WORDS, describe, in_line, lies_between, relation_holds
 from .groups import with_group
 from .nodes import Node
-from .outcome import actuate_part, null_result, result
-from .question import part_phrases
+from .outcome import actuate_part, null_result, one_per_joint, result
+from .question import part_phrases, spoken_list
 from .result import DirectiveResult, Status
 from .scene import Scene
 from .whole import means_everything, opening_parts
@@ -88,19 +88,6 @@ def group_results(node: Node, members: list[int], scene: Scene, asset: Asset) ->
     return [result(node.d, Status.EXECUTED, scene, asset, m, None) for m in sorted(members, key=lambda m: scene.names[m])]
 
 
-def one_per_joint(members: list[int], asset: Asset, scene: Scene) -> list[int]:
-    """One part per driving joint, the joint's own child first (the door, not the handle fixed to it)."""
-    def own(m):
-        return asset.graph.joint(scene.joints[m]).child != scene.names[m]
-
-    out, seen = [], set()
-    for m in sorted(members, key=own):
-        if scene.joints[m] not in seen:
-            seen.add(scene.joints[m])
-            out.append(m)
-    return out
-
-
 def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: dict, config_now: dict,
                   used: set[str], taken: set[int], excluded: set[int] | None, keep: "RelationFilter",
                   act_cfg: ActuationConfig) -> list[DirectiveResult]:
@@ -143,8 +130,7 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
             r.candidates = [scene.names[m] for m in members]
             r.reason = f"no {keep.words} on this asset"
             named = part_phrases(members, scene, asset.graph.frame, d.frame, among_all=True)
-            listed = named[0] if len(named) == 1 else f"{', '.join(named[:-1])} or {named[-1]}"
-            r.question = f"I found no {keep.words}. Did you mean {listed}?"
+            r.question = f"I found no {keep.words}. Did you mean {spoken_list(named)}?"
             return [r]
         members = kept
     want = source.d.count  # "both drawers but the left one": both counts before the exception
@@ -156,7 +142,7 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
         r.candidates = [scene.names[m] for m in options]
         r.reason = f"'{d.text}' asks for {want} parts but {len(members)} match"
         named = part_phrases(options, scene, asset.graph.frame, d.frame, among_all=True)
-        listed = named[0] if len(named) == 1 else f"{', '.join(named[:-1])} or {named[-1]}"
+        listed = spoken_list(named)
         r.question = (f"Which {want} do you mean: {listed}?" if len(options) > want else
                       f"I found {len(options)}, not {want}: {listed}. Should I {d.verb or 'move'} "
                       f"{'it' if len(options) == 1 else 'them'}?")

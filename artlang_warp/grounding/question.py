@@ -7,9 +7,9 @@ import numpy as np
 from ..language.graph import Frame
 from ..language.lexicon import COMPONENT_NOUNS
 from .scene import Scene, moves_with
-from .scores import frame_axes
+from .scores import _ranks, frame_axes
 
-__all__ = ["qualifiers", "clarifying_question", "part_phrases"]
+__all__ = ["qualifiers", "clarifying_question", "part_phrases", "spoken_list"]
 
 _WORDS = {"right": ("left", "right"), "up": ("bottom", "top"), "front": ("back", "front")}
 _ENDS = {"right": ("leftmost", "rightmost"), "up": ("bottom", "top"), "front": ("backmost", "frontmost")}
@@ -17,16 +17,10 @@ _ORD = ["first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eigh
 
 
 def _levels(proj: np.ndarray, tol: float) -> tuple[np.ndarray, int]:
-    """0-based level of each position from the lowest, equal positions (within ``tol``) sharing one."""
-    order = np.argsort(proj, kind="stable")
-    levels = np.zeros(len(proj), dtype=np.int64)
-    level, last = -1, None
-    for i in order:
-        if last is None or proj[i] - last > tol:
-            level += 1
-            last = proj[i]
-        levels[i] = level
-    return levels, level + 1
+    """0-based level of each position from the lowest, equal positions (within ``tol``) sharing one,
+    and the level count (``scores._ranks`` counted from the other end)."""
+    ranks = _ranks(-np.asarray(proj, dtype=np.float64), np.ones(len(proj), dtype=bool), tol)
+    return ranks - 1, int(ranks.max(initial=0))
 
 
 def _word(level: int, n: int, low: str, high: str) -> str:
@@ -103,6 +97,11 @@ def _qualify(indices: list[int], scene: Scene, frame_obj, frame: Frame) -> tuple
     return out, False
 
 
+def spoken_list(phrases: list[str]) -> str:
+    """"the left door", "the left door or the right door", "the knob, the door or the lid"."""
+    return phrases[0] if len(phrases) == 1 else f"{', '.join(phrases[:-1])} or {phrases[-1]}"
+
+
 def _describe(noun: str, qual: str) -> str:
     if not qual:
         return f"the {noun}"
@@ -117,14 +116,14 @@ def clarifying_question(noun: str, indices: list[int], scene: Scene, frame_obj, 
     texts = [scene.anchor_texts[i] for i in indices]
     if len(set(texts)) > 1 and len(texts) > 1:
         opts = part_phrases(indices, scene, frame_obj, frame, among_all=True)
-        return f"Which do you mean: {', '.join(opts[:-1])} or {opts[-1]}?"
+        return f"Which do you mean: {spoken_list(opts)}?"
     if texts and texts[0] != "part":
         noun = texts[0]  # name the candidates by what they are, not by what was asked
     # Qualified among every part of the kind, so an answer in the question's words names the same part.
     opts = part_phrases(indices, scene, frame_obj, frame, among_all=True)
     if len(opts) == 1:
         return f"Do you mean {opts[0]}?"
-    return f"Which {noun or 'part'}: {', '.join(opts[:-1])} or {opts[-1]}?"
+    return f"Which {noun or 'part'}: {spoken_list(opts)}?"
 
 
 def part_phrases(indices: list[int], scene: Scene, frame_obj, frame: Frame = Frame.CAMERA,
@@ -196,12 +195,11 @@ def _phrases(noun: str, indices: list[int], scene: Scene, frame_obj, frame: Fram
     """"the left door", "the right door": the candidates of one kind, in reading order (a grid by
     rows from the top, each row from the left)."""
     quals, grid = _qualify(indices, scene, frame_obj, frame)
+    at = dict(zip(indices, quals))
     if grid:
-        at = {i: q for i, q in zip(indices, quals)}
         return [_describe(noun, at[i]) for i in _rows_first(indices, scene, frame_obj, frame)]
     # List the options in reading order along the separating axis ("the left door or the right door",
     # "the top drawer, the middle drawer or the bottom drawer").
-    at = {i: q for i, q in zip(indices, quals)}
     axes = frame_axes(frame_obj, frame)
     pts = scene.centroids[indices]
     name = max(("right", "up", "front"), key=lambda a: float(np.ptp(pts @ axes[a])))

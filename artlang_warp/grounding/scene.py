@@ -11,7 +11,7 @@ from ..asset.model import Asset
 from ..asset.sampling import triangle_areas
 from ..encoders.text import TextEncoder
 
-__all__ = ["Scene", "scene_for", "anchor_text", "moves_with"]
+__all__ = ["Scene", "scene_for", "anchor_text", "moves_with", "moving_kinds"]
 
 
 def anchor_text(label: str | None) -> str:
@@ -79,6 +79,15 @@ def moves_with(scene: "Scene") -> np.ndarray:
         ids = {name: i for i, name in enumerate(dict.fromkeys(x for x in scene.joints if x is not None))}
         j = np.array([ids.get(x, -1) for x in scene.joints])
         cached = scene.extras["moves_with"] = (j[:, None] == j[None, :]) & (j[:, None] >= 0)
+    return cached
+
+
+def moving_kinds(scene: "Scene") -> frozenset[str]:
+    """The kinds of moving part on the asset: the last words of movable parts' anchors ("door")."""
+    cached = scene.extras.get("moving_kinds")
+    if cached is None:
+        cached = scene.extras["moving_kinds"] = frozenset(
+            t.split()[-1] for t, m in zip(scene.anchor_texts, scene.movable) if m and t)
     return cached
 
 

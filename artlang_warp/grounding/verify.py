@@ -114,8 +114,7 @@ def enforce_arrangements(graph: DirectiveGraph, nodes: list[Node], root: list[in
         out = result(src, Status.ABSTAINED, scene, asset, None, base.margin)
         out.candidates = [scene.names[o] for o in options]
         out.reason = f"no {words} on this asset"
-        labels = [asset.graph.parts[n].label or a for n, a in zip(scene.names, scene.anchor_texts)]
-        named = part_phrases(options, scene, asset.graph.frame, src.frame, names=labels, among_all=True)
+        named = part_phrases(options, scene, asset.graph.frame, src.frame, names=_labels(scene, asset), among_all=True)
         out.question = (f"I found no {words}. Did you mean {' or '.join(named)}?" if named else
                         f"I found no {words}. Which {src.head} do you mean?")
         by_dir[s], chosen[s] = out, None
@@ -162,6 +161,11 @@ def _follow_landmarks(graph: DirectiveGraph, nodes: list[Node], root: list[int],
             changed = True
 
 
+def _labels(scene: Scene, asset: Asset) -> list[str]:
+    """Each scene part's label, or its anchor phrase when it has none: how a question names it."""
+    return [asset.graph.parts[n].label or a for n, a in zip(scene.names, scene.anchor_texts)]
+
+
 def _named(t: int, nodes: list[Node], hosts: dict) -> str:
     """How a landmark reads in a question: its words, or the whole compound ("the middle door handle")."""
     return nodes[t].d.text if t in hosts and nodes[t].d.text else describe(nodes[t].d)
@@ -186,8 +190,7 @@ def _no_landmark(s: int, t: int, nodes: list[Node], sources: list[int], by_dir: 
     out = result(src, Status.ABSTAINED, scene, asset, None, by_dir[s].margin)
     out.candidates = [scene.names[o] for o in sources[:2]]
     out.reason = f"nothing on this asset matches '{mark.text}'"
-    labels = [asset.graph.parts[n].label or a for n, a in zip(scene.names, scene.anchor_texts)]
-    named = part_phrases(sources[:2], scene, asset.graph.frame, src.frame, names=labels, among_all=True)
+    named = part_phrases(sources[:2], scene, asset.graph.frame, src.frame, names=_labels(scene, asset), among_all=True)
     out.question = f"I could not find {describe(mark)}." + (f" Did you mean {' or '.join(named)}?" if named else "")
     by_dir[s], chosen[s] = out, None
 

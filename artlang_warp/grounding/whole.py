@@ -27,7 +27,7 @@ import numpy as np
 from ..asset.model import Asset
 from ..encoders.text import TextEncoder
 from ..language.graph import GENERIC_HEAD, Directive
-from .scene import Scene
+from .scene import Scene, moving_kinds
 
 __all__ = ["OPENING_NOUNS", "plain_words", "object_names", "opening_parts", "names_object", "without_object_words",
            "means_everything"]
@@ -95,8 +95,7 @@ def names_object(phrase: str, query: np.ndarray | None, asset: Asset, scene: Sce
     names = object_names(asset, scene)
     if not names or not phrase:
         return False
-    last = phrase.split()[-1]
-    if any(t and t.split()[-1] == last for t, m in zip(scene.anchor_texts, scene.movable) if m):
+    if phrase.split()[-1] in moving_kinds(scene):
         return False  # "the fridge door": a door, whatever the embedding says
     q = np.asarray(encoder.encode([phrase])[0] if query is None else query, np.float64)
     to_object = float(np.max(_name_vectors(scene, names, encoder) @ q))
