@@ -513,6 +513,8 @@ PLURALS = _c("plurals", [
     ("open all doors except the left one and the top drawer",
      [D("open", "door", plural=True, excl=(1,)), D("open", "door", ("left",), act=False, neg=True),
       D("open", "drawer", ("top",))]),
+    ("open the two", [D("open", "part", plural=True, count=2, conf="mid")]),
+    ("close all three", [D("close", "part", plural=True, count=3)]),
     ("open all drawers except the bottom two",
      [D("open", "drawer", plural=True, excl=(1,)),
       D("open", "drawer", ("bottom",), plural=True, count=2, act=False, neg=True)]),

@@ -502,6 +502,30 @@ def test_partnet_labels_frame_and_meta(partnet_dir, partnet_assets, pid):
     assert asset.name == f"partnet_{pid}" and asset.source == str(partnet_dir / pid)
 
 
+def test_partnet_link_missing_from_semantics_takes_its_visual_part_name(tmp_path):
+    """semantics.txt names the door; the handle fixed to it is named only by its visuals ("handle-17");
+    a link whose visuals carry two part names stays unlabelled, and semantics.txt wins where both speak."""
+    def link(name, *visuals):
+        vis = "".join(f'<visual name="{v}"><geometry><box size="0.1 0.1 0.1"/></geometry></visual>' for v in visuals)
+        return f'<link name="{name}">{vis}</link>\n'
+
+    body = (link("base") + link("link_0", "door_frame-3", "door_frame-4") + link("handle_link_0", "handle-17", "handle-18")
+            + link("link_1", "glass-2", "frame-5") + link("link_2", "handle-9")
+            + _joint("j0", "base", "link_0") + _joint("jh", "link_0", "handle_link_0", "fixed", axis=None, limit=None)
+            + _joint("j1", "base", "link_1", "fixed", axis=None, limit=None)
+            + _joint("j2", "base", "link_2", "fixed", axis=None, limit=None))
+    _write(tmp_path / "mobility.urdf", _robot(body))
+    _write(tmp_path / "semantics.txt", "link_0 hinge door\nlink_2 static knob\n")
+    urdf_before = (tmp_path / "mobility.urdf").read_bytes()
+    parts = load_partnet(tmp_path).graph.parts
+    assert parts["handle_link_0"].label == "handle" and parts["handle_link_0"].raw_label == "handle"
+    assert parts["handle_link_0"].attributes["label_source"] == "urdf visual names"
+    assert parts["link_0"].label == "door" and "label_source" not in parts["link_0"].attributes
+    assert parts["link_1"].label is None  # two part names: no guess
+    assert parts["link_2"].label == "knob"  # semantics.txt wins
+    assert (tmp_path / "mobility.urdf").read_bytes() == urdf_before
+
+
 def test_partnet_raw_labels_are_normalised(partnet_assets):
     pairs = {(p.raw_label, p.label) for a in partnet_assets.values() for p in a.graph.parts.values()}
     assert ("rotation_door", "door") in pairs
@@ -540,7 +564,8 @@ def test_partnet_folder_without_semantics_and_with_bad_semantics(tmp_path, partn
     (dst / "semantics.txt").unlink()
     (dst / "meta.json").write_text("{garbled", encoding="utf-8")
     a = load_partnet(dst)
-    assert all(p.label is None for p in a.graph.parts.values())
+    # no semantics.txt: the only labels are the visuals' PartNet part names
+    assert all(p.label is None or p.attributes["label_source"] == "urdf visual names" for p in a.graph.parts.values())
     assert "category" not in a.meta
     (dst / "semantics.txt").write_text("link_0 hinge\n", encoding="utf-8")
     with pytest.raises(AssetError, match="expected 'link kind label'"):

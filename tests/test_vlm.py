@@ -70,7 +70,8 @@ def test_part_terms_procedural_and_partnet(cabinet, partnet_dir):
     fridge = load_asset(partnet_dir / "12036")
     t = part_terms(fridge)
     assert t["link_0"].noun == "door" and t["link_0"].phrase == "refrigerator door"
-    assert "handle_link_0" not in t  # unlabelled in semantics.txt: no ground truth
+    # not in semantics.txt: labelled by its URDF visuals' PartNet part name ("handle-17")
+    assert t["handle_link_0"].noun == "handle"
 
 
 def test_simulated_vlm_is_a_vlm(cabinet):

@@ -39,6 +39,22 @@ def one_per_joint(members: list[int], asset: Asset, scene: Scene) -> list[int]:
     return out
 
 
+def generic_movers(node: Node, scene: Scene, asset: Asset) -> list[int]:
+    """The parts a phrase with no kind ("the one on the right", "both") can mean: one per joint that
+    can do the action, the joint's own child first, narrowed by the phrase's side words or ordinal."""
+    d = node.d
+    movers = [int(o) for o in np.flatnonzero(scene.movable & np.isfinite(node.act))]
+    first = {j: n for n, j in enumerate(dict.fromkeys(scene.joints[o] for o in movers))}
+    movers = sorted(one_per_joint(movers, asset, scene), key=lambda o: first[scene.joints[o]])
+    if movers and (d.modifiers or d.ordinal is not None):  # "on the right": among the movers
+        among = np.full(len(scene.names), -np.inf)
+        among[movers] = 1.0
+        sp = spatial_scores(d, among, scene, asset.graph.frame, node.cfg, np.isfinite(among))
+        best = max(float(sp[o]) for o in movers)
+        movers = [o for o in movers if sp[o] >= best - 0.5]
+    return movers
+
+
 def result(d: Directive, status: Status, scene: Scene, asset: Asset, opt: int | None, margin) -> DirectiveResult:
     part = None if opt is None else scene.names[opt]
     joint = None if opt is None or not d.actionable else scene.joints[opt]
@@ -73,15 +89,7 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
         return r
     if d.actionable and d.action is not None and d.head == GENERIC_HEAD:
         # "open the one on the right" with nothing before it: the parts that could do it, one per joint.
-        movers = [int(o) for o in np.flatnonzero(scene.movable & np.isfinite(node.act))]
-        first = {j: n for n, j in enumerate(dict.fromkeys(scene.joints[o] for o in movers))}
-        movers = sorted(one_per_joint(movers, asset, scene), key=lambda o: first[scene.joints[o]])
-        if movers and (d.modifiers or d.ordinal is not None):  # "on the right": among the movers
-            among = np.full(len(scene.names), -np.inf)
-            among[movers] = 1.0
-            sp = spatial_scores(d, among, scene, asset.graph.frame, node.cfg, np.isfinite(among))
-            best = max(float(sp[o]) for o in movers)
-            movers = [o for o in movers if sp[o] >= best - 0.5]
+        movers = generic_movers(node, scene, asset)
         if 1 <= len(movers) <= 6:
             r.candidates = [scene.names[o] for o in movers]
             r.reason = f"'{d.text}' names no kind of part"

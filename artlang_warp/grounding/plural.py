@@ -11,11 +11,11 @@ import numpy as np
 
 from ..asset.model import Asset
 from ..config import ActuationConfig
-from ..language.graph import Action, DirectiveGraph, RelationType
+from ..language.graph import GENERIC_HEAD, Action, DirectiveGraph, RelationType
 from .arrangement import DIRECTIONAL, RELATION_WORDS, describe, in_line, lies_between, relation_holds
 from .groups import with_group
 from .nodes import Node
-from .outcome import actuate_part, null_result, one_per_joint, result
+from .outcome import actuate_part, generic_movers, null_result, one_per_joint, result
 from .question import part_phrases, spoken_list
 from .result import DirectiveResult, Status
 from .scene import Scene
@@ -106,6 +106,7 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
         return [r]
     busy = {scene.joints[m] for m in taken}
     everything = means_everything(source.d)
+    counted_generic = source is node and d.head == GENERIC_HEAD and d.count is not None and d.actionable
     if everything and d.action not in (Action.OPEN, Action.CLOSE):
         r = result(d, Status.ABSTAINED, scene, asset, None, None)
         r.reason = f"'{d.text}' is understood with open and close only"
@@ -115,12 +116,14 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
         known = {j for j, e in scene.endpoints.items() if e.margin >= act_cfg.endpoint_margin}
         openings = opening_parts(scene)
         members = [m for m in range(len(scene.names)) if openings[m] and scene.joints[m] in known]
+    elif counted_generic:  # "open both" with nothing before it: the parts that can, if they are that many
+        members = generic_movers(node, scene, asset)
     else:
         members = plural_members(source, set())
     members = one_per_joint([m for m in members if np.isfinite(node.act[m]) and scene.joints[m] not in busy],
                             asset, scene)
     best_u = max((float(source.unary_without_action[m]) for m in members), default=-math.inf)
-    if not members or (best_u < source.null and not everything):
+    if not members or (best_u < source.null and not (everything or counted_generic)):
         r = null_result(node, scene, asset, None)
         return [r]
     if keep.tests:

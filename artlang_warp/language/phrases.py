@@ -164,9 +164,9 @@ class PhraseReader(AmountReader):
                         j = parsed[1]
                         opened = True
                         continue
-                if parsed is not None and np.mods and np.ord_index is None and not self.np_cont(nxt, n) \
+                if parsed is not None and (np.mods or opened) and np.ord_index is None and not self.np_cont(nxt, n) \
                         and (nxt >= n or w[nxt] not in UNITS):
-                    val = parsed[0].value  # "the bottom two": a count whose noun is left out
+                    val = parsed[0].value  # "the bottom two", "the two", "all three": a count whose noun is left out
                     if math.isfinite(val) and float(val).is_integer() and 2 <= val <= 100:
                         np.count, np.one, np.head_plural = int(val), True, True
                         j = nxt
