@@ -23,7 +23,7 @@ from ..language.graph import DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
 from .groups import with_group
 from .nodes import Node, apart_pairs, build_nodes, root_of
-from .outcome import actuate_part, null_result, part_name, result
+from .outcome import actuate_part, null_result, part_name, result, sole_mover
 from .plural import expand_plural, group_landmarks, group_results, plural_members, relation_filter
 from .question import clarifying_question
 from .result import DirectiveResult, GroundingResult, Status
@@ -149,8 +149,11 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
             r.reason = "ambiguous: several parts fit equally well"
             by_dir[i] = r
         else:
-            chosen[i] = None
-            by_dir[i] = null_result(node, scene, asset, margin)
+            lone = None if any(i in (root[r.source], root[r.target]) for r in graph.relations) else \
+                sole_mover(node, scene, asset)
+            chosen[i] = None if lone is None else lone[0]
+            by_dir[i] = (null_result(node, scene, asset, margin) if lone is None else
+                         result(d, Status.EXECUTED, scene, asset, lone[0], lone[1]))
     if mode == "global" and math.isfinite(config.gamma):  # γ = −∞ is a forced choice: nothing abstains
         enforce_arrangements(graph, nodes, root, var_of, groups, unary, sol.assignment, chosen, by_dir, scene,
                              asset, config, encoder)

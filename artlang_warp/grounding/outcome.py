@@ -26,6 +26,11 @@ def part_name(asset: Asset, scene: Scene, opt: int) -> str:
     return f"the {label}" if label else f"part {scene.names[opt]}"
 
 
+GENERIC_BAND = 0.5
+"""Spatial-score band (siblings span about [−1, 1]) within which a phrase with no kind ("the left
+one") leaves several movers in play; a single mover ahead of the rest by this much is the one meant."""
+
+
 def one_per_joint(members: list[int], asset: Asset, scene: Scene) -> list[int]:
     """One part per driving joint, the joint's own child first (the door, not the handle fixed to it)."""
     def own(m):
@@ -39,20 +44,50 @@ def one_per_joint(members: list[int], asset: Asset, scene: Scene) -> list[int]:
     return out
 
 
-def generic_movers(node: Node, scene: Scene, asset: Asset) -> list[int]:
-    """The parts a phrase with no kind ("the one on the right", "both") can mean: one per joint that
-    can do the action, the joint's own child first, narrowed by the phrase's side words or ordinal."""
+def _placed_movers(node: Node, scene: Scene, asset: Asset) -> tuple[list[int], np.ndarray | None]:
+    """The parts that can do the action, one per joint (the joint's own child first), and their spatial
+    scores under the phrase's side words or ordinal (None when it has neither)."""
     d = node.d
     movers = [int(o) for o in np.flatnonzero(scene.movable & np.isfinite(node.act))]
     first = {j: n for n, j in enumerate(dict.fromkeys(scene.joints[o] for o in movers))}
     movers = sorted(one_per_joint(movers, asset, scene), key=lambda o: first[scene.joints[o]])
-    if movers and (d.modifiers or d.ordinal is not None):  # "on the right": among the movers
-        among = np.full(len(scene.names), -np.inf)
-        among[movers] = 1.0
-        sp = spatial_scores(d, among, scene, asset.graph.frame, node.cfg, np.isfinite(among))
-        best = max(float(sp[o]) for o in movers)
-        movers = [o for o in movers if sp[o] >= best - 0.5]
-    return movers
+    if not movers or not (d.modifiers or d.ordinal is not None):
+        return movers, None
+    among = np.full(len(scene.names), -np.inf)
+    among[movers] = 1.0
+    return movers, spatial_scores(d, among, scene, asset.graph.frame, node.cfg, np.isfinite(among))
+
+
+def generic_movers(node: Node, scene: Scene, asset: Asset) -> list[int]:
+    """The parts a phrase with no kind ("the one on the right", "both") can mean: one per joint that
+    can do the action, narrowed by the phrase's side words or ordinal to those placed within
+    ``GENERIC_BAND`` of the best."""
+    movers, sp = _placed_movers(node, scene, asset)
+    if sp is None:
+        return movers
+    best = max(float(sp[o]) for o in movers)
+    return [o for o in movers if sp[o] >= best - GENERIC_BAND]
+
+
+def names_no_kind(d: Directive) -> bool:
+    """A phrase that names a place, not a kind: "the left one", "the top", "the bottom"."""
+    return d.head == GENERIC_HEAD or (bool(d.head) and d.head in d.modifiers)
+
+
+def sole_mover(node: Node, scene: Scene, asset: Asset) -> tuple[int, float] | None:
+    """The one part a singular phrase with no kind and a side word can mean, with its spatial lead over
+    the next mover: "open the left one" said first to a two-door fridge is its left door. None when
+    the words place several movers within ``GENERIC_BAND`` of the best, or when only one part can do
+    the action (nothing to tell it apart from): the directive asks."""
+    d = node.d
+    if not (d.actionable and d.action is not None and not d.plural and names_no_kind(d)):
+        return None
+    movers, sp = _placed_movers(node, scene, asset)
+    if sp is None or len(movers) < 2:  # a side word with nothing to set the part apart from: ask
+        return None
+    order = sorted(movers, key=lambda o: -float(sp[o]))
+    lead = float(sp[order[0]] - sp[order[1]])
+    return (order[0], lead) if lead >= GENERIC_BAND else None
 
 
 def result(d: Directive, status: Status, scene: Scene, asset: Asset, opt: int | None, margin) -> DirectiveResult:
@@ -87,7 +122,7 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
         r.reason = "ambiguous: several parts fit equally well"
         r.question = clarifying_question(d.head, ties[:6], scene, asset.graph.frame, d.frame)
         return r
-    if d.actionable and d.action is not None and d.head == GENERIC_HEAD:
+    if d.actionable and d.action is not None and names_no_kind(d):
         # "open the one on the right" with nothing before it: the parts that could do it, one per joint.
         movers = generic_movers(node, scene, asset)
         if 1 <= len(movers) <= 6:

@@ -494,6 +494,8 @@ def share_heads(nps: list[NounPhrase]) -> None:
         if not np.headless or np.one or not np.conj_after:
             continue
         for donor in nps[k + 1 :]:
+            if donor.head and len(donor.head) == 1 and donor.head[0] in donor.mods:
+                break  # a side noun ("the top and the bottom") names a place, not a kind to share
             if donor.head:
                 np.head = list(donor.head)
                 if np.ord_index is not None and np.ord_from is None:
