@@ -77,3 +77,15 @@ def test_words_for_another_object_move_nothing(spec, command):
     res = asset.ground(command)
     assert all(d.status is not Status.EXECUTED for d in _acted(res)), res.to_json()
     assert res.configuration == asset.graph.rest_configuration()
+
+
+def test_a_fridge_freezer_is_its_drawer_or_one_of_its_doors():
+    """A fridge with a door and a drawer: the freezer is the drawer. With two doors and no drawer, the
+    freezer is one of the doors, and the command asks which (it used to find nothing)."""
+    drawer_fridge = load_asset("procedural:fridge:1")
+    (d,) = _acted(drawer_fridge.ground("open the freezer"))
+    assert d.status is Status.EXECUTED and d.label == "drawer", d
+    (d,) = _acted(drawer_fridge.ground("open the freezer door"))
+    assert d.status is Status.EXECUTED and d.label == "door", d
+    (d,) = _acted(load_asset("procedural:fridge:0").ground("open the freezer"))
+    assert d.status is Status.ABSTAINED and d.question == "Which door: the left door or the right door?"

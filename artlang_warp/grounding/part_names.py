@@ -27,6 +27,7 @@ EVERYDAY_PART_NAMES: dict[str, dict[str, tuple[str, ...]]] = {
     "stapler": {"lid": ("top", "arm", "head")},
     "washing machine": {"door": ("hatch", "porthole", "window")},
     "camera": {"lens": ("zoom", "zoom ring", "focus ring")},
+    "refrigerator": {"drawer": ("freezer", "freezer drawer", "crisper"), "door": ("freezer", "freezer door")},
 }
 """Category → part kind (the last word of its anchor phrase) → what people call it."""
 
