@@ -45,6 +45,13 @@ COMMANDS = [
     ("procedural:dresser:0", "turn the top left drawer", {}),
     ("procedural:oven:0", "turn the left knob by 90 degrees and open the door", {}),
     ("procedural:laptop:0", "open the microwave", {}),
+    # the query rewrites, the whole object, and plural landmarks that ground scores as one box
+    ("procedural:laptop:0", "open the laptop screen", {}),
+    ("procedural:washing_machine:0", "open the detergent drawer", {}),
+    ("procedural:fridge:0", "open the fridge", {}),
+    ("procedural:cabinet:0", "pull the handle on the cabinet", {}),
+    ("procedural:oven:0", "open the door below the knobs", {}),
+    ("procedural:dresser:0", "open the drawer left of the right drawers", {}),
 ]
 
 

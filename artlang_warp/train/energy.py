@@ -14,7 +14,7 @@ w_ent, w_conf), so E(k) = w · Φ(k) with Φ from ``artlang_warp.train.features`
 computes the weight-free score arrays once per (asset, graph, state) with the functions of
 ``grounding.scores`` and mirrors how ``grounding.ground`` (and ``grounding.nodes``) turns directives into variables (anaphora
 tied to their referent, plurals expanded outside the assignment, capacity and exclusion pairs,
-relation edges between roots).
+relation edges between roots, plural landmarks scored as one box against the source).
 """
 
 from __future__ import annotations
@@ -26,16 +26,11 @@ from typing import Mapping
 import numpy as np
 
 from ..config import DEFAULT_GROUNDING, GroundingConfig
-from ..grounding.nodes import apart_pairs, root_of
+from ..grounding.groups import with_group
+from ..grounding.nodes import apart_pairs, build_nodes, root_of
+from ..grounding.plural import group_landmarks
 from ..grounding.scene import Scene, scene_for
-from ..grounding.scores import (
-    action_scores,
-    entropy,
-    relation_features,
-    semantic_scores,
-    softmax,
-    spatial_scores,
-)
+from ..grounding.scores import entropy, relation_features, softmax
 from ..grounding.solver import Problem
 from ..language.graph import DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
@@ -73,6 +68,10 @@ class EnergyTerms:
     relations: list[tuple[int, int, np.ndarray, np.ndarray]] = field(default_factory=list)
     """(source variable, landmark variable, φ (K, K, 6), allowed (K, K) bool) per relation edge: a part
     is not its own landmark, except a component in its host's mesh ("the left door handle")."""
+    group_relations: list[tuple[int, np.ndarray, np.ndarray]] = field(default_factory=list)
+    """(source variable, φ (K, 6), allowed (K,) bool) per relation to a plural landmark ("the drawer
+    below the knobs"), which ``ground`` scores as a unary term against the group's joint box; the
+    group's own members are not allowed."""
     scene: Scene | None = None
 
     @property
@@ -109,22 +108,19 @@ def energy_terms(asset, graph: DirectiveGraph, state: Mapping[str, float] | None
     ds = graph.directives
     n_dir = len(ds)
     k = len(scene.names)
-    texts = [d.query_text for d in ds]
-    queries = encoder.encode(texts) if texts else np.zeros((0, encoder.dim), np.float32)
-    sem_all = semantic_scores(np.asarray(queries, np.float32), scene, config, mode=semantic_mode, texts=texts)
-    allowed = np.ones(k, dtype=bool)
-    sem, sp, act, ent, doubt = [], [], [], [], []
-    for i, d in enumerate(ds):
-        s = sem_all[i]
-        sem.append(s)
-        sp.append(spatial_scores(d, s, scene, asset.graph.frame, config, allowed))
-        act.append(action_scores(d, asset, scene, initial)[0] if d.actionable else np.zeros(k))
-        finite = s[np.isfinite(s)]
+    nodes = build_nodes(asset, graph, scene, encoder, config, initial, semantic_mode)
+    sem = [nd.sem for nd in nodes]
+    sp = [nd.sp for nd in nodes]
+    act = [nd.act if nd.d.actionable else np.zeros(k) for nd in nodes]
+    ent, doubt = [], []
+    for nd in nodes:
+        finite = nd.sem[np.isfinite(nd.sem)]
         ent.append(entropy(softmax(finite, config.tau_s)) if finite.size else 0.0)
-        doubt.append(1.0 - float(d.confidence))
+        doubt.append(1.0 - float(nd.d.confidence))
     root = [root_of(graph, i) for i in range(n_dir)]
     plural = {i for i in range(n_dir) if ds[root[i]].plural and ds[i].actionable}
-    variables = [i for i in range(n_dir) if root[i] == i and i not in plural]
+    groups = group_landmarks(graph, nodes, root) if mode == "global" else {}
+    variables = [i for i in range(n_dir) if root[i] == i and i not in plural and i not in groups]
     var_of = {i: v for v, i in enumerate(variables)}
     v_act = []
     for i in variables:
@@ -135,6 +131,7 @@ def energy_terms(asset, graph: DirectiveGraph, state: Mapping[str, float] | None
         v_act.append(a)
     capacity: list[tuple[int, int]] = []
     relations: list[tuple[int, int, np.ndarray, np.ndarray]] = []
+    group_relations: list[tuple[int, np.ndarray, np.ndarray]] = []
     if mode != "independent":
         def stage_users(i):
             return {ds[t].stage for t in range(n_dir) if root[t] == i and ds[t].actionable}
@@ -151,9 +148,17 @@ def energy_terms(asset, graph: DirectiveGraph, state: Mapping[str, float] | None
         if mode == "global":
             for rel in graph.relations:
                 s, t = root[rel.source], root[rel.target]
+                r = RelationType.NEXT_TO if rel.relation is RelationType.BETWEEN else rel.relation
+                if s in var_of and groups.get(t):  # a plural landmark: one box, a unary term on the source
+                    phi_g = relation_features(with_group(scene, groups[t]), r, asset.graph.frame, rel.frame)[:k, k]
+                    allowed_g = np.ones(k, dtype=bool)
+                    allowed_g[groups[t]] = False  # "the drawer left of the drawers" is not one of them
+                    group_relations.append((var_of[s], phi_g, allowed_g))
+                    continue
                 if s not in var_of or t not in var_of or s == t:
                     continue
-                r = RelationType.NEXT_TO if rel.relation is RelationType.BETWEEN else rel.relation
+                if nodes[t].whole and r is RelationType.ATTACHED_TO:
+                    continue  # every part is on the object: "the handle on the fridge" is "the handle"
                 phi = relation_features(scene, r, asset.graph.frame, rel.frame)
                 # a component may be modelled inside its host's mesh ("the left door handle")
                 own = r is RelationType.ATTACHED_TO and ds[s].head in COMPONENT_NOUNS
@@ -168,7 +173,7 @@ def energy_terms(asset, graph: DirectiveGraph, state: Mapping[str, float] | None
         act=np.asarray(v_act, dtype=np.float64).reshape(V, k),
         entropy=np.asarray([ent[i] for i in variables], dtype=np.float64),
         doubt=np.asarray([doubt[i] for i in variables], dtype=np.float64),
-        capacity=capacity, relations=relations, scene=scene)
+        capacity=capacity, relations=relations, group_relations=group_relations, scene=scene)
 
 
 def build_problem(terms: EnergyTerms, w: np.ndarray, *, loss: list[np.ndarray] | None = None) -> Problem:
@@ -191,6 +196,8 @@ def build_problem(terms: EnergyTerms, w: np.ndarray, *, loss: list[np.ndarray] |
         m = np.zeros((k + 1, k + 1))
         m[np.arange(k), np.arange(k)] = NEG
         pairwise.append((a, b, m))
+    for v, phi, allowed in terms.group_relations:
+        unary[v][:k] = unary[v][:k] + np.where(allowed, phi @ w[3:9], NEG)
     for s, t, phi, allowed in terms.relations:
         m = np.zeros((k + 1, k + 1))
         p = np.where(allowed, phi @ w[3:9], NEG)

@@ -47,6 +47,12 @@ def features(terms: EnergyTerms, assignment: Sequence[int]) -> np.ndarray | None
     for x, y in terms.capacity:
         if a[x] == a[y] and a[x] != k:
             return None
+    for v, rel, allowed in terms.group_relations:
+        if a[v] == k:
+            continue
+        if not allowed[a[v]]:
+            return None
+        phi[3:9] += rel[a[v]]
     for s, t, rel, allowed in terms.relations:
         if a[s] == k or a[t] == k:
             continue
