@@ -141,6 +141,21 @@ def test_handles_on_drawer_fronts_keep_their_names():
     assert score.named_wrong == 0
 
 
+def test_a_door_whose_box_was_missed_does_not_take_a_long_handle_box(cabinet, ref):
+    """A bar handle's box (wide, a few pixels tall) centred on a door has about the door's diagonal;
+    the door, whose own box the detector missed, stays unnamed rather than becoming a handle."""
+    _, view = ref
+    ids = view.raster().part_id
+    rows, cols = np.nonzero(ids == cabinet.graph.part_names.index("left_door"))
+    q, _ = _project(view.camera, _centroids(cabinet, ["left_door"], None))
+    x, y = q[0]
+    w = float(np.hypot(np.ptp(cols) + 1, np.ptp(rows) + 1))  # as wide as the door's diagonal
+    bar = Proposal("bar handle", (x - w / 2, y - 1.0, x + w / 2, y + 1.0), 0.9)  # 2 px tall at 128 px
+    res = bind_parts(cabinet, [bar], view)
+    assert not res.parts["left_door"].matched
+    assert bind_parts(cabinet, [bar], view, size_weight=0.0).parts["left_door"].noun == "handle"  # the bare cost would
+
+
 def test_proposals_file_gives_the_same_binding(tmp_path, cabinet, ref):
     _, view = ref
     props = SimulatedVLM(cabinet, encoder=ENC, noise="default", seed=2).propose(view)

@@ -4,13 +4,16 @@ Sec. "Open-Vocabulary Part Binding". The reference view is the view that sees th
 area. Each part k with geometry projects its area-weighted centroid to q_k; proposal j has box
 centre b_j and diagonal d_j, and costs (Eq. proposal_cost)
 
-    C_kj = ‖q_k − b_j‖² / d_j²  (+ λ_s ln²(s_k / d_j)).
+    C_kj = ‖q_k − b_j‖² / d_j²  (+ λ_s [ln²(w_k / w_j) + ln²(h_k / h_j)]).
 
-The bracketed size term, with s_k the diagonal of the part's visible pixels' bounding box and
-λ_s = ``SIZE_WEIGHT`` (0.05), is our addition: a handle centred on a drawer front projects to the
-drawer box's centre as well as to its own, so the centroid term alone ties them and the Hungarian
-solution may swap their names; the size term breaks such ties while adding under 0.03 for boxes
-within a factor 2 of the part's size. ``size_weight=0`` gives the bare Eq. proposal_cost.
+The bracketed size term, with (w_k, h_k) the width and height of the part's visible pixels'
+bounding box, (w_j, h_j) the proposal box's and λ_s = ``SIZE_WEIGHT`` (0.05), is our addition: a
+handle centred on a drawer front projects to the drawer box's centre as well as to its own, so the
+centroid term alone ties them and the Hungarian solution may swap their names; the size term breaks
+such ties while adding under 0.05 for boxes within a factor 2 of the part's size. It compares each
+side, not the diagonal: a fridge's long bar handle (110 × 4 px) has about the diagonal of the door
+it is on (100 × 100 px), and a door whose own box the detector missed would take the handle's
+(ln² 25 ≈ 10 for the heights). ``size_weight=0`` gives the bare Eq. proposal_cost.
 
 The static base is pinned to the base candidate (of the proposals that name a body, the one that fits
 it best): it can match only that one, and no other part can; without a base candidate it stays
@@ -263,12 +266,14 @@ def binding_costs(asset: Asset, names: Sequence[str], proposals: Sequence[Propos
         d2 = np.maximum(np.array([p.diagonal for p in proposals]) ** 2, 1e-12)
         C = ((q[:, None, :] - b[None, :, :]) ** 2).sum(-1) / d2[None, :]
         if size_weight > 0:
-            sk = np.ones(K)
+            sk = np.ones((K, 2))  # the visible pixels' box: width, height
             for i, k in enumerate(gidx):
                 rows, cols = np.nonzero(ids == k)
                 if rows.size:
-                    sk[i] = float(np.hypot(np.ptp(cols) + 1.0, np.ptp(rows) + 1.0))
-            C = C + size_weight * np.log(sk[:, None] / np.sqrt(d2)[None, :]) ** 2
+                    sk[i] = np.ptp(cols) + 1.0, np.ptp(rows) + 1.0
+            box = np.array([np.asarray(p.box_xyxy, float)[2:] - np.asarray(p.box_xyxy, float)[:2] for p in proposals])
+            box = np.maximum(box, 1.0)
+            C = C + size_weight * (np.log(sk[:, None, :] / box[None, :, :]) ** 2).sum(-1)
         C[~ok] = _FORBIDDEN
     elif cost == "mask_iou":
         for i, k in enumerate(gidx):
