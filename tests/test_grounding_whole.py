@@ -159,3 +159,18 @@ def test_an_exclusion_that_names_nothing_stops_the_plural():
     assert _actionable(res).question == "Which part should I leave out?"
     res = cabinet.ground("open both drawers but the left one")  # "both" counts before the exception
     assert [(d.status, d.part) for d in res.directives if d.actionable] == [(Status.EXECUTED, "right_drawer")]
+
+
+@pytest.mark.parametrize("category", ["laptop", "microwave", "fridge", "box", "oven"])
+def test_open_it_with_nothing_before_it_is_the_object(category):
+    """"open it" as the first words means the object: the same part, or the same question, as
+    "open the <object>"; after "open the door", "then close it" is still the door."""
+    for seed in range(3):
+        asset = load_asset(f"procedural:{category}:{seed}")
+        by_name = _actionable(asset.ground(f"open the {CATEGORIES[category]}"))
+        by_pronoun = _actionable(asset.ground("open it"))
+        assert (by_pronoun.status, by_pronoun.part, by_pronoun.question) == \
+            (by_name.status, by_name.part, by_name.question), (category, seed)
+    microwave = load_asset("procedural:microwave:0")
+    first, then = microwave.ground("open the door, then close it").directives
+    assert first.part == then.part == "door" and then.target.openness == pytest.approx(0.0)

@@ -16,7 +16,7 @@ from .scene import Scene
 from .scores import action_scores, null_score, semantic_scores, spatial_scores
 from .whole import names_object, opening_parts, without_object_words
 
-__all__ = ["Node", "build_nodes", "root_of", "apart_pairs"]
+__all__ = ["Node", "build_nodes", "root_of", "apart_pairs", "bare_pronoun"]
 
 
 @dataclass
@@ -58,7 +58,8 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
         sem = sem_all[i]
         whole = False
         if d.actionable and d.action in (Action.OPEN, Action.CLOSE) and not d.plural and d.refers_to is None \
-                and openings.any() and names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match):
+                and openings.any() and (bare_pronoun(d) or
+                                        names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match)):
             sem = _opening_scores(scene, openings, encoder, cfg, semantic_mode, float(sem.min()))
         elif not d.actionable and not d.negated and d.refers_to is None and not scene.movable.all() \
                 and names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match):
@@ -71,6 +72,17 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
             act, reasons, sense = np.zeros(k), [None] * k, np.ones(k)
         nodes.append(Node(d, sem, sp, act, reasons, sense, null_score(sem, d.confidence, cfg), cfg, whole))
     return nodes
+
+
+BARE_PRONOUNS = frozenset({"it", "this", "that"})
+"""Pronouns that, with nothing before them, mean the object the command is said to: "open it" to a
+laptop opens the laptop, as "open the laptop" does."""
+
+
+def bare_pronoun(d: Directive) -> bool:
+    """A singular pronoun with no antecedent ("open it" as the first words), which names the object."""
+    return d.refers_to is None and not d.modifiers and d.ordinal is None and \
+        " ".join(d.text.lower().split()) in BARE_PRONOUNS
 
 
 def _query(d: Directive, asset: Asset, scene: Scene, encoder: TextEncoder, cfg: GroundingConfig) -> str:
