@@ -56,7 +56,9 @@ class DirectiveResult:
     stage: int
     """1-based stage."""
     margin: float | None
-    """Structured margin Δ_i (Eq. structured_margin); None where undefined."""
+    """Structured margin Δ_i (Eq. structured_margin); None where undefined. For a phrase with no kind
+    that its side words alone resolve ("the left one", see ``outcome.sole_mover``), the part's
+    spatial-score lead over the next movable part instead."""
     candidates: list[str] = field(default_factory=list)
     """Competing parts, best first (for abstentions), or the chosen part."""
     question: str | None = None
