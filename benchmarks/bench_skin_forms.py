@@ -1,0 +1,143 @@
+"""Launch forms of the skinning kernel (Eq. point_kinematic_map), side by side in one run.
+
+    python benchmarks/bench_skin_forms.py --device cuda:0 [--quick] [--out benchmarks/out/skin_forms_cuda0.json]
+
+Sizes: B = 1024 configurations, V = 100k vertices, K = 32 parts (``--quick``: B = 16, V = 5,000).
+Each row is the median of synchronised calls that write into preallocated outputs (``skin(out=)``), so
+allocation stays out of the numbers; GB/s counts the bytes written (posed vertices and normals, 24
+bytes per (configuration, vertex)), the traffic that bounds the kernel. Rows:
+
+* ``skin()`` allocating its outputs, and ``skin(out=)`` at the device's default batch chunk;
+* ``skin(out=)`` with each thread posing one vertex for c = 1, 2, 4, 8, 16 configurations (the
+  vertex, its normal and its part id loaded once for all of them);
+* vertices only (no normals);
+* the write roofline: a kernel that only stores the same (B, V) vec3 outputs, and one that stores
+  the same bytes as a flat vec4 array;
+* the per-part transforms alone (Eq. forward_kinematics, B × K chain products).
+
+Every variant's vertices are checked against the default path's. Writes JSON with the rows and the
+device's name.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "benchmarks"))
+os.environ.setdefault("WARP_CACHE_PATH", str(ROOT / ".cache" / "warp"))
+
+import numpy as np  # noqa: E402
+
+
+def parse_args(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--device", default="cpu", help="cpu or cuda:0")
+    p.add_argument("--quick", action="store_true", help="small sizes (smoke test)")
+    p.add_argument("--repeats", type=int, default=10, help="timed calls per row")
+    p.add_argument("--out", default=None, help="JSON path (default benchmarks/out/skin_forms_<device>.json)")
+    return p.parse_args(argv)
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    import warp as wp
+
+    from artlang_warp.kernels import resolve_device, skinning
+    from bench_kernels import _random_chain
+
+    wp.config.quiet = True
+    dev = resolve_device(args.device)
+    B, V, K = (16, 5000, 32) if args.quick else (1024, 100_000, 32)
+    rng = np.random.default_rng(0)
+    parents, twists, J0, q0, q = _random_chain(rng, K, B)
+    verts = rng.uniform(-0.5, 0.5, (V, 3)).astype(np.float32)
+    normals = rng.normal(size=(V, 3)).astype(np.float32)
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    ids = np.sort(rng.integers(0, K, V)).astype(np.int32)
+    chain = [wp.array(a, device=dev) for a in (parents, twists, J0, q0)]
+    qw = wp.array(q, device=dev)
+    vw, nw = wp.array(verts, dtype=wp.vec3, device=dev), wp.array(normals, dtype=wp.vec3, device=dev)
+    iw = wp.array(ids, device=dev)
+    written = 2 * B * V * 12
+
+    def timed(fn) -> float:
+        fn()
+        wp.synchronize_device(dev)
+        ts = []
+        for _ in range(args.repeats):
+            t0 = time.perf_counter()
+            fn()
+            wp.synchronize_device(dev)
+            ts.append(time.perf_counter() - t0)
+        return statistics.median(ts)
+
+    rows = []
+
+    def add(label, seconds, nbytes=written, max_diff=None):
+        rows.append({"form": label, "ms": 1e3 * seconds, "gb_per_s": nbytes / seconds / 1e9, "max_abs_diff": max_diff})
+        diff = "" if max_diff is None else f"  max |Δ| {max_diff:.1e}"
+        print(f"{label:58s} {1e3 * seconds:9.3f} ms {nbytes / seconds / 1e9:8.1f} GB/s{diff}", flush=True)
+
+    ref = skinning.skin(*chain, qw, vw, iw, nw, device=dev, return_warp=True)
+    ref_v = ref.vertices.numpy().copy()
+    out = skinning.SkinResult(wp.empty_like(ref.transforms), wp.empty_like(ref.vertices), wp.empty_like(ref.normals))
+
+    def into(result=out, normals_in=nw):
+        return skinning.skin(*chain, qw, vw, iw, normals_in, device=dev, out=result)
+
+    def diff(result=out) -> float:
+        return float(np.abs(result.vertices.numpy() - ref_v).max())
+
+    add("skin(), allocating", timed(lambda: skinning.skin(*chain, qw, vw, iw, nw, device=dev, return_warp=True)))
+    add(f"skin(out=), default chunk {skinning._batch_chunk(dev, B)}", timed(into), max_diff=diff())
+    default_chunk = skinning._batch_chunk
+    try:
+        for c in (1, 2, 4, 8, 16):
+            skinning._batch_chunk = lambda device, b, c=c: c
+            add(f"skin(out=), {c} configuration(s) per thread", timed(into), max_diff=diff())
+    finally:
+        skinning._batch_chunk = default_chunk
+    no_normals = skinning.SkinResult(out.transforms, out.vertices, None)
+    add("skin(out=), vertices only", timed(lambda: into(no_normals, None)), written // 2, max_diff=diff(no_normals))
+    chain_w = skinning._prepare_chain(*chain, qw, dev)
+    add("part transforms only (B × K chain)", timed(lambda: skinning._launch_transforms(*chain_w, out.transforms, dev)),
+        B * K * 64)
+
+    @wp.kernel
+    def store_vec3(vertices_out: wp.array2d(dtype=wp.vec3), normals_out: wp.array2d(dtype=wp.vec3)):
+        b, v = wp.tid()
+        vertices_out[b, v] = wp.vec3(1.0, 2.0, 3.0)
+        normals_out[b, v] = wp.vec3(0.0, 0.0, 1.0)
+
+    @wp.kernel
+    def store_vec4(flat: wp.array(dtype=wp.vec4)):
+        flat[wp.tid()] = wp.vec4(1.0, 2.0, 3.0, 4.0)
+
+    scratch = skinning.SkinResult(None, wp.empty_like(ref.vertices), wp.empty_like(ref.normals))
+    add("write roofline: store-only (B, V) vec3 × 2",
+        timed(lambda: wp.launch(store_vec3, dim=(B, V), outputs=[scratch.vertices, scratch.normals], device=dev)))
+    flat = wp.empty(written // 16, dtype=wp.vec4, device=dev)
+    add("write roofline: store-only flat vec4", timed(lambda: wp.launch(store_vec4, dim=flat.shape[0], outputs=[flat],
+                                                                        device=dev)))
+    name = str(dev) if dev.is_cpu else wp.get_device(dev).name
+    report = {"device": str(dev), "device_name": name, "warp": wp.__version__, "B": B, "V": V, "K": K,
+              "repeats": args.repeats, "rows": rows}
+    path = Path(args.out) if args.out else ROOT / "benchmarks" / "out" / f"skin_forms_{str(dev).replace(':', '')}.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp.write_text(json.dumps(report, indent=2))
+    tmp.replace(path)
+    print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
