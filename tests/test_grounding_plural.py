@@ -145,15 +145,12 @@ def test_a_count_the_asset_cannot_meet_asks_with_grid_names():
     assert order.question.startswith("Which drawer: the top left drawer, the top right drawer, the middle left")
 
 
-@pytest.mark.parametrize("command", ["open both", "open the two", "open both of them"])
+@pytest.mark.parametrize("command", ["open both", "open the two", "open both of them", "open them both"])
 def test_a_count_with_no_kind_acts_on_the_parts_that_can_when_they_are_that_many(command):
     """"open both" said first to a two-door fridge opens its two doors (the doors, not their handles);
     said to a cabinet with five movable parts it asks which two, naming them."""
     fridge = load_asset("procedural:fridge:0")
     res = fridge.ground(command)
-    if command.endswith("of them"):  # an anaphor with nothing before it: asks, moves nothing
-        assert not _moved(fridge, res)
-        return
     assert _executed(res) == {"left_door", "right_door"}, res.to_json()
     assert _moved(fridge, res) == {"left_door_joint", "right_door_joint"}
     cabinet = load_asset("procedural:cabinet:0")

@@ -270,7 +270,7 @@ class _Resolver:
             refs = self._referents(np.pron, limit, landmark)
             if not refs:
                 d = self._new(text, GENERIC_HEAD, stage, conf * c.conf_unresolved, np, cl, frame_hint)
-                d.plural = np.plural
+                d.plural, d.count = np.plural, np.count  # "both of them" with nothing before: two parts
                 made.append(d)
             for r in refs:
                 d = self._new(text, r.head, stage, conf, np, cl, frame_hint)
