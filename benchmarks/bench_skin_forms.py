@@ -24,9 +24,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import statistics
 import sys
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -50,11 +48,12 @@ def main(argv=None) -> int:
     args = parse_args(argv)
     import warp as wp
 
-    from artlang_warp.kernels import resolve_device, skinning
-    from bench_kernels import _random_chain
+    from artlang_warp.kernels import skinning
+    from bench_kernels import Bench, _random_chain
 
     wp.config.quiet = True
-    dev = resolve_device(args.device)
+    bench = Bench(args.device, args.repeats)
+    dev, timed = bench.dev, bench.time
     B, V, K = (16, 5000, 32) if args.quick else (1024, 100_000, 32)
     rng = np.random.default_rng(0)
     parents, twists, J0, q0, q = _random_chain(rng, K, B)
@@ -67,17 +66,6 @@ def main(argv=None) -> int:
     vw, nw = wp.array(verts, dtype=wp.vec3, device=dev), wp.array(normals, dtype=wp.vec3, device=dev)
     iw = wp.array(ids, device=dev)
     written = 2 * B * V * 12
-
-    def timed(fn) -> float:
-        fn()
-        wp.synchronize_device(dev)
-        ts = []
-        for _ in range(args.repeats):
-            t0 = time.perf_counter()
-            fn()
-            wp.synchronize_device(dev)
-            ts.append(time.perf_counter() - t0)
-        return statistics.median(ts)
 
     rows = []
 

@@ -271,8 +271,8 @@ def binding_costs(asset: Asset, names: Sequence[str], proposals: Sequence[Propos
                 rows, cols = np.nonzero(ids == k)
                 if rows.size:
                     sk[i] = np.ptp(cols) + 1.0, np.ptp(rows) + 1.0
-            box = np.array([np.asarray(p.box_xyxy, float)[2:] - np.asarray(p.box_xyxy, float)[:2] for p in proposals])
-            box = np.maximum(box, 1.0)
+            xyxy = np.array([p.box_xyxy for p in proposals], dtype=float)
+            box = np.maximum(xyxy[:, 2:] - xyxy[:, :2], 1.0)  # each proposal's width, height
             C = C + size_weight * (np.log(sk[:, None, :] / box[None, :, :]) ** 2).sum(-1)
         C[~ok] = _FORBIDDEN
     elif cost == "mask_iou":

@@ -21,7 +21,7 @@ from ..encoders.text import TextEncoder, default_text_encoder
 from ..errors import GroundingError
 from ..language.graph import DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
-from .groups import with_group
+from .groups import group_relation_features
 from .nodes import Node, apart_pairs, build_nodes, root_of
 from .outcome import actuate_part, null_result, part_name, result, sole_mover
 from .plural import expand_plural, group_landmarks, group_results, plural_members, relation_filter
@@ -102,10 +102,9 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
                 if r is RelationType.BETWEEN:
                     r = RelationType.NEXT_TO
                 if s in var_of and groups.get(t):  # a plural landmark: one box, a unary term on the source
-                    p = relation_scores(with_group(scene, groups[t]), r, asset.graph.frame, rel.frame, config)
-                    p = p[:k, k] * config.lambda_rel
-                    p[groups[t]] = NEG  # "the drawer left of the drawers" is not one of them
-                    unary[var_of[s]][:k] += p
+                    phi, allowed = group_relation_features(scene, groups[t], r, asset.graph.frame, rel.frame)
+                    p = (phi @ np.asarray(config.g_r, dtype=np.float64)) * config.lambda_rel
+                    unary[var_of[s]][:k] += np.where(allowed, p, NEG)
                     continue
                 if s not in var_of or t not in var_of or s == t:
                     continue

@@ -14,9 +14,11 @@ from dataclasses import replace
 
 import numpy as np
 
+from ..language.graph import Frame, RelationType
 from .scene import Scene
+from .scores import relation_features
 
-__all__ = ["with_group"]
+__all__ = ["with_group", "group_relation_features"]
 
 
 def with_group(scene: Scene, members: list[int]) -> Scene:
@@ -37,3 +39,14 @@ def with_group(scene: Scene, members: list[int]) -> Scene:
         movable=np.append(scene.movable, False), joints=[*scene.joints, None],
         anchor_texts=[*scene.anchor_texts, scene.anchor_texts[members[0]]], graph_distance=dist, lineal=lineal,
         extras={})
+
+
+def group_relation_features(scene: Scene, members: list[int], rel: RelationType, frame_obj,
+                            frame: Frame) -> tuple[np.ndarray, np.ndarray]:
+    """φ(k, G) of every part k against the group's box (K, 6), and which parts may take the source
+    (K,) bool: not the group's own members ("the drawer left of the drawers" is not one of them)."""
+    k = len(scene.names)
+    phi = relation_features(with_group(scene, members), rel, frame_obj, frame)[:k, k]
+    allowed = np.ones(k, dtype=bool)
+    allowed[members] = False
+    return phi, allowed

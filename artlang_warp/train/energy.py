@@ -26,7 +26,7 @@ from typing import Mapping
 import numpy as np
 
 from ..config import DEFAULT_GROUNDING, GroundingConfig
-from ..grounding.groups import with_group
+from ..grounding.groups import group_relation_features
 from ..grounding.nodes import apart_pairs, build_nodes, root_of
 from ..grounding.plural import group_landmarks
 from ..grounding.scene import Scene, scene_for
@@ -150,10 +150,8 @@ def energy_terms(asset, graph: DirectiveGraph, state: Mapping[str, float] | None
                 s, t = root[rel.source], root[rel.target]
                 r = RelationType.NEXT_TO if rel.relation is RelationType.BETWEEN else rel.relation
                 if s in var_of and groups.get(t):  # a plural landmark: one box, a unary term on the source
-                    phi_g = relation_features(with_group(scene, groups[t]), r, asset.graph.frame, rel.frame)[:k, k]
-                    allowed_g = np.ones(k, dtype=bool)
-                    allowed_g[groups[t]] = False  # "the drawer left of the drawers" is not one of them
-                    group_relations.append((var_of[s], phi_g, allowed_g))
+                    group_relations.append((var_of[s], *group_relation_features(scene, groups[t], r, asset.graph.frame,
+                                                                                 rel.frame)))
                     continue
                 if s not in var_of or t not in var_of or s == t:
                     continue
