@@ -30,6 +30,7 @@ from .result import DirectiveResult, GroundingResult, Status
 from .scene import scene_for
 from .scores import relation_scores
 from .solver import Problem, solve
+from .states import state_word
 from .verify import enforce_arrangements
 
 __all__ = ["ground", "actuate", "ground_many", "MODES"]
@@ -62,7 +63,34 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
     scene = scene_for(asset, encoder)
     if not scene.names:
         raise GroundingError("the asset has no parts with geometry to ground on")
-    nodes = build_nodes(asset, graph, scene, encoder, config, initial, semantic_mode)
+    # A state word in a later stage ("open the left door, then close the open doors") is read in the
+    # configuration the earlier stages leave; that depends on their grounding, so ground again with
+    # the stage starts the last pass produced until they stop changing.
+    later = {d.stage for d in graph.directives if state_word(d) is not None} - {min(d.stage for d in graph.directives)} \
+        if graph.directives else set()
+    stage_states: dict[int, dict] = {}
+    for _ in range(STATE_PASSES):
+        res = _ground_pass(asset, graph, scene, encoder, config, actuation, solver, mode, semantic_mode, initial,
+                           stage_states)
+        starts = dict(zip(sorted({d.stage for d in graph.directives}), [initial] + res.stage_configurations[:-1]))
+        found = {st: starts[st] for st in later}
+        if found == stage_states:
+            break
+        stage_states = found
+    return res
+
+
+STATE_PASSES = 3
+"""Groundings at most per command while later stages' state words ("the open door") settle; each stage
+reads the configuration its predecessors left, so stage s settles by pass s."""
+
+
+def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncoder, config: GroundingConfig,
+                 actuation: ActuationConfig, solver: str, mode: str, semantic_mode: str, initial: dict,
+                 stage_states: dict[int, dict]) -> GroundingResult:
+    """One grounding of the whole command, reading state words at ``stage_states`` (see ``build_nodes``)."""
+    nodes = build_nodes(asset, graph, scene, encoder, config, initial, semantic_mode, stage_states=stage_states,
+                        endpoint_margin=actuation.endpoint_margin)
     n_dir = len(nodes)
     k = len(scene.names)
     root = [root_of(graph, i) for i in range(n_dir)]

@@ -4,16 +4,18 @@ Grounding"): U(i, k) = λ_sem s_sem + λ_sp s_sp + λ_act s_act and the null sco
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Mapping
 
 import numpy as np
 
 from ..asset.model import Asset
-from ..config import GroundingConfig
+from ..config import DEFAULT_ACTUATION, GroundingConfig
 from ..encoders.text import TextEncoder
 from ..language.graph import Action, Directive, DirectiveGraph, RelationType
 from .part_names import as_part_kind, without_unknown_compounds
 from .scene import Scene
 from .scores import action_scores, null_score, semantic_scores, spatial_scores
+from .states import in_state, state_word
 from .whole import names_object, opening_parts, without_object_words
 
 __all__ = ["Node", "build_nodes", "root_of", "apart_pairs", "bare_pronoun"]
@@ -33,6 +35,12 @@ class Node:
     cfg: GroundingConfig
     whole: bool = False
     """A landmark that names the whole object ("the handle on the fridge"): everything is on it."""
+    state: str | None = None
+    """The state word of the phrase ("open" in "the open door"), when it has one (``states``)."""
+    state_ok: np.ndarray | None = None
+    """(K,) bool with ``state``: the parts in that state at the start of the directive's stage. ``sem``
+    is −∞ on the others; ``sem_words`` keeps the scores of the words alone."""
+    sem_words: np.ndarray | None = None
 
     @property
     def unary(self) -> np.ndarray:
@@ -46,7 +54,11 @@ class Node:
 
 
 def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: TextEncoder, cfg: GroundingConfig,
-                state: dict[str, float], semantic_mode: str) -> list[Node]:
+                state: dict[str, float], semantic_mode: str, *, stage_states: Mapping[int, dict] | None = None,
+                endpoint_margin: float = DEFAULT_ACTUATION.endpoint_margin) -> list[Node]:
+    """One node per directive. ``state`` is the configuration the command starts from; ``stage_states``
+    maps a stage to the configuration at its start, for the phrases that name a state ("the open door";
+    stages it omits start from ``state``); ``endpoint_margin`` as in ``ActuationConfig``."""
     texts = [_query(d, asset, scene, encoder, cfg) for d in graph.directives]
     queries = encoder.encode(texts) if texts else np.zeros((0, encoder.dim), np.float32)
     sem_all = semantic_scores(np.asarray(queries, np.float32), scene, cfg, mode=semantic_mode, texts=texts)
@@ -65,12 +77,18 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
                 and names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match):
             sem = np.where(scene.movable, sem, 1.0)  # a landmark that names the object: its fixed body
             whole = True
+        word, ok, words_sem = state_word(d), None, None
+        if word is not None:
+            at = (stage_states or {}).get(d.stage, state)
+            ok, words_sem = in_state(word, asset, scene, at, endpoint_margin), sem
+            sem = np.where(ok, sem, -np.inf)
         sp = spatial_scores(d, sem, scene, asset.graph.frame, cfg, allowed)
         if d.actionable:
             act, reasons, sense = action_scores(d, asset, scene, state)
         else:
             act, reasons, sense = np.zeros(k), [None] * k, np.ones(k)
-        nodes.append(Node(d, sem, sp, act, reasons, sense, null_score(sem, d.confidence, cfg), cfg, whole))
+        nodes.append(Node(d, sem, sp, act, reasons, sense, null_score(sem, d.confidence, cfg), cfg, whole,
+                          word, ok, words_sem))
     return nodes
 
 

@@ -48,7 +48,8 @@ def _placed_movers(node: Node, scene: Scene, asset: Asset) -> tuple[list[int], n
     """The parts that can do the action, one per joint (the joint's own child first), and their spatial
     scores under the phrase's side words or ordinal (None when it has neither)."""
     d = node.d
-    movers = [int(o) for o in np.flatnonzero(scene.movable & np.isfinite(node.act))]
+    ok = scene.movable & np.isfinite(node.act) & (True if node.state_ok is None else node.state_ok)
+    movers = [int(o) for o in np.flatnonzero(ok)]
     first = {j: n for n, j in enumerate(dict.fromkeys(scene.joints[o] for o in movers))}
     movers = sorted(one_per_joint(movers, asset, scene), key=lambda o: first[scene.joints[o]])
     if not movers or not (d.modifiers or d.ordinal is not None):
@@ -78,11 +79,14 @@ def sole_mover(node: Node, scene: Scene, asset: Asset) -> tuple[int, float] | No
     """The one part a singular phrase with no kind and a side word can mean, with its spatial lead over
     the next mover: "open the left one" said first to a two-door fridge is its left door. None when
     the words place several movers within ``GENERIC_BAND`` of the best, or when only one part can do
-    the action (nothing to tell it apart from): the directive asks."""
+    the action (nothing to tell it apart from): the directive asks. A state word sets a part apart too:
+    "close the open one" is the one part that is open (lead ∞: no other part is in that state)."""
     d = node.d
     if not (d.actionable and d.action is not None and not d.plural and names_no_kind(d)):
         return None
     movers, sp = _placed_movers(node, scene, asset)
+    if node.state is not None and len(movers) == 1:
+        return movers[0], math.inf
     if sp is None or len(movers) < 2:  # a side word with nothing to set the part apart from: ask
         return None
     order = sorted(movers, key=lambda o: -float(sp[o]))
@@ -104,6 +108,12 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
     """A directive whose null node won: rejected when the part exists but cannot do the action, else
     abstained because nothing on the asset matches."""
     d = node.d
+    unmet = _state_unmet(node)
+    if unmet:
+        r = result(d, Status.REJECTED, scene, asset, None, margin)
+        r.candidates = [scene.names[o] for o in unmet]
+        r.reason = f"no {d.head or 'part'} is {node.state}"
+        return r
     u = node.unary_without_action
     best = int(np.argmax(u))
     if d.actionable and not np.isfinite(node.act[best]) and u[best] > node.null:
@@ -141,6 +151,19 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
         listed = [f"the {n}" for n in names[:3]]
         r.question = f"I could not find {d.text}. Did you mean {spoken_list(listed) if listed else 'another part'}?"
     return r
+
+
+def _state_unmet(node: Node) -> list[int]:
+    """The parts a phrase with a state word names, when none of them is in that state ("close the open
+    drawer" with every drawer shut); else []."""
+    words = node.sem_words
+    if node.state is None or words is None or node.state_ok is None:
+        return []
+    fin = np.isfinite(words)
+    if not fin.any():
+        return []
+    kind = fin & (words >= float(words[fin].max()) - 0.05)
+    return [] if (kind & node.state_ok).any() else [int(o) for o in np.flatnonzero(kind)]
 
 
 def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: Scene, start: dict,

@@ -106,7 +106,9 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
         return [r]
     busy = {scene.joints[m] for m in taken}
     everything = means_everything(source.d)
-    counted_generic = source is node and d.head == GENERIC_HEAD and d.count is not None and d.actionable
+    # "open both" with nothing before it, "close the open ones": the parts that can (and are in that state)
+    counted_generic = source is node and d.head == GENERIC_HEAD and d.actionable and (
+        d.count is not None or node.state is not None)
     if everything and d.action not in (Action.OPEN, Action.CLOSE):
         r = result(d, Status.ABSTAINED, scene, asset, None, None)
         r.reason = f"'{d.text}' is understood with open and close only"
@@ -115,8 +117,9 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
     if everything:  # everything that opens and closes: doors, lids, drawers with known ends
         known = {j for j, e in scene.endpoints.items() if e.margin >= act_cfg.endpoint_margin}
         openings = opening_parts(scene)
-        members = [m for m in range(len(scene.names)) if openings[m] and scene.joints[m] in known]
-    elif counted_generic:  # "open both" with nothing before it: the parts that can, if they are that many
+        members = [m for m in range(len(scene.names)) if openings[m] and scene.joints[m] in known
+                   and (source.state_ok is None or source.state_ok[m])]  # "everything that is open"
+    elif counted_generic:
         members = generic_movers(node, scene, asset)
     else:
         members = plural_members(source, set())

@@ -58,7 +58,8 @@ class DirectiveResult:
     margin: float | None
     """Structured margin Δ_i (Eq. structured_margin); None where undefined. For a phrase with no kind
     that its side words alone resolve ("the left one", see ``outcome.sole_mover``), the part's
-    spatial-score lead over the next movable part instead."""
+    spatial-score lead over the next movable part instead; None when its state word alone leaves one
+    part ("the open one")."""
     candidates: list[str] = field(default_factory=list)
     """Competing parts, best first (for abstentions), or the chosen part."""
     question: str | None = None

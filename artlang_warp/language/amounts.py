@@ -107,7 +107,7 @@ class AmountReader:
         tok = w[k]
         k0 = i
         m = lx.ENDPOINT_PHRASES.match(w, k, n)
-        if m is not None and not (tok in ("full", "wide", "max") and self.np_cont(m[1], n)):
+        if m is not None and not (tok in ("full", "wide", "max") and self.noun_follows(m[1], n)):
             amt, k = Amount("endpoint"), m[1]
         if amt is None:
             m = lx.VAGUE_PHRASES.match(w, k, n)

@@ -189,7 +189,7 @@ DETS: dict[str, Frame | None] = {"the": None, "a": None, "an": None, "this": Non
                                  "these": None, "those": None, "your": None, "our": None,
                                  "my": Frame.USER, "its": Frame.OBJECT, "their": Frame.OBJECT,
                                  "his": Frame.OBJECT, "her": Frame.OBJECT, "said": None,
-                                 "yon": None}  # fmt: skip
+                                 "yon": None, "whichever": None, "whatever": None}  # fmt: skip
 """Determiner → frame it sets for the modifiers after it ("my left door", "its left door")."""
 PLURAL_DETS = frozenset({"these", "those"})
 

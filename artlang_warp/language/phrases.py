@@ -204,8 +204,8 @@ class PhraseReader(AmountReader):
             ):  # "the glass door" has an attribute, "the glass" a head
                 if tok in lx.STATE_ATTRIBUTES and not opened:
                     break  # "open" / "closed" right after the verb is a particle, not an attribute
-                if tok in lx.STATE_ATTRIBUTES and not self.np_cont(j + 1, n):
-                    break
+                if tok in lx.STATE_ATTRIBUTES and not self.np_cont(j + 1, n) and not (j + 1 < n and w[j + 1] in lx.PRO_ONE):
+                    break  # "close it open" has a particle; "the open one" an attribute
                 np.attrs.append(tok)
                 j += 1
                 opened = True
@@ -325,9 +325,11 @@ class PhraseReader(AmountReader):
                 np.ord_from = "top" if tok == "down" else "bottom"
                 j += 1
                 continue
-            # Relative clause: "the door that is open", "the drawer which is below the sink".
-            if tok in ("that", "which", "who") and j + 1 < n and w[j + 1] in lx.COPULAS:
-                k = j + 2
+            # Relative clause: "the door that is open", "the drawer which is below the sink",
+            # "whichever door is open".
+            wh = w[np.start] in ("whichever", "whatever") and tok in lx.COPULAS
+            if wh or (tok in ("that", "which", "who") and j + 1 < n and w[j + 1] in lx.COPULAS):
+                k = j + 1 if wh else j + 2
                 if k < n and w[k] in lx.STATE_ATTRIBUTES:
                     np.attrs.append(w[k])
                     j = k + 1

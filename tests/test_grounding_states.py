@@ -1,0 +1,125 @@
+"""State words in referring expressions: "close the open door", "open the drawer that is closed",
+"close the open one" pick parts by the configuration at the start of their stage."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from artlang_warp.asset import load_asset
+from artlang_warp.asset.graph import JointType
+from artlang_warp.config import DEFAULT_ACTUATION
+from artlang_warp.data.procedural import CATEGORIES
+from artlang_warp.encoders.text import default_text_encoder
+from artlang_warp.grounding import Status
+from artlang_warp.grounding.scene import scene_for
+from artlang_warp.grounding.whole import OPENING_NOUNS
+from artlang_warp.language import parse
+
+
+def _kinds(asset):
+    """Opening noun (a label's head noun: door, drawer, lid...) → [(joint, q_closed, q_open)] for the
+    joints whose own child carries that label and whose open end is known."""
+    scene = scene_for(asset, default_text_encoder())
+    out: dict[str, list] = {}
+    for j in asset.graph.movable_joints:
+        dec = scene.endpoints.get(j.name)
+        label = asset.graph.parts[j.child].label
+        if not label or j.type is JointType.CONTINUOUS or dec is None or dec.margin < DEFAULT_ACTUATION.endpoint_margin:
+            continue
+        kind = parse(f"open the {label}").directives[0].head.split()[-1]  # "second drawer from the top": drawer
+        if kind not in OPENING_NOUNS:  # buttons and knobs are pressed and turned, not opened
+            continue
+        out.setdefault(kind, []).append((j.name, dec.q_closed(j), dec.q_open(j)))
+    return out
+
+
+def _at(q_closed, q_open, openness):
+    return q_closed + openness * (q_open - q_closed)
+
+
+@pytest.mark.parametrize("category", CATEGORIES)
+def test_a_state_word_picks_the_one_part_of_its_kind_in_that_state(category):
+    """Over every procedural category (seeds 0-2) and every kind with two or more parts whose open end
+    is known: with one of them 60 % open and the rest closed, "close the open <kind>" closes that one;
+    with it closed and the rest open, "open the closed <kind>" opens it; with all closed, "close the
+    open <kind>" moves nothing and says no such part is open."""
+    checked = 0
+    for seed in range(3):
+        asset = load_asset(f"procedural:{category}:{seed}")
+        for kind, joints in _kinds(asset).items():
+            if len(joints) < 2:
+                continue
+            name, qc, qo = joints[seed % len(joints)]
+            closed = {n: c for n, c, _ in joints}
+            state = {**closed, name: _at(qc, qo, 0.6)}
+            res = asset.ground(f"close the open {kind}", state=state)
+            (d,) = res.directives
+            assert d.status is Status.EXECUTED and d.joint == name, (category, seed, kind, res.to_json())
+            assert math.isclose(d.target.value, qc, abs_tol=1e-9)
+            state = {n: _at(c, o, 0.6) for n, c, o in joints}
+            state[name] = qc
+            res = asset.ground(f"open the {kind} that is closed", state=state)
+            (d,) = res.directives
+            assert d.status is Status.EXECUTED and d.joint == name, (category, seed, kind, res.to_json())
+            assert math.isclose(d.target.value, qo, abs_tol=1e-9)
+            res = asset.ground(f"close the open {kind}", state=closed)
+            (d,) = res.directives
+            assert d.status is Status.REJECTED and d.reason == f"no {kind} is open", (category, seed, kind, res.to_json())
+            assert res.configuration == asset.graph.configuration(closed)
+            checked += 1
+    if category in ("fridge", "cabinet", "dresser", "wardrobe"):
+        assert checked > 0
+
+
+def test_later_stages_read_the_state_the_earlier_ones_leave():
+    fridge = load_asset("procedural:fridge:0")
+    (doors,) = [v for k, v in _kinds(fridge).items() if k == "door"]
+    ends = {n: (c, o) for n, c, o in doors}
+    half_right = {"right_door_joint": _at(*ends["right_door_joint"], 0.5)}
+    # Both doors are open when stage 2 starts: "the open door" is either one, so it asks.
+    res = fridge.ground("open the left door, then close the open door", state=half_right)
+    first, second = res.directives
+    assert first.status is Status.EXECUTED and first.part == "left_door"
+    assert second.status is Status.ABSTAINED
+    assert second.question == "Which door: the left door or the right door?"
+    res = fridge.ground("open the left door, then close the open doors", state=half_right)
+    assert sorted(d.joint for d in res.directives if d.stage == 2) == ["left_door_joint", "right_door_joint"]
+    for n, (c, _) in ends.items():
+        assert res.configuration[n] == pytest.approx(c)
+    # Both open at the start; stage 1 closes the right one, so stage 2's "closed door" is the right door.
+    both = {n: _at(c, o, 1.0) for n, (c, o) in ends.items()}
+    res = fridge.ground("close the right door, then open the closed door", state=both)
+    assert [(d.status, d.joint) for d in res.directives] == [(Status.EXECUTED, "right_door_joint")] * 2
+    assert res.stage_configurations[0]["right_door_joint"] == pytest.approx(ends["right_door_joint"][0])
+    assert res.configuration["right_door_joint"] == pytest.approx(ends["right_door_joint"][1])
+    # Read in the starting configuration, no door would be closed.
+    (d,) = fridge.ground("open the closed door", state=both).directives
+    assert d.status is Status.REJECTED and d.reason == "no door is closed"
+
+
+def test_the_open_one_with_no_kind():
+    fridge = load_asset("procedural:fridge:0")
+    (doors,) = [v for k, v in _kinds(fridge).items() if k == "door"]
+    opened = {n: _at(c, o, 0.7) for n, c, o in doors}
+    one = {"left_door_joint": opened["left_door_joint"]}
+    (d,) = fridge.ground("close the open one", state=one).directives
+    assert d.status is Status.EXECUTED and d.joint == "left_door_joint"
+    (d,) = fridge.ground("close the open one", state=opened).directives
+    assert d.status is Status.ABSTAINED and d.question  # two are open: which
+    res = fridge.ground("close the open ones", state=opened)
+    assert sorted(d.joint for d in res.directives) == ["left_door_joint", "right_door_joint"]
+    assert all(d.status is Status.EXECUTED for d in res.directives)
+
+
+def test_everything_that_is_closed_leaves_the_open_parts_where_they_are():
+    cabinet = load_asset("procedural:cabinet:0")
+    kinds = _kinds(cabinet)
+    (name, qc, qo) = kinds["door"][0]
+    ajar = _at(qc, qo, 0.3)
+    res = cabinet.ground("open everything that is closed", state={name: ajar})
+    assert name not in {d.joint for d in res.directives}
+    assert res.configuration[name] == pytest.approx(ajar)
+    moved = {d.joint for d in res.directives if d.status is Status.EXECUTED}
+    assert moved == {n for js in kinds.values() for n, _, _ in js} - {name}
