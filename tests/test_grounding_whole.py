@@ -10,7 +10,7 @@ from artlang_warp.asset import load_asset
 from artlang_warp.config import DEFAULT_GROUNDING
 from artlang_warp.encoders.text import default_text_encoder
 from artlang_warp.grounding import Status, scene_for
-from artlang_warp.grounding.whole import names_object, object_names, opening_parts
+from artlang_warp.grounding.whole import control_parts, names_object, object_names, opening_parts
 
 CATEGORIES = {"microwave": "microwave", "laptop": "laptop", "dishwasher": "dishwasher", "oven": "oven",
               "box": "box", "trash_can": "trash can", "safe": "safe", "fridge": "fridge", "cabinet": "cabinet",
@@ -174,3 +174,40 @@ def test_open_it_with_nothing_before_it_is_the_object(category):
     microwave = load_asset("procedural:microwave:0")
     first, then = microwave.ground("open the door, then close it").directives
     assert first.part == then.part == "door" and then.target.openness == pytest.approx(0.0)
+
+
+@pytest.mark.parametrize("category", sorted(CATEGORIES))
+def test_turn_on_the_object_works_its_controls_never_its_openings(category):
+    """"turn on the oven", "switch the microwave off": the object's switches, knobs and buttons (one
+    executes, several ask which), never a door or lid, which "open the <object>" would move."""
+    for seed in range(3):
+        asset = load_asset(f"procedural:{category}:{seed}")
+        scene = scene_for(asset, default_text_encoder())
+        controls = {scene.names[i] for i, c in enumerate(control_parts(scene)) if c}
+        openings = {scene.names[i] for i, o in enumerate(opening_parts(scene)) if o}
+        for command in (f"turn on the {CATEGORIES[category]}", f"switch the {CATEGORIES[category]} off"):
+            res = asset.ground(command)
+            moved = {d.part for d in res.directives if d.status is Status.EXECUTED}
+            assert not moved & openings, (command, seed, res.to_json())
+            d = _actionable(res)
+            if d.status is Status.ABSTAINED and d.candidates and controls:
+                assert set(d.candidates) <= controls, (command, seed, res.to_json())
+
+
+def test_turning_a_button_on_or_off_presses_it():
+    microwave = load_asset("procedural:microwave:0")
+    (pressed,) = microwave.ground("press the top button").directives
+    for command in ("turn on the top button", "switch the top button off"):
+        (d,) = microwave.ground(command).directives
+        assert (d.status, d.part, d.action) == (Status.EXECUTED, "top_button", "press")
+        assert d.target.value == pytest.approx(pressed.target.value)
+    (d,) = load_asset("procedural:oven:0").ground("turn on the oven").directives
+    assert d.status is Status.ABSTAINED and d.question == "Which knob: the left knob or the right knob?"
+
+
+def test_a_switch_whose_on_position_is_unknown_asks_which_is_on(partnet_dir):
+    faucet = load_asset(partnet_dir / "148")
+    for command in ("turn on the faucet", "turn the tap off", "turn it on"):
+        (d,) = faucet.ground(command).directives
+        assert d.status is Status.ABSTAINED and d.part == "link_0", (command, d)
+        assert d.question.startswith("Which position of") and d.question.endswith("is on?")

@@ -4,6 +4,7 @@ target an executed directive sets (Eq. typed_target, inside the supported interv
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
@@ -16,7 +17,7 @@ from .question import clarifying_question, spoken_list
 from .result import DirectiveResult, Status, Target
 from .scene import Scene
 from .scores import spatial_scores
-from .whole import means_everything
+from .whole import means_everything, switches_object
 
 __all__ = ["part_name", "result", "null_result", "actuate_part", "one_per_joint"]
 
@@ -169,6 +170,9 @@ def _state_unmet(node: Node) -> list[int]:
 def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: Scene, start: dict,
                  config_now: dict, used: set[str], act_cfg: ActuationConfig) -> None:
     d = node.d
+    if switches_object(d) and d.action in (Action.OPEN, Action.CLOSE) and scene.anchor_texts[opt].split()[-1:] == ["button"]:
+        d = replace(d, action=Action.PRESS)  # "turn on the top button", "switch the oven off" at a button: press it
+        r.action = d.action.value
     jn = scene.joints[opt]
     j = asset.graph.joint(jn)
     named = d.text and d.text.lower() not in ("it", "them", "that", "this") and not means_everything(d)
@@ -183,9 +187,11 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
     dec = scene.endpoints.get(jn)
     known = dec is not None and dec.margin >= act_cfg.endpoint_margin
     if d.action in (Action.OPEN, Action.CLOSE) and not known:
+        on = switches_object(d)  # "turn on the faucet": its on position is its open end
         r.status = Status.ABSTAINED
-        r.reason = f"cannot tell which way {what} opens (endpoint margin {0.0 if dec is None else dec.margin:.2f})"
-        r.question = f"Which position of {what} is open?"
+        r.reason = f"cannot tell which way {what} {'turns on' if on else 'opens'} " \
+                   f"(endpoint margin {0.0 if dec is None else dec.margin:.2f})"
+        r.question = f"Which position of {what} is {'on' if on else 'open'}?"
         return
     q_closed = dec.q_closed(j) if known else None
     q_open = dec.q_open(j) if known else None

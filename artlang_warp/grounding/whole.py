@@ -29,11 +29,18 @@ from ..encoders.text import TextEncoder
 from ..language.graph import GENERIC_HEAD, Directive
 from .scene import Scene, moving_kinds
 
-__all__ = ["OPENING_NOUNS", "plain_words", "object_names", "opening_parts", "names_object", "without_object_words",
-           "means_everything"]
+__all__ = ["OPENING_NOUNS", "CONTROL_NOUNS", "plain_words", "object_names", "opening_parts", "control_parts",
+           "switches_object", "names_object", "without_object_words", "means_everything"]
 
 OPENING_NOUNS = frozenset({"door", "drawer", "lid", "flap", "hatch", "cover", "gate", "window", "shutter", "screen"})
 """Last words of the anchor phrases of parts that open and close the object."""
+
+CONTROL_NOUNS = frozenset({"switch", "knob", "button", "dial", "lever", "toggle", "valve", "tap"})
+"""Last words of the anchor phrases of parts that switch the object on and off: "turn on the faucet"
+turns its switch, "turn the oven on" one of its knobs or buttons (never its door)."""
+
+SWITCH_VERBS = frozenset({"turn", "switch", "power", "flip"})
+"""Verbs that, read as open/close, mean on/off ("turn on", "switch off", "turn the oven on")."""
 
 EVERYDAY_NAMES = {
     "storage furniture": ("cabinet", "cupboard", "dresser", "wardrobe", "chest of drawers", "nightstand"),
@@ -72,6 +79,17 @@ def object_names(asset: Asset, scene: Scene) -> list[str]:
     names = list(dict.fromkeys(n for n in found if n))
     scene.extras["object_names_of"] = (key, names)
     return names
+
+
+def switches_object(d: Directive) -> bool:
+    """An on/off order: open/close said with a switching verb ("turn on", "switch the tap off")."""
+    return bool(d.verb) and d.verb.split()[0] in SWITCH_VERBS
+
+
+def control_parts(scene: Scene) -> np.ndarray:
+    """(K,) bool: movable parts whose anchor phrase ends in a control noun ("knob", "top button")."""
+    return np.array([bool(m) and t.split()[-1] in CONTROL_NOUNS if t else False
+                     for t, m in zip(scene.anchor_texts, scene.movable)], dtype=bool)
 
 
 def opening_parts(scene: Scene) -> np.ndarray:
