@@ -89,3 +89,13 @@ def test_a_fridge_freezer_is_its_drawer_or_one_of_its_doors():
     assert d.status is Status.EXECUTED and d.label == "door", d
     (d,) = _acted(load_asset("procedural:fridge:0").ground("open the freezer"))
     assert d.status is Status.ABSTAINED and d.question == "Which door: the left door or the right door?"
+
+
+def test_a_knob_is_a_dial_and_a_dial_a_knob_on_any_object():
+    oven = load_asset("procedural:oven:0")  # knobs labelled "left knob", "right knob"
+    for side in ("left", "right"):
+        (d,) = oven.ground(f"turn the {side} dial by 45 degrees").directives
+        assert (d.status, d.part) == (Status.EXECUTED, f"{side}_knob"), d
+    safe = load_asset("procedural:safe:0")  # one part labelled "dial"
+    (d,) = safe.ground("turn the knob by 90 degrees").directives
+    assert (d.status, d.part) == (Status.EXECUTED, "dial"), d

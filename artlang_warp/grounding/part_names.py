@@ -14,7 +14,7 @@ from ..asset.model import Asset
 from .scene import Scene, moving_kinds
 from .whole import EVERYDAY_NAMES, plain_words
 
-__all__ = ["EVERYDAY_PART_NAMES", "as_part_kind", "without_unknown_compounds"]
+__all__ = ["EVERYDAY_PART_NAMES", "ANY_CATEGORY_NAMES", "as_part_kind", "without_unknown_compounds"]
 
 EVERYDAY_PART_NAMES: dict[str, dict[str, tuple[str, ...]]] = {
     "laptop": {"lid": ("screen", "display", "monitor", "lcd")},
@@ -30,6 +30,10 @@ EVERYDAY_PART_NAMES: dict[str, dict[str, tuple[str, ...]]] = {
     "refrigerator": {"drawer": ("freezer", "freezer drawer", "crisper"), "door": ("freezer", "freezer door")},
 }
 """Category → part kind (the last word of its anchor phrase) → what people call it."""
+
+ANY_CATEGORY_NAMES: dict[str, tuple[str, ...]] = {"knob": ("dial",), "dial": ("knob",)}
+"""Names of a part kind on every object (after its category's own table): an oven's or microwave's
+knob is its "dial", a safe's dial its "knob"."""
 
 
 _OBJECT_WORDS = frozenset(w for c, names in EVERYDAY_NAMES.items() for n in (c, *names) for w in n.split()) | frozenset(
@@ -51,11 +55,11 @@ def _category(asset: Asset) -> str:
 def as_part_kind(phrase: str, asset: Asset, scene: Scene) -> str:
     """``phrase`` with an everyday part name replaced by the part kind it means on this asset
     ("screen" → "lid" on a laptop, "the left arm" of glasses → "left leg"); otherwise unchanged."""
-    table = EVERYDAY_PART_NAMES.get(_category(asset))
-    if not table or not phrase:
+    if not phrase:
         return phrase
+    table = EVERYDAY_PART_NAMES.get(_category(asset), {})
     named = {w for t in scene.anchor_texts for w in t.split()}
-    for kind, names in table.items():
+    for kind, names in [*table.items(), *ANY_CATEGORY_NAMES.items()]:
         if kind not in moving_kinds(scene):
             continue
         for name in sorted(names, key=len, reverse=True):
