@@ -189,3 +189,17 @@ def test_parts_side_by_side_tie_whatever_their_meshes():
     assert set(d.candidates) == {"top_left_drawer", "top_right_drawer"}
     assert _only(dresser.ground("open the top left drawer")).part == "top_left_drawer"
     assert _only(dresser.ground("open the top right drawer")).part == "top_right_drawer"
+
+
+def test_tilting_a_lid_back_or_forward_moves_it_that_way_from_where_it_is():
+    """"tilt the screen back" opens a laptop further, "forward" closes it a little: directions of
+    motion read against the lid's displacement, from the current angle, not "back to closed"."""
+    laptop = load_asset("procedural:laptop:0")
+    state = {"lid_joint": 1.6}
+    (back,) = laptop.ground("tilt the screen back by 10 degrees", state=state).directives
+    (fwd,) = laptop.ground("tilt the screen forward by 20 degrees", state=state).directives
+    assert back.status is fwd.status is Status.EXECUTED
+    assert back.target.value == pytest.approx(1.6 + math.radians(10))
+    assert fwd.target.value == pytest.approx(1.6 - math.radians(20))
+    (pushed,) = laptop.ground("push the screen back", state=state).directives
+    assert pushed.target.value == pytest.approx(0.0)  # "push back" still closes it

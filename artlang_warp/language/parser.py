@@ -39,6 +39,10 @@ _OPPOSITE = {"top": "bottom", "bottom": "top", "left": "right", "right": "left",
 _VERB_ACTION = {"open": Action.OPEN, "close": Action.CLOSE, "turn": Action.TURN, "press": Action.PRESS,
                 "lift": Action.OPEN, "lower": Action.CLOSE, "pop": Action.OPEN, "crack": Action.OPEN}  # fmt: skip
 _VERB_DIRECTION = {"lift": Direction.UP, "lower": Direction.DOWN}
+_TILT_VERBS = frozenset({"tilt", "lean", "angle", "rock", "recline", "tip"})
+"""Verbs after which "back" is a direction (towards the back: "tilt the screen back") rather than a
+return to the closed state ("push the drawer back"), and "forward"/"back" move the part that way
+rather than open or close it."""
 
 
 def parse(command: str, *, config: ParserConfig = DEFAULT_PARSER, limits: Limits = LIMITS) -> DirectiveGraph:
@@ -194,6 +198,8 @@ class _Resolver:
             act = Action.OPEN
         elif part in ("close", "off"):
             act = Action.CLOSE
+        elif part == "back" and cl.lemma in _TILT_VERBS and d is None:
+            act, d = Action.MOVE, "in"  # "tilt the screen back": towards the back, not back to closed
         elif part == "back":
             act = Action.CLOSE
             if verb == "push" and d is None:
@@ -203,7 +209,9 @@ class _Resolver:
             if verb == "pop" and d is None:
                 factor = c.conf_ambiguous_verb
         elif verb in ("push", "pull", "move", "flip"):
-            if d == "out":
+            if cl.lemma in _TILT_VERBS and d in ("in", "out"):
+                act = Action.MOVE  # "tilt the screen forward": a direction of motion, not "open"
+            elif d == "out":
                 act = Action.OPEN
             elif d == "in":
                 act = Action.CLOSE
