@@ -106,7 +106,10 @@ class AmountReader:
         amt: Amount | None = None
         tok = w[k]
         k0 = i
-        m = lx.ENDPOINT_PHRASES.match(w, k, n)
+        named = self._named_angle(k, n) if k > i and w[k - 1] in ("a", "one") else None
+        if named is not None:  # "by a full turn": "by a" was read as the prefix
+            amt, k = named
+        m = lx.ENDPOINT_PHRASES.match(w, k, n) if amt is None else None
         if m is not None and not (tok in ("full", "wide", "max") and self.noun_follows(m[1], n)):
             amt, k = Amount("endpoint"), m[1]
         if amt is None:
@@ -154,13 +157,24 @@ class AmountReader:
             k = m[1]
         return amt, k
 
-    def _number_amount(self, k: int, n: int) -> tuple[Amount | None, int]:
-        w, g = self.w, self.g
-        # "a full turn"
-        if w[k] in ("a", "one") and k + 1 < n and w[k + 1] == "full":
-            m = lx.TURN_NOUNS.match(w, k + 1, n)
+    def _named_angle(self, k: int, n: int) -> tuple[Amount, int] | None:
+        """"full turn" (2π) or "right angle" (π/2) at k, after "a"/"one" ("by a full turn", "to a
+        right angle")."""
+        w = self.w
+        if k + 1 < n and w[k] == "right" and w[k + 1] == "angle":
+            return Amount("metric", 0.5 * math.pi, "rad"), k + 2
+        if k < n and w[k] == "full":
+            m = lx.TURN_NOUNS.match(w, k, n)  # "full turn", "full rotation"
             if m is not None:
                 return Amount("metric", 2.0 * math.pi, "rad"), m[1]
+        return None
+
+    def _number_amount(self, k: int, n: int) -> tuple[Amount | None, int]:
+        w, g = self.w, self.g
+        if w[k] in ("a", "one"):
+            got = self._named_angle(k + 1, n)
+            if got is not None:
+                return got
         parsed = parse_number(w, k, n)
         if parsed is None:
             return None, k
@@ -170,6 +184,11 @@ class AmountReader:
             raise ParseError(f"amount {self.t.text[self.t.starts[k]:self.t.ends[j - 1]]!r} is not a finite number")
         if j < n and w[j] == "full" and j + 1 < n and w[j + 1] in UNITS:  # "one full turn"
             j += 1
+        if j + 1 < n and w[j] in _BARE_RELATIVE and w[j + 1] in UNITS and w[j + 1] != "in":
+            unit, factor = UNITS[w[j + 1]]  # "5 more cm", "ten fewer degrees"
+            amt = Amount("metric", value * factor * _BARE_RELATIVE[w[j]], unit)
+            amt.rel = True
+            return amt, j + 2
         if j < n and w[j] in UNITS and not (w[j] == "in" and self.np_start(j + 1, n)):
             unit, factor = UNITS[w[j]]
             return Amount("metric", value * factor, unit), j + 1
@@ -199,4 +218,4 @@ class AmountReader:
 
 
 _BARE_RELATIVE = {"more": 1.0, "further": 1.0, "farther": 1.0, "wider": 1.0, "extra": 1.0, "less": -1.0,
-                  "narrower": -1.0}
+                  "narrower": -1.0, "fewer": -1.0}
