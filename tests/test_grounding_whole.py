@@ -211,3 +211,20 @@ def test_a_switch_whose_on_position_is_unknown_asks_which_is_on(partnet_dir):
         (d,) = faucet.ground(command).directives
         assert d.status is Status.ABSTAINED and d.part == "link_0", (command, d)
         assert d.question.startswith("Which position of") and d.question.endswith("is on?")
+
+
+def test_a_box_opens_all_its_flaps_and_glasses_fold_both_legs(partnet_dir):
+    """Categories whose openings people work at once (``OPENS_TOGETHER``): the object's name acts on
+    every opening, as the plural would; a fridge with two doors still asks which."""
+    box = load_asset(partnet_dir / "100129")  # two lids
+    by_name = box.ground("open the box")
+    by_plural = box.ground("open both lids")
+    assert [(d.status, d.part, d.target.value) for d in by_name.directives] == \
+        [(d.status, d.part, d.target.value) for d in by_plural.directives]
+    assert len(by_name.directives) == 2 and all(d.status is Status.EXECUTED for d in by_name.directives)
+    glasses = load_asset(partnet_dir / "101326")  # two legs
+    folded = glasses.ground("fold the glasses")
+    assert sorted(d.part for d in folded.directives) == ["link_0", "link_1"]
+    assert folded.configuration == glasses.ground("fold both legs").configuration
+    (d,) = load_asset(partnet_dir / "12036").ground("open the fridge").directives
+    assert d.status is Status.ABSTAINED and d.question.startswith("Which door")

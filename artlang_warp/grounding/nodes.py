@@ -3,7 +3,7 @@ Grounding"): U(i, k) = λ_sem s_sem + λ_sp s_sp + λ_act s_act and the null sco
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Mapping
 
 import numpy as np
@@ -16,7 +16,8 @@ from .part_names import as_part_kind, without_unknown_compounds
 from .scene import Scene
 from .scores import action_scores, null_score, semantic_scores, spatial_scores
 from .states import in_state, state_word
-from .whole import control_parts, names_object, opening_parts, switches_object, without_object_words
+from .whole import (OPENS_TOGETHER, control_parts, names_object, object_category, opening_parts, switches_object,
+                    without_object_words)
 
 __all__ = ["Node", "build_nodes", "root_of", "apart_pairs", "bare_pronoun"]
 
@@ -65,15 +66,19 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
     k = len(scene.names)
     allowed = np.ones(k, dtype=bool)
     nodes = []
-    openings, controls = opening_parts(scene), control_parts(scene)
+    together = OPENS_TOGETHER.get(object_category(asset))
+    openings, controls = opening_parts(scene, together or frozenset()), control_parts(scene)
     for i, d in enumerate(graph.directives):
         sem = sem_all[i]
         whole = False
-        ways = controls if switches_object(d) else openings  # "turn on the oven": a knob, not its door
+        switching = switches_object(d)
+        ways = controls if switching else openings  # "turn on the oven": a knob, not its door
         if d.actionable and d.action in (Action.OPEN, Action.CLOSE) and not d.plural and d.refers_to is None \
                 and ways.any() and (bare_pronoun(d) or
                                     names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match)):
             sem = _opening_scores(scene, ways, encoder, cfg, semantic_mode, float(sem.min()))
+            if together is not None and not switching:
+                d = replace(d, plural=True)  # "open the box": all its flaps at once
         elif not d.actionable and not d.negated and d.refers_to is None and not scene.movable.all() \
                 and names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match):
             sem = np.where(scene.movable, sem, 1.0)  # a landmark that names the object: its fixed body

@@ -29,7 +29,8 @@ from ..encoders.text import TextEncoder
 from ..language.graph import GENERIC_HEAD, Directive
 from .scene import Scene, moving_kinds
 
-__all__ = ["OPENING_NOUNS", "CONTROL_NOUNS", "plain_words", "object_names", "opening_parts", "control_parts",
+__all__ = ["OPENING_NOUNS", "CONTROL_NOUNS", "OPENS_TOGETHER", "plain_words", "object_category", "object_names",
+           "opening_parts", "control_parts",
            "switches_object", "names_object", "without_object_words", "means_everything"]
 
 OPENING_NOUNS = frozenset({"door", "drawer", "lid", "flap", "hatch", "cover", "gate", "window", "shutter", "screen"})
@@ -38,6 +39,13 @@ OPENING_NOUNS = frozenset({"door", "drawer", "lid", "flap", "hatch", "cover", "g
 CONTROL_NOUNS = frozenset({"switch", "knob", "button", "dial", "lever", "toggle", "valve", "tap"})
 """Last words of the anchor phrases of parts that switch the object on and off: "turn on the faucet"
 turns its switch, "turn the oven on" one of its knobs or buttons (never its door)."""
+
+OPENS_TOGETHER: dict[str, frozenset[str]] = {
+    "box": frozenset(), "eyeglasses": frozenset({"leg"}), "trash can": frozenset(),
+}
+"""Object categories whose openings a person works all at once: "open the box" opens both its flaps,
+"fold the glasses" folds both legs (a pair of glasses opens by its legs, so "leg" is one of its
+opening nouns). Elsewhere several openings ask which ("open the fridge": which door)."""
 
 SWITCH_VERBS = frozenset({"turn", "switch", "power", "flip"})
 """Verbs that, read as open/close, mean on/off ("turn on", "switch off", "turn the oven on")."""
@@ -92,9 +100,19 @@ def control_parts(scene: Scene) -> np.ndarray:
                      for t, m in zip(scene.anchor_texts, scene.movable)], dtype=bool)
 
 
-def opening_parts(scene: Scene) -> np.ndarray:
-    """(K,) bool: movable parts whose anchor phrase ends in an opening noun ("door", "top drawer")."""
-    return np.array([bool(m) and t.split()[-1] in OPENING_NOUNS if t else False
+def object_category(asset: Asset) -> str:
+    """The asset's category in plain words, an everyday name mapped to its dataset category ("glasses"
+    → "eyeglasses", "TrashCan" → "trash can")."""
+    category = plain_words(asset.meta.get("category") or "")
+    return next((c for c, names in EVERYDAY_NAMES.items() if category in names), category) \
+        if category not in EVERYDAY_NAMES else category
+
+
+def opening_parts(scene: Scene, extra: frozenset[str] = frozenset()) -> np.ndarray:
+    """(K,) bool: movable parts whose anchor phrase ends in an opening noun ("door", "top drawer"), or
+    in one of ``extra`` (the category's own, ``OPENS_TOGETHER``)."""
+    nouns = OPENING_NOUNS | extra
+    return np.array([bool(m) and t.split()[-1] in nouns if t else False
                      for t, m in zip(scene.anchor_texts, scene.movable)], dtype=bool)
 
 
