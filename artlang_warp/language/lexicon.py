@@ -75,7 +75,7 @@ NP_CONT = MOD | ATTR | NOUN | ORD
 
 _VERB_LEMMAS: dict[str, tuple[str, ...]] = {
     "open": ("open", "unfold", "uncover", "unlatch", "unseal", "reopen", "extend", "deploy", "unclose",
-             "unshut", "expand", "unzip", "unscrew", "uncap", "unlid"),
+             "unshut", "expand", "unzip", "unscrew", "uncap", "unlid", "pry", "prise"),
     "close": ("close", "shut", "fold", "retract", "latch", "seal", "slam", "reclose", "stow", "tuck",
               "collapse", "cap"),
     "turn": ("turn", "rotate", "twist", "spin", "crank", "wind", "swivel", "pivot", "dial", "revolve",
@@ -92,7 +92,7 @@ _VERB_LEMMAS: dict[str, tuple[str, ...]] = {
     "crack": ("crack",),
     "flip": ("flip", "flick", "switch"),
     "light": ("leave", "keep", "get", "make", "set", "put", "have", "let", "give", "want", "need",
-              "like", "place", "go", "hold"),
+              "like", "place", "go", "hold", "take"),
     # Verbs that name no motion of a joint: known (so never "corrected" into one that does, "hold" is
     # one letter from "fold") but read like an unknown verb.
     "unknown": ("grab", "grasp", "touch", "clean", "wipe", "inspect", "remove", "wash", "lock", "unlock",

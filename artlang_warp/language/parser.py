@@ -39,6 +39,8 @@ _OPPOSITE = {"top": "bottom", "bottom": "top", "left": "right", "right": "left",
 _VERB_ACTION = {"open": Action.OPEN, "close": Action.CLOSE, "turn": Action.TURN, "press": Action.PRESS,
                 "lift": Action.OPEN, "lower": Action.CLOSE, "pop": Action.OPEN, "crack": Action.OPEN}  # fmt: skip
 _VERB_DIRECTION = {"lift": Direction.UP, "lower": Direction.DOWN}
+_OFF_OPENS = frozenset({"take", "lift", "pull", "pry", "pop", "raise"})
+"""Verbs after which "off" means off the object (open: "take the lid off"), not switched off."""
 _TILT_VERBS = frozenset({"tilt", "lean", "angle", "rock", "recline", "tip"})
 """Verbs after which "back" is a direction (towards the back: "tilt the screen back") rather than a
 return to the closed state ("push the drawer back"), and "forward"/"back" move the part that way
@@ -197,7 +199,8 @@ class _Resolver:
         elif part in ("open", "ajar", "on"):
             act = Action.OPEN
         elif part in ("close", "off"):
-            act = Action.CLOSE
+            # "take the lid off", "pry the cover off": off the object, so open; "turn it off": close
+            act = Action.OPEN if part == "off" and cl.lemma in _OFF_OPENS else Action.CLOSE
         elif part == "back" and cl.lemma in _TILT_VERBS and d is None:
             act, d = Action.MOVE, "in"  # "tilt the screen back": towards the back, not back to closed
         elif part == "back":
