@@ -52,6 +52,10 @@ COMMANDS = [
     ("procedural:cabinet:0", "pull the handle on the cabinet", {}),
     ("procedural:oven:0", "open the door below the knobs", {}),
     ("procedural:dresser:0", "open the drawer left of the right drawers", {}),
+    # state words, on/off orders, and an object whose openings open together
+    ("procedural:fridge:0", "close the open door and the closed one", {"left_door_joint": 1.0}),
+    ("procedural:microwave:0", "turn on the microwave and open the door", {}),
+    ("procedural:box:0", "open the box, then lift the lid", {}),
 ]
 
 

@@ -97,18 +97,19 @@ def config_from_weights(w: np.ndarray, base: GroundingConfig = DEFAULT_GROUNDING
 
 def energy_terms(asset, graph: DirectiveGraph, state: Mapping[str, float] | None = None, *, encoder,
                  config: GroundingConfig = DEFAULT_GROUNDING, mode: str = "global",
-                 semantic_mode: str = "combined") -> EnergyTerms:
+                 semantic_mode: str = "combined", stage_states: Mapping[int, dict] | None = None) -> EnergyTerms:
     """The score arrays of ``ground(asset, graph, state, mode=mode)`` without its weights.
 
     Only β, τ_f and τ_s of ``config`` enter (they shape the scores themselves); the learned weights
-    do not.
+    do not. ``stage_states`` as in ``grounding.nodes.build_nodes``: the configurations that state
+    words in later stages ("then close the open door") are read in; by default the starting one.
     """
     scene = scene_for(asset, encoder)
     initial = asset.graph.configuration(state)
     ds = graph.directives
     n_dir = len(ds)
     k = len(scene.names)
-    nodes = build_nodes(asset, graph, scene, encoder, config, initial, semantic_mode)
+    nodes = build_nodes(asset, graph, scene, encoder, config, initial, semantic_mode, stage_states=stage_states)
     sem = [nd.sem for nd in nodes]
     sp = [nd.sp for nd in nodes]
     act = [nd.act if nd.d.actionable else np.zeros(k) for nd in nodes]
@@ -118,7 +119,7 @@ def energy_terms(asset, graph: DirectiveGraph, state: Mapping[str, float] | None
         ent.append(entropy(softmax(finite, config.tau_s)) if finite.size else 0.0)
         doubt.append(1.0 - float(nd.d.confidence))
     root = [root_of(graph, i) for i in range(n_dir)]
-    plural = {i for i in range(n_dir) if ds[root[i]].plural and ds[i].actionable}
+    plural = {i for i in range(n_dir) if nodes[root[i]].d.plural and ds[i].actionable}  # as ground reads it
     groups = group_landmarks(graph, nodes, root) if mode == "global" else {}
     variables = [i for i in range(n_dir) if root[i] == i and i not in plural and i not in groups]
     var_of = {i: v for v, i in enumerate(variables)}

@@ -39,8 +39,8 @@ def features(terms: EnergyTerms, assignment: Sequence[int]) -> np.ndarray | None
             phi[10] += terms.entropy[v]
             phi[11] += terms.doubt[v]
             continue
-        if not 0 <= opt < k or not np.isfinite(terms.act[v, opt]):
-            return None
+        if not 0 <= opt < k or not np.isfinite(terms.act[v, opt]) or not np.isfinite(terms.sem[v, opt]):
+            return None  # an action the part cannot do, or a state word it does not meet
         phi[0] += terms.sem[v, opt]
         phi[1] += terms.sp[v, opt]
         phi[2] += terms.act[v, opt]
