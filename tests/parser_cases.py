@@ -605,6 +605,8 @@ GENERAL = _c("general", [
     ("pull the drawer out 5 more cm", D("open", "drawer", direction="out", mag=rm(5, "cm"))),
     ("open the door ten more degrees", D("open", "door", mag=rm(10, "deg"))),
     ("take the lid off", D("open", "lid")),
+    ("start the dishwasher", D("open", "dishwasher")),
+    ("press the stop button", D("press", "stop button")),
     ("pry the cover off", D("open", "cover")),
     ("take out the drawer", D("move", "drawer", direction="out")),
     ("Open the drawer that's below the sink", [D("open", "drawer"), L("sink")], [R(0, 1, "below")]),

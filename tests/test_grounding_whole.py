@@ -178,14 +178,15 @@ def test_open_it_with_nothing_before_it_is_the_object(category):
 
 @pytest.mark.parametrize("category", sorted(CATEGORIES))
 def test_turn_on_the_object_works_its_controls_never_its_openings(category):
-    """"turn on the oven", "switch the microwave off": the object's switches, knobs and buttons (one
+    """"turn on the oven", "switch the microwave off", "start the washer": the object's switches, knobs and buttons (one
     executes, several ask which), never a door or lid, which "open the <object>" would move."""
     for seed in range(3):
         asset = load_asset(f"procedural:{category}:{seed}")
         scene = scene_for(asset, default_text_encoder())
         controls = {scene.names[i] for i, c in enumerate(control_parts(scene)) if c}
         openings = {scene.names[i] for i, o in enumerate(opening_parts(scene)) if o}
-        for command in (f"turn on the {CATEGORIES[category]}", f"switch the {CATEGORIES[category]} off"):
+        name = CATEGORIES[category]
+        for command in (f"turn on the {name}", f"switch the {name} off", f"start the {name}"):
             res = asset.ground(command)
             moved = {d.part for d in res.directives if d.status is Status.EXECUTED}
             assert not moved & openings, (command, seed, res.to_json())
@@ -203,6 +204,13 @@ def test_turning_a_button_on_or_off_presses_it():
         assert d.target.value == pytest.approx(pressed.target.value)
     (d,) = load_asset("procedural:oven:0").ground("turn on the oven").directives
     assert d.status is Status.ABSTAINED and d.question == "Which knob: the left knob or the right knob?"
+
+
+def test_starting_a_dishwasher_presses_its_button(partnet_dir):
+    dishwasher = load_asset(partnet_dir / "12553")  # a door and one button
+    for command in ("start the dishwasher", "turn the dishwasher on", "stop the dishwasher"):
+        (d,) = dishwasher.ground(command).directives
+        assert (d.status, d.part, d.action) == (Status.EXECUTED, "link_1", "press"), (command, d)
 
 
 def test_a_switch_whose_on_position_is_unknown_asks_which_is_on(partnet_dir):

@@ -47,8 +47,9 @@ OPENS_TOGETHER: dict[str, frozenset[str]] = {
 "fold the glasses" folds both legs (a pair of glasses opens by its legs, so "leg" is one of its
 opening nouns). Elsewhere several openings ask which ("open the fridge": which door)."""
 
-SWITCH_VERBS = frozenset({"turn", "switch", "power", "flip"})
-"""Verbs that, read as open/close, mean on/off ("turn on", "switch off", "turn the oven on")."""
+SWITCH_VERBS = frozenset({"turn", "switch", "power", "flip", "start", "stop"})
+"""Verbs that, read as open/close, mean on/off ("turn on", "switch off", "turn the oven on", "start the
+dishwasher")."""
 
 EVERYDAY_NAMES = {
     "storage furniture": ("cabinet", "cupboard", "dresser", "wardrobe", "chest of drawers", "nightstand"),

@@ -75,9 +75,9 @@ NP_CONT = MOD | ATTR | NOUN | ORD
 
 _VERB_LEMMAS: dict[str, tuple[str, ...]] = {
     "open": ("open", "unfold", "uncover", "unlatch", "unseal", "reopen", "extend", "deploy", "unclose",
-             "unshut", "expand", "unzip", "unscrew", "uncap", "unlid", "pry", "prise"),
+             "unshut", "expand", "unzip", "unscrew", "uncap", "unlid", "pry", "prise", "start"),
     "close": ("close", "shut", "fold", "retract", "latch", "seal", "slam", "reclose", "stow", "tuck",
-              "collapse", "cap"),
+              "collapse", "cap", "stop"),
     "turn": ("turn", "rotate", "twist", "spin", "crank", "wind", "swivel", "pivot", "dial", "revolve",
              "screw"),
     "press": ("press", "depress", "hit", "click", "tap", "toggle", "activate", "trigger", "punch",
@@ -271,7 +271,7 @@ NOUNS = frozenset(
     compartment section unit module portion piece part component element segment bay cell pocket
     slot hole opening aperture mouth neck nozzle hose pipe tube cord cable wire chain rope strap
     belt buckle zipper zip velcro magnet sensor indicator gauge meter timer clock watch alarm bell
-    buzzer keypad pushbutton toggle rocker paddle wing fin flap leaf hinge visor shield guard
+    buzzer keypad pushbutton toggle rocker paddle wing fin flap leaf hinge visor shield guard start stop
     grate filter tray crisper bucket pail mop broom brush sponge towel rack hanger rod stopper
     plug cork spigot tap mixer showerhead nob grip hilt tip point edge corner rim lip ledge
     flange skirt apron kickplate plinth pedestal platform tabletop worktop countertop island
