@@ -42,3 +42,16 @@ def test_the_two_landmarks_of_between_are_two_parts():
     assert next(d for d in res.directives if d.actionable).status is Status.ABSTAINED
     res = asset.ground("open the drawer between the top drawer and the bottom drawer")
     assert {asset.graph.parts[p].label for p in _executed(res)} == {"middle drawer"}
+
+
+def test_parts_in_one_row_tie_though_their_centroids_differ_by_millimetres():
+    """Wardrobe 1 has two drawers in its bottom row with equal boxes; the one with a handle has its
+    surface centroid 6 mm lower. "the bottom drawer" is either, so it asks; the side words that do
+    tell them apart still act."""
+    wardrobe = load_asset("procedural:wardrobe:1")
+    (d,) = wardrobe.ground("pull out the bottom drawer").directives
+    assert d.status is Status.ABSTAINED
+    assert d.question == "Which drawer: the left drawer or the right drawer?"
+    for side in ("left", "right"):
+        (d,) = wardrobe.ground(f"pull out the bottom {side} drawer").directives
+        assert (d.status, d.part) == (Status.EXECUTED, f"{side}_drawer")

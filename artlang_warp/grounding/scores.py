@@ -133,7 +133,7 @@ def _members(sem: np.ndarray, allowed: np.ndarray, tol: float = 0.05) -> np.ndar
 
 SIDE_TIE = 0.05
 """Members whose positions along a side direction differ by less than this fraction of the set's
-spread stand side by side: a handle merged into one drawer's mesh moves its surface centroid by a
+spread (or of their median extent along it, when larger) stand side by side: a handle merged into one drawer's mesh moves its surface centroid by a
 centimetre, which must not make it "the top drawer" of a row of two."""
 
 
@@ -214,7 +214,10 @@ def spatial_scores(d: Directive, sem: np.ndarray, scene: Scene, frame_obj, cfg: 
             u = axes[name] * sign
             proj = (x - c) @ u
             spread = max(float(np.max(np.abs(proj[members]))) if members.any() else 0.0, floor)
-            proj = _snap(proj, members, SIDE_TIE * spread)
+            # Side by side within SIDE_TIE of the spread, or of the members' own extent along u: two
+            # drawers in one row whose centroids differ by 6 mm (one has a handle) are both "bottom".
+            extent = float(np.median((scene.hi - scene.lo)[members] @ np.abs(u))) if members.any() else 0.0
+            proj = _snap(proj, members, SIDE_TIE * max(spread, extent))
             out += np.clip(proj / spread, -2.0, 2.0) * (2.0 if d.superlative else 1.0)
         elif mod in ("middle", "inner", "outer"):
             # Nearness to the centre of the candidate set's box, over the axes the other modifiers
