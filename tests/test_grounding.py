@@ -203,3 +203,24 @@ def test_tilting_a_lid_back_or_forward_moves_it_that_way_from_where_it_is():
     assert fwd.target.value == pytest.approx(1.6 - math.radians(20))
     (pushed,) = laptop.ground("push the screen back", state=state).directives
     assert pushed.target.value == pytest.approx(0.0)  # "push back" still closes it
+
+
+def test_later_stages_read_directions_from_where_the_earlier_ones_leave_the_part():
+    """"lift the seat, then put it down": stage 2's "down" is read with the seat lifted; at rest the
+    seat is already down, and the reason says so."""
+    toilet = load_asset("procedural:toilet:0")
+    lifted, lowered = toilet.ground("lift the seat, then put it down").directives
+    assert lifted.status is lowered.status is Status.EXECUTED and lifted.part == lowered.part == "seat"
+    assert lowered.target.openness == pytest.approx(0.0) and lifted.target.openness == pytest.approx(1.0)
+    (d,) = toilet.ground("put the seat down").directives
+    assert d.status is Status.REJECTED and d.reason == "the seat: it is already as far down as it goes"
+
+
+def test_an_action_a_pronoun_cannot_do_rejects_it_and_keeps_its_referent():
+    """"open the top left drawer, then turn it": the drawer opens; "turn it" is rejected with the reason,
+    rather than the drawer going unfound."""
+    dresser = load_asset("procedural:dresser:0")
+    opened, turned = dresser.ground("open the top left drawer, then turn it").directives
+    assert opened.status is Status.EXECUTED and opened.part == "top_left_drawer"
+    assert turned.status is Status.REJECTED and turned.part == "top_left_drawer"
+    assert turned.reason.endswith("slides and cannot be turned")

@@ -63,11 +63,12 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
     scene = scene_for(asset, encoder)
     if not scene.names:
         raise GroundingError("the asset has no parts with geometry to ground on")
-    # A state word in a later stage ("open the left door, then close the open doors") is read in the
-    # configuration the earlier stages leave; that depends on their grounding, so ground again with
-    # the stage starts the last pass produced until they stop changing.
-    later = {d.stage for d in graph.directives if state_word(d) is not None} - {min(d.stage for d in graph.directives)} \
-        if graph.directives else set()
+    # A state word or a direction of motion in a later stage ("open the left door, then close the open
+    # doors", "lift the seat, then put it down") is read in the configuration the earlier stages
+    # leave; that depends on their grounding, so ground again with the stage starts the last pass
+    # produced until they stop changing.
+    later = {d.stage for d in graph.directives if state_word(d) is not None or d.direction is not None} - \
+        {min(d.stage for d in graph.directives)} if graph.directives else set()
     stage_states: dict[int, dict] = {}
     for _ in range(STATE_PASSES):
         res = _ground_pass(asset, graph, scene, encoder, config, actuation, solver, mode, semantic_mode, initial,
@@ -81,7 +82,7 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
 
 
 STATE_PASSES = 3
-"""Groundings at most per command while later stages' state words ("the open door") settle; each stage
+"""Groundings at most per command while later stages' state words and directions settle; each stage
 reads the configuration its predecessors left, so stage s settles by pass s."""
 
 
@@ -105,7 +106,9 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
         u = nodes[i].unary.copy() if nodes[i].d.actionable else nodes[i].unary_without_action.copy()
         for t in range(n_dir):
             if t != i and root[t] == i and t not in plural and nodes[t].d.actionable:
-                u = u + config.lambda_act * nodes[t].act
+                # An action the part cannot do does not hide it: "open the drawer, then turn it" is
+                # the drawer, and "turn it" is rejected with the reason.
+                u = u + config.lambda_act * np.where(np.isfinite(nodes[t].act), nodes[t].act, 0.0)
         unary.append(np.append(u, nodes[i].null))
     pairwise: list[tuple[int, int, np.ndarray]] = []
     if mode != "independent":

@@ -58,8 +58,9 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
                 state: dict[str, float], semantic_mode: str, *, stage_states: Mapping[int, dict] | None = None,
                 endpoint_margin: float = DEFAULT_ACTUATION.endpoint_margin) -> list[Node]:
     """One node per directive. ``state`` is the configuration the command starts from; ``stage_states``
-    maps a stage to the configuration at its start, for the phrases that name a state ("the open door";
-    stages it omits start from ``state``); ``endpoint_margin`` as in ``ActuationConfig``."""
+    maps a stage to the configuration at its start, in which its phrases that name a state ("the open
+    door") and its directions of motion ("then put it down") are read (stages it omits start from
+    ``state``); ``endpoint_margin`` as in ``ActuationConfig``."""
     texts = [_query(d, asset, scene, encoder, cfg) for d in graph.directives]
     queries = encoder.encode(texts) if texts else np.zeros((0, encoder.dim), np.float32)
     sem_all = semantic_scores(np.asarray(queries, np.float32), scene, cfg, mode=semantic_mode, texts=texts)
@@ -83,14 +84,14 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
                 and names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match):
             sem = np.where(scene.movable, sem, 1.0)  # a landmark that names the object: its fixed body
             whole = True
+        at = (stage_states or {}).get(d.stage, state)  # the configuration the directive's stage starts from
         word, ok, words_sem = state_word(d), None, None
         if word is not None:
-            at = (stage_states or {}).get(d.stage, state)
             ok, words_sem = in_state(word, asset, scene, at, endpoint_margin), sem
             sem = np.where(ok, sem, -np.inf)
         sp = spatial_scores(d, sem, scene, asset.graph.frame, cfg, allowed)
         if d.actionable:
-            act, reasons, sense = action_scores(d, asset, scene, state)
+            act, reasons, sense = action_scores(d, asset, scene, at)
         else:
             act, reasons, sense = np.zeros(k), [None] * k, np.ones(k)
         nodes.append(Node(d, sem, sp, act, reasons, sense, null_score(sem, d.confidence, cfg), cfg, whole,

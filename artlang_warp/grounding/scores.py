@@ -414,7 +414,11 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
                 sense[i] = 1.0 if best == 1 else -1.0
                 if max(cos) <= 0.0 and a in (None, Action.MOVE):
                     score[i] = NEG
-                    reasons[i] = f"it cannot move {d.direction.value}"
+                    travel = d1 - d0  # its whole motion, from q(0) to q(1)
+                    n = float(np.linalg.norm(travel))
+                    at_end = n > 1e-9 and abs(float(travel @ u)) / n > 0.5  # it moves that way, but is at the end
+                    reasons[i] = f"it is already as far {d.direction.value} as it goes" if at_end else \
+                        f"it cannot move {d.direction.value}"
                 else:
                     score[i] += max(cos)
     return score, reasons, sense

@@ -128,7 +128,7 @@ def energy_terms(asset, graph: DirectiveGraph, state: Mapping[str, float] | None
         a = act[i].copy() if ds[i].actionable else np.zeros(k)
         for t in range(n_dir):
             if t != i and root[t] == i and t not in plural and ds[t].actionable:
-                a = a + act[t]
+                a = a + np.where(np.isfinite(act[t]), act[t], 0.0)  # as ground: it does not hide the part
         v_act.append(a)
     capacity: list[tuple[int, int]] = []
     relations: list[tuple[int, int, np.ndarray, np.ndarray]] = []
