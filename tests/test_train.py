@@ -89,9 +89,11 @@ def test_energy_of_every_assignment_is_w_dot_phi(spec, command, state, encoder, 
     monkeypatch.setattr(GROUND, "solve", spy)
     asset = assets(spec)
     graph = parse(command)
-    ground(asset, graph, state=state, encoder=encoder)
-    p = seen["p"]
-    terms = energy_terms(asset, graph, state, encoder=encoder)
+    res = ground(asset, graph, state=state, encoder=encoder)
+    p = seen["p"]  # the last pass: later stages read in the configurations the earlier ones leave
+    stages = sorted({d.stage for d in graph.directives})
+    starts = dict(zip(stages, [res.initial_configuration, *res.stage_configurations[:-1]]))
+    terms = energy_terms(asset, graph, state, encoder=encoder, stage_states=starts)
     w = weights_of(DEFAULT_GROUNDING)
     assert p.sizes == [terms.k + 1] * terms.n
     checked = 0
