@@ -123,3 +123,17 @@ def test_everything_that_is_closed_leaves_the_open_parts_where_they_are():
     assert res.configuration[name] == pytest.approx(ajar)
     moved = {d.joint for d in res.directives if d.status is Status.EXECUTED}
     assert moved == {n for js in kinds.values() for n, _, _ in js} - {name}
+
+
+def test_a_negated_relative_clause_names_the_other_parts():
+    """"the door that is not the left one" is the right door; "the door that isn't open" the closed one."""
+    fridge = load_asset("procedural:fridge:0")
+    (doors,) = [v for k, v in _kinds(fridge).items() if k == "door"]
+    ends = {n: (c, o) for n, c, o in doors}
+    for command, joint in (("open the door that is not the left one", "right_door_joint"),
+                           ("open the door which isn't the right one", "left_door_joint")):
+        d = next(d for d in fridge.ground(command).directives if d.actionable)
+        assert (d.status, d.joint) == (Status.EXECUTED, joint), command
+    state = {"left_door_joint": _at(*ends["left_door_joint"], 0.8)}
+    (d,) = fridge.ground("open the door that isn't open", state=state).directives
+    assert (d.status, d.joint) == (Status.EXECUTED, "right_door_joint")

@@ -389,7 +389,9 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
             m = lx.NEG_PHRASES.match(w, i, b)
             if m is not None or tok in lx.NEG_WORDS:
                 neg_next = True
-                except_next = except_next or tok in ("except", "excluding", "but", "other", "apart", "without")
+                except_next = except_next or tok in ("except", "excluding", "but", "other", "apart", "without") or (
+                    tok == "not" and i >= 2 and w[i - 1] in lx.COPULAS and w[i - 2] in ("that", "which")) or (
+                    tok in ("isn", "aren", "wasn", "weren") and i >= 1 and w[i - 1] in ("that", "which"))  # "that is not"
                 i = m[1] if m is not None else i + 1
                 continue
         if tag & (lx.PREP | lx.MARK | lx.FILL) or tok in ("as", "relative", "facing", "from"):

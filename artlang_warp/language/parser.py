@@ -139,9 +139,13 @@ class _Resolver:
     def _emit_clause(self, cl: Clause, stage: int) -> None:
         base = self._clause_conf(cl)
         group: list[Directive] = []
+        prev = None
         for np in cl.nps:
             made = self._emit_top(np, cl, stage, base)
             sets = [d for d in group if d.plural and not d.negated]
+            if np.except_ and not sets and prev is not None and prev.text_end is not None and group:
+                sets = [group[-1]]  # "the door that is not the left one": another part than that
+            prev = np
             # "everything except the left door and the right door": a conjunct of an exception is
             # excepted too when it can be a member of the set ("all doors except the left one and
             # the drawer" still opens the drawer).
@@ -358,10 +362,11 @@ class _Resolver:
         return d
 
     def _text(self, np: NounPhrase) -> str:
-        if np.end <= np.start:
+        end = np.end if np.text_end is None else np.text_end
+        if end <= np.start:
             return ""
         t = self.toks
-        return t.text[t.starts[np.start] : t.ends[np.end - 1]]
+        return t.text[t.starts[np.start] : t.ends[end - 1]]
 
     def _recent(self, limit: int) -> Directive | None:
         for d in reversed(self.directives[:limit]):

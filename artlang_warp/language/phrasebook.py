@@ -308,6 +308,7 @@ CONJ_PHRASES = PhraseTable(
 )
 
 NEG_PHRASES = PhraseTable([("don|do|doesn|didn|won 't", None), ("do not", None), ("but not", None),
+                           ("isn|aren|wasn|weren 't", None),
                            ("other than", None), ("apart from", None), ("except for", None)])  # fmt: skip
 
 SEQ_PHRASES = PhraseTable(

@@ -25,6 +25,12 @@ _INDEX_WORDS = frozenset({"number", "no", "nr", "num", "#", "nb"})
 _COUNTING = frozenset({"counting", "starting", "counted", "going", "numbered", "beginning"})
 
 
+_NEG_COPULAS = frozenset({"isn", "aren", "wasn", "weren"})
+"""Copulas before "'t" ("that isn't the left one")."""
+_NOT_STATE = {"open": "closed", "opened": "closed", "ajar": "closed", "closed": "open", "shut": "open"}
+"""The state a negated state word names ("the drawer that is not closed": the open drawer)."""
+
+
 class NounPhrase:
     """A referring expression being parsed; becomes one (or, for "them", several) directives."""
 
@@ -32,7 +38,7 @@ class NounPhrase:
         "start", "end", "head", "head_plural", "mods", "sup", "attrs", "ord_index", "ord_from",
         "ord_last", "quant", "count", "frame", "owner", "pron", "other", "one", "rels", "neg",
         "amount", "direction", "dir_frame", "action_part", "conj_after", "disjunct", "landmark",
-        "except_", "except_and", "indexed",
+        "except_", "except_and", "indexed", "text_end",
     )  # fmt: skip
 
     def __init__(self, start: int) -> None:
@@ -64,6 +70,7 @@ class NounPhrase:
         self.landmark = False
         self.except_ = False
         self.except_and = False  # joined by "and"/"or" to an exception: "except the left door and the right one"
+        self.text_end: int | None = None  # where its words end, when before ``end`` ("the door | that is not ...")
         self.indexed = False  # the ordinal is a digit index ("drawer 2")
 
     @property
@@ -328,6 +335,16 @@ class PhraseReader(AmountReader):
             # Relative clause: "the door that is open", "the drawer which is below the sink",
             # "whichever door is open".
             wh = w[np.start] in ("whichever", "whatever") and tok in lx.COPULAS
+            if tok in ("that", "which") and j + 2 < n and (w[j + 1] in _NEG_COPULAS and w[j + 2] == "'t" or (
+                    w[j + 1] in lx.COPULAS and w[j + 2] == "not")) and j + 3 < n and w[j + 3] in _NOT_STATE:
+                np.attrs.append(_NOT_STATE[w[j + 3]])  # "the door that isn't open": the closed door
+                j += 4
+                continue
+            if tok in ("that", "which") and j + 2 < n and w[j + 1] in _NEG_COPULAS and w[j + 2] == "'t" \
+                    and self.np_start(j + 3, n):
+                np.text_end = j  # "the door that isn't the left one", as "that is not"
+                j += 1
+                break
             if wh or (tok in ("that", "which", "who") and j + 1 < n and w[j + 1] in lx.COPULAS):
                 k = j + 1 if wh else j + 2
                 if k < n and w[k] in lx.STATE_ATTRIBUTES:
@@ -337,6 +354,10 @@ class PhraseReader(AmountReader):
                 if k < n and g[k] & lx.PREP:
                     j = k
                     continue
+                if k + 1 < n and w[k] == "not" and self.np_start(k + 1, n):
+                    np.text_end = j  # "the door that is not the left one": the clause reads "not ..." as an exception
+                    j = k
+                    break
             # Possessive: "the cabinet's left door".
             if tok == "'s" and (np.head or np.one) and j + 1 < n and w[j + 1] not in lx.STATE_ATTRIBUTES:
                 if g[j + 1] & lx.AMT or w[j + 1] in lx.POV_WORDS or depth >= self.max_depth:
