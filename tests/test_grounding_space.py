@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from artlang_warp.asset import load_asset
@@ -55,3 +56,62 @@ def test_parts_in_one_row_tie_though_their_centroids_differ_by_millimetres():
     for side in ("left", "right"):
         (d,) = wardrobe.ground(f"pull out the bottom {side} drawer").directives
         assert (d.status, d.part) == (Status.EXECUTED, f"{side}_drawer")
+
+
+def _faces(asset, kind):
+    """Part → area of its rest box's face towards the viewer, for the movable parts whose label's head
+    noun is ``kind`` (one per joint: the joint's own child)."""
+    from artlang_warp.language import parse
+
+    frame = asset.graph.frame
+    right, up = np.abs(np.asarray(frame.viewer_right, float)), np.abs(np.asarray(frame.up, float))
+    posed = asset.graph.posed_vertices()
+    out = {}
+    for j in asset.graph.movable_joints:
+        label = asset.graph.parts[j.child].label
+        v = np.asarray(posed.get(j.child, ()))
+        if not label or len(v) == 0 or parse(f"open the {label}").directives[0].head.split()[-1] != kind:
+            continue
+        ext = v.max(0) - v.min(0)
+        out[j.child] = float((ext @ right) * (ext @ up))
+    return out
+
+
+@pytest.mark.parametrize("category", ["cabinet", "dresser", "wardrobe", "nightstand", "filing_cabinet", "desk",
+                                      "fridge", "washing_machine", "microwave", "oven"])
+def test_size_words_pick_the_biggest_or_smallest_or_ask(category):
+    """"open the biggest/smallest <kind>" over seeds 0-3: it never acts on a part 10 % or more off
+    the extreme size, and it acts when one part is 25 % past every other; "the small <kinds>" act on
+    the parts of the smallest size."""
+    checked = 0
+    for seed in range(4):
+        asset = load_asset(f"procedural:{category}:{seed}")
+        for kind in ("door", "drawer"):
+            faces = _faces(asset, kind)
+            if len(faces) < 2:
+                continue
+            for word, pick in (("biggest", max), ("smallest", min)):
+                best = pick(faces.values())
+                others = sorted(a for a in faces.values() if a != best)
+                res = asset.ground(f"open the {word} {kind}")
+                (d,) = [d for d in res.directives if d.actionable]
+                if d.status is Status.EXECUTED:
+                    assert abs(np.log(faces[d.part] / best)) < np.log(1.1), (category, seed, word, d.part, faces)
+                else:
+                    assert d.status is Status.ABSTAINED, res.to_json()
+                clear = others and all(abs(np.log(best / a)) > np.log(1.25) for a in others)
+                if clear and sum(1 for a in faces.values() if a == best) == 1:
+                    assert d.status is Status.EXECUTED, (category, seed, word, faces, res.to_json())
+                checked += 1
+    if category in ("cabinet", "dresser", "wardrobe", "fridge"):
+        assert checked > 0
+
+
+def test_the_small_drawers_of_a_dresser_are_its_top_row():
+    dresser = load_asset("procedural:dresser:2")  # two small drawers over four wide ones
+    res = dresser.ground("open the small drawers")
+    assert sorted(d.part for d in res.directives) == ["top_left_drawer", "top_right_drawer"]
+    (d,) = dresser.ground("open the small left drawer").directives
+    assert (d.status, d.part) == (Status.EXECUTED, "top_left_drawer")
+    (d,) = dresser.ground("open the big drawer").directives  # four of one size
+    assert d.status is Status.ABSTAINED and len(d.candidates) == 4

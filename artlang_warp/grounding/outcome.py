@@ -16,7 +16,7 @@ from .nodes import Node
 from .question import clarifying_question, spoken_list
 from .result import DirectiveResult, Status, Target
 from .scene import Scene
-from .scores import spatial_scores
+from .scores import placed, spatial_scores
 from .whole import means_everything, switches_object
 
 __all__ = ["part_name", "result", "null_result", "actuate_part", "one_per_joint"]
@@ -53,7 +53,7 @@ def _placed_movers(node: Node, scene: Scene, asset: Asset) -> tuple[list[int], n
     movers = [int(o) for o in np.flatnonzero(ok)]
     first = {j: n for n, j in enumerate(dict.fromkeys(scene.joints[o] for o in movers))}
     movers = sorted(one_per_joint(movers, asset, scene), key=lambda o: first[scene.joints[o]])
-    if not movers or not (d.modifiers or d.ordinal is not None):
+    if not movers or not placed(d):
         return movers, None
     among = np.full(len(scene.names), -np.inf)
     among[movers] = 1.0

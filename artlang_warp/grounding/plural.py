@@ -19,6 +19,7 @@ from .outcome import actuate_part, generic_movers, null_result, one_per_joint, r
 from .question import part_phrases, spoken_list
 from .result import DirectiveResult, Status
 from .scene import Scene
+from .scores import placed
 from .whole import means_everything, opening_parts
 
 __all__ = ["plural_members", "group_landmarks", "group_results", "expand_plural", "relation_filter"]
@@ -50,7 +51,7 @@ def plural_members(node: Node, taken: set[int]) -> list[int]:
         return []
     idx = np.flatnonzero(members)
     want = node.d.count
-    spatial = bool(node.d.modifiers) or node.d.ordinal is not None
+    spatial = placed(node.d)
     if spatial and want is not None and 0 < want < len(idx):
         order = idx[np.argsort(-node.sp[idx], kind="stable")]
         if node.sp[order[want - 1]] - node.sp[order[want]] >= COUNT_CUT:

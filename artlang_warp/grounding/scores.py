@@ -22,6 +22,9 @@ __all__ = [
     "semantic_scores",
     "semantic_center",
     "spatial_scores",
+    "SIZE_WORDS",
+    "placed",
+    "size_score",
     "relation_features",
     "relation_scores",
     "action_scores",
@@ -243,11 +246,53 @@ def spatial_scores(d: Directive, sem: np.ndarray, scene: Scene, frame_obj, cfg: 
         score = np.where(members, -np.abs(ranks - d.ordinal.index) / n * 2.0, -2.0)
         score = np.where(members & (ranks == d.ordinal.index), 1.0, score)
         out += score
+    for word in d.attributes:
+        if word in SIZE_WORDS:
+            out += size_score(word, members, scene, axes)
     if members.any() and not members.all():
         # Space ranks the candidate set; a part outside it (a door beside a grid of buttons) may not
         # outscore the best member on space alone.
         out = np.where(members, out, np.minimum(out, out[members].max()))
     return out
+
+
+SIZE_WORDS: dict[str, tuple[str, float, bool]] = {
+    **{w: ("face", 1.0, w.endswith(("er", "est"))) for w in
+       "big bigger biggest large larger largest huge giant enormous".split()},
+    **{w: ("face", -1.0, w.endswith(("er", "est"))) for w in
+       "small smaller smallest little tiny mini miniature".split()},
+    **{w: ("right", 1.0, w.endswith(("er", "est"))) for w in "wide wider widest long longer longest".split()},
+    **{w: ("right", -1.0, w.endswith(("er", "est"))) for w in "narrow narrower narrowest".split()},
+    **{w: ("up", 1.0, w.endswith(("er", "est"))) for w in "tall taller tallest".split()},
+    **{w: ("up", -1.0, w.endswith(("er", "est"))) for w in "short shorter shortest".split()},
+}
+"""Size words → (what is measured: the face the viewer sees, or the extent along the viewer's right
+or up; sign; comparative or superlative). "the big drawer", "the narrow door", "the tallest door"."""
+
+SIZE_TIE = math.log(1.1)
+"""Members whose sizes differ by less than 10 % are the same size: the word does not tell them apart."""
+
+
+def placed(d: Directive) -> bool:
+    """Whether the phrase places its part among its kind: a side word, an ordinal or a size word."""
+    return bool(d.modifiers) or d.ordinal is not None or any(a in SIZE_WORDS for a in d.attributes)
+
+
+def size_score(word: str, members: np.ndarray, scene: Scene, axes: dict) -> np.ndarray:
+    """A size word's share of s_sp: the log size of each part (its box's face towards the viewer, or
+    its extent along the viewer's right or up) against the candidate set's mean, normalised by the
+    set's spread (siblings span about [−1, 1], as for side words; doubled for "-er"/"-est"). Sizes
+    within ``SIZE_TIE`` tie."""
+    what, sign, sup = SIZE_WORDS[word]
+    ext = scene.hi - scene.lo
+    width, height = ext @ np.abs(axes["right"]), ext @ np.abs(axes["up"])
+    size = {"face": width * height, "right": width, "up": height}[what]
+    m = np.log(np.maximum(size, 1e-9))
+    if not members.any():
+        return np.zeros(len(m))
+    m = _snap(m, members, SIZE_TIE) - float(np.mean(m[members]))
+    spread = max(float(np.max(np.abs(m[members]))), SIZE_TIE)
+    return sign * np.clip(m / spread, -2.0, 2.0) * (2.0 if sup else 1.0)
 
 
 _REL_AXIS = {
