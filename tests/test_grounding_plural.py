@@ -158,3 +158,17 @@ def test_a_count_with_no_kind_acts_on_the_parts_that_can_when_they_are_that_many
     (order,) = [d for d in res.directives if d.actionable]
     assert order.status is Status.ABSTAINED and not _moved(cabinet, res)
     assert order.question.startswith("Which 2 do you mean: the left drawer, the right drawer, the left door")
+
+
+def test_a_negated_phrase_naming_several_parts_moves_none_and_asks_nothing():
+    """"open the left drawer but not the door" on a cabinet with three doors: the drawer opens, every
+    door stays, and no question is asked about which door is not meant."""
+    cabinet = load_asset("procedural:cabinet:0")
+    for command in ("open the left drawer but not the door", "open the left drawer and not the doors",
+                    "don't open the door"):
+        res = cabinet.ground(command)
+        assert not any(d.question for d in res.directives), (command, res.to_json())
+        moved = {j for j, v in res.configuration.items() if v != res.initial_configuration[j]}
+        assert moved <= {"left_drawer_joint"}, command
+        refs = [d.part for d in res.directives if not d.actionable]
+        assert sorted(refs) == ["left_door", "middle_door", "right_door"], (command, refs)

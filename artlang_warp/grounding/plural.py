@@ -64,17 +64,19 @@ def plural_members(node: Node, taken: set[int]) -> list[int]:
 
 def group_landmarks(graph: DirectiveGraph, nodes: list[Node], root: list[int]) -> dict[int, list[int]]:
     """Reference-only plurals that name a group, and their members: landmarks of directional relations
-    only ("right of the knobs": beyond the row) and exclusions ("all doors but the left ones").
+    only ("right of the knobs": beyond the row) and exclusions ("all doors but the left ones"); and a
+    negated phrase that names several parts alike ("open the drawer but not the door": no door).
     "On the handles", "next to the doors" mean any one member, so those stay one-part variables, as
     does a plural whose words match nothing clearly."""
     out = {}
     for i, node in enumerate(nodes):
-        if root[i] != i or not node.d.plural or node.d.actionable or means_everything(node.d) or any(
+        negated = node.d.negated and not node.d.actionable  # "but not the door": none of them moves
+        if root[i] != i or not (node.d.plural or negated) or node.d.actionable or means_everything(node.d) or any(
                 root[t] == i and nodes[t].d.actionable for t in range(len(nodes))):
             continue
         rels = [r.relation for r in graph.relations if root[r.target] == i]
         excluded = any(i in (root[x] for x in nd.d.exclude if 0 <= x < len(nodes)) for nd in nodes)
-        if not excluded and (not rels or not all(r in DIRECTIONAL for r in rels)):
+        if not (excluded or negated) and (not rels or not all(r in DIRECTIONAL for r in rels)):
             continue
         members = [m for m in plural_members(node, set()) if np.isfinite(node.sem[m])]
         if len(members) > 1 and max(float(node.unary_without_action[m]) for m in members) >= node.null:
