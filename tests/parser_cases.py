@@ -606,6 +606,8 @@ GENERAL = _c("general", [
     ("open the door ten more degrees", D("open", "door", mag=rm(10, "deg"))),
     ("take the lid off", D("open", "lid")),
     ("start the dishwasher", D("open", "dishwasher")),
+    ("open the drawer second from the top", D("open", "drawer", ordinal=(2, "top", True))),
+    ("open the door third from the left", D("open", "door", ordinal=(3, "left", True))),
     ("open the door which isn't the right one", [D("open", "door", excl=(1,)), D("open", "door", ("right",), act=False, neg=True)]),
     ("close the drawer that isn't closed", D("close", "drawer", attrs=("open",))),
     ("open the door that is not open", D("open", "door", attrs=("closed",))),

@@ -304,6 +304,14 @@ class PhraseReader(AmountReader):
                         np.ord_index, j = idx
                         np.indexed = True
                         continue
+            # An ordinal after the head: "the drawer second from the top".
+            if np.ord_index is None and np.head and g[j] & lx.ORD and j + 1 < n and w[j + 1] == "from":
+                idx = self._ordinal(j)
+                if idx is not None:
+                    np.ord_index, last = idx
+                    np.ord_last = np.ord_last or last
+                    j += 1
+                    continue
             # "from the top", "counting from the left", "from my left"
             if np.ord_index is not None and np.ord_from is None:
                 k = j + 1 if tok in _COUNTING else j
