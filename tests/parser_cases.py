@@ -550,6 +550,8 @@ ROBUSTNESS = _c("robustness", [
     ("clsoe the drawr", D("close", "drawer", conf="mid")),
     ("oepn teh door", D("open", "door", conf="mid")),
     ("open the lfet door", D("open", "door", ("left",), conf="high")),
+    ("close the lft door", D("close", "door", ("left",), conf="any")),
+    ("open the btm drawer", D("open", "drawer", ("bottom",), conf="any")),
     ("open the drawer halfay", D("open", "drawer", mag=af(0.5))),
     ("pleese open the cabnet", D("open", "cabinet", conf="mid")),
     ("open the tabel drawer", D("open", "table drawer")),

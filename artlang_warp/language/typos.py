@@ -18,8 +18,10 @@ CORRECTABLE = frozenset(w_ for w_ in VOCAB if w_.isalpha() and len(w_) >= 3 and 
 """Words typo correction may produce; shorter words have too many one-edit neighbours."""
 
 MISSPELLINGS = {"teh": "the", "hte": "the", "th": "the", "adn": "and", "nad": "and", "an d": "and",
-                "ot": "to", "fo": "of", "ti": "it", "tis": "this", "opn": "open", "clos": "close"}  # fmt: skip
-"""Frequent short misspellings that edit-distance correction leaves alone (too short to be safe)."""
+                "ot": "to", "fo": "of", "ti": "it", "tis": "this", "opn": "open", "clos": "close",
+                "lft": "left", "rgt": "right", "rght": "right", "btm": "bottom", "bttm": "bottom"}  # fmt: skip
+"""Frequent short misspellings and abbreviations that edit-distance correction leaves alone or gets
+wrong ("lft" is one letter from "lift" too)."""
 
 _PRIORITY = (VERB, PART, MOD, AMT, SEQ, ORD, NUMW, UNIT, ATTR, NOUN, FILL)
 
