@@ -136,8 +136,9 @@ def _members(sem: np.ndarray, allowed: np.ndarray, tol: float = 0.05) -> np.ndar
 
 SIDE_TIE = 0.05
 """Members whose positions along a side direction differ by less than this fraction of the set's
-spread (or of their median extent along it, when larger) stand side by side: a handle merged into one drawer's mesh moves its surface centroid by a
-centimetre, which must not make it "the top drawer" of a row of two."""
+spread (or of their median extent along it, when larger) stand side by side: a handle merged into
+one drawer's mesh moves its surface centroid by a centimetre, which must not make it "the top
+drawer" of a row of two."""
 
 
 SPANNING_SET = 0.6
@@ -198,8 +199,9 @@ def spatial_scores(d: Directive, sem: np.ndarray, scene: Scene, frame_obj, cfg: 
 
     For a side modifier with direction u the score is the offset ⟨x_k − c, u⟩ normalised by the
     spread of the soft candidate set along u (so siblings span about [−1, 1]); superlatives double it.
-    "middle" scores nearness to the centre of the set's box along the axes the other modifiers leave free. Ordinals rank the candidate
-    set's members along the counted-from direction and score −|rank − index|. A part outside the
+    "middle" scores nearness to the centre of the set's box along the axes the other modifiers leave
+    free. Ordinals rank the candidate set's members along the counted-from direction and score
+    −|rank − index|. Size words ("big", "narrow", "tallest") add ``size_score``. A part outside the
     candidate set scores at most what its best member scores.
     """
     k = len(scene.names)

@@ -30,8 +30,8 @@ from ..language.graph import GENERIC_HEAD, Directive
 from .scene import Scene, moving_kinds
 
 __all__ = ["OPENING_NOUNS", "CONTROL_NOUNS", "OPENS_TOGETHER", "plain_words", "object_category", "object_names",
-           "opening_parts", "control_parts",
-           "switches_object", "names_object", "without_object_words", "means_everything"]
+           "opening_parts", "control_parts", "switches_object", "names_object", "without_object_words",
+           "means_everything"]
 
 OPENING_NOUNS = frozenset({"door", "drawer", "lid", "flap", "hatch", "cover", "gate", "window", "shutter", "screen"})
 """Last words of the anchor phrases of parts that open and close the object."""
