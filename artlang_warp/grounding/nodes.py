@@ -67,8 +67,7 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
     k = len(scene.names)
     allowed = np.ones(k, dtype=bool)
     nodes = []
-    together = OPENS_TOGETHER.get(object_category(asset))
-    openings, controls = opening_parts(scene, together or frozenset()), control_parts(scene)
+    together, openings, controls = _ways(asset, scene)
     for i, d in enumerate(graph.directives):
         sem = sem_all[i]
         whole = False
@@ -97,6 +96,18 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
         nodes.append(Node(d, sem, sp, act, reasons, sense, null_score(sem, d.confidence, cfg), cfg, whole,
                           word, ok, words_sem))
     return nodes
+
+
+def _ways(asset: Asset, scene: Scene) -> tuple:
+    """The object's category's ``OPENS_TOGETHER`` nouns (None elsewhere), its openings and its
+    controls, as (K,) masks; computed once per scene."""
+    key = (asset.meta.get("category"), tuple(scene.anchor_texts), tuple(scene.movable))
+    cached = scene.extras.get("ways")
+    if cached is None or cached[0] != key:
+        together = OPENS_TOGETHER.get(object_category(asset))
+        cached = scene.extras["ways"] = (key, together, opening_parts(scene, together or frozenset()),
+                                         control_parts(scene))
+    return cached[1:]
 
 
 BARE_PRONOUNS = frozenset({"it", "this", "that"})

@@ -136,7 +136,7 @@ def _members(sem: np.ndarray, allowed: np.ndarray, tol: float = 0.05) -> np.ndar
 
 SIDE_TIE = 0.05
 """Members whose positions along a side direction differ by less than this fraction of the set's
-spread (or of their median extent along it, when larger) stand side by side: a handle merged into
+spread (or of their mean extent along it, when larger) stand side by side: a handle merged into
 one drawer's mesh moves its surface centroid by a centimetre, which must not make it "the top
 drawer" of a row of two."""
 
@@ -221,7 +221,7 @@ def spatial_scores(d: Directive, sem: np.ndarray, scene: Scene, frame_obj, cfg: 
             spread = max(float(np.max(np.abs(proj[members]))) if members.any() else 0.0, floor)
             # Side by side within SIDE_TIE of the spread, or of the members' own extent along u: two
             # drawers in one row whose centroids differ by 6 mm (one has a handle) are both "bottom".
-            extent = float(np.median((scene.hi - scene.lo)[members] @ np.abs(u))) if members.any() else 0.0
+            extent = float(((scene.hi - scene.lo)[members] @ np.abs(u)).mean()) if members.any() else 0.0
             proj = _snap(proj, members, SIDE_TIE * max(spread, extent))
             out += np.clip(proj / spread, -2.0, 2.0) * (2.0 if d.superlative else 1.0)
         elif mod in ("middle", "inner", "outer"):
