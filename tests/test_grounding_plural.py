@@ -172,3 +172,18 @@ def test_a_negated_phrase_naming_several_parts_moves_none_and_asks_nothing():
         assert moved <= {"left_drawer_joint"}, command
         refs = [d.part for d in res.directives if not d.actionable]
         assert sorted(refs) == ["left_door", "middle_door", "right_door"], (command, refs)
+
+
+def test_a_pronoun_whose_action_rules_out_some_of_its_parts_rejects_those_and_moves_the_rest(partnet_dir):
+    """"open the glasses, then push them down": the legs only swing sideways, so each is rejected with
+    the reason; "fold both legs, then slide them left" moves the leg that can and rejects the other,
+    rather than asking "I found 2, not 2"."""
+    glasses = load_asset(partnet_dir / "101326")
+    res = glasses.ground("open it then push it down")
+    second = [d for d in res.directives if d.stage == 2]
+    assert len(second) == 2 and all(d.status is Status.REJECTED and d.reason.endswith("cannot move down")
+                                    for d in second)
+    res = glasses.ground("fold both legs, then slide them left")
+    second = [d for d in res.directives if d.stage == 2]
+    assert sorted(d.status.value for d in second) == ["executed", "rejected"], res.to_json()
+    assert not any(d.question for d in res.directives)

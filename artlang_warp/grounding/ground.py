@@ -69,14 +69,16 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
     # produced until they stop changing.
     later = {d.stage for d in graph.directives if state_word(d) is not None or d.direction is not None} - \
         {min(d.stage for d in graph.directives)} if graph.directives else set()
-    stage_states: dict[int, dict] = {}
+    stage_states: dict[int, dict] = {st: initial for st in later}
+    nodes = None
     for _ in range(STATE_PASSES):
-        res = _ground_pass(asset, graph, scene, encoder, config, actuation, solver, mode, semantic_mode, initial,
-                           stage_states)
+        res, nodes = _ground_pass(asset, graph, scene, encoder, config, actuation, solver, mode, semantic_mode,
+                                  initial, stage_states, nodes)
         starts = dict(zip(sorted({d.stage for d in graph.directives}), [initial] + res.stage_configurations[:-1]))
         found = {st: starts[st] for st in later}
         if found == stage_states:
             break
+        nodes = (nodes, {st for st in later if found[st] != stage_states[st]})  # rebuild only those stages
         stage_states = found
     return res
 
@@ -88,10 +90,12 @@ reads the configuration its predecessors left, so stage s settles by pass s."""
 
 def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncoder, config: GroundingConfig,
                  actuation: ActuationConfig, solver: str, mode: str, semantic_mode: str, initial: dict,
-                 stage_states: dict[int, dict]) -> GroundingResult:
-    """One grounding of the whole command, reading state words at ``stage_states`` (see ``build_nodes``)."""
+                 stage_states: dict[int, dict], previous=None) -> tuple[GroundingResult, list[Node]]:
+    """One grounding of the whole command, reading state words and directions at ``stage_states`` (see
+    ``build_nodes``); ``previous`` is (the last pass's nodes, the stages whose start changed), whose
+    other nodes are kept. Returns the result and the nodes."""
     nodes = build_nodes(asset, graph, scene, encoder, config, initial, semantic_mode, stage_states=stage_states,
-                        endpoint_margin=actuation.endpoint_margin)
+                        endpoint_margin=actuation.endpoint_margin, reuse=previous)
     n_dir = len(nodes)
     k = len(scene.names)
     root = [root_of(graph, i) for i in range(n_dir)]
@@ -237,7 +241,7 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
             final_results.append(r)
         stage_cfgs.append(dict(config_now))
     final_results.sort(key=lambda r: r.id)
-    return GroundingResult(graph.command, final_results, initial, stage_cfgs, parsed=graph, solver=sol.solver)
+    return GroundingResult(graph.command, final_results, initial, stage_cfgs, parsed=graph, solver=sol.solver), nodes
 
 
 def _blocked_referent(node: Node, opt: int, k: int) -> int | None:

@@ -56,11 +56,12 @@ class Node:
 
 def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: TextEncoder, cfg: GroundingConfig,
                 state: dict[str, float], semantic_mode: str, *, stage_states: Mapping[int, dict] | None = None,
-                endpoint_margin: float = DEFAULT_ACTUATION.endpoint_margin) -> list[Node]:
+                endpoint_margin: float = DEFAULT_ACTUATION.endpoint_margin, reuse=None) -> list[Node]:
     """One node per directive. ``state`` is the configuration the command starts from; ``stage_states``
     maps a stage to the configuration at its start, in which its phrases that name a state ("the open
     door") and its directions of motion ("then put it down") are read (stages it omits start from
-    ``state``); ``endpoint_margin`` as in ``ActuationConfig``."""
+    ``state``); ``endpoint_margin`` as in ``ActuationConfig``. ``reuse`` = (nodes built for this graph,
+    stages): the nodes of the other stages are kept as they are."""
     texts = [_query(d, asset, scene, encoder, cfg) for d in graph.directives]
     queries = encoder.encode(texts) if texts else np.zeros((0, encoder.dim), np.float32)
     sem_all = semantic_scores(np.asarray(queries, np.float32), scene, cfg, mode=semantic_mode, texts=texts)
@@ -69,6 +70,9 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
     nodes = []
     together, openings, controls = _ways(asset, scene)
     for i, d in enumerate(graph.directives):
+        if reuse is not None and d.stage not in reuse[1]:
+            nodes.append(reuse[0][i])
+            continue
         sem = sem_all[i]
         whole = False
         switching = switches_object(d)

@@ -15,7 +15,7 @@ from ..language.graph import GENERIC_HEAD, Action, DirectiveGraph, RelationType
 from .arrangement import DIRECTIONAL, RELATION_WORDS, describe, in_line, lies_between, relation_holds
 from .groups import with_group
 from .nodes import Node
-from .outcome import actuate_part, generic_movers, null_result, one_per_joint, result
+from .outcome import actuate_part, generic_movers, null_result, one_per_joint, part_name, result
 from .question import part_phrases, spoken_list
 from .result import DirectiveResult, Status
 from .scene import Scene
@@ -126,8 +126,13 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
         members = generic_movers(node, scene, asset)
     else:
         members = plural_members(source, set())
-    members = one_per_joint([m for m in members if np.isfinite(node.act[m]) and scene.joints[m] not in busy],
-                            asset, scene)
+    named = one_per_joint([m for m in members if scene.joints[m] not in busy], asset, scene)
+    members = [m for m in named if np.isfinite(node.act[m])]
+    # A pronoun's own action may rule out parts its antecedent named ("fold both legs, then slide them
+    # left"): those are rejected with the reason, the others act.
+    unable = [m for m in named if m not in members] if d.actionable and not everything else []
+    if unable and not members:
+        return _rejections(node, unable, scene, asset)
     best_u = max((float(source.unary_without_action[m]) for m in members), default=-math.inf)
     if not members or (best_u < source.null and not (everything or counted_generic)):
         r = null_result(node, scene, asset, None)
@@ -142,8 +147,9 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
             r.question = f"I found no {keep.words}. Did you mean {spoken_list(named)}?"
             return [r]
         members = kept
+        unable = keep.apply(unable, scene, asset) if unable else []
     want = source.d.count  # "both drawers but the left one": both counts before the exception
-    if want is not None and want != len(members):
+    if want is not None and want != len(members) + len(unable):
         kind = one_per_joint([int(m) for m in np.flatnonzero(_kind_members(source)) if scene.joints[m] not in busy],
                              asset, scene)
         options = members if len(members) > want else kind
@@ -158,12 +164,23 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
         return [r]
     left_out = {scene.joints[m] for m in excluded}
     members = [m for m in members if scene.joints[m] not in left_out]
+    unable = [m for m in unable if scene.joints[m] not in left_out]
     if not members:
         return [null_result(node, scene, asset, None)]
     out = []
     for m in sorted(members, key=lambda m: scene.names[m]):
         r = result(d, Status.EXECUTED, scene, asset, m, None)
         actuate_part(r, node, m, asset, scene, start, config_now, used, act_cfg)
+        out.append(r)
+    return out + _rejections(node, unable, scene, asset)
+
+
+def _rejections(node: Node, parts: list[int], scene: Scene, asset: Asset) -> list[DirectiveResult]:
+    """One rejected result per part the directive's action cannot move, with the reason."""
+    out = []
+    for m in sorted(parts, key=lambda m: scene.names[m]):
+        r = result(node.d, Status.REJECTED, scene, asset, m, None)
+        r.reason = f"{part_name(asset, scene, m)}: {node.act_reasons[m]}"
         out.append(r)
     return out
 

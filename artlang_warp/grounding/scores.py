@@ -393,20 +393,30 @@ def _direction_vector(direction: Direction, axes: dict[str, np.ndarray]) -> np.n
     }.get(direction)
 
 
-def endpoint_displacements(asset, scene: Scene, part_index: int, state: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
-    """Centroid displacement of a part when its joint goes from the current state to q(0) and to q(1)."""
+def endpoint_displacements(asset, scene: Scene, part_index: int, state: dict[str, float],
+                           tf: dict[str, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Centroid displacement of a part when its joint goes from the current state to q(0) and to q(1).
+
+    ``tf`` is ``asset.graph.fk(state)`` when the caller has it. Moving joint j from q to q' moves its
+    subtree by the world motion T_p J_j(q') J_j(q)⁻¹ T_p⁻¹ (T_p: j's parent link, Eq. forward_kinematics),
+    so one forward kinematics serves every part and both ends.
+    """
     g = asset.graph
     name = scene.names[part_index]
     j = g.joint(scene.joints[part_index])
-    part = g.parts[name]
-    local_c = part.vertices.mean(0)
-    out = []
-    here = g.fk(state)[name]
+    tf = g.fk(state) if tf is None else tf
+    local_c = g.parts[name].vertices.mean(0)
+    here = tf[name]
     p_here = here[:3, :3] @ local_c + here[:3, 3]
-    for q in (j.q0, j.q1):
-        cfg = dict(state)
-        cfg[j.name] = q
-        t = g.fk(cfg)[name]
+    parent = tf[j.parent]
+    undo = np.linalg.inv(parent @ j.transform(state.get(j.name, j.rest)))
+    ends = scene.extras.setdefault("joint_ends", {})  # J_j(q(0)), J_j(q(1)): fixed per joint
+    key = (j.name, j.q0, j.q1, j.twist.tobytes(), j.J0.tobytes())
+    if key not in ends:
+        ends[key] = (j.transform(j.q0), j.transform(j.q1))
+    out = []
+    for jq in ends[key]:
+        t = parent @ jq @ undo @ here
         out.append(t[:3, :3] @ local_c + t[:3, 3] - p_here)
     return out[0], out[1]
 
@@ -426,6 +436,7 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
     g = asset.graph
     m = d.magnitude
     axes = frame_axes(g.frame, d.frame)
+    tf = g.fk(state) if d.direction is not None else None
     for i in range(k):
         jn = scene.joints[i]
         if jn is None:
@@ -452,14 +463,14 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
         if d.direction is not None and np.isfinite(score[i]):
             u = _direction_vector(d.direction, axes)
             if u is not None:
-                d0, d1 = endpoint_displacements(asset, scene, i, state)
+                d0, d1 = endpoint_displacements(asset, scene, i, state, tf)
                 cos = []
                 for disp in (d0, d1):
                     n = float(np.linalg.norm(disp))
                     cos.append(float(disp @ u) / n if n > 1e-9 else -1.0)
                 best = int(np.argmax(cos))
                 sense[i] = 1.0 if best == 1 else -1.0
-                if max(cos) <= 0.0 and a in (None, Action.MOVE):
+                if max(cos) <= 1e-6 and a in (None, Action.MOVE):  # perpendicular, up to rounding: not that way
                     score[i] = NEG
                     travel = d1 - d0  # its whole motion, from q(0) to q(1)
                     n = float(np.linalg.norm(travel))
