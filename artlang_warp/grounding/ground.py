@@ -70,15 +70,15 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
     later = {d.stage for d in graph.directives if state_word(d) is not None or d.direction is not None} - \
         {min(d.stage for d in graph.directives)} if graph.directives else set()
     stage_states: dict[int, dict] = {st: initial for st in later}
-    nodes = None
+    previous = None  # (the last pass's nodes, the stages whose start it got wrong)
     for _ in range(STATE_PASSES):
         res, nodes = _ground_pass(asset, graph, scene, encoder, config, actuation, solver, mode, semantic_mode,
-                                  initial, stage_states, nodes)
+                                  initial, stage_states, previous)
         starts = dict(zip(sorted({d.stage for d in graph.directives}), [initial] + res.stage_configurations[:-1]))
         found = {st: starts[st] for st in later}
         if found == stage_states:
             break
-        nodes = (nodes, {st for st in later if found[st] != stage_states[st]})  # rebuild only those stages
+        previous = (nodes, {st for st in later if found[st] != stage_states[st]})  # rebuild only those stages
         stage_states = found
     return res
 

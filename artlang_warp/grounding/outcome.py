@@ -16,7 +16,7 @@ from .nodes import Node
 from .question import clarifying_question, spoken_list
 from .result import DirectiveResult, Status, Target
 from .scene import Scene
-from .scores import placed, spatial_scores
+from .scores import _members, placed, spatial_scores
 from .whole import means_everything, switches_object
 
 __all__ = ["part_name", "result", "null_result", "actuate_part", "one_per_joint"]
@@ -160,10 +160,7 @@ def _state_unmet(node: Node) -> list[int]:
     words = node.sem_words
     if node.state is None or words is None or node.state_ok is None:
         return []
-    fin = np.isfinite(words)
-    if not fin.any():
-        return []
-    kind = fin & (words >= float(words[fin].max()) - 0.05)
+    kind = _members(words, np.ones(len(words), dtype=bool))  # the near-ties of the words' best score
     return [] if (kind & node.state_ok).any() else [int(o) for o in np.flatnonzero(kind)]
 
 

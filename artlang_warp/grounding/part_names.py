@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from ..asset.model import Asset
 from .scene import Scene, moving_kinds
-from .whole import EVERYDAY_NAMES, plain_words
+from .whole import EVERYDAY_NAMES, object_category
 
 __all__ = ["EVERYDAY_PART_NAMES", "ANY_CATEGORY_NAMES", "as_part_kind", "without_unknown_compounds"]
 
@@ -44,20 +44,12 @@ _OBJECT_WORDS = frozenset(w for c, names in EVERYDAY_NAMES.items() for n in (c, 
 left for grounding to reject, not reduced to "door"."""
 
 
-def _category(asset: Asset) -> str:
-    category = plain_words(asset.meta.get("category") or "")
-    if category in EVERYDAY_PART_NAMES:
-        return category
-    return next((c for c, names in EVERYDAY_NAMES.items() if category in names and c in EVERYDAY_PART_NAMES),
-                category)
-
-
 def as_part_kind(phrase: str, asset: Asset, scene: Scene) -> str:
     """``phrase`` with an everyday part name replaced by the part kind it means on this asset
     ("screen" → "lid" on a laptop, "the left arm" of glasses → "left leg"); otherwise unchanged."""
     if not phrase:
         return phrase
-    table = EVERYDAY_PART_NAMES.get(_category(asset), {})
+    table = EVERYDAY_PART_NAMES.get(object_category(asset, EVERYDAY_PART_NAMES), {})
     named = {w for t in scene.anchor_texts for w in t.split()}
     for kind, names in [*table.items(), *ANY_CATEGORY_NAMES.items()]:
         if kind not in moving_kinds(scene):

@@ -95,26 +95,32 @@ def switches_object(d: Directive) -> bool:
     return bool(d.verb) and d.verb.split()[0] in SWITCH_VERBS
 
 
-def control_parts(scene: Scene) -> np.ndarray:
-    """(K,) bool: movable parts whose anchor phrase ends in a control noun ("knob", "top button")."""
-    return np.array([bool(m) and t.split()[-1] in CONTROL_NOUNS if t else False
+def _movable_ending_in(scene: Scene, nouns: frozenset[str]) -> np.ndarray:
+    """(K,) bool: movable parts whose anchor phrase's last word is one of ``nouns``."""
+    return np.array([bool(m) and t.split()[-1] in nouns if t else False
                      for t, m in zip(scene.anchor_texts, scene.movable)], dtype=bool)
 
 
-def object_category(asset: Asset) -> str:
+def control_parts(scene: Scene) -> np.ndarray:
+    """(K,) bool: movable parts whose anchor phrase ends in a control noun ("knob", "top button")."""
+    return _movable_ending_in(scene, CONTROL_NOUNS)
+
+
+def object_category(asset: Asset, among=None) -> str:
     """The asset's category in plain words, an everyday name mapped to its dataset category ("glasses"
-    → "eyeglasses", "TrashCan" → "trash can")."""
+    → "eyeglasses", "TrashCan" → "trash can"). With ``among`` (a table keyed by category), a category
+    in it stays itself and an everyday name maps to the first category of the table that it names."""
     category = plain_words(asset.meta.get("category") or "")
-    return next((c for c, names in EVERYDAY_NAMES.items() if category in names), category) \
-        if category not in EVERYDAY_NAMES else category
+    known = EVERYDAY_NAMES if among is None else among
+    if category in known:
+        return category
+    return next((c for c, names in EVERYDAY_NAMES.items() if category in names and c in known), category)
 
 
 def opening_parts(scene: Scene, extra: frozenset[str] = frozenset()) -> np.ndarray:
     """(K,) bool: movable parts whose anchor phrase ends in an opening noun ("door", "top drawer"), or
     in one of ``extra`` (the category's own, ``OPENS_TOGETHER``)."""
-    nouns = OPENING_NOUNS | extra
-    return np.array([bool(m) and t.split()[-1] in nouns if t else False
-                     for t, m in zip(scene.anchor_texts, scene.movable)], dtype=bool)
+    return _movable_ending_in(scene, OPENING_NOUNS | extra)
 
 
 def _name_vectors(scene: Scene, names: list[str], encoder: TextEncoder) -> np.ndarray:
