@@ -174,6 +174,18 @@ ACTIONS = _c("actions", [
     ("yeet the drawer", D(None, "drawer", conf="low")),
     ("frobnicate the cabinet door open", D("open", "cabinet door", conf="low")),
     ("clean the oven door", D(None, "oven door", conf="low")),
+    ("open the first and third drawers",
+     [D("open", "drawer", ordinal=(1, "top", False)), D("open", "drawer", ordinal=(3, "top", False))]),
+    ("open the first and the third drawer",
+     [D("open", "drawer", ordinal=(1, "top", False)), D("open", "drawer", ordinal=(3, "top", False))]),
+    ("open the drawer closest to the floor", D("open", "drawer", ("bottom",))),
+    ("open the drawer nearest the ground", D("open", "drawer", ("bottom",))),
+    ("open the door nearest to the ceiling", D("open", "door", ("top",))),
+    ("turn the dial to zero", D("turn", "dial", mag=af(0.0))),
+    ("set the knob to the minimum", D("move", "knob", mag=af(0.0))),
+    ("turn the left knob to the lowest setting", D("turn", "knob", ("left",), mag=af(0.0))),
+    ("set the left knob to high", D("move", "knob", ("left",))),
+    ("turn the knob to its highest setting", D("turn", "knob")),
 ])
 
 MAGNITUDES = _c("magnitudes", [

@@ -133,6 +133,23 @@ def test_counted_side_plural_takes_the_best_placed(seed):
     assert _executed(res) == set(ranked[:-2]), res.to_json()
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_a_singular_exception_leaves_out_one_part_of_a_column(seed):
+    """"All the drawers except the top one" leaves the highest alone, not the two highest: a singular
+    exception is a group only where its words tie on several parts."""
+    asset = load_asset(f"procedural:filing_cabinet:{seed}")
+    movable = {j.child for j in asset.graph.movable_joints}
+    drawers = [n for n, p in asset.graph.parts.items()
+               if n in movable and "drawer" in (p.label or "") and "handle" not in p.label]
+    height = {n: np.asarray(v).mean(axis=0) @ np.asarray(asset.graph.frame.up, float)
+              for n, v in asset.graph.posed_vertices().items() if n in drawers}
+    ranked = sorted(drawers, key=height.get, reverse=True)
+    res = asset.ground("open all the drawers except the top one")
+    assert _executed(res) == set(ranked[1:]), res.to_json()
+    res = asset.ground("open every drawer but the bottom one")
+    assert _executed(res) == set(ranked[:-1]), res.to_json()
+
+
 def test_a_count_the_asset_cannot_meet_asks_with_grid_names():
     asset = load_asset("procedural:dresser:0")  # two columns of three drawers
     res = asset.ground("open the two left drawers")

@@ -39,3 +39,19 @@ def test_question_options_round_trip(category):
             assert sorted(a.part for a in answers) == sorted(d.candidates), (seed, d.question)
             asked += 1
     assert asked > 0
+
+
+@pytest.mark.parametrize("category", ["fridge", "cabinet"])
+def test_a_plural_with_nothing_before_it_asks_which_ones(category):
+    """"Open them" said first names no parts: the question offers each part and all of them, and each
+    option said back acts on the part it names."""
+    asset = load_asset(f"procedural:{category}:1")
+    res = asset.ground("open them")
+    d = _order(res)
+    assert d.status is Status.ABSTAINED and res.configuration == asset.graph.rest_configuration()
+    assert d.question.startswith("Which should I open: ")
+    body, every = d.question.split(": ", 1)[1].rstrip("?").rsplit(" or ", 1)
+    options = body.split(", ")
+    assert every == ("both" if len(options) == 2 else "all of them")
+    answers = [_order(asset.ground(f"open {o}")) for o in options]
+    assert sorted(a.part for a in answers) == sorted(d.candidates), d.question

@@ -13,7 +13,7 @@ from ..asset.model import Asset
 from ..config import ActuationConfig
 from ..language.graph import GENERIC_HEAD, Action, Directive
 from .nodes import Node
-from .question import clarifying_question, spoken_list
+from .question import clarifying_question, part_phrases, spoken_list
 from .result import DirectiveResult, Status, Target
 from .scene import Scene
 from .scores import _members, placed, spatial_scores
@@ -139,7 +139,12 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
         if 1 <= len(movers) <= 6:
             r.candidates = [scene.names[o] for o in movers]
             r.reason = f"'{d.text}' names no kind of part"
-            r.question = clarifying_question(GENERIC_HEAD, movers, scene, asset.graph.frame, d.frame)
+            if d.plural and len(movers) > 1:  # "open them" with nothing before it
+                opts = part_phrases(movers, scene, asset.graph.frame, d.frame, among_all=True)
+                every = "both" if len(opts) == 2 else "all of them"
+                r.question = f"Which should I {d.verb or d.action.value}: {', '.join(opts)} or {every}?"
+            else:
+                r.question = clarifying_question(GENERIC_HEAD, movers, scene, asset.graph.frame, d.frame)
             return r
     ranked = [int(o) for o in np.argsort(-node.sem, kind="stable")][:3]
     r.candidates = [scene.names[o] for o in ranked]

@@ -12,7 +12,8 @@ import numpy as np
 from ..asset.model import Asset
 from ..config import ActuationConfig
 from ..language.graph import GENERIC_HEAD, Action, DirectiveGraph, RelationType
-from .arrangement import DIRECTIONAL, RELATION_WORDS, describe, in_line, lies_between, relation_holds
+from .arrangement import (DIRECTIONAL, RELATION_WORDS, describe, in_line, landmark_parts, lies_between,
+                          relation_holds)
 from .groups import with_group
 from .nodes import Node
 from .outcome import actuate_part, generic_movers, null_result, one_per_joint, part_name, result
@@ -79,6 +80,9 @@ def group_landmarks(graph: DirectiveGraph, nodes: list[Node], root: list[int]) -
         if not (excluded or negated) and (not rels or not all(r in DIRECTIONAL for r in rels)):
             continue
         members = [m for m in plural_members(node, set()) if np.isfinite(node.sem[m])]
+        if negated and not node.d.plural and members:  # "except the top one": the parts its words tie on
+            u = node.unary_without_action[members]
+            members = [members[j] for j in landmark_parts(u, node.cfg.gamma)]
         if len(members) > 1 and max(float(node.unary_without_action[m]) for m in members) >= node.null:
             out[i] = members
     return out

@@ -85,7 +85,7 @@ class AmountReader:
         k = i
         rel: bool | None = None
         while k < n:
-            if lx.ENDPOINT_PHRASES.match(w, k, n) is not None:
+            if lx.ENDPOINT_PHRASES.match(w, k, n) is not None or lx.LOW_END_PHRASES.match(w, k, n) is not None:
                 break
             m = lx.REL_PRE.match(w, k, n)
             if m is not None:
@@ -112,6 +112,10 @@ class AmountReader:
         m = lx.ENDPOINT_PHRASES.match(w, k, n) if amt is None else None
         if m is not None and not (tok in ("full", "wide", "max") and self.noun_follows(m[1], n)):
             amt, k = Amount("endpoint"), m[1]
+        m = lx.LOW_END_PHRASES.match(w, k, n) if amt is None else None
+        if m is not None and not self.noun_follows(m[1], n):  # "to zero": none of the way
+            amt, k = Amount("fraction", 0.0, "fraction"), m[1]
+            amt.rel = False
         if amt is None:
             m = lx.VAGUE_PHRASES.match(w, k, n)
             if m is not None and not (self.np_cont(m[1], n) and not g[m[1]] & lx.MARK):

@@ -152,7 +152,8 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
                     a = j + 1 if j < n and w[j] == "," else j
                     i = a
                     continue
-                if content and (j >= n or w[j] in (",", ".", ";", "then", "and")):
+                ordinal = i > 0 and bool(g[i - 1] & lx.DET)  # "the first and third drawers"
+                if content and not ordinal and (j >= n or w[j] in (",", ".", ";", "then", "and")):
                     close(i, "keep", j)  # "open the door first, then ..."
                     i = j
                     continue

@@ -116,10 +116,13 @@ POSITION_PHRASES = PhraseTable(
         ("in back", (None,)),
         ("in between", (None,)),
         ("furthest|farthest|most to the left|right", (None,)),
+        ("closest|nearest|next|close|near|lowest [to] the floor|ground|ceiling", (None,)),
+        ("at|near floor|ground level", (None,)),
     ]
 )
-"""Positional phrases after a noun ("the door on the left", "the drawer at the top", "on my left").
-The side words inside are read back from the tokens; the payload is the frame they set (or None)."""
+"""Positional phrases after a noun ("the door on the left", "the drawer at the top", "on my left",
+"the drawer closest to the floor"). The side words inside are read back from the tokens (the floor
+and the ground are the bottom, the ceiling the top); the payload is the frame they set (or None)."""
 
 _R = RelationType
 RELATION_PHRASES = PhraseTable(
@@ -196,11 +199,19 @@ ENDPOINT_PHRASES = PhraseTable(
         ("to the max|maximum|end|limit|stop|extreme", None),
         ("to its|their max|maximum|end|limit|limits|stop|extreme", None),
         ("to max|maximum|full", None),
+        ("to [the|its|their] high|highest [setting|position|level]", None),
         ("the max|maximum", None),
         ("until it|they stops|stop", None),
         ("until the end", None),
     ]
 )
+
+LOW_END_PHRASES = PhraseTable(
+    [
+        ("to [the|its|their] min|minimum|lowest|low|zero [setting|position|level]", None),
+    ]
+)
+"""The low end of a range ("turn the dial to zero", "set the knob to the minimum"): 0 % of the way."""
 
 VAGUE_PHRASES = PhraseTable(
     [

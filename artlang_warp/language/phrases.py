@@ -19,6 +19,7 @@ __all__ = ["NounPhrase", "Amount", "PhraseReader", "share_heads"]
 _SIDE_CANON = {"left": "left", "right": "right", "top": "top", "bottom": "bottom", "front": "front",
                "back": "back", "rear": "back", "middle": "middle", "center": "middle",
                "centre": "middle"}  # fmt: skip
+_ROOM_SIDES = {"floor": "bottom", "ground": "bottom", "ceiling": "top"}
 _FROM_SIDES = {"top": "top", "bottom": "bottom", "left": "left", "right": "right", "front": "front",
                "back": "back", "rear": "back", "end": "end", "last": "end"}  # fmt: skip
 _INDEX_WORDS = frozenset({"number", "no", "nr", "num", "#", "nb"})
@@ -444,6 +445,8 @@ class PhraseReader(AmountReader):
         for t in self.w[j:k]:
             if t in _SIDE_CANON:
                 np.mods.append(_SIDE_CANON[t])
+            elif t in _ROOM_SIDES:  # "closest to the floor": the lowest
+                np.mods.append(_ROOM_SIDES[t])
             elif t in ("far", "very", "extreme", "furthest", "farthest", "most"):
                 np.sup = True
             elif t == "between":
