@@ -204,3 +204,15 @@ def test_a_pronoun_whose_action_rules_out_some_of_its_parts_rejects_those_and_mo
     second = [d for d in res.directives if d.stage == 2]
     assert sorted(d.status.value for d in second) == ["executed", "rejected"], res.to_json()
     assert not any(d.question for d in res.directives)
+
+
+@pytest.mark.parametrize("command", ["open all the doors but one", "open every door except two"])
+def test_an_exception_that_only_counts_asks_what_to_leave_out(command):
+    """"All the doors but one" does not say which: nothing moves and the question lists the doors."""
+    asset = load_asset("procedural:cabinet:1")
+    res = asset.ground(command)
+    order = next(d for d in res.directives if d.actionable)
+    assert order.status is Status.ABSTAINED and "leave out" in order.question, res.to_json()
+    doors = {n for n, p in asset.graph.parts.items() if (p.label or "").endswith(" door")}
+    assert set(order.candidates) == doors
+    assert not _moved(asset, res)

@@ -24,7 +24,8 @@ from ..language.lexicon import COMPONENT_NOUNS
 from .groups import group_relation_features
 from .nodes import Node, apart_pairs, build_nodes, root_of
 from .outcome import actuate_part, null_result, part_name, result, sole_mover
-from .plural import expand_plural, group_landmarks, group_results, plural_members, relation_filter
+from .plural import (expand_plural, group_landmarks, group_results, plural_members, relation_filter,
+                     unnamed_exception)
 from .question import clarifying_question
 from .result import DirectiveResult, GroundingResult, Status
 from .scene import scene_for
@@ -228,6 +229,9 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
                 excl: set[int] | None = set()
                 for x in nodes[root[i]].d.exclude + node.d.exclude:
                     if not 0 <= x < n_dir:
+                        continue
+                    if unnamed_exception(nodes[x].d):
+                        excl = None
                         continue
                     got = set(groups.get(root[x], [])) | ({chosen.get(root[x])} - {None})
                     excl = None if not got or excl is None else excl | got  # "except the top one"

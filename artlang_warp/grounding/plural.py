@@ -23,7 +23,8 @@ from .scene import Scene
 from .scores import placed
 from .whole import means_everything, opening_parts
 
-__all__ = ["plural_members", "group_landmarks", "group_results", "expand_plural", "relation_filter"]
+__all__ = ["plural_members", "group_landmarks", "group_results", "expand_plural", "relation_filter",
+           "unnamed_exception"]
 
 NEXT_TO_BAND = 0.05
 """A member of a plural is "next to" a landmark when its box gap to it is within this fraction of the
@@ -72,7 +73,8 @@ def group_landmarks(graph: DirectiveGraph, nodes: list[Node], root: list[int]) -
     out = {}
     for i, node in enumerate(nodes):
         negated = node.d.negated and not node.d.actionable  # "but not the door": none of them moves
-        if root[i] != i or not (node.d.plural or negated) or node.d.actionable or means_everything(node.d) or any(
+        if root[i] != i or not (node.d.plural or negated) or node.d.actionable or means_everything(node.d) or \
+                unnamed_exception(node.d) or any(
                 root[t] == i and nodes[t].d.actionable for t in range(len(nodes))):
             continue
         rels = [r.relation for r in graph.relations if root[r.target] == i]
@@ -86,6 +88,13 @@ def group_landmarks(graph: DirectiveGraph, nodes: list[Node], root: list[int]) -
         if len(members) > 1 and max(float(node.unary_without_action[m]) for m in members) >= node.null:
             out[i] = members
     return out
+
+
+def unnamed_exception(d) -> bool:
+    """An exception that says only how many ("all the doors but one", "every drawer except two"):
+    it names no particular part, so what it leaves out must be asked."""
+    return d.negated and not d.actionable and d.count is not None and not d.modifiers and d.ordinal is None \
+        and not d.attributes
 
 
 def group_results(node: Node, members: list[int], scene: Scene, asset: Asset) -> list[DirectiveResult]:
@@ -106,10 +115,17 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
         r = result(d, Status.ABSTAINED, scene, asset, None, None)
         r.reason, r.question = keep.reason, keep.question
         return [r]
-    if excluded is None:  # "everything except the left one" where nothing is the left one
+    if excluded is None:  # "everything except the left one" where nothing is the left one; "all but one"
         r = result(d, Status.ABSTAINED, scene, asset, None, None)
         r.reason = f"cannot tell what '{d.text}' leaves out"
-        r.question = "Which part should I leave out?"
+        members = [] if means_everything(source.d) else plural_members(source, set())
+        if 1 < len(members) <= 6:
+            r.candidates = [scene.names[m] for m in members]
+            opts = part_phrases(members, scene, asset.graph.frame, d.frame, among_all=True)
+            noun = scene.anchor_texts[members[0]] if len({scene.anchor_texts[m] for m in members}) == 1 else "part"
+            r.question = f"Which {noun} should I leave out: {spoken_list(opts)}?"
+        else:
+            r.question = "Which part should I leave out?"
         return [r]
     busy = {scene.joints[m] for m in taken}
     everything = means_everything(source.d)

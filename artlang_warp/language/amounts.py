@@ -12,16 +12,23 @@ import math
 
 from ..errors import ParseError
 from . import lexicon as lx
-from .numbers import PERCENT_WORDS, UNITS, parse_number
+from .numbers import FRACTION_WORDS, PERCENT_WORDS, UNITS, parse_number
 from .tokens import Tokens
 
 __all__ = ["Amount", "AmountReader"]
 
 
+_TIMES_WORDS = {"once": 1, "twice": 2, "thrice": 3}
+"""Counts of whole turns said in one word ("spin the wheel twice")."""
+
+_AMOUNT_NOUNS = frozenset({"angle", "position", "opening", "tilt", "incline", "setting", "mark", "gap"})
+"""Nouns that an amount with a unit describes rather than a part ("a 100 degree angle")."""
+
+
 class Amount:
     """An amount before its type is fixed: kind endpoint | fraction | metric, SI value, relativity."""
 
-    __slots__ = ("kind", "value", "unit", "rel", "vague", "bare")
+    __slots__ = ("kind", "value", "unit", "rel", "vague", "bare", "times")
 
     def __init__(self, kind: str, value: float | None = None, unit: str | None = None) -> None:
         self.kind = kind
@@ -32,6 +39,15 @@ class Amount:
         self.vague = False
         self.bare = False
         """A number with no unit, no "%" and no "of the way" ("open it to 30")."""
+        self.times = False
+        """A count of whole turns ("turn the dial three times", "twice"): a turn for turning verbs only."""
+
+
+def _turns(count: float) -> Amount:
+    """``count`` whole turns, relative ("twice": by 720°)."""
+    amt = Amount("metric", count * 2.0 * math.pi, "rad")
+    amt.rel, amt.times = True, True
+    return amt
 
 
 class AmountReader:
@@ -90,10 +106,15 @@ class AmountReader:
             m = lx.REL_PRE.match(w, k, n)
             if m is not None:
                 rel, k = True, m[1]
+                if w[k - 1] in ("a", "an") and k < n and (w[k] in FRACTION_WORDS or lx.VAGUE_PHRASES.match(w, k - 1, n)):
+                    k -= 1  # "by a third", "by a little": the article belongs to the amount
                 continue
             m = lx.ABS_PRE.match(w, k, n)
             if m is not None and m[1] < n:
                 rel, k = False, m[1]
+                continue
+            if w[k] in ("a", "an", "the") and k > i and k + 2 < n and g[k + 1] & lx.DIGIT and w[k + 2] in UNITS:
+                k += 1  # "to a 45 degree angle", "to the 90 degree mark"
                 continue
             if w[k] in lx.HEDGES and k + 1 < n and g[k + 1] & (lx.DIGIT | lx.NUMW | lx.AMT | lx.MARK):
                 v = lx.VAGUE_PHRASES.match(w, k, n)
@@ -121,6 +142,8 @@ class AmountReader:
             if m is not None and not (self.np_cont(m[1], n) and not g[m[1]] & lx.MARK):
                 amt = Amount("fraction", vague_values[m[0]], "fraction")  # type: ignore[index]
                 amt.vague = True
+                if w[m[1] - 1] == "more":
+                    amt.rel = True  # "a little more": from where it is
                 k = m[1]
         half_way = tok in ("half", "mid") and k + 1 < n and w[k + 1] == "way"
         if amt is None and (tok in ("halfway", "midway") or half_way):
@@ -133,6 +156,8 @@ class AmountReader:
                 amt = Amount("metric", (few[1] if tok == "several" else few[0]) * factor, unit)
                 amt.vague = True
                 k = j + 1
+        if amt is None and tok in _TIMES_WORDS and not self.np_start(k + 1, n):  # not "once the door is open"
+            amt, k = _turns(_TIMES_WORDS[tok]), k + 1
         if amt is None and g[k] & (lx.DIGIT | lx.NUMW):
             amt, k = self._number_amount(k, n)  # type: ignore[misc]
             if amt is None:
@@ -151,6 +176,8 @@ class AmountReader:
             return None
         if rel is not None:
             amt.rel = rel
+        if amt.kind == "metric" and k < n and w[k] in _AMOUNT_NOUNS:
+            k += 1  # "to a 45 degree angle", "at a 10 cm opening"
         while k < n:
             m = lx.REL_POST.match(w, k, n)
             if m is None:
@@ -186,6 +213,8 @@ class AmountReader:
         value = num.value
         if not math.isfinite(value):
             raise ParseError(f"amount {self.t.text[self.t.starts[k]:self.t.ends[j - 1]]!r} is not a finite number")
+        if j < n and w[j] in ("times", "time") and value > 0:  # "turn the dial three times"
+            return _turns(value), j + 1
         if j < n and w[j] == "full" and j + 1 < n and w[j + 1] in UNITS:  # "one full turn"
             j += 1
         if j + 1 < n and w[j] in _BARE_RELATIVE and w[j + 1] in UNITS and w[j + 1] != "in":

@@ -79,6 +79,25 @@ def looks_like_verb(toks: Tokens, i: int, n: int) -> bool:
     return bool(g[j] & (lx.DET | lx.PRON | lx.QUANT | lx.PART | lx.DIGIT | lx.AMT)) and not g[j] & lx.NOUN
 
 
+_COPULAS = frozenset({"is", "are", "'s", "gets", "get", "becomes", "become"})
+
+
+def _state_clause(toks: Tokens, i: int, n: int) -> bool:
+    """Whether tokens from i read as "<noun phrase> is <state>" ("after the drawer is closed", "while
+    the lid is open"): a clause whose part ends in that state, as if it had said "after closing the
+    drawer"."""
+    w, g = toks.words, toks.tags
+    k = i
+    while k < n and k < i + 8 and not g[k] & (lx.PUNCT | lx.SEQ) and w[k] not in _COPULAS:
+        k += 1
+    if k == i or k >= n or w[k] not in _COPULAS:
+        return False
+    k += 1
+    while k < n and w[k] in ("fully", "completely", "all", "the", "way", "now", "still"):
+        k += 1
+    return k < n and (w[k] in lx.STATE_ATTRIBUTES or (bool(g[k] & lx.VERB) and w[k].endswith(("ed", "en"))))
+
+
 def split_clauses(reader: PhraseReader) -> list[Clause]:
     """Cut the token list into clauses and give each a stage key (a float; ranks become stages)."""
     toks = reader.t
@@ -161,7 +180,7 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
             if m is not None:
                 kind, j = m
                 after = _skip_fill(toks, j, n)
-                verb_next = after < n and bool(g[after] & lx.VERB)
+                verb_next = after < n and (bool(g[after] & lx.VERB) or _state_clause(toks, after, n))
                 if kind == "while" and not verb_next:
                     m = None
                 elif not content and (verb_next or kind != "while"):
@@ -221,12 +240,33 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
     return out
 
 
+def _bare_count(w: list[str], i: int, b: int) -> tuple[int, int] | None:
+    """A count alone at i, with no noun after it ("but one", "except for two", "but one of them"):
+    (count, end), or None."""
+    if i < b and w[i] == "for":
+        i += 1
+    if i < b and w[i] == "one":
+        value, j = 1, i + 1
+    else:
+        got = parse_number(w, i, b) if i < b else None
+        if got is None or got[0].fraction or not (float(got[0].value).is_integer() and 1 <= got[0].value <= 100):
+            return None
+        value, j = int(got[0].value), got[1]
+    if j + 2 <= b and w[j] == "of" and w[j + 1] in ("them", "those", "these"):
+        j += 2
+    if j < b and w[j] not in (",", ".", ";", "and", "then", "!", "?"):
+        return None
+    return value, j
+
+
 def _but_excepts(last: NounPhrase, w: list[str], i: int, b: int) -> bool:
     """Whether "but" at ``i`` means "except": after a plural or quantifier and before a phrase of the
     same kind ("all doors but the left one", "everything but the drawers"), not "both doors but the
     drawer too"."""
     if not (last.quant is not None or last.head_plural) or i + 1 >= b:
         return False
+    if _bare_count(w, i + 1, b) is not None:
+        return True  # "all the doors but one"
     if w[i + 1] not in ("the", "this", "that", "these", "those", "its"):
         return False
     ahead = w[i + 1:min(b, i + 7)]
@@ -367,6 +407,17 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
     neg_next = except_next = disj = False
     while i < b:
         tok, tag = w[i], g[i]
+        counted = _bare_count(w, i, b) if except_next and open_nps else None
+        if counted is not None:  # "all the doors but one": one of them, not said which
+            np = NounPhrase(i)
+            np.one, np.count, np.end = True, counted[0], counted[1]
+            np.head_plural = counted[0] > 1
+            np.neg, np.except_, np.disjunct = True, True, disj
+            neg_next = except_next = False
+            open_nps.append(np)
+            cl.nps.append(np)
+            i = counted[1]
+            continue
         if tag & lx.CONJ:
             m = lx.CONJ_PHRASES.match(w, i, b)
             if m is not None or tok in lx.CONJ_WORDS:
@@ -447,6 +498,11 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                 elif cl.pre_amount is None:
                     cl.pre_amount = amt
                 post_seen = True
+                continue
+        if tok in _FILLER_FIRST and tag & lx.PART:
+            m = lx.FILLER_PHRASES.match(w, i, b)
+            if m is not None:  # "open the drawers in turn": how, not which way
+                i = m[1]
                 continue
         if tag & lx.PART and tok in lx.PARTICLES and _particle_after_object(reader, i, b):
             code = lx.PARTICLES[tok]

@@ -366,7 +366,7 @@ _tag(RELATION_PHRASES.first_words() | POSITION_PHRASES.first_words(), PREP)
 _tag(SEQ_PHRASES.first_words() | FIRST_PHRASES.first_words() | SUB_PHRASES.first_words(), SEQ)
 _tag(ENDPOINT_PHRASES.first_words() | LOW_END_PHRASES.first_words() | VAGUE_PHRASES.first_words() | HALF_WORDS.first_words(), AMT)
 _tag(NEG_WORDS | NEG_PHRASES.first_words(), NEG)
-_tag(("few", "several"), AMT)
+_tag(("few", "several", "once", "twice", "thrice"), AMT)
 _tag(REL_PRE.first_words() | REL_POST.first_words() | ABS_PRE.first_words() | HEDGES, MARK)
 _tag(PRO_ONE | OTHER_WORDS, PRON)
 _tag((",", ".", ";", "!", "?", ":", "#", "'s", "'t"), PUNCT)
@@ -378,6 +378,7 @@ VOCAB = (
     | FIRST_PHRASES.words() | FILLERS | set(QUANTS) | set(PRONOUNS) | OTHER_WORDS | SUPERLATIVE_PREFIX
     | POSITION_PHRASES.words() | FRAME_PHRASES.words() | REL_POST.words() | HALF_WORDS.words()
     | {"please", "halfway", "percent", "degrees", "clockwise", "counterclockwise", "anticlockwise"}
+    | {"once", "twice", "thrice", "times", "time"}
     | {"number", "no", "nr", "num", "counting", "starting", "counted", "numbered", "end"} | TIME_WORDS
     | DIRECTION_PHRASES.words() | NEG_PHRASES.words() | CONJ_PHRASES.words() | FILLER_PHRASES.words()
     | SIMUL_PHRASES.words() | SUB_PHRASES.words() | ABS_PRE.words() | REL_PRE.words() | OF_WAY.words()

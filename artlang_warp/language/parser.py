@@ -41,6 +41,10 @@ _VERB_ACTION = {"open": Action.OPEN, "close": Action.CLOSE, "turn": Action.TURN,
 _VERB_DIRECTION = {"lift": Direction.UP, "lower": Direction.DOWN}
 _OFF_OPENS = frozenset({"take", "lift", "pull", "pry", "pop", "raise"})
 """Verbs after which "off" means off the object (open: "take the lid off"), not switched off."""
+_ON_CLOSES = frozenset({"put", "place", "set", "snap", "fit", "screw"})
+"""Verbs after which "on" puts a cover onto the object (close: "put the lid on"), not switches it on."""
+_COVERS = frozenset({"lid", "cap", "cover", "top", "hood", "flap", "plug", "stopper", "cork", "seat"})
+"""Head nouns that "put ... on" closes ("put the lid back on"; "put the light on" switches it on)."""
 _TILT_VERBS = frozenset({"tilt", "lean", "angle", "rock", "recline", "tip"})
 """Verbs after which "back" is a direction (towards the back: "tilt the screen back") rather than a
 return to the closed state ("push the drawer back"), and "forward"/"back" move the part that way
@@ -196,10 +200,15 @@ class _Resolver:
         part = np.action_part or cl.action_part
         d = np.direction or cl.direction
         verb = cl.verb
-        button = head.rsplit(" ", 1)[-1] in lx.BUTTON_HEADS
+        noun = head.rsplit(" ", 1)[-1]
+        button = noun in lx.BUTTON_HEADS
+        if part in ("off of", "on of"):  # off / onto a landmark: only with a verb that takes a cover off or puts it on
+            part = part[:-3] if cl.lemma in (_OFF_OPENS if part == "off of" else _ON_CLOSES) else cl.action_part
         factor = 1.0
         if verb == "press" or (verb in ("push", "flip") and button and part not in ("open", "close")):
             act: Action | None = Action.PRESS
+        elif part == "on" and cl.lemma in _ON_CLOSES and noun in _COVERS:
+            act = Action.CLOSE  # "put the lid back on", "put the cap on the bottle"
         elif part in ("open", "ajar", "on"):
             act = Action.OPEN
         elif part in ("close", "off"):
@@ -246,8 +255,8 @@ class _Resolver:
 
     def _magnitude(self, amt: Amount | None, action: Action | None) -> tuple[Magnitude, float]:
         """Typed magnitude of Eq. typed_target from an amount and the resolved action."""
-        if amt is None or amt.kind == "endpoint":
-            return ENDPOINT, 1.0
+        if amt is None or amt.kind == "endpoint" or (amt.times and action not in (Action.TURN, Action.MOVE)):
+            return ENDPOINT, 1.0  # "press the button twice" presses it
         c = self.cfg
         factor = (c.conf_vague if amt.vague else 1.0) * (c.conf_bare_number if amt.bare else 1.0)
         value = float(amt.value)  # type: ignore[arg-type]

@@ -150,6 +150,7 @@ RELATION_PHRASES = PhraseTable(
         ("attached|connected|fixed|mounted|hinged|fitted|joined to|on", _R.ATTACHED_TO),
         ("belonging to", _R.ATTACHED_TO),
         ("on|in|inside|within|of|at|with|to", _R.ATTACHED_TO),
+        ("off [of]", _R.ATTACHED_TO),
         ("that|which is on|in|of|at|inside", _R.ATTACHED_TO),
         ("that 's on|in|of|at|inside", _R.ATTACHED_TO),
     ]
@@ -278,6 +279,7 @@ REL_POST = PhraseTable(
 ABS_PRE = PhraseTable(
     [
         ("to|at|until|till|til|unto", None),
+        ("to|at an angle of", None),
         ("up to", None),
         ("so it is|'s", None),
         ("so that it is|'s", None),
@@ -392,5 +394,11 @@ FILLER_PHRASES = PhraseTable(
         ("at all times", None),
         ("for now|good", None),
         ("for a moment|second|bit|while", None),
+        ("one by|after one", None),
+        ("one at a time", None),
+        ("one after the other|another", None),
+        ("in turn|order|sequence|succession", None),
+        ("from [the] left|right|top|bottom to [the] right|left|bottom|top", None),
+        ("starting from|at|with the left|right|top|bottom [one]", None),
     ]
 )

@@ -19,6 +19,8 @@ __all__ = ["NounPhrase", "Amount", "PhraseReader", "share_heads"]
 _SIDE_CANON = {"left": "left", "right": "right", "top": "top", "bottom": "bottom", "front": "front",
                "back": "back", "rear": "back", "middle": "middle", "center": "middle",
                "centre": "middle"}  # fmt: skip
+_ORDER_FIRST = frozenset({"one", "in", "from", "starting"})
+"""First words of the filler phrases that can follow a head noun ("one by one", "in turn")."""
 _ROOM_SIDES = {"floor": "bottom", "ground": "bottom", "ceiling": "top"}
 _FROM_SIDES = {"top": "top", "bottom": "bottom", "left": "left", "right": "right", "front": "front",
                "back": "back", "rear": "back", "end": "end", "last": "end"}  # fmt: skip
@@ -295,6 +297,8 @@ class PhraseReader(AmountReader):
         w, g = self.w, self.g
         while j < n:
             tok = w[j]
+            if tok in _ORDER_FIRST and lx.FILLER_PHRASES.match(w, j, n) is not None:
+                break  # "open the drawers one by one", "the doors from left to right": how, not which
             # Digit index: "drawer 2", "drawer number 2", "door #1", "door two".
             if np.ord_index is None and (np.head or np.one):
                 k = j + 1 if tok in _INDEX_WORDS and j + 1 < n and g[j + 1] & (lx.DIGIT | lx.NUMW) else j
@@ -401,6 +405,8 @@ class PhraseReader(AmountReader):
                     if k < n and self.np_start(k, n) and not self.is_number_start(k, n):
                         got = self.landmarks(np, rel, k, n, depth)  # type: ignore[arg-type]
                         if got is not None:
+                            if w[j] in ("off", "on") and rel == RelationType.ATTACHED_TO and np.action_part is None:
+                                np.action_part = f"{w[j]} of"  # "take the lid off the pot", "put the lid on the box"
                             j = got
                             continue
                 pos = lx.POSITION_PHRASES.match(w, j, n)
@@ -413,6 +419,8 @@ class PhraseReader(AmountReader):
     def _relation_ok(self, j: int, k: int, n: int) -> bool:
         """A bare "to" relates ("the door to the balcony") unless it starts an amount or a direction
         ("to 30 degrees", "to the end", "to the left", "to my right")."""
+        if self.w[j] == "by" and k == j + 1:
+            return self.amount(j, n) is None  # "open the drawer by a third": an amount, not "beside"
         if not (self.w[j] == "to" and k == j + 1):
             return True
         if self.amount(j, n) is not None:
@@ -432,7 +440,7 @@ class PhraseReader(AmountReader):
         if parsed is None:
             return None
         num, j = parsed
-        if self._amount_follows(j, n) or (j < n and self.g[j] & lx.MARK and self.w[j] in ("more", "further", "less")):
+        if self._amount_follows(j, n) or (j < n and self.w[j] in ("times", "time")) or (j < n and self.g[j] & lx.MARK and self.w[j] in ("more", "further", "less")):
             return None
         v = num.value
         if not math.isfinite(v) or v < 1 or not float(v).is_integer() or num.fraction or v > 10_000:
