@@ -236,3 +236,28 @@ def test_a_box_opens_all_its_flaps_and_glasses_fold_both_legs(partnet_dir):
     assert folded.configuration == glasses.ground("fold both legs").configuration
     (d,) = load_asset(partnet_dir / "12036").ground("open the fridge").directives
     assert d.status is Status.ABSTAINED and d.question.startswith("Which door")
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_a_side_of_the_whole_object_is_a_side_word(side):
+    """"The knob on the left of the oven" is its left knob: a side of the object, not a part left of
+    its body (which no knob is)."""
+    asset = load_asset("procedural:oven:0")
+    res = asset.ground(f"turn the knob on the {side} of the oven by 30 degrees")
+    d = _actionable(res)
+    assert d.status is Status.EXECUTED and asset.graph.parts[d.part].label == f"{side} knob", res.to_json()
+
+
+def test_parts_alike_on_one_side_of_the_object_still_ask():
+    """A desk whose drawers are all in its right pedestal: "the drawer on the right side of the desk"
+    could be any of them, so it asks; "the top drawer on the right side" is the top one; the plural
+    is all of them."""
+    asset = load_asset("procedural:desk:0")
+    movable = {j.child for j in asset.graph.movable_joints}
+    drawers = {n for n in movable if "drawer" in (asset.graph.parts[n].label or "") and "handle" not in asset.graph.parts[n].label}
+    d = _actionable(asset.ground("open the drawer on the right side of the desk"))
+    assert d.status is Status.ABSTAINED and set(d.candidates) == drawers
+    d = _actionable(asset.ground("open the top drawer on the right side of the desk"))
+    assert d.status is Status.EXECUTED and d.part == "top_drawer"
+    res = asset.ground("open the drawers on the right side of the desk")
+    assert {d.part for d in res.directives if d.actionable and d.status is Status.EXECUTED} == drawers

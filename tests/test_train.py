@@ -56,6 +56,9 @@ COMMANDS = [
     ("procedural:fridge:0", "close the open door and the closed one", {"left_door_joint": 1.0}),
     ("procedural:microwave:0", "turn on the microwave and open the door", {}),
     ("procedural:box:0", "open the box, then lift the lid", {}),
+    # a side of the whole object is a side word; an exception that only counts
+    ("procedural:oven:0", "turn the knob on the left of the oven by 30 degrees and open the door", {}),
+    ("procedural:cabinet:1", "open all the doors but one and the left drawer", {}),
 ]
 
 

@@ -22,7 +22,7 @@ from ..errors import GroundingError
 from ..language.graph import DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
 from .groups import group_relation_features
-from .nodes import Node, apart_pairs, build_nodes, root_of
+from .nodes import Node, apart_pairs, build_nodes, on_the_object, root_of
 from .outcome import actuate_part, null_result, part_name, result, sole_mover
 from .plural import (expand_plural, group_landmarks, group_results, plural_members, relation_filter,
                      unnamed_exception)
@@ -144,8 +144,8 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
                     continue
                 if s not in var_of or t not in var_of or s == t:
                     continue
-                if nodes[t].whole and r is RelationType.ATTACHED_TO:
-                    continue  # every part is on the object: "the handle on the fridge" is "the handle"
+                if on_the_object(nodes[t], r):
+                    continue  # "the handle on the fridge" is "the handle"; "right of the desk" a side word
                 own = r is RelationType.ATTACHED_TO and nodes[s].d.head in COMPONENT_NOUNS
                 p = relation_scores(scene, r, asset.graph.frame, rel.frame, config, allow_self=own) * config.lambda_rel
                 m = np.zeros((k + 1, k + 1))

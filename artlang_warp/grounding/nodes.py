@@ -19,7 +19,7 @@ from .states import in_state, state_word
 from .whole import (OPENS_TOGETHER, control_parts, names_object, object_category, opening_parts, switches_object,
                     without_object_words)
 
-__all__ = ["Node", "build_nodes", "root_of", "apart_pairs", "bare_pronoun"]
+__all__ = ["Node", "build_nodes", "root_of", "apart_pairs", "bare_pronoun", "on_the_object"]
 
 
 @dataclass
@@ -54,6 +54,29 @@ class Node:
         return c.lambda_sem * self.sem + c.lambda_sp * self.sp
 
 
+_SIDE_OF = {RelationType.LEFT_OF: "left", RelationType.RIGHT_OF: "right", RelationType.ABOVE: "top",
+            RelationType.BELOW: "bottom", RelationType.IN_FRONT_OF: "front", RelationType.BEHIND: "back"}
+
+
+def on_the_object(landmark: Node, relation: RelationType) -> bool:
+    """Whether a relation to ``landmark`` says nothing beyond the source's own words: every part is on
+    the object ("the handle on the fridge" is "the handle"), and a side of it is a side word of the
+    source (``object_sides``)."""
+    return landmark.whole and (relation is RelationType.ATTACHED_TO or relation in _SIDE_OF)
+
+
+def object_sides(graph: DirectiveGraph, names_it: list[bool]) -> dict[int, tuple]:
+    """Directive → (frame, side words) from its directional relations to a landmark that names the whole
+    object: "the drawer on the right side of the desk", "the knob left of the oven" are on that side of
+    it, a side modifier; the object's body is not a landmark beside them."""
+    out: dict[int, tuple] = {}
+    for rel in graph.relations:
+        if rel.relation in _SIDE_OF and names_it[rel.target]:
+            frame, words = out.get(rel.source, (rel.frame, []))
+            out[rel.source] = (frame, words + [_SIDE_OF[rel.relation]])
+    return out
+
+
 def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: TextEncoder, cfg: GroundingConfig,
                 state: dict[str, float], semantic_mode: str, *, stage_states: Mapping[int, dict] | None = None,
                 endpoint_margin: float = DEFAULT_ACTUATION.endpoint_margin, reuse=None) -> list[Node]:
@@ -69,10 +92,18 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
     allowed = np.ones(k, dtype=bool)
     nodes = []
     together, openings, controls = _ways(asset, scene)
+    names_it = [not d.actionable and not d.negated and d.refers_to is None and not scene.movable.all()
+                and names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match)
+                for i, d in enumerate(graph.directives)]
+    sides = object_sides(graph, names_it)
     for i, d in enumerate(graph.directives):
         if reuse is not None and d.stage not in reuse[1]:
             nodes.append(reuse[0][i])
             continue
+        if i in sides:  # "the drawer on the right side of the desk": its right, not right of its body
+            frame, words = sides[i]
+            d = replace(d, modifiers=list(d.modifiers) + [w for w in words if w not in d.modifiers],
+                        frame=d.frame if d.modifiers else frame)
         sem = sem_all[i]
         whole = False
         switching = switches_object(d)
@@ -83,8 +114,7 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
             sem = _opening_scores(scene, ways, encoder, cfg, semantic_mode, float(sem.min()))
             if together is not None and not switching:
                 d = replace(d, plural=True)  # "open the box": all its flaps at once
-        elif not d.actionable and not d.negated and d.refers_to is None and not scene.movable.all() \
-                and names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match):
+        elif names_it[i]:
             sem = np.where(scene.movable, sem, 1.0)  # a landmark that names the object: its fixed body
             whole = True
         at = (stage_states or {}).get(d.stage, state)  # the configuration the directive's stage starts from

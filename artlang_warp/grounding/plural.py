@@ -15,7 +15,7 @@ from ..language.graph import GENERIC_HEAD, Action, DirectiveGraph, RelationType
 from .arrangement import (DIRECTIONAL, RELATION_WORDS, describe, in_line, landmark_parts, lies_between,
                           relation_holds)
 from .groups import with_group
-from .nodes import Node
+from .nodes import Node, on_the_object
 from .outcome import actuate_part, generic_movers, null_result, one_per_joint, part_name, result
 from .question import part_phrases, spoken_list
 from .result import DirectiveResult, Status
@@ -266,6 +266,8 @@ def relation_filter(src: int, graph: DirectiveGraph, nodes: list[Node], root: li
             continue
         t = root[rel.target]
         mark = nodes[t].d
+        if on_the_object(nodes[t], rel.relation):
+            continue  # on the object, or a side of it (a side word of the order)
         if t in groups:
             marks, group = groups[t], rel.relation in DIRECTIONAL
         elif mark.plural:

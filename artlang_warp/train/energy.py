@@ -27,7 +27,7 @@ import numpy as np
 
 from ..config import DEFAULT_GROUNDING, GroundingConfig
 from ..grounding.groups import group_relation_features
-from ..grounding.nodes import apart_pairs, build_nodes, root_of
+from ..grounding.nodes import apart_pairs, build_nodes, on_the_object, root_of
 from ..grounding.plural import group_landmarks
 from ..grounding.scene import Scene, scene_for
 from ..grounding.scores import entropy, relation_features, softmax
@@ -156,8 +156,8 @@ def energy_terms(asset, graph: DirectiveGraph, state: Mapping[str, float] | None
                     continue
                 if s not in var_of or t not in var_of or s == t:
                     continue
-                if nodes[t].whole and r is RelationType.ATTACHED_TO:
-                    continue  # every part is on the object: "the handle on the fridge" is "the handle"
+                if on_the_object(nodes[t], r):
+                    continue  # "the handle on the fridge" is "the handle"; "right of the desk" a side word
                 phi = relation_features(scene, r, asset.graph.frame, rel.frame)
                 # a component may be modelled inside its host's mesh ("the left door handle")
                 own = r is RelationType.ATTACHED_TO and ds[s].head in COMPONENT_NOUNS
