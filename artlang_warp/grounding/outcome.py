@@ -11,12 +11,12 @@ import numpy as np
 from ..actuation.targets import convert_target
 from ..asset.model import Asset
 from ..config import ActuationConfig
-from ..language.graph import GENERIC_HEAD, Action, Directive
+from ..language.graph import GENERIC_HEAD, Action, Directive, MagnitudeType
 from .nodes import Node
 from .question import clarifying_question, part_phrases, spoken_list
 from .result import DirectiveResult, Status, Target
 from .scene import Scene
-from .scores import _members, placed, spatial_scores
+from .scores import _members, direction_end, placed, spatial_scores
 from .whole import means_everything, switches_object
 
 __all__ = ["part_name", "result", "null_result", "actuate_part", "one_per_joint"]
@@ -169,6 +169,11 @@ def _state_unmet(node: Node) -> list[int]:
     return [] if (kind & node.state_ok).any() else [int(o) for o in np.flatnonzero(kind)]
 
 
+_UP_DOWN_VERBS = frozenset({"lift", "raise", "lower"})
+"""Verbs that say which way the part goes, up or down, rather than whether it opens: "lower the door"
+opens a dishwasher's door, "lift the door" closes it, while "lower the lid" closes a laptop."""
+
+
 def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: Scene, start: dict,
                  config_now: dict, used: set[str], act_cfg: ActuationConfig) -> None:
     d = node.d
@@ -195,6 +200,18 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
                    f"(endpoint margin {0.0 if dec is None else dec.margin:.2f})"
         r.question = f"Which position of {what} is {'on' if on else 'open'}?"
         return
+    if known and d.verb in _UP_DOWN_VERBS and d.action in (Action.OPEN, Action.CLOSE):
+        end, at_end = direction_end(d, asset, scene, opt, start)  # "lower the dishwasher door": it opens downwards
+        if at_end:
+            r.status, r.reason = Status.REJECTED, f"{what} is already as far {d.direction.value} as it goes"
+            return
+        to_open = end is not None and (end > 0) == (dec.open_state == 1)
+        if end is not None and to_open != (d.action is Action.OPEN):
+            m = d.magnitude
+            if m.vague and m.type is MagnitudeType.ABSOLUTE_FRACTION:  # "raise it a bit": from where it is
+                m = replace(m, type=MagnitudeType.RELATIVE_FRACTION)
+            d = replace(d, action=Action.OPEN if to_open else Action.CLOSE, magnitude=m)
+            r.action = d.action.value
     q_closed = dec.q_closed(j) if known else None
     q_open = dec.q_open(j) if known else None
     sense = int(node.sense[opt])

@@ -393,6 +393,27 @@ def _direction_vector(direction: Direction, axes: dict[str, np.ndarray]) -> np.n
     }.get(direction)
 
 
+def direction_end(d: Directive, asset, scene: Scene, part_index: int, state: dict[str, float]) -> tuple[int | None, bool]:
+    """(end, at_end): the end of the part's joint that its motion towards ``d.direction`` reaches (+1
+    for q(1), −1 for q(0)), None when neither lies clearly that way (cosine ≤ 0.5: a drawer told to
+    "lift"); ``at_end`` when none does because the part already stands at the end its whole travel
+    has that way (a closed dishwasher door told to "lift")."""
+    u = _direction_vector(d.direction, frame_axes(asset.graph.frame, d.frame)) if d.direction is not None else None
+    if u is None or scene.joints[part_index] is None:
+        return None, False
+    best, end = 0.5, None
+    d0, d1 = endpoint_displacements(asset, scene, part_index, state)
+    for sign, disp in ((-1, d0), (1, d1)):
+        n = float(np.linalg.norm(disp))
+        if n > 1e-9 and float(disp @ u) / n > best:
+            best, end = float(disp @ u) / n, sign
+    travel = d1 - d0
+    n = float(np.linalg.norm(travel))
+    at_end = end is None and n > 1e-9 and abs(float(travel @ u)) / n > 0.5 and \
+        max(float(disp @ u) for disp in (d0, d1)) <= 1e-6 * n
+    return end, at_end
+
+
 def endpoint_displacements(asset, scene: Scene, part_index: int, state: dict[str, float],
                            tf: dict[str, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Centroid displacement of a part when its joint goes from the current state to q(0) and to q(1).
