@@ -13,7 +13,7 @@ from ..language.graph import DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
 from .arrangement import RELATION_WORDS, describe, landmark_parts, lies_between, relation_holds
 from .groups import with_group
-from .nodes import Node
+from .nodes import Node, on_the_object
 from .outcome import null_result, result
 from .question import part_phrases
 from .result import Status
@@ -38,7 +38,8 @@ def enforce_arrangements(graph: DirectiveGraph, nodes: list[Node], root: list[in
     for rel in graph.relations:
         s, t = root[rel.source], root[rel.target]
         group = groups.get(t)
-        if s not in var_of or (t not in var_of and not group) or s == t or s in settled:
+        if s not in var_of or (t not in var_of and not group) or s == t or s in settled or \
+                on_the_object(nodes[t], rel.relation):
             continue
         node = nodes[s]  # its words alone: a plural landmark's relation term is in the solver's unary
         base, u_s = by_dir[s], np.append(node.unary if node.d.actionable else node.unary_without_action, node.null)
