@@ -196,6 +196,7 @@ ACTIONS = _c("actions", [
     ("spin the wheel twice", D("turn", "wheel", mag=rm(2, "turn"))),
     ("turn the knob once more", D("turn", "knob", mag=rm(1, "turn"))),
     ("press the button twice", D("press", "button")),
+    ("step on the pedal to open the lid", [D("press", "pedal"), D("open", "lid")]),
     ("open the drawer by a third", D("open", "drawer", mag=rf(1 / 3))),
     ("open the drawer by a little", D("open", "drawer", mag=rf(P.vague_little), conf=LOW_VAGUE, vague=True)),
     ("open the drawer a little more", D("open", "drawer", mag=rf(P.vague_little), conf=LOW_VAGUE, vague=True)),

@@ -82,7 +82,7 @@ _VERB_LEMMAS: dict[str, tuple[str, ...]] = {
     "turn": ("turn", "rotate", "twist", "spin", "crank", "wind", "swivel", "pivot", "dial", "revolve",
              "screw"),
     "press": ("press", "depress", "hit", "click", "tap", "toggle", "activate", "trigger", "punch",
-              "poke", "actuate", "engage", "squeeze"),
+              "poke", "actuate", "engage", "squeeze", "step", "stomp", "stamp"),
     "push": ("push", "shove"),
     "pull": ("pull", "yank", "tug", "draw", "jerk"),
     "move": ("move", "slide", "shift", "drag", "swing", "nudge", "roll", "bring", "adjust", "position",
@@ -93,7 +93,7 @@ _VERB_LEMMAS: dict[str, tuple[str, ...]] = {
     "crack": ("crack",),
     "flip": ("flip", "flick", "switch"),
     "light": ("leave", "keep", "get", "make", "set", "put", "have", "let", "give", "want", "need",
-              "like", "place", "go", "hold", "take"),
+              "like", "place", "go", "hold", "take", "use"),
     # Verbs that name no motion of a joint: known (so never "corrected" into one that does, "hold" is
     # one letter from "fold") but read like an unknown verb.
     "unknown": ("grab", "grasp", "touch", "clean", "wipe", "inspect", "remove", "wash", "lock", "unlock",
@@ -102,7 +102,7 @@ _VERB_LEMMAS: dict[str, tuple[str, ...]] = {
 }  # fmt: skip
 
 _DOUBLING = {"shut", "pop", "tap", "drag", "spin", "flip", "slam", "hit", "set", "put", "get", "let",
-             "tug", "cap", "swivel", "dial", "unzip", "jerk"}  # fmt: skip
+             "tug", "cap", "swivel", "dial", "unzip", "jerk", "step"}  # fmt: skip
 _NO_DOUBLE = {"swivel", "dial", "jerk"}
 
 
