@@ -86,6 +86,31 @@ def test_solvers_agree_on_random_instances():
             assert a.margin(i) == pytest.approx(b.margin(i), abs=1e-6)
 
 
+def test_chunked_enumeration_matches_the_dense_tensor(monkeypatch):
+    """Problems over ``ENUMERATION_CHUNK`` are enumerated one choice of their largest variables at a
+    time: the same best energy, a best assignment and every max-marginal, forbidden entries included."""
+    import artlang_warp.grounding.solver as s
+
+    rng = np.random.default_rng(3)
+    for trial in range(40):
+        n = int(rng.integers(2, 6))
+        sizes = rng.integers(2, 6, size=n)
+        unary = [rng.normal(size=sz) for sz in sizes]
+        unary[0][0] = NEG
+        pairwise = [(i, j, np.where(rng.random((sizes[i], sizes[j])) < 0.2, NEG, rng.normal(size=(sizes[i], sizes[j]))))
+                    for i in range(n) for j in range(i + 1, n) if rng.random() < 0.6]
+        p = Problem(unary, pairwise)
+        dense = s.solve_enumerate(p)
+        monkeypatch.setattr(s, "ENUMERATION_CHUNK", int(rng.integers(1, 12)))
+        chunked = s.solve_enumerate(p)
+        monkeypatch.undo()
+        assert chunked.energy == pytest.approx(dense.energy)
+        assert p.energy(chunked.assignment) == pytest.approx(dense.energy)
+        for a, b in zip(chunked.marginals, dense.marginals):
+            assert np.array_equal(np.isfinite(a), np.isfinite(b)), trial
+            assert np.allclose(a[np.isfinite(a)], b[np.isfinite(b)])
+
+
 def test_auto_switches_to_milp_for_large_problems(monkeypatch):
     import artlang_warp.grounding.solver as s
 

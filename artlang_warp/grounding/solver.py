@@ -6,7 +6,7 @@ private null node. The energy is Σ_i U_i[k_i] + Σ_(i,j) M_ij[k_i, k_j]; −inf
 (capacity: two actionable directives of one stage on one part; a part as its own landmark).
 
 Two exact solvers that agree: ``solve_enumerate`` (vectorised enumeration over the joint assignment
-tensor, used while it has at most ``ENUMERATION_LIMIT`` entries) and ``solve_milp`` (the
+tensor, in chunks of ``ENUMERATION_CHUNK``, used while it has at most ``ENUMERATION_LIMIT`` entries) and ``solve_milp`` (the
 product-linearised MILP with McCormick constraints per pairwise term, solved by CBC through PuLP).
 Both return the best assignment and, for every variable and option, the best energy with that option
 fixed (max-marginals), from which the structured margin Δ_i = E* − max_{k ≠ k_i*} E(k_i = k) follows.
@@ -14,6 +14,7 @@ fixed (max-marginals), from which the structured margin Δ_i = E* − max_{k ≠
 
 from __future__ import annotations
 
+import itertools
 import math
 import warnings
 from dataclasses import dataclass, field
@@ -26,9 +27,14 @@ PRUNE_SLACK = 1.0
 """Options whose bound is within this of a feasible assignment's energy are never pruned, so margins and
 candidate rankings below it stay exact (γ and the question's window are far smaller)."""
 
-ENUMERATION_LIMIT = 2_000_000
-"""Largest joint-assignment count (per independent component, after pruning) solved by enumeration;
-larger problems go to the MILP."""
+ENUMERATION_LIMIT = 40_000_000
+"""Largest joint-assignment count (per independent component, after pruning) solved by enumeration
+(about a second on one core); larger problems go to the MILP, whose max-marginals cost one CBC solve
+per (variable, option) considered."""
+
+ENUMERATION_CHUNK = 2_000_000
+"""Largest joint-assignment tensor enumeration builds at once (16 MB of float64); larger problems are
+enumerated one choice of their largest variables at a time."""
 
 
 @dataclass
@@ -73,7 +79,60 @@ class Solution:
 
 
 def solve_enumerate(p: Problem) -> Solution:
-    """Exact solution by enumerating every joint assignment as one broadcast tensor."""
+    """Exact solution by enumerating every joint assignment: one broadcast tensor while it has at most
+    ``ENUMERATION_CHUNK`` entries, else one such tensor per choice of the largest variables (the terms
+    that touch a fixed variable fold into the others' unaries), with the max-marginals accumulated."""
+    n = len(p.unary)
+    if n == 0:
+        return Solution([], 0.0, [], "enumerate")
+    sizes = p.sizes
+    order = sorted(range(n), key=lambda v: -sizes[v])
+    outer, inner_count = [], math.prod(sizes)
+    while inner_count > ENUMERATION_CHUNK and len(outer) < n - 1:
+        outer.append(order[len(outer)])
+        inner_count //= sizes[outer[-1]]
+    if outer:
+        return _enumerate_in_chunks(p, outer)
+    return _enumerate_dense(p)
+
+
+def _enumerate_in_chunks(p: Problem, outer: list[int]) -> Solution:
+    n = len(p.unary)
+    inner = [v for v in range(n) if v not in outer]
+    local = {v: t for t, v in enumerate(inner)}
+    marg = [np.full(len(u), -math.inf) for u in p.unary]
+    best, best_assign = -math.inf, [len(u) - 1 for u in p.unary]
+    for combo in itertools.product(*[range(len(p.unary[v])) for v in outer]):
+        fixed = dict(zip(outer, combo))
+        const = sum(float(p.unary[v][k]) for v, k in fixed.items())
+        if not math.isfinite(const):
+            continue
+        unary = [np.asarray(p.unary[v], dtype=np.float64).copy() for v in inner]
+        pairs = []
+        for i, j, m in p.pairwise:
+            if i in fixed and j in fixed:
+                const += float(m[fixed[i], fixed[j]])
+            elif i in fixed:
+                unary[local[j]] += m[fixed[i], :]
+            elif j in fixed:
+                unary[local[i]] += m[:, fixed[j]]
+            else:
+                pairs.append((local[i], local[j], m))
+        if not math.isfinite(const):
+            continue
+        sub = _enumerate_dense(Problem(unary, pairs))
+        e = sub.energy + const
+        for t, v in enumerate(inner):
+            marg[v] = np.maximum(marg[v], sub.marginals[t] + const)
+        for v, k in fixed.items():
+            marg[v][k] = max(marg[v][k], e)
+        if e > best:
+            best = e
+            best_assign = [fixed[v] if v in fixed else sub.assignment[local[v]] for v in range(n)]
+    return Solution([int(b) for b in best_assign], float(best), marg, "enumerate")
+
+
+def _enumerate_dense(p: Problem) -> Solution:
     n = len(p.unary)
     if n == 0:
         return Solution([], 0.0, [], "enumerate")
