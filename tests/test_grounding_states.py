@@ -140,33 +140,22 @@ def test_a_negated_relative_clause_names_the_other_parts():
 
 
 @pytest.mark.parametrize("category", ["cabinet", "fridge", "laptop", "dresser"])
-def test_an_open_or_close_position_the_other_way_is_rejected_not_moved_backwards(category):
-    """"Close the door halfway" when it is closed, "close it to 70 %" when it is 40 % open, "open it to
-    20 %" then: each would move the part against its verb, so each is rejected and nothing moves. The
-    same orders towards their verb's end are carried out."""
+def test_an_absolute_amount_is_a_position_from_wherever_the_part_stands(category):
+    """"Open it to 20 %" at 40 % goes to 20 %, "close it to 70 %" to 70 %: a script that sets a
+    position gets it whatever the state (Eq. typed_target), with the verb's own direction or not."""
     asset = load_asset(f"procedural:{category}:0")
     checked = 0
     for kind, joints in _kinds(asset).items():
         for jn, qc, qo in joints:
             label = asset.graph.parts[asset.graph.joint(jn).child].label
-            rest = asset.graph.rest_configuration()
-            state = {**rest, jn: _at(qc, qo, 0.4)}
-            for command, start, ok, end in [
-                (f"close the {label} halfway", {**rest, jn: qc}, False, "already closed"),
-                (f"close the {label} to 70%", state, False, "closing cannot"),
-                (f"open the {label} to 20%", state, False, "already"),
-                (f"close the {label} to 20%", state, True, None),
-                (f"open the {label} to 70%", state, True, None),
-            ]:
-                res = asset.ground(command, state=start)
+            state = {**asset.graph.rest_configuration(), jn: _at(qc, qo, 0.4)}
+            for command, openness in [(f"close the {label} to 70%", 0.7), (f"open the {label} to 20%", 0.2),
+                                      (f"close the {label} to 20%", 0.2), (f"open the {label} to 70%", 0.7)]:
+                res = asset.ground(command, state=state)
                 (d,) = [d for d in res.directives if d.actionable]
                 if d.joint != jn:
                     continue  # the label alone does not single this part out
-                if ok:
-                    assert d.status is Status.EXECUTED, (command, d.reason)
-                    assert (d.target.value - start[jn]) * (qo - qc) * (1 if "open" in command else -1) > 0
-                else:
-                    assert d.status is Status.REJECTED and end in d.reason, (command, d.status, d.reason)
-                    assert res.configuration[jn] == pytest.approx(start[jn])
+                assert d.status is Status.EXECUTED, (command, d.reason)
+                assert d.target.value == pytest.approx(_at(qc, qo, openness)), command
                 checked += 1
-    assert checked >= 5
+    assert checked >= 4

@@ -12,8 +12,9 @@ current value, v the magnitude value, u = sign(q_o − q_c) and σ = +1 towards 
 For turn/move/press (no open/closed reading) q_c, q_o are replaced by the first and second observed
 states, and σ by the sense the requested direction resolves to. A target is accepted only when its
 unit fits the joint and it lies inside the supported interval; otherwise the directive is rejected
-with a reason a person understands. Nothing is ever clipped, and an open or close order is never
-carried out by moving the other way (``AGAINST_TOL``). Continuous joints accept any turn.
+with a reason a person understands. Nothing is ever clipped. Absolute amounts are positions: "open the
+drawer to 8 cm" goes to 8 cm from wherever it stands, also when that means pushing it in. Continuous
+joints accept any turn.
 """
 
 from __future__ import annotations
@@ -39,23 +40,6 @@ class TargetOutcome:
     """0 closed … 1 open, when the joint has an open/closed reading."""
     reason: str | None = None
     """Why the request was rejected (None when accepted)."""
-
-
-AGAINST_TOL = 0.01
-"""An open or close order whose position ("close it halfway", "open it to 30°") lies the other way
-from where the part stands, by more than this fraction of its range, is rejected rather than moved
-the wrong way; nearer, it is where it was asked to be."""
-
-
-def _against(action: Action, what: str, now: float, asked: float, unit: str | None, metric: bool) -> str:
-    """Why an absolute open/close position cannot be reached by that action (offsets from closed)."""
-    now_s, asked_s = format_value(abs(now), unit), format_value(abs(asked), unit)
-    if action is Action.OPEN:
-        hint = f"; say 'by {asked_s}' to open it further" if metric else ""
-        return f"{what} is open {now_s} already, past {asked_s}{hint}"
-    if abs(now) <= 1e-9 * max(1.0, abs(asked)):
-        return f"{what} is already closed"
-    return f"{what} is open {now_s}; closing cannot take it to {asked_s} open"
 
 
 def format_value(x: float, unit: str | None) -> str:
@@ -111,10 +95,6 @@ def convert_target(d: Directive, joint: Joint, q_now: float, *, q_closed: float 
         target = qc + u * v if opening or joint.type is not JointType.CONTINUOUS else v
     else:  # relative metric
         target = q_now + sigma * u * v
-    absolute = m.type in (MagnitudeType.ABSOLUTE_FRACTION, MagnitudeType.ABSOLUTE_METRIC)
-    if opening and absolute and sigma * (target - q_now) * u < -AGAINST_TOL * abs(span):
-        metric = m.type is MagnitudeType.ABSOLUTE_METRIC
-        return TargetOutcome(None, None, _against(d.action, what, q_now - qc, target - qc, unit, metric))
     openness = (target - qc) / span if opening or (q_closed is not None and abs(span) > 1e-12) else None
     if joint.type is JointType.CONTINUOUS:
         return TargetOutcome(float(target), None, None)
