@@ -9,7 +9,7 @@ import pytest
 
 from artlang_warp.asset import load_asset
 from artlang_warp.asset.graph import JointType
-from artlang_warp.config import DEFAULT_ACTUATION
+from artlang_warp.config import DEFAULT_ACTUATION, DEFAULT_PARSER
 from artlang_warp.data.procedural import CATEGORIES
 from artlang_warp.encoders.text import default_text_encoder
 from artlang_warp.grounding import Status
@@ -157,5 +157,26 @@ def test_an_absolute_amount_is_a_position_from_wherever_the_part_stands(category
                     continue  # the label alone does not single this part out
                 assert d.status is Status.EXECUTED, (command, d.reason)
                 assert d.target.value == pytest.approx(_at(qc, qo, openness)), command
+                checked += 1
+    assert checked >= 4
+
+
+@pytest.mark.parametrize("category", ["cabinet", "fridge", "dresser"])
+def test_a_vague_open_past_its_point_goes_a_little_further_never_back(category):
+    """"Open the door a little" is ``vague_little`` (25 %) open from closed; said of a door already 60 % open it opens it a
+    little more, instead of swinging it back to 25 %."""
+    asset = load_asset(f"procedural:{category}:0")
+    checked = 0
+    for kind, joints in _kinds(asset).items():
+        for jn, qc, qo in joints:
+            label = asset.graph.parts[asset.graph.joint(jn).child].label
+            rest = asset.graph.rest_configuration()
+            for openness in (0.0, 0.6):
+                res = asset.ground(f"open the {label} a little", state={**rest, jn: _at(qc, qo, openness)})
+                (d,) = [d for d in res.directives if d.actionable]
+                if d.joint != jn:
+                    continue
+                assert d.status is Status.EXECUTED, d.reason
+                assert d.target.openness == pytest.approx(openness + DEFAULT_PARSER.vague_little)
                 checked += 1
     assert checked >= 4

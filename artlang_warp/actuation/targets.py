@@ -4,7 +4,8 @@ With q_c / q_o the closed / open endpoints of the joint (from the endpoint class
 current value, v the magnitude value, u = sign(q_o − q_c) and σ = +1 towards open, −1 towards closed:
 
 - endpoint:           q* = q_o (open) or q_c (close)
-- absolute fraction:  q* = q_c + v (q_o − q_c)              (v is the target openness)
+- absolute fraction:  q* = q_c + v (q_o − q_c)              (v is the target openness; a vague one,
+                      "open it a bit", that lies behind q_now in the verb's direction is relative)
 - relative fraction:  q* = q_now + σ v (q_o − q_c)
 - absolute metric:    q* = q_c + u v                        (v in rad or m from the closed end)
 - relative metric:    q* = q_now + σ u v
@@ -89,6 +90,8 @@ def convert_target(d: Directive, joint: Joint, q_now: float, *, q_closed: float 
         return TargetOutcome(None, None, "the amount is not a number")
     elif m.type is MagnitudeType.ABSOLUTE_FRACTION:
         target = qc + v * span
+        if m.vague and opening and sigma * (target - q_now) * u < 0:
+            target = q_now + sigma * v * span  # "open it a bit" past that point: a bit further, never back
     elif m.type is MagnitudeType.RELATIVE_FRACTION:
         target = q_now + sigma * v * span
     elif m.type is MagnitudeType.ABSOLUTE_METRIC:

@@ -393,15 +393,20 @@ def _direction_vector(direction: Direction, axes: dict[str, np.ndarray]) -> np.n
     }.get(direction)
 
 
+DIRECTION_END_COS = 0.1
+"""The cosine above which an end's displacement goes the way a verb says ("lift": a half-open
+dishwasher door closes up and in, at cosine 0.38 with up; a drawer slides at cosine 0)."""
+
+
 def direction_end(d: Directive, asset, scene: Scene, part_index: int, state: dict[str, float]) -> tuple[int | None, bool]:
     """(end, at_end): the end of the part's joint that its motion towards ``d.direction`` reaches (+1
-    for q(1), −1 for q(0)), None when neither lies clearly that way (cosine ≤ 0.5: a drawer told to
-    "lift"); ``at_end`` when none does because the part already stands at the end its whole travel
-    has that way (a closed dishwasher door told to "lift")."""
+    for q(1), −1 for q(0)), None when neither lies that way (cosine ≤ ``DIRECTION_END_COS``: a drawer
+    told to "lift"); ``at_end`` when none does because the part already stands at the end its whole
+    travel has that way (a closed dishwasher door told to "lift")."""
     u = _direction_vector(d.direction, frame_axes(asset.graph.frame, d.frame)) if d.direction is not None else None
     if u is None or scene.joints[part_index] is None:
         return None, False
-    best, end = 0.5, None
+    best, end = DIRECTION_END_COS, None
     d0, d1 = endpoint_displacements(asset, scene, part_index, state)
     for sign, disp in ((-1, d0), (1, d1)):
         n = float(np.linalg.norm(disp))
