@@ -242,6 +242,8 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
             r = by_dir[i]
             if r.status is Status.EXECUTED and node.d.actionable:
                 actuate_part(r, node, chosen[i], asset, scene, start, config_now, used_joints, actuation)
+            elif r.status is Status.ABSTAINED and unnamed_exception(node.d):
+                r.reason, r.question = f"'{node.d.text}' says how many to leave out, not which", None  # the order asks
             final_results.append(r)
         stage_cfgs.append(dict(config_now))
     final_results.sort(key=lambda r: r.id)
