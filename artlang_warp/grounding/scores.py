@@ -431,17 +431,26 @@ def endpoint_displacements(asset, scene: Scene, part_index: int, state: dict[str
     name = scene.names[part_index]
     j = g.joint(scene.joints[part_index])
     tf = g.fk(state) if tf is None else tf
-    local_c = g.parts[name].vertices.mean(0)
+    centroids = scene.extras.setdefault("local_centroids", {})  # in the part's own frame: fixed per part
+    if name not in centroids:
+        centroids[name] = g.parts[name].vertices.mean(0)
+    local_c = centroids[name]
     here = tf[name]
     p_here = here[:3, :3] @ local_c + here[:3, 3]
     parent = tf[j.parent]
-    undo = np.linalg.inv(parent @ j.transform(state.get(j.name, j.rest)))
-    ends = scene.extras.setdefault("joint_ends", {})  # J_j(q(0)), J_j(q(1)): fixed per joint
+    ends = scene.extras.setdefault("joint_ends", {})  # J_j(q(0)), J_j(q(1)), J_j(q)⁻¹ per joint
     key = (j.name, j.q0, j.q1, j.twist.tobytes(), j.J0.tobytes())
     if key not in ends:
-        ends[key] = (j.transform(j.q0), j.transform(j.q1))
+        ends[key] = (j.transform(j.q0), j.transform(j.q1), {})
+    q = float(state.get(j.name, j.rest))
+    inverses = ends[key][2]
+    if q not in inverses:
+        if len(inverses) >= 64:  # a batch over many states: keep the memory bounded
+            inverses.clear()
+        inverses[q] = np.linalg.inv(j.transform(q))
+    undo = inverses[q] @ np.linalg.inv(parent)
     out = []
-    for jq in ends[key]:
+    for jq in ends[key][:2]:
         t = parent @ jq @ undo @ here
         out.append(t[:3, :3] @ local_c + t[:3, 3] - p_here)
     return out[0], out[1]
