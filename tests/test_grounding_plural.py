@@ -216,3 +216,23 @@ def test_an_exception_that_only_counts_asks_what_to_leave_out(command):
     doors = {n for n, p in asset.graph.parts.items() if (p.label or "").endswith(" door")}
     assert set(order.candidates) == doors
     assert not _moved(asset, res)
+
+
+@pytest.mark.parametrize("seed", [0, 6])  # 3 × 2 and 5 × 2 drawers
+@pytest.mark.parametrize("command, row, column", [
+    ("open the middle drawers", "middle", None),
+    ("open the drawers in the middle row", "middle", None),
+    ("open the top row of drawers", "top", None),
+    ("close the bottom row", "bottom", None),
+    ("open the drawers in the left column", None, "left"),
+    ("open the middle ones", "middle", None),
+])
+def test_rows_and_columns_of_a_grid(seed, command, row, column):
+    """A dresser's grid of drawers: "the middle drawers" and "the middle row" are the middle row's two,
+    not all of them; "the left column" its left ones."""
+    asset = load_asset(f"procedural:dresser:{seed}")
+    res = asset.ground(command)
+    labels = {asset.graph.parts[p].label for p in _executed(res)}
+    drawers = {p.label for p in asset.graph.parts.values() if "drawer" in (p.label or "") and "handle" not in p.label}
+    want = {lb for lb in drawers if (row is None or lb.startswith(f"{row} ")) and (column is None or column in lb.split())}
+    assert labels == want, res.to_json()

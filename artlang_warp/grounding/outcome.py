@@ -16,7 +16,7 @@ from .nodes import Node
 from .question import clarifying_question, part_phrases, spoken_list
 from .result import DirectiveResult, Status, Target
 from .scene import Scene
-from .scores import _members, direction_end, placed, spatial_scores
+from .scores import _members, direction_end, placed, placed_band, spatial_scores
 from .whole import means_everything, switches_object
 
 __all__ = ["part_name", "result", "null_result", "actuate_part", "one_per_joint"]
@@ -62,13 +62,14 @@ def _placed_movers(node: Node, scene: Scene, asset: Asset) -> tuple[list[int], n
 
 def generic_movers(node: Node, scene: Scene, asset: Asset) -> list[int]:
     """The parts a phrase with no kind ("the one on the right", "both") can mean: one per joint that
-    can do the action, narrowed by the phrase's side words or ordinal to those placed within
-    ``GENERIC_BAND`` of the best."""
+    can do the action, narrowed by the phrase's side words or ordinal to those placed near the best
+    (within ``GENERIC_BAND`` and ``scores.placed_band``)."""
     movers, sp = _placed_movers(node, scene, asset)
     if sp is None:
         return movers
-    best = max(float(sp[o]) for o in movers)
-    return [o for o in movers if sp[o] >= best - GENERIC_BAND]
+    scores = np.array([float(sp[o]) for o in movers])
+    best = float(scores.max())
+    return [o for o in movers if sp[o] >= best - min(GENERIC_BAND, placed_band(scores))]
 
 
 def names_no_kind(d: Directive) -> bool:

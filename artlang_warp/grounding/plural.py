@@ -20,7 +20,7 @@ from .outcome import actuate_part, generic_movers, null_result, one_per_joint, p
 from .question import part_phrases, spoken_list
 from .result import DirectiveResult, Status
 from .scene import Scene
-from .scores import placed
+from .scores import placed, placed_band
 from .whole import means_everything, opening_parts
 
 __all__ = ["plural_members", "group_landmarks", "group_results", "expand_plural", "relation_filter",
@@ -60,7 +60,7 @@ def plural_members(node: Node, taken: set[int]) -> list[int]:
             return [int(i) for i in order[:want] if int(i) not in taken]
     if spatial:
         sp_best = float(node.sp[members].max())
-        members &= node.sp >= sp_best - 0.5
+        members &= node.sp >= sp_best - placed_band(node.sp[members])
     return [int(i) for i in np.flatnonzero(members) if int(i) not in taken]
 
 
@@ -129,9 +129,10 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
         return [r]
     busy = {scene.joints[m] for m in taken}
     everything = means_everything(source.d)
-    # "open both" with nothing before it, "close the open ones": the parts that can (and are in that state)
+    # "open both" with nothing before it, "close the open ones", "the bottom ones": the parts that can
+    # (in that state, placed there)
     counted_generic = source is node and d.head == GENERIC_HEAD and d.actionable and (
-        d.count is not None or node.state is not None)
+        d.count is not None or node.state is not None or placed(d))  # "close the bottom row", "the left ones"
     if everything and d.action not in (Action.OPEN, Action.CLOSE):
         r = result(d, Status.ABSTAINED, scene, asset, None, None)
         r.reason = f"'{d.text}' is understood with open and close only"

@@ -275,6 +275,18 @@ SIZE_TIE = math.log(1.1)
 """Members whose sizes differ by less than 10 % are the same size: the word does not tell them apart."""
 
 
+PLACED_BAND = 0.3
+"""The parts a plural's side words pick ("the top drawers", "the middle ones") are those placed within
+this fraction of half the spatial scores' range of the best: the top row of a column of up to six
+rows (siblings span [−1, 1], so rows lie 2 / (rows − 1) apart), and as much of the narrower range that
+"middle" scores span over a grid. Parts side by side tie exactly (``SIDE_TIE``)."""
+
+
+def placed_band(sp: np.ndarray) -> float:
+    """The spatial-score band around the best of ``sp`` (the members' scores), see ``PLACED_BAND``."""
+    return PLACED_BAND * min(1.0, 0.5 * float(np.ptp(sp))) if sp.size else 0.0
+
+
 def placed(d: Directive) -> bool:
     """Whether the phrase places its part among its kind: a side word, an ordinal or a size word."""
     return bool(d.modifiers) or d.ordinal is not None or any(a in SIZE_WORDS for a in d.attributes)

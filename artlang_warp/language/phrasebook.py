@@ -117,6 +117,7 @@ POSITION_PHRASES = PhraseTable(
         ("in between", (None,)),
         ("furthest|farthest|most to the left|right", (None,)),
         ("closest|nearest|next|close|near|lowest [to] the floor|ground|ceiling", (None,)),
+        (f"in|on|along|from the [far|very] {_SIDES} row|column|stack|tier|shelf", (None,)),
         ("at|near floor|ground level", (None,)),
     ]
 )

@@ -253,6 +253,7 @@ class PhraseReader(AmountReader):
         j = self._post_head(np, j, n, depth)
         np.end = j
         _split_component(np, *pre)
+        _rows_of(np)
         return np, j
 
     def _is_head_word(self, j: int, n: int, np: NounPhrase, opened: bool) -> bool:
@@ -501,6 +502,25 @@ class PhraseReader(AmountReader):
     def _replace(dst: NounPhrase, src: NounPhrase) -> None:
         for s in NounPhrase.__slots__:
             setattr(dst, s, getattr(src, s))
+
+
+_ROW_NOUNS = frozenset({"row", "column", "stack", "tier"})
+
+
+def _rows_of(np: NounPhrase) -> None:
+    """"the top row of drawers" → "the top drawers"; "the middle row" → the middle ones: a row or a
+    column is its members, placed by the side words said of it."""
+    if not np.head or np.head[-1] not in _ROW_NOUNS or np.pron is not None:
+        return
+    np.head_plural = True
+    np.count = None
+    for t, (rel, lm, _fr) in enumerate(np.rels):
+        if rel == RelationType.ATTACHED_TO and lm.head and not lm.rels:
+            np.head = list(lm.head)
+            np.attrs += [a for a in lm.attrs if a not in np.attrs]
+            del np.rels[t]
+            return
+    np.head = []
 
 
 def _split_component(np: NounPhrase, mods: list[str], sup: bool, ord_index: int | None) -> None:
