@@ -203,7 +203,9 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         return
     if known and d.verb in _UP_DOWN_VERBS and d.action in (Action.OPEN, Action.CLOSE):
         end, at_end = direction_end(d, asset, scene, opt, start)  # "lower the dishwasher door": it opens downwards
-        if at_end:
+        goal = dec.q_open(j) if d.action is Action.OPEN else dec.q_closed(j)
+        if at_end and abs(start[jn] - goal) > 1e-9 * max(1.0, abs(j.q1 - j.q0)):
+            # its verb's end is the other way: "lift" a closed dishwasher door, whose opening goes down
             r.status, r.reason = Status.REJECTED, f"{what} is already as far {d.direction.value} as it goes"
             return
         to_open = end is not None and (end > 0) == (dec.open_state == 1)

@@ -405,6 +405,20 @@ def _direction_vector(direction: Direction, axes: dict[str, np.ndarray]) -> np.n
     }.get(direction)
 
 
+def end_cosines(d0: np.ndarray, d1: np.ndarray, u: np.ndarray) -> list[float]:
+    """Cosine of each end's displacement with direction u; −1 for an end the part already stands at
+    (a displacement under ``AT_END`` of the joint's whole travel: rounding, not motion)."""
+    travel = float(np.linalg.norm(d1 - d0))
+    out = []
+    for disp in (d0, d1):
+        n = float(np.linalg.norm(disp))
+        out.append(float(disp @ u) / n if n > max(AT_END * travel, 1e-12) else -1.0)
+    return out
+
+
+AT_END = 1e-4
+"""A part whose displacement to an end is under this fraction of its joint's travel stands at that end."""
+
 DIRECTION_END_COS = 0.1
 """The cosine above which an end's displacement goes the way a verb says ("lift": a half-open
 dishwasher door closes up and in, at cosine 0.38 with up; a drawer slides at cosine 0)."""
@@ -420,10 +434,9 @@ def direction_end(d: Directive, asset, scene: Scene, part_index: int, state: dic
         return None, False
     best, end = DIRECTION_END_COS, None
     d0, d1 = endpoint_displacements(asset, scene, part_index, state)
-    for sign, disp in ((-1, d0), (1, d1)):
-        n = float(np.linalg.norm(disp))
-        if n > 1e-9 and float(disp @ u) / n > best:
-            best, end = float(disp @ u) / n, sign
+    for sign, c in zip((-1, 1), end_cosines(d0, d1, u)):
+        if c > best:
+            best, end = c, sign
     travel = d1 - d0
     n = float(np.linalg.norm(travel))
     at_end = end is None and n > 1e-9 and abs(float(travel @ u)) / n > 0.5 and \
@@ -511,10 +524,7 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
             u = _direction_vector(d.direction, axes)
             if u is not None:
                 d0, d1 = endpoint_displacements(asset, scene, i, state, tf)
-                cos = []
-                for disp in (d0, d1):
-                    n = float(np.linalg.norm(disp))
-                    cos.append(float(disp @ u) / n if n > 1e-9 else -1.0)
+                cos = end_cosines(d0, d1, u)
                 best = int(np.argmax(cos))
                 sense[i] = 1.0 if best == 1 else -1.0
                 if max(cos) <= 1e-6 and a in (None, Action.MOVE):  # perpendicular, up to rounding: not that way
