@@ -207,13 +207,14 @@ def test_tilting_a_lid_back_or_forward_moves_it_that_way_from_where_it_is():
 
 @pytest.mark.parametrize("category", ["dishwasher", "oven"])
 def test_lift_and_lower_go_up_and_down_whichever_way_the_part_opens(category):
-    """A door hinged at its bottom opens downwards: "lower the door" opens it, "lift the door" closes it
-    from open and is rejected at rest (it is already up); a laptop lid still lifts open."""
+    """A door hinged at its bottom opens steadily downwards: "lower the door" opens it, "lift the door"
+    closes it (at rest it is already up: nothing moves); a laptop lid, whose path rises and then falls,
+    still lifts open and lowers shut."""
     asset = load_asset(f"procedural:{category}:0")
     (down,) = [d for d in asset.ground("lower the door").directives if d.actionable]
     assert down.status is Status.EXECUTED and down.action == "open" and down.target.openness == pytest.approx(1.0)
     (up,) = [d for d in asset.ground("lift the door").directives if d.actionable]
-    assert up.status is Status.REJECTED and "already as far up" in up.reason
+    assert up.status is Status.EXECUTED and up.action == "close" and up.target.openness == pytest.approx(0.0)
     state = {down.joint: down.target.value}
     (up,) = [d for d in asset.ground("lift the door", state=state).directives if d.actionable]
     assert up.status is Status.EXECUTED and up.action == "close" and up.target.openness == pytest.approx(0.0)
@@ -222,6 +223,8 @@ def test_lift_and_lower_go_up_and_down_whichever_way_the_part_opens(category):
     laptop = load_asset("procedural:laptop:0")
     (lid,) = laptop.ground("lift the lid").directives
     assert lid.action == "open" and lid.target.openness == pytest.approx(1.0)
+    (lid,) = laptop.ground("lower the lid", state={"lid_joint": lid.target.value}).directives
+    assert lid.action == "close" and lid.target.openness == pytest.approx(0.0)
 
 
 def test_later_stages_read_directions_from_where_the_earlier_ones_leave_the_part():

@@ -11,12 +11,12 @@ import numpy as np
 from ..actuation.targets import convert_target
 from ..asset.model import Asset
 from ..config import ActuationConfig
-from ..language.graph import GENERIC_HEAD, Action, Directive, MagnitudeType
+from ..language.graph import GENERIC_HEAD, Action, Direction, Directive, MagnitudeType
 from .nodes import Node
 from .question import clarifying_question, part_phrases, spoken_list
 from .result import DirectiveResult, Status, Target
 from .scene import Scene
-from .scores import _members, direction_end, placed, placed_band, spatial_scores
+from .scores import _members, frame_axes, opening_goes, placed, placed_band, spatial_scores
 from .whole import means_everything, switches_object
 
 __all__ = ["part_name", "result", "null_result", "actuate_part", "one_per_joint"]
@@ -171,8 +171,14 @@ def _state_unmet(node: Node) -> list[int]:
 
 
 _UP_DOWN_VERBS = frozenset({"lift", "raise", "lower"})
-"""Verbs that say which way the part goes, up or down, rather than whether it opens: "lower the door"
-opens a dishwasher's door, "lift the door" closes it, while "lower the lid" closes a laptop."""
+"""Verbs that say which way the part goes, up or down: where opening moves a part steadily down
+(``scores.opening_goes``), "lower the door" opens it and "lift the door" closes it; elsewhere they
+open and close ("lower the lid" closes a laptop)."""
+
+
+_LIFTED_OPEN = frozenset({"lid", "seat", "cover", "cap", "top", "screen", "display", "monitor"})
+"""Parts that are lifted open and lowered shut whatever their path ("lower the lid" of a stapler whose
+lid swings back past upright still closes it)."""
 
 
 def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: Scene, start: dict,
@@ -201,20 +207,18 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
                    f"(endpoint margin {0.0 if dec is None else dec.margin:.2f})"
         r.question = f"Which position of {what} is {'on' if on else 'open'}?"
         return
-    if known and d.verb in _UP_DOWN_VERBS and d.action in (Action.OPEN, Action.CLOSE):
-        end, at_end = direction_end(d, asset, scene, opt, start)  # "lower the dishwasher door": it opens downwards
-        goal = dec.q_open(j) if d.action is Action.OPEN else dec.q_closed(j)
-        if at_end and abs(start[jn] - goal) > 1e-9 * max(1.0, abs(j.q1 - j.q0)):
-            # its verb's end is the other way: "lift" a closed dishwasher door, whose opening goes down
-            r.status, r.reason = Status.REJECTED, f"{what} is already as far {d.direction.value} as it goes"
-            return
-        to_open = end is not None and (end > 0) == (dec.open_state == 1)
-        if end is not None and to_open != (d.action is Action.OPEN):
-            m = d.magnitude
-            if m.vague and m.type is MagnitudeType.ABSOLUTE_FRACTION:  # "raise it a bit": from where it is
-                m = replace(m, type=MagnitudeType.RELATIVE_FRACTION)
-            d = replace(d, action=Action.OPEN if to_open else Action.CLOSE, magnitude=m)
-            r.action = d.action.value
+    if known and d.verb in _UP_DOWN_VERBS and d.action in (Action.OPEN, Action.CLOSE) and d.direction is not None \
+            and scene.anchor_texts[opt].split()[-1] not in _LIFTED_OPEN:
+        up = frame_axes(asset.graph.frame, d.frame)["up"]
+        goes = opening_goes(asset, scene, opt, dec.q_closed(j), dec.q_open(j), up)  # "lower the dishwasher door"
+        if goes is not None:
+            to_open = (goes > 0) == (d.direction is Direction.UP)
+            if to_open != (d.action is Action.OPEN):
+                m = d.magnitude
+                if m.vague and m.type is MagnitudeType.ABSOLUTE_FRACTION:  # "raise it a bit": from where it is
+                    m = replace(m, type=MagnitudeType.RELATIVE_FRACTION)
+                d = replace(d, action=Action.OPEN if to_open else Action.CLOSE, magnitude=m)
+                r.action = d.action.value
     q_closed = dec.q_closed(j) if known else None
     q_open = dec.q_open(j) if known else None
     sense = int(node.sense[opt])

@@ -419,29 +419,33 @@ def end_cosines(d0: np.ndarray, d1: np.ndarray, u: np.ndarray) -> list[float]:
 AT_END = 1e-4
 """A part whose displacement to an end is under this fraction of its joint's travel stands at that end."""
 
-DIRECTION_END_COS = 0.1
-"""The cosine above which an end's displacement goes the way a verb says ("lift": a half-open
-dishwasher door closes up and in, at cosine 0.38 with up; a drawer slides at cosine 0)."""
-
-
-def direction_end(d: Directive, asset, scene: Scene, part_index: int, state: dict[str, float]) -> tuple[int | None, bool]:
-    """(end, at_end): the end of the part's joint that its motion towards ``d.direction`` reaches (+1
-    for q(1), −1 for q(0)), None when neither lies that way (cosine ≤ ``DIRECTION_END_COS``: a drawer
-    told to "lift"); ``at_end`` when none does because the part already stands at the end its whole
-    travel has that way (a closed dishwasher door told to "lift")."""
-    u = _direction_vector(d.direction, frame_axes(asset.graph.frame, d.frame)) if d.direction is not None else None
-    if u is None or scene.joints[part_index] is None:
-        return None, False
-    best, end = DIRECTION_END_COS, None
-    d0, d1 = endpoint_displacements(asset, scene, part_index, state)
-    for sign, c in zip((-1, 1), end_cosines(d0, d1, u)):
-        if c > best:
-            best, end = c, sign
-    travel = d1 - d0
-    n = float(np.linalg.norm(travel))
-    at_end = end is None and n > 1e-9 and abs(float(travel @ u)) / n > 0.5 and \
-        max(float(disp @ u) for disp in (d0, d1)) <= 1e-6 * n
-    return end, at_end
+def opening_goes(asset, scene: Scene, part_index: int, q_closed: float, q_open: float, u: np.ndarray,
+                 samples: int = 9) -> int | None:
+    """+1 when opening moves the part steadily along u all the way (its centroid's height, for u up,
+    rises at every step from closed to open), −1 when steadily against u, None when its path turns
+    back (a lid swung past upright rises, then falls) or does not move along u. A dishwasher's door,
+    hinged at its bottom, opens steadily down; a laptop lid does not, so "lift" and "lower" keep
+    their plain open and close there."""
+    g = asset.graph
+    name = scene.names[part_index]
+    j = g.joint(scene.joints[part_index])
+    centroids = scene.extras.setdefault("local_centroids", {})
+    if name not in centroids:
+        centroids[name] = g.parts[name].vertices.mean(0)
+    c = centroids[name]
+    heights = []
+    for q in np.linspace(q_closed, q_open, samples):
+        tf = g.fk({j.name: float(q)})[name]
+        heights.append(float((tf[:3, :3] @ c + tf[:3, 3]) @ u))
+    steps = np.diff(heights)
+    rise = float(np.abs(steps).sum())
+    if rise <= 1e-9:
+        return None
+    if (steps >= -1e-9 * rise).all():
+        return 1
+    if (steps <= 1e-9 * rise).all():
+        return -1
+    return None
 
 
 def endpoint_displacements(asset, scene: Scene, part_index: int, state: dict[str, float],
