@@ -246,3 +246,15 @@ def test_an_action_a_pronoun_cannot_do_rejects_it_and_keeps_its_referent():
     assert opened.status is Status.EXECUTED and opened.part == "top_left_drawer"
     assert turned.status is Status.REJECTED and turned.part == "top_left_drawer"
     assert turned.reason.endswith("slides and cannot be turned")
+
+
+def test_turning_a_handle_fixed_to_a_door_is_rejected_and_the_door_still_opens():
+    """"Turn the handle and open the door": the safe's handle has no joint of its own, so "turn the
+    handle" is rejected with that reason instead of swinging the door open and leaving "open the
+    door" rejected as already moving; "pull the handle" still opens the door."""
+    safe = load_asset("procedural:safe:0")
+    turned, opened = safe.ground("turn the handle and open the door").directives
+    assert turned.status is Status.REJECTED and "no joint of its own" in turned.reason
+    assert opened.status is Status.EXECUTED and opened.part == "door" and opened.target.openness == pytest.approx(1.0)
+    (pulled,) = safe.ground("pull the handle").directives
+    assert pulled.status is Status.EXECUTED and pulled.joint == "door_joint"
