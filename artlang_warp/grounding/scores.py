@@ -419,6 +419,15 @@ def end_cosines(d0: np.ndarray, d1: np.ndarray, u: np.ndarray) -> list[float]:
 AT_END = 1e-4
 """A part whose displacement to an end is under this fraction of its joint's travel stands at that end."""
 
+
+def _local_centroid(scene: Scene, graph, name: str) -> np.ndarray:
+    """A part's vertex centroid in its own link frame (cached on the scene: fixed per part)."""
+    centroids = scene.extras.setdefault("local_centroids", {})
+    if name not in centroids:
+        centroids[name] = graph.parts[name].vertices.mean(0)
+    return centroids[name]
+
+
 def opening_goes(asset, scene: Scene, part_index: int, q_closed: float, q_open: float, u: np.ndarray,
                  samples: int = 9) -> int | None:
     """+1 when opening moves the part steadily along u all the way (its centroid's height, for u up,
@@ -429,10 +438,7 @@ def opening_goes(asset, scene: Scene, part_index: int, q_closed: float, q_open: 
     g = asset.graph
     name = scene.names[part_index]
     j = g.joint(scene.joints[part_index])
-    centroids = scene.extras.setdefault("local_centroids", {})
-    if name not in centroids:
-        centroids[name] = g.parts[name].vertices.mean(0)
-    c = centroids[name]
+    c = _local_centroid(scene, g, name)
     heights = []
     for q in np.linspace(q_closed, q_open, samples):
         tf = g.fk({j.name: float(q)})[name]
@@ -460,10 +466,7 @@ def endpoint_displacements(asset, scene: Scene, part_index: int, state: dict[str
     name = scene.names[part_index]
     j = g.joint(scene.joints[part_index])
     tf = g.fk(state) if tf is None else tf
-    centroids = scene.extras.setdefault("local_centroids", {})  # in the part's own frame: fixed per part
-    if name not in centroids:
-        centroids[name] = g.parts[name].vertices.mean(0)
-    local_c = centroids[name]
+    local_c = _local_centroid(scene, g, name)
     here = tf[name]
     p_here = here[:3, :3] @ local_c + here[:3, 3]
     parent = tf[j.parent]
