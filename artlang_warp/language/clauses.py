@@ -79,7 +79,8 @@ def looks_like_verb(toks: Tokens, i: int, n: int) -> bool:
     return bool(g[j] & (lx.DET | lx.PRON | lx.QUANT | lx.PART | lx.DIGIT | lx.AMT)) and not g[j] & lx.NOUN
 
 
-_COPULAS = frozenset({"is", "are", "'s", "gets", "get", "becomes", "become"})
+_COPULAS = lx.COPULAS | {"gets", "get", "becomes", "become"}
+"""Verbs that link a part to its state in "after the drawer is closed", "once the lid gets lifted"."""
 
 
 def _state_clause(toks: Tokens, i: int, n: int) -> bool:
