@@ -206,7 +206,7 @@ def test_a_pronoun_whose_action_rules_out_some_of_its_parts_rejects_those_and_mo
     assert not any(d.question for d in res.directives)
 
 
-@pytest.mark.parametrize("command", ["open all the doors but one", "open every door except two"])
+@pytest.mark.parametrize("command", ["open all the doors but one", "open every door except two", "open all but one door"])
 def test_an_exception_that_only_counts_asks_what_to_leave_out(command):
     """"All the doors but one" does not say which: nothing moves and the question lists the doors."""
     asset = load_asset("procedural:cabinet:1")

@@ -241,9 +241,12 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
     return out
 
 
-def _bare_count(w: list[str], i: int, b: int) -> tuple[int, int] | None:
-    """A count alone at i, with no noun after it ("but one", "except for two", "but one of them"):
-    (count, end), or None."""
+_CLAUSE_END = (",", ".", ";", "and", "then", "!", "?")
+
+
+def _bare_count(w: list[str], i: int, b: int, g: list[int] | None = None) -> tuple[int, int, str | None] | None:
+    """A count alone at i ("but one", "except for two", "but one of them"), or with ``g`` given a count
+    and a bare noun ending the phrase ("all but one door"): (count, end, noun or None), or None."""
     if i < b and w[i] == "for":
         i += 1
     if i < b and w[i] == "one":
@@ -255,19 +258,27 @@ def _bare_count(w: list[str], i: int, b: int) -> tuple[int, int] | None:
         value, j = int(got[0].value), got[1]
     if j + 2 <= b and w[j] == "of" and w[j + 1] in ("them", "those", "these"):
         j += 2
-    if j < b and w[j] not in (",", ".", ";", "and", "then", "!", "?"):
+    noun = None
+    if g is not None and j < b and (g[j] & lx.NOUN or (g[j] == 0 and w[j].isalpha())) and (j + 1 >= b or w[j + 1] in _CLAUSE_END):
+        noun, j = w[j], j + 1
+    if j < b and w[j] not in _CLAUSE_END:
         return None
-    return value, j
+    return value, j, noun
 
 
-def _but_excepts(last: NounPhrase, w: list[str], i: int, b: int) -> bool:
+def _bare_all(np: NounPhrase) -> bool:
+    """"all" with its noun still to come ("all but one door"); not "everything"."""
+    return not np.head and np.quant == "all" and np.pron is None
+
+
+def _but_excepts(last: NounPhrase, w: list[str], i: int, b: int, g: list[int]) -> bool:
     """Whether "but" at ``i`` means "except": after a plural or quantifier and before a phrase of the
     same kind ("all doors but the left one", "everything but the drawers"), not "both doors but the
     drawer too"."""
     if not (last.quant is not None or last.head_plural) or i + 1 >= b:
         return False
-    if _bare_count(w, i + 1, b) is not None:
-        return True  # "all the doors but one"
+    if _bare_count(w, i + 1, b, g if not last.head else None) is not None:
+        return True  # "all the doors but one", "all but one door"
     if w[i + 1] not in ("the", "this", "that", "these", "those", "its"):
         return False
     ahead = w[i + 1:min(b, i + 7)]
@@ -408,10 +419,15 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
     neg_next = except_next = disj = False
     while i < b:
         tok, tag = w[i], g[i]
-        counted = _bare_count(w, i, b) if except_next and open_nps else None
+        counted = _bare_count(w, i, b, g if open_nps and not open_nps[-1].head else None) \
+            if except_next and open_nps else None
         if counted is not None:  # "all the doors but one": one of them, not said which
+            if counted[2] is not None and _bare_all(open_nps[-1]):  # "all but one door": all the doors
+                open_nps[-1].head, open_nps[-1].head_plural = [lx.singular(counted[2])[0]], True
             np = NounPhrase(i)
             np.one, np.count, np.end = True, counted[0], counted[1]
+            if counted[2] is not None:
+                np.head = [lx.singular(counted[2])[0]]
             np.head_plural = counted[0] > 1
             np.neg, np.except_, np.disjunct = True, True, disj
             neg_next = except_next = False
@@ -426,7 +442,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                     disj = True
                     for np in open_nps:
                         np.disjunct = True
-                if tok == "but" and open_nps and _but_excepts(open_nps[-1], w, i, b):
+                if tok == "but" and open_nps and _but_excepts(open_nps[-1], w, i, b, g):
                     neg_next = except_next = True  # "all doors but the left one": except
                     i += 1
                     continue
