@@ -195,6 +195,10 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         r.status, r.reason = Status.ABSTAINED, f"I do not know how to '{d.verb or 'do that'}'"
         r.question = f"What should I do with {what}: open, close, turn or press it?"
         return
+    if d.action is Action.TURN and j.child != scene.names[opt]:  # a handle fixed to a door
+        host = asset.graph.parts[j.child].label or j.child
+        r.status, r.reason = Status.REJECTED, f"{what} has no joint of its own; it moves with the {host}"
+        return
     if jn in used:
         r.status, r.reason = Status.REJECTED, f"{what} is already being moved in this stage"
         return

@@ -522,9 +522,6 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
         elif a is Action.TURN:
             if j.type is JointType.PRISMATIC:
                 score[i], reasons[i] = NEG, "it slides and cannot be turned"
-            elif j.child != scene.names[i]:  # a handle fixed to a door: turning it would swing the door
-                host = g.parts[j.child].label or j.child
-                score[i], reasons[i] = NEG, f"it has no joint of its own and moves with the {host}"
         elif a is Action.PRESS:
             if j.type is JointType.CONTINUOUS:
                 score[i], reasons[i] = NEG, "it turns and cannot be pressed"
