@@ -202,8 +202,9 @@ class _Resolver:
         verb = cl.verb
         noun = head.rsplit(" ", 1)[-1]
         button = noun in lx.BUTTON_HEADS
-        if part in ("off of", "on of"):  # off / onto a landmark: only with a verb that takes a cover off or puts it on
-            part = part[:-3] if cl.lemma in (_OFF_OPENS if part == "off of" else _ON_CLOSES) else cl.action_part
+        rel = np.rel_particle  # off / onto a landmark: a particle only with a verb that takes a cover off or puts it on
+        if np.action_part is None and rel is not None and cl.lemma in (_OFF_OPENS if rel == "off" else _ON_CLOSES):
+            part = rel
         factor = 1.0
         if verb == "press" or (verb in ("push", "flip") and button and part not in ("open", "close")):
             act: Action | None = Action.PRESS

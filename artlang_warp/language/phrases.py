@@ -40,7 +40,7 @@ class NounPhrase:
     __slots__ = (
         "start", "end", "head", "head_plural", "mods", "sup", "attrs", "ord_index", "ord_from",
         "ord_last", "quant", "count", "frame", "owner", "pron", "other", "one", "rels", "neg",
-        "amount", "direction", "dir_frame", "action_part", "conj_after", "disjunct", "landmark",
+        "amount", "direction", "dir_frame", "action_part", "rel_particle", "conj_after", "disjunct", "landmark",
         "except_", "except_and", "indexed", "text_end",
     )  # fmt: skip
 
@@ -68,6 +68,7 @@ class NounPhrase:
         self.direction: str | None = None
         self.dir_frame: Frame | None = None
         self.action_part: str | None = None
+        self.rel_particle: str | None = None  # "off" / "on" that began an attachment: "the lid off the pot"
         self.conj_after = False
         self.disjunct = False
         self.landmark = False
@@ -406,8 +407,8 @@ class PhraseReader(AmountReader):
                     if k < n and self.np_start(k, n) and not self.is_number_start(k, n):
                         got = self.landmarks(np, rel, k, n, depth)  # type: ignore[arg-type]
                         if got is not None:
-                            if w[j] in ("off", "on") and rel == RelationType.ATTACHED_TO and np.action_part is None:
-                                np.action_part = f"{w[j]} of"  # "take the lid off the pot", "put the lid on the box"
+                            if w[j] in ("off", "on") and rel == RelationType.ATTACHED_TO:
+                                np.rel_particle = w[j]  # "take the lid off the pot", "put the lid on the box"
                             j = got
                             continue
                 pos = lx.POSITION_PHRASES.match(w, j, n)
