@@ -218,6 +218,22 @@ def test_an_exception_that_only_counts_asks_what_to_leave_out(command):
     assert not _moved(asset, res)
 
 
+@pytest.mark.parametrize("command, left_out", [
+    ("open the drawers that are not on the left", "left"),
+    ("open the drawers not on the right", "right"),
+    ("open the drawers which aren't at the top", "top"),
+])
+def test_a_negated_place_leaves_out_the_parts_there(command, left_out):
+    """"The drawers that are not on the left" are the others: the place is an exception, not a
+    second order for "the left"."""
+    asset = load_asset("procedural:dresser:0")
+    res = asset.ground(command)
+    drawers = {n for n, p in asset.graph.parts.items() if (p.label or "").endswith(" drawer")}
+    want = {n for n in drawers if left_out not in asset.graph.parts[n].label.split()}
+    assert _executed(res) == want, res.to_json()
+    assert not any(d.question for d in res.directives)
+
+
 @pytest.mark.parametrize("seed", [0, 6])  # 3 × 2 and 5 × 2 drawers
 @pytest.mark.parametrize("command, row, column", [
     ("open the middle drawers", "middle", None),

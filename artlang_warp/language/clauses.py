@@ -266,6 +266,20 @@ def _bare_count(w: list[str], i: int, b: int, g: list[int] | None = None) -> tup
     return value, j, noun
 
 
+def _negated_place(reader: PhraseReader, open_nps: list[NounPhrase], i: int, b: int) -> tuple[NounPhrase, int] | None:
+    """A position alone after a negation ("the doors that are not on the left", "the drawers not at the
+    top"): the ones placed there, of the last phrase's kind, as an exception (index after), or None."""
+    if not open_nps:
+        return None
+    pos = lx.POSITION_PHRASES.match(reader.w, i, b)
+    if pos is None or reader.noun_follows(pos[1], b):
+        return None
+    np = NounPhrase(i)
+    np.one, np.head_plural = True, open_nps[-1].head_plural or open_nps[-1].quant is not None
+    np.end = reader._position(np, i, pos)
+    return (np, np.end) if np.mods else None
+
+
 def _bare_all(np: NounPhrase) -> bool:
     """"all" with its noun still to come ("all but one door"); not "everything"."""
     return not np.head and np.quant == "all" and np.pron is None
@@ -421,6 +435,14 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
         tok, tag = w[i], g[i]
         counted = _bare_count(w, i, b, g if open_nps and not open_nps[-1].head else None) \
             if except_next and open_nps else None
+        placed = _negated_place(reader, open_nps, i, b) if except_next else None
+        if placed is not None:  # "the doors that are not on the left": the ones there are left out
+            np, i = placed
+            np.neg, np.except_, np.disjunct = True, True, disj
+            neg_next = except_next = False
+            open_nps.append(np)
+            cl.nps.append(np)
+            continue
         if counted is not None:  # "all the doors but one": one of them, not said which
             if counted[2] is not None and _bare_all(open_nps[-1]):  # "all but one door": all the doors
                 open_nps[-1].head, open_nps[-1].head_plural = [lx.singular(counted[2])[0]], True
@@ -461,7 +483,10 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                 except_next = except_next or tok in ("except", "excluding", "but", "other", "apart", "without") or (
                     tok == "not" and i >= 2 and w[i - 1] in lx.COPULAS and w[i - 2] in ("that", "which")) or (
                     tok in ("isn", "aren", "wasn", "weren") and i >= 1 and w[i - 1] in ("that", "which"))  # "that is not"
-                i = m[1] if m is not None else i + 1
+                k = m[1] if m is not None else i + 1
+                if tok == "not" and open_nps and open_nps[-1].end == i and _negated_place(reader, open_nps, k, b):
+                    except_next = True  # "the drawers not on the left"
+                i = k
                 continue
         if tag & (lx.PREP | lx.MARK | lx.FILL) or tok in ("as", "relative", "facing", "from"):
             m = lx.FRAME_PHRASES.match(w, i, b)

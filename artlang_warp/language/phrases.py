@@ -356,7 +356,7 @@ class PhraseReader(AmountReader):
                 j += 4
                 continue
             if tok in ("that", "which") and j + 2 < n and w[j + 1] in _NEG_COPULAS and w[j + 2] == "'t" \
-                    and self.np_start(j + 3, n):
+                    and (self.np_start(j + 3, n) or self._place_at(j + 3, n)):
                 np.text_end = j  # "the door that isn't the left one", as "that is not"
                 j += 1
                 break
@@ -369,7 +369,7 @@ class PhraseReader(AmountReader):
                 if k < n and g[k] & lx.PREP:
                     j = k
                     continue
-                if k + 1 < n and w[k] == "not" and self.np_start(k + 1, n):
+                if k + 1 < n and w[k] == "not" and (self.np_start(k + 1, n) or self._place_at(k + 1, n)):
                     np.text_end = j  # "the door that is not the left one": the clause reads "not ..." as an exception
                     j = k
                     break
@@ -448,6 +448,11 @@ class PhraseReader(AmountReader):
         if not math.isfinite(v) or v < 1 or not float(v).is_integer() or num.fraction or v > 10_000:
             return None
         return int(v), j
+
+    def _place_at(self, j: int, n: int) -> bool:
+        """Whether a position phrase with no noun after it starts at j ("on the left", "at the top")."""
+        pos = lx.POSITION_PHRASES.match(self.w, j, n)
+        return pos is not None and not self.noun_follows(pos[1], n)
 
     def _position(self, np: NounPhrase, j: int, pos: tuple[object, int]) -> int:
         payload, k = pos
