@@ -64,6 +64,7 @@ class D:
     sup: bool | None = None
     neg: bool | None = None
     vague: bool | None = None
+    stride: int | None = None
 
 
 def L(head: str, mods: tuple = (), **kw) -> D:
@@ -547,6 +548,13 @@ PLURALS = _c("plurals", [
      [D("open", "door", plural=True, excl=(1,)), D("open", "door", act=False, neg=True, count=1)]),
     ("close all but two drawers",
      [D("close", "drawer", plural=True, excl=(1,)), D("close", "drawer", act=False, neg=True, plural=True, count=2)]),
+    ("open every other drawer", D("open", "drawer", plural=True, stride=2)),
+    ("open alternate drawers", D("open", "drawer", plural=True, stride=2)),
+    ("close every second door", D("close", "door", plural=True, stride=2)),
+    ("open every third drawer halfway", D("open", "drawer", plural=True, stride=3, mag=af(0.5))),
+    ("open every other drawer in the left column", D("open", "drawer", ("left",), plural=True, stride=2)),
+    ("open every drawer other than the top one",
+     [D("open", "drawer", plural=True, excl=(1,)), D("open", "drawer", ("top",), act=False, neg=True)]),
     ("open the drawers one by one", D("open", "drawer", plural=True)),
     ("close the doors from left to right", D("close", "door", plural=True)),
     ("open the drawers in turn", D("open", "drawer", plural=True)),

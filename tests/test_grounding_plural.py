@@ -234,6 +234,38 @@ def test_a_negated_place_leaves_out_the_parts_there(command, left_out):
     assert not any(d.question for d in res.directives)
 
 
+def _heights(asset, parts):
+    up = np.asarray(asset.graph.frame.up, float)
+    posed = asset.graph.posed_vertices(None)
+    return {p: float(posed[p].mean(0) @ up) for p in parts}
+
+
+@pytest.mark.parametrize("command, stride", [("open every other drawer", 2), ("open alternate drawers", 2),
+                                             ("open every third drawer", 3)])
+def test_every_other_takes_every_nth_row_of_a_column_from_the_top(command, stride):
+    """A single column of drawers (two side by side count as one row): "every other drawer" opens the
+    first, third, ... rows from the top; "every third" the first, fourth, ..."""
+    for seed in (1, 2, 4):
+        asset = load_asset(f"procedural:dresser:{seed}")
+        drawers = [n for n, p in asset.graph.parts.items() if "drawer" in (p.label or "") and "handle" not in p.label]
+        heights = _heights(asset, drawers)
+        row, last = {}, None
+        for n in sorted(drawers, key=lambda n: -heights[n]):  # drawers within 2 cm of height share a row
+            row[n] = 0 if last is None else row[last] + (heights[last] - heights[n] > 0.02)
+            last = n
+        want = {n for n in drawers if row[n] % stride == 0}
+        res = asset.ground(command)
+        assert _executed(res) == want, (seed, res.to_json())
+
+
+def test_every_other_in_a_grid_asks_for_a_row_or_column_and_takes_one_when_named():
+    asset = load_asset("procedural:dresser:0")  # 3 rows × 2 columns
+    (d,) = asset.ground("open every other drawer").directives
+    assert d.status is Status.ABSTAINED and "3 rows and 2 columns" in d.question
+    res = asset.ground("open every other drawer in the left column")
+    assert {asset.graph.parts[p].label for p in _executed(res)} == {"top left drawer", "bottom left drawer"}
+
+
 @pytest.mark.parametrize("seed", [0, 6])  # 3 × 2 and 5 × 2 drawers
 @pytest.mark.parametrize("command, row, column", [
     ("open the middle drawers", "middle", None),

@@ -82,6 +82,7 @@ def _check(case: Case) -> None:
             assert d.negated == e.neg, where
         if e.vague is not None:
             assert d.magnitude.vague == e.vague, where
+        assert d.stride == e.stride, where
     rels = sorted((r.source, r.target, r.relation.value) for r in g.relations)
     want = sorted((r.source, r.target, r.relation) for r in case.relations)
     assert rels == want, f"relations of {case.text!r}: {rels}, expected {want}"

@@ -20,7 +20,7 @@ from .outcome import actuate_part, generic_movers, null_result, one_per_joint, p
 from .question import part_phrases, spoken_list
 from .result import DirectiveResult, Status
 from .scene import Scene
-from .scores import placed, placed_band
+from .scores import frame_axes, placed, placed_band
 from .whole import means_everything, opening_parts
 
 __all__ = ["plural_members", "group_landmarks", "group_results", "expand_plural", "relation_filter",
@@ -188,12 +188,66 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
     unable = [m for m in unable if scene.joints[m] not in left_out]
     if not members:
         return [null_result(node, scene, asset, None)]
+    stride = d.stride or source.d.stride
+    if stride:
+        members, why = every_nth(members, stride, scene, asset.graph.frame, d.frame)
+        if why is not None:
+            r = result(d, Status.ABSTAINED, scene, asset, None, None)
+            r.candidates = [scene.names[m] for m in members]
+            r.reason, r.question = why
+            return [r]
     out = []
     for m in sorted(members, key=lambda m: scene.names[m]):
         r = result(d, Status.EXECUTED, scene, asset, m, None)
         actuate_part(r, node, m, asset, scene, start, config_now, used, act_cfg)
         out.append(r)
     return out + _rejections(node, unable, scene, asset)
+
+
+def _lines(scene: Scene, members: list[int], across: np.ndarray) -> list[int]:
+    """Line label per member across ``across``: columns for the right axis, rows for up. Two parts
+    share a line where one's centroid lies within the other's extent (``in_line``); the lines are the
+    connected groups of that."""
+    c = scene.centroids[members] @ across
+    half = 0.5 * np.abs(scene.hi[members] - scene.lo[members]) @ np.abs(across)
+    near = np.abs(c[:, None] - c[None, :]) <= np.maximum(half[:, None], half[None, :])
+    label = [-1] * len(members)
+    for k in range(len(members)):
+        if label[k] >= 0:
+            continue
+        todo, line = [k], max(label) + 1
+        while todo:
+            a = todo.pop()
+            if label[a] < 0:
+                label[a] = line
+                todo.extend(int(b) for b in np.flatnonzero(near[a]) if label[int(b)] < 0)
+    return label
+
+
+def every_nth(members: list[int], stride: int, scene: Scene, frame_obj, frame) -> tuple[list[int], tuple | None]:
+    """"Every other drawer", "every third door": of members stacked in one column, those of every
+    stride-th row from the top (two drawers side by side in a row go together); of members in one
+    row, every stride-th column from the left. Members in a grid have no one order, so that is asked:
+    (members kept, None) or (all members, (reason, question))."""
+    axes = frame_axes(frame_obj, frame)
+    if len(members) <= 1:
+        return members, None
+    columns, rows = _lines(scene, members, axes["right"]), _lines(scene, members, axes["up"])
+    n_cols, n_rows = len(set(columns)), len(set(rows))
+    if n_cols == 1 or n_rows == 1:
+        lines, axis, sign = (rows, axes["up"], -1.0) if n_cols == 1 else (columns, axes["right"], 1.0)
+        where = {ln: sign * float(np.mean([scene.centroids[m] @ axis for m, l in zip(members, lines) if l == ln]))
+                 for ln in set(lines)}
+        kept = set(sorted(where, key=where.get)[::stride])
+        return [m for m, ln in zip(members, lines) if ln in kept], None
+    every = "every other" if stride == 2 else f"every {_NTH.get(stride, f'{stride}th')}"
+    noun = scene.anchor_texts[members[0]] if len({scene.anchor_texts[m] for m in members}) == 1 else "part"
+    grid = f"{n_rows} rows and {n_cols} columns"
+    return members, (f"'{every}' needs one row or column; these stand in {grid}",
+                     f"The {noun}s stand in {grid}. In which row or column should I take {every} {noun}?")
+
+
+_NTH = {3: "third", 4: "fourth"}
 
 
 def _rejections(node: Node, parts: list[int], scene: Scene, asset: Asset) -> list[DirectiveResult]:

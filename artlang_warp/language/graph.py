@@ -225,6 +225,9 @@ class Directive:
     """True for "not the right one", "don't open the drawer": such a directive is never actionable."""
     verb: str | None = None
     """The verb as written, lemmatised ("pull out", "slide", "yeet"); None when the clause has none."""
+    stride: int | None = None
+    """For "every other drawer" (2), "every third door" (3): of the plural's members in one row or
+    column, every stride-th from the top or the left end; None otherwise."""
 
     @property
     def query_text(self) -> str:
@@ -259,6 +262,7 @@ class Directive:
             "count": self.count,
             "negated": self.negated,
             "verb": self.verb,
+            "stride": self.stride,
         }
 
 

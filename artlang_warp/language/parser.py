@@ -325,6 +325,7 @@ class _Resolver:
             d.owner = np.owner
             d.count = np.count
             d.plural = np.plural
+            d.stride = np.stride
             if np.ord_index is not None:
                 d.ordinal = _ordinal(np, head)
             if np.other:

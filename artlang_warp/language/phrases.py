@@ -32,6 +32,8 @@ _NEG_COPULAS = frozenset({"isn", "aren", "wasn", "weren"})
 """Copulas before "'t" ("that isn't the left one")."""
 _NOT_STATE = {"open": "closed", "opened": "closed", "ajar": "closed", "closed": "open", "shut": "open"}
 """The state a negated state word names ("the drawer that is not closed": the open drawer)."""
+_STRIDES = {"second": 2, "third": 3, "fourth": 4}
+"""Ordinals after "every": the stride of "every second drawer", "every third door"."""
 
 
 class NounPhrase:
@@ -41,7 +43,7 @@ class NounPhrase:
         "start", "end", "head", "head_plural", "mods", "sup", "attrs", "ord_index", "ord_from",
         "ord_last", "quant", "count", "frame", "owner", "pron", "other", "one", "rels", "neg",
         "amount", "direction", "dir_frame", "action_part", "rel_particle", "conj_after", "disjunct", "landmark",
-        "except_", "except_and", "indexed", "text_end",
+        "except_", "except_and", "indexed", "text_end", "stride",
     )  # fmt: skip
 
     def __init__(self, start: int) -> None:
@@ -73,6 +75,7 @@ class NounPhrase:
         self.disjunct = False
         self.landmark = False
         self.except_ = False
+        self.stride: int | None = None  # "every other drawer": every second member of the row or column
         self.except_and = False  # joined by "and"/"or" to an exception: "except the left door and the right one"
         self.text_end: int | None = None  # where its words end, when before ``end`` ("the door | that is not ...")
         self.indexed = False  # the ordinal is a digit index ("drawer 2")
@@ -140,6 +143,17 @@ class PhraseReader(AmountReader):
                     np.frame = fr
                 if tok in lx.PLURAL_DETS:
                     np.head_plural = True
+                j += 1
+                opened = True
+                continue
+            if np.quant == "every" and not np.head and np.stride is None and j + 1 < n and (
+                    tok == "other" and w[j + 1] != "than" or tag & lx.ORD and tok in _STRIDES):
+                np.stride = 2 if tok == "other" else _STRIDES[tok]  # "every other drawer", "every third door"
+                np.head_plural = True
+                j += 1
+                continue
+            if tok in ("alternate", "alternating") and not np.head and np.stride is None and self.np_cont(j + 1, n):
+                np.stride, np.head_plural = 2, True  # "open alternate drawers"
                 j += 1
                 opened = True
                 continue
