@@ -65,6 +65,7 @@ class D:
     neg: bool | None = None
     vague: bool | None = None
     stride: int | None = None
+    in_turn: str | None = None
 
 
 def L(head: str, mods: tuple = (), **kw) -> D:
@@ -555,9 +556,15 @@ PLURALS = _c("plurals", [
     ("open every other drawer in the left column", D("open", "drawer", ("left",), plural=True, stride=2)),
     ("open every drawer other than the top one",
      [D("open", "drawer", plural=True, excl=(1,)), D("open", "drawer", ("top",), act=False, neg=True)]),
-    ("open the drawers one by one", D("open", "drawer", plural=True)),
-    ("close the doors from left to right", D("close", "door", plural=True)),
-    ("open the drawers in turn", D("open", "drawer", plural=True)),
+    ("open the drawers one by one", D("open", "drawer", plural=True, in_turn="reading")),
+    ("close the doors from left to right", D("close", "door", plural=True, in_turn="left")),
+    ("open the drawers in turn", D("open", "drawer", plural=True, in_turn="reading")),
+    ("open the drawers, one at a time", D("open", "drawer", plural=True, in_turn="reading")),
+    ("open all drawers, starting with the bottom one", D("open", "drawer", plural=True, in_turn="bottom")),
+    ("close the drawers from the top down", D("close", "drawer", plural=True, in_turn="top")),
+    ("open the doors, then close them one after another",
+     [D("open", "door", plural=True), D("close", "door", plural=True, stage=2, ref=0, in_turn="reading")]),
+    ("open the third drawer from the bottom up", D("open", "drawer", ordinal=(3, "bottom", True))),
     ("open everything except the left door and the right door",
      [D("open", "part", plural=True, excl=(1, 2)), D("open", "door", ("left",), act=False, neg=True),
       D("open", "door", ("right",), act=False, neg=True)]),

@@ -266,6 +266,43 @@ def test_every_other_in_a_grid_asks_for_a_row_or_column_and_takes_one_when_named
     assert {asset.graph.parts[p].label for p in _executed(res)} == {"top left drawer", "bottom left drawer"}
 
 
+def _moves(res):
+    """Per motion step, the joints it changes."""
+    cfgs = [res.initial_configuration, *res.stage_configurations]
+    return [{j for j in b if b[j] != a[j]} for a, b in zip(cfgs, cfgs[1:])]
+
+
+def test_one_by_one_moves_the_parts_one_step_each_in_reading_order():
+    """"Open the drawers one by one": one motion step per drawer, rows from the top, each from the
+    left, to the configuration "open the drawers" reaches in one step; a later stage comes after."""
+    asset = load_asset("procedural:dresser:0")
+    together = asset.ground("open the drawers")
+    res = asset.ground("open the drawers one by one, then close the top left drawer")
+    steps = _moves(res)
+    order = [asset.graph.joint(next(iter(s))).child for s in steps[:6]]
+    assert all(len(s) == 1 for s in steps) and len(steps) == 7, steps
+    labels = [asset.graph.parts[p].label for p in order]
+    assert labels == [f"{row} {side} drawer" for row in ("top", "middle", "bottom") for side in ("left", "right")]
+    assert res.stage_configurations[5] == together.configuration
+    last = [d for d in res.directives if d.text == "the top left drawer"]
+    assert [d.stage for d in last] == [7]
+    assert sorted(d.stage for d in res.directives if d.text == "the drawers") == [1, 2, 3, 4, 5, 6]
+
+
+@pytest.mark.parametrize("command, side", [("open the drawers from the bottom up", "bottom"),
+                                           ("open the drawers from right to left", "right"),
+                                           ("open the drawers, starting at the top", "top")])
+def test_in_turn_starts_from_the_named_side(command, side):
+    asset = load_asset("procedural:dresser:1" if side != "right" else "procedural:dresser:0")
+    res = asset.ground(command)
+    frame = asset.graph.frame
+    axis = np.asarray(frame.up if side in ("top", "bottom") else frame.viewer_right, float)
+    posed = asset.graph.posed_vertices(None)
+    where = [float(posed[asset.graph.joint(next(iter(s))).child].mean(0) @ axis) for s in _moves(res)]
+    assert len(where) > 2
+    assert where == sorted(where, reverse=side in ("top", "right")), where
+
+
 @pytest.mark.parametrize("seed", [0, 6])  # 3 × 2 and 5 × 2 drawers
 @pytest.mark.parametrize("command, row, column", [
     ("open the middle drawers", "middle", None),

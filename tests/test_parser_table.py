@@ -83,6 +83,7 @@ def _check(case: Case) -> None:
         if e.vague is not None:
             assert d.magnitude.vague == e.vague, where
         assert d.stride == e.stride, where
+        assert d.in_turn == e.in_turn, where
     rels = sorted((r.source, r.target, r.relation.value) for r in g.relations)
     want = sorted((r.source, r.target, r.relation) for r in case.relations)
     assert rels == want, f"relations of {case.text!r}: {rels}, expected {want}"

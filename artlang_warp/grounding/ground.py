@@ -25,7 +25,7 @@ from .groups import group_relation_features
 from .nodes import Node, apart_pairs, build_nodes, on_the_object, root_of
 from .outcome import actuate_part, null_result, part_name, result, sole_mover
 from .plural import (expand_plural, group_landmarks, group_results, plural_members, relation_filter,
-                     unnamed_exception)
+                     in_turn_steps, unnamed_exception)
 from .question import clarifying_question
 from .result import DirectiveResult, GroundingResult, Status
 from .scene import scene_for
@@ -73,9 +73,8 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
     stage_states: dict[int, dict] = {st: initial for st in later}
     previous = None  # (the last pass's nodes, the stages whose start it got wrong)
     for _ in range(STATE_PASSES):
-        res, nodes = _ground_pass(asset, graph, scene, encoder, config, actuation, solver, mode, semantic_mode,
-                                  initial, stage_states, previous)
-        starts = dict(zip(sorted({d.stage for d in graph.directives}), [initial] + res.stage_configurations[:-1]))
+        res, nodes, starts = _ground_pass(asset, graph, scene, encoder, config, actuation, solver, mode,
+                                          semantic_mode, initial, stage_states, previous)
         found = {st: starts[st] for st in later}
         if found == stage_states:
             break
@@ -91,10 +90,11 @@ reads the configuration its predecessors left, so stage s settles by pass s."""
 
 def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncoder, config: GroundingConfig,
                  actuation: ActuationConfig, solver: str, mode: str, semantic_mode: str, initial: dict,
-                 stage_states: dict[int, dict], previous=None) -> tuple[GroundingResult, list[Node]]:
+                 stage_states: dict[int, dict], previous=None) -> tuple[GroundingResult, list[Node], dict[int, dict]]:
     """One grounding of the whole command, reading state words and directions at ``stage_states`` (see
     ``build_nodes``); ``previous`` is (the last pass's nodes, the stages whose start changed), whose
-    other nodes are kept. Returns the result and the nodes."""
+    other nodes are kept. Returns the result, the nodes and the configuration each parsed stage
+    started from."""
     nodes = build_nodes(asset, graph, scene, encoder, config, initial, semantic_mode, stage_states=stage_states,
                         endpoint_margin=actuation.endpoint_margin, reuse=previous)
     n_dir = len(nodes)
@@ -210,9 +210,13 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
     # Actuation, stage by stage from the configuration the previous stage left.
     config_now = dict(initial)
     stage_cfgs = []
+    starts: dict[int, dict] = {}
+    in_turn = {nd.d.id for nd in nodes if nd.d.in_turn}
     final_results: list[DirectiveResult] = []
     for stage in sorted({nd.d.stage for nd in nodes}) or [1]:
         start = dict(config_now)
+        starts[stage] = start
+        first = len(final_results)
         used_joints: set[str] = set()
         taken = {chosen[i] for i in range(n_dir) if chosen.get(i) is not None and nodes[i].d.stage == stage
                  and nodes[i].d.actionable}
@@ -245,9 +249,10 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
             elif r.status is Status.ABSTAINED and unnamed_exception(node.d):
                 r.reason, r.question = f"'{node.d.text}' says how many to leave out, not which", None  # the order asks
             final_results.append(r)
-        stage_cfgs.append(dict(config_now))
+        stage_cfgs += in_turn_steps(final_results[first:], in_turn, start, config_now, len(stage_cfgs) + 1)
     final_results.sort(key=lambda r: r.id)
-    return GroundingResult(graph.command, final_results, initial, stage_cfgs, parsed=graph, solver=sol.solver), nodes
+    res = GroundingResult(graph.command, final_results, initial, stage_cfgs, parsed=graph, solver=sol.solver)
+    return res, nodes, starts
 
 
 def _blocked_referent(node: Node, opt: int, k: int) -> int | None:

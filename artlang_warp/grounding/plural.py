@@ -24,7 +24,7 @@ from .scores import frame_axes, placed, placed_band
 from .whole import means_everything, opening_parts
 
 __all__ = ["plural_members", "group_landmarks", "group_results", "expand_plural", "relation_filter",
-           "unnamed_exception"]
+           "unnamed_exception", "every_nth", "in_turn_order", "in_turn_steps"]
 
 NEXT_TO_BAND = 0.05
 """A member of a plural is "next to" a landmark when its box gap to it is within this fraction of the
@@ -197,7 +197,9 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
             r.reason, r.question = why
             return [r]
     out = []
-    for m in sorted(members, key=lambda m: scene.names[m]):
+    ordered = in_turn_order(members, d.in_turn, scene, asset.graph.frame, d.frame) if d.in_turn else \
+        sorted(members, key=lambda m: scene.names[m])
+    for m in ordered:
         r = result(d, Status.EXECUTED, scene, asset, m, None)
         actuate_part(r, node, m, asset, scene, start, config_now, used, act_cfg)
         out.append(r)
@@ -248,6 +250,43 @@ def every_nth(members: list[int], stride: int, scene: Scene, frame_obj, frame) -
 
 
 _NTH = {3: "third", 4: "fourth"}
+
+
+def in_turn_order(members: list[int], side: str, scene: Scene, frame_obj, frame) -> list[int]:
+    """The order "one by one" moves a plural's parts in: from the named side ("from left to right",
+    "starting at the bottom"), else reading order (rows from the top, each from the left). Ties keep
+    the parts' names in order."""
+    axes = frame_axes(frame_obj, frame)
+    up, right = (scene.centroids[m] @ axes["up"] for m in members), (scene.centroids[m] @ axes["right"] for m in members)
+    up, right = dict(zip(members, up)), dict(zip(members, right))
+    key = {"left": lambda m: right[m], "right": lambda m: -right[m], "top": lambda m: -up[m],
+           "bottom": lambda m: up[m]}.get(side)
+    if key is None:
+        rows = dict(zip(members, _lines(scene, members, axes["up"])))
+        height = {ln: np.mean([up[m] for m in members if rows[m] == ln]) for ln in set(rows.values())}
+        key = lambda m: (-height[rows[m]], right[m])  # noqa: E731
+    return sorted(sorted(members, key=lambda m: scene.names[m]), key=key)
+
+
+def in_turn_steps(results: list[DirectiveResult], in_turn: set[int], start: dict, end: dict,
+                  step: int) -> list[dict]:
+    """The motion steps of one parsed stage, numbered from ``step``: one for the whole stage, or, where
+    a plural moves in turn (ids ``in_turn``: "open the drawers one by one"), one per part it moves,
+    the stage's other motions with the first. Each result's ``stage`` becomes its step; the steps'
+    configurations (Eq. smooth_trajectory runs between them) end at ``end``, the stage's configuration."""
+    seq = [r for r in results if r.id in in_turn and r.status is Status.EXECUTED and r.actionable
+           and r.joint is not None and start.get(r.joint) != end.get(r.joint)]
+    for r in results:
+        r.stage = step
+    if len(seq) < 2:
+        return [dict(end)]
+    cfg = {**end, **{r.joint: start[r.joint] for r in seq[1:]}}
+    out = [dict(cfg)]
+    for k, r in enumerate(seq[1:], 1):
+        cfg[r.joint] = end[r.joint]
+        r.stage = step + k
+        out.append(dict(cfg))
+    return out
 
 
 def _rejections(node: Node, parts: list[int], scene: Scene, asset: Asset) -> list[DirectiveResult]:

@@ -54,7 +54,8 @@ class DirectiveResult:
     target: Target | None
     """Joint target of an executed action; None for landmarks and non-executed directives."""
     stage: int
-    """1-based stage."""
+    """1-based motion step: the command's stage, counted after any plural that moved in turn ("open
+    the drawers one by one": one step per drawer)."""
     margin: float | None
     """Structured margin Δ_i (Eq. structured_margin); None where undefined. For a phrase with no kind
     that its side words alone resolve ("the left one", see ``outcome.sole_mover``), the part's
@@ -104,7 +105,8 @@ class GroundingResult:
     initial_configuration: dict[str, float]
     """Joint values before the command (rest values for joints the state omitted)."""
     stage_configurations: list[dict[str, float]]
-    """Configuration after each stage, in order."""
+    """Configuration after each motion step, in order: one per stage of the command, and one per part
+    of a plural moved in turn."""
     parsed: object = None
     """The DirectiveGraph the command parsed into."""
     solver: str | None = None

@@ -30,7 +30,7 @@ class Clause:
     """One clause: its verb, particles, amounts and noun phrases, and its stage key."""
 
     __slots__ = ("a", "b", "key", "verb", "lemma", "verb_words", "action_part", "direction", "dir_frame",
-                 "pre_amount", "nps", "frame", "neg", "stray", "typos")  # fmt: skip
+                 "pre_amount", "nps", "frame", "neg", "stray", "typos", "in_turn")  # fmt: skip
 
     def __init__(self, a: int, b: int, key: float) -> None:
         self.a, self.b, self.key = a, b, key
@@ -47,6 +47,9 @@ class Clause:
         self.neg = False
         self.stray = 0
         self.typos = 0
+        self.in_turn: str | None = None
+        """"One by one", "from left to right": the order its plurals move in, one part after another
+        (``Directive.in_turn``); None when they move together."""
 
 
 def is_filler(toks: Tokens, i: int, n: int) -> bool:
@@ -113,6 +116,7 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
     verb_at = -2  # index of the current clause's first verb
     sub_key = 0.0
     i = 0
+    orders: list[tuple[int, tuple]] = []  # filler phrases met, for "..., one at a time" after a comma
 
     def close(end: int, kind: str, start: int) -> None:
         nonlocal a, key, max_key, content, pending, light_clause
@@ -141,6 +145,7 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
         if tok in _FILLER_FIRST:  # "go ahead and open": the "and" is part of the filler
             m = lx.FILLER_PHRASES.match(w, i, n)
             if m is not None:
+                orders.append((i, m))
                 i = m[1]
                 continue
         if tag & lx.PUNCT and tok in ".;!?:":
@@ -238,6 +243,11 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
             content = True
         i += 1
     close(n, "keep", n)
+    for at, m in orders:  # an order phrase said apart ("open the drawers, one at a time") is its clause's
+        host = next((cl for cl in out if cl.a <= at < cl.b), None) or next(
+            (cl for cl in reversed(out) if cl.b <= at), out[0] if out else None)
+        if host is not None:
+            _note_order(host, w, at, m)
     return out
 
 
@@ -264,6 +274,18 @@ def _bare_count(w: list[str], i: int, b: int, g: list[int] | None = None) -> tup
     if j < b and w[j] not in _CLAUSE_END:
         return None
     return value, j, noun
+
+
+_ORDER_SIDES = frozenset({"left", "right", "top", "bottom"})
+
+
+def _note_order(cl: Clause, w: list[str], i: int, m: tuple) -> None:
+    """An order phrase ("one by one", "from left to right", "starting at the top") makes the clause's
+    plurals move in turn: from the side it names first, else in reading order."""
+    if m[0] != "turn":
+        return
+    side = next((t for t in w[i:m[1]] if t in _ORDER_SIDES), None)
+    cl.in_turn = side or "reading"
 
 
 def _negated_place(reader: PhraseReader, open_nps: list[NounPhrase], i: int, b: int) -> tuple[NounPhrase, int] | None:
@@ -323,6 +345,7 @@ def read_clause(reader: PhraseReader, cl: Clause) -> None:
         if tok in _FILLER_FIRST:
             m = lx.FILLER_PHRASES.match(w, i, b)
             if m is not None:
+                _note_order(cl, w, i, m)
                 i = m[1]
                 continue
         if tag & lx.FILL and (not tag & lx.NOUN or i + 1 >= b or g[i + 1] & (lx.FILL | lx.VERB | lx.PUNCT)):
@@ -544,6 +567,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
         if tok in _FILLER_FIRST and tag & lx.PART:
             m = lx.FILLER_PHRASES.match(w, i, b)
             if m is not None:  # "open the drawers in turn": how, not which way
+                _note_order(cl, w, i, m)
                 i = m[1]
                 continue
         if tag & lx.PART and tok in lx.PARTICLES and _particle_after_object(reader, i, b):
@@ -571,6 +595,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
         if tok in _FILLER_FIRST:
             m = lx.FILLER_PHRASES.match(w, i, b)
             if m is not None:
+                _note_order(cl, w, i, m)
                 i = m[1]
                 continue
         if reader.np_start(i, b) or tag & (lx.ORD | lx.DIGIT | lx.NUMW):

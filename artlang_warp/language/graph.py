@@ -225,6 +225,10 @@ class Directive:
     """True for "not the right one", "don't open the drawer": such a directive is never actionable."""
     verb: str | None = None
     """The verb as written, lemmatised ("pull out", "slide", "yeet"); None when the clause has none."""
+    in_turn: str | None = None
+    """How a plural moves when the command says "one by one", "in turn", "from left to right": its
+    parts one after another, from the named side ("left", "right", "top", "bottom") or in reading
+    order ("reading": rows from the top, each from the left); None: all together."""
     stride: int | None = None
     """For "every other drawer" (2), "every third door" (3): of the plural's members in one row or
     column, every stride-th from the top or the left end; None otherwise."""
@@ -263,6 +267,7 @@ class Directive:
             "negated": self.negated,
             "verb": self.verb,
             "stride": self.stride,
+            "in_turn": self.in_turn,
         }
 
 

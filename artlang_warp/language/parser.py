@@ -336,6 +336,8 @@ class _Resolver:
         for d in made:
             if landmark:
                 d.action, d.direction, d.magnitude, d.actionable = None, None, ENDPOINT, False
+            elif d.plural and not d.negated:
+                d.in_turn = cl.in_turn  # "open the drawers one by one", "close them from left to right"
         top = made[0]
         for rel, lm, fr in np.rels:
             lms = self._make(lm, cl, stage, conf, landmark=True, floor=top.id,

@@ -395,11 +395,12 @@ FILLER_PHRASES = PhraseTable(
         ("at all times", None),
         ("for now|good", None),
         ("for a moment|second|bit|while", None),
-        ("one by|after one", None),
-        ("one at a time", None),
-        ("one after the other|another", None),
-        ("in turn|order|sequence|succession", None),
-        ("from [the] left|right|top|bottom to [the] right|left|bottom|top", None),
-        ("starting from|at|with the left|right|top|bottom [one]", None),
+        ("one by|after one", "turn"),
+        ("one at a time", "turn"),
+        ("one after [the] other|another", "turn"),
+        ("in turn|order|sequence|succession", "turn"),
+        ("from [the] left|right|top|bottom to [the] right|left|bottom|top", "turn"),
+        ("from [the] bottom|top up|down|upwards|downwards", "turn"),
+        ("starting from|at|with the left|right|top|bottom [one]", "turn"),
     ]
 )

@@ -20,6 +20,7 @@ _SIDE_CANON = {"left": "left", "right": "right", "top": "top", "bottom": "bottom
                "back": "back", "rear": "back", "middle": "middle", "center": "middle",
                "centre": "middle"}  # fmt: skip
 _ORDER_FIRST = frozenset({"one", "in", "from", "starting"})
+_UPWARDS = frozenset({"up", "down", "upwards", "downwards"})
 """First words of the filler phrases that can follow a head noun ("one by one", "in turn")."""
 _ROOM_SIDES = {"floor": "bottom", "ground": "bottom", "ceiling": "top"}
 _FROM_SIDES = {"top": "top", "bottom": "bottom", "left": "left", "right": "right", "front": "front",
@@ -313,7 +314,9 @@ class PhraseReader(AmountReader):
         w, g = self.w, self.g
         while j < n:
             tok = w[j]
-            if tok in _ORDER_FIRST and lx.FILLER_PHRASES.match(w, j, n) is not None:
+            order = lx.FILLER_PHRASES.match(w, j, n) if tok in _ORDER_FIRST else None
+            if order is not None and not (tok == "from" and np.ord_index is not None and np.ord_from is None
+                                          and w[order[1] - 1] in _UPWARDS):  # "the third from the bottom up"
                 break  # "open the drawers one by one", "the doors from left to right": how, not which
             # Digit index: "drawer 2", "drawer number 2", "door #1", "door two".
             if np.ord_index is None and (np.head or np.one):
@@ -347,6 +350,8 @@ class PhraseReader(AmountReader):
                         k2 += 1
                         while k2 < n and w[k2] in ("side", "end", "hand", "edge"):
                             k2 += 1
+                        if k2 < n and w[k2] == {"bottom": "up", "top": "down"}.get(side):
+                            k2 += 1  # "the third drawer from the bottom up": the way it counts
                         if side == "end":
                             np.ord_last = True
                         else:
