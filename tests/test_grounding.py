@@ -258,3 +258,20 @@ def test_turning_a_handle_fixed_to_a_door_is_rejected_and_the_door_still_opens()
     assert opened.status is Status.EXECUTED and opened.part == "door" and opened.target.openness == pytest.approx(1.0)
     (pulled,) = safe.ground("pull the handle").directives
     assert pulled.status is Status.EXECUTED and pulled.joint == "door_joint"
+
+
+def test_the_part_used_to_do_an_order_picks_the_part_it_is_on():
+    """"Use the left handle to open the door", "open the fridge using the right handle": the handle is
+    how the door is opened, so it picks the door it is on and is not itself an order to "use";
+    "use the left knob to turn it on" turns the knob."""
+    fridge = load_asset("procedural:fridge:0")
+    for command, joint in (("use the left handle to open the door", "left_door_joint"),
+                           ("open the fridge using the right handle", "right_door_joint"),
+                           ("use the handle to open the left door", "left_door_joint")):
+        res = fridge.ground(command)
+        (order,) = [d for d in res.directives if d.actionable]
+        assert (order.status, order.joint) == (Status.EXECUTED, joint), res.to_json()
+        assert not any(d.question for d in res.directives)
+    oven = load_asset("procedural:oven:0")
+    (d,) = oven.ground("use the left knob to turn it on").directives
+    assert (d.status, d.part) == (Status.EXECUTED, "left_knob")

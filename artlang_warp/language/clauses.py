@@ -152,6 +152,11 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
             close(i, "seq", i + 1)
             i += 1
             continue
+        if tok == "to" and content and i + 1 < n and g[i + 1] & lx.VERB and 0 <= verb_at < i and \
+                lx.VERBS[w[verb_at]][1] == "use" and lx.VERBS[w[i + 1]][0] != "light":
+            close(i, "same", i + 1)  # "use the handle to open the door": the purpose is the order
+            i += 1
+            continue
         if tag & lx.SEQ:
             m = lx.SEQ_PHRASES.match(w, i, n)
             if m is not None:

@@ -94,6 +94,7 @@ class _Resolver:
         clauses = split_clauses(self.reader)
         for cl in clauses:
             read_clause(self.reader, cl)
+        _instruments(clauses, self.reader.w)
         # "from my point of view" holds for the whole command unless a clause says otherwise.
         frame = next((cl.frame for cl in clauses if cl.frame is not None), None)
         for cl, nxt in zip(clauses, clauses[1:]):
@@ -398,6 +399,32 @@ class _Resolver:
             if d.actionable and not d.negated:
                 return [d]
         return earlier[-1:] if earlier else []
+
+
+def _instruments(clauses: list[Clause], w: list[str]) -> None:
+    """"Use the handle to open the door", "open the door using the handle": the used part is how the
+    order is done, so it becomes a landmark the order's object is attached to ("the door with the
+    handle") and its clause says nothing of its own."""
+    for k, cl in enumerate(clauses):
+        if cl.lemma != "use" or not cl.nps or cl.nps[0].pron is not None:
+            continue
+        nxt = clauses[k + 1] if k + 1 < len(clauses) else None
+        prv = clauses[k - 1] if k > 0 else None
+        if nxt is not None and nxt.key == cl.key and w[nxt.a - 1] == "to":
+            host = nxt  # "use the handle to open the door"
+        elif prv is not None and prv.key == cl.key and w[cl.a] == "using":
+            host = prv  # "open the door using the handle"
+        else:
+            continue
+        target = host.nps[0] if host.nps and host.verb is not None else None
+        if target is None:
+            continue
+        if target.pron is None:
+            target.rels.extend((RelationType.ATTACHED_TO, np, None) for np in cl.nps)
+        elif not any(c.nps for c in clauses[:k]):  # "use the left knob to turn it on": it is the knob
+            host.nps[:1] = cl.nps
+        cl.nps, cl.verb, cl.lemma, cl.verb_words = [], None, None, []
+        cl.action_part = cl.direction = cl.pre_amount = None
 
 
 def _ordinal(np: NounPhrase, head: str) -> Ordinal:
