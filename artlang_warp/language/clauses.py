@@ -99,7 +99,7 @@ def _state_clause(toks: Tokens, i: int, n: int) -> bool:
     k += 1
     while k < n and w[k] in ("fully", "completely", "all", "the", "way", "now", "still"):
         k += 1
-    return k < n and (w[k] in lx.STATE_ATTRIBUTES or (bool(g[k] & lx.VERB) and w[k].endswith(("ed", "en"))))
+    return k < n and (w[k] in lx.STATE_ATTRIBUTES or bool(g[k] & lx.PARTICIPLE))
 
 
 def split_clauses(reader: PhraseReader) -> list[Clause]:
@@ -360,8 +360,8 @@ def read_clause(reader: PhraseReader, cl: Clause) -> None:
         if tok == "to" and i + 1 < b and g[i + 1] & lx.VERB:
             i += 1
             continue
-        if tag & lx.VERB and _verb_reading(reader, i, b):
-            cls, lemma = lx.VERBS[tok]
+        if tag & (lx.VERB | lx.PARTICIPLE) and _verb_reading(reader, i, b):
+            cls, lemma = lx.VERBS.get(tok) or lx.PARTICIPLES[tok]  # "pulled the drawer out", "turnd" → "turned"
             j = i + 1
             if cls == "light":
                 k = _skip_fill(toks, j, b)
@@ -603,6 +603,11 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                 _note_order(cl, w, i, m)
                 i = m[1]
                 continue
+        if tag & lx.PARTICIPLE and open_nps and cl.verb in (None, "light") and not reader.noun_follows(i + 1, b):
+            cl.verb, cl.lemma = lx.PARTICIPLES[tok]  # "have the drawer pulled out", "I want the lid lifted"
+            cl.verb_words = [cl.lemma]
+            i += 1
+            continue
         if reader.np_start(i, b) or tag & (lx.ORD | lx.DIGIT | lx.NUMW):
             got = reader.noun_phrase(i, b)
             if got is not None:

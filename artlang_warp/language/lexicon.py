@@ -62,6 +62,7 @@ NEG = 65536
 MARK = 131072
 PUNCT = 262144
 DIGIT = 524288
+PARTICIPLE = 2097152
 
 NP_START = DET | QUANT | PRON | ORD | MOD | ATTR | NOUN
 """Classes that can open a referring expression (besides unknown words, which are open-vocabulary nouns)."""
@@ -126,6 +127,29 @@ VERBS["closes"] = ("close", "close")
 VERBS["wanna"] = ("light", "want")
 
 LIGHT_VERBS = frozenset(v for v, (c, _) in VERBS.items() if c == "light")
+
+
+_IRREGULAR_ED = {"swing": "swung", "slide": "slid", "draw": "drawn", "spin": "spun", "wind": "wound",
+                 "bring": "brought", "hit": "hit", "reset": "reset", "shut": "shut", "unshut": "unshut",
+                 "drop": "dropped", "stop": "stopped", "uncap": "uncapped", "unlid": "unlidded"}  # fmt: skip
+
+
+def _ed(v: str) -> str:
+    if v in _IRREGULAR_ED:
+        return _IRREGULAR_ED[v]
+    if v in _DOUBLING and v not in _NO_DOUBLE:
+        return v + v[-1] + "ed"
+    if v.endswith("e"):
+        return v + "d"
+    if v.endswith("y") and v[-2:-1] not in "aeiou":
+        return v[:-1] + "ied"
+    return v + "ed"
+
+
+PARTICIPLES: dict[str, tuple[str, str]] = {
+    _ed(_v): (_cls, _v) for _cls, _lemmas in _VERB_LEMMAS.items() if _cls not in ("light", "unknown") for _v in _lemmas}
+"""Past participle → (verb class, lemma) of the motion verbs: the order in "have the drawer pulled out",
+"I want the lid lifted", "get the knob turned to the left". "Opened", "closed" and "shut" are states."""
 
 BUTTON_HEADS = frozenset({"button", "switch", "key", "pushbutton", "trigger", "pedal", "plunger",
                           "toggle", "keypad", "buzzer", "bell", "clicker"})  # fmt: skip
@@ -370,9 +394,13 @@ _tag(("few", "several", "once", "twice", "thrice"), AMT)
 _tag(REL_PRE.first_words() | REL_POST.first_words() | ABS_PRE.first_words() | HEDGES, MARK)
 _tag(PRO_ONE | OTHER_WORDS, PRON)
 _tag((",", ".", ";", "!", "?", ":", "#", "'s", "'t"), PUNCT)
+for _p in list(PARTICIPLES):
+    if TAGS.get(_p, ATTR) != ATTR or _p in STATE_ATTRIBUTES:  # "closed" is a state, "hit" a verb
+        del PARTICIPLES[_p]
+_tag(PARTICIPLES, PARTICIPLE)
 
 VOCAB = (
-    set(VERBS) | NOUNS | set(MODIFIERS) | ATTRIBUTES | STATE_ATTRIBUTES | set(ORDINALS)
+    set(VERBS) | set(PARTICIPLES) | NOUNS | set(MODIFIERS) | ATTRIBUTES | STATE_ATTRIBUTES | set(ORDINALS)
     | set(CARDINALS) | set(FRACTION_WORDS) | set(UNITS) | set(PARTICLES) | PERCENT_WORDS
     | RELATION_PHRASES.words() | ENDPOINT_PHRASES.words() | LOW_END_PHRASES.words() | VAGUE_PHRASES.words() | SEQ_PHRASES.words()
     | FIRST_PHRASES.words() | FILLERS | set(QUANTS) | set(PRONOUNS) | OTHER_WORDS | SUPERLATIVE_PREFIX
@@ -384,7 +412,7 @@ VOCAB = (
     | SIMUL_PHRASES.words() | SUB_PHRASES.words() | ABS_PRE.words() | REL_PRE.words() | OF_WAY.words()
     | TURN_NOUNS.words() | MODIFIER_PHRASES.words() | NEG_WORDS | CONJ_WORDS
 )
-PHRASE = 1048576
+PHRASE = 1048576  # PARTICIPLE is the next bit
 """Bit of words that only occur inside phrases ("way" in "all the way"): known, never corrected."""
 for _w in VOCAB:
     if not TAGS.get(_w):
