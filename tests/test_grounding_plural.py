@@ -206,6 +206,18 @@ def test_a_pronoun_whose_action_rules_out_some_of_its_parts_rejects_those_and_mo
     assert not any(d.question for d in res.directives)
 
 
+@pytest.mark.parametrize("command, kind, asked", [("open everything but one door", "door", "Which door should"),
+                                                   ("close all but two drawers", "drawer", "Which 2 drawers should")])
+def test_an_exception_that_only_counts_lists_the_parts_of_its_own_kind(command, kind, asked):
+    """"Open everything but one door" lists the doors, not "Which part?"; "all but two drawers" asks for two."""
+    asset = load_asset("procedural:cabinet:1")
+    res = asset.ground(command)
+    order = next(d for d in res.directives if d.actionable)
+    assert order.status is Status.ABSTAINED and order.question.startswith(asked), res.to_json()
+    assert set(order.candidates) == {n for n, p in asset.graph.parts.items() if (p.label or "").endswith(f" {kind}")}
+    assert not _moved(asset, res)
+
+
 @pytest.mark.parametrize("command", ["open all the doors but one", "open every door except two", "open all but one door"])
 def test_an_exception_that_only_counts_asks_what_to_leave_out(command):
     """"All the doors but one" does not say which: nothing moves and the question lists the doors."""

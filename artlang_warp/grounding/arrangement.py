@@ -24,7 +24,8 @@ from ..language.graph import Directive, Frame, RelationType
 from .scene import Scene, moves_with
 from .scores import _REL_AXIS, frame_axes
 
-__all__ = ["relation_holds", "in_line", "lies_between", "landmark_parts", "describe", "RELATION_WORDS", "DIRECTIONAL"]
+__all__ = ["relation_holds", "in_line", "lies_between", "landmark_parts", "describe", "plural_noun", "RELATION_WORDS",
+           "DIRECTIONAL"]
 
 RELATION_WORDS = {
     RelationType.LEFT_OF: "left of", RelationType.RIGHT_OF: "right of", RelationType.ABOVE: "above",
@@ -131,7 +132,7 @@ def landmark_parts(unary: np.ndarray, gamma: float) -> list[int]:
     return [int(i) for i in np.flatnonzero(unary >= best - max(gamma, 0.0))]
 
 
-def _plural(noun: str) -> str:
+def plural_noun(noun: str) -> str:
     """English plural of a head noun's last word ("door" → "doors", "shelf" → "shelves")."""
     if noun.endswith(("s", "x", "ch", "sh")):
         return noun + "es"
@@ -144,7 +145,7 @@ def _plural(noun: str) -> str:
 
 def describe(d: Directive) -> str:
     """The referring expression of a directive on its own: "the right door", "the second drawer from the top"."""
-    words = list(d.modifiers) + list(d.attributes) + [_plural(d.head) if d.plural else d.head]
+    words = list(d.modifiers) + list(d.attributes) + [plural_noun(d.head) if d.plural else d.head]
     phrase = " ".join(w for w in words if w)
     if d.ordinal is not None:
         n = d.ordinal.index

@@ -231,17 +231,18 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
                 continue
             if i in plural:
                 excl: set[int] | None = set()
+                unnamed = None
                 for x in nodes[root[i]].d.exclude + node.d.exclude:
                     if not 0 <= x < n_dir:
                         continue
                     if unnamed_exception(nodes[x].d):
-                        excl = None
+                        excl, unnamed = None, nodes[x]
                         continue
                     got = set(groups.get(root[x], [])) | ({chosen.get(root[x])} - {None})
                     excl = None if not got or excl is None else excl | got  # "except the top one"
                 keep = relation_filter(root[i], graph, nodes, root, groups, chosen, by_dir)
                 final_results += expand_plural(node, nodes[root[i]], asset, scene, start, config_now,
-                                               used_joints, taken, excl, keep, actuation)
+                                               used_joints, taken, excl, keep, actuation, unnamed)
                 continue
             r = by_dir[i]
             if r.status is Status.EXECUTED and node.d.actionable:

@@ -13,7 +13,7 @@ from ..asset.model import Asset
 from ..config import ActuationConfig
 from ..language.graph import GENERIC_HEAD, Action, DirectiveGraph, RelationType
 from .arrangement import (DIRECTIONAL, RELATION_WORDS, describe, in_line, landmark_parts, lies_between,
-                          relation_holds)
+                          plural_noun, relation_holds)
 from .groups import with_group
 from .nodes import Node, on_the_object
 from .outcome import actuate_part, generic_movers, null_result, one_per_joint, part_name, result
@@ -106,10 +106,11 @@ def group_results(node: Node, members: list[int], scene: Scene, asset: Asset) ->
 
 def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: dict, config_now: dict,
                   used: set[str], taken: set[int], excluded: set[int] | None, keep: "RelationFilter",
-                  act_cfg: ActuationConfig) -> list[DirectiveResult]:
+                  act_cfg: ActuationConfig, unnamed: Node | None = None) -> list[DirectiveResult]:
     """A plural directive ("all drawers", "both doors", "them") acts on every matching part that stands
     in its relations (``keep``: "the doors left of the right door"), except the parts it excludes
-    ("except the top one") and the joints other directives of the stage move."""
+    ("except the top one") and the joints other directives of the stage move. ``unnamed``: an
+    exception that only counts ("everything but one door"), whose kind the question lists."""
     d = node.d
     if keep.question is not None:  # its landmark is not one part: ask about that first
         r = result(d, Status.ABSTAINED, scene, asset, None, None)
@@ -118,12 +119,15 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
     if excluded is None:  # "everything except the left one" where nothing is the left one; "all but one"
         r = result(d, Status.ABSTAINED, scene, asset, None, None)
         r.reason = f"cannot tell what '{d.text}' leaves out"
-        members = [] if means_everything(source.d) else plural_members(source, set())
+        kind = unnamed if unnamed is not None and unnamed.d.head != GENERIC_HEAD else source
+        members = [] if means_everything(kind.d) else plural_members(kind, set())
         if 1 < len(members) <= 6:
             r.candidates = [scene.names[m] for m in members]
             opts = part_phrases(members, scene, asset.graph.frame, d.frame, among_all=True)
             noun = scene.anchor_texts[members[0]] if len({scene.anchor_texts[m] for m in members}) == 1 else "part"
-            r.question = f"Which {noun} should I leave out: {spoken_list(opts)}?"
+            many = unnamed.d.count if unnamed is not None and (unnamed.d.count or 1) > 1 else None
+            which = f"{many} {plural_noun(noun)}" if many else noun  # "all but two drawers"
+            r.question = f"Which {which} should I leave out: {spoken_list(opts)}?"
         else:
             r.question = "Which part should I leave out?"
         return [r]
