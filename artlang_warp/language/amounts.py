@@ -231,6 +231,8 @@ class AmountReader:
             if m is not None:
                 j = m[1]
             return Amount("fraction", value / 100.0, "fraction"), j
+        if "pi" in w[k]:  # "open the door pi/4", "turn the knob by 2pi": radians
+            return Amount("metric", value, "rad"), j
         m = lx.OF_WAY.match(w, j, n) if j < n else None
         if m is not None:
             return Amount("fraction", value, "fraction"), m[1]

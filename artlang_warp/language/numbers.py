@@ -88,7 +88,9 @@ class Number:
 
 
 def parse_digits(tok: str) -> float | None:
-    """Value of a digit token ("30", "2.5", ".5", "-20", "1/3", "½"), or None if it is not one."""
+    """Value of a digit token ("30", "2.5", ".5", "-20", "1/3", "½", "pi/4", "2pi"), or None if it is not one."""
+    if "pi" in tok:
+        return pi_value(tok)
     c = tok[0]
     if not (c.isdigit() or c in "-.") and tok not in _UNICODE_FRACTIONS:
         return None
@@ -107,8 +109,18 @@ def parse_digits(tok: str) -> float | None:
         return None
 
 
+def pi_value(tok: str) -> float | None:
+    """Value of a multiple of π as the tokenizer writes it ("pi", "pi/4", "2pi", "3pi/4"), else None."""
+    head, _, den = tok.partition("/")
+    k = head[:-2]
+    if not head.endswith("pi") or (k and not k.replace(".", "", 1).isdigit()) or (den and not den.isdigit()):
+        return None
+    value = (float(k) if k else 1.0) * math.pi
+    return (value / float(den) if float(den) else math.inf) if den else value
+
+
 def _is_fraction_token(tok: str) -> bool:
-    return "/" in tok or tok in _UNICODE_FRACTIONS
+    return ("/" in tok and "pi" not in tok) or tok in _UNICODE_FRACTIONS
 
 
 def parse_number(w: list[str], i: int, n: int) -> tuple[Number, int] | None:

@@ -19,6 +19,7 @@ __all__ = ["Tokens", "tokenize"]
 _TOKEN_RE = re.compile(
     r"""
       \d+(?:st|nd|rd|th)(?![^\W\d_])                        # 1st 2nd 3rd 4th
+    | (?:\d+(?:\.\d+)?\s*\*?\s*)?(?:pi|π)(?![^\W\d_])(?:\s*/\s*\d+)?  # pi/4, 2pi, 3 pi/4, π/2
     | (?:(?<![^\s(])-)?(?:\d+(?:\.\d+)?|\.\d+)(?:/\d+)?     # 30, 2.5, .5, -20, 1/3
     | [½¼¾⅓⅔⅕⅖⅗⅘⅙⅚⅛⅜⅝⅞]
     | ['’‘`´](?:s|t|d|ll|re|ve|m)(?![^\W\d_])                # 's 't 'd ...
@@ -28,6 +29,7 @@ _TOKEN_RE = re.compile(
     re.VERBOSE | re.IGNORECASE,
 )
 _ORD_DIGITS_RE = re.compile(r"\d+(?:st|nd|rd|th)$")
+_PI_RE = re.compile(r"(?:\d+(?:\.\d+)?\s*\*?\s*)?(?:pi|π)(?:\s*/\s*\d+)?")
 _FRACTION_CHARS = frozenset("½¼¾⅓⅔⅕⅖⅗⅘⅙⅚⅛⅜⅝⅞")
 _SYMBOLS = {"º": "°", "″": '"', "’": "'", "‘": "'", "`": "'", "´": "'"}
 
@@ -78,7 +80,9 @@ def _classify(raw: str) -> tuple[str, int, bool]:
     tags = lx.TAGS.get(word, 0)
     typo = False
     c = word[0]
-    if c.isdigit() or c in "-." and len(word) > 1:
+    if _PI_RE.fullmatch(raw.lower()):  # "pi/4" → "pi/4", "3 * π/4" → "3pi/4": an angle in radians
+        word, tags = re.sub(r"[\s*]", "", raw.lower()).replace("π", "pi"), lx.DIGIT
+    elif c.isdigit() or c in "-." and len(word) > 1:
         tags = lx.ORD if _ORD_DIGITS_RE.match(word) else lx.DIGIT
     elif tags == 0 and word.isalpha():
         sing, plural = lx.singular(word)
