@@ -192,8 +192,9 @@ def test_parts_side_by_side_tie_whatever_their_meshes():
 
 
 def test_tilting_a_lid_back_or_forward_moves_it_that_way_from_where_it_is():
-    """"tilt the screen back" opens a laptop further, "forward" closes it a little: directions of
-    motion read against the lid's displacement, from the current angle, not "back to closed"."""
+    """"tilt the screen back" and "push the screen back" open a laptop further, "forward" closes it a
+    little: directions of motion read against the lid's displacement, from the current angle, not
+    "back to closed" ("put the screen back" is)."""
     laptop = load_asset("procedural:laptop:0")
     state = {"lid_joint": 1.6}
     (back,) = laptop.ground("tilt the screen back by 10 degrees", state=state).directives
@@ -202,7 +203,12 @@ def test_tilting_a_lid_back_or_forward_moves_it_that_way_from_where_it_is():
     assert back.target.value == pytest.approx(1.6 + math.radians(10))
     assert fwd.target.value == pytest.approx(1.6 - math.radians(20))
     (pushed,) = laptop.ground("push the screen back", state=state).directives
-    assert pushed.target.value == pytest.approx(0.0)  # "push back" still closes it
+    assert pushed.target.value == pytest.approx(laptop.graph.joint("lid_joint").upper)  # tipped back: open
+    for command in ("put the screen back", "push the screen back down"):
+        (put,) = laptop.ground(command, state=state).directives
+        assert put.target.value == pytest.approx(0.0), command  # put back: closed again
+    (fwd,) = laptop.ground("push the screen forward").directives  # closed already
+    assert fwd.status is Status.REJECTED and fwd.reason.endswith("as far forward as it goes")
 
 
 @pytest.mark.parametrize("category", ["dishwasher", "oven"])

@@ -539,11 +539,20 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
                     travel = d1 - d0  # its whole motion, from q(0) to q(1)
                     n = float(np.linalg.norm(travel))
                     at_end = n > 1e-9 and abs(float(travel @ u)) / n > 0.5  # it moves that way, but is at the end
-                    reasons[i] = f"it is already as far {d.direction.value} as it goes" if at_end else \
-                        f"it cannot move {d.direction.value}"
+                    way = _way_word(d.direction, j.type, g.joint_world(j, state)[0], axes["up"])
+                    reasons[i] = f"it is already as far {way} as it goes" if at_end else f"it cannot move {way}"
                 else:
                     score[i] += max(cos)
     return score, reasons, sense
+
+
+def _way_word(direction: Direction, kind: JointType, axis: np.ndarray, up: np.ndarray) -> str:
+    """How a direction reads in a reason: "in"/"out" of a part tipped on a level hinge (a lid, a screen;
+    ``axis`` in the base frame) is "back"/"forward" ("it is already as far back as it goes")."""
+    level = kind is not JointType.PRISMATIC and abs(float(np.asarray(axis, float) @ up)) < 0.5
+    if level and direction in (Direction.IN, Direction.OUT):
+        return "back" if direction is Direction.IN else "forward"
+    return direction.value
 
 
 def null_score(sem: np.ndarray, confidence: float, cfg: GroundingConfig) -> float:

@@ -45,6 +45,9 @@ _ON_CLOSES = frozenset({"put", "place", "set", "snap", "fit", "screw"})
 """Verbs after which "on" puts a cover onto the object (close: "put the lid on"), not switches it on."""
 _COVERS = frozenset({"lid", "cap", "cover", "top", "hood", "flap", "plug", "stopper", "cork", "seat"})
 """Head nouns that "put ... on" closes ("put the lid back on"; "put the light on" switches it on)."""
+_TIPPED_BACK = frozenset({"screen", "display", "monitor", "seat", "lid"})
+"""Hinged parts that "push ... back" tips towards the back ("push the screen back": further open),
+where a drawer or door pushed back goes back to closed."""
 _TILT_VERBS = frozenset({"tilt", "lean", "angle", "rock", "recline", "tip"})
 """Verbs after which "back" is a direction (towards the back: "tilt the screen back") rather than a
 return to the closed state ("push the drawer back"), and "forward"/"back" move the part that way
@@ -216,8 +219,8 @@ class _Resolver:
         elif part in ("close", "off"):
             # "take the lid off", "pry the cover off": off the object, so open; "turn it off": close
             act = Action.OPEN if part == "off" and cl.lemma in _OFF_OPENS else Action.CLOSE
-        elif part == "back" and cl.lemma in _TILT_VERBS and d is None:
-            act, d = Action.MOVE, "in"  # "tilt the screen back": towards the back, not back to closed
+        elif part == "back" and (cl.lemma in _TILT_VERBS or verb == "push" and noun in _TIPPED_BACK) and d is None:
+            act, d = Action.MOVE, "in"  # "tilt the screen back", "push the seat back": towards the back
         elif part == "back":
             act = Action.CLOSE
             if verb == "push" and d is None:
@@ -227,7 +230,7 @@ class _Resolver:
             if verb == "pop" and d is None:
                 factor = c.conf_ambiguous_verb
         elif verb in ("push", "pull", "move", "flip"):
-            if cl.lemma in _TILT_VERBS and d in ("in", "out"):
+            if (cl.lemma in _TILT_VERBS or verb == "push" and noun in _TIPPED_BACK) and d in ("in", "out"):
                 act = Action.MOVE  # "tilt the screen forward": a direction of motion, not "open"
             elif d == "out":
                 act = Action.OPEN
