@@ -281,3 +281,21 @@ def test_the_part_used_to_do_an_order_picks_the_part_it_is_on():
     oven = load_asset("procedural:oven:0")
     (d,) = oven.ground("use the left knob to turn it on").directives
     assert (d.status, d.part) == (Status.EXECUTED, "left_knob")
+
+
+def test_upright_is_the_angle_at_which_the_part_stands_up():
+    """"Set the screen upright" stands a laptop's flat-closed screen at 90°; a toilet seat that leans
+    back at 88° goes there and says it stops short; a door on an upright hinge has no upright angle."""
+    laptop = load_asset("procedural:laptop:0")
+    for command in ("set the screen upright", "open the lid until it is upright"):
+        (d,) = laptop.ground(command).directives
+        assert d.status is Status.EXECUTED and d.target.value == pytest.approx(math.pi / 2, abs=1e-6), command
+    (d,) = laptop.ground("put the screen upright", state={"lid_joint": 2.0}).directives
+    assert d.target.value == pytest.approx(math.pi / 2, abs=1e-6)  # back from further open
+    toilet = load_asset("procedural:toilet:0")
+    (seat,) = toilet.ground("put the seat upright").directives
+    upper = toilet.graph.joint(seat.joint).upper
+    assert seat.status is Status.EXECUTED and seat.target.value == pytest.approx(upper)
+    assert "short of upright" in seat.reason
+    (door,) = load_asset("procedural:fridge:0").ground("set the left door upright").directives
+    assert door.status is Status.REJECTED and "upright hinge" in door.reason

@@ -60,6 +60,8 @@ def _check_graph(text: str, g: DirectiveGraph) -> None:
         m = d.magnitude
         if m.type is MagnitudeType.ENDPOINT:
             assert m.value is None and m.unit is None
+        elif m.pose is not None:  # "until it is upright": a position the part's geometry gives
+            assert m.type is MagnitudeType.ABSOLUTE_METRIC and m.value is None and m.unit is None
         else:
             assert m.value is not None and math.isfinite(m.value)
             if m.type in (MagnitudeType.ABSOLUTE_FRACTION, MagnitudeType.RELATIVE_FRACTION):

@@ -53,11 +53,12 @@ def format_value(x: float, unit: str | None) -> str:
 
 
 def convert_target(d: Directive, joint: Joint, q_now: float, *, q_closed: float | None, q_open: float | None,
-                   sense: int = 1, what: str = "the part") -> TargetOutcome:
+                   sense: int = 1, what: str = "the part", pose_at: float | None = None) -> TargetOutcome:
     """Eq. typed_target for one directive on one joint.
 
     ``q_closed``/``q_open`` come from the endpoint classifier (None when it abstained or the joint has
-    no open/closed reading); ``sense`` is σ for turn/move/press requests (±1).
+    no open/closed reading); ``sense`` is σ for turn/move/press requests (±1); ``pose_at`` is the
+    joint value of a pose the magnitude names ("upright"), a position like an absolute metric.
     """
     m = d.magnitude
     unit = joint.unit
@@ -74,7 +75,7 @@ def convert_target(d: Directive, joint: Joint, q_now: float, *, q_closed: float 
         sigma = 1 if sense >= 0 else -1
     span = qo - qc
     u = 1.0 if span >= 0 else -1.0
-    if m.type in (MagnitudeType.ABSOLUTE_METRIC, MagnitudeType.RELATIVE_METRIC) and m.unit != unit:
+    if m.type in (MagnitudeType.ABSOLUTE_METRIC, MagnitudeType.RELATIVE_METRIC) and m.unit != unit and m.pose is None:
         kind = "an angle" if m.unit == "rad" else "a distance"
         moves = "slides" if unit == "m" else "rotates"
         return TargetOutcome(None, None, f"{what} {moves}, so {kind} cannot be applied to it")
@@ -86,6 +87,10 @@ def convert_target(d: Directive, joint: Joint, q_now: float, *, q_closed: float 
             return TargetOutcome(None, None, f"{what} turns without end; say by how much (e.g. 'by 90 degrees')")
         else:
             target = qo if sigma > 0 else qc
+    elif m.pose is not None:
+        if pose_at is None:
+            return TargetOutcome(None, None, f"cannot tell at which angle {what} is {m.pose}")
+        target = pose_at
     elif v is None or not math.isfinite(v):
         return TargetOutcome(None, None, "the amount is not a number")
     elif m.type is MagnitudeType.ABSOLUTE_FRACTION:

@@ -16,6 +16,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _magnitude(m) -> str:
+    if m.pose is not None:
+        return f"{m.type.value} ({m.pose})"
     if m.value is None:
         return m.type.value
     if m.unit == "rad":

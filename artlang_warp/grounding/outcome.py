@@ -15,6 +15,7 @@ from ..language.graph import GENERIC_HEAD, Action, Direction, Directive, Magnitu
 from .nodes import Node
 from .question import clarifying_question, part_phrases, spoken_list
 from .result import DirectiveResult, Status, Target
+from .poses import upright_angle
 from .scene import Scene
 from .scores import _members, frame_axes, opening_goes, placed, placed_band, spatial_scores
 from .whole import means_everything, switches_object
@@ -228,10 +229,19 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
     sense = int(node.sense[opt])
     if d.action is Action.PRESS and known:
         sense = -1  # pressing pushes towards the housed (closed) end; convert_target maps σ = −1 there
-    out = convert_target(d, j, start[jn], q_closed=q_closed, q_open=q_open, sense=sense, what=what)
+    pose_at = note = None
+    if d.magnitude.pose is not None:  # "set the screen upright": the angle its geometry gives
+        pose_at, note = upright_angle(asset.graph, j, start, frame_axes(asset.graph.frame, d.frame)["up"])
+        if pose_at is None:
+            r.status, r.reason = Status.REJECTED, f"{what}: {note}"
+            return
+    out = convert_target(d, j, start[jn], q_closed=q_closed, q_open=q_open, sense=sense, what=what,
+                         pose_at=pose_at)
     if out.value is None:
         r.status, r.reason = Status.REJECTED, out.reason
         return
     r.target = Target(out.value + 0.0, out.openness, j.unit)  # + 0.0: no "-0.0" in results
+    if note is not None:
+        r.reason = note  # "it stops 5° short of upright"
     config_now[jn] = out.value + 0.0
     used.add(jn)

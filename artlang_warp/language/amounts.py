@@ -26,7 +26,8 @@ _AMOUNT_NOUNS = frozenset({"angle", "position", "opening", "tilt", "incline", "s
 
 
 class Amount:
-    """An amount before its type is fixed: kind endpoint | fraction | metric, SI value, relativity."""
+    """An amount before its type is fixed: kind endpoint | fraction | metric | pose, SI value (for a
+    pose: its name in ``unit``), relativity."""
 
     __slots__ = ("kind", "value", "unit", "rel", "vague", "bare", "times")
 
@@ -136,6 +137,10 @@ class AmountReader:
         m = lx.LOW_END_PHRASES.match(w, k, n) if amt is None else None
         if m is not None and not self.noun_follows(m[1], n):  # "to zero": none of the way
             amt, k = Amount("fraction", 0.0, "fraction"), m[1]
+            amt.rel = False
+        m = lx.POSE_PHRASES.match(w, k, n) if amt is None else None
+        if m is not None and not self.np_cont(m[1], n):  # "until it is upright", not "the upright freezer"
+            amt, k = Amount("pose", None, m[0]), m[1]  # type: ignore[arg-type]
             amt.rel = False
         if amt is None:
             m = lx.VAGUE_PHRASES.match(w, k, n)

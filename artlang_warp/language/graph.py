@@ -146,9 +146,16 @@ class Magnitude:
     """``"fraction"`` for fraction types, ``"rad"`` or ``"m"`` for metric types (SI), None for endpoint."""
     vague: bool = False
     """True when the value comes from a vague amount ("a little", "a crack"); see ``ParserConfig``."""
+    pose: str | None = None
+    """A position named by the part's pose rather than an amount: "upright" ("open the lid until it is
+    upright", "set the screen upright"). The type is absolute_metric, ``value`` and ``unit`` None: the
+    angle is the part's own (``grounding.poses.upright_angle``)."""
 
     def to_json(self) -> dict:
-        return {"type": self.type.value, "value": self.value, "unit": self.unit, "vague": self.vague}
+        out = {"type": self.type.value, "value": self.value, "unit": self.unit, "vague": self.vague}
+        if self.pose is not None:
+            out["pose"] = self.pose
+        return out
 
 
 ENDPOINT = Magnitude(MagnitudeType.ENDPOINT)

@@ -18,6 +18,7 @@ from .phrasebook import (  # noqa: F401 - re-exported
     DIRECTION_PHRASES,
     ENDPOINT_PHRASES,
     LOW_END_PHRASES,
+    POSE_PHRASES,
     FILLER_PHRASES,
     FIRST_PHRASES,
     FRAME_PHRASES,
@@ -388,7 +389,7 @@ _tag(FILLERS, FILL)
 _tag(PARTICLES, PART)
 _tag(RELATION_PHRASES.first_words() | POSITION_PHRASES.first_words(), PREP)
 _tag(SEQ_PHRASES.first_words() | FIRST_PHRASES.first_words() | SUB_PHRASES.first_words(), SEQ)
-_tag(ENDPOINT_PHRASES.first_words() | LOW_END_PHRASES.first_words() | VAGUE_PHRASES.first_words() | HALF_WORDS.first_words(), AMT)
+_tag(ENDPOINT_PHRASES.first_words() | LOW_END_PHRASES.first_words() | POSE_PHRASES.first_words() | VAGUE_PHRASES.first_words() | HALF_WORDS.first_words(), AMT)
 _tag(NEG_WORDS | NEG_PHRASES.first_words(), NEG)
 _tag(("few", "several", "once", "twice", "thrice"), AMT)
 _tag(REL_PRE.first_words() | REL_POST.first_words() | ABS_PRE.first_words() | HEDGES, MARK)
@@ -402,7 +403,7 @@ _tag(PARTICIPLES, PARTICIPLE)
 VOCAB = (
     set(VERBS) | set(PARTICIPLES) | NOUNS | set(MODIFIERS) | ATTRIBUTES | STATE_ATTRIBUTES | set(ORDINALS)
     | set(CARDINALS) | set(FRACTION_WORDS) | set(UNITS) | set(PARTICLES) | PERCENT_WORDS
-    | RELATION_PHRASES.words() | ENDPOINT_PHRASES.words() | LOW_END_PHRASES.words() | VAGUE_PHRASES.words() | SEQ_PHRASES.words()
+    | RELATION_PHRASES.words() | ENDPOINT_PHRASES.words() | LOW_END_PHRASES.words() | POSE_PHRASES.words() | VAGUE_PHRASES.words() | SEQ_PHRASES.words()
     | FIRST_PHRASES.words() | FILLERS | set(QUANTS) | set(PRONOUNS) | OTHER_WORDS | SUPERLATIVE_PREFIX
     | POSITION_PHRASES.words() | FRAME_PHRASES.words() | REL_POST.words() | HALF_WORDS.words()
     | {"please", "halfway", "percent", "degrees", "clockwise", "counterclockwise", "anticlockwise"}

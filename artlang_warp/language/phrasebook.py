@@ -208,6 +208,15 @@ ENDPOINT_PHRASES = PhraseTable(
     ]
 )
 
+POSE_PHRASES = PhraseTable(
+    [
+        ("[into|in] [the|an|a] upright|vertical [position|pose|angle]", "upright"),
+        ("vertically", "upright"),
+        ("straight up and down", "upright"),
+    ]
+)
+"""Positions named by the part's pose ("open the lid until it is upright", "set the screen vertical")."""
+
 LOW_END_PHRASES = PhraseTable(
     [
         ("to [the|its|their] min|minimum|lowest|low|zero [setting|position|level]", None),
@@ -285,6 +294,7 @@ ABS_PRE = PhraseTable(
         ("so it is|'s", None),
         ("so that it is|'s", None),
         ("until it is|'s", None),
+        ("until|so [that] it|they stands|stand|sits|sit|points|point", None),
         ("to be", None),
     ]
 )
