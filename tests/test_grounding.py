@@ -299,3 +299,32 @@ def test_upright_is_the_angle_at_which_the_part_stands_up():
     assert "short of upright" in seat.reason
     (door,) = load_asset("procedural:fridge:0").ground("set the left door upright").directives
     assert door.status is Status.REJECTED and "upright hinge" in door.reason
+
+
+@pytest.mark.parametrize("category", ["oven", "washing_machine", "safe"])
+def test_turning_a_knob_right_is_clockwise_as_the_viewer_sees_it(category):
+    """"Turn the knob clockwise / to the right": the top of the knob moves to the viewer's right (a
+    knob's centroid barely moves, so its rotation sense decides, not the centroid's path); "left" and
+    "counterclockwise" the other way."""
+    asset = load_asset(f"procedural:{category}:0")
+    g = asset.graph
+    knobs = [n for n, p in g.parts.items() if (p.label or "").split()[-1:] in (["knob"], ["dial"])]
+    assert knobs
+    up, right = np.asarray(g.frame.up, float), np.asarray(g.frame.viewer_right, float)
+    for name in knobs:
+        label = g.parts[name].label
+        j = next(j for j in g.joints if j.child == name)
+        mid = 0.5 * (j.lower + j.upper) if j.lower is not None and j.upper is not None else 0.0
+        state = {j.name: mid}
+        axis, _ = g.joint_world(j, state)
+        for command, sign in ((f"turn the {label} clockwise by 10 degrees", 1), (f"turn the {label} to the left by 10 degrees", -1)):
+            (d,) = asset.ground(command, state=state).directives
+            assert d.status is Status.EXECUTED and d.joint == j.name, (command, d.reason)
+            top_moves = float(np.cross(axis, up) @ right) * (d.target.value - mid)
+            assert np.sign(top_moves) == sign, command
+
+
+def test_two_knobs_alike_still_ask_which_when_turned_one_way():
+    """Both of an oven's knobs can turn clockwise, so "turn the knob clockwise" asks which."""
+    (d,) = load_asset("procedural:oven:0").ground("turn the knob clockwise").directives
+    assert d.status is Status.ABSTAINED and "Which knob" in d.question

@@ -160,7 +160,7 @@ def _query(d: Directive, asset: Asset, scene: Scene, encoder: TextEncoder, cfg: 
     door" → "door"), in the asset's part words ("screen" → "lid" on a laptop), without compound words no
     part has ("detergent drawer" → "drawer")."""
     text = without_object_words(d.query_text, asset, scene, encoder, cfg.object_match)
-    return without_unknown_compounds(as_part_kind(text, asset, scene), d.head, scene)
+    return without_unknown_compounds(as_part_kind(text, asset, scene), as_part_kind(d.head, asset, scene), scene)
 
 
 def _opening_scores(scene: Scene, openings: np.ndarray, encoder: TextEncoder, cfg: GroundingConfig,

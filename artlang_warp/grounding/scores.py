@@ -530,12 +530,20 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
         if d.direction is not None and np.isfinite(score[i]):
             u = _direction_vector(d.direction, axes)
             if u is not None:
-                d0, d1 = endpoint_displacements(asset, scene, i, state, tf)
-                cos = end_cosines(d0, d1, u)
+                spin = spin_cosines(asset, scene, i, state, tf, d.direction, axes)
+                if spin is not None:  # a knob turned right: clockwise as seen, whatever its centroid does
+                    cos = spin
+                else:
+                    d0, d1 = endpoint_displacements(asset, scene, i, state, tf)
+                    cos = end_cosines(d0, d1, u)
                 best = int(np.argmax(cos))
                 sense[i] = 1.0 if best == 1 else -1.0
-                if max(cos) <= 1e-6 and a in (None, Action.MOVE):  # perpendicular, up to rounding: not that way
+                if max(cos) <= 1e-6 and (a in (None, Action.MOVE) or spin is not None):  # not that way
                     score[i] = NEG
+                    if spin is not None:
+                        way = "clockwise" if d.direction is Direction.RIGHT else "counterclockwise"
+                        reasons[i] = f"it is already turned as far {way} as it goes"
+                        continue
                     travel = d1 - d0  # its whole motion, from q(0) to q(1)
                     n = float(np.linalg.norm(travel))
                     at_end = n > 1e-9 and abs(float(travel @ u)) / n > 0.5  # it moves that way, but is at the end
@@ -544,6 +552,53 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
                 else:
                     score[i] += max(cos)
     return score, reasons, sense
+
+
+SPIN_OFFSET = 0.25
+"""A part spins in place (a knob, a dial) when its centroid lies within this fraction of its largest
+extent from its joint's axis."""
+FACING = 0.7
+"""A spinning part is seen along its axis when the axis is within about 45° of the view direction
+(the object's front for the viewer, up for a knob on a cooktop)."""
+
+
+def spin_cosines(asset, scene: Scene, part_index: int, state: dict[str, float], tf, direction: Direction,
+                 axes: dict[str, np.ndarray]) -> list[float] | None:
+    """Cosines for "turn the knob right / left" on a part that spins in place, in place of its
+    centroid's displacement (a knob's centroid barely moves, so that cosine is noise): right is
+    clockwise as seen along the axis from the viewer's side (the front, or above for an upward axis).
+    Turning the joint by +q is counterclockwise about its axis a, so it looks clockwise from a view
+    vector v with a · v < 0. Returns [towards q(0), towards q(1)] as ±1 (−1 for an end the part
+    stands at), or None where the part does not spin in place facing the viewer or the request is not
+    left/right."""
+    if direction not in (Direction.LEFT, Direction.RIGHT):
+        return None
+    g = asset.graph
+    j = g.joint(scene.joints[part_index])
+    if not j.type.is_rotational:
+        return None
+    tf = g.fk(state) if tf is None else tf
+    axis, pivot = g.joint_world(j, state)
+    a = np.asarray(axis, float) / np.linalg.norm(axis)
+    view = next((v for v in (axes["front"], axes["up"]) if abs(float(a @ v)) >= FACING), None)
+    if view is None or pivot is None:
+        return None
+    here = tf[scene.names[part_index]]
+    c = here[:3, :3] @ _local_centroid(scene, g, scene.names[part_index]) + here[:3, 3]
+    off = c - pivot
+    off = off - (off @ a) * a
+    if np.linalg.norm(off) > SPIN_OFFSET * float(np.max(scene.hi[part_index] - scene.lo[part_index])):
+        return None
+    up_is_cw = float(a @ view) < 0  # increasing q looks clockwise
+    want_up = up_is_cw == (direction is Direction.RIGHT)
+    q = float(state.get(j.name, j.rest))
+    span = abs(j.q1 - j.q0)
+    toward1_up = j.q1 > j.q0
+    out = []
+    for end, ups in ((j.q0, not toward1_up), (j.q1, toward1_up)):
+        at = j.type is not JointType.CONTINUOUS and abs(q - end) <= max(AT_END * span, 1e-12)
+        out.append(-1.0 if at or ups != want_up else 1.0)
+    return out
 
 
 def _way_word(direction: Direction, kind: JointType, axis: np.ndarray, up: np.ndarray) -> str:
