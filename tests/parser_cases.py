@@ -696,6 +696,8 @@ GENERAL = _c("general", [
     ("start the dishwasher", D("open", "dishwasher")),
     ("open the drawer second from the top", D("open", "drawer", ordinal=(2, "top", True))),
     ("open the door third from the left", D("open", "door", ordinal=(3, "left", True))),
+    ("open the next-to-last drawer", D("open", "drawer", ordinal=(2, "bottom", False))),
+    ("open the next to last door", D("open", "door", ordinal=(2, "right", False))),
     ("open the door which isn't the right one", [D("open", "door", excl=(1,)), D("open", "door", ("right",), act=False, neg=True)]),
     ("close the drawer that isn't closed", D("close", "drawer", attrs=("open",))),
     ("open the door that is not open", D("open", "door", attrs=("closed",))),

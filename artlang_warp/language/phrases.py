@@ -167,6 +167,10 @@ class PhraseReader(AmountReader):
                 j += 1
                 opened = True
                 continue
+            if tok == "next" and opened and not np.head and j + 2 < n and w[j + 1] == "to" and w[j + 2] in ("last", "end"):
+                np.ord_index, np.ord_last = 2, True  # "the next-to-last drawer": the second from the end
+                j += 3
+                continue
             if tag & lx.ORD and not np.head:
                 idx = self._ordinal(j)
                 if idx is not None:
