@@ -136,6 +136,8 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
             key = key - 0.5
         elif kind == "later":
             key = max_key + 1.0
+        elif kind == "first":  # "open the door, but first close the drawer": before everything so far
+            key = min((cl.key for cl in out), default=key) - 1.0
         max_key = max(max_key, key)
         a = start
         content = False
@@ -178,14 +180,22 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
             if m is not None:
                 j = m[1]
                 after = _skip_fill(toks, j, n)
-                if not content and (j >= n or w[j] == "," or (after < n and g[after] & (lx.VERB | lx.NEG))):
+                verb_next = j >= n or w[j] == "," or (after < n and g[after] & (lx.VERB | lx.NEG))
+                if not content and verb_next:
                     a = j + 1 if j < n and w[j] == "," else j
+                    if out and (w[i - 1] == "but" or m[0] == "before"):  # "... . But first, close the drawer"
+                        key = min(cl.key for cl in out) - 1.0
                     i = a
                     continue
                 ordinal = i > 0 and bool(g[i - 1] & lx.DET)  # "the first and third drawers"
-                if content and not ordinal and (j >= n or w[j] in (",", ".", ";", "then", "and")):
+                if content and not ordinal and (j >= n or w[j] in (",", ".", ";", "then", "and")) \
+                        and m[0] != "before" and w[i - 1] not in ("but", ",", "and"):
                     close(i, "keep", j)  # "open the door first, then ..."
                     i = j
+                    continue
+                if content and not ordinal and verb_next:  # "open the door, but first close the drawer"
+                    close(i, "first", j + 1 if j < n and w[j] == "," else j)
+                    i = j + 1 if j < n and w[j] == "," else j
                     continue
             m = lx.SUB_PHRASES.match(w, i, n)
             if m is not None:

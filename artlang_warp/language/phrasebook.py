@@ -361,6 +361,10 @@ FIRST_PHRASES = PhraseTable(
         ("start|begin by|with", None),
         ("as a first step", None),
         ("as the first step", None),
+        ("before that|this|then", "before"),
+        ("before doing that|this", "before"),
+        ("before you do that|this", "before"),
+        ("prior to that|this", "before"),
     ]
 )
 
