@@ -25,11 +25,12 @@ from .groups import group_relation_features
 from .nodes import Node, apart_pairs, build_nodes, on_the_object, root_of
 from .outcome import actuate_part, null_result, part_name, result, sole_mover
 from .plural import (expand_plural, group_landmarks, group_results, plural_members, relation_filter,
-                     in_turn_steps, unnamed_exception)
+                     unnamed_exception)
 from .question import clarifying_question
 from .result import DirectiveResult, GroundingResult, Status
 from .scene import scene_for
 from .scores import relation_scores
+from .sequence import in_turn_steps
 from .solver import Problem, solve
 from .states import state_word
 from .verify import enforce_arrangements

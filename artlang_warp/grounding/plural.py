@@ -20,11 +20,12 @@ from .outcome import actuate_part, generic_movers, null_result, one_per_joint, p
 from .question import part_phrases, spoken_list
 from .result import DirectiveResult, Status
 from .scene import Scene
-from .scores import frame_axes, placed, placed_band
+from .sequence import every_nth, in_turn_order
+from .scores import placed, placed_band
 from .whole import means_everything, opening_parts
 
 __all__ = ["plural_members", "group_landmarks", "group_results", "expand_plural", "relation_filter",
-           "unnamed_exception", "every_nth", "in_turn_order", "in_turn_steps"]
+           "unnamed_exception"]
 
 NEXT_TO_BAND = 0.05
 """A member of a plural is "next to" a landmark when its box gap to it is within this fraction of the
@@ -208,89 +209,6 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
         actuate_part(r, node, m, asset, scene, start, config_now, used, act_cfg)
         out.append(r)
     return out + _rejections(node, unable, scene, asset)
-
-
-def _lines(scene: Scene, members: list[int], across: np.ndarray) -> list[int]:
-    """Line label per member across ``across``: columns for the right axis, rows for up. Two parts
-    share a line where one's centroid lies within the other's extent (``in_line``); the lines are the
-    connected groups of that."""
-    c = scene.centroids[members] @ across
-    half = 0.5 * np.abs(scene.hi[members] - scene.lo[members]) @ np.abs(across)
-    near = np.abs(c[:, None] - c[None, :]) <= np.maximum(half[:, None], half[None, :])
-    label = [-1] * len(members)
-    for k in range(len(members)):
-        if label[k] >= 0:
-            continue
-        todo, line = [k], max(label) + 1
-        while todo:
-            a = todo.pop()
-            if label[a] < 0:
-                label[a] = line
-                todo.extend(int(b) for b in np.flatnonzero(near[a]) if label[int(b)] < 0)
-    return label
-
-
-def every_nth(members: list[int], stride: int, scene: Scene, frame_obj, frame) -> tuple[list[int], tuple | None]:
-    """"Every other drawer", "every third door": of members stacked in one column, those of every
-    stride-th row from the top (two drawers side by side in a row go together); of members in one
-    row, every stride-th column from the left. Members in a grid have no one order, so that is asked:
-    (members kept, None) or (all members, (reason, question))."""
-    axes = frame_axes(frame_obj, frame)
-    if len(members) <= 1:
-        return members, None
-    columns, rows = _lines(scene, members, axes["right"]), _lines(scene, members, axes["up"])
-    n_cols, n_rows = len(set(columns)), len(set(rows))
-    if n_cols == 1 or n_rows == 1:
-        lines, axis, sign = (rows, axes["up"], -1.0) if n_cols == 1 else (columns, axes["right"], 1.0)
-        where = {ln: sign * float(np.mean([scene.centroids[m] @ axis for m, l in zip(members, lines) if l == ln]))
-                 for ln in set(lines)}
-        kept = set(sorted(where, key=where.get)[::stride])
-        return [m for m, ln in zip(members, lines) if ln in kept], None
-    every = "every other" if stride == 2 else f"every {_NTH.get(stride, f'{stride}th')}"
-    noun = scene.anchor_texts[members[0]] if len({scene.anchor_texts[m] for m in members}) == 1 else "part"
-    grid = f"{n_rows} rows and {n_cols} columns"
-    return members, (f"'{every}' needs one row or column; these stand in {grid}",
-                     f"The {noun}s stand in {grid}. In which row or column should I take {every} {noun}?")
-
-
-_NTH = {3: "third", 4: "fourth"}
-
-
-def in_turn_order(members: list[int], side: str, scene: Scene, frame_obj, frame) -> list[int]:
-    """The order "one by one" moves a plural's parts in: from the named side ("from left to right",
-    "starting at the bottom"), else reading order (rows from the top, each from the left). Ties keep
-    the parts' names in order."""
-    axes = frame_axes(frame_obj, frame)
-    up, right = (scene.centroids[m] @ axes["up"] for m in members), (scene.centroids[m] @ axes["right"] for m in members)
-    up, right = dict(zip(members, up)), dict(zip(members, right))
-    key = {"left": lambda m: right[m], "right": lambda m: -right[m], "top": lambda m: -up[m],
-           "bottom": lambda m: up[m]}.get(side)
-    if key is None:
-        rows = dict(zip(members, _lines(scene, members, axes["up"])))
-        height = {ln: np.mean([up[m] for m in members if rows[m] == ln]) for ln in set(rows.values())}
-        key = lambda m: (-height[rows[m]], right[m])  # noqa: E731
-    return sorted(sorted(members, key=lambda m: scene.names[m]), key=key)
-
-
-def in_turn_steps(results: list[DirectiveResult], in_turn: set[int], start: dict, end: dict,
-                  step: int) -> list[dict]:
-    """The motion steps of one parsed stage, numbered from ``step``: one for the whole stage, or, where
-    a plural moves in turn (ids ``in_turn``: "open the drawers one by one"), one per part it moves,
-    the stage's other motions with the first. Each result's ``stage`` becomes its step; the steps'
-    configurations (Eq. smooth_trajectory runs between them) end at ``end``, the stage's configuration."""
-    seq = [r for r in results if r.id in in_turn and r.status is Status.EXECUTED and r.actionable
-           and r.joint is not None and start.get(r.joint) != end.get(r.joint)]
-    for r in results:
-        r.stage = step
-    if len(seq) < 2:
-        return [dict(end)]
-    cfg = {**end, **{r.joint: start[r.joint] for r in seq[1:]}}
-    out = [dict(cfg)]
-    for k, r in enumerate(seq[1:], 1):
-        cfg[r.joint] = end[r.joint]
-        r.stage = step + k
-        out.append(dict(cfg))
-    return out
 
 
 def _rejections(node: Node, parts: list[int], scene: Scene, asset: Asset) -> list[DirectiveResult]:
