@@ -292,6 +292,8 @@ def _bare_count(w: list[str], i: int, b: int, g: list[int] | None = None) -> tup
 
 
 _ORDER_SIDES = frozenset({"left", "right", "top", "bottom"})
+_DURATION_PRE = frozenset({"for", "over", "within", "in", "during"})
+"""Words before a duration ("over 3 seconds", "in 2 seconds"), skipped with it."""
 
 
 def _note_order(cl: Clause, w: list[str], i: int, m: tuple) -> None:
@@ -549,11 +551,11 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                 post_seen = True
                 i = m[1]
                 continue
-        if tag & (lx.DIGIT | lx.NUMW) or tok == "for":
-            k = i + 1 if tok == "for" else i
+        if tag & (lx.DIGIT | lx.NUMW) or tok in _DURATION_PRE:
+            k = i + 1 if tok in _DURATION_PRE else i
             got_n = parse_number(w, k, b) if k < b and g[k] & (lx.DIGIT | lx.NUMW) else None
             if got_n is not None and got_n[1] < b and w[got_n[1]] in lx.TIME_WORDS:
-                i = got_n[1] + 1  # "wait 2 seconds": durations are not amounts
+                i = got_n[1] + 1  # "wait 2 seconds", "slowly over 3 seconds": durations are not amounts
                 continue
             last = open_nps[-1] if open_nps else None
             if last is not None and last.indexed and last.conj_after and tok != "for":
