@@ -333,3 +333,13 @@ def test_rows_and_columns_of_a_grid(seed, command, row, column):
     drawers = {p.label for p in asset.graph.parts.values() if "drawer" in (p.label or "") and "handle" not in p.label}
     want = {lb for lb in drawers if (row is None or lb.startswith(f"{row} ")) and (column is None or column in lb.split())}
     assert labels == want, res.to_json()
+
+
+def test_the_doors_at_either_end_are_the_outermost():
+    """"The doors at either end" / "on both sides" of a three-door cabinet are its left and right
+    doors; "the door at the end" asks which of those two."""
+    asset = load_asset("procedural:cabinet:0")
+    for command in ("open the doors at either end", "open the doors on both sides"):
+        assert _executed(asset.ground(command)) == {"left_door", "right_door"}, command
+    (d,) = asset.ground("open the door at the end").directives
+    assert d.status is Status.ABSTAINED and set(d.candidates) == {"left_door", "right_door"}

@@ -119,6 +119,9 @@ POSITION_PHRASES = PhraseTable(
         ("closest|nearest|next|close|near|lowest [to] the floor|ground|ceiling", (None,)),
         (f"in|on|along|from the [far|very] {_SIDES} row|column|stack|tier|shelf", (None,)),
         ("at|near floor|ground level", (None,)),
+        ("at|on both|either|each end|ends|side|sides|extreme|extremes", (None,)),
+        ("at|on the ends|extremes|outside|edges", (None,)),
+        ("at the [very|far] end|edge", (None,)),
     ]
 )
 """Positional phrases after a noun ("the door on the left", "the drawer at the top", "on my left",

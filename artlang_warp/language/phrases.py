@@ -480,6 +480,7 @@ class PhraseReader(AmountReader):
     def _position(self, np: NounPhrase, j: int, pos: tuple[object, int]) -> int:
         payload, k = pos
         fr = payload[0]  # type: ignore[index]
+        said = len(np.mods)
         for t in self.w[j:k]:
             if t in _SIDE_CANON:
                 np.mods.append(_SIDE_CANON[t])
@@ -489,6 +490,12 @@ class PhraseReader(AmountReader):
                 np.sup = True
             elif t == "between":
                 np.mods.append("middle")
+            elif t in ("both", "either", "each", "ends", "extremes", "outside", "edges"):
+                np.mods.append("outer")  # "the doors at either end": the outermost ones
+                np.sup = True
+        if len(np.mods) == said and self.w[k - 1] in ("end", "edge"):
+            np.mods.append("outer")  # "the door at the end": one of the outermost
+            np.sup = True
         if fr is not None:
             np.frame = fr
         return k
