@@ -728,6 +728,8 @@ GENERAL = _c("general", [
     ("press the stop button", D("press", "stop button")),
     ("pry the cover off", D("open", "cover")),
     ("take out the drawer", D("move", "drawer", direction="out")),
+    ("open the door farthest from the drawers", [D("open", "door"), L("drawer", plural=True)], [R(0, 1, "far_from")]),
+    ("open the drawer furthest away from the sink", [D("open", "drawer"), L("sink")], [R(0, 1, "far_from")]),
     ("Open the drawer that's below the sink", [D("open", "drawer"), L("sink")], [R(0, 1, "below")]),
     ("Open the door which is on the left", D("open", "door", ("left",))),
     ("Open up the cupboard", D("open", "cupboard")),

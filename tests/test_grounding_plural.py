@@ -343,3 +343,17 @@ def test_the_doors_at_either_end_are_the_outermost():
         assert _executed(asset.ground(command)) == {"left_door", "right_door"}, command
     (d,) = asset.ground("open the door at the end").directives
     assert d.status is Status.ABSTAINED and set(d.candidates) == {"left_door", "right_door"}
+
+
+def test_farthest_from_a_landmark_is_the_other_end():
+    """"The door furthest from the left door" is the right door, "the doors farthest from the middle
+    door" both end doors; "the door farthest from the drawers" above all three doors asks which."""
+    asset = load_asset("procedural:cabinet:0")
+    res = asset.ground("open the door furthest from the left door")
+    assert _executed(res) == {"right_door"}, res.to_json()
+    res = asset.ground("open the drawer farthest away from the right door")
+    assert _executed(res) == {"left_drawer"}, res.to_json()
+    res = asset.ground("open the doors farthest from the middle door")
+    assert _executed(res) == {"left_door", "right_door"}, res.to_json()
+    order = asset.ground("open the door farthest from the drawers").directives[0]
+    assert order.status is Status.ABSTAINED and not _moved(asset, asset.ground("open the door farthest from the drawers"))

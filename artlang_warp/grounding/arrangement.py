@@ -31,6 +31,7 @@ RELATION_WORDS = {
     RelationType.LEFT_OF: "left of", RelationType.RIGHT_OF: "right of", RelationType.ABOVE: "above",
     RelationType.BELOW: "below", RelationType.IN_FRONT_OF: "in front of", RelationType.BEHIND: "behind",
     RelationType.ATTACHED_TO: "attached to", RelationType.NEXT_TO: "next to", RelationType.BETWEEN: "between",
+    RelationType.FAR_FROM: "farthest from",
 }
 """How a relation reads in a question: "no handle *attached to* the right door" ("attached to" reads
 right for "on", "of" and "with" alike)."""
@@ -80,7 +81,7 @@ def relation_holds(scene: Scene, rel: RelationType, frame_obj, frame: Frame, k: 
     towards the named side of l's in the view plane (φ₁ of Eq. relation_score without depth, at least ``SIDE_MIN_COS``). ``attached_to`` ("on", "of", "in", "with") holds for a part and
     itself (a component modelled inside its host's mesh), for parts on one path to the root (the
     handle on the drawer, the drawer in the cabinet) and for parts mounted on each other
-    (``_mounted``). "Next to" only ranks, so it always holds; "between" is checked on its two
+    (``_mounted``). "Next to" and "farthest from" only rank, so they always hold; "between" is checked on its two
     landmarks together (``lies_between``).
     """
     if rel in DIRECTIONAL:  # a drawer's own handle is not below, above or beside it

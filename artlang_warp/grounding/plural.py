@@ -27,6 +27,10 @@ from .whole import means_everything, opening_parts
 __all__ = ["plural_members", "group_landmarks", "group_results", "expand_plural", "relation_filter",
            "unnamed_exception"]
 
+_FROM_THE_GROUP = DIRECTIONAL | {RelationType.FAR_FROM}
+"""Relations to a plural landmark that mean its whole group: "right of the knobs" (beyond the row),
+"farthest from the drawers" (from all of them)."""
+
 NEXT_TO_BAND = 0.05
 """A member of a plural is "next to" a landmark when its box gap to it is within this fraction of the
 asset's size of the nearest member's gap ("the doors next to the middle door": its two neighbours)."""
@@ -67,8 +71,8 @@ def plural_members(node: Node, taken: set[int]) -> list[int]:
 
 def group_landmarks(graph: DirectiveGraph, nodes: list[Node], root: list[int]) -> dict[int, list[int]]:
     """Reference-only plurals that name a group, and their members: landmarks of directional relations
-    only ("right of the knobs": beyond the row) and exclusions ("all doors but the left ones"); and a
-    negated phrase that names several parts alike ("open the drawer but not the door": no door).
+    and of "farthest from" only ("right of the knobs": beyond the row) and exclusions ("all doors but
+    the left ones"); and a negated phrase that names several parts alike ("open the drawer but not the door": no door).
     "On the handles", "next to the doors" mean any one member, so those stay one-part variables, as
     does a plural whose words match nothing clearly."""
     out = {}
@@ -80,7 +84,7 @@ def group_landmarks(graph: DirectiveGraph, nodes: list[Node], root: list[int]) -
             continue
         rels = [r.relation for r in graph.relations if root[r.target] == i]
         excluded = any(i in (root[x] for x in nd.d.exclude if 0 <= x < len(nodes)) for nd in nodes)
-        if not (excluded or negated) and (not rels or not all(r in DIRECTIONAL for r in rels)):
+        if not (excluded or negated) and (not rels or not all(r in _FROM_THE_GROUP for r in rels)):
             continue
         members = [m for m in plural_members(node, set()) if np.isfinite(node.sem[m])]
         if negated and not node.d.plural and members:  # "except the top one": the parts its words tie on
@@ -239,8 +243,8 @@ class RelationFilter:
         for rel, frame, marks, group in self.tests:
             if rel is RelationType.BETWEEN:
                 keep = [m for m in keep if any(lies_between(scene, asset.graph.frame, frame, m, a, b) for a, b in marks)]
-            elif rel is RelationType.NEXT_TO:
-                near = _nearest(scene, members, marks)
+            elif rel in (RelationType.NEXT_TO, RelationType.FAR_FROM):
+                near = _nearest(scene, members, marks, far=rel is RelationType.FAR_FROM)
                 keep = [m for m in keep if m in near]
             elif rel in DIRECTIONAL:
                 where, marks = (with_group(scene, marks), [len(scene.names)]) if group else (scene, marks)
@@ -253,8 +257,9 @@ class RelationFilter:
         return keep
 
 
-def _nearest(scene: Scene, members: list[int], marks: list[int]) -> set[int]:
-    """The members nearest each landmark part (box gap within ``NEXT_TO_BAND`` of the nearest)."""
+def _nearest(scene: Scene, members: list[int], marks: list[int], far: bool = False) -> set[int]:
+    """The members nearest each landmark part (box gap within ``NEXT_TO_BAND`` of the nearest), or
+    with ``far`` the farthest ("the doors farthest from the drawers")."""
     out = set()
     lo, hi = scene.lo, scene.hi
     for l in marks:
@@ -262,7 +267,10 @@ def _nearest(scene: Scene, members: list[int], marks: list[int]) -> set[int]:
         if not others:
             continue
         gaps = np.array([np.linalg.norm(np.maximum(0.0, np.maximum(lo[m] - hi[l], lo[l] - hi[m]))) for m in others])
-        out |= {m for m, g in zip(others, gaps) if g <= gaps.min() + NEXT_TO_BAND * scene.size}
+        if far:
+            out |= {m for m, g in zip(others, gaps) if g >= gaps.max() - NEXT_TO_BAND * scene.size}
+        else:
+            out |= {m for m, g in zip(others, gaps) if g <= gaps.min() + NEXT_TO_BAND * scene.size}
     return out
 
 

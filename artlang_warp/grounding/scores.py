@@ -323,6 +323,8 @@ def relation_features(scene: Scene, rel: RelationType, frame_obj, frame: Frame) 
       φ₁ normalised centroid offset along u: ⟨x_k − x_l, u⟩ / |x_k − x_l| (1 = straight along u),
       φ₂ box order along u: with s = 2 (min_k⟨·,u⟩ − max_l⟨·,u⟩) / (extent_k + extent_l), φ₂ = 1 − ½·min(s, 1)
          when the source lies beyond the landmark (s ≥ −0.1: adjacent scores highest), else max(s, −1),
+    for far_from ("the door farthest from the drawers") the proximity φ₁, φ₂ and φ₄ negated and the
+    rest 0 (farther scores higher), and
     for proximity relations (next_to, between, attached_to):
       φ₁ = 1 − |x_k − x_l| / s, φ₂ = 1 − 4·gap(k, l) / s, with s the asset's size (attached_to adds 1
       to φ₂ for parts adjacent in the articulation graph, and scores two parts on one kinematic chain
@@ -367,6 +369,9 @@ def relation_features(scene: Scene, rel: RelationType, frame_obj, frame: Frame) 
     phi[..., 2] = np.log(diag[:, None] / diag[None, :])
     phi[..., 3] = iou
     phi[..., 4] = -np.minimum(scene.graph_distance, 4.0) / 4.0
+    if rel is RelationType.FAR_FROM:
+        phi[..., (0, 1, 3)] *= -1.0
+        phi[..., (2, 4, 5)] = 0.0
     if rel is RelationType.ATTACHED_TO:
         # Parts on one kinematic chain are attached as a fact of the tree: they take the ideal
         # geometry (no distance, no gap, one box) and differ only by tree distance and by kind, so the

@@ -125,6 +125,8 @@ class RelationType(str, Enum):
     BELOW = "below"
     NEXT_TO = "next_to"
     """Adjacent or nearest: "next to", "beside", "near", "nearest to", "closest to"."""
+    FAR_FROM = "far_from"
+    """Farthest: "the door farthest from the drawers", "furthest away from the sink"."""
     ATTACHED_TO = "attached_to"
     """Mounted on, part of or containing: "the handle on the left door", "the shelf in the fridge"."""
     IN_FRONT_OF = "in_front_of"

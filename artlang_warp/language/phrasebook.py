@@ -147,6 +147,8 @@ RELATION_PHRASES = PhraseTable(
         ("[right] nearest|closest [to]", _R.NEXT_TO),
         ("[right] close|closer|near|nearer to", _R.NEXT_TO),
         ("by the side of", _R.NEXT_TO),
+        ("furthest|farthest [away] from", _R.FAR_FROM),
+        ("most distant from", _R.FAR_FROM),
         ("[directly|immediately|just|right] in front of", _R.IN_FRONT_OF),
         ("[directly|immediately|just|right] behind", _R.BEHIND),
         ("[directly|immediately|just|right] in back of", _R.BEHIND),
