@@ -206,6 +206,8 @@ ACTIONS = _c("actions", [
     ("push the screen back", D("move", "screen", direction="in")),
     ("push the toilet seat back", D("move", "toilet seat", direction="in")),
     ("push the drawer back", D("close", "drawer", direction="in")),
+    ("push in the lid", D("close", "lid", direction="in")),
+    ("push the screen forward", D("move", "screen", direction="out")),
     ("fling the door open", D("open", "door")),
     ("prop the door open", D("open", "door")),
     ("bang the door shut", D("close", "door")),

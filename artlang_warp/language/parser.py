@@ -48,6 +48,8 @@ _COVERS = frozenset({"lid", "cap", "cover", "top", "hood", "flap", "plug", "stop
 _TIPPED_BACK = frozenset({"screen", "display", "monitor", "seat", "lid"})
 """Hinged parts that "push ... back" tips towards the back ("push the screen back": further open),
 where a drawer or door pushed back goes back to closed."""
+_BACK_FORTH = frozenset({"back", "backward", "backwards", "forward", "forwards"})
+"""The words of "push the screen back / forward" (not "push the lid in")."""
 _TILT_VERBS = frozenset({"tilt", "lean", "angle", "rock", "recline", "tip"})
 """Verbs after which "back" is a direction (towards the back: "tilt the screen back") rather than a
 return to the closed state ("push the drawer back"), and "forward"/"back" move the part that way
@@ -230,7 +232,8 @@ class _Resolver:
             if verb == "pop" and d is None:
                 factor = c.conf_ambiguous_verb
         elif verb in ("push", "pull", "move", "flip"):
-            if (cl.lemma in _TILT_VERBS or verb == "push" and noun in _TIPPED_BACK) and d in ("in", "out"):
+            tipped = verb == "push" and noun in _TIPPED_BACK and not _BACK_FORTH.isdisjoint(self.reader.w[cl.a:cl.b])
+            if (cl.lemma in _TILT_VERBS or tipped) and d in ("in", "out"):
                 act = Action.MOVE  # "tilt the screen forward": a direction of motion, not "open"
             elif d == "out":
                 act = Action.OPEN
