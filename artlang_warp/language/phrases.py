@@ -165,6 +165,12 @@ class PhraseReader(AmountReader):
                 if tok in ("others", "rest", "remaining"):
                     np.head_plural = tok != "remaining" or not self.np_cont(j + 1, n)
                 j += 1
+                if tok in ("others", "rest") and j + 2 < n and w[j] == "of" and w[j + 1] in ("the", "these", "those") \
+                        and self.np_cont(j + 2, n):
+                    j += 2  # "the rest of the drawers": the other drawers
+                elif tok in ("others", "rest") and j + 1 < n and w[j] == "of" and w[j + 1] in ("them", "those", "these") \
+                        and not self.np_cont(j + 2, n):
+                    j += 2  # "the rest of them": the others
                 opened = True
                 continue
             if tok == "next" and opened and not np.head and j + 2 < n and w[j + 1] == "to" and w[j + 2] in ("last", "end"):
