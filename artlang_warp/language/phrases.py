@@ -23,6 +23,10 @@ _ORDER_FIRST = frozenset({"one", "in", "from", "starting"})
 _UPWARDS = frozenset({"up", "down", "upwards", "downwards"})
 """First words of the filler phrases that can follow a head noun ("one by one", "in turn")."""
 _ROOM_SIDES = {"floor": "bottom", "ground": "bottom", "ceiling": "top"}
+_HAS_A_TOP = frozenset({"desk", "counter", "table", "stove", "cabinet", "dresser", "nightstand", "sideboard",
+                        "bench", "box", "fridge", "freezer", "washer", "dryer", "dishwasher", "oven", "microwave",
+                        "toilet", "safe", "wardrobe", "vanity", "chest"})
+"""Objects whose top is named with them: "the desk top", "the counter top" (one noun, not "top" after it)."""
 _FROM_SIDES = {"top": "top", "bottom": "bottom", "left": "left", "right": "right", "front": "front",
                "back": "back", "rear": "back", "end": "end", "last": "end"}  # fmt: skip
 _INDEX_WORDS = frozenset({"number", "no", "nr", "num", "#", "nb"})
@@ -213,6 +217,9 @@ class PhraseReader(AmountReader):
                 np.sup = True
                 j += 1
                 continue
+            if tag & lx.MOD and tok in lx.MODIFIERS and len(np.head) == 1 and np.head[0] in _HAS_A_TOP \
+                    and np.owner is None and self.np_cont(j + 1, n):
+                np.owner, np.head = np.head[0], []  # "the fridge left door": the fridge's, read as "its left door"
             # A side noun before "of" is the head: "the top of the box".
             side_noun = tag & lx.NOUN and j + 1 < n and w[j + 1] == "of"
             if tag & lx.MOD and tok in lx.MODIFIERS and not np.head and not side_noun:
@@ -296,6 +303,8 @@ class PhraseReader(AmountReader):
             # Verb/noun homographs ("switch", "slide") are nouns inside a phrase, not at its start.
             if tag & lx.VERB and not (opened or np.head or np.mods or np.attrs):
                 return not self.np_start(j + 1, n) or bool(self.g[j + 1] & lx.NOUN)
+            if tok == "top" and np.head and np.head[-1] in _HAS_A_TOP and not self.np_cont(j + 1, n):
+                return True  # "under the desk top": the desk's top, one noun
             if tag & (lx.PART | lx.MOD) and np.head:
                 return False  # "the drawer up", "the door back"
             if tag & lx.UNIT and np.head:
