@@ -180,3 +180,12 @@ def test_a_vague_open_past_its_point_goes_a_little_further_never_back(category):
                 assert d.target.openness == pytest.approx(openness + DEFAULT_PARSER.vague_little)
                 checked += 1
     assert checked >= 4
+
+
+def test_close_whatever_is_open_closes_every_open_part():
+    """"Close whatever is open" closes the open door and the open drawer, not a question between them."""
+    cabinet = load_asset("procedural:cabinet:0")
+    state = {"left_door_joint": 1.0, "right_drawer_joint": 0.1}
+    res = cabinet.ground("close whatever is open", state=state)
+    assert {d.joint for d in res.directives if d.status is Status.EXECUTED} == set(state)
+    assert all(res.configuration[j] == pytest.approx(0.0) for j in state)

@@ -161,7 +161,7 @@ def without_object_words(phrase: str, asset: Asset, scene: Scene, encoder: TextE
     return phrase
 
 
-_EVERYTHING_WORDS = frozenset({"everything", "all", "every", "each", "anything", "whole", "entire"})
+_EVERYTHING_WORDS = frozenset({"everything", "all", "every", "each", "anything", "whole", "entire", "whatever"})
 
 
 def means_everything(d: Directive) -> bool:

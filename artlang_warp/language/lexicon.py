@@ -96,7 +96,7 @@ _VERB_LEMMAS: dict[str, tuple[str, ...]] = {
     "flip": ("flip", "flick", "switch"),
     "light": ("leave", "keep", "get", "make", "set", "put", "have", "let", "give", "want", "need",
               "like", "place", "go", "hold", "take", "use", "fling", "throw", "ease", "prop", "wedge",
-              "force", "bang"),
+              "force", "bang", "finish", "complete"),
     # Verbs that name no motion of a joint: known (so never "corrected" into one that does, "hold" is
     # one letter from "fold") but read like an unknown verb.
     "unknown": ("grab", "grasp", "touch", "clean", "wipe", "inspect", "remove", "wash", "lock", "unlock",

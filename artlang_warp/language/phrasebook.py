@@ -200,6 +200,7 @@ ENDPOINT_PHRASES = PhraseTable(
         ("fully|completely|entirely|totally|wholly|maximally|full|wide|max", None),
         ("all the way", None),
         ("the whole|entire|full way", None),
+        ("the rest|remainder of the way", None),
         ("as far|much|wide as possible", None),
         ("as far|much|wide as it|they can|will|would|does|do [go]", None),
         ("as far|much|wide as it|they goes|go", None),

@@ -388,6 +388,8 @@ class PhraseReader(AmountReader):
             # Relative clause: "the door that is open", "the drawer which is below the sink",
             # "whichever door is open".
             wh = w[np.start] in ("whichever", "whatever") and tok in lx.COPULAS
+            if wh and w[np.start] == "whatever" and not np.head and np.quant is None:
+                np.quant = "all"  # "close whatever is open": everything that is
             if tok in ("that", "which") and j + 2 < n and (w[j + 1] in _NEG_COPULAS and w[j + 2] == "'t" or (
                     w[j + 1] in lx.COPULAS and w[j + 2] == "not")) and j + 3 < n and w[j + 3] in _NOT_STATE:
                 np.attrs.append(_NOT_STATE[w[j + 3]])  # "the door that isn't open": the closed door
