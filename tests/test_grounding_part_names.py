@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from artlang_warp.asset import load_asset
@@ -81,14 +82,14 @@ def test_words_for_another_object_move_nothing(spec, command):
 
 def test_a_fridge_freezer_is_its_drawer_or_one_of_its_doors():
     """A fridge with a door and a drawer: the freezer is the drawer. With two doors and no drawer, the
-    freezer is one of the doors, and the command asks which (it used to find nothing)."""
+    freezer is one of the doors: the smaller one (``test_a_fridges_freezer_is_its_smaller_compartment``)."""
     drawer_fridge = load_asset("procedural:fridge:1")
     (d,) = _acted(drawer_fridge.ground("open the freezer"))
     assert d.status is Status.EXECUTED and d.label == "drawer", d
     (d,) = _acted(drawer_fridge.ground("open the freezer door"))
     assert d.status is Status.EXECUTED and d.label == "door", d
     (d,) = _acted(load_asset("procedural:fridge:0").ground("open the freezer"))
-    assert d.status is Status.ABSTAINED and d.question == "Which door: the left door or the right door?"
+    assert d.status is Status.EXECUTED and d.label == "left door", d  # the narrower of a side-by-side
 
 
 def test_a_knob_is_a_dial_and_a_dial_a_knob_on_any_object():
@@ -99,3 +100,18 @@ def test_a_knob_is_a_dial_and_a_dial_a_knob_on_any_object():
     safe = load_asset("procedural:safe:0")  # one part labelled "dial"
     (d,) = safe.ground("turn the knob by 90 degrees").directives
     assert (d.status, d.part) == (Status.EXECUTED, "dial"), d
+
+
+def test_a_fridges_freezer_is_its_smaller_compartment():
+    """"Open the freezer" on a fridge with no part named freezer: its smaller door (the top one of a
+    top-freezer, the narrow side of a side-by-side); two drawers alike still ask."""
+    for seed, want in ((2, "top_door"), (0, "left_door")):
+        fridge = load_asset(f"procedural:fridge:{seed}")
+        doors = [n for n, p in fridge.graph.parts.items() if (p.label or "").endswith("door")]
+        posed = fridge.graph.posed_vertices(None)
+        size = {n: float(np.prod(posed[n].max(0) - posed[n].min(0))) for n in doors}
+        assert min(size, key=size.get) == want
+        (d,) = fridge.ground("open the freezer").directives
+        assert (d.status, d.part) == (Status.EXECUTED, want), d.to_json()
+    (d,) = load_asset("procedural:fridge:4").ground("open the freezer").directives
+    assert d.status is Status.ABSTAINED

@@ -12,9 +12,9 @@ from ..asset.model import Asset
 from ..config import DEFAULT_ACTUATION, GroundingConfig
 from ..encoders.text import TextEncoder
 from ..language.graph import Action, Directive, DirectiveGraph, RelationType
-from .part_names import as_part_kind, without_unknown_compounds
+from .part_names import as_part_kind, implied_attributes, without_unknown_compounds
 from .scene import Scene
-from .scores import action_scores, null_score, semantic_scores, spatial_scores
+from .scores import SIZE_WORDS, action_scores, null_score, semantic_scores, spatial_scores
 from .states import in_state, state_word
 from .whole import (OPENS_TOGETHER, control_parts, names_object, object_category, opening_parts, switches_object,
                     without_object_words)
@@ -104,6 +104,9 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
             frame, words = sides[i]
             d = replace(d, modifiers=list(d.modifiers) + [w for w in words if w not in d.modifiers],
                         frame=d.frame if d.modifiers else frame)
+        implied = [a for a in implied_attributes(d.head.split(), asset, scene) if a not in d.attributes]
+        if implied and not any(a in SIZE_WORDS for a in d.attributes):
+            d = replace(d, attributes=[*d.attributes, *implied])  # "open the freezer": the smaller door
         sem = sem_all[i]
         whole = False
         switching = switches_object(d)

@@ -14,7 +14,8 @@ from ..asset.model import Asset
 from .scene import Scene, moving_kinds
 from .whole import EVERYDAY_NAMES, object_category
 
-__all__ = ["EVERYDAY_PART_NAMES", "ANY_CATEGORY_NAMES", "as_part_kind", "without_unknown_compounds"]
+__all__ = ["EVERYDAY_PART_NAMES", "ANY_CATEGORY_NAMES", "IMPLIED_SIZE", "as_part_kind", "without_unknown_compounds",
+           "implied_attributes"]
 
 EVERYDAY_PART_NAMES: dict[str, dict[str, tuple[str, ...]]] = {
     "laptop": {"lid": ("screen", "display", "monitor", "lcd")},
@@ -34,6 +35,20 @@ EVERYDAY_PART_NAMES: dict[str, dict[str, tuple[str, ...]]] = {
 ANY_CATEGORY_NAMES: dict[str, tuple[str, ...]] = {"knob": ("dial",), "dial": ("knob",)}
 """Names of a part kind on every object (after its category's own table): an oven's or microwave's
 knob is its "dial", a safe's dial its "knob"."""
+
+
+IMPLIED_SIZE: dict[str, dict[str, str]] = {"refrigerator": {"freezer": "smaller"}}
+"""Category → everyday name → the size word it implies where no part bears the name: a fridge's
+freezer is its smaller compartment (the top or bottom third, the narrow side of a side-by-side), so
+"open the freezer" on a fridge with a large and a small door opens the small one; doors alike still ask."""
+
+
+def implied_attributes(words: list[str], asset: Asset, scene: Scene) -> list[str]:
+    """Size words an everyday part name implies on this asset (``IMPLIED_SIZE``), for the name's words
+    ``words`` (the head noun's)."""
+    table = IMPLIED_SIZE.get(object_category(asset, IMPLIED_SIZE), {})
+    named = {w for t in scene.anchor_texts for w in t.split()}
+    return [size for name, size in table.items() if name in words and name not in named]
 
 
 _OBJECT_WORDS = frozenset(w for c, names in EVERYDAY_NAMES.items() for n in (c, *names) for w in n.split()) | frozenset(
