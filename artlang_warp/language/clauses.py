@@ -305,6 +305,32 @@ def _note_order(cl: Clause, w: list[str], i: int, m: tuple) -> None:
     cl.in_turn = side or "reading"
 
 
+_RANGE_WORDS = frozenset({"through", "thru", "to", "till", "until"})
+_RANGE_MAX = 20
+"""Longest index range read ("drawers 2 through 4"); a longer one is left as said."""
+
+
+def _index_range(reader: PhraseReader, open_nps: list[NounPhrase], i: int, b: int) -> tuple[list[NounPhrase], int] | None:
+    """The indices after the last one in "drawers 2 through 4", "doors one to three": one phrase per
+    index past the first, of its head (index after), or None."""
+    last = open_nps[-1] if open_nps else None
+    if last is None or not last.indexed or last.ord_index is None or last.end != i or i + 1 >= b \
+            or reader.w[i] not in _RANGE_WORDS:
+        return None
+    if reader.w[i] not in ("through", "thru") and not last.head_plural:
+        return None  # "open drawer 2 to 10" is an amount; "drawers 2 to 4" a range
+    got = reader.index_at(i + 1, b)
+    if got is None or not last.ord_index < got[0] <= last.ord_index + _RANGE_MAX:
+        return None
+    last.head_plural = False
+    out = []
+    for v in range(last.ord_index + 1, got[0] + 1):
+        np = NounPhrase(i)
+        np.head, np.ord_index, np.indexed, np.end = list(last.head), v, True, got[1]
+        out.append(np)
+    return out, got[1]
+
+
 def _negated_place(reader: PhraseReader, open_nps: list[NounPhrase], i: int, b: int) -> tuple[NounPhrase, int] | None:
     """A position alone after a negation ("the doors that are not on the left", "the drawers not at the
     top"): the ones placed there, of the last phrase's kind, as an exception (index after), or None."""
@@ -475,6 +501,14 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
         tok, tag = w[i], g[i]
         counted = _bare_count(w, i, b, g if open_nps and not open_nps[-1].head else None) \
             if except_next and open_nps else None
+        span = _index_range(reader, open_nps, i, b)
+        if span is not None:  # "drawers 2 through 4": drawers 3 and 4 too
+            more, i = span
+            for np in more:
+                np.neg, np.disjunct = neg_next or cl.neg, disj
+                open_nps.append(np)
+                cl.nps.append(np)
+            continue
         placed = _negated_place(reader, open_nps, i, b) if except_next else None
         if placed is not None:  # "the doors that are not on the left": the ones there are left out
             np, i = placed
