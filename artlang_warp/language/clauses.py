@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from . import lexicon as lx
 from .graph import Frame
+from .clause_marks import DURATION_PRE, bare_all, bare_count, but_excepts, index_range, negated_place, note_order
 from .numbers import parse_number
 from .phrases import Amount, NounPhrase, PhraseReader
 from .tokens import Tokens
@@ -262,109 +263,8 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
         host = next((cl for cl in out if cl.a <= at < cl.b), None) or next(
             (cl for cl in reversed(out) if cl.b <= at), out[0] if out else None)
         if host is not None:
-            _note_order(host, w, at, m)
+            note_order(host, w, at, m)
     return out
-
-
-_CLAUSE_END = (",", ".", ";", "and", "then", "!", "?")
-
-
-def _bare_count(w: list[str], i: int, b: int, g: list[int] | None = None) -> tuple[int, int, str | None] | None:
-    """A count alone at i ("but one", "except for two", "but one of them"), or with ``g`` given a count
-    and a bare noun ending the phrase ("all but one door"): (count, end, noun or None), or None."""
-    if i < b and w[i] == "for":
-        i += 1
-    if i < b and w[i] == "one":
-        value, j = 1, i + 1
-    else:
-        got = parse_number(w, i, b) if i < b else None
-        if got is None or got[0].fraction or not (float(got[0].value).is_integer() and 1 <= got[0].value <= 100):
-            return None
-        value, j = int(got[0].value), got[1]
-    if j + 2 <= b and w[j] == "of" and w[j + 1] in ("them", "those", "these"):
-        j += 2
-    noun = None
-    if g is not None and j < b and (g[j] & lx.NOUN or (g[j] == 0 and w[j].isalpha())) and (j + 1 >= b or w[j + 1] in _CLAUSE_END):
-        noun, j = w[j], j + 1
-    if j < b and w[j] not in _CLAUSE_END:
-        return None
-    return value, j, noun
-
-
-_ORDER_SIDES = frozenset({"left", "right", "top", "bottom"})
-_DURATION_PRE = frozenset({"for", "over", "within", "in", "during"})
-"""Words before a duration ("over 3 seconds", "in 2 seconds"), skipped with it."""
-
-
-def _note_order(cl: Clause, w: list[str], i: int, m: tuple) -> None:
-    """An order phrase ("one by one", "from left to right", "starting at the top") makes the clause's
-    plurals move in turn: from the side it names first, else in reading order."""
-    if m[0] != "turn":
-        return
-    side = next((t for t in w[i:m[1]] if t in _ORDER_SIDES), None)
-    cl.in_turn = side or "reading"
-
-
-_RANGE_WORDS = frozenset({"through", "thru", "to", "till", "until"})
-_RANGE_MAX = 20
-"""Longest index range read ("drawers 2 through 4"); a longer one is left as said."""
-
-
-def _index_range(reader: PhraseReader, open_nps: list[NounPhrase], i: int, b: int) -> tuple[list[NounPhrase], int] | None:
-    """The indices after the last one in "drawers 2 through 4", "doors one to three": one phrase per
-    index past the first, of its head (index after), or None."""
-    last = open_nps[-1] if open_nps else None
-    if last is None or not last.indexed or last.ord_index is None or last.end != i or i + 1 >= b \
-            or reader.w[i] not in _RANGE_WORDS:
-        return None
-    if reader.w[i] not in ("through", "thru") and not last.head_plural:
-        return None  # "open drawer 2 to 10" is an amount; "drawers 2 to 4" a range
-    got = reader.index_at(i + 1, b)
-    if got is None or not last.ord_index < got[0] <= last.ord_index + _RANGE_MAX:
-        return None
-    last.head_plural = False
-    out = []
-    for v in range(last.ord_index + 1, got[0] + 1):
-        np = NounPhrase(i)
-        np.head, np.ord_index, np.indexed, np.end = list(last.head), v, True, got[1]
-        out.append(np)
-    return out, got[1]
-
-
-def _negated_place(reader: PhraseReader, open_nps: list[NounPhrase], i: int, b: int) -> tuple[NounPhrase, int] | None:
-    """A position alone after a negation ("the doors that are not on the left", "the drawers not at the
-    top"): the ones placed there, of the last phrase's kind, as an exception (index after), or None."""
-    if not open_nps:
-        return None
-    pos = lx.POSITION_PHRASES.match(reader.w, i, b)
-    if pos is None or reader.noun_follows(pos[1], b):
-        return None
-    np = NounPhrase(i)
-    np.one, np.head_plural = True, open_nps[-1].head_plural or open_nps[-1].quant is not None
-    np.end = reader._position(np, i, pos)
-    return (np, np.end) if np.mods else None
-
-
-def _bare_all(np: NounPhrase) -> bool:
-    """"all" with its noun still to come ("all but one door"); not "everything"."""
-    return not np.head and np.quant == "all" and np.pron is None
-
-
-def _but_excepts(last: NounPhrase, w: list[str], i: int, b: int, g: list[int]) -> bool:
-    """Whether "but" at ``i`` means "except": after a plural or quantifier and before a phrase of the
-    same kind ("all doors but the left one", "everything but the drawers"), not "both doors but the
-    drawer too"."""
-    if not (last.quant is not None or last.head_plural) or i + 1 >= b:
-        return False
-    if _bare_count(w, i + 1, b, g if not last.head else None) is not None:
-        return True  # "all the doors but one", "all but one door"
-    if w[i + 1] not in ("the", "this", "that", "these", "those", "its"):
-        return False
-    ahead = w[i + 1:min(b, i + 7)]
-    if any(a in ("too", "also") for a in ahead):
-        return False
-    kind = {h.rstrip("s") for h in last.head}
-    return not last.head or any(a in ("one", "ones") or a.rstrip("s") in kind for a in ahead)
 
 
 def read_clause(reader: PhraseReader, cl: Clause) -> None:
@@ -388,7 +288,7 @@ def read_clause(reader: PhraseReader, cl: Clause) -> None:
         if tok in _FILLER_FIRST:
             m = lx.FILLER_PHRASES.match(w, i, b)
             if m is not None:
-                _note_order(cl, w, i, m)
+                note_order(cl, w, i, m)
                 i = m[1]
                 continue
         if tag & lx.FILL and (not tag & lx.NOUN or i + 1 >= b or g[i + 1] & (lx.FILL | lx.VERB | lx.PUNCT)):
@@ -499,9 +399,9 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
     neg_next = except_next = disj = False
     while i < b:
         tok, tag = w[i], g[i]
-        counted = _bare_count(w, i, b, g if open_nps and not open_nps[-1].head else None) \
+        counted = bare_count(w, i, b, g if open_nps and not open_nps[-1].head else None) \
             if except_next and open_nps else None
-        span = _index_range(reader, open_nps, i, b)
+        span = index_range(reader, open_nps, i, b)
         if span is not None:  # "drawers 2 through 4": drawers 3 and 4 too
             more, i = span
             for np in more:
@@ -509,7 +409,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                 open_nps.append(np)
                 cl.nps.append(np)
             continue
-        placed = _negated_place(reader, open_nps, i, b) if except_next else None
+        placed = negated_place(reader, open_nps, i, b) if except_next else None
         if placed is not None:  # "the doors that are not on the left": the ones there are left out
             np, i = placed
             np.neg, np.except_, np.disjunct = True, True, disj
@@ -518,7 +418,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
             cl.nps.append(np)
             continue
         if counted is not None:  # "all the doors but one": one of them, not said which
-            if counted[2] is not None and _bare_all(open_nps[-1]):  # "all but one door": all the doors
+            if counted[2] is not None and bare_all(open_nps[-1]):  # "all but one door": all the doors
                 open_nps[-1].head, open_nps[-1].head_plural = [lx.singular(counted[2])[0]], True
             np = NounPhrase(i)
             np.one, np.count, np.end = True, counted[0], counted[1]
@@ -538,7 +438,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                     disj = True
                     for np in open_nps:
                         np.disjunct = True
-                if tok == "but" and open_nps and _but_excepts(open_nps[-1], w, i, b, g):
+                if tok == "but" and open_nps and but_excepts(open_nps[-1], w, i, b, g):
                     neg_next = except_next = True  # "all doors but the left one": except
                     i += 1
                     continue
@@ -558,7 +458,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                     tok == "not" and i >= 2 and w[i - 1] in lx.COPULAS and w[i - 2] in ("that", "which")) or (
                     tok in ("isn", "aren", "wasn", "weren") and i >= 1 and w[i - 1] in ("that", "which"))  # "that is not"
                 k = m[1] if m is not None else i + 1
-                if tok == "not" and open_nps and open_nps[-1].end == i and _negated_place(reader, open_nps, k, b):
+                if tok == "not" and open_nps and open_nps[-1].end == i and negated_place(reader, open_nps, k, b):
                     except_next = True  # "the drawers not on the left"
                 i = k
                 continue
@@ -585,14 +485,14 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                 post_seen = True
                 i = m[1]
                 continue
-        if tag & (lx.DIGIT | lx.NUMW) or tok in _DURATION_PRE:
-            k = i + 1 if tok in _DURATION_PRE else i
+        if tag & (lx.DIGIT | lx.NUMW) or tok in DURATION_PRE:
+            k = i + 1 if tok in DURATION_PRE else i
             got_n = parse_number(w, k, b) if k < b and g[k] & (lx.DIGIT | lx.NUMW) else None
             if got_n is not None and got_n[1] < b and w[got_n[1]] in lx.TIME_WORDS:
                 i = got_n[1] + 1  # "wait 2 seconds", "slowly over 3 seconds": durations are not amounts
                 continue
             last = open_nps[-1] if open_nps else None
-            if last is not None and last.indexed and last.conj_after and tok != "for":
+            if last is not None and last.indexed and last.conj_after and tok not in DURATION_PRE:
                 idx = reader.index_at(i, b)
                 if idx is not None:  # "drawers 1 and 2": another index of the same head
                     np = NounPhrase(i)
@@ -618,7 +518,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
         if tok in _FILLER_FIRST and tag & lx.PART:
             m = lx.FILLER_PHRASES.match(w, i, b)
             if m is not None:  # "open the drawers in turn": how, not which way
-                _note_order(cl, w, i, m)
+                note_order(cl, w, i, m)
                 i = m[1]
                 continue
         if tag & lx.PART and tok in lx.PARTICLES and _particle_after_object(reader, i, b):
@@ -646,7 +546,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
         if tok in _FILLER_FIRST:
             m = lx.FILLER_PHRASES.match(w, i, b)
             if m is not None:
-                _note_order(cl, w, i, m)
+                note_order(cl, w, i, m)
                 i = m[1]
                 continue
         if tag & lx.PARTICIPLE and open_nps and cl.verb in (None, "light") and not reader.noun_follows(i + 1, b):
