@@ -189,3 +189,18 @@ def test_close_whatever_is_open_closes_every_open_part():
     res = cabinet.ground("close whatever is open", state=state)
     assert {d.joint for d in res.directives if d.status is Status.EXECUTED} == set(state)
     assert all(res.configuration[j] == pytest.approx(0.0) for j in state)
+
+
+def test_closing_most_of_the_way_is_a_position_not_a_step_of_the_range():
+    """"Close the door most of the way" from 86 % open leaves it a quarter open, "almost all the way" a
+    tenth (positions, as "close it halfway"); "close it a little" is a step from where it stands."""
+    fridge = load_asset("procedural:fridge:0")
+    j = fridge.graph.joint("left_door_joint")
+    state = {j.name: 1.5}
+    span = j.upper - j.lower
+    for command, openness in (("close the left door most of the way", 1 - DEFAULT_PARSER.vague_mostly),
+                              ("close the left door almost all the way", 1 - DEFAULT_PARSER.vague_nearly)):
+        (d,) = fridge.ground(command, state=state).directives
+        assert d.status is Status.EXECUTED and d.target.value == pytest.approx(j.lower + openness * span), command
+    (d,) = fridge.ground("close the left door a little", state=state).directives
+    assert d.target.value == pytest.approx(1.5 - DEFAULT_PARSER.vague_little * span)

@@ -29,7 +29,7 @@ class Amount:
     """An amount before its type is fixed: kind endpoint | fraction | metric | pose, SI value (for a
     pose: its name in ``unit``), relativity."""
 
-    __slots__ = ("kind", "value", "unit", "rel", "vague", "bare", "times")
+    __slots__ = ("kind", "value", "unit", "rel", "vague", "bare", "times", "extent")
 
     def __init__(self, kind: str, value: float | None = None, unit: str | None = None) -> None:
         self.kind = kind
@@ -42,6 +42,9 @@ class Amount:
         """A number with no unit, no "%" and no "of the way" ("open it to 30")."""
         self.times = False
         """A count of whole turns ("turn the dial three times", "twice"): a turn for turning verbs only."""
+        self.extent = False
+        """A vague amount that says how much of the way ("partway", "most of the way", "nearly all the
+        way"), a position like "halfway", not a step like "a little"."""
 
 
 def _turns(count: float) -> Amount:
@@ -147,6 +150,7 @@ class AmountReader:
             if m is not None and not (self.np_cont(m[1], n) and not g[m[1]] & lx.MARK):
                 amt = Amount("fraction", vague_values[m[0]], "fraction")  # type: ignore[index]
                 amt.vague = True
+                amt.extent = m[0] in _EXTENTS
                 if w[m[1] - 1] == "more":
                     amt.rel = True  # "a little more": from where it is
                 k = m[1]
@@ -256,6 +260,9 @@ class AmountReader:
         """Whether an amount starts at k (keeps "with a quarter turn" from being a relation)."""
         return k < n and self.amount(k, n) is not None
 
+
+_EXTENTS = frozenset({"partial", "mostly", "nearly"})
+"""Vague amounts of the way ("partway", "most of the way", "almost all the way"): positions."""
 
 _BARE_RELATIVE = {"more": 1.0, "further": 1.0, "farther": 1.0, "wider": 1.0, "extra": 1.0, "less": -1.0,
                   "narrower": -1.0, "fewer": -1.0}

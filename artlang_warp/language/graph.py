@@ -84,7 +84,8 @@ class MagnitudeType(str, Enum):
     Absolute types are positions, relative types signed increments along the action. An amount with
     neither "to" nor "by"/"more" is read as a position for open ("open it 30 degrees") and as an
     increment for close, turn and move ("close it 10 degrees", "rotate the knob 90 degrees"), except
-    fractions of the way, which are positions for close too ("close it halfway").
+    fractions of the way, which are positions for close too ("close it halfway", and the vague "most
+    of the way", "partway", "almost all the way"; "close it a little" stays a step).
     """
 
     ENDPOINT = "endpoint"

@@ -273,10 +273,10 @@ class _Resolver:
         if amt.kind == "fraction":
             rel = amt.rel
             if rel is None:
-                if action in (Action.TURN, Action.MOVE) or (action == Action.CLOSE and amt.vague):
-                    rel = True
+                if action in (Action.TURN, Action.MOVE) or (action == Action.CLOSE and amt.vague and not amt.extent):
+                    rel = True  # "close it a little": a step
                 elif action == Action.CLOSE:
-                    value = 1.0 - value  # "close it three quarters of the way" → openness 0.25
+                    value = 1.0 - value  # "close it three quarters / most of the way" → openness 0.25
                     rel = False
                 else:
                     rel = False
