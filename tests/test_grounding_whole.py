@@ -219,6 +219,10 @@ def test_a_switch_whose_on_position_is_unknown_asks_which_is_on(partnet_dir):
         (d,) = faucet.ground(command).directives
         assert d.status is Status.ABSTAINED and d.part == "link_0", (command, d)
         assert d.question.startswith("Which position of") and d.question.endswith("is on?")
+    (d,) = faucet.ground("open the faucet").directives  # nothing opens: its turning control, not its base
+    assert d.status is Status.ABSTAINED and d.part == "link_0" and d.question.endswith("is open?"), d
+    (d,) = load_asset(partnet_dir / "102873").ground("open the camera").directives  # buttons do not open it
+    assert d.status is Status.REJECTED and "fixed" in d.reason
 
 
 def test_a_box_opens_all_its_flaps_and_glasses_fold_both_legs(partnet_dir):

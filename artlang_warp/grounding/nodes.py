@@ -92,6 +92,7 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
     allowed = np.ones(k, dtype=bool)
     nodes = []
     together, openings, controls = _ways(asset, scene)
+    valves = controls & np.array([j is not None and asset.graph.joint(j).type.is_rotational for j in scene.joints], bool)
     names_it = [not d.actionable and not d.negated and d.refers_to is None and not scene.movable.all()
                 and names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match)
                 for i, d in enumerate(graph.directives)]
@@ -111,6 +112,8 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
         whole = False
         switching = switches_object(d)
         ways = controls if switching else openings  # "turn on the oven": a knob, not its door
+        if not switching and not openings.any():
+            ways = valves  # "open the faucet", with nothing that opens: the control it turns, not a button
         if d.actionable and d.action in (Action.OPEN, Action.CLOSE) and not d.plural and d.refers_to is None \
                 and ways.any() and (bare_pronoun(d) or
                                     names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match)):
