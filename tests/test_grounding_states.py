@@ -204,3 +204,18 @@ def test_closing_most_of_the_way_is_a_position_not_a_step_of_the_range():
         assert d.status is Status.EXECUTED and d.target.value == pytest.approx(j.lower + openness * span), command
     (d,) = fridge.ground("close the left door a little", state=state).directives
     assert d.target.value == pytest.approx(1.5 - DEFAULT_PARSER.vague_little * span)
+
+
+def test_a_turn_with_no_direction_goes_the_way_the_joint_can(partnet_dir):
+    """"Turn the blade by 90 degrees" on a knife whose blade stands at the end of its range (−167°..0°)
+    turns it the one way it can go, instead of rejecting +90° as out of range; a turn too large either
+    way is still rejected with the range, and a stated direction is kept."""
+    knife = load_asset(partnet_dir / "101054")
+    (d,) = knife.ground("turn the blade by 90 degrees").directives
+    assert d.status is Status.EXECUTED and d.target.value == pytest.approx(-math.pi / 2)
+    (d,) = knife.ground("turn the blade by 200 degrees").directives
+    assert d.status is Status.REJECTED and "outside its range" in d.reason
+    (d,) = knife.ground("turn the blade by 90 degrees", state={"joint_0": -1.0}).directives
+    assert d.target.value == pytest.approx(-1.0 - math.pi / 2)  # +90° would pass 0°: the other way
+    (d,) = knife.ground("turn the blade by 30 degrees", state={"joint_0": -1.0}).directives
+    assert d.target.value == pytest.approx(-1.0 + math.pi / 6)  # both ways fit: the first observed sense

@@ -11,7 +11,9 @@ current value, v the magnitude value, u = sign(q_o − q_c) and σ = +1 towards 
 - relative metric:    q* = q_now + σ u v
 
 For turn/move/press (no open/closed reading) q_c, q_o are replaced by the first and second observed
-states, and σ by the sense the requested direction resolves to. A target is accepted only when its
+states, and σ by the sense the requested direction resolves to; a step with no direction said that
+the joint can take only the other way from where it stands ("turn the blade by 90 degrees" at the end
+of its range) goes that way, −σ. A target is accepted only when its
 unit fits the joint and it lies inside the supported interval; otherwise the directive is rejected
 with a reason a person understands. Nothing is ever clipped. Absolute amounts are positions: "open the
 drawer to 8 cm" goes to 8 cm from wherever it stands, also when that means pushing it in. Continuous
@@ -50,6 +52,10 @@ def format_value(x: float, unit: str | None) -> str:
     if unit == "m":
         return f"{x * 100:.4g} cm"
     return f"{x:.4g}"
+
+
+_STEPS = (MagnitudeType.RELATIVE_FRACTION, MagnitudeType.RELATIVE_METRIC)
+"""Increments: with no direction said, a step the joint can only take one way goes that way."""
 
 
 def convert_target(d: Directive, joint: Joint, q_now: float, *, q_closed: float | None, q_open: float | None,
@@ -103,6 +109,9 @@ def convert_target(d: Directive, joint: Joint, q_now: float, *, q_closed: float 
         target = qc + u * v if opening or joint.type is not JointType.CONTINUOUS else v
     else:  # relative metric
         target = q_now + sigma * u * v
+    if not opening and d.direction is None and m.type in _STEPS and joint.type is not JointType.CONTINUOUS \
+            and not joint.contains(target, tol=_TOL) and joint.contains(2.0 * q_now - target, tol=_TOL):
+        target = 2.0 * q_now - target  # "turn the blade by 90 degrees" where it turns only one way from here
     openness = (target - qc) / span if opening or (q_closed is not None and abs(span) > 1e-12) else None
     if joint.type is JointType.CONTINUOUS:
         return TargetOutcome(float(target), None, None)
