@@ -203,6 +203,8 @@ ACTIONS = _c("actions", [
     ("set the screen upright", D("move", "screen", mag=("absolute_metric", None, None))),
     ("raise the lid into the upright position", D("open", "lid", direction="up", mag=("absolute_metric", None, None))),
     ("open the upright freezer", D("open", "freezer", attrs=("upright",))),
+    ("fold the blade out", D("open", "blade", direction="out")),
+    ("fold out the leaf", D("open", "leaf", direction="out")),
     ("push the screen back", D("move", "screen", direction="in")),
     ("push the toilet seat back", D("move", "toilet seat", direction="in")),
     ("push the drawer back", D("close", "drawer", direction="in")),

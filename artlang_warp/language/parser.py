@@ -227,6 +227,8 @@ class _Resolver:
             act = Action.CLOSE
             if verb == "push" and d is None:
                 d = "in"
+        elif cl.lemma == "fold" and d == "out":
+            act = Action.OPEN  # "fold the blade out", "fold out the leaf": unfold
         elif verb in _VERB_ACTION:
             act = _VERB_ACTION[verb]
             if verb == "pop" and d is None:
