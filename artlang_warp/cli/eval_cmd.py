@@ -72,12 +72,8 @@ def _notes(res: dict) -> list[str]:
     pn = res.get("partnet", {}).get("per_object", {})
     low = [k for k, v in pn.items() if v["accuracy"] < 0.8]
     if low:
-        notes.append(f"PartNet objects {', '.join(low)}: their folding joints (knife blade, glasses legs) rest at an "
-                     "end of their range and have no open/closed reading in the dataset, so the commands turn them "
-                     "\"by N degrees\" without a direction; the dataset accepts either feasible sense, while "
-                     "grounding always turns σ = +1 without a stated direction and rejects the request as out of range.")
+        notes.append(f"PartNet objects {', '.join(low)} ground below 0.8 of their commands (the per-object table); "
+                     "their failures are not explained here.")
     if kinds.get("relational", {}).get("accuracy", 1.0) < 0.9:
-        notes.append("Relational directives are the main residual grounding error: the directional relation "
-                     "feature has no adjacency term, so \"the drawer above the bottom drawer\" cannot prefer the "
-                     "adjacent drawer over farther ones, and handles mounted on the named part compete with it.")
+        notes.append("Relational directives ground below 0.9 (the by-kind table): the main residual error.")
     return notes

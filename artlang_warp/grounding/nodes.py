@@ -91,8 +91,7 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
     k = len(scene.names)
     allowed = np.ones(k, dtype=bool)
     nodes = []
-    together, openings, controls = _ways(asset, scene)
-    valves = controls & np.array([j is not None and asset.graph.joint(j).type.is_rotational for j in scene.joints], bool)
+    together, openings, controls, valves = _ways(asset, scene)
     names_it = [not d.actionable and not d.negated and d.refers_to is None and not scene.movable.all()
                 and names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match)
                 for i, d in enumerate(graph.directives)]
@@ -139,14 +138,16 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
 
 
 def _ways(asset: Asset, scene: Scene) -> tuple:
-    """The object's category's ``OPENS_TOGETHER`` nouns (None elsewhere), its openings and its
-    controls, as (K,) masks; computed once per scene."""
+    """The object's category's ``OPENS_TOGETHER`` nouns (None elsewhere), its openings, its controls
+    and the controls that turn, as (K,) masks; computed once per scene."""
     key = (asset.meta.get("category"), tuple(scene.anchor_texts), tuple(scene.movable))
     cached = scene.extras.get("ways")
     if cached is None or cached[0] != key:
         together = OPENS_TOGETHER.get(object_category(asset))
-        cached = scene.extras["ways"] = (key, together, opening_parts(scene, together or frozenset()),
-                                         control_parts(scene))
+        controls = control_parts(scene)
+        turning = np.array([j is not None and asset.graph.joint(j).type.is_rotational for j in scene.joints], bool)
+        cached = scene.extras["ways"] = (key, together, opening_parts(scene, together or frozenset()), controls,
+                                         controls & turning)
     return cached[1:]
 
 
