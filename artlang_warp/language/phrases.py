@@ -20,8 +20,9 @@ _SIDE_CANON = {"left": "left", "right": "right", "top": "top", "bottom": "bottom
                "back": "back", "rear": "back", "middle": "middle", "center": "middle",
                "centre": "middle"}  # fmt: skip
 _ORDER_FIRST = frozenset({"one", "in", "from", "starting"})
-_UPWARDS = frozenset({"up", "down", "upwards", "downwards"})
 """First words of the filler phrases that can follow a head noun ("one by one", "in turn")."""
+_UPWARDS = frozenset({"up", "down", "upwards", "downwards"})
+"""Last words of "from the bottom up": after an ordinal they say the way it counts."""
 _ROOM_SIDES = {"floor": "bottom", "ground": "bottom", "ceiling": "top"}
 _HAS_A_TOP = frozenset({"desk", "counter", "table", "stove", "cabinet", "dresser", "nightstand", "sideboard",
                         "bench", "box", "fridge", "freezer", "washer", "dryer", "dishwasher", "oven", "microwave",
