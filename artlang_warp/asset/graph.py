@@ -381,10 +381,12 @@ class ArticulationGraph:
             return np.zeros((0, 3)), np.zeros((0, 3), np.int64), np.zeros(0, np.int32)
         return np.concatenate(vs), np.concatenate(fs), np.concatenate(ids)
 
-    def joint_world(self, joint: Joint | str, values: Mapping[str, float] | None = None):
-        """Axis direction and pivot (None for prismatic) of a joint in the base frame at a configuration."""
+    def joint_world(self, joint: Joint | str, values: Mapping[str, float] | None = None,
+                    tf: Mapping[str, np.ndarray] | None = None):
+        """Axis direction and pivot (None for prismatic) of a joint in the base frame at a configuration;
+        ``tf`` is ``fk(values)`` where the caller has it already."""
         j = self.joint(joint) if isinstance(joint, str) else joint
-        tf = self.fk(values)[j.parent]
+        tf = (self.fk(values) if tf is None else tf)[j.parent]
         axis, point = j.axis_in_parent()
         axis_w = tf[:3, :3] @ axis
         point_w = None if point is None or not j.type.is_rotational else tf[:3, :3] @ point + tf[:3, 3]

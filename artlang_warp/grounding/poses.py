@@ -59,14 +59,15 @@ def upright_angle(graph: ArticulationGraph, joint: Joint, state: dict[str, float
     if joint.type is not JointType.REVOLUTE:
         return None, ("it slides, so it has no upright angle" if joint.type is JointType.PRISMATIC
                       else "it turns without end, so it has no upright angle")
-    axis, pivot = graph.joint_world(joint, state)
+    tf = graph.fk(state)
+    axis, pivot = graph.joint_world(joint, state, tf)
     a = np.asarray(axis, float) / np.linalg.norm(axis)
     up = np.asarray(up, float)
     up_x = up - (up @ a) * a
     if np.linalg.norm(up_x) < LEVEL_HINGE:
         return None, "it swings on an upright hinge, so it stands the same way at every angle"
-    tf = graph.fk(state)[joint.child]
-    points = graph.parts[joint.child].vertices @ tf[:3, :3].T + tf[:3, 3]
+    here = tf[joint.child]
+    points = graph.parts[joint.child].vertices @ here[:3, :3].T + here[:3, 3]
     if len(points) == 0:
         return None, "it has no geometry to stand upright"
     v_x, either_way = _long_direction(points, a, np.asarray(pivot, float))

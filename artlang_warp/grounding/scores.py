@@ -552,7 +552,7 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
                     travel = d1 - d0  # its whole motion, from q(0) to q(1)
                     n = float(np.linalg.norm(travel))
                     at_end = n > 1e-9 and abs(float(travel @ u)) / n > 0.5  # it moves that way, but is at the end
-                    way = _way_word(d.direction, j.type, g.joint_world(j, state)[0], axes["up"])
+                    way = _way_word(d.direction, j.type, g.joint_world(j, state, tf)[0], axes["up"])
                     reasons[i] = f"it is already as far {way} as it goes" if at_end else f"it cannot move {way}"
                 else:
                     score[i] += max(cos)
@@ -583,7 +583,7 @@ def spin_cosines(asset, scene: Scene, part_index: int, state: dict[str, float], 
     if not j.type.is_rotational:
         return None
     tf = g.fk(state) if tf is None else tf
-    axis, pivot = g.joint_world(j, state)
+    axis, pivot = g.joint_world(j, state, tf)
     a = np.asarray(axis, float) / np.linalg.norm(axis)
     view = next((v for v in (axes["front"], axes["up"]) if abs(float(a @ v)) >= FACING), None)
     if view is None or pivot is None:
