@@ -17,11 +17,11 @@ from .arrangement import (DIRECTIONAL, RELATION_WORDS, describe, in_line, landma
 from .groups import with_group
 from .nodes import Node, on_the_object
 from .outcome import actuate_part, generic_movers, null_result, one_per_joint, part_name, result
-from .question import part_phrases, spoken_list
+from .question import part_phrases, shared_noun, spoken_list
 from .result import DirectiveResult, Status
 from .scene import Scene
-from .sequence import every_nth, in_turn_order
 from .scores import placed, placed_band
+from .sequence import every_nth, in_turn_order
 from .whole import means_everything, opening_parts
 
 __all__ = ["plural_members", "group_landmarks", "group_results", "expand_plural", "relation_filter",
@@ -129,7 +129,7 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
         if 1 < len(members) <= 6:
             r.candidates = [scene.names[m] for m in members]
             opts = part_phrases(members, scene, asset.graph.frame, d.frame, among_all=True)
-            noun = scene.anchor_texts[members[0]] if len({scene.anchor_texts[m] for m in members}) == 1 else "part"
+            noun = shared_noun(members, scene)
             many = unnamed.d.count if unnamed is not None and (unnamed.d.count or 1) > 1 else None
             which = f"{many} {plural_noun(noun)}" if many else noun  # "all but two drawers"
             r.question = f"Which {which} should I leave out: {spoken_list(opts)}?"

@@ -9,7 +9,7 @@ from ..language.lexicon import COMPONENT_NOUNS
 from .scene import Scene, moves_with
 from .scores import _ranks, frame_axes
 
-__all__ = ["qualifiers", "clarifying_question", "part_phrases", "spoken_list"]
+__all__ = ["qualifiers", "clarifying_question", "part_phrases", "spoken_list", "reading_order", "shared_noun"]
 
 _WORDS = {"right": ("left", "right"), "up": ("bottom", "top"), "front": ("back", "front")}
 _ENDS = {"right": ("leftmost", "rightmost"), "up": ("bottom", "top"), "front": ("backmost", "frontmost")}
@@ -146,7 +146,7 @@ def part_phrases(indices: list[int], scene: Scene, frame_obj, frame: Frame = Fra
         if among_all and len(every) > len(group):
             quals = dict(zip(every, qualifiers(every, scene, frame_obj, frame)))
             if len({quals[i] for i in group}) == len(group):
-                opts += [_describe(text, quals[i]) for i in _rows_first(group, scene, frame_obj, frame)]
+                opts += [_describe(text, quals[i]) for i in reading_order(group, scene, frame_obj, frame)]
                 continue
         opts += _phrases(text, group, scene, frame_obj, frame)
     return opts
@@ -175,10 +175,16 @@ def _by_host(text: str, group: list[int], scene: Scene, frame_obj, frame: Frame)
     if len({quals[h] for h in hosts.values()}) != len(group):
         return None
     of = {h: i for i, h in hosts.items()}
-    return [_describe(f"{host_kind} {kind}", quals[h]) for h in _rows_first(list(of), scene, frame_obj, frame)]
+    return [_describe(f"{host_kind} {kind}", quals[h]) for h in reading_order(list(of), scene, frame_obj, frame)]
 
 
-def _rows_first(indices: list[int], scene: Scene, frame_obj, frame: Frame) -> list[int]:
+def shared_noun(indices: list[int], scene: Scene) -> str:
+    """The anchor phrase the parts share ("drawer"), else "part": the noun of a question about them."""
+    texts = {scene.anchor_texts[i] for i in indices}
+    return texts.pop() if len(texts) == 1 else "part"
+
+
+def reading_order(indices: list[int], scene: Scene, frame_obj, frame: Frame) -> list[int]:
     """``indices`` in reading order: rows from the top, each from the left (positions within 5 % of
     the spread count as one row or column)."""
     if len(indices) < 2:
@@ -197,7 +203,7 @@ def _phrases(noun: str, indices: list[int], scene: Scene, frame_obj, frame: Fram
     quals, grid = _qualify(indices, scene, frame_obj, frame)
     at = dict(zip(indices, quals))
     if grid:
-        return [_describe(noun, at[i]) for i in _rows_first(indices, scene, frame_obj, frame)]
+        return [_describe(noun, at[i]) for i in reading_order(indices, scene, frame_obj, frame)]
     # List the options in reading order along the separating axis ("the left door or the right door",
     # "the top drawer, the middle drawer or the bottom drawer").
     axes = frame_axes(frame_obj, frame)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .question import reading_order, shared_noun
 from .result import DirectiveResult, Status
 from .scene import Scene
 from .scores import frame_axes
@@ -49,7 +50,7 @@ def every_nth(members: list[int], stride: int, scene: Scene, frame_obj, frame) -
         kept = set(sorted(where, key=where.get)[::stride])
         return [m for m, ln in zip(members, lines) if ln in kept], None
     every = "every other" if stride == 2 else f"every {_NTH.get(stride, f'{stride}th')}"
-    noun = scene.anchor_texts[members[0]] if len({scene.anchor_texts[m] for m in members}) == 1 else "part"
+    noun = shared_noun(members, scene)
     grid = f"{n_rows} rows and {n_cols} columns"
     return members, (f"'{every}' needs one row or column; these stand in {grid}",
                      f"The {noun}s stand in {grid}. In which row or column should I take {every} {noun}?")
@@ -58,20 +59,20 @@ def every_nth(members: list[int], stride: int, scene: Scene, frame_obj, frame) -
 _NTH = {3: "third", 4: "fourth"}
 
 
+_FROM_SIDE = {"left": ("right", 1.0), "right": ("right", -1.0), "top": ("up", -1.0), "bottom": ("up", 1.0)}
+"""The side an order starts from → the axis it runs along and its sign."""
+
+
 def in_turn_order(members: list[int], side: str, scene: Scene, frame_obj, frame) -> list[int]:
     """The order "one by one" moves a plural's parts in: from the named side ("from left to right",
-    "starting at the bottom"), else reading order (rows from the top, each from the left). Ties keep
-    the parts' names in order."""
-    axes = frame_axes(frame_obj, frame)
-    up, right = (scene.centroids[m] @ axes["up"] for m in members), (scene.centroids[m] @ axes["right"] for m in members)
-    up, right = dict(zip(members, up)), dict(zip(members, right))
-    key = {"left": lambda m: right[m], "right": lambda m: -right[m], "top": lambda m: -up[m],
-           "bottom": lambda m: up[m]}.get(side)
-    if key is None:
-        rows = dict(zip(members, _lines(scene, members, axes["up"])))
-        height = {ln: np.mean([up[m] for m in members if rows[m] == ln]) for ln in set(rows.values())}
-        key = lambda m: (-height[rows[m]], right[m])  # noqa: E731
-    return sorted(sorted(members, key=lambda m: scene.names[m]), key=key)
+    "starting at the bottom"), else the reading order questions list them in (``question.reading_order``:
+    rows from the top, each from the left). Ties keep the parts' names in order."""
+    by_name = sorted(members, key=lambda m: scene.names[m])
+    if side not in _FROM_SIDE:
+        return reading_order(by_name, scene, frame_obj, frame)
+    name, sign = _FROM_SIDE[side]
+    axis = frame_axes(frame_obj, frame)[name]
+    return sorted(by_name, key=lambda m: sign * float(scene.centroids[m] @ axis))
 
 
 def in_turn_steps(results: list[DirectiveResult], in_turn: set[int], start: dict, end: dict,
