@@ -13,9 +13,9 @@ from ..asset.model import Asset
 from ..config import ActuationConfig
 from ..language.graph import GENERIC_HEAD, Action, Direction, Directive, MagnitudeType
 from .nodes import Node
+from .poses import upright_angle
 from .question import clarifying_question, part_phrases, spoken_list
 from .result import DirectiveResult, Status, Target
-from .poses import upright_angle
 from .scene import Scene
 from .scores import _members, frame_axes, opening_goes, placed, placed_band, spatial_scores
 from .whole import means_everything, switches_object

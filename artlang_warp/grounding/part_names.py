@@ -43,6 +43,9 @@ freezer is its smaller compartment (the top or bottom third, the narrow side of 
 "open the freezer" on a fridge with a large and a small door opens the small one; doors alike still ask."""
 
 
+_IMPLYING = frozenset(name for table in IMPLIED_SIZE.values() for name in table)
+
+
 def implied_attributes(words: list[str], asset: Asset, scene: Scene) -> list[str]:
     """Size words an everyday part name implies on this asset (``IMPLIED_SIZE``), for the name's words
     ``words`` (the head noun's)."""
@@ -51,9 +54,6 @@ def implied_attributes(words: list[str], asset: Asset, scene: Scene) -> list[str
     table = IMPLIED_SIZE.get(object_category(asset, IMPLIED_SIZE), {})
     named = {w for t in scene.anchor_texts for w in t.split()}
     return [size for name, size in table.items() if name in words and name not in named]
-
-
-_IMPLYING = frozenset(name for table in IMPLIED_SIZE.values() for name in table)
 
 
 _OBJECT_WORDS = frozenset(w for c, names in EVERYDAY_NAMES.items() for n in (c, *names) for w in n.split()) | frozenset(

@@ -86,12 +86,12 @@ def negated_place(reader: PhraseReader, open_nps: list[NounPhrase], i: int, b: i
     top"): the ones placed there, of the last phrase's kind, as an exception (index after), or None."""
     if not open_nps:
         return None
-    pos = lx.POSITION_PHRASES.match(reader.w, i, b)
-    if pos is None or reader.noun_follows(pos[1], b):
+    pos = reader.place_at(i, b)
+    if pos is None:
         return None
     np = NounPhrase(i)
     np.one, np.head_plural = True, open_nps[-1].head_plural or open_nps[-1].quant is not None
-    np.end = reader._position(np, i, pos)
+    np.end = reader.position(np, i, pos)
     return (np, np.end) if np.mods else None
 
 

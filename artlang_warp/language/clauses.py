@@ -117,7 +117,7 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
     verb_at = -2  # index of the current clause's first verb
     sub_key = 0.0
     i = 0
-    orders: list[tuple[int, tuple]] = []  # filler phrases met, for "..., one at a time" after a comma
+    orders: list[tuple[int, tuple]] = []  # filler phrases met: their order phrases go to their clauses below
 
     def close(end: int, kind: str, start: int) -> None:
         nonlocal a, key, max_key, content, pending, light_clause
@@ -259,7 +259,9 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
             content = True
         i += 1
     close(n, "keep", n)
-    for at, m in orders:  # an order phrase said apart ("open the drawers, one at a time") is its clause's
+    # An order phrase ("one by one") is its clause's; one said apart ("open the drawers, one at a time")
+    # belongs to the clause before it.
+    for at, m in orders:
         host = next((cl for cl in out if cl.a <= at < cl.b), None) or next(
             (cl for cl in reversed(out) if cl.b <= at), out[0] if out else None)
         if host is not None:
@@ -288,7 +290,6 @@ def read_clause(reader: PhraseReader, cl: Clause) -> None:
         if tok in _FILLER_FIRST:
             m = lx.FILLER_PHRASES.match(w, i, b)
             if m is not None:
-                note_order(cl, w, i, m)
                 i = m[1]
                 continue
         if tag & lx.FILL and (not tag & lx.NOUN or i + 1 >= b or g[i + 1] & (lx.FILL | lx.VERB | lx.PUNCT)):
@@ -397,6 +398,11 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
     open_nps: list[NounPhrase] = []
     post_seen = False
     neg_next = except_next = disj = False
+
+    def take(np: NounPhrase) -> None:  # a phrase of this clause, open to the words after it
+        open_nps.append(np)
+        cl.nps.append(np)
+
     while i < b:
         tok, tag = w[i], g[i]
         counted = bare_count(w, i, b, g if open_nps and not open_nps[-1].head else None) \
@@ -406,16 +412,14 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
             more, i = span
             for np in more:
                 np.neg, np.disjunct = neg_next or cl.neg, disj
-                open_nps.append(np)
-                cl.nps.append(np)
+                take(np)
             continue
         placed = negated_place(reader, open_nps, i, b) if except_next else None
         if placed is not None:  # "the doors that are not on the left": the ones there are left out
             np, i = placed
             np.neg, np.except_, np.disjunct = True, True, disj
             neg_next = except_next = False
-            open_nps.append(np)
-            cl.nps.append(np)
+            take(np)
             continue
         if counted is not None:  # "all the doors but one": one of them, not said which
             if counted[2] is not None and bare_all(open_nps[-1]):  # "all but one door": all the doors
@@ -427,8 +431,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
             np.head_plural = counted[0] > 1
             np.neg, np.except_, np.disjunct = True, True, disj
             neg_next = except_next = False
-            open_nps.append(np)
-            cl.nps.append(np)
+            take(np)
             i = counted[1]
             continue
         if tag & lx.CONJ:
@@ -499,8 +502,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                     np.head, np.ord_index, np.indexed, np.end = list(last.head), idx[0], True, idx[1]
                     last.head_plural = False
                     np.neg, np.disjunct = neg_next or cl.neg, disj
-                    open_nps.append(np)
-                    cl.nps.append(np)
+                    take(np)
                     i = idx[1]
                     continue
         if tag & (lx.AMT | lx.MARK | lx.NUMW | lx.DIGIT | lx.UNIT):
@@ -518,7 +520,6 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
         if tok in _FILLER_FIRST and tag & lx.PART:
             m = lx.FILLER_PHRASES.match(w, i, b)
             if m is not None:  # "open the drawers in turn": how, not which way
-                note_order(cl, w, i, m)
                 i = m[1]
                 continue
         if tag & lx.PART and tok in lx.PARTICLES and _particle_after_object(reader, i, b):
@@ -546,7 +547,6 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
         if tok in _FILLER_FIRST:
             m = lx.FILLER_PHRASES.match(w, i, b)
             if m is not None:
-                note_order(cl, w, i, m)
                 i = m[1]
                 continue
         if tag & lx.PARTICIPLE and open_nps and cl.verb in (None, "light") and not reader.noun_follows(i + 1, b):
@@ -567,8 +567,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                 if post_seen:
                     open_nps = []
                     post_seen = False
-                open_nps.append(np)
-                cl.nps.append(np)
+                take(np)
                 continue
         if tag & lx.VERB and cl.verb is None and not cl.nps:
             cl.verb, cl.lemma = lx.VERBS[tok]

@@ -397,7 +397,7 @@ class PhraseReader(AmountReader):
                 j += 4
                 continue
             if tok in ("that", "which") and j + 2 < n and w[j + 1] in _NEG_COPULAS and w[j + 2] == "'t" \
-                    and (self.np_start(j + 3, n) or self._place_at(j + 3, n)):
+                    and (self.np_start(j + 3, n) or self.place_at(j + 3, n)):
                 np.text_end = j  # "the door that isn't the left one", as "that is not"
                 j += 1
                 break
@@ -410,7 +410,7 @@ class PhraseReader(AmountReader):
                 if k < n and g[k] & lx.PREP:
                     j = k
                     continue
-                if k + 1 < n and w[k] == "not" and (self.np_start(k + 1, n) or self._place_at(k + 1, n)):
+                if k + 1 < n and w[k] == "not" and (self.np_start(k + 1, n) or self.place_at(k + 1, n)):
                     np.text_end = j  # "the door that is not the left one": the clause reads "not ..." as an exception
                     j = k
                     break
@@ -441,9 +441,9 @@ class PhraseReader(AmountReader):
                 m = lx.RELATION_PHRASES.match(w, j, n)
                 if m is not None and depth < self.max_depth and self._relation_ok(j, m[1], n):
                     rel, k = m
-                    pos = lx.POSITION_PHRASES.match(w, j, n)
-                    if pos is not None and pos[1] >= k and not self.noun_follows(pos[1], n):
-                        j = self._position(np, j, pos)
+                    pos = self.place_at(j, n)
+                    if pos is not None and pos[1] >= k:
+                        j = self.position(np, j, pos)
                         continue
                     if k < n and self.np_start(k, n) and not self.is_number_start(k, n):
                         got = self.landmarks(np, rel, k, n, depth)  # type: ignore[arg-type]
@@ -452,9 +452,9 @@ class PhraseReader(AmountReader):
                                 np.rel_particle = w[j]  # "take the lid off the pot", "put the lid on the box"
                             j = got
                             continue
-                pos = lx.POSITION_PHRASES.match(w, j, n)
-                if pos is not None and not self.noun_follows(pos[1], n):
-                    j = self._position(np, j, pos)
+                pos = self.place_at(j, n)
+                if pos is not None:
+                    j = self.position(np, j, pos)
                     continue
             break
         return j
@@ -490,12 +490,15 @@ class PhraseReader(AmountReader):
             return None
         return int(v), j
 
-    def _place_at(self, j: int, n: int) -> bool:
-        """Whether a position phrase with no noun after it starts at j ("on the left", "at the top")."""
+    def place_at(self, j: int, n: int) -> tuple[object, int] | None:
+        """The position phrase with no noun after it that starts at j ("on the left", "at the top"):
+        (payload, index after), or None."""
         pos = lx.POSITION_PHRASES.match(self.w, j, n)
-        return pos is not None and not self.noun_follows(pos[1], n)
+        return pos if pos is not None and not self.noun_follows(pos[1], n) else None
 
-    def _position(self, np: NounPhrase, j: int, pos: tuple[object, int]) -> int:
+    def position(self, np: NounPhrase, j: int, pos: tuple[object, int]) -> int:
+        """Read the side words of position phrase ``pos`` (a ``POSITION_PHRASES`` match at j) into
+        ``np``; index after it."""
         payload, k = pos
         fr = payload[0]  # type: ignore[index]
         said = len(np.mods)

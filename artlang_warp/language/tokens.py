@@ -16,10 +16,12 @@ from .typos import correct
 
 __all__ = ["Tokens", "tokenize"]
 
+_PI = r"(?:\d+(?:\.\d+)?\s*\*?\s*)?(?:pi|π)(?![^\W\d_])(?:\s*/\s*\d+)?"
+"""A multiple of π as written: "pi/4", "2pi", "3 pi/4", "3*π/2"."""
 _TOKEN_RE = re.compile(
     r"""
       \d+(?:st|nd|rd|th)(?![^\W\d_])                        # 1st 2nd 3rd 4th
-    | (?:\d+(?:\.\d+)?\s*\*?\s*)?(?:pi|π)(?![^\W\d_])(?:\s*/\s*\d+)?  # pi/4, 2pi, 3 pi/4, π/2
+    | """ + _PI + r"""                                          # pi/4, 2pi, 3 pi/4, π/2
     | (?:(?<![^\s(])-)?(?:\d+(?:\.\d+)?|\.\d+)(?:/\d+)?     # 30, 2.5, .5, -20, 1/3
     | [½¼¾⅓⅔⅕⅖⅗⅘⅙⅚⅛⅜⅝⅞]
     | ['’‘`´](?:s|t|d|ll|re|ve|m)(?![^\W\d_])                # 's 't 'd ...
@@ -29,7 +31,7 @@ _TOKEN_RE = re.compile(
     re.VERBOSE | re.IGNORECASE,
 )
 _ORD_DIGITS_RE = re.compile(r"\d+(?:st|nd|rd|th)$")
-_PI_RE = re.compile(r"(?:\d+(?:\.\d+)?\s*\*?\s*)?(?:pi|π)(?:\s*/\s*\d+)?")
+_PI_RE = re.compile(_PI)
 _FRACTION_CHARS = frozenset("½¼¾⅓⅔⅕⅖⅗⅘⅙⅚⅛⅜⅝⅞")
 _SYMBOLS = {"º": "°", "″": '"', "’": "'", "‘": "'", "`": "'", "´": "'"}
 
