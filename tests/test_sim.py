@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import math
+import tempfile
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -177,12 +178,15 @@ def test_grounded_command_reaches_and_rejection_does_not_move(cabinet, cabinet_m
 
 # ------------------------------------------------------------------------------------ build paths
 @pytest.mark.slow
-def test_urdf_and_usd_exports_simulate_like_the_direct_model(cabinet, cabinet_run, cabinet_targets, tmp_path):
+def test_urdf_and_usd_exports_simulate_like_the_direct_model(cabinet, cabinet_run, cabinet_targets, tmp_path,
+                                                              monkeypatch):
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
     for source in ("urdf", "usd"):
         res = simulate(cabinet, cabinet_targets, source=source, record=False, config=cabinet_run.config)
         assert res.source == source
         for a, b in zip(res.joints, cabinet_run.joints):
             assert a.joint == b.joint and abs(a.reached - b.reached) < 1e-4, (source, a, b)
+    assert list(tmp_path.iterdir()) == []  # the temporary exports are gone once Newton has read them
 
 
 # ----------------------------------------------------------------------------------------- batch

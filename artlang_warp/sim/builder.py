@@ -225,7 +225,8 @@ class SimModel:
     source: str
     """"direct", "urdf" or "usd"."""
     path: Path | None
-    """The URDF / USD file loaded (None for the direct build)."""
+    """The URDF / USD file loaded: ``path`` or the export in ``workdir``; None for the direct build and for a
+    temporary export, which is removed once Newton has read it."""
     device: str
     """Warp device the model lives on."""
     world_count: int
@@ -328,13 +329,10 @@ def _direct_builder(newton, wp, asset: Asset, config: SimConfig):
     return b, lay
 
 
-def _export_for(asset: Asset, source: str, path: Path | None, workdir: Path | None, config: SimConfig,
+def _export_for(asset: Asset, source: str, out: Path, config: SimConfig,
                 state: Mapping[str, float] | None) -> Path:
-    if path is not None:
-        return Path(path)
     from ..exporters import export_urdf, export_usd
 
-    out = Path(workdir if workdir is not None else tempfile.mkdtemp(prefix="artlang_sim_"))
     stem = _root_name(asset)
     if source == "urdf":
         return export_urdf(asset, out / f"{stem}.urdf", state=state, verify=False, density=config.density)
@@ -415,8 +413,8 @@ def build_model(asset: Asset, *, config: SimConfig | None = None, source: str = 
     """Build a finalized Newton model of ``asset``: ``worlds`` copies, each welded to the world.
 
     ``source`` "direct" uses ModelBuilder calls; "urdf" / "usd" load ``path`` (or, when None, a fresh
-    export of the asset into ``workdir`` or a temporary folder) with ``add_urdf`` / ``add_usd``, so the
-    exports are proven loadable. Joints are found by label (importers reorder them). ``state`` is the
+    export of the asset into ``workdir`` or a temporary folder, removed once read) with ``add_urdf`` /
+    ``add_usd``, so the exports are proven loadable. Joints are found by label (importers reorder them). ``state`` is the
     initial configuration (rest where silent). Parts do not collide (see the module docstring).
     """
     from .loadback import import_newton
@@ -440,8 +438,16 @@ def build_model(asset: Asset, *, config: SimConfig | None = None, source: str = 
         if source == "direct":
             b, lay = _direct_builder(newton, wp, asset, config)
         else:
-            file_path = _export_for(asset, source, path, workdir, config, state)
-            b, lay = _file_builder(newton, wp, asset, config, source, file_path)
+            if path is not None:
+                file_path = Path(path)
+                b, lay = _file_builder(newton, wp, asset, config, source, file_path)
+            elif workdir is not None:
+                file_path = _export_for(asset, source, Path(workdir), config, state)
+                b, lay = _file_builder(newton, wp, asset, config, source, file_path)
+            else:  # Newton reads the file (and its meshes) while building: nothing is left behind
+                with tempfile.TemporaryDirectory(prefix="artlang_sim_") as tmp:
+                    b, lay = _file_builder(newton, wp, asset, config, source,
+                                           _export_for(asset, source, Path(tmp), config, state))
     except SimulationError:
         raise
     except Exception as exc:  # an importer or builder rejecting the asset: one clear line
