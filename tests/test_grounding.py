@@ -180,6 +180,30 @@ def test_cli_ground_bad_state_is_one_line(partnet_dir, tmp_path, capsys):
     assert rc == 2 and err.count("\n") == 1 and "no_such_joint" in err
 
 
+def test_cli_ground_picture_shows_the_motion_and_the_question(tmp_path, capsys):
+    from PIL import Image
+
+    acted, asked = tmp_path / "acted.png", tmp_path / "asked.png"
+    assert main(["ground", "procedural:cabinet:0", "open the left door halfway", "--picture", str(acted)]) == 0
+    assert f"wrote picture: {acted}" in capsys.readouterr().out
+    rc = main(["ground", "procedural:cabinet:0", "open the left door halfway and the drawer", "--json",
+               "--picture", str(asked)])
+    doc = json.loads(capsys.readouterr().out)
+    assert rc == 0 and doc["written"] == {"picture": str(asked)}
+    one, two = (np.asarray(Image.open(p).convert("RGB")) for p in (acted, asked))
+    assert one.shape[1] == two.shape[1] and two.shape[0] > 1.5 * one.shape[0]  # the question's panel below
+    top = one[40:]  # below the title: the before and after halves differ where the door swung
+    half = top.shape[1] // 2
+    assert np.abs(top[:, :half - 3].astype(int) - top[:, half + 3:2 * half].astype(int)).sum(-1).max() > 100
+
+
+def test_cli_ground_picture_must_be_png(tmp_path, capsys):
+    out = tmp_path / "p.jpg"
+    rc = main(["ground", "procedural:cabinet:0", "open the left door", "--picture", str(out)])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and ".png" in err and not out.exists()
+
+
 def test_parts_side_by_side_tie_whatever_their_meshes():
     """dresser 0: the top-left drawer's handle is its own part, the top-right one's is in the drawer's
     mesh, so their surface centroids differ by a centimetre; "the top drawer" is still either."""

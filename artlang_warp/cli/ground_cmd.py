@@ -5,9 +5,11 @@ from __future__ import annotations
 import argparse
 
 from ..actuation.targets import format_value
+from ..errors import ArtLangError
 from .common import add_asset_arguments, add_state_argument, asset_from_args, print_json, read_state
 
-__all__ = ["add_arguments", "run", "add_grounding_options", "grounding_options", "print_result_table"]
+__all__ = ["add_arguments", "run", "add_grounding_options", "grounding_options", "print_result_table",
+           "add_picture_option", "check_picture_path", "write_picture"]
 
 
 def add_grounding_options(p: argparse.ArgumentParser) -> None:
@@ -23,11 +25,30 @@ def grounding_options(args) -> dict:
             "solver": args.solver}
 
 
+def add_picture_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--picture", metavar="OUT.png",
+                   help="write a picture: before and after, the acted-on parts highlighted, and the numbered "
+                        "candidates of any question")
+
+
+def check_picture_path(path: str | None) -> None:
+    """Refuse a picture path that is not a .png before any work is done."""
+    if path is not None and not path.lower().endswith(".png"):
+        raise ArtLangError(f"--picture must end in .png, got {path!r}")
+
+
+def write_picture(asset, res, path: str, device: str | None = None) -> str:
+    from ..viz import command_picture
+
+    return str(command_picture(asset, res, path, device=device or "cpu"))
+
+
 def add_arguments(p: argparse.ArgumentParser) -> None:
     add_asset_arguments(p)
     p.add_argument("command_text", metavar="COMMAND", help='the command, e.g. "open the left door halfway"')
     add_state_argument(p)
     add_grounding_options(p)
+    add_picture_option(p)
     p.add_argument("--json", action="store_true", help="print the ground JSON")
 
 
@@ -48,10 +69,17 @@ def print_result_table(res, extra: dict | None = None) -> None:
 
 
 def run(args) -> int:
+    check_picture_path(args.picture)
     asset = asset_from_args(args)
     res = asset.ground(args.command_text, state=read_state(args.state), **grounding_options(args))
+    written = {"picture": write_picture(asset, res, args.picture)} if args.picture else {}
     if args.json:
-        print_json(res.to_json())
+        doc = res.to_json()
+        if written:
+            doc["written"] = written
+        print_json(doc)
     else:
         print_result_table(res)
+        for kind, path in written.items():
+            print(f"wrote {kind}: {path}")
     return 0

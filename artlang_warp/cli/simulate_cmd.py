@@ -14,7 +14,8 @@ import dataclasses
 
 from ..errors import ArtLangError
 from .common import add_asset_arguments, add_state_argument, asset_from_args, print_json, read_state
-from .ground_cmd import add_grounding_options, grounding_options, print_result_table
+from .ground_cmd import (add_grounding_options, add_picture_option, check_picture_path, grounding_options,
+                         print_result_table, write_picture)
 
 __all__ = ["add_arguments", "run", "simulation_document"]
 
@@ -35,6 +36,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--device", default=None, help="Warp device: cpu (default) or cuda[:N]")
     p.add_argument("--usd", metavar="OUT.usda", help="write the animated, language-annotated USD")
     p.add_argument("--urdf", metavar="OUT.urdf", help="write a URDF recording the commanded configuration")
+    add_picture_option(p)
     p.add_argument("--no-verify", action="store_true", help="skip loading the exports back into Newton")
     p.add_argument("--json", action="store_true", help="print the ground JSON with reached values")
 
@@ -65,6 +67,7 @@ def run(args) -> int:
         raise ArtLangError(f"--seconds must be positive, got {args.seconds}")
     if not args.hold >= 0:
         raise ArtLangError(f"--hold must be ≥ 0, got {args.hold}")
+    check_picture_path(args.picture)
     asset = asset_from_args(args)
     state = read_state(args.state)
     res = asset.ground(args.command_text, state=state, **grounding_options(args))
@@ -75,6 +78,8 @@ def run(args) -> int:
     if args.usd or args.urdf:
         written = export_outcome(asset, sim, configuration=res.configuration, urdf=args.urdf, usd=args.usd,
                                  verify=not args.no_verify)
+    if args.picture:
+        written["picture"] = write_picture(asset, res, args.picture)
     if args.json:
         doc = simulation_document(res, sim)
         doc["written"] = written
@@ -88,5 +93,8 @@ def run(args) -> int:
     print(f"simulated {sim.seconds:.2f} s ({sim.steps} steps, {sim.solver} on {sim.device}, {sim.source} model) "
           f"in {sim.wall_seconds:.2f} s" + ("" if sim.finite else "; NaN/inf appeared"))
     for kind, path in written.items():
-        print(f"wrote {kind.upper()}: {path}" + ("" if args.no_verify else " (loaded back into Newton: ok)"))
+        if kind == "picture":
+            print(f"wrote picture: {path}")
+        else:
+            print(f"wrote {kind.upper()}: {path}" + ("" if args.no_verify else " (loaded back into Newton: ok)"))
     return 0

@@ -13,7 +13,17 @@ from ..asset.model import Asset
 from ..io import atomic_write_text
 from .render import draw_text_block, font, hstack, project_points, render_asset, save_png, viewer_camera, vstack
 
-__all__ = ["before_after_picture", "sweep_picture", "abstention_picture", "write_index", "contact_sheet"]
+__all__ = ["before_after_picture", "sweep_picture", "abstention_picture", "command_picture", "write_index",
+           "contact_sheet"]
+
+
+def _named(asset: Asset, part: str | None) -> str:
+    """A part's name with its label where the two differ: "link_0 (drawer)"."""
+    if part is None:
+        return "-"
+    p = asset.graph.parts.get(part)
+    label = getattr(p, "label", None)
+    return part if not label or label == part or label == part.replace("_", " ") else f"{part} ({label})"
 
 
 def _caption(img: np.ndarray, lines: Sequence[str]) -> np.ndarray:
@@ -24,6 +34,10 @@ def _caption(img: np.ndarray, lines: Sequence[str]) -> np.ndarray:
 
 def before_after_picture(asset: Asset, result, path, *, device: str = "cpu", size=(420, 360)) -> Path:
     """Before and after renders of a grounded command, the acted-on parts highlighted."""
+    return save_png(_before_after(asset, result, device, size), path)
+
+
+def _before_after(asset: Asset, result, device: str, size) -> np.ndarray:
     w, h = size
     start = result.initial_configuration
     end = result.configuration
@@ -35,16 +49,17 @@ def before_after_picture(asset: Asset, result, path, *, device: str = "cpu", siz
     lines = []
     for d in result.directives:
         if not d.actionable:
-            lines.append(f"#{d.id} landmark: {d.part}")
+            lines.append(f"#{d.id} landmark: {_named(asset, d.part)}")
             continue
         tgt = "" if d.target is None else f" -> {format_value(d.target.value, d.target.unit)}"
-        lines.append(f"#{d.id} {d.status.value}: {d.part or '-'}{tgt}")
+        what = _named(asset, d.part) if d.part else f'"{d.text}"'
+        lines.append(f"#{d.id} {d.status.value}: {what}{tgt}")
     before = _caption(before, ["before"])
     after = _caption(after, ["after"] + lines[:6])
     strip = hstack([before, after])
     title = np.full((28, strip.shape[1], 3), 255, np.uint8)
     title = _caption(title, [f'"{result.command}"'])
-    return save_png(vstack([title, strip], gap=0), path)
+    return vstack([title, strip], gap=0)
 
 
 def sweep_picture(asset: Asset, joint: str, path, *, values: Sequence[float] = (-1.0, -0.5, 0.0, 0.5, 1.0),
@@ -78,6 +93,20 @@ def sweep_picture(asset: Asset, joint: str, path, *, values: Sequence[float] = (
 
 def abstention_picture(asset: Asset, result, path, *, device: str = "cpu", size=(480, 400)) -> Path:
     """The competing candidates of each abstained directive marked and numbered, with the question."""
+    return save_png(_abstention(asset, result, device, size), path)
+
+
+def command_picture(asset: Asset, result, path, *, device: str = "cpu", size=(420, 360)) -> Path:
+    """One PNG of a grounded command: before and after, the acted-on parts highlighted; below it, when
+    some directive abstained, its numbered candidates and the question (``artlang ground --picture``)."""
+    rows = [_before_after(asset, result, device, size)]
+    if any(d.status.value == "abstained" and d.candidates for d in result.directives):
+        rows.append(np.asarray(_abstention(asset, result, device, (rows[0].shape[1], int(1.5 * size[1])),
+                                           title=False)))
+    return save_png(vstack(rows), path)
+
+
+def _abstention(asset: Asset, result, device: str, size, title: bool = True):
     from PIL import Image, ImageDraw
 
     w, h = size
@@ -88,7 +117,7 @@ def abstention_picture(asset: Asset, result, path, *, device: str = "cpu", size=
     draw = ImageDraw.Draw(pil)
     f = font(16)
     posed = asset.graph.posed_vertices(result.initial_configuration)
-    lines = [f'"{result.command}"']
+    lines = [f'"{result.command}"'] if title else []
     for d in abst:
         for rank, name in enumerate(d.candidates, 1):
             c = posed[name].mean(0)
@@ -99,9 +128,8 @@ def abstention_picture(asset: Asset, result, path, *, device: str = "cpu", size=
                 draw.text((x - 5, y - 9), str(rank), fill=(200, 30, 20), font=f)
         lines.append(f"abstained: {d.text}")
         lines.append(f"  {d.question}")
-        lines.append("  candidates: " + ", ".join(f"{i}={n}" for i, n in enumerate(d.candidates, 1)))
-    pil = draw_text_block(pil, lines, size=13)
-    return save_png(pil, path)
+        lines.append("  candidates: " + ", ".join(f"{i}={_named(asset, n)}" for i, n in enumerate(d.candidates, 1)))
+    return draw_text_block(pil, lines, size=13)
 
 
 def contact_sheet(paths: Sequence[Path], out, *, thumb_width: int = 420) -> Path:
