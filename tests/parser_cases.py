@@ -20,7 +20,8 @@ from artlang_warp.config import DEFAULT_PARSER as P
 __all__ = ["Case", "D", "L", "R", "FREE_FORM", "TEMPLATED", "ALL_CASES"]
 
 _SI = {"deg": ("rad", math.pi / 180), "rad": ("rad", 1.0), "m": ("m", 1.0), "cm": ("m", 0.01),
-       "mm": ("m", 0.001), "in": ("m", 0.0254), "turn": ("rad", 2 * math.pi)}  # fmt: skip
+       "mm": ("m", 0.001), "in": ("m", 0.0254), "turn": ("rad", 2 * math.pi),
+       "ft": ("m", 0.3048)}  # fmt: skip
 
 END = ("endpoint", None, None)
 
@@ -299,6 +300,12 @@ MAGNITUDES = _c("magnitudes", [
     ("open the drawer 4 inches", D("open", "drawer", mag=am(4, "in"))),
     ("open the drawer 4 in", D("open", "drawer", mag=am(4, "in"))),
     ("open the drawer 2″", D("open", "drawer", mag=am(2, "in"))),
+    ("open the drawer an inch", D("open", "drawer", mag=am(1, "in"))),
+    ("crack the door open an inch", D("open", "door", mag=am(1, "in"))),
+    ("pull the drawer out a foot", D("open", "drawer", direction="out", mag=am(1, "ft"))),
+    ("open the drawer by a centimetre", D("open", "drawer", mag=rm(1, "cm"))),
+    ("open the drawer an extra inch", D("open", "drawer", mag=rm(1, "in"))),
+    ("turn the knob another degree", D("turn", "knob", mag=rm(1, "deg"))),
     ("open the door 1.5 radians", D("open", "door", mag=am(1.5, "rad"))),
     ("open the door pi/4", D("open", "door", mag=am(math.pi / 4, "rad"))),
     ("open the door to π/2 rad", D("open", "door", mag=am(math.pi / 2, "rad"))),

@@ -167,6 +167,9 @@ class AmountReader:
                 k = j + 1
         if amt is None and tok in _TIMES_WORDS and not self.np_start(k + 1, n):  # not "once the door is open"
             amt, k = _turns(_TIMES_WORDS[tok]), k + 1
+        if amt is None and w[k] in _ONE_UNIT and k > i and w[k - 1] in _ONE_BEFORE:
+            unit, factor = UNITS[w[k]]  # "by an inch", "another degree", "an extra inch": the prefix said one
+            amt, k = Amount("metric", factor, unit), k + 1
         if amt is None and g[k] & (lx.DIGIT | lx.NUMW):
             amt, k = self._number_amount(k, n)  # type: ignore[misc]
             if amt is None:
@@ -215,6 +218,9 @@ class AmountReader:
             got = self._named_angle(k + 1, n)
             if got is not None:
                 return got
+        if w[k] in ("a", "an") and k + 1 < n and w[k + 1] in _ONE_UNIT:  # "an inch", "a degree"
+            unit, factor = UNITS[w[k + 1]]
+            return Amount("metric", factor, unit), k + 2
         parsed = parse_number(w, k, n)
         if parsed is None:
             return None, k
@@ -260,6 +266,13 @@ class AmountReader:
         """Whether an amount starts at k (keeps "with a quarter turn" from being a relation)."""
         return k < n and self.amount(k, n) is not None
 
+
+_ONE_UNIT = frozenset({"inch", "foot", "cm", "centimeter", "centimetre", "mm", "millimeter", "millimetre", "meter",
+                       "metre", "degree", "radian"})
+"""Units said with "a" / "an" for one of them ("open the drawer an inch"); not "a turn" ("give it a turn")."""
+
+_ONE_BEFORE = frozenset({"a", "an", "another", "extra", "additional", "further", "more"})
+"""The last word of a relative prefix that counts one unit ("by an inch", "another degree")."""
 
 _EXTENTS = frozenset({"partial", "mostly", "nearly"})
 """Vague amounts of the way ("partway", "most of the way", "almost all the way"): positions."""
