@@ -64,7 +64,7 @@ def test_relation_with_reference_only_landmark(cabinet):
 
 @pytest.mark.parametrize("command, reason_word", [
     ("open the left door by 120 degrees", "90°"),
-    ("open the left door by 10 cm", "rotates"),
+    ("open the drawer by 10 degrees", "slides"),
     ("pull the drawer out by 90 cm", "outside its range"),
     ("turn the drawer", "slides"),
 ])
@@ -74,6 +74,28 @@ def test_rejected_requests_say_why_and_never_clip(cabinet, command, reason_word)
     assert d.status is Status.REJECTED, res.to_json()
     assert reason_word in d.reason
     assert res.configuration == cabinet.graph.rest_configuration()
+
+
+def test_a_distance_on_a_hinged_part_is_the_travel_of_its_edge(cabinet):
+    """"open the left door 3 inches": the door's farthest point travels 7.62 cm along its arc, and the
+    result says so; a step from where it stands adds that travel; a part that slides still fits a
+    bare distance better; a knob is too small to take one."""
+    from artlang_warp.grounding.poses import swing_radius
+
+    r = swing_radius(cabinet.graph, cabinet.graph.joint("joint_1"))
+    for q in (0.0, 1.2):  # the farthest vertex from the hinge line in the world, at two angles
+        axis, pivot = cabinet.graph.joint_world("joint_1", {"joint_1": q})
+        off = cabinet.graph.posed_vertices({"joint_1": q})["link_1"] - pivot
+        assert r == pytest.approx(np.linalg.norm(np.cross(off, axis / np.linalg.norm(axis)), axis=1).max())
+    d = _only(cabinet.ground("open the left door 3 inches"))
+    assert d.status is Status.EXECUTED and d.target.value == pytest.approx(0.0762 / r)
+    assert "7.62 cm at its edge" in d.reason
+    d = _only(cabinet.ground("open the left door another inch", state={"joint_1": 0.5}))
+    assert d.target.value == pytest.approx(0.5 + 0.0254 / r)
+    assert _only(cabinet.ground("open it 10 cm")).part == "link_2"  # the drawer
+    oven = load_asset("procedural:oven:0")
+    d = _only(oven.ground("move the left knob 1 cm"))
+    assert d.status is Status.REJECTED and "distance does not apply" in d.reason
 
 
 def test_relative_targets_use_the_current_state_and_stages_chain(cabinet):

@@ -591,8 +591,11 @@ class CommandBuilder:
             options.append("turn_prismatic")
         if cont:
             options.append("open_continuous")
+        slides = [p for p in opn if p.unit == "m"]
+        if slides:
+            options.append("unit")  # an angle on a sliding part (a hinged part takes a distance at its edge)
         if opn:
-            options += ["unit", "range"]
+            options.append("range")
         if fixed:
             options.append("fixed")
         if not options:
@@ -616,16 +619,12 @@ class CommandBuilder:
             d = DirectiveSpec(re=re, action="open", status="rejected", reason="fixed", verb=verb,
                      direction="out" if verb == "pull out" else None)
             return self._finish(cmd, f"{verb} {re.text}", [d])
-        p = self.choice(opn)
+        p = self.choice(slides if what == "unit" else opn)
         re = label_expr(p)
         span = abs(p.q_open - p.q_closed)
         if what == "unit":
-            if p.unit == "rad":
-                val = int(self.rng.integers(5, 40))
-                mag, phrase = ("relative_metric", val / 100.0, "m", False), f"by {val} cm"
-            else:
-                val = self.choice([30, 45, 90])
-                mag, phrase = ("relative_metric", math.radians(val), "rad", False), f"by {val} degrees"
+            val = self.choice([30, 45, 90])
+            mag, phrase = ("relative_metric", math.radians(val), "rad", False), f"by {val} degrees"
             d = DirectiveSpec(re=re, action="open", status="rejected", reason="unit", verb="open", mag=mag)
             return self._finish(cmd, f"open {re.text} {phrase}", [d])
         if p.unit == "rad":

@@ -13,7 +13,7 @@ from ..asset.model import Asset
 from ..config import ActuationConfig
 from ..language.graph import GENERIC_HEAD, Action, Direction, Directive, MagnitudeType
 from .nodes import Node
-from .poses import upright_angle
+from .poses import distance_as_angle, upright_angle
 from .question import clarifying_question, part_phrases, spoken_list
 from .result import DirectiveResult, Status, Target
 from .scene import Scene
@@ -230,6 +230,14 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
     if d.action is Action.PRESS and known:
         sense = -1  # pressing pushes towards the housed (closed) end; convert_target maps σ = −1 there
     pose_at = note = None
+    m = d.magnitude
+    if m.unit == "m" and j.unit == "rad" and m.value is not None and m.pose is None \
+            and m.type in (MagnitudeType.ABSOLUTE_METRIC, MagnitudeType.RELATIVE_METRIC):
+        theta, note = distance_as_angle(asset.graph, j, m.value)  # "open the door 3 inches"
+        if theta is None:
+            r.status, r.reason = Status.REJECTED, f"{what}: {note}"
+            return
+        d = replace(d, magnitude=replace(m, value=theta, unit="rad"))
     if d.magnitude.pose is not None:  # "set the screen upright": the angle its geometry gives
         pose_at, note = upright_angle(asset.graph, j, start, frame_axes(asset.graph.frame, d.frame)["up"])
         if pose_at is None:

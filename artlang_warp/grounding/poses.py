@@ -1,6 +1,7 @@
-"""Positions a command names by the part's pose ("open the lid until it is upright", "set the screen
-upright"): the joint value at which the part stands that way, from its geometry, as the absolute
-target of Eq. typed_target."""
+"""Amounts a hinged part's geometry turns into angles, for Eq. typed_target: a pose the command names
+("open the lid until it is upright", "set the screen upright"), the joint value at which the part
+stands that way, as an absolute target; and a distance ("open the door 3 inches"), the travel of the
+part's farthest point along its arc."""
 
 from __future__ import annotations
 
@@ -8,9 +9,10 @@ import math
 
 import numpy as np
 
+from ..actuation.targets import format_value
 from ..asset.graph import ArticulationGraph, Joint, JointType
 
-__all__ = ["upright_angle", "LEVEL_HINGE", "UPRIGHT_SLACK"]
+__all__ = ["upright_angle", "swing_radius", "distance_as_angle", "LEVEL_HINGE", "UPRIGHT_SLACK", "MIN_SWING"]
 
 LEVEL_HINGE = 0.5
 """A hinge tips its part up only when the up axis, taken across the hinge, keeps at least this much
@@ -19,6 +21,10 @@ of its length (hinge within 60° of level); about an upright hinge a door stands
 UPRIGHT_SLACK = math.radians(10.0)
 """A part whose range stops at most this short of upright ("put the seat upright" on a seat that
 leans back at 88°) goes to that end of its range, and the result says how far short it stays."""
+
+MIN_SWING = 0.05
+"""A hinged part whose farthest point lies at least this far (m) from its hinge (a door, a lid, a
+screen; not a knob) takes a distance as that point's travel ("open the door an inch")."""
 
 _FLAT = 0.8
 """Smaller over larger spread of the part across its hinge above which it has no long direction (a
@@ -88,3 +94,40 @@ def upright_angle(graph: ArticulationGraph, joint: Joint, state: dict[str, float
         short = math.degrees(abs(best - end))
         return end, (f"it stops {short:.0f}° short of upright" if short >= 0.5 else None)
     return best, None
+
+
+def swing_radius(graph: ArticulationGraph, joint: Joint) -> float:
+    """Distance (m) from the axis of revolute ``joint`` to the farthest vertex of its child part and
+    the parts fixed to it (a door's free edge or its handle). The same at every configuration: the
+    subtree turns about that axis, so it is measured in the parent's frame at q0."""
+    a, point = joint.axis_in_parent()
+    if point is None:
+        return 0.0
+    a = np.asarray(a, float) / np.linalg.norm(a)
+    far = 0.0
+    stack = [(joint.child, joint.transform(joint.q0))]
+    while stack:
+        name, tf = stack.pop()
+        v = graph.parts[name].vertices
+        if len(v):
+            off = v @ tf[:3, :3].T + tf[:3, 3] - point
+            off = off - np.outer(off @ a, a)
+            far = max(far, float(np.sqrt(np.max(np.einsum("ij,ij->i", off, off)))))
+        stack.extend((c.child, tf @ c.J0) for c in graph.joints if c.parent == name and c.type is JointType.FIXED)
+    return far
+
+
+def distance_as_angle(graph: ArticulationGraph, joint: Joint, distance: float) -> tuple[float | None, str]:
+    """A distance said for a hinged part ("open the door 3 inches") as the angle θ = s / r through
+    which its farthest point, r = ``swing_radius`` from the hinge, travels s along its arc (for the
+    small openings people measure this way, the gap at its edge). Returns (θ, a note saying so), or
+    (None, why not): a part that slides, turns without end, or is too small to swing (a knob)."""
+    if joint.type is not JointType.REVOLUTE:
+        return None, ("it slides, so an angle does not apply" if joint.type is JointType.PRISMATIC
+                      else "it turns without end, so a distance does not apply")
+    r = swing_radius(graph, joint)
+    if r < MIN_SWING:
+        return None, "it rotates, so a distance does not apply"
+    theta = distance / r
+    return theta, (f"{format_value(distance, 'm')} at its edge, {format_value(r, 'm')} from the hinge, "
+                   f"is {format_value(theta, 'rad')}")

@@ -15,6 +15,7 @@ from ..asset.graph import JointType
 from ..config import GroundingConfig
 from ..encoders.vlm import GENERIC_LABEL
 from ..language.graph import Action, Direction, Directive, Frame, MagnitudeType, RelationType, Side
+from .poses import distance_as_angle
 from .scene import Scene
 
 __all__ = [
@@ -497,7 +498,9 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
     """s_act(i, k) (Eq. action_score), a reason per −inf entry, and the motion sense σ per part.
 
     Fixed parts, verb/joint mismatches (open a knob, turn a drawer) and unit/joint mismatches (degrees on
-    a prismatic joint, centimetres on a revolute one) are −inf. A direction-of-motion request scores the
+    a prismatic joint, centimetres on a knob) are −inf. Beyond the paper's rule, a hinged part large
+    enough to swing takes a distance to open, close or move as the travel of its edge
+    (``poses.distance_as_angle``) at ``ARC_PENALTY``, so a sliding part still fits it better. A direction-of-motion request scores the
     alignment (cosine) of the better endpoint's displacement with the requested direction; σ = +1 when
     that endpoint is q(1).
     """
@@ -515,12 +518,16 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
             score[i], reasons[i] = NEG, "it is fixed and cannot move"
             continue
         j = g.joint(jn)
-        if m.type in (MagnitudeType.ABSOLUTE_METRIC, MagnitudeType.RELATIVE_METRIC) and m.unit is not None:
-            if m.unit != j.unit:
-                score[i] = NEG
-                reasons[i] = "it slides, so an angle does not apply" if j.unit == "m" else "it rotates, so a distance does not apply"
-                continue
         a = d.action
+        if m.type in (MagnitudeType.ABSOLUTE_METRIC, MagnitudeType.RELATIVE_METRIC) and m.unit is not None \
+                and m.unit != j.unit:
+            if m.unit == "m" and a in _SWUNG and distance_as_angle(g, j, m.value or 0.0)[0] is not None:
+                score[i] = ARC_PENALTY  # "open the door 3 inches": its edge travels that far
+            else:
+                score[i] = NEG
+                reasons[i] = "it slides, so an angle does not apply" if j.unit == "m" else \
+                    "it rotates, so a distance does not apply"
+                continue
         if a in (Action.OPEN, Action.CLOSE):
             if j.type is JointType.CONTINUOUS:
                 score[i], reasons[i] = NEG, "it turns without end and has no open or closed position"
@@ -558,6 +565,13 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
                     score[i] += max(cos)
     return score, reasons, sense
 
+
+_SWUNG = frozenset({Action.OPEN, Action.CLOSE, Action.MOVE})
+"""Actions whose distance a hinged part takes as the travel of its edge (``poses.distance_as_angle``)."""
+
+ARC_PENALTY = -0.5
+"""s_act of a hinged part given a distance: it can take one, but a part that slides fits it better
+("open it 10 cm" on a cabinet with a door and a drawer pulls the drawer)."""
 
 SPIN_OFFSET = 0.25
 """A part spins in place (a knob, a dial) when its centroid lies within this fraction of its largest
