@@ -113,6 +113,45 @@ def test_the_open_one_with_no_kind():
     assert all(d.status is Status.EXECUTED for d in res.directives)
 
 
+def test_close_the_door_means_one_that_is_not_shut_already():
+    """Of two doors, "close the door" closes the one that is open (at the start, or as an earlier stage
+    leaves it); with both open it still asks; "open the door" asks only about the doors not already
+    all the way open; a door named outright is closed even when it is shut."""
+    fridge = load_asset("procedural:fridge:0")
+    (doors,) = [v for k, v in _kinds(fridge).items() if k == "door"]
+    ends = {n: (c, o) for n, c, o in doors}
+    left_open = {"left_door_joint": _at(*ends["left_door_joint"], 0.6)}
+    (d,) = fridge.ground("close the door", state=left_open).directives
+    assert (d.status, d.joint) == (Status.EXECUTED, "left_door_joint")
+    assert d.target.value == pytest.approx(ends["left_door_joint"][0])
+    (d,) = fridge.ground("close the right door", state=left_open).directives
+    assert (d.status, d.joint) == (Status.EXECUTED, "right_door_joint")
+    both = {n: _at(c, o, 0.6) for n, (c, o) in ends.items()}
+    (d,) = fridge.ground("close the door", state=both).directives
+    assert d.status is Status.ABSTAINED
+    first, second = fridge.ground("open the right door, then close the door").directives
+    assert (first.joint, second.status, second.joint) == ("right_door_joint", Status.EXECUTED, "right_door_joint")
+    cabinet = load_asset("procedural:cabinet:0")
+    wide = {"left_door_joint": cabinet.graph.joint("left_door_joint").upper}
+    (d,) = cabinet.ground("open the door", state=wide).directives
+    assert d.status is Status.ABSTAINED and d.question == "Which door: the middle door or the right door?"
+
+
+def test_closing_the_whole_object_closes_every_opening():
+    """"close the fridge" / "shut it" closes every door (a closed fridge has all its doors shut);
+    "open the fridge" still asks which door, as does an amount ("close the fridge halfway")."""
+    fridge = load_asset("procedural:fridge:0")
+    (doors,) = [v for k, v in _kinds(fridge).items() if k == "door"]
+    one_open = {doors[0][0]: _at(doors[0][1], doors[0][2], 0.8)}
+    for cmd in ("close the fridge", "shut it"):
+        res = fridge.ground(cmd, state=one_open)
+        assert sorted(d.joint for d in res.directives if d.status is Status.EXECUTED) == sorted(n for n, _, _ in doors)
+        assert all(res.configuration[n] == pytest.approx(c) for n, c, _ in doors)
+    for cmd in ("open the fridge", "close the fridge halfway"):
+        (d,) = fridge.ground(cmd, state=one_open).directives
+        assert d.status is Status.ABSTAINED, cmd
+
+
 def test_everything_that_is_closed_leaves_the_open_parts_where_they_are():
     cabinet = load_asset("procedural:cabinet:0")
     kinds = _kinds(cabinet)

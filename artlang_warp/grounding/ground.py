@@ -22,8 +22,8 @@ from ..errors import GroundingError
 from ..language.graph import DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
 from .groups import group_relation_features
-from .nodes import Node, apart_pairs, build_nodes, on_the_object, root_of
-from .outcome import actuate_part, null_result, part_name, result, sole_mover
+from .nodes import Node, apart_pairs, build_nodes, on_the_object, reads_state, root_of
+from .outcome import actuate_part, best_fits, null_result, part_name, result, sole_mover
 from .plural import (expand_plural, group_landmarks, group_results, plural_members, relation_filter,
                      unnamed_exception)
 from .question import clarifying_question
@@ -32,7 +32,6 @@ from .scene import scene_for
 from .scores import relation_scores
 from .sequence import in_turn_steps
 from .solver import Problem, solve
-from .states import state_word
 from .verify import enforce_arrangements
 
 __all__ = ["ground", "actuate", "ground_many", "MODES"]
@@ -65,11 +64,11 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
     scene = scene_for(asset, encoder)
     if not scene.names:
         raise GroundingError("the asset has no parts with geometry to ground on")
-    # A state word or a direction of motion in a later stage ("open the left door, then close the open
-    # doors", "lift the seat, then put it down") is read in the configuration the earlier stages
+    # A state word, a direction of motion or an open / close all the way in a later stage ("open the left
+    # door, then close the open doors", "lift the seat, then put it down", "then close the door") is read in the configuration the earlier stages
     # leave; that depends on their grounding, so ground again with the stage starts the last pass
     # produced until they stop changing.
-    later = {d.stage for d in graph.directives if state_word(d) is not None or d.direction is not None} - \
+    later = {d.stage for d in graph.directives if reads_state(d)} - \
         {min(d.stage for d in graph.directives)} if graph.directives else set()
     stage_states: dict[int, dict] = {st: initial for st in later}
     previous = None  # (the last pass's nodes, the stages whose start it got wrong)
@@ -178,6 +177,7 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
                       if np.isfinite(marg[o]) and marg[o] >= sol.energy - max(10 * config.gamma, 0.05)][:6]
             if len(ranked) < 2:
                 ranked = [int(o) for o in np.argsort(-marg[:k], kind="stable") if np.isfinite(marg[o])][:2]
+            ranked = best_fits(node, ranked)
             q = clarifying_question(d.head, ranked, scene, asset.graph.frame, d.frame)
             r = result(d, Status.ABSTAINED, scene, asset, None, margin)
             r.candidates = [scene.names[o] for o in ranked]

@@ -11,11 +11,11 @@ import numpy as np
 from ..asset.model import Asset
 from ..config import DEFAULT_ACTUATION, GroundingConfig
 from ..encoders.text import TextEncoder
-from ..language.graph import Action, Directive, DirectiveGraph, RelationType
+from ..language.graph import Action, Directive, DirectiveGraph, MagnitudeType, RelationType
 from .part_names import as_part_kind, implied_attributes, without_unknown_compounds
 from .scene import Scene
 from .scores import SIZE_WORDS, action_scores, null_score, semantic_scores, spatial_scores
-from .states import in_state, state_word
+from .states import DONE_PENALTY, already_there, in_state, state_word
 from .whole import (OPENS_TOGETHER, control_parts, names_object, object_category, opening_parts, switches_object,
                     without_object_words)
 
@@ -117,8 +117,8 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
                 and ways.any() and (bare_pronoun(d) or
                                     names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match)):
             sem = _opening_scores(scene, ways, encoder, cfg, semantic_mode, float(sem.min()))
-            if together is not None and not switching:
-                d = replace(d, plural=True)  # "open the box": all its flaps at once
+            if not switching and (together is not None or shuts_all(d)):
+                d = replace(d, plural=True)  # "open the box": all its flaps at once; "close the fridge": every door
         elif names_it[i]:
             sem = np.where(scene.movable, sem, 1.0)  # a landmark that names the object: its fixed body
             whole = True
@@ -130,6 +130,8 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
         sp = spatial_scores(d, sem, scene, asset.graph.frame, cfg, allowed)
         if d.actionable:
             act, reasons, sense = action_scores(d, asset, scene, at)
+            if word is None and goes_to_an_end(d):  # "close the door": not the one already shut
+                act = act + DONE_PENALTY * already_there(d.action is Action.OPEN, asset, scene, at, endpoint_margin)
         else:
             act, reasons, sense = np.zeros(k), [None] * k, np.ones(k)
         nodes.append(Node(d, sem, sp, act, reasons, sense, null_score(sem, d.confidence, cfg), cfg, whole,
@@ -149,6 +151,23 @@ def _ways(asset: Asset, scene: Scene) -> tuple:
         cached = scene.extras["ways"] = (key, together, opening_parts(scene, together or frozenset()), controls,
                                          controls & turning)
     return cached[1:]
+
+
+def shuts_all(d: Directive) -> bool:
+    """Closing the whole object all the way ("close the fridge", "shut it"): every opening it has, as
+    a closed fridge has every door shut (opening it still asks which door)."""
+    return d.action is Action.CLOSE and d.magnitude.type is MagnitudeType.ENDPOINT
+
+
+def goes_to_an_end(d: Directive) -> bool:
+    """A singular open / close all the way, which prefers a part not already there (``DONE_PENALTY``)."""
+    return not d.plural and d.action in (Action.OPEN, Action.CLOSE) and d.magnitude.type is MagnitudeType.ENDPOINT
+
+
+def reads_state(d: Directive) -> bool:
+    """Whether grounding the directive reads its stage's starting configuration: a state word ("the open
+    door"), a direction of motion, or an open / close all the way."""
+    return state_word(d) is not None or d.direction is not None or goes_to_an_end(d)
 
 
 BARE_PRONOUNS = frozenset({"it", "this", "that"})

@@ -107,6 +107,16 @@ def result(d: Directive, status: Status, scene: Scene, asset: Asset, opt: int | 
         label=None if part is None else asset.graph.parts[part].label)
 
 
+def best_fits(node: Node, options: list[int]) -> list[int]:
+    """Of the parts a question would list, those the action fits best, when at least two are left
+    ("open the door" with one of three doors already open asks about the other two)."""
+    if not node.d.actionable or len(options) < 3:
+        return options
+    top = max(node.act[o] for o in options)
+    fit = [o for o in options if node.act[o] >= top - 0.05]
+    return fit if len(fit) >= 2 else options
+
+
 def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResult:
     """A directive whose null node won: rejected when the part exists but cannot do the action, else
     abstained because nothing on the asset matches."""
@@ -128,6 +138,7 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
     head = d.head.split()[-1:] if d.head else []
     finite = np.isfinite(node.sem) & (np.isfinite(node.act) if d.actionable else True)
     ties = [int(o) for o in np.flatnonzero(finite & (node.sem >= node.sem[finite].max() - 0.05))] if finite.any() else []
+    ties = best_fits(node, ties)
     if d.action is not None and len(ties) > 1 and all(scene.anchor_texts[o].split()[-1:] == head for o in ties):
         # Several parts of the kind named ("pull the handle" among three drawer handles): the null
         # node won on their tie, and the question is which one, not what else was meant.
