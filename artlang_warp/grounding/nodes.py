@@ -160,8 +160,10 @@ def shuts_all(d: Directive) -> bool:
 
 
 def goes_to_an_end(d: Directive) -> bool:
-    """A singular open / close all the way, which prefers a part not already there (``DONE_PENALTY``)."""
-    return not d.plural and d.action in (Action.OPEN, Action.CLOSE) and d.magnitude.type is MagnitudeType.ENDPOINT
+    """A singular open / close all the way, which prefers a part not already there (``DONE_PENALTY``);
+    not on / off ("turn the microwave on" presses a button, whichever end it stands at)."""
+    return not d.plural and d.action in (Action.OPEN, Action.CLOSE) and \
+        d.magnitude.type is MagnitudeType.ENDPOINT and not switches_object(d)
 
 
 def reads_state(d: Directive) -> bool:
