@@ -65,9 +65,9 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
     if not scene.names:
         raise GroundingError("the asset has no parts with geometry to ground on")
     # A state word, a direction of motion or an open / close all the way in a later stage ("open the left
-    # door, then close the open doors", "lift the seat, then put it down", "then close the door") is read in the configuration the earlier stages
-    # leave; that depends on their grounding, so ground again with the stage starts the last pass
-    # produced until they stop changing.
+    # door, then close the open doors", "lift the seat, then put it down", "then close the door") is read
+    # in the configuration the earlier stages leave; that depends on their grounding, so ground again
+    # with the stage starts the last pass produced until they stop changing.
     later = {d.stage for d in graph.directives if reads_state(d)} - \
         {min(d.stage for d in graph.directives)} if graph.directives else set()
     stage_states: dict[int, dict] = {st: initial for st in later}

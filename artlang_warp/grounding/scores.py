@@ -500,9 +500,9 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
     Fixed parts, verb/joint mismatches (open a knob, turn a drawer) and unit/joint mismatches (degrees on
     a prismatic joint, centimetres on a knob) are −inf. Beyond the paper's rule, a hinged part large
     enough to swing takes a distance to open, close or move as the travel of its edge
-    (``poses.distance_as_angle``) at ``ARC_PENALTY``, so a sliding part still fits it better. A direction-of-motion request scores the
-    alignment (cosine) of the better endpoint's displacement with the requested direction; σ = +1 when
-    that endpoint is q(1).
+    (``poses.distance_as_angle``) at ``ARC_PENALTY``, so a sliding part still fits it better. A
+    direction-of-motion request scores the alignment (cosine) of the better endpoint's displacement
+    with the requested direction; σ = +1 when that endpoint is q(1).
     """
     k = len(scene.names)
     score = np.zeros(k)

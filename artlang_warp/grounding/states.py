@@ -13,7 +13,7 @@ from ..asset.model import Asset
 from ..language.graph import Directive
 from .scene import Scene
 
-__all__ = ["OPEN_WORDS", "CLOSED_WORDS", "OPEN_EPS", "DONE_PENALTY", "state_word", "in_state", "already_there"]
+__all__ = ["OPEN_WORDS", "CLOSED_WORDS", "OPEN_EPS", "AWAY_BONUS", "state_word", "in_state", "not_there"]
 
 OPEN_WORDS = frozenset({"open", "opened", "ajar"})
 CLOSED_WORDS = frozenset({"closed", "shut"})
@@ -32,10 +32,10 @@ def state_word(d: Directive) -> str | None:
     return words[-1]
 
 
-DONE_PENALTY = -0.3
-"""Added to s_act of a part that already stands where "open it" / "close it" (all the way) would take
+AWAY_BONUS = 0.3
+"""Added to s_act of a part known not to stand where "open it" / "close it" (all the way) would take
 it: "close the door" with one of two doors open closes the open one; with both open or both shut it
-still asks."""
+still asks. A part whose open end is unknown gets none, as one already there."""
 
 
 def in_state(word: str, asset: Asset, scene: Scene, configuration: Mapping[str, float],
@@ -67,10 +67,10 @@ def in_state(word: str, asset: Asset, scene: Scene, configuration: Mapping[str, 
     return out
 
 
-def already_there(opening: bool, asset: Asset, scene: Scene, configuration: Mapping[str, float],
-                  endpoint_margin: float) -> np.ndarray:
-    """(K,) bool: the parts whose joint already stands at its open end (``opening``) or closed end,
-    within ``OPEN_EPS`` of the range, under ``configuration``; never a part whose open end is unknown."""
+def not_there(opening: bool, asset: Asset, scene: Scene, configuration: Mapping[str, float],
+              endpoint_margin: float) -> np.ndarray:
+    """(K,) bool: the parts whose joint stands more than ``OPEN_EPS`` of its range away from its open
+    end (``opening``) or closed end under ``configuration``; never a part whose open end is unknown."""
     g = asset.graph
     out = np.zeros(len(scene.names), dtype=bool)
     for k, jn in enumerate(scene.joints):
@@ -81,5 +81,5 @@ def already_there(opening: bool, asset: Asset, scene: Scene, configuration: Mapp
         q_closed, q_open = dec.q_closed(j), dec.q_open(j)
         span = q_open - q_closed
         openness = (configuration[jn] - q_closed) / span if abs(span) > 1e-12 else 0.0
-        out[k] = openness >= 1.0 - OPEN_EPS if opening else openness <= OPEN_EPS
+        out[k] = openness < 1.0 - OPEN_EPS if opening else openness > OPEN_EPS
     return out
