@@ -152,6 +152,38 @@ def test_closing_the_whole_object_closes_every_opening():
         assert d.status is Status.ABSTAINED, cmd
 
 
+def test_as_far_as_another_part_goes_where_that_part_stands():
+    """"open the right door as far as the left one": the same angle open from its closed end; a
+    drawer "as far as" a door: the same fraction of its range; a later stage reads where the earlier
+    ones left the landmark; a plural leaves the landmark out; a position outside the range is rejected,
+    never clipped; a knob "like the left knob" takes its value."""
+    cabinet = load_asset("procedural:cabinet:0")
+    ends = {n: (c, o) for js in _kinds(cabinet).values() for n, c, o in js}
+    (lc, lo), (rc, ro) = ends["left_door_joint"], ends["right_door_joint"]
+    left = {"left_door_joint": _at(lc, lo, 0.4)}
+    d = cabinet.ground("open the right door as far as the left one", state=left).directives[0]
+    assert (d.status, d.joint) == (Status.EXECUTED, "right_door_joint")
+    assert abs(d.target.value - rc) == pytest.approx(abs(left["left_door_joint"] - lc)) and "as far as" in d.reason
+    (dc, do) = ends["right_drawer_joint"]
+    d = cabinet.ground("open the right drawer as far as the left door", state=left).directives[0]
+    assert d.target.value == pytest.approx(_at(dc, do, 0.4))
+    res = cabinet.ground("open the left door halfway, then open the right door to the same angle as the left door")
+    first, second = res.directives[:2]
+    assert abs(second.target.value - rc) == pytest.approx(abs(first.target.value - lc))
+    res = cabinet.ground("open the doors like the left door", state=left)
+    moved = {d.joint for d in res.directives if d.actionable}
+    assert moved == {"middle_door_joint", "right_door_joint"}
+    assert res.configuration["left_door_joint"] == left["left_door_joint"]
+    (mc, mo) = ends["middle_door_joint"]
+    wide = {"left_door_joint": lc + (lo - lc) * 0.99}  # past the middle door's smaller range
+    assert abs(wide["left_door_joint"] - lc) > abs(mo - mc)
+    d = cabinet.ground("open the middle door as far as the left door", state=wide).directives[0]
+    assert d.status is Status.REJECTED and "outside its range" in d.reason
+    oven = load_asset("procedural:oven:0")
+    d = oven.ground("turn the right knob like the left knob", state={"left_knob_joint": 1.0}).directives[0]
+    assert (d.status, d.joint) == (Status.EXECUTED, "right_knob_joint") and d.target.value == pytest.approx(1.0)
+
+
 def test_everything_that_is_closed_leaves_the_open_parts_where_they_are():
     cabinet = load_asset("procedural:cabinet:0")
     kinds = _kinds(cabinet)

@@ -31,7 +31,7 @@ RELATION_WORDS = {
     RelationType.LEFT_OF: "left of", RelationType.RIGHT_OF: "right of", RelationType.ABOVE: "above",
     RelationType.BELOW: "below", RelationType.IN_FRONT_OF: "in front of", RelationType.BEHIND: "behind",
     RelationType.ATTACHED_TO: "attached to", RelationType.NEXT_TO: "next to", RelationType.BETWEEN: "between",
-    RelationType.FAR_FROM: "farthest from",
+    RelationType.FAR_FROM: "farthest from", RelationType.MATCHES: "as far as",
 }
 """How a relation reads in a question: "no handle *attached to* the right door" ("attached to" reads
 right for "on", "of" and "with" alike)."""

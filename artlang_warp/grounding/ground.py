@@ -19,11 +19,11 @@ from ..asset.model import Asset
 from ..config import DEFAULT_ACTUATION, DEFAULT_GROUNDING, ActuationConfig, GroundingConfig
 from ..encoders.text import TextEncoder, default_text_encoder
 from ..errors import GroundingError
-from ..language.graph import DirectiveGraph, RelationType
+from ..language.graph import Action, DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
 from .groups import group_relation_features
 from .nodes import Node, apart_pairs, build_nodes, on_the_object, reads_state, root_of
-from .outcome import actuate_part, best_fits, null_result, part_name, result, sole_mover
+from .outcome import actuate_part, away_from_the_end, null_result, part_name, result, sole_mover
 from .plural import (expand_plural, group_landmarks, group_results, plural_members, relation_filter,
                      unnamed_exception)
 from .question import clarifying_question
@@ -171,13 +171,17 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
         elif opt < k and margin >= config.gamma:
             chosen[i] = opt
             by_dir[i] = result(d, Status.EXECUTED, scene, asset, opt, margin)
+        elif opt < k and (only := _one_away(node, marg, sol.energy, scene, asset, config)) is not None:
+            chosen[i] = only  # "close the door" with one of two doors open: the open one
+            by_dir[i] = result(d, Status.EXECUTED, scene, asset, only, margin)
+            by_dir[i].reason = f"the others are {'open' if d.action is Action.OPEN else 'closed'} already"
         elif opt < k:
             chosen[i] = None
             ranked = [int(o) for o in np.argsort(-marg[:k], kind="stable")
                       if np.isfinite(marg[o]) and marg[o] >= sol.energy - max(10 * config.gamma, 0.05)][:6]
             if len(ranked) < 2:
                 ranked = [int(o) for o in np.argsort(-marg[:k], kind="stable") if np.isfinite(marg[o])][:2]
-            ranked = best_fits(node, ranked)
+            ranked = away_from_the_end(node, ranked) if len(ranked) > 2 else ranked
             q = clarifying_question(d.head, ranked, scene, asset.graph.frame, d.frame)
             r = result(d, Status.ABSTAINED, scene, asset, None, margin)
             r.candidates = [scene.names[o] for o in ranked]
@@ -243,11 +247,13 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
                     excl = None if not got or excl is None else excl | got  # "except the top one"
                 keep = relation_filter(root[i], graph, nodes, root, groups, chosen, by_dir)
                 final_results += expand_plural(node, nodes[root[i]], asset, scene, start, config_now,
-                                               used_joints, taken, excl, keep, actuation, unnamed)
+                                               used_joints, taken, excl, keep, actuation, unnamed,
+                                               _matched(i, graph, nodes, root, chosen))
                 continue
             r = by_dir[i]
             if r.status is Status.EXECUTED and node.d.actionable:
-                actuate_part(r, node, chosen[i], asset, scene, start, config_now, used_joints, actuation)
+                actuate_part(r, node, chosen[i], asset, scene, start, config_now, used_joints, actuation,
+                             _matched(i, graph, nodes, root, chosen))
             elif r.status is Status.ABSTAINED and unnamed_exception(node.d):
                 r.reason, r.question = f"'{node.d.text}' says how many to leave out, not which", None  # the order asks
             final_results.append(r)
@@ -255,6 +261,30 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
     final_results.sort(key=lambda r: r.id)
     res = GroundingResult(graph.command, final_results, initial, stage_cfgs, parsed=graph, solver=sol.solver)
     return res, nodes, starts
+
+
+def _one_away(node: Node, marg: np.ndarray, energy: float, scene, asset: Asset,
+              config: GroundingConfig) -> int | None:
+    """Of the parts within the margin threshold γ of the best assignment, the one an open / close all
+    the way would move (``Node.away``) when the others already stand at that end; else None."""
+    if node.away is None:
+        return None
+    tied = [o for o in range(len(scene.names)) if np.isfinite(marg[o]) and marg[o] >= energy - config.gamma]
+    moving = [o for o in tied if node.away[o]]
+    if not moving or len({scene.joints[o] for o in tied}) < 2 or len({scene.joints[o] for o in moving}) > 1:
+        return None
+    return next((o for o in moving if asset.graph.joint(scene.joints[o]).child == scene.names[o]), moving[0])
+
+
+def _matched(i: int, graph: DirectiveGraph, nodes: list[Node], root: list[int],
+             chosen: dict[int, int | None]) -> tuple[int | None, str] | None:
+    """The landmark of directive i's ``matches`` relation ("as far as the left door"): its chosen part
+    (None when it has none) and its words; None without such a relation."""
+    for rel in graph.relations:
+        if rel.relation is RelationType.MATCHES and root[rel.source] == root[i]:
+            t = root[rel.target]
+            return chosen.get(t), nodes[rel.target].d.text
+    return None
 
 
 def _blocked_referent(node: Node, opt: int, k: int) -> int | None:

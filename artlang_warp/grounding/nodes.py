@@ -15,7 +15,7 @@ from ..language.graph import Action, Directive, DirectiveGraph, MagnitudeType, R
 from .part_names import as_part_kind, implied_attributes, without_unknown_compounds
 from .scene import Scene
 from .scores import SIZE_WORDS, action_scores, null_score, semantic_scores, spatial_scores
-from .states import AWAY_BONUS, in_state, not_there, state_word
+from .states import in_state, not_there, state_word
 from .whole import (OPENS_TOGETHER, control_parts, names_object, object_category, opening_parts, switches_object,
                     without_object_words)
 
@@ -42,6 +42,10 @@ class Node:
     """(K,) bool with ``state``: the parts in that state at the start of the directive's stage. ``sem``
     is −∞ on the others; ``sem_words`` keeps the scores of the words alone."""
     sem_words: np.ndarray | None = None
+    away: np.ndarray | None = None
+    """(K,) bool for an open / close all the way without a state word (``goes_to_an_end``): the parts
+    known to stand away from that end when the stage starts (``states.not_there``). Among parts the
+    assignment cannot tell apart, these are the ones meant: "close the door" with one door open."""
 
     @property
     def unary(self) -> np.ndarray:
@@ -130,12 +134,12 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
         sp = spatial_scores(d, sem, scene, asset.graph.frame, cfg, allowed)
         if d.actionable:
             act, reasons, sense = action_scores(d, asset, scene, at)
-            if word is None and goes_to_an_end(d):  # "close the door": the one not shut already
-                act = act + AWAY_BONUS * not_there(d.action is Action.OPEN, asset, scene, at, endpoint_margin)
         else:
             act, reasons, sense = np.zeros(k), [None] * k, np.ones(k)
+        away = not_there(d.action is Action.OPEN, asset, scene, at, endpoint_margin) \
+            if d.actionable and word is None and goes_to_an_end(d) else None
         nodes.append(Node(d, sem, sp, act, reasons, sense, null_score(sem, d.confidence, cfg), cfg, whole,
-                          word, ok, words_sem))
+                          word, ok, words_sem, away))
     return nodes
 
 
@@ -160,7 +164,7 @@ def shuts_all(d: Directive) -> bool:
 
 
 def goes_to_an_end(d: Directive) -> bool:
-    """A singular open / close all the way, which prefers a part not already there (``AWAY_BONUS``);
+    """A singular open / close all the way, which prefers a part not already there (``Node.away``);
     not on / off ("turn the microwave on" presses a button, whichever end it stands at)."""
     return not d.plural and d.action in (Action.OPEN, Action.CLOSE) and \
         d.magnitude.type is MagnitudeType.ENDPOINT and not switches_object(d)

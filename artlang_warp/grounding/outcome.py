@@ -13,6 +13,7 @@ from ..asset.model import Asset
 from ..config import ActuationConfig
 from ..language.graph import GENERIC_HEAD, Action, Direction, Directive, MagnitudeType
 from .nodes import Node
+from .matched import matched_position
 from .poses import distance_as_angle, upright_angle
 from .question import clarifying_question, part_phrases, spoken_list
 from .result import DirectiveResult, Status, Target
@@ -107,14 +108,14 @@ def result(d: Directive, status: Status, scene: Scene, asset: Asset, opt: int | 
         label=None if part is None else asset.graph.parts[part].label)
 
 
-def best_fits(node: Node, options: list[int]) -> list[int]:
-    """Of the parts a question would list, those the action fits best, when at least two are left
-    ("open the door" with one of three doors already open asks about the other two)."""
-    if not node.d.actionable or len(options) < 3:
+def away_from_the_end(node: Node, options: list[int]) -> list[int]:
+    """Of parts the assignment cannot tell apart, those an open / close all the way would move
+    (``Node.away``), when any would ("open the door" with one of three doors already open: the other
+    two); else all of them."""
+    if node.away is None:
         return options
-    top = max(node.act[o] for o in options)
-    fit = [o for o in options if node.act[o] >= top - 0.05]
-    return fit if len(fit) >= 2 else options
+    moving = [o for o in options if node.away[o]]
+    return moving or options
 
 
 def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResult:
@@ -138,7 +139,7 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
     head = d.head.split()[-1:] if d.head else []
     finite = np.isfinite(node.sem) & (np.isfinite(node.act) if d.actionable else True)
     ties = [int(o) for o in np.flatnonzero(finite & (node.sem >= node.sem[finite].max() - 0.05))] if finite.any() else []
-    ties = best_fits(node, ties)
+    ties = away_from_the_end(node, ties) if len(ties) > 2 else ties
     if d.action is not None and len(ties) > 1 and all(scene.anchor_texts[o].split()[-1:] == head for o in ties):
         # Several parts of the kind named ("pull the handle" among three drawer handles): the null
         # node won on their tie, and the question is which one, not what else was meant.
@@ -194,7 +195,11 @@ lid swings back past upright still closes it)."""
 
 
 def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: Scene, start: dict,
-                 config_now: dict, used: set[str], act_cfg: ActuationConfig) -> None:
+                 config_now: dict, used: set[str], act_cfg: ActuationConfig,
+                 matched: tuple[int | None, str] | None = None) -> None:
+    """Turn an executed directive on part ``opt`` into its joint target (or a rejection) from the
+    stage's ``start``; ``matched`` is the landmark of its ``matches`` relation: (its part, or None when
+    it has none, and its words)."""
     d = node.d
     if switches_object(d) and d.action in (Action.OPEN, Action.CLOSE) and scene.anchor_texts[opt].split()[-1:] == ["button"]:
         d = replace(d, action=Action.PRESS)  # "turn on the top button", "switch the oven off" at a button: press it
@@ -249,7 +254,13 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
             r.status, r.reason = Status.REJECTED, f"{what}: {note}"
             return
         d = replace(d, magnitude=replace(m, value=theta, unit="rad"))
-    if d.magnitude.pose is not None:  # "set the screen upright": the angle its geometry gives
+    if d.magnitude.pose == "matched":  # "as far as the left door": where that part stands
+        mark, name = matched if matched is not None else (None, "")
+        pose_at, note = matched_position(asset, scene, j, mark, start, act_cfg.endpoint_margin, name)
+        if pose_at is None:
+            r.status, r.reason = Status.REJECTED, f"{what}: {note}"
+            return
+    elif d.magnitude.pose is not None:  # "set the screen upright": the angle its geometry gives
         pose_at, note = upright_angle(asset.graph, j, start, frame_axes(asset.graph.frame, d.frame)["up"])
         if pose_at is None:
             r.status, r.reason = Status.REJECTED, f"{what}: {note}"

@@ -111,11 +111,13 @@ def group_results(node: Node, members: list[int], scene: Scene, asset: Asset) ->
 
 def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: dict, config_now: dict,
                   used: set[str], taken: set[int], excluded: set[int] | None, keep: "RelationFilter",
-                  act_cfg: ActuationConfig, unnamed: Node | None = None) -> list[DirectiveResult]:
+                  act_cfg: ActuationConfig, unnamed: Node | None = None,
+                  matched: tuple[int | None, str] | None = None) -> list[DirectiveResult]:
     """A plural directive ("all drawers", "both doors", "them") acts on every matching part that stands
     in its relations (``keep``: "the doors left of the right door"), except the parts it excludes
     ("except the top one") and the joints other directives of the stage move. ``unnamed``: an
-    exception that only counts ("everything but one door"), whose kind the question lists."""
+    exception that only counts ("everything but one door"), whose kind the question lists; ``matched``
+    as in ``actuate_part``."""
     d = node.d
     if keep.question is not None:  # its landmark is not one part: ask about that first
         r = result(d, Status.ABSTAINED, scene, asset, None, None)
@@ -193,6 +195,8 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
                       f"{'it' if len(options) == 1 else 'them'}?")
         return [r]
     left_out = {scene.joints[m] for m in excluded}
+    if matched is not None and matched[0] is not None:
+        left_out.add(scene.joints[matched[0]])  # "open the doors like the left door": the other doors
     members = [m for m in members if scene.joints[m] not in left_out]
     unable = [m for m in unable if scene.joints[m] not in left_out]
     if not members:
@@ -210,7 +214,7 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
         sorted(members, key=lambda m: scene.names[m])
     for m in ordered:
         r = result(d, Status.EXECUTED, scene, asset, m, None)
-        actuate_part(r, node, m, asset, scene, start, config_now, used, act_cfg)
+        actuate_part(r, node, m, asset, scene, start, config_now, used, act_cfg, matched)
         out.append(r)
     return out + _rejections(node, unable, scene, asset)
 

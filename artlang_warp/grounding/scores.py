@@ -331,12 +331,13 @@ def relation_features(scene: Scene, rel: RelationType, frame_obj, frame: Frame) 
       to φ₂ for parts adjacent in the articulation graph, and scores two parts on one kinematic chain
       by the ideal φ₁ = 1, φ₂ = 1 (+1), φ₄ = 1 and φ₃ averaged over the pairs of one kind),
     and for all: φ₃ log size ratio log(diag_k / diag_l), φ₄ box IoU, φ₅ −min(graph distance, 4) / 4,
-    φ₆ −|perpendicular centroid offset| / s. Oriented so that "satisfied" is positive.
+    φ₆ −|perpendicular centroid offset| / s. Oriented so that "satisfied" is positive. ``matches`` ("as
+    far as the left door") places nothing: φ = 0.
     """
     x, lo, hi = scene.centroids, scene.lo, scene.hi
     k = len(x)
     phi = np.zeros((k, k, 6))
-    if k == 0:
+    if k == 0 or rel is RelationType.MATCHES:  # "as far as the left door" says where to, not which part
         return phi
     delta = x[:, None, :] - x[None, :, :]
     dist = np.linalg.norm(delta, axis=-1)

@@ -13,7 +13,7 @@ from ..asset.model import Asset
 from ..language.graph import Directive
 from .scene import Scene
 
-__all__ = ["OPEN_WORDS", "CLOSED_WORDS", "OPEN_EPS", "AWAY_BONUS", "state_word", "in_state", "not_there"]
+__all__ = ["OPEN_WORDS", "CLOSED_WORDS", "OPEN_EPS", "state_word", "in_state", "not_there"]
 
 OPEN_WORDS = frozenset({"open", "opened", "ajar"})
 CLOSED_WORDS = frozenset({"closed", "shut"})
@@ -30,12 +30,6 @@ def state_word(d: Directive) -> str | None:
     if not words or (any(a in OPEN_WORDS for a in words) and any(a in CLOSED_WORDS for a in words)):
         return None
     return words[-1]
-
-
-AWAY_BONUS = 0.3
-"""Added to s_act of a part known not to stand where "open it" / "close it" (all the way) would take
-it: "close the door" with one of two doors open closes the open one; with both open or both shut it
-still asks. A part whose open end is unknown gets none, as one already there."""
 
 
 def in_state(word: str, asset: Asset, scene: Scene, configuration: Mapping[str, float],

@@ -134,6 +134,9 @@ class RelationType(str, Enum):
     BEHIND = "behind"
     BETWEEN = "between"
     """Always comes as two edges from the same source, one per landmark."""
+    MATCHES = "matches"
+    """At the landmark's position, not a place: "open the right door as far as the left one", "to the
+    same angle as", "like the top drawer". The order's magnitude is the pose "matched"."""
 
 
 @dataclass(frozen=True)
@@ -151,8 +154,9 @@ class Magnitude:
     """True when the value comes from a vague amount ("a little", "a crack"); see ``ParserConfig``."""
     pose: str | None = None
     """A position named by the part's pose rather than an amount: "upright" ("open the lid until it is
-    upright", "set the screen upright"). The type is absolute_metric, ``value`` and ``unit`` None: the
-    angle is the part's own (``grounding.poses.upright_angle``)."""
+    upright", "set the screen upright"), the angle the part's geometry gives
+    (``grounding.poses.upright_angle``); or "matched" ("as far as the left door"), the position of the
+    landmark of its ``matches`` relation. The type is absolute_metric, ``value`` and ``unit`` None."""
 
     def to_json(self) -> dict:
         out = {"type": self.type.value, "value": self.value, "unit": self.unit, "vague": self.vague}

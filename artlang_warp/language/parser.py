@@ -182,6 +182,8 @@ class _Resolver:
                 amount = Amount("fraction", self.cfg.vague_crack, UNIT_FRACTION)
                 amount.vague = True
             magnitude, mfactor = self._magnitude(amount, action)
+            if amount is None and _matches(np):  # "open the right door as far as the left one"
+                magnitude = MATCHED
             if action is None and cl.verb is None and cl.action_part is None and np.action_part is None:
                 factor *= self.cfg.conf_no_verb
             d.action = action
@@ -252,8 +254,9 @@ class _Resolver:
                 if not (verb == "move" and (np.amount or cl.pre_amount)):
                     factor = c.conf_ambiguous_verb
         elif verb == "light":
-            # "set the door to 30 degrees", "put the slider to the left"; else only a complement helps.
-            act = Action.MOVE if d is not None or np.amount or cl.pre_amount else None
+            # "set the door to 30 degrees", "put the slider to the left", "set it like the other one";
+            # else only a complement helps.
+            act = Action.MOVE if d is not None or np.amount or cl.pre_amount or _matches(np) else None
             if act is None:
                 factor = c.conf_no_verb
         else:
@@ -409,6 +412,14 @@ class _Resolver:
             if d.actionable and not d.negated:
                 return [d]
         return earlier[-1:] if earlier else []
+
+
+MATCHED = Magnitude(MagnitudeType.ABSOLUTE_METRIC, None, None, pose="matched")
+"""The magnitude of an order said to go where another part stands ("as far as the left door")."""
+
+
+def _matches(np: NounPhrase) -> bool:
+    return any(rel == RelationType.MATCHES for rel, _, _ in np.rels)
 
 
 def _instruments(clauses: list[Clause], w: list[str]) -> None:

@@ -447,6 +447,8 @@ class PhraseReader(AmountReader):
                         continue
                     if k < n and self.np_start(k, n) and not self.is_number_start(k, n):
                         got = self.landmarks(np, rel, k, n, depth)  # type: ignore[arg-type]
+                        if got is not None and rel == RelationType.MATCHES and np.text_end is None:
+                            np.text_end = j  # "the right door as far as the left one" names the right door
                         if got is not None:
                             if w[j] in ("off", "on") and rel == RelationType.ATTACHED_TO:
                                 np.rel_particle = w[j]  # "take the lid off the pot", "put the lid on the box"
@@ -461,7 +463,10 @@ class PhraseReader(AmountReader):
 
     def _relation_ok(self, j: int, k: int, n: int) -> bool:
         """A bare "to" relates ("the door to the balcony") unless it starts an amount or a direction
-        ("to 30 degrees", "to the end", "to the left", "to my right")."""
+        ("to 30 degrees", "to the end", "to the left", "to my right"); "as far as" unless it is the
+        end of the range ("as far as it goes", "as wide as possible")."""
+        if lx.ENDPOINT_PHRASES.match(self.w, j, n) is not None:
+            return False
         if self.w[j] == "by" and k == j + 1:
             return self.amount(j, n) is None  # "open the drawer by a third": an amount, not "beside"
         if not (self.w[j] == "to" and k == j + 1):
