@@ -107,6 +107,8 @@ _SIDES = "|".join(SIDE_WORDS)
 POSITION_PHRASES = PhraseTable(
     [
         (f"on|at|in the [far|very|extreme] {_SIDES} [hand] [side|end|edge|part]", (None,)),
+        (f"on|at|in the [far|very|extreme] {_SIDES} {_SIDES} [hand] [side|end|edge|part|corner]", (None,)),
+        (f"on|at|in my [far|very] {_SIDES} {_SIDES} [side|corner]", (Frame.USER,)),
         (f"on|at|in my [far|very] {_SIDES} [hand] [side]", (Frame.USER,)),
         (f"on|at|in your [far|very] {_SIDES} [hand] [side]", (Frame.CAMERA,)),
         (f"on|at|in its|their [far|very] {_SIDES} [hand] [side]", (Frame.OBJECT,)),
@@ -125,6 +127,7 @@ POSITION_PHRASES = PhraseTable(
     ]
 )
 """Positional phrases after a noun ("the door on the left", "the drawer at the top", "on my left",
+"the drawer on the bottom right", "in the top left corner",
 "the drawer closest to the floor"). The side words inside are read back from the tokens (the floor
 and the ground are the bottom, the ceiling the top); the payload is the frame they set (or None)."""
 
