@@ -133,7 +133,21 @@ class _Resolver:
         for cl in active:
             share_heads(cl.nps)
             self._emit_clause(cl, stage_of[cl.key])
+        self._one_after_the_other()
         return DirectiveGraph(self.command, self.directives, self.relations)
+
+    def _one_after_the_other(self) -> None:
+        """"Open the left door and close it again": an order on a part an earlier order of its stage
+        moves cannot run at once with it, so it starts the next stage (and the stages after move on)."""
+        for d in self.directives:
+            r = self.directives[d.refers_to] if d.refers_to is not None else None
+            if not d.actionable or r is None or not r.actionable or r.stage != d.stage or r.id >= d.id \
+                    or r.action is None or d.action is None:  # "grab the handle and pull it out": one motion
+                continue
+            s = d.stage
+            for e in self.directives:
+                if e.stage > s or (e.stage == s and e.id >= d.id):
+                    e.stage += 1
 
     # ------------------------------------------------------------------------------------------
 
