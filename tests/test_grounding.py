@@ -116,7 +116,6 @@ def test_relative_targets_use_the_current_state_and_stages_chain(cabinet):
 
 def test_and_on_the_same_part_runs_one_after_the_other(cabinet):
     res = cabinet.ground("open the left door and close it again")
-    first, second = res.directives
     assert [(d.status, d.stage, d.joint) for d in res.directives] == [(Status.EXECUTED, 1, "joint_1"),
                                                                      (Status.EXECUTED, 2, "joint_1")]
     assert res.stage_configurations[0]["joint_1"] == pytest.approx(math.pi / 2)
