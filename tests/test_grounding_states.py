@@ -159,7 +159,7 @@ def test_as_far_as_another_part_goes_where_that_part_stands():
     never clipped; a knob "like the left knob" takes its value."""
     cabinet = load_asset("procedural:cabinet:0")
     ends = {n: (c, o) for js in _kinds(cabinet).values() for n, c, o in js}
-    (lc, lo), (rc, ro) = ends["left_door_joint"], ends["right_door_joint"]
+    (lc, lo), rc = ends["left_door_joint"], ends["right_door_joint"][0]
     left = {"left_door_joint": _at(lc, lo, 0.4)}
     d = cabinet.ground("open the right door as far as the left one", state=left).directives[0]
     assert (d.status, d.joint) == (Status.EXECUTED, "right_door_joint")
