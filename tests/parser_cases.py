@@ -663,6 +663,27 @@ PLURALS = _c("plurals", [
     ("do not close the fridge", D("close", "fridge", act=False, neg=True)),
 ])
 
+CORRECTIONS = _c("corrections", [
+    ("open the left door, no, the right door", D("open", "door", ("right",))),
+    ("open the left door, I mean the right door", D("open", "door", ("right",))),
+    ("open the left door, or rather the right one", D("open", "door", ("right",))),
+    ("open the left door. No, the right one.", D("open", "door", ("right",))),
+    ("open the top drawer, sorry, the bottom one", D("open", "drawer", ("bottom",))),
+    ("close the drawer - no, the door", D("close", "door")),
+    ("open the left door 45 degrees, no, the right one", D("open", "door", ("right",), mag=am(45, "deg"))),
+    ("open the left door 45 degrees, wait, make that 60", D("open", "door", ("left",), mag=am(60, "deg"))),
+    ("open the door to 30 degrees, actually 60", D("open", "door", mag=am(60, "deg"))),
+    ("open the drawer by 10 cm, no, 15", D("open", "drawer", mag=rm(15, "cm"))),
+    ("open the door, no, close it", D("close", "door")),
+    ("open the door and the drawer, no wait, just the drawer", D("open", "drawer")),
+    ("open the left door, no wait, the right one, then close the drawer",
+     [D("open", "door", ("right",)), D("close", "drawer", stage=2)]),
+    ("No, open the right door", D("open", "door", ("right",))),
+    ("open the door, wait 2 seconds, then close it", [D("open", "door"), D("close", "door", stage=2, ref=0)]),
+    ("open it all the way", D("open", "part", conf="mid")),
+    ("close them all the way", D("close", "part", plural=True, conf="mid")),
+])
+
 ROBUSTNESS = _c("robustness", [
     ("OPEN THE LEFT DOOR!!!", D("open", "door", ("left",))),
     ("Open The Left Door.", D("open", "door", ("left",))),
@@ -853,6 +874,7 @@ GENERAL = _c("general", [
 
 FREE_FORM: list[Case] = (
     GENERAL + ACTIONS + MAGNITUDES + REFERRING + FRAMES + RELATIONS + STAGES + ANAPHORA + PLURALS + ROBUSTNESS
+    + CORRECTIONS
 )
 
 # ----------------------------------------------------------------------------------------------

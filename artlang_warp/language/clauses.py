@@ -14,7 +14,7 @@ from .numbers import parse_number
 from .phrases import Amount, NounPhrase, PhraseReader
 from .tokens import Tokens
 
-__all__ = ["Clause", "split_clauses", "read_clause"]
+__all__ = ["Clause", "split_clauses", "read_clause", "take_back", "correction_end"]
 
 MOTION_VERBS = frozenset({"turn", "push", "pull", "move", "lift", "lower", "flip", "pop", "light", "unknown"})
 """Verb classes after which "left"/"to the left" is a direction of motion rather than a modifier."""
@@ -31,7 +31,7 @@ class Clause:
     """One clause: its verb, particles, amounts and noun phrases, and its stage key."""
 
     __slots__ = ("a", "b", "key", "verb", "lemma", "verb_words", "action_part", "direction", "dir_frame",
-                 "pre_amount", "nps", "frame", "neg", "stray", "typos", "in_turn")  # fmt: skip
+                 "pre_amount", "nps", "frame", "neg", "stray", "typos", "in_turn", "corrects")  # fmt: skip
 
     def __init__(self, a: int, b: int, key: float) -> None:
         self.a, self.b, self.key = a, b, key
@@ -51,6 +51,9 @@ class Clause:
         self.in_turn: str | None = None
         """"One by one", "from left to right": the order its plurals move in, one part after another
         (``Directive.in_turn``); None when they move together."""
+        self.corrects = False
+        """Said after "no," / "wait, make that" / "sorry, I mean": it takes back the clause before it
+        (``take_back``)."""
 
 
 def is_filler(toks: Tokens, i: int, n: int) -> bool:
@@ -103,6 +106,38 @@ def _state_clause(toks: Tokens, i: int, n: int) -> bool:
     return k < n and (w[k] in lx.STATE_ATTRIBUTES or bool(g[k] & lx.PARTICIPLE))
 
 
+_INTERJECTIONS = frozenset({"no", "nope", "nah", "wait", "oops", "whoops", "sorry", "actually", "correction"})
+"""Correction markers that take back what was said only when a comma follows them (or another marker,
+or for all but "wait" a determiner): "no, the right door", "wait, make that 60"; not "wait 2 seconds"."""
+_NOT_AFTER_NO = frozenset({"more", "less", "further", "farther", "longer", "later", "sooner", "matter", "way"})
+_BREAKS = frozenset({",", ".", ";", "!", "?", ":"})
+
+
+def correction_end(toks: Tokens, i: int, n: int) -> int | None:
+    """Where the correction markers starting at token i end ("no , wait , make that" → the index of
+    "60"), or None when no correction starts there."""
+    w, g = toks.words, toks.tags
+    j, said = i, 0
+    while j < n:
+        if w[j] in _BREAKS and said:
+            j += 1
+            continue
+        m = lx.CORRECTION_PHRASES.match(w, j, n)
+        if m is None:
+            break
+        one = m[1] == j + 1 and w[j] in _INTERJECTIONS
+        nxt = m[1]
+        if one:
+            follows = nxt < n and (w[nxt] == "," or lx.CORRECTION_PHRASES.match(w, nxt, n) is not None
+                                   or (w[j] != "wait" and g[nxt] & (lx.DET | lx.DIGIT | lx.NUMW | lx.VERB)))
+            if not follows or (w[j] in ("no", "nope", "nah") and nxt < n and w[nxt] in _NOT_AFTER_NO):
+                break
+        j, said = nxt, said + 1
+    while said and j < n and w[j] in _BREAKS:
+        j += 1
+    return j if said and j < n else None
+
+
 def split_clauses(reader: PhraseReader) -> list[Clause]:
     """Cut the token list into clauses and give each a stage key (a float; ranks become stages)."""
     toks = reader.t
@@ -119,10 +154,19 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
     i = 0
     orders: list[tuple[int, tuple]] = []  # filler phrases met: their order phrases go to their clauses below
 
+    fixing = False  # the next clause takes back the one before it
+
     def close(end: int, kind: str, start: int) -> None:
-        nonlocal a, key, max_key, content, pending, light_clause
+        nonlocal a, key, max_key, content, pending, light_clause, fixing
         if content:
             out.append(Clause(a, end, key))
+            out[-1].corrects, fixing = fixing, False
+        if kind == "fix":  # "..., no, the right door": the same stage, said again
+            fixing = bool(out)
+            if out:
+                key = out[-1].key
+            a, content, light_clause = start, False, None
+            return
         if content and pending is not None and kind in ("seq", "same", "comma"):
             kind = {"before": "pre", "after": "seq", "while": "same"}[pending]
             pending = None
@@ -143,8 +187,18 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
         a = start
         content = False
 
+    lead = correction_end(toks, 0, n) if n else None
+    if lead is not None:  # "No, open the right door", "Actually, close it": nothing to take back
+        i = a = lead
     while i < n:
         tok, tag = w[i], g[i]
+        if (content and (tok in _BREAKS or tag & lx.NEG or tok in lx.CORRECTION_PHRASES.first_words())) or \
+                (not content and out and i == a):
+            end = correction_end(toks, i + 1 if tok in _BREAKS else i, n)
+            if end is not None:  # "open the left door, no, the right door"
+                close(i, "fix", end)
+                i = end
+                continue
         if tok in _FILLER_FIRST:  # "go ahead and open": the "and" is part of the filler
             m = lx.FILLER_PHRASES.match(w, i, n)
             if m is not None:
@@ -589,3 +643,64 @@ def _particle_after_object(reader: PhraseReader, i: int, b: int) -> bool:
     if tok in ("left", "right", "back", "open", "closed", "shut") and reader.np_cont(i + 1, b):
         return False
     return True
+
+
+_BARE_UNITS = {"rad": ("rad", 3.141592653589793 / 180.0), "m": ("m", 0.01)}
+"""A bare number said to correct a metric amount takes its usual unit: degrees for an angle,
+centimetres for a length ("45 degrees, wait, make that 60")."""
+
+
+def take_back(reader: PhraseReader, clauses: list[Clause]) -> list[Clause]:
+    """Apply corrections: a clause marked ``corrects`` replaces what it says again in the clause before
+    it. With a verb of its own it replaces that clause ("open the door, no, close it"); with objects it
+    replaces the objects, which keep the amount said for the first ("open the left door 45 degrees,
+    no, the right one"); with only an amount it replaces the amount ("wait, make that 60": 60 in the
+    unit said before)."""
+    out: list[Clause] = []
+    for cl in clauses:
+        if not cl.corrects or not out:
+            out.append(cl)
+            continue
+        prev = out[-1]
+        new_amount = cl.pre_amount if cl.pre_amount is not None else next(
+            (np.amount for np in cl.nps if np.amount is not None and np.pron == "implicit"), None)
+        real = [np for np in cl.nps if np.pron != "implicit"]
+        if cl.verb is not None or cl.action_part is not None:
+            if not real or all(np.pron is not None for np in real):
+                cl.nps = prev.nps  # "open the door, no, close it": the same door
+            out[-1] = cl
+        elif real:
+            old = next((np.amount for np in reversed(prev.nps) if np.amount is not None), None)
+            head = next((np.head for np in reversed(prev.nps) if np.head), [])
+            for np in real:
+                if np.amount is None:
+                    np.amount = old
+                if not np.head and np.pron is None:
+                    np.head = list(head)  # "the top drawer, sorry, the bottom one": the bottom drawer
+            prev.nps = real
+        elif new_amount is not None:
+            target = next((np for np in reversed(prev.nps) if np.amount is not None), None)
+            old = target.amount if target is not None else prev.pre_amount
+            amount = _in_unit_of(new_amount, old, reader, cl)
+            if amount.rel is None and old is not None:
+                amount.rel = old.rel  # "turn the knob to 3, no, 4": to 4
+            if target is not None:
+                target.amount = amount
+            else:
+                prev.pre_amount = amount
+    return out
+
+
+def _in_unit_of(new: Amount, old: Amount | None, reader: PhraseReader, cl: Clause) -> Amount:
+    """A bare number correcting a metric amount, in that amount's usual unit."""
+    if not new.bare or old is None or old.kind != "metric" or old.unit not in _BARE_UNITS:
+        return new
+    w = reader.t.words
+    at = next((k for k in range(cl.a, cl.b) if reader.is_number_start(k, cl.b)), None)
+    got = parse_number(w, at, cl.b) if at is not None else None
+    if got is None:
+        return new
+    unit, factor = _BARE_UNITS[old.unit]
+    amount = Amount("metric", got[0].value * factor, unit)
+    amount.rel = old.rel
+    return amount

@@ -15,6 +15,7 @@ from .phrasebook import (  # noqa: F401 - re-exported
     ABS_PRE,
     ATTACH_WORDS,
     CONJ_PHRASES,
+    CORRECTION_PHRASES,
     DIRECTION_PHRASES,
     ENDPOINT_PHRASES,
     LOW_END_PHRASES,
@@ -405,7 +406,7 @@ VOCAB = (
     set(VERBS) | set(PARTICIPLES) | NOUNS | set(MODIFIERS) | ATTRIBUTES | STATE_ATTRIBUTES | set(ORDINALS)
     | set(CARDINALS) | set(FRACTION_WORDS) | set(UNITS) | set(PARTICLES) | PERCENT_WORDS
     | RELATION_PHRASES.words() | ENDPOINT_PHRASES.words() | LOW_END_PHRASES.words() | POSE_PHRASES.words() | VAGUE_PHRASES.words() | SEQ_PHRASES.words()
-    | FIRST_PHRASES.words() | FILLERS | set(QUANTS) | set(PRONOUNS) | OTHER_WORDS | SUPERLATIVE_PREFIX
+    | FIRST_PHRASES.words() | CORRECTION_PHRASES.words() | FILLERS | set(QUANTS) | set(PRONOUNS) | OTHER_WORDS | SUPERLATIVE_PREFIX
     | POSITION_PHRASES.words() | FRAME_PHRASES.words() | REL_POST.words() | HALF_WORDS.words()
     | {"please", "halfway", "percent", "degrees", "clockwise", "counterclockwise", "anticlockwise"}
     | {"once", "twice", "thrice", "times", "time"}

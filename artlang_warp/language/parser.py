@@ -11,7 +11,7 @@ from __future__ import annotations
 from ..config import DEFAULT_PARSER, LIMITS, Limits, ParserConfig
 from ..errors import ParseError
 from . import lexicon as lx
-from .clauses import Clause, read_clause, split_clauses
+from .clauses import Clause, read_clause, split_clauses, take_back
 from .graph import (
     ENDPOINT,
     GENERIC_HEAD,
@@ -99,6 +99,7 @@ class _Resolver:
         clauses = split_clauses(self.reader)
         for cl in clauses:
             read_clause(self.reader, cl)
+        clauses = take_back(self.reader, clauses)  # "open the left door, no, the right door"
         _instruments(clauses, self.reader.w)
         # "from my point of view" holds for the whole command unless a clause says otherwise.
         frame = next((cl.frame for cl in clauses if cl.frame is not None), None)

@@ -400,6 +400,21 @@ SIMUL_PHRASES = PhraseTable(
     ]
 )
 
+CORRECTION_PHRASES = PhraseTable(
+    [
+        ("no|nope|nah", None),
+        ("wait|oops|whoops|sorry|actually|correction", None),
+        ("hold on", None),
+        ("i mean|meant [to] [say]", None),
+        ("or rather", None),
+        ("make|change that|it [to]", None),
+        ("scratch that", None),
+    ]
+)
+"""Words after a break that take back what was just said and say it again ("open the left door, no,
+the right door", "open it 45 degrees, wait, make that 60", "... sorry, I mean the bottom one");
+several may follow one another, with commas between."""
+
 FILLER_PHRASES = PhraseTable(
     [
         ("for me|us", None),

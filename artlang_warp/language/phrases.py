@@ -137,7 +137,8 @@ class PhraseReader(AmountReader):
                     j += 1
                     if j < n and w[j] in lx.PRO_ONE and tok in ("this", "that", "these", "those"):  # "this one"
                         j += 1
-                    while j < n and w[j] in ("all", "both", "each"):  # "them all", "them both"
+                    while j < n and w[j] in ("all", "both", "each") and lx.ENDPOINT_PHRASES.match(w, j, n) is None:
+                        # "them all", "them both"; not "open it all the way"
                         np.quant = w[j]
                         np.count = 2 if w[j] == "both" else np.count
                         j += 1
