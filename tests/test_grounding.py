@@ -175,7 +175,14 @@ def test_ordinals_count_from_the_named_end():
     top = _only(a.ground("open the top drawer")).part
     assert _only(a.ground("open the first drawer from the top")).part == top
     bottom = _only(a.ground("open the bottom drawer")).part
-    assert _only(a.ground("open the third drawer from the top")).part == bottom
+    assert _only(a.ground("open the second drawer from the top")).part == bottom
+    assert _only(a.ground("open the first drawer from the bottom")).part == bottom
+    # Two drawers have no third: it asks which of them, and nothing moves.
+    res = a.ground("open the third drawer from the top")
+    d = _only(res)
+    assert d.status is Status.ABSTAINED and d.reason == "there are only 2 drawers"
+    assert d.question == "I see only 2 drawers. Which do you mean: the top drawer or the bottom drawer?"
+    assert set(d.candidates) == {top, bottom} and res.configuration == a.graph.rest_configuration()
 
 
 def test_solvers_agree_on_grounding(cabinet):

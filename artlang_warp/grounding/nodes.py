@@ -14,7 +14,7 @@ from ..encoders.text import TextEncoder
 from ..language.graph import Action, Directive, DirectiveGraph, MagnitudeType, RelationType
 from .part_names import as_part_kind, implied_attributes, without_unknown_compounds
 from .scene import Scene
-from .scores import SIZE_WORDS, action_scores, null_score, semantic_scores, spatial_scores
+from .scores import SIZE_WORDS, action_scores, null_score, ordinal_beyond, semantic_scores, spatial_scores
 from .states import in_state, not_there, state_word
 from .whole import (OPENS_TOGETHER, control_parts, names_object, object_category, opening_parts, switches_object,
                     without_object_words)
@@ -42,6 +42,9 @@ class Node:
     """(K,) bool with ``state``: the parts in that state at the start of the directive's stage. ``sem``
     is −∞ on the others; ``sem_words`` keeps the scores of the words alone."""
     sem_words: np.ndarray | None = None
+    beyond: list[int] | None = None
+    """The parts of its kind when its ordinal counts past the last of them ("the third drawer" of
+    two); the directive then matches nothing and asks which of them (``outcome.null_result``)."""
     away: np.ndarray | None = None
     """(K,) bool for an open / close all the way without a state word (``goes_to_an_end``): the parts
     known to stand away from that end when the stage starts (``states.not_there``). Among parts the
@@ -132,6 +135,9 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
             ok, words_sem = in_state(word, asset, scene, at, endpoint_margin), sem
             sem = np.where(ok, sem, -np.inf)
         sp = spatial_scores(d, sem, scene, asset.graph.frame, cfg, allowed)
+        beyond = ordinal_beyond(d, sem, scene, asset.graph.frame, allowed)
+        if beyond is not None:
+            sem = np.full(k, -np.inf)  # "the third drawer" of two: none of them
         if d.actionable:
             act, reasons, sense = action_scores(d, asset, scene, at)
         else:
@@ -139,7 +145,7 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
         away = not_there(d.action is Action.OPEN, asset, scene, at, endpoint_margin) \
             if d.actionable and word is None and goes_to_an_end(d) else None
         nodes.append(Node(d, sem, sp, act, reasons, sense, null_score(sem, d.confidence, cfg), cfg, whole,
-                          word, ok, words_sem, away))
+                          word, ok, words_sem, beyond, away))
     return nodes
 
 

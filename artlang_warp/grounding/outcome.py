@@ -15,7 +15,8 @@ from ..language.graph import GENERIC_HEAD, Action, Direction, Directive, Magnitu
 from .nodes import Node
 from .matched import matched_position
 from .poses import distance_as_angle, upright_angle
-from .question import clarifying_question, part_phrases, spoken_list
+from .arrangement import plural_noun
+from .question import clarifying_question, part_phrases, shared_noun, spoken_list
 from .result import DirectiveResult, Status, Target
 from .scene import Scene
 from .scores import _members, frame_axes, opening_goes, placed, placed_band, spatial_scores
@@ -122,6 +123,17 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
     """A directive whose null node won: rejected when the part exists but cannot do the action, else
     abstained because nothing on the asset matches."""
     d = node.d
+    if node.beyond is not None:  # "the third drawer" of two
+        r = result(d, Status.ABSTAINED, scene, asset, None, margin)
+        members = one_per_joint(node.beyond, asset, scene)
+        r.candidates = [scene.names[o] for o in members[:6]]
+        noun = shared_noun(members, scene) or "part"
+        many = plural_noun(noun) if len(members) != 1 else noun
+        r.reason = f"there are only {len(members)} {many}" if len(members) > 1 else f"there is only one {noun}"
+        opts = part_phrases(members[:6], scene, asset.graph.frame, d.frame, among_all=True)
+        r.question = f"I see only {len(members)} {many}. Which do you mean: {spoken_list(opts)}?" \
+            if len(members) > 1 else f"I see only one {noun}. Do you mean {opts[0]}?"
+        return r
     unmet = _state_unmet(node)
     if unmet:
         r = result(d, Status.REJECTED, scene, asset, None, margin)

@@ -29,6 +29,7 @@ __all__ = [
     "relation_features",
     "relation_scores",
     "action_scores",
+    "ordinal_beyond",
     "null_score",
     "softmax",
     "entropy",
@@ -241,10 +242,7 @@ def spatial_scores(d: Directive, sem: np.ndarray, scene: Scene, frame_obj, cfg: 
             dist = np.clip(np.sqrt(dist2), 0.0, 2.0)
             out += dist if mod == "outer" else -dist
     if d.ordinal is not None:
-        side = d.ordinal.from_
-        name, sign = MODIFIER_AXES[side.value if isinstance(side, Side) else str(side)]
-        proj = x @ (axes[name] * sign)
-        ranks = _ranks(proj, members, tol=0.05 * max(float(np.ptp(proj[members])) if members.any() else 0.0, floor))
+        ranks = _ordinal_ranks(d, scene, axes, members, floor)
         n = max(int(ranks.max()), 1)
         score = np.where(members, -np.abs(ranks - d.ordinal.index) / n * 2.0, -2.0)
         score = np.where(members & (ranks == d.ordinal.index), 1.0, score)
@@ -257,6 +255,26 @@ def spatial_scores(d: Directive, sem: np.ndarray, scene: Scene, frame_obj, cfg: 
         # outscore the best member on space alone.
         out = np.where(members, out, np.minimum(out, out[members].max()))
     return out
+
+
+def _ordinal_ranks(d: Directive, scene: Scene, axes: dict, members: np.ndarray, floor: float) -> np.ndarray:
+    """1-based rank of each member along the direction its ordinal counts from (0 elsewhere)."""
+    side = d.ordinal.from_
+    name, sign = MODIFIER_AXES[side.value if isinstance(side, Side) else str(side)]
+    proj = scene.centroids @ (axes[name] * sign)
+    return _ranks(proj, members, tol=0.05 * max(float(np.ptp(proj[members])) if members.any() else 0.0, floor))
+
+
+def ordinal_beyond(d: Directive, sem: np.ndarray, scene: Scene, frame_obj, allowed: np.ndarray) -> list[int] | None:
+    """The members of the directive's kind when its ordinal counts past the last of them ("the third
+    drawer" of two: there is none), else None."""
+    if d.ordinal is None or d.ordinal.index <= 1:
+        return None
+    members = _members(sem, allowed)
+    if not members.any():
+        return None
+    ranks = _ordinal_ranks(d, scene, frame_axes(frame_obj, d.frame), members, 0.02 * scene.size)
+    return [int(m) for m in np.flatnonzero(members)] if d.ordinal.index > int(ranks.max()) else None
 
 
 SIZE_WORDS: dict[str, tuple[str, float, bool]] = {
