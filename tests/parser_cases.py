@@ -864,6 +864,7 @@ GENERAL = _c("general", [
     ("hold the door open", D("open", "door")),
     ("lock the door", D(None, "door", conf="low")),
     ("grab the handle and pull it out", [D(None, "handle", conf="low"), D("open", "handle", direction="out", ref=0)]),
+    ("flush the toilet", D(None, "toilet", conf="low")),
     ("swing the door on the left shut and open the door on my right",
      [D("close", "door", ("left",)), D("open", "door", ("right",), frame="user")]),
     ("i'd like you to shut the lower right drawer", D("close", "drawer", ("bottom", "right"))),

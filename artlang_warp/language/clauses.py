@@ -377,7 +377,8 @@ def read_clause(reader: PhraseReader, cl: Clause) -> None:
             if got is not None:
                 cl.pre_amount, i = got
                 continue
-        if tag == 0 and tok.isalpha() and i + 1 < b and g[i + 1] & (lx.DET | lx.PRON | lx.QUANT):
+        if tag in (0, lx.ATTR) and tok.isalpha() and i + 1 < b and g[i + 1] & (lx.DET | lx.PRON | lx.QUANT):
+            # an unknown word, or an attribute that cannot start a noun phrase: "flush the toilet"
             cl.verb, cl.lemma = "unknown", tok[:-3] if tok.endswith("ing") and len(tok) > 5 else tok
             cl.verb_words = [cl.lemma]
             i += 1
