@@ -53,8 +53,10 @@ dishwasher")."""
 
 EVERYDAY_NAMES = {
     "storage furniture": ("cabinet", "cupboard", "dresser", "wardrobe", "chest of drawers", "nightstand"),
-    "kitchen pot": ("pot",), "eyeglasses": ("glasses",), "trash can": ("bin", "trash bin", "garbage can"),
-    "washing machine": ("washer",), "refrigerator": ("fridge",), "table": ("desk",),
+    "kitchen pot": ("pot", "saucepan"), "eyeglasses": ("glasses", "spectacles"),
+    "trash can": ("bin", "trash bin", "garbage can", "rubbish bin", "waste bin", "trash"),
+    "washing machine": ("washer", "machine", "laundry machine"), "refrigerator": ("fridge",), "table": ("desk",),
+    "microwave": ("microwave oven",), "oven": ("cooker",), "faucet": ("tap",), "safe": ("strongbox",),
     "coffee machine": ("coffee maker",), "filing cabinet": ("file cabinet", "cabinet"),
     "cabinet": ("cupboard",), "wardrobe": ("closet",), "nightstand": ("bedside table",),
     "dresser": ("chest of drawers",), "toilet": ("loo",), "laptop": ("notebook", "computer"),
