@@ -265,3 +265,16 @@ def test_parts_alike_on_one_side_of_the_object_still_ask():
     assert d.status is Status.EXECUTED and d.part == "top_drawer"
     res = asset.ground("open the drawers on the right side of the desk")
     assert {d.part for d in res.directives if d.actionable and d.status is Status.EXECUTED} == drawers
+
+
+@pytest.mark.parametrize("spec, command, label", [
+    ("procedural:microwave:0", "open the microwave oven", "door"),
+    ("procedural:trash_can:0", "open the rubbish bin", "lid"),
+    ("procedural:washing_machine:0", "open the machine door", "door"),
+])
+def test_everyday_names_of_the_object(spec, command, label):
+    """Words people use for the whole object ("microwave oven", "rubbish bin", "the machine") name it,
+    and a multi-word name is not cut into an object word and a part ("microwave" + "oven")."""
+    asset = load_asset(spec)
+    (d,) = [r for r in asset.ground(command).directives if r.actionable]
+    assert d.status is Status.EXECUTED and d.label == label, d

@@ -54,7 +54,7 @@ dishwasher")."""
 EVERYDAY_NAMES = {
     "storage furniture": ("cabinet", "cupboard", "dresser", "wardrobe", "chest of drawers", "nightstand"),
     "kitchen pot": ("pot", "saucepan"), "eyeglasses": ("glasses", "spectacles"),
-    "trash can": ("bin", "trash bin", "garbage can", "rubbish bin", "waste bin", "trash"),
+    "trash can": ("bin", "trash bin", "garbage can", "rubbish bin", "waste bin"),
     "washing machine": ("washer", "machine", "laundry machine"), "refrigerator": ("fridge",), "table": ("desk",),
     "microwave": ("microwave oven",), "oven": ("cooker",), "faucet": ("tap",), "safe": ("strongbox",),
     "coffee machine": ("coffee maker",), "filing cabinet": ("file cabinet", "cabinet"),
@@ -156,6 +156,8 @@ def without_object_words(phrase: str, asset: Asset, scene: Scene, encoder: TextE
     words = phrase.split()
     if len(words) < 2 or phrase in {t for t, m in zip(scene.anchor_texts, scene.movable) if m}:
         return phrase  # "stapler body" is the name of a moving part
+    if phrase in object_names(asset, scene):
+        return phrase  # "microwave oven" names the object itself
     for j in range(len(words) - 1, 0, -1):
         prefix = " ".join(words[:j])
         if names_object(prefix, None, asset, scene, encoder, threshold):
