@@ -357,3 +357,17 @@ def test_farthest_from_a_landmark_is_the_other_end():
     assert _executed(res) == {"left_door", "right_door"}, res.to_json()
     order = asset.ground("open the door farthest from the drawers").directives[0]
     assert order.status is Status.ABSTAINED and not _moved(asset, asset.ground("open the door farthest from the drawers"))
+
+
+def test_a_plural_none_of_whose_parts_can_act_rejects_each_and_moves_nothing_else(partnet_dir):
+    """The PartNet oven's knobs turn without end: "close all the knobs" rejects each knob with why,
+    instead of closing the one part of another kind that can close (the door)."""
+    oven = load_asset(partnet_dir / "101773")
+    res = oven.ground("close all the knobs")
+    knobs = {n for n, p in oven.graph.parts.items() if p.label == "knob"}
+    assert len(knobs) == 3
+    assert {d.part for d in res.directives} == knobs
+    assert all(d.status is Status.REJECTED and "turns without end" in d.reason for d in res.directives)
+    assert res.configuration == oven.graph.rest_configuration()
+    for d in oven.ground("turn the knobs to the right").directives:
+        assert d.reason.startswith("the knob turns without end")  # one knob of "the knobs"

@@ -218,7 +218,8 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         r.action = d.action.value
     jn = scene.joints[opt]
     j = asset.graph.joint(jn)
-    named = d.text and d.text.lower() not in ("it", "them", "that", "this") and not means_everything(d)
+    named = d.text and d.text.lower() not in ("it", "them", "that", "this") and not means_everything(d) \
+        and not d.plural  # one part of "the knobs" is "the knob"
     what = d.text if named else part_name(asset, scene, opt)
     if d.action is None:
         r.status, r.reason = Status.ABSTAINED, f"I do not know how to '{d.verb or 'do that'}'"

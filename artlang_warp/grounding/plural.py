@@ -42,9 +42,10 @@ N-th is placed better than the next by at least this much spatial score (sibling
 [−1, 1]); a tie at the cut leaves the count unmet, and the order asks."""
 
 
-def _kind_members(node: Node) -> np.ndarray:
-    """(K,) bool: the parts the plural's words name (near-ties of the best semantic score) that can act."""
-    ok = np.isfinite(node.act) & np.isfinite(node.sem)
+def _kind_members(node: Node, *, able: bool = True) -> np.ndarray:
+    """(K,) bool: the parts the plural's words name (near-ties of the best semantic score) that can act
+    (with ``able`` False: whether they can or not)."""
+    ok = np.isfinite(node.sem) & (np.isfinite(node.act) if able else True)
     if not ok.any():
         return ok
     return ok & (node.sem >= float(node.sem[ok].max()) - 0.05)
@@ -157,7 +158,11 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
     elif counted_generic:
         members = generic_movers(node, scene, asset)
     else:
-        members = plural_members(source, set())
+        named_kind = [int(m) for m in np.flatnonzero(_kind_members(source, able=False)) if scene.joints[m]]
+        if d.actionable and named_kind and not np.isfinite(node.act[named_kind]).any():
+            members = named_kind  # "close all the knobs" where no knob can: each says why, not the door
+        else:
+            members = plural_members(source, set())
     named = one_per_joint([m for m in members if scene.joints[m] not in busy], asset, scene)
     members = [m for m in named if np.isfinite(node.act[m])]
     # A pronoun's own action may rule out parts its antecedent named ("fold both legs, then slide them
