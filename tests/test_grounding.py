@@ -183,6 +183,8 @@ def test_ordinals_count_from_the_named_end():
     assert d.status is Status.ABSTAINED and d.reason == "there are only 2 drawers"
     assert d.question == "I see only 2 drawers. Which do you mean: the top drawer or the bottom drawer?"
     assert set(d.candidates) == {top, bottom} and res.configuration == a.graph.rest_configuration()
+    d = _only(load_asset("procedural:laptop:0").ground("open the third drawer"))  # no drawer at all
+    assert d.status is Status.ABSTAINED and d.reason.startswith("nothing on this asset matches")
 
 
 def test_solvers_agree_on_grounding(cabinet):

@@ -266,13 +266,15 @@ def _ordinal_ranks(d: Directive, scene: Scene, axes: dict, members: np.ndarray, 
 
 
 def ordinal_beyond(d: Directive, sem: np.ndarray, scene: Scene, frame_obj, allowed: np.ndarray) -> list[int] | None:
-    """The members of the directive's kind when its ordinal counts past the last of them ("the third
-    drawer" of two: there is none), else None."""
+    """The members of the directive's kind (the parts its words name whose name ends in its head noun)
+    when its ordinal counts past the last of them ("the third drawer" of two: there is none), else
+    None."""
     if d.ordinal is None or d.ordinal.index <= 1:
         return None
-    members = _members(sem, allowed)
+    kind = d.head.split()[-1:]
+    members = _members(sem, allowed) & np.array([t.split()[-1:] == kind for t in scene.anchor_texts], bool)
     if not members.any():
-        return None
+        return None  # no part of that kind: "the third drawer" of a laptop matches nothing
     ranks = _ordinal_ranks(d, scene, frame_axes(frame_obj, d.frame), members, 0.02 * scene.size)
     return [int(m) for m in np.flatnonzero(members)] if d.ordinal.index > int(ranks.max()) else None
 
