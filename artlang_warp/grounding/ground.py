@@ -22,8 +22,8 @@ from ..errors import GroundingError
 from ..language.graph import Action, DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
 from .groups import group_relation_features
-from .nodes import Node, apart_pairs, build_nodes, on_the_object, reads_state, root_of
-from .outcome import actuate_part, away_from_the_end, null_result, part_name, result, sole_mover
+from .nodes import Node, apart_pairs, build_nodes, goes_to_an_end, on_the_object, reads_state, root_of
+from .outcome import actuate_part, null_result, part_name, result, sole_mover
 from .plural import (expand_plural, group_landmarks, group_results, plural_members, relation_filter,
                      unnamed_exception)
 from .question import clarifying_question
@@ -32,6 +32,7 @@ from .scene import scene_for
 from .scores import relation_scores
 from .sequence import in_turn_steps
 from .solver import Problem, solve
+from .states import not_there
 from .verify import enforce_arrangements
 
 __all__ = ["ground", "actuate", "ground_many", "MODES"]
@@ -64,10 +65,11 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
     scene = scene_for(asset, encoder)
     if not scene.names:
         raise GroundingError("the asset has no parts with geometry to ground on")
-    # A state word, a direction of motion or an open / close all the way in a later stage ("open the left
-    # door, then close the open doors", "lift the seat, then put it down", "then close the door") is read
-    # in the configuration the earlier stages leave; that depends on their grounding, so ground again
-    # with the stage starts the last pass produced until they stop changing.
+    # A state word or a direction of motion in a later stage ("open the left door, then close the open
+    # doors", "lift the seat, then put it down") is read in the configuration the earlier stages leave;
+    # that depends on their grounding, so ground again with the stage starts the last pass produced
+    # until they stop changing. (An open / close all the way that the assignment leaves tied is settled
+    # when its stage starts, in the same pass: ``_away_from_the_end``.)
     later = {d.stage for d in graph.directives if reads_state(d)} - \
         {min(d.stage for d in graph.directives)} if graph.directives else set()
     stage_states: dict[int, dict] = {st: initial for st in later}
@@ -155,6 +157,7 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
 
     chosen: dict[int, int | None] = {}
     by_dir: dict[int, DirectiveResult] = {}
+    tied: dict[int, tuple[list[int], list[int]]] = {}  # open / close all the way: (tied parts, listed parts)
     for v, i in enumerate(variables):
         node = nodes[i]
         opt = sol.assignment[v]
@@ -171,23 +174,16 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
         elif opt < k and margin >= config.gamma:
             chosen[i] = opt
             by_dir[i] = result(d, Status.EXECUTED, scene, asset, opt, margin)
-        elif opt < k and (only := _one_away(node, marg, sol.energy, scene, asset, config)) is not None:
-            chosen[i] = only  # "close the door" with one of two doors open: the open one
-            by_dir[i] = result(d, Status.EXECUTED, scene, asset, only, margin)
-            by_dir[i].reason = f"the others are {'open' if d.action is Action.OPEN else 'closed'} already"
         elif opt < k:
             chosen[i] = None
             ranked = [int(o) for o in np.argsort(-marg[:k], kind="stable")
                       if np.isfinite(marg[o]) and marg[o] >= sol.energy - max(10 * config.gamma, 0.05)][:6]
             if len(ranked) < 2:
                 ranked = [int(o) for o in np.argsort(-marg[:k], kind="stable") if np.isfinite(marg[o])][:2]
-            ranked = away_from_the_end(node, ranked) if len(ranked) > 2 else ranked
-            q = clarifying_question(d.head, ranked, scene, asset.graph.frame, d.frame)
-            r = result(d, Status.ABSTAINED, scene, asset, None, margin)
-            r.candidates = [scene.names[o] for o in ranked]
-            r.question = q
-            r.reason = "ambiguous: several parts fit equally well"
-            by_dir[i] = r
+            if node.state is None and goes_to_an_end(d):  # settled at its stage's start ("close the door")
+                tied[i] = ([o for o in range(k) if np.isfinite(marg[o]) and marg[o] >= sol.energy - config.gamma],
+                           ranked)
+            by_dir[i] = _ambiguous(d, ranked, margin, scene, asset)
         else:
             lone = None if any(i in (root[r.source], root[r.target]) for r in graph.relations) else \
                 sole_mover(node, scene, asset)
@@ -251,6 +247,9 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
                                                _matched(i, graph, nodes, root, chosen))
                 continue
             r = by_dir[i]
+            if i in tied:  # "close the door" with one of two doors open at this stage's start: the open one
+                r = by_dir[i] = _away_from_the_end(node, *tied[i], start, scene, asset, actuation, r)
+                chosen[i] = None if r.status is not Status.EXECUTED else scene.names.index(r.part)
             if r.status is Status.EXECUTED and node.d.actionable:
                 actuate_part(r, node, chosen[i], asset, scene, start, config_now, used_joints, actuation,
                              _matched(i, graph, nodes, root, chosen))
@@ -263,17 +262,33 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
     return res, nodes, starts
 
 
-def _one_away(node: Node, marg: np.ndarray, energy: float, scene, asset: Asset,
-              config: GroundingConfig) -> int | None:
-    """Of the parts within the margin threshold γ of the best assignment, the one an open / close all
-    the way would move (``Node.away``) when the others already stand at that end; else None."""
-    if node.away is None:
-        return None
-    tied = [o for o in range(len(scene.names)) if np.isfinite(marg[o]) and marg[o] >= energy - config.gamma]
-    moving = [o for o in tied if node.away[o]]
-    if not moving or len({scene.joints[o] for o in tied}) < 2 or len({scene.joints[o] for o in moving}) > 1:
-        return None
-    return next((o for o in moving if asset.graph.joint(scene.joints[o]).child == scene.names[o]), moving[0])
+def _ambiguous(d, ranked: list[int], margin, scene, asset: Asset) -> DirectiveResult:
+    r = result(d, Status.ABSTAINED, scene, asset, None, margin)
+    r.candidates = [scene.names[o] for o in ranked]
+    r.question = clarifying_question(d.head, ranked, scene, asset.graph.frame, d.frame)
+    r.reason = "ambiguous: several parts fit equally well"
+    return r
+
+
+def _away_from_the_end(node: Node, tied: list[int], ranked: list[int], start: dict, scene, asset: Asset,
+                       actuation: ActuationConfig, asked: DirectiveResult) -> DirectiveResult:
+    """An open / close all the way the assignment could not settle, read at its stage's start: among
+    the parts within γ of the best assignment, the one it would move when the others already stand at
+    that end ("close the door" with one of two doors open; the result says so); else the question,
+    listing only the parts it would move when there are several ("open the door" with one of three
+    open asks about the other two)."""
+    d = node.d
+    away = not_there(d.action is Action.OPEN, asset, scene, start, actuation.endpoint_margin)
+    moving = [o for o in tied if away[o]]
+    if moving and len({scene.joints[o] for o in tied}) > 1 and len({scene.joints[o] for o in moving}) == 1:
+        only = next((o for o in moving if asset.graph.joint(scene.joints[o]).child == scene.names[o]), moving[0])
+        r = result(d, Status.EXECUTED, scene, asset, only, asked.margin)
+        r.reason = f"the others are {'open' if d.action is Action.OPEN else 'closed'} already"
+        return r
+    listed = [o for o in ranked if away[o]]
+    if len(ranked) > 2 and len(listed) >= 2 and len(listed) < len(ranked):
+        return _ambiguous(d, listed, asked.margin, scene, asset)
+    return asked
 
 
 def _matched(i: int, graph: DirectiveGraph, nodes: list[Node], root: list[int],

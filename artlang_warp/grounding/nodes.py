@@ -47,8 +47,9 @@ class Node:
     two); the directive then matches nothing and asks which of them (``outcome.null_result``)."""
     away: np.ndarray | None = None
     """(K,) bool for an open / close all the way without a state word (``goes_to_an_end``): the parts
-    known to stand away from that end when the stage starts (``states.not_there``). Among parts the
-    assignment cannot tell apart, these are the ones meant: "close the door" with one door open."""
+    known to stand away from that end (``states.not_there``) where the node was built. A question about
+    several parts of the kind lists these (``outcome.null_result``); the assignment's ties are settled
+    at the stage's start (``ground._away_from_the_end``)."""
 
     @property
     def unary(self) -> np.ndarray:
@@ -178,8 +179,8 @@ def goes_to_an_end(d: Directive) -> bool:
 
 def reads_state(d: Directive) -> bool:
     """Whether grounding the directive reads its stage's starting configuration: a state word ("the open
-    door"), a direction of motion, or an open / close all the way."""
-    return state_word(d) is not None or d.direction is not None or goes_to_an_end(d)
+    door") or a direction of motion."""
+    return state_word(d) is not None or d.direction is not None
 
 
 BARE_PRONOUNS = frozenset({"it", "this", "that"})

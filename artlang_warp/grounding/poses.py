@@ -6,6 +6,7 @@ part's farthest point along its arc."""
 from __future__ import annotations
 
 import math
+import weakref
 
 import numpy as np
 
@@ -96,10 +97,21 @@ def upright_angle(graph: ArticulationGraph, joint: Joint, state: dict[str, float
     return best, None
 
 
+_RADII: "weakref.WeakKeyDictionary[ArticulationGraph, dict[str, float]]" = weakref.WeakKeyDictionary()
+
+
 def swing_radius(graph: ArticulationGraph, joint: Joint) -> float:
     """Distance (m) from the axis of revolute ``joint`` to the farthest vertex of its child part and
     the parts fixed to it (a door's free edge or its handle). The same at every configuration: the
-    subtree turns about that axis, so it is measured in the parent's frame at q0."""
+    subtree turns about that axis, so it is measured in the parent's frame at q0 (once per graph and
+    joint)."""
+    known = _RADII.setdefault(graph, {})
+    if joint.name not in known:
+        known[joint.name] = _farthest(graph, joint)
+    return known[joint.name]
+
+
+def _farthest(graph: ArticulationGraph, joint: Joint) -> float:
     a, point = joint.axis_in_parent()
     if point is None:
         return 0.0
