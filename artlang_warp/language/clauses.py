@@ -7,6 +7,8 @@ or a sentence break start the next one; "A after B" and "before B, A" reorder.
 
 from __future__ import annotations
 
+import math
+
 from . import lexicon as lx
 from .graph import Frame
 from .clause_marks import DURATION_PRE, bare_all, bare_count, but_excepts, index_range, negated_place, note_order
@@ -111,6 +113,7 @@ _INTERJECTIONS = frozenset({"no", "nope", "nah", "wait", "oops", "whoops", "sorr
 or for all but "wait" a determiner): "no, the right door", "wait, make that 60"; not "wait 2 seconds"."""
 _NOT_AFTER_NO = frozenset({"more", "less", "further", "farther", "longer", "later", "sooner", "matter", "way"})
 _BREAKS = frozenset({",", ".", ";", "!", "?", ":"})
+_CORRECTION_FIRST = frozenset(lx.CORRECTION_PHRASES.first_words())
 
 
 def correction_end(toks: Tokens, i: int, n: int) -> int | None:
@@ -192,7 +195,7 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
         i = a = lead
     while i < n:
         tok, tag = w[i], g[i]
-        if (content and (tok in _BREAKS or tag & lx.NEG or tok in lx.CORRECTION_PHRASES.first_words())) or \
+        if (content and (tok in _BREAKS or tag & lx.NEG or tok in _CORRECTION_FIRST)) or \
                 (not content and out and i == a):
             end = correction_end(toks, i + 1 if tok in _BREAKS else i, n)
             if end is not None:  # "open the left door, no, the right door"
@@ -646,7 +649,7 @@ def _particle_after_object(reader: PhraseReader, i: int, b: int) -> bool:
     return True
 
 
-_BARE_UNITS = {"rad": ("rad", 3.141592653589793 / 180.0), "m": ("m", 0.01)}
+_BARE_UNITS = {"rad": ("rad", math.pi / 180.0), "m": ("m", 0.01)}
 """A bare number said to correct a metric amount takes its usual unit: degrees for an angle,
 centimetres for a length ("45 degrees, wait, make that 60")."""
 
