@@ -13,9 +13,9 @@ from ..asset.model import Asset
 from ..config import ActuationConfig
 from ..language.graph import GENERIC_HEAD, Action, Direction, Directive, MagnitudeType
 from .nodes import Node
+from .arrangement import plural_noun
 from .matched import matched_position
 from .poses import distance_as_angle, upright_angle
-from .arrangement import plural_noun
 from .question import clarifying_question, part_phrases, shared_noun, spoken_list
 from .result import DirectiveResult, Status, Target
 from .scene import Scene

@@ -13,7 +13,8 @@ import numpy as np
 from ..actuation.targets import format_value
 from ..asset.graph import ArticulationGraph, Joint, JointType
 
-__all__ = ["upright_angle", "swing_radius", "distance_as_angle", "LEVEL_HINGE", "UPRIGHT_SLACK", "MIN_SWING"]
+__all__ = ["upright_angle", "swing_radius", "takes_distance", "distance_as_angle", "LEVEL_HINGE", "UPRIGHT_SLACK",
+           "MIN_SWING"]
 
 LEVEL_HINGE = 0.5
 """A hinge tips its part up only when the up axis, taken across the hinge, keeps at least this much
@@ -129,6 +130,12 @@ def _farthest(graph: ArticulationGraph, joint: Joint) -> float:
     return far
 
 
+def takes_distance(graph: ArticulationGraph, joint: Joint) -> bool:
+    """Whether a distance said for ``joint``'s part can be the travel of its edge: a revolute joint
+    whose part swings at least ``MIN_SWING`` from the hinge (a door, not a knob)."""
+    return joint.type is JointType.REVOLUTE and swing_radius(graph, joint) >= MIN_SWING
+
+
 def distance_as_angle(graph: ArticulationGraph, joint: Joint, distance: float) -> tuple[float | None, str]:
     """A distance said for a hinged part ("open the door 3 inches") as the angle θ = s / r through
     which its farthest point, r = ``swing_radius`` from the hinge, travels s along its arc (for the
@@ -137,9 +144,9 @@ def distance_as_angle(graph: ArticulationGraph, joint: Joint, distance: float) -
     if joint.type is not JointType.REVOLUTE:
         return None, ("it slides, so an angle does not apply" if joint.type is JointType.PRISMATIC
                       else "it turns without end, so a distance does not apply")
-    r = swing_radius(graph, joint)
-    if r < MIN_SWING:
+    if not takes_distance(graph, joint):
         return None, "it rotates, so a distance does not apply"
+    r = swing_radius(graph, joint)
     theta = distance / r
     return theta, (f"{format_value(distance, 'm')} at its edge, {format_value(r, 'm')} from the hinge, "
                    f"is {format_value(theta, 'rad')}")

@@ -15,7 +15,7 @@ from ..asset.graph import JointType
 from ..config import GroundingConfig
 from ..encoders.vlm import GENERIC_LABEL
 from ..language.graph import Action, Direction, Directive, Frame, MagnitudeType, RelationType, Side
-from .poses import distance_as_angle
+from .poses import takes_distance
 from .scene import Scene
 
 __all__ = [
@@ -542,7 +542,7 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
         a = d.action
         if m.type in (MagnitudeType.ABSOLUTE_METRIC, MagnitudeType.RELATIVE_METRIC) and m.unit is not None \
                 and m.unit != j.unit:
-            if m.unit == "m" and a in _SWUNG and distance_as_angle(g, j, m.value or 0.0)[0] is not None:
+            if m.unit == "m" and a in _SWUNG and takes_distance(g, j):
                 score[i] = ARC_PENALTY  # "open the door 3 inches": its edge travels that far
             else:
                 score[i] = NEG
@@ -588,7 +588,7 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
 
 
 _SWUNG = frozenset({Action.OPEN, Action.CLOSE, Action.MOVE})
-"""Actions whose distance a hinged part takes as the travel of its edge (``poses.distance_as_angle``)."""
+"""Actions whose distance a hinged part takes as the travel of its edge (``poses.takes_distance``)."""
 
 ARC_PENALTY = -0.5
 """s_act of a hinged part given a distance: it can take one, but a part that slides fits it better

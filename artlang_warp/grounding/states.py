@@ -41,9 +41,29 @@ def in_state(word: str, asset: Asset, scene: Scene, configuration: Mapping[str, 
     joint, is neither open nor closed. A part whose open end is unknown (endpoint margin below
     ``endpoint_margin``) is not ruled out: its joint abstains later, asking which end is open.
     """
-    want_open = word in OPEN_WORDS
+    openness, unknown = _openness(asset, scene, configuration, endpoint_margin)
+    known = np.isfinite(openness)
+    return unknown | (known & ((np.where(known, openness, 0.0) > OPEN_EPS) == (word in OPEN_WORDS)))
+
+
+def not_there(opening: bool, asset: Asset, scene: Scene, configuration: Mapping[str, float],
+              endpoint_margin: float) -> np.ndarray:
+    """(K,) bool: the parts whose joint stands more than ``OPEN_EPS`` of its range away from its open
+    end (``opening``) or closed end under ``configuration``; never a part whose open end is unknown."""
+    openness, _ = _openness(asset, scene, configuration, endpoint_margin)
+    known = np.isfinite(openness)
+    o = np.where(known, openness, 0.0)
+    return known & ((o < 1.0 - OPEN_EPS) if opening else (o > OPEN_EPS))
+
+
+def _openness(asset: Asset, scene: Scene, configuration: Mapping[str, float],
+              endpoint_margin: float) -> tuple[np.ndarray, np.ndarray]:
+    """(K,) openness of each part's joint under ``configuration`` (NaN for a fixed part, a continuous
+    joint or an open end not known) and (K,) bool: the open end is not known (endpoint margin below
+    ``endpoint_margin``)."""
     g = asset.graph
-    out = np.zeros(len(scene.names), dtype=bool)
+    openness = np.full(len(scene.names), np.nan)
+    unknown = np.zeros(len(scene.names), dtype=bool)
     for k, jn in enumerate(scene.joints):
         if jn is None:
             continue
@@ -52,28 +72,9 @@ def in_state(word: str, asset: Asset, scene: Scene, configuration: Mapping[str, 
             continue
         dec = scene.endpoints.get(jn)
         if dec is None or dec.margin < endpoint_margin:
-            out[k] = True
+            unknown[k] = True
             continue
         q_closed, q_open = dec.q_closed(j), dec.q_open(j)
         span = q_open - q_closed
-        openness = (configuration[jn] - q_closed) / span if abs(span) > 1e-12 else 0.0
-        out[k] = (openness > OPEN_EPS) == want_open
-    return out
-
-
-def not_there(opening: bool, asset: Asset, scene: Scene, configuration: Mapping[str, float],
-              endpoint_margin: float) -> np.ndarray:
-    """(K,) bool: the parts whose joint stands more than ``OPEN_EPS`` of its range away from its open
-    end (``opening``) or closed end under ``configuration``; never a part whose open end is unknown."""
-    g = asset.graph
-    out = np.zeros(len(scene.names), dtype=bool)
-    for k, jn in enumerate(scene.joints):
-        dec = scene.endpoints.get(jn) if jn is not None else None
-        if dec is None or dec.margin < endpoint_margin or g.joint(jn).type is JointType.CONTINUOUS:
-            continue
-        j = g.joint(jn)
-        q_closed, q_open = dec.q_closed(j), dec.q_open(j)
-        span = q_open - q_closed
-        openness = (configuration[jn] - q_closed) / span if abs(span) > 1e-12 else 0.0
-        out[k] = openness < 1.0 - OPEN_EPS if opening else openness > OPEN_EPS
-    return out
+        openness[k] = (configuration[jn] - q_closed) / span if abs(span) > 1e-12 else 0.0
+    return openness, unknown
