@@ -22,8 +22,8 @@ from ..errors import GroundingError
 from ..language.graph import Action, DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
 from .groups import group_relation_features
-from .nodes import Node, apart_pairs, build_nodes, goes_to_an_end, on_the_object, reads_state, root_of
-from .outcome import actuate_part, null_result, part_name, result, sole_mover
+from .nodes import Node, apart_pairs, build_nodes, goes_to_an_end, on_the_object, root_of
+from .outcome import actuate_part, null_result, one_per_joint, part_name, result, sole_mover
 from .plural import (expand_plural, group_landmarks, group_results, plural_members, relation_filter,
                      unnamed_exception)
 from .question import clarifying_question
@@ -32,7 +32,7 @@ from .scene import scene_for
 from .scores import relation_scores
 from .sequence import in_turn_steps
 from .solver import Problem, solve
-from .states import not_there
+from .states import not_there, state_word
 from .verify import enforce_arrangements
 
 __all__ = ["ground", "actuate", "ground_many", "MODES"]
@@ -70,7 +70,7 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
     # that depends on their grounding, so ground again with the stage starts the last pass produced
     # until they stop changing. (An open / close all the way that the assignment leaves tied is settled
     # when its stage starts, in the same pass: ``_away_from_the_end``.)
-    later = {d.stage for d in graph.directives if reads_state(d)} - \
+    later = {d.stage for d in graph.directives if state_word(d) is not None or d.direction is not None} - \
         {min(d.stage for d in graph.directives)} if graph.directives else set()
     stage_states: dict[int, dict] = {st: initial for st in later}
     previous = None  # (the last pass's nodes, the stages whose start it got wrong)
@@ -281,7 +281,7 @@ def _away_from_the_end(node: Node, tied: list[int], ranked: list[int], start: di
     away = not_there(d.action is Action.OPEN, asset, scene, start, actuation.endpoint_margin)
     moving = [o for o in tied if away[o]]
     if moving and len({scene.joints[o] for o in tied}) > 1 and len({scene.joints[o] for o in moving}) == 1:
-        only = next((o for o in moving if asset.graph.joint(scene.joints[o]).child == scene.names[o]), moving[0])
+        only = one_per_joint(moving, asset, scene)[0]  # the door, not its handle
         r = result(d, Status.EXECUTED, scene, asset, only, asked.margin)
         r.reason = f"the others are {'open' if d.action is Action.OPEN else 'closed'} already"
         return r

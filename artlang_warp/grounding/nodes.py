@@ -177,12 +177,6 @@ def goes_to_an_end(d: Directive) -> bool:
         d.magnitude.type is MagnitudeType.ENDPOINT and not switches_object(d)
 
 
-def reads_state(d: Directive) -> bool:
-    """Whether grounding the directive reads its stage's starting configuration: a state word ("the open
-    door") or a direction of motion."""
-    return state_word(d) is not None or d.direction is not None
-
-
 BARE_PRONOUNS = frozenset({"it", "this", "that"})
 """Pronouns that, with nothing before them, mean the object the command is said to: "open it" to a
 laptop opens the laptop, as "open the laptop" does."""
