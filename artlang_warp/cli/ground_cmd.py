@@ -37,10 +37,10 @@ def check_picture_path(path: str | None) -> None:
         raise ArtLangError(f"--picture must end in .png, got {path!r}")
 
 
-def write_picture(asset, res, path: str, device: str | None = None) -> str:
+def write_picture(asset, res, path: str) -> str:
     from ..viz import command_picture
 
-    return str(command_picture(asset, res, path, device=device or "cpu"))
+    return str(command_picture(asset, res, path))
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:

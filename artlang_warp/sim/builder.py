@@ -414,8 +414,9 @@ def build_model(asset: Asset, *, config: SimConfig | None = None, source: str = 
 
     ``source`` "direct" uses ModelBuilder calls; "urdf" / "usd" load ``path`` (or, when None, a fresh
     export of the asset into ``workdir`` or a temporary folder, removed once read) with ``add_urdf`` /
-    ``add_usd``, so the exports are proven loadable. Joints are found by label (importers reorder them). ``state`` is the
-    initial configuration (rest where silent). Parts do not collide (see the module docstring).
+    ``add_usd``, so the exports are proven loadable. Joints are found by label (importers reorder them).
+    ``state`` is the initial configuration (rest where silent). Parts do not collide (see the module
+    docstring).
     """
     from .loadback import import_newton
     from ..kernels._warp import init_warp, resolve_device
@@ -438,11 +439,9 @@ def build_model(asset: Asset, *, config: SimConfig | None = None, source: str = 
         if source == "direct":
             b, lay = _direct_builder(newton, wp, asset, config)
         else:
-            if path is not None:
-                file_path = Path(path)
-                b, lay = _file_builder(newton, wp, asset, config, source, file_path)
-            elif workdir is not None:
-                file_path = _export_for(asset, source, Path(workdir), config, state)
+            if path is not None or workdir is not None:
+                file_path = Path(path) if path is not None else _export_for(asset, source, Path(workdir), config,
+                                                                            state)
                 b, lay = _file_builder(newton, wp, asset, config, source, file_path)
             else:  # Newton reads the file (and its meshes) while building: nothing is left behind
                 with tempfile.TemporaryDirectory(prefix="artlang_sim_") as tmp:
