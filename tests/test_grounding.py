@@ -332,7 +332,7 @@ def test_turning_a_handle_fixed_to_a_door_is_rejected_and_the_door_still_opens()
 def test_the_part_used_to_do_an_order_picks_the_part_it_is_on():
     """"Use the left handle to open the door", "open the fridge using the right handle": the handle is
     how the door is opened, so it picks the door it is on and is not itself an order to "use";
-    "use the left knob to turn it on" turns the knob."""
+    "use the left knob to turn it on" is "turn the left knob on"."""
     fridge = load_asset("procedural:fridge:0")
     for command, joint in (("use the left handle to open the door", "left_door_joint"),
                            ("open the fridge using the right handle", "right_door_joint"),
@@ -343,7 +343,8 @@ def test_the_part_used_to_do_an_order_picks_the_part_it_is_on():
         assert not any(d.question for d in res.directives)
     oven = load_asset("procedural:oven:0")
     (d,) = oven.ground("use the left knob to turn it on").directives
-    assert (d.status, d.part) == (Status.EXECUTED, "left_knob")
+    (said,) = oven.ground("turn the left knob on").directives
+    assert d.part == "left_knob" and (d.status, d.question) == (said.status, said.question)
 
 
 def test_upright_is_the_angle_at_which_the_part_stands_up():

@@ -101,6 +101,7 @@ class _Resolver:
             read_clause(self.reader, cl)
         clauses = take_back(self.reader, clauses)  # "open the left door, no, the right door"
         _instruments(clauses, self.reader.w)
+        _grasps(clauses)
         # "from my point of view" holds for the whole command unless a clause says otherwise.
         frame = next((cl.frame for cl in clauses if cl.frame is not None), None)
         for cl, nxt in zip(clauses, clauses[1:]):
@@ -458,9 +459,56 @@ def _instruments(clauses: list[Clause], w: list[str]) -> None:
         if target.pron is None:
             target.rels.extend((RelationType.ATTACHED_TO, np, None) for np in cl.nps)
         elif not any(c.nps for c in clauses[:k]):  # "use the left knob to turn it on": it is the knob
-            host.nps[:1] = cl.nps
+            _stand_in(host, cl.nps)
         cl.nps, cl.verb, cl.lemma, cl.verb_words = [], None, None, []
         cl.action_part = cl.direction = cl.pre_amount = None
+
+
+_GRASP_LEMMAS = frozenset({"grab", "grasp"})
+_HOLD_LEMMAS = frozenset({"hold", "take", "get"})
+"""Light verbs that grasp when they say nothing else ("hold the handle and pull", "take hold of it")."""
+
+
+def _grasps(clauses: list[Clause]) -> None:
+    """"Grab the handle and pull it", "grasp the top handle and open the door", "hold the knob, then turn
+    it": taking hold of a part is how the next order is done, not an order of its own. The grasped part
+    becomes that order's object where it says "it" or nothing, else a landmark its object is attached
+    to ("the door with the top handle"). A grasp with no order after it still asks what to do."""
+    for k, cl in enumerate(clauses[:-1]):
+        if not cl.nps or cl.nps[0].pron is not None or not _only_grasps(cl):
+            continue
+        host = clauses[k + 1]
+        if host.verb in (None, "unknown") or host.corrects:
+            continue
+        target = host.nps[0] if host.nps else None
+        if target is None or target.pron in ("it", "them"):
+            _stand_in(host, cl.nps)
+        elif target.pron is None and target.head != cl.nps[0].head:
+            target.rels.extend((RelationType.ATTACHED_TO, np, None) for np in cl.nps)
+        cl.nps, cl.verb, cl.lemma, cl.verb_words = [], None, None, []
+        cl.action_part = cl.direction = cl.pre_amount = None
+
+
+def _stand_in(host: Clause, nps: list[NounPhrase]) -> None:
+    """The named parts take the place of the host clause's pronoun ("turn it 90 degrees", "pull it
+    out"), with what the pronoun carried: its amount, direction and particle."""
+    if host.nps:
+        said = host.nps[0]
+        for np in nps:
+            for attr in ("amount", "direction", "dir_frame", "action_part"):
+                if getattr(np, attr) is None:
+                    setattr(np, attr, getattr(said, attr))
+    host.nps[:1] = nps
+
+
+def _only_grasps(cl: Clause) -> bool:
+    """Whether a clause takes hold of its object and says no motion ("hold the door open" moves it)."""
+    if cl.lemma in _GRASP_LEMMAS:
+        return True
+    said = cl.action_part or cl.direction or cl.pre_amount or cl.neg
+    return cl.lemma in _HOLD_LEMMAS and not said and not any(
+        np.action_part or np.direction or np.amount for np in cl.nps
+    )
 
 
 def _ordinal(np: NounPhrase, head: str) -> Ordinal:
