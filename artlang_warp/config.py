@@ -44,6 +44,10 @@ class GroundingConfig:
     """Linear relation scorer over the oriented 6-D feature (Eq. relation_score)."""
     beta: float = 0.6
     """β, mix of anchor similarity and dense-field LSE in the semantic score (Eq. semantic_score)."""
+    component_offset: float = 0.1
+    """δ_c: a part whose own mesh carries a component (a handle modelled in a door's link) scores the
+    component's name this much below a part that is that component (``scores._with_components``;
+    not a paper hyperparameter: the paper's parts are whole links)."""
     tau_f: float = 0.1
     """τ_f, temperature of the dense log-sum-exp pooling (Eq. semantic_score)."""
     b_null: float = 0.43

@@ -4,7 +4,9 @@ In the base link frame (after mobility.urdf's root rotation) up is +Z and the fr
 
 Labels come from semantics.txt. A link it does not list (some releases add ``handle_link_k`` links
 fixed to doors) takes the PartNet part name of its visuals (``<visual name="handle-17">`` → "handle")
-when all its visuals carry the same one.
+when all its visuals carry the same one. Every link keeps the names of its visuals in the attribute
+``visual_parts`` ("cabinet door surface,handle"): most PartNet doors and drawers carry their handle in
+their own link.
 """
 
 from __future__ import annotations
@@ -40,9 +42,10 @@ def read_semantics(path: Path) -> dict[str, tuple[str, str]]:
     return out
 
 
-def visual_part_names(urdf_path: Path) -> dict[str, str]:
-    """``{link: PartNet part name}`` for links whose visuals all carry one part name (``door_frame-3``
-    and ``door_frame-7`` → "door_frame"); links with none or with several names are left out."""
+def visual_part_names(urdf_path: Path) -> dict[str, list[str]]:
+    """``{link: PartNet part names of its visuals}``, sorted and without the ``-k`` instance suffix
+    (``cabinet_door_surface-5`` and ``handle-6`` → ["cabinet_door_surface", "handle"]); links with no
+    named visual are left out."""
     import defusedxml.ElementTree as dET
 
     root = dET.fromstring(read_urdf_safely(urdf_path))
@@ -50,8 +53,8 @@ def visual_part_names(urdf_path: Path) -> dict[str, str]:
     for link in root.iter("link"):
         names = {re.sub(r"-\d+$", "", v.get("name", "")) for v in link.iter("visual")}
         names.discard("")
-        if len(names) == 1 and link.get("name"):
-            out[link.get("name")] = names.pop()
+        if names and link.get("name"):
+            out[link.get("name")] = sorted(names)
     return out
 
 
@@ -67,12 +70,17 @@ def load_partnet(path, *, up=None, front=None, allow_outside: bool = False) -> A
         part.raw_label = raw
         part.label = normalize_label(raw)
         part.attributes["motion_kind"] = kind
-    for link, raw in visual_part_names(path / "mobility.urdf").items():
+    for link, raws in visual_part_names(path / "mobility.urdf").items():
         part = graph.parts.get(link)
-        if part is None or link in semantics or part.label:
+        if part is None:
             continue
-        part.raw_label = raw
-        part.label = normalize_label(raw)
+        # the pieces its mesh is made of ("cabinet door surface,handle"): a handle modelled inside a
+        # door's link is still "the handle" (``grounding.scene`` reads it)
+        part.attributes["visual_parts"] = ",".join(dict.fromkeys(normalize_label(r) for r in raws))
+        if len(raws) > 1 or link in semantics or part.label:
+            continue
+        part.raw_label = raws[0]
+        part.label = normalize_label(raws[0])
         part.attributes["label_source"] = "urdf visual names"
     meta = {"dataset": "partnet-mobility", "id": path.name}
     meta_file = path / "meta.json"

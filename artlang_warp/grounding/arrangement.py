@@ -80,14 +80,17 @@ def relation_holds(scene: Scene, rel: RelationType, frame_obj, frame: Frame, k: 
     Directional relations hold when k and l do not move with one joint and k's centroid lies
     towards the named side of l's in the view plane (φ₁ of Eq. relation_score without depth, at least ``SIDE_MIN_COS``). ``attached_to`` ("on", "of", "in", "with") holds for a part and
     itself (a component modelled inside its host's mesh), for parts on one path to the root (the
-    handle on the drawer, the drawer in the cabinet) and for parts mounted on each other
-    (``_mounted``). "Next to" and "farthest from" only rank, so they always hold; "between" is checked on its two
+    handle on the drawer, the drawer in the cabinet) and for a part mounted on a static one
+    (``_mounted``: a button on a separate control panel; a door's handle moves with the door, so the
+    door beside a drawer is not the drawer's handle). "Next to" and "farthest from" only rank, so they always hold; "between" is checked on its two
     landmarks together (``lies_between``).
     """
     if rel in DIRECTIONAL:  # a drawer's own handle is not below, above or beside it
         return not moves_with(scene)[k, l] and _side_cos(scene, rel, frame_obj, frame, k, l) >= SIDE_MIN_COS
-    if rel is RelationType.ATTACHED_TO:
-        return bool(k == l or scene.lineal[k, l] or _mounted(scene, k, l) or _mounted(scene, l, k))
+    if rel is RelationType.ATTACHED_TO:  # what sits on a moving part moves with it
+        m = scene.movable
+        return bool(k == l or scene.lineal[k, l] or (_mounted(scene, k, l) and not m[l])
+                    or (_mounted(scene, l, k) and not m[k]))
     return True
 
 

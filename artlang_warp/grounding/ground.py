@@ -148,8 +148,12 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
                     continue
                 if on_the_object(nodes[t], r):
                     continue  # "the handle on the fridge" is "the handle"; "right of the desk" a side word
-                own = r is RelationType.ATTACHED_TO and nodes[s].d.head in COMPONENT_NOUNS
+                own = r is RelationType.ATTACHED_TO and (nodes[s].d.head in COMPONENT_NOUNS or
+                                                         nodes[t].d.head in COMPONENT_NOUNS)
                 p = relation_scores(scene, r, asset.graph.frame, rel.frame, config, allow_self=own) * config.lambda_rel
+                if own:
+                    noun = nodes[s].d.head if nodes[s].d.head in COMPONENT_NOUNS else nodes[t].d.head
+                    p[np.diag_indices(k)] = np.where(_not_its_own(scene, noun), NEG, np.diag(p))
                 m = np.zeros((k + 1, k + 1))
                 m[:k, :k] = p
                 pairwise.append((var_of[s], var_of[t], m))
@@ -268,6 +272,12 @@ def _ambiguous(d, ranked: list[int], margin, scene, asset: Asset) -> DirectiveRe
     r.question = clarifying_question(d.head, ranked, scene, asset.graph.frame, d.frame)
     r.reason = "ambiguous: several parts fit equally well"
     return r
+
+
+def _not_its_own(scene, noun: str) -> np.ndarray:
+    """(K,) parts that cannot be their own component: the asset lists the pieces of their meshes and
+    the noun is not among them (a PartNet door with a handle has no knob)."""
+    return np.array([c is not None and not any(x.split()[-1] == noun for x in c) for c in scene.inner], dtype=bool)
 
 
 def _away_from_the_end(node: Node, tied: list[int], ranked: list[int], start: dict, scene, asset: Asset,

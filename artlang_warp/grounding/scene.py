@@ -68,6 +68,12 @@ class Scene:
     """Diagonal of the whole asset's box at rest (m): the scale of spatial normalisations."""
     field_pool: object | None = None
     """Dense-field pooling data (features, weights, part ids) when the asset has a distilled field."""
+    inner: list[tuple[str, ...] | None] = field(default_factory=list)
+    """(K,) the components modelled inside each part's own mesh ("handle" for a PartNet door), or None
+    where the asset does not say (``inner_components``)."""
+    components: tuple[np.ndarray, np.ndarray] | None = None
+    """(embeddings (M, d), part index (M,)) of the components modelled inside parts' own meshes (a
+    handle in a door's link: "handle", "door handle"), or None when no part has one."""
     extras: dict = field(default_factory=dict)
 
 
@@ -108,7 +114,8 @@ def _geometry(asset: Asset, names: list[str]):
 def scene_for(asset: Asset, encoder: TextEncoder) -> Scene:
     """The cached Scene of an asset for an encoder (recomputed when labels or the encoder change)."""
     g = asset.graph
-    key = (encoder.name, tuple((n, p.label) for n, p in g.parts.items()), g.frame.to_json()["up"],
+    key = (encoder.name, tuple((n, p.label, p.attributes.get("visual_parts")) for n, p in g.parts.items()),
+           g.frame.to_json()["up"],
            g.frame.to_json()["front"], id(asset.arrays.get("field/features")))
     cache = getattr(asset, "_scene_cache", None)
     if cache is not None and cache[0] == key:
@@ -117,6 +124,7 @@ def scene_for(asset: Asset, encoder: TextEncoder) -> Scene:
     cents, lo, hi = _geometry(asset, names)
     joints = [None if g.driving_joint(n) is None else g.driving_joint(n).name for n in names]
     texts = [anchor_text(g.parts[n].label) for n in names]
+    inner = [inner_components(g.parts[n], t) for n, t in zip(names, texts)]
     anchors = encoder.encode(texts) if names else np.zeros((0, encoder.dim), np.float32)
     dist = np.array([[g.graph_distance(a, b) for b in names] for a in names], dtype=np.float64).reshape(len(names), -1)
     paths = [set(g.path_to_root(n)) for n in names]
@@ -127,10 +135,38 @@ def scene_for(asset: Asset, encoder: TextEncoder) -> Scene:
     scene = Scene(names=names, centroids=cents, lo=lo, hi=hi, movable=np.array([j is not None for j in joints]),
                   joints=joints, anchors=np.asarray(anchors, np.float32), anchor_texts=texts,
                   endpoints=classify_endpoints(g), graph_distance=dist, lineal=lineal, size=size,
-                  field_pool=_field_pool(asset, names, encoder))
+                  field_pool=_field_pool(asset, names, encoder),
+                  inner=inner, components=_components(inner, texts, encoder))
     scene.extras["static"] = static_parts(g)
     object.__setattr__(asset, "_scene_cache", (key, scene))
     return scene
+
+
+def inner_components(part, anchor: str) -> tuple[str, ...] | None:
+    """The components a part's own mesh carries: its ``visual_parts`` whose last word is a component
+    noun ("handle", "knob"), other than what the part itself is; None where the asset does not list
+    the pieces of its meshes."""
+    from ..language.lexicon import COMPONENT_NOUNS
+
+    listed = part.attributes.get("visual_parts")
+    if not isinstance(listed, str):
+        return None
+    own = anchor.split()[-1] if anchor else ""
+    names = (n.strip() for n in listed.split(","))
+    return tuple(n for n in names if n and n.split()[-1] in COMPONENT_NOUNS and n.split()[-1] != own)
+
+
+def _components(inner: list[tuple[str, ...] | None], texts: list[str], encoder: TextEncoder):
+    """Embeddings of each inner component as itself ("handle") and on its host ("door handle")."""
+    phrases, owner = [], []
+    for k, (comps, anchor) in enumerate(zip(inner, texts)):
+        for c in comps or ():
+            for text in (c, f"{anchor} {c}") if anchor != "part" else (c,):
+                phrases.append(text)
+                owner.append(k)
+    if not phrases:
+        return None
+    return np.asarray(encoder.encode(phrases), np.float32), np.array(owner, dtype=np.int64)
 
 
 def _field_pool(asset: Asset, names: list[str], encoder: TextEncoder):

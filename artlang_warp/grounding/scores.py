@@ -92,14 +92,29 @@ def semantic_scores(queries: np.ndarray, scene: Scene, cfg: GroundingConfig, *, 
         dense = np.where(np.isfinite(pooled), pooled, anchor)
         dense = _tie_siblings(dense, scene.anchor_texts, cfg.field_tie, texts)
     if mode == "anchor":
-        return anchor.astype(np.float64)
+        return _with_components(queries, anchor.astype(np.float64), scene, cfg)
     if mode == "field":
         return np.asarray(dense, dtype=np.float64)
     mixed = cfg.beta * anchor + (1.0 - cfg.beta) * dense
     if scene.field_pool is not None:  # an unbound part's anchor ψ("part") says nothing: its field speaks alone
         generic = np.array([t == GENERIC_LABEL for t in scene.anchor_texts], dtype=bool)
         mixed[:, generic] = dense[:, generic]
-    return mixed
+    return _with_components(queries, mixed, scene, cfg)
+
+
+def _with_components(queries: np.ndarray, sem: np.ndarray, scene: Scene, cfg: GroundingConfig) -> np.ndarray:
+    """A part whose own mesh carries a component (a PartNet door with its handle) also answers to
+    the component's name: s_sem(i, k) ← max(s_sem(i, k), max_c ⟨t_i, c⟩ − δ_c) over its component
+    phrases ("handle", "door handle"), δ_c = ``cfg.component_offset`` so that a handle with a link of
+    its own is still "the handle" first. Not in the paper: its parts are whole links."""
+    if scene.components is None:
+        return sem
+    emb, owner = scene.components
+    sims = (queries @ emb.T).astype(np.float64) - cfg.component_offset  # (Q, M)
+    best = np.full(sem.shape, -np.inf)
+    for m, k in enumerate(owner):
+        best[:, k] = np.maximum(best[:, k], sims[:, m])
+    return np.maximum(sem, best)
 
 
 def _tie_siblings(dense: np.ndarray, anchor_texts: list[str], tol: float,

@@ -1,0 +1,76 @@
+"""Components modelled inside a part's own mesh: most PartNet doors and drawers carry their handle in
+their own link, and "the handle" names that door or drawer."""
+
+from __future__ import annotations
+
+import pytest
+
+from artlang_warp.asset import load_asset
+from artlang_warp.exporters import export_urdf
+from artlang_warp.grounding import Status
+
+
+def _acted(res):
+    return [(d.part, d.status) for d in res.directives if d.actionable]
+
+
+@pytest.fixture(scope="module")
+def chest(partnet_dir):
+    return load_asset(partnet_dir / "45261")  # five drawers, each with its handle in its own link
+
+
+@pytest.fixture(scope="module")
+def cabinet(partnet_dir):
+    return load_asset(partnet_dir / "45213")  # a door with a handle; two drawers without one
+
+
+def test_visual_parts_are_kept_and_round_trip_through_the_urdf_export(partnet_dir, tmp_path):
+    asset = load_asset(partnet_dir / "44781")
+    parts = asset.graph.parts
+    assert parts["link_0"].attributes["visual_parts"] == "cabinet door surface,handle"
+    assert "handle" in parts["link_2"].attributes["visual_parts"].split(",")
+    back = load_asset(export_urdf(asset, tmp_path / "cabinet.urdf"))
+    by_label = {p.attributes.get("visual_parts") for p in back.graph.parts.values()}
+    assert "cabinet door surface,handle" in by_label
+
+
+def test_the_handle_is_the_part_that_carries_it(partnet_dir):
+    microwave = load_asset(partnet_dir / "7167")  # one handle, in the door's link
+    for command in ("pull the handle", "grab the handle and open the door", "pull the handle of the door"):
+        res = microwave.ground(command)
+        assert _acted(res) == [("link_0", Status.EXECUTED)], (command, res.to_json())
+        assert res.configuration["joint_0"] > 0.5
+
+
+def test_handles_in_a_column_are_told_apart_by_place(chest):
+    top, second = chest.ground("pull the top handle"), chest.ground("grab the second handle from the top and pull it")
+    assert _acted(top) == [("link_0", Status.EXECUTED)]
+    assert _acted(second) == [("link_1", Status.EXECUTED)]
+    assert len(_acted(chest.ground("pull the handles"))) == 5
+
+
+def test_a_host_without_that_component_is_not_its_own(cabinet):
+    """The drawers of 45213 have no handle and its door has no knob: neither is made up."""
+    res = cabinet.ground("pull the handle of the top drawer")
+    (d,) = [d for d in res.directives if d.actionable]
+    assert d.status is Status.ABSTAINED
+    assert d.question.startswith("I found no handle attached to the top drawer.")
+    assert res.configuration == cabinet.graph.rest_configuration()
+    knob = cabinet.ground("turn the knob on the door")
+    assert [d.status for d in knob.directives if d.actionable] == [Status.ABSTAINED]
+    assert _acted(cabinet.ground("pull the door handle")) == [("link_0", Status.EXECUTED)]
+
+
+def test_a_named_host_still_wins_over_a_handle_elsewhere(partnet_dir):
+    cabinet = load_asset(partnet_dir / "44781")  # two doors and a drawer, all with handles
+    assert _acted(cabinet.ground("pull the drawer handle")) == [("link_2", Status.EXECUTED)]
+    assert _acted(cabinet.ground("pull the handle on the left door")) == [("link_1", Status.EXECUTED)]
+    door = [d for d in cabinet.ground("pull the door handle").directives if d.actionable]
+    assert [d.status for d in door] == [Status.ABSTAINED]  # two doors: which one
+    assert "left door" in door[0].question and "drawer" not in door[0].question
+
+
+def test_a_handle_with_a_link_of_its_own_comes_first(partnet_dir):
+    fridge = load_asset(partnet_dir / "12036")  # handle links fixed to the doors
+    res = fridge.ground("pull the handle on the bottom door")
+    assert _acted(res) == [("handle_link_0", Status.EXECUTED)]
