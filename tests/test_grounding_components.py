@@ -74,3 +74,27 @@ def test_a_handle_with_a_link_of_its_own_comes_first(partnet_dir):
     fridge = load_asset(partnet_dir / "12036")  # handle links fixed to the doors
     res = fridge.ground("pull the handle on the bottom door")
     assert _acted(res) == [("handle_link_0", Status.EXECUTED)]
+
+
+def test_turning_a_handle_in_a_doors_mesh_is_rejected_like_one_fixed_to_it(partnet_dir):
+    cabinet = load_asset(partnet_dir / "44781")
+    (d,) = [d for d in cabinet.ground("turn the handle of the left door").directives if d.actionable]
+    assert d.status is Status.REJECTED and d.reason.endswith("has no joint of its own; it moves with the door")
+    fixed = load_asset("procedural:cabinet:0")  # handle links fixed to the doors say the same
+    (d,) = [d for d in fixed.ground("turn the left door handle").directives if d.actionable]
+    assert d.status is Status.REJECTED and d.reason.endswith("it moves with the left door")
+
+
+def test_handles_named_by_their_hosts_in_the_plural():
+    """On procedural:cabinet:0 three doors and the right drawer have handles, the left drawer none."""
+    cabinet = load_asset("procedural:cabinet:0")
+    res = cabinet.ground("pull the door handles")
+    assert sorted(p for p, s in _acted(res) if s is Status.EXECUTED) == \
+        ["left_door_handle", "middle_door_handle", "right_door_handle"]
+    marks = [d for d in res.directives if not d.actionable]
+    assert sorted(d.part for d in marks) == ["left_door", "middle_door", "right_door"]
+    assert all(d.status is Status.EXECUTED for d in marks)  # each handle's door, not a question
+    assert _acted(cabinet.ground("pull the handles of the drawers")) == [("right_drawer_handle", Status.EXECUTED)]
+    assert len(_acted(cabinet.ground("pull the handles"))) == 4  # a drawer handle is a handle too
+    both = [d for d in cabinet.ground("pull both door handles").directives if d.actionable]
+    assert [d.status for d in both] == [Status.ABSTAINED] and both[0].question.startswith("Which 2")

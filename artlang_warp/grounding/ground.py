@@ -24,8 +24,8 @@ from ..language.lexicon import COMPONENT_NOUNS
 from .groups import group_relation_features
 from .nodes import Node, apart_pairs, build_nodes, goes_to_an_end, on_the_object, root_of
 from .outcome import actuate_part, null_result, one_per_joint, part_name, result, sole_mover
-from .plural import (expand_plural, group_landmarks, group_results, plural_members, relation_filter,
-                     unnamed_exception)
+from .plural import (expand_plural, group_landmarks, group_results, landmark_of_members, plural_members,
+                     relation_filter, unnamed_exception)
 from .question import clarifying_question
 from .result import DirectiveResult, GroundingResult, Status
 from .scene import scene_for
@@ -251,6 +251,11 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
                                                _matched(i, graph, nodes, root, chosen))
                 continue
             r = by_dir[i]
+            lm = None if r.status is Status.EXECUTED else \
+                landmark_of_members(i, graph, nodes, root, final_results, scene, asset)
+            if lm is not None:  # "the handles on the doors": each handle's door
+                final_results += lm
+                continue
             if i in tied:  # "close the door" with one of two doors open at this stage's start: the open one
                 r = by_dir[i] = _away_from_the_end(node, *tied[i], start, scene, asset, actuation, r)
                 chosen[i] = None if r.status is not Status.EXECUTED else scene.names.index(r.part)

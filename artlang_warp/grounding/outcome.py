@@ -225,8 +225,8 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         r.status, r.reason = Status.ABSTAINED, f"I do not know how to '{d.verb or 'do that'}'"
         r.question = f"What should I do with {what}: open, close, turn or press it?"
         return
-    if d.action is Action.TURN and j.child != scene.names[opt]:  # a handle fixed to a door
-        host = asset.graph.parts[j.child].label or j.child
+    if d.action is Action.TURN and (j.child != scene.names[opt] or _inner(d.head, scene, opt)):
+        host = asset.graph.parts[j.child].label or j.child  # a handle fixed to a door, or in its mesh
         r.status, r.reason = Status.REJECTED, f"{what} has no joint of its own; it moves with the {host}"
         return
     if jn in used:
@@ -288,3 +288,10 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         r.reason = note  # "it stops 5° short of upright"
     config_now[jn] = out.value + 0.0
     used.add(jn)
+
+
+def _inner(noun: str | None, scene: Scene, k: int) -> bool:
+    """Whether a directive's noun names a component modelled inside part k's mesh ("the handle" on a
+    PartNet door), rather than the part itself."""
+    comps = scene.inner[k] if scene.inner else None
+    return bool(noun) and comps is not None and any(c.split()[-1] == noun for c in comps)

@@ -25,7 +25,7 @@ from .sequence import every_nth, in_turn_order
 from .whole import means_everything, opening_parts
 
 __all__ = ["plural_members", "group_landmarks", "group_results", "expand_plural", "relation_filter",
-           "unnamed_exception"]
+           "unnamed_exception", "landmark_of_members"]
 
 _FROM_THE_GROUP = DIRECTIONAL | {RelationType.FAR_FROM}
 """Relations to a plural landmark that mean its whole group: "right of the knobs" (beyond the row),
@@ -94,6 +94,28 @@ def group_landmarks(graph: DirectiveGraph, nodes: list[Node], root: list[int]) -
         if len(members) > 1 and max(float(node.unary_without_action[m]) for m in members) >= node.null:
             out[i] = members
     return out
+
+
+def landmark_of_members(i: int, graph: DirectiveGraph, nodes: list[Node], root: list[int],
+                        done: list[DirectiveResult], scene: Scene, asset: Asset) -> list[DirectiveResult] | None:
+    """A plural landmark that stays a one-part variable ("the handles on the doors": on any of them)
+    is reported as the members that the executed parts of its plural orders stand in relation to (each
+    handle's door), rather than as one part it could not pick; None when it is not such a landmark."""
+    node = nodes[i]
+    if root[i] != i or not node.d.plural or node.d.actionable:
+        return None
+    members = plural_members(node, set())
+    index = {n: k for k, n in enumerate(scene.names)}
+    found: set[int] = set()
+    for rel in graph.relations:
+        if root[rel.target] != i or not nodes[root[rel.source]].d.plural:
+            continue
+        acted = [index[r.part] for r in done if r.id in (rel.source, root[rel.source]) and r.status is Status.EXECUTED and r.part]
+        found |= {m for m in members for a in acted
+                  if relation_holds(scene, rel.relation, asset.graph.frame, rel.frame, a, m)}
+    if not found:
+        return None
+    return [result(node.d, Status.EXECUTED, scene, asset, m, None) for m in sorted(found, key=lambda m: scene.names[m])]
 
 
 def unnamed_exception(d) -> bool:

@@ -157,13 +157,19 @@ def inner_components(part, anchor: str) -> tuple[str, ...] | None:
 
 
 def _components(inner: list[tuple[str, ...] | None], texts: list[str], encoder: TextEncoder):
-    """Embeddings of each inner component as itself ("handle") and on its host ("door handle")."""
+    """Embeddings of each inner component as itself ("handle") and on its host ("door handle"), and
+    of the kind of a part named as a component on a host ("drawer handle" is a handle: the encoder
+    puts "handle" nearer "door handle" than "drawer handle", which would split the handles' kind)."""
+    from ..language.lexicon import COMPONENT_NOUNS
+
     phrases, owner = [], []
     for k, (comps, anchor) in enumerate(zip(inner, texts)):
+        words = anchor.split()
+        own = [words[-1]] if len(words) > 1 and words[-1] in COMPONENT_NOUNS else []
         for c in comps or ():
-            for text in (c, f"{anchor} {c}") if anchor != "part" else (c,):
-                phrases.append(text)
-                owner.append(k)
+            own += [c, f"{anchor} {c}"] if anchor != "part" else [c]
+        phrases += own
+        owner += [k] * len(own)
     if not phrases:
         return None
     return np.asarray(encoder.encode(phrases), np.float32), np.array(owner, dtype=np.int64)

@@ -590,7 +590,8 @@ def _split_component(np: NounPhrase, mods: list[str], sup: bool, ord_index: int 
     """"the left door handle" → "the handle attached to the left door": a compound whose head is a
     component on a host part names the component on that host ("the door handle" is the handle on
     the door, not a door); the side words and the ordinal before it (``mods``, ``sup``, ``ord_index``,
-    read before the head) describe the host, words after it stay with the component."""
+    read before the head) describe the host, words after it stay with the component. A plural
+    compound with nothing before its host names the hosts in the plural too ("the door handles")."""
     if len(np.head) < 2 or np.head[-1] not in lx.COMPONENT_NOUNS or np.head[-2] not in lx.COMPONENT_HOSTS or np.landmark:
         return
     lm = NounPhrase(np.start)
@@ -598,6 +599,8 @@ def _split_component(np: NounPhrase, mods: list[str], sup: bool, ord_index: int 
     lm.head = np.head[:-1]
     lm.landmark = True
     lm.mods, lm.sup, lm.frame = list(mods), sup, np.frame
+    # "the door handles": the handles on the doors, each on its own
+    lm.head_plural = np.head_plural and not mods and ord_index is None
     if ord_index is not None:
         lm.ord_index, lm.ord_from, lm.ord_last, lm.indexed = np.ord_index, np.ord_from, np.ord_last, np.indexed
         np.ord_index, np.ord_from, np.ord_last, np.indexed = None, None, False, False
