@@ -3,6 +3,8 @@ their own link, and "the handle" names that door or drawer."""
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
 from artlang_warp.asset import load_asset
@@ -98,3 +100,15 @@ def test_handles_named_by_their_hosts_in_the_plural():
     assert len(_acted(cabinet.ground("pull the handles"))) == 4  # a drawer handle is a handle too
     both = [d for d in cabinet.ground("pull both door handles").directives if d.actionable]
     assert [d.status for d in both] == [Status.ABSTAINED] and both[0].question.startswith("Which 2")
+
+
+@pytest.mark.parametrize("pid", ["44781", "46108"])
+def test_which_handle_options_said_back_pull_that_part(partnet_dir, pid):
+    asset = load_asset(partnet_dir / pid)
+    (d,) = [d for d in asset.ground("pull the handle").directives if d.actionable]
+    assert d.status is Status.ABSTAINED and d.question.startswith("Which handle: ")
+    options = re.split(r", | or ", d.question.split(": ", 1)[1].rstrip("?"))
+    assert all(o.endswith(" handle") for o in options) and len(options) == len(d.candidates)
+    answers = [_acted(asset.ground(f"pull {o}")) for o in options]
+    assert all(len(a) == 1 and a[0][1] is Status.EXECUTED for a in answers), (d.question, answers)
+    assert sorted(a[0][0] for a in answers) == sorted(d.candidates)

@@ -28,7 +28,7 @@ from .plural import (expand_plural, group_landmarks, group_results, landmark_of_
                      relation_filter, unnamed_exception)
 from .question import clarifying_question
 from .result import DirectiveResult, GroundingResult, Status
-from .scene import scene_for
+from .scene import carries, scene_for
 from .scores import relation_scores
 from .sequence import in_turn_steps
 from .solver import Problem, solve
@@ -153,7 +153,9 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
                 p = relation_scores(scene, r, asset.graph.frame, rel.frame, config, allow_self=own) * config.lambda_rel
                 if own:
                     noun = nodes[s].d.head if nodes[s].d.head in COMPONENT_NOUNS else nodes[t].d.head
-                    p[np.diag_indices(k)] = np.where(_not_its_own(scene, noun), NEG, np.diag(p))
+                    # a part is its own component unless its mesh is listed without one (no knob on a door)
+                    lacks = np.array([carries(scene, o, noun) is False for o in range(k)], dtype=bool)
+                    p[np.diag_indices(k)] = np.where(lacks, NEG, np.diag(p))
                 m = np.zeros((k + 1, k + 1))
                 m[:k, :k] = p
                 pairwise.append((var_of[s], var_of[t], m))
@@ -277,12 +279,6 @@ def _ambiguous(d, ranked: list[int], margin, scene, asset: Asset) -> DirectiveRe
     r.question = clarifying_question(d.head, ranked, scene, asset.graph.frame, d.frame)
     r.reason = "ambiguous: several parts fit equally well"
     return r
-
-
-def _not_its_own(scene, noun: str) -> np.ndarray:
-    """(K,) parts that cannot be their own component: the asset lists the pieces of their meshes and
-    the noun is not among them (a PartNet door with a handle has no knob)."""
-    return np.array([c is not None and not any(x.split()[-1] == noun for x in c) for c in scene.inner], dtype=bool)
 
 
 def _away_from_the_end(node: Node, tied: list[int], ranked: list[int], start: dict, scene, asset: Asset,

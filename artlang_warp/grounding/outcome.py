@@ -18,7 +18,7 @@ from .matched import matched_position
 from .poses import distance_as_angle, upright_angle
 from .question import clarifying_question, part_phrases, shared_noun, spoken_list
 from .result import DirectiveResult, Status, Target
-from .scene import Scene
+from .scene import Scene, carries
 from .scores import _members, frame_axes, opening_goes, placed, placed_band, spatial_scores
 from .whole import means_everything, switches_object
 
@@ -225,7 +225,7 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         r.status, r.reason = Status.ABSTAINED, f"I do not know how to '{d.verb or 'do that'}'"
         r.question = f"What should I do with {what}: open, close, turn or press it?"
         return
-    if d.action is Action.TURN and (j.child != scene.names[opt] or _inner(d.head, scene, opt)):
+    if d.action is Action.TURN and (j.child != scene.names[opt] or carries(scene, opt, d.head)):
         host = asset.graph.parts[j.child].label or j.child  # a handle fixed to a door, or in its mesh
         r.status, r.reason = Status.REJECTED, f"{what} has no joint of its own; it moves with the {host}"
         return
@@ -289,9 +289,3 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
     config_now[jn] = out.value + 0.0
     used.add(jn)
 
-
-def _inner(noun: str | None, scene: Scene, k: int) -> bool:
-    """Whether a directive's noun names a component modelled inside part k's mesh ("the handle" on a
-    PartNet door), rather than the part itself."""
-    comps = scene.inner[k] if scene.inner else None
-    return bool(noun) and comps is not None and any(c.split()[-1] == noun for c in comps)

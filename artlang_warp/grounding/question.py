@@ -6,7 +6,7 @@ import numpy as np
 
 from ..language.graph import Frame
 from ..language.lexicon import COMPONENT_NOUNS
-from .scene import Scene, moves_with
+from .scene import Scene, carries, moves_with
 from .scores import _ranks, frame_axes
 
 __all__ = ["qualifiers", "clarifying_question", "part_phrases", "spoken_list", "reading_order", "shared_noun"]
@@ -114,6 +114,10 @@ def _describe(noun: str, qual: str) -> str:
 def clarifying_question(noun: str, indices: list[int], scene: Scene, frame_obj, frame: Frame = Frame.CAMERA) -> str:
     """E.g. "Which door: the left door or the right door?"; by name when the candidates differ in kind."""
     texts = [scene.anchor_texts[i] for i in indices]
+    if noun in COMPONENT_NOUNS and indices and all(carries(scene, i, noun) for i in indices):
+        # handles in their hosts' meshes: "the left door handle", which said back names that door
+        opts = [f"{p} {noun}" for p in part_phrases(indices, scene, frame_obj, frame, among_all=True)]
+        return f"Do you mean {opts[0]}?" if len(opts) == 1 else f"Which {noun}: {spoken_list(opts)}?"
     if len(set(texts)) > 1 and len(texts) > 1:
         opts = part_phrases(indices, scene, frame_obj, frame, among_all=True)
         return f"Which do you mean: {spoken_list(opts)}?"

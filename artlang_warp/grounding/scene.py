@@ -11,7 +11,7 @@ from ..asset.model import Asset
 from ..asset.sampling import triangle_areas
 from ..encoders.text import TextEncoder
 
-__all__ = ["Scene", "scene_for", "anchor_text", "moves_with", "moving_kinds"]
+__all__ = ["Scene", "scene_for", "anchor_text", "moves_with", "moving_kinds", "carries"]
 
 
 def anchor_text(label: str | None) -> str:
@@ -154,6 +154,15 @@ def inner_components(part, anchor: str) -> tuple[str, ...] | None:
     own = anchor.split()[-1] if anchor else ""
     names = (n.strip() for n in listed.split(","))
     return tuple(n for n in names if n and n.split()[-1] in COMPONENT_NOUNS and n.split()[-1] != own)
+
+
+def carries(scene: "Scene", k: int, noun: str | None) -> bool | None:
+    """Whether part k's own mesh carries a component of this noun ("handle" on a PartNet door); None
+    where the asset does not list the pieces of its meshes."""
+    comps = scene.inner[k] if scene.inner else None
+    if comps is None:
+        return None
+    return bool(noun) and any(c.split()[-1] == noun for c in comps)
 
 
 def _components(inner: list[tuple[str, ...] | None], texts: list[str], encoder: TextEncoder):
