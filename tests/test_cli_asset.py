@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import warnings
 from pathlib import Path
 
@@ -109,6 +110,11 @@ def test_info_json_matches_asset_info_for_partnet(capsys, partnet_dir):
     assert doc == json.loads(json.dumps(want))
     assert doc["frame"] == {"up": "+z", "front": "-x"}
     assert any(p["label"] == "door" for p in doc["parts"]) or pid != "44781"
+    if pid == "44781":  # the handle in the door's own mesh, in the JSON and in the table
+        door = next(p for p in doc["parts"] if p["name"] == "link_0")
+        assert door["visual_parts"] == ["cabinet door surface", "handle"]
+        rc, out, _ = _run(capsys, ["info", partnet_dir / pid])
+        assert rc == 0 and re.search(r"^link_0 +door \(\+ handle\) +yes", out, re.M)
 
 
 def test_info_text_and_overrides(capsys, good_urdf, tmp_path):

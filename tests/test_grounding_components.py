@@ -112,3 +112,9 @@ def test_which_handle_options_said_back_pull_that_part(partnet_dir, pid):
     answers = [_acted(asset.ground(f"pull {o}")) for o in options]
     assert all(len(a) == 1 and a[0][1] is Status.EXECUTED for a in answers), (d.question, answers)
     assert sorted(a[0][0] for a in answers) == sorted(d.candidates)
+
+
+def test_the_drawer_with_a_handle_is_the_one_that_has_one():
+    cabinet = load_asset("procedural:cabinet:0")  # only the right drawer has a handle
+    for command in ("open the drawer with a handle", "open the drawer that has a handle"):
+        assert _acted(cabinet.ground(command)) == [("right_drawer", Status.EXECUTED)], command

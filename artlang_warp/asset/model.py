@@ -105,6 +105,8 @@ class Asset:
                 "vertices": int(len(p.vertices)),
                 "faces": int(len(p.faces)),
                 "area": p.surface_area,
+                **({"visual_parts": p.attributes["visual_parts"].split(",")}
+                   if isinstance(p.attributes.get("visual_parts"), str) else {}),
             }
             for p in g.parts.values()
         ]

@@ -7,6 +7,7 @@ import math
 import re
 
 from ..errors import ArtLangError, ExportError
+from ..grounding.scene import anchor_text, inner_components
 from ..io import atomic_path
 from .common import add_asset_arguments, add_state_argument, asset_from_args, print_json, read_state
 
@@ -34,7 +35,11 @@ def run_info(args) -> int:
     print(f"frame: up {info['frame']['up']}, front {info['frame']['front']}; root {info['root']}")
     print(f"{'part':<20} {'label':<28} {'movable':<8} faces")
     for p in info["parts"]:
-        print(f"{p['name']:<20} {str(p['label'] or '-'):<28} {'yes' if p['movable'] else 'no':<8} {p['faces']}")
+        label = str(p["label"] or "-")
+        inner = inner_components(asset.graph.parts[p["name"]], anchor_text(p["label"]))
+        if inner:  # a handle modelled in the door's own mesh
+            label += f" (+ {', '.join(inner)})"
+        print(f"{p['name']:<20} {label:<28} {'yes' if p['movable'] else 'no':<8} {p['faces']}")
     print(f"{'joint':<20} {'type':<11} {'child':<16} {'lower':>9} {'upper':>9}  axis")
     for j in info["joints"]:
         axis = "(" + ", ".join(f"{c:+.2f}" for c in j["axis"]) + ")"

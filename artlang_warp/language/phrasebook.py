@@ -168,6 +168,7 @@ RELATION_PHRASES = PhraseTable(
         ("off [of]", _R.ATTACHED_TO),
         ("that|which is on|in|of|at|inside", _R.ATTACHED_TO),
         ("that 's on|in|of|at|inside", _R.ATTACHED_TO),
+        ("that|which has|have", _R.ATTACHED_TO),
     ]
 )
 """Relation phrases → relation. "before" is one only after a noun ("the mat before the door");

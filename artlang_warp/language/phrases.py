@@ -446,7 +446,10 @@ class PhraseReader(AmountReader):
                     if pos is not None and pos[1] >= k:
                         j = self.position(np, j, pos)
                         continue
-                    if k < n and self.np_start(k, n) and not self.is_number_start(k, n):
+                    # "with a handle" relates; "with 2" / "by a third" are amounts (``_relation_ok``)
+                    article = k < n and w[k] in ("a", "an") and self.amount(k, n) is None and \
+                        not self.is_number_start(k + 1, n)  # "at a 100 degree angle"
+                    if k < n and self.np_start(k, n) and (article or not self.is_number_start(k, n)):
                         got = self.landmarks(np, rel, k, n, depth)  # type: ignore[arg-type]
                         if got is not None and rel == RelationType.MATCHES and np.text_end is None:
                             np.text_end = j  # "the right door as far as the left one" names the right door
