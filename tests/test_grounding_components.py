@@ -118,3 +118,30 @@ def test_the_drawer_with_a_handle_is_the_one_that_has_one():
     cabinet = load_asset("procedural:cabinet:0")  # only the right drawer has a handle
     for command in ("open the drawer with a handle", "open the drawer that has a handle"):
         assert _acted(cabinet.ground(command)) == [("right_drawer", Status.EXECUTED)], command
+
+
+@pytest.mark.parametrize("phrase", ["without a handle", "with no handle", "that has no handle",
+                                    "that doesn't have a handle", "that does not have a handle"])
+def test_the_drawer_without_a_handle_is_the_one_that_has_none(phrase):
+    from artlang_warp.language import parse
+
+    g = parse(f"open the drawer {phrase}")
+    order, handle = g.directives
+    assert order.lacks == [handle.id] and handle.negated and not handle.actionable and not g.relations
+    cabinet = load_asset("procedural:cabinet:0")  # only the right drawer has a handle
+    assert _acted(cabinet.ground(f"open the drawer {phrase}")) == [("left_drawer", Status.EXECUTED)]
+
+
+def test_nothing_without_what_every_candidate_carries():
+    cabinet = load_asset("procedural:cabinet:0")  # every door has a handle
+    res = cabinet.ground("open the doors without handles")
+    assert [s for _, s in _acted(res)] == [Status.ABSTAINED]
+    assert res.configuration == cabinet.graph.rest_configuration()
+    # a kind the asset does not have rules nothing out: the drawers still tie
+    (d,) = [d for d in cabinet.ground("open the drawer without a knob").directives if d.actionable]
+    assert d.status is Status.ABSTAINED and d.question.startswith("Which drawer")
+    # "all the doors without the left one" is an exception, not a missing part
+    from artlang_warp.language import parse
+
+    order = parse("open all the doors without the left one").directives[0]
+    assert order.exclude and not order.lacks

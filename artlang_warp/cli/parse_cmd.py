@@ -47,6 +47,8 @@ def format_table(graph) -> str:
             notes.append(f"= #{d.refers_to}")
         if d.exclude:
             notes.append("not " + ",".join(f"#{i}" for i in d.exclude))
+        if d.lacks:
+            notes.append("without " + ",".join(f"#{i}" for i in d.lacks))
         if not d.actionable:
             notes.append("negated" if d.negated else "landmark")
         tail = f"  ({'; '.join(notes)})" if notes else ""

@@ -11,9 +11,9 @@ import numpy as np
 from ..asset.model import Asset
 from ..config import DEFAULT_ACTUATION, GroundingConfig
 from ..encoders.text import TextEncoder
-from ..language.graph import Action, Directive, DirectiveGraph, MagnitudeType, RelationType
+from ..language.graph import Action, Directive, DirectiveGraph, Frame, MagnitudeType, RelationType
 from .part_names import as_part_kind, implied_attributes, without_unknown_compounds
-from .scene import Scene
+from .scene import Scene, carries
 from .scores import SIZE_WORDS, action_scores, null_score, ordinal_beyond, semantic_scores, spatial_scores
 from .states import in_state, not_there, state_word
 from .whole import (OPENS_TOGETHER, control_parts, names_object, object_category, opening_parts, switches_object,
@@ -130,6 +130,8 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
         elif names_it[i]:
             sem = np.where(scene.movable, sem, 1.0)  # a landmark that names the object: its fixed body
             whole = True
+        if d.lacks:  # "the drawer without a handle": none that carries one
+            sem = np.where(_lacking(d, graph, sem_all, scene, asset, cfg), sem, -np.inf)
         at = (stage_states or {}).get(d.stage, state)  # the configuration the directive's stage starts from
         word, ok, words_sem = state_word(d), None, None
         if word is not None:
@@ -148,6 +150,36 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
         nodes.append(Node(d, sem, sp, act, reasons, sense, null_score(sem, d.confidence, cfg), cfg, whole,
                           word, ok, words_sem, beyond, away))
     return nodes
+
+
+KIND_TOL = 0.05
+"""Parts whose semantic score is within this of the best are of the kind a lacked phrase names."""
+
+
+def _lacking(d: Directive, graph: DirectiveGraph, sem_all: np.ndarray, scene: Scene, asset: Asset,
+             cfg: GroundingConfig) -> np.ndarray:
+    """(K,) bool: the parts that carry none of what ``d.lacks`` names: no part of that kind attached to
+    them (``arrangement.relation_holds``) and none modelled in their own mesh. A kind the asset does
+    not clearly have (its best score under its null node) rules nothing out."""
+    from .arrangement import relation_holds
+
+    k = len(scene.names)
+    ok = np.ones(k, dtype=bool)
+    for t in d.lacks:
+        lack = graph.directives[t]
+        sem = sem_all[t]
+        if not np.isfinite(sem).any() or cfg.lambda_sem * float(sem.max()) < null_score(sem, lack.confidence, cfg):
+            continue
+        kind = np.flatnonzero(sem >= float(sem.max()) - KIND_TOL)
+        ok[kind] = False  # a handle is not a door without a handle
+        for o in range(k):
+            above = set(asset.graph.path_to_root(scene.names[o]))  # what it hangs from is not on it
+            if carries(scene, o, lack.head) or any(
+                    m != o and scene.names[m] not in above and
+                    relation_holds(scene, RelationType.ATTACHED_TO, asset.graph.frame, Frame.CAMERA, o, m)
+                    for m in kind):
+                ok[o] = False
+    return ok
 
 
 def _ways(asset: Asset, scene: Scene) -> tuple:

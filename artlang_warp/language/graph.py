@@ -230,6 +230,9 @@ class Directive:
     """For anaphora ("it", "them", "the same one"): id of the original mention this one copies."""
     exclude: list[int] = field(default_factory=list)
     """Ids of directives whose part this one must not be ("the other one", "the others")."""
+    lacks: list[int] = field(default_factory=list)
+    """Ids of reference-only negated directives naming parts this one must not carry ("the drawer
+    without a handle", "the door with no knob")."""
     owner: str | None = None
     """Possessor or "of" complement naming the whole the part belongs to ("fridge" in "the fridge's
     left door"), or None."""
@@ -276,6 +279,7 @@ class Directive:
             "query_text": self.query_text,
             "refers_to": self.refers_to,
             "exclude": list(self.exclude),
+            "lacks": list(self.lacks),
             "owner": self.owner,
             "count": self.count,
             "negated": self.negated,

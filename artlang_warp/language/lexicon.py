@@ -25,6 +25,7 @@ from .phrasebook import (  # noqa: F401 - re-exported
     FRAME_PHRASES,
     HALF_WORDS,
     HEDGES,
+    LACKING_PHRASES,
     MODIFIER_PHRASES,
     NEG_PHRASES,
     OF_WAY,

@@ -372,6 +372,10 @@ class _Resolver:
         for rel, lm, fr in np.rels:
             lms = self._make(lm, cl, stage, conf, landmark=True, floor=top.id,
                              source_head=top.head if top.head != GENERIC_HEAD else None)
+            if lm.neg and lm.landmark:  # "the drawer without a handle": not a relation but what it lacks
+                for s in made:
+                    s.lacks += [t.id for t in lms]
+                continue
             n_between = sum(1 for r in np.rels if r[0] == RelationType.BETWEEN)
             if rel == RelationType.BETWEEN and n_between == 1 and len(lms) == 1 and lms[0].plural:
                 # "between the two doors": two landmarks, the second not the first.

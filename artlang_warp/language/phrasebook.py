@@ -177,6 +177,18 @@ the owner instead, see the parser)."""
 
 ATTACH_WORDS = frozenset({"on", "in", "inside", "within", "of", "at", "with"})
 
+LACKING_PHRASES = PhraseTable(
+    [
+        ("without", True),
+        ("with no", True),
+        ("that|which has|have no", True),
+        ("that|which doesn|don 't have", True),
+        ("that|which does|do not have", True),
+    ]
+)
+"""After a noun, a part the named one does not carry: "the drawer without a handle", "the door with no
+knob" (``Directive.lacks``)."""
+
 FRAME_PHRASES = PhraseTable(
     [
         ("from|in my perspective|viewpoint|view|side|position|pov", Frame.USER),

@@ -437,6 +437,14 @@ class PhraseReader(AmountReader):
                     possessed.owner = f"{outer} {possessed.owner}" if possessed.owner else outer
                 self._replace(np, possessed)
                 return k
+            # "the drawer without a handle": a part it does not carry (not "all the doors without the left one")
+            lack = lx.LACKING_PHRASES.match(w, j, n) if depth < self.max_depth else None
+            got = self.noun_phrase(lack[1], n, depth + 1) if lack is not None and lack[1] < n else None
+            if got is not None and got[0].head and got[0].head != np.head and got[0].head[-1] not in ("one", "ones"):
+                got[0].landmark = got[0].neg = True
+                np.rels.append((RelationType.ATTACHED_TO, got[0], None))
+                j = got[1]
+                continue
             # Relations.
             if g[j] & lx.PREP:
                 m = lx.RELATION_PHRASES.match(w, j, n)
