@@ -588,3 +588,11 @@ def test_partnet_labels_file_overrides(partnet_dir, tmp_path):
         assert a.label("link_0") == "left door"
         with pytest.raises(AssetError, match="unknown part"):
             load_asset(partnet_dir / pid, labels={"link_99": "door"})
+
+
+def test_a_partnet_objects_own_urdf_loads_as_its_folder(partnet_dir):
+    """`artlang ground …/44781/mobility.urdf` reads the folder's labels and frame, as the folder does."""
+    folder = load_asset(partnet_dir / "44781")
+    urdf = load_asset(partnet_dir / "44781" / "mobility.urdf")
+    assert {n: p.label for n, p in urdf.graph.parts.items()} == {n: p.label for n, p in folder.graph.parts.items()}
+    assert urdf.graph.frame.to_json() == folder.graph.frame.to_json() == {"up": "+z", "front": "-x"}

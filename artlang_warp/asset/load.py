@@ -45,8 +45,8 @@ def _parse_procedural(spec: str) -> tuple[str, int]:
 def load_asset(path: str | os.PathLike, labels: Mapping[str, str] | str | os.PathLike | None = None,
                up: str | None = None, front: str | None = None, *, package_map: Mapping[str, str] | None = None,
                allow_outside: bool = False) -> Asset:
-    """Load an asset from a URDF file, a PartNet-Mobility folder, a persistent asset folder, or
-    ``procedural:CATEGORY[:SEED]``.
+    """Load an asset from a URDF file, a PartNet-Mobility folder (or its ``mobility.urdf``), a
+    persistent asset folder, or ``procedural:CATEGORY[:SEED]``.
 
     ``labels`` names parts (``{link_name: phrase}`` or a JSON file of that); ``up``/``front`` override
     the canonical frame (one of +x −x +y −y +z −z). ``package_map`` resolves ``package://`` mesh URIs;
@@ -61,6 +61,9 @@ def load_asset(path: str | os.PathLike, labels: Mapping[str, str] | str | os.Pat
             asset = load_asset_dir(p)
         elif is_partnet_dir(p):
             asset = load_partnet(p, up=up, front=front, allow_outside=allow_outside)
+        elif p.name == "mobility.urdf" and (p.parent / "semantics.txt").is_file():
+            # a PartNet-Mobility object's own URDF: its folder's labels and frame come with it
+            asset = load_partnet(p.parent, up=up, front=front, allow_outside=allow_outside)
         elif p.is_file() and p.suffix.lower() in (".urdf", ".xml"):
             graph, robot = load_urdf(p, up=up, front=front, package_map=package_map, allow_outside=allow_outside)
             asset = Asset(graph=graph, name=robot, source=str(p))
