@@ -187,6 +187,13 @@ def test_ordinals_count_from_the_named_end():
     assert d.status is Status.ABSTAINED and d.reason.startswith("nothing on this asset matches")
 
 
+def test_an_ordinal_past_a_grid_row_says_how_many_it_counts(partnet_dir):
+    grid = load_asset(partnet_dir / "46108")  # four doors, two across and two down
+    d = _only(grid.ground("open the third door"))
+    assert d.status is Status.ABSTAINED and d.question.startswith("I see only 2 doors from the left. Which do you")
+    assert len(d.candidates) == 4
+
+
 def test_solvers_agree_on_grounding(cabinet):
     for cmd in ["open the drawer above the left door", "open the left door and the drawer", "open the door"]:
         a = ground(cabinet, cmd, solver="enumerate").to_json()

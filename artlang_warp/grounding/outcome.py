@@ -19,7 +19,7 @@ from .poses import distance_as_angle, upright_angle
 from .question import clarifying_question, part_phrases, shared_noun, spoken_list
 from .result import DirectiveResult, Status, Target
 from .scene import Scene, carries
-from .scores import _members, frame_axes, opening_goes, placed, placed_band, spatial_scores
+from .scores import _members, frame_axes, opening_goes, ordinal_span, placed, placed_band, spatial_scores
 from .whole import means_everything, switches_object
 
 __all__ = ["part_name", "result", "null_result", "actuate_part", "one_per_joint"]
@@ -129,9 +129,15 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
         r.candidates = [scene.names[o] for o in members[:6]]
         noun = shared_noun(members, scene) or "part"
         many = plural_noun(noun) if len(members) != 1 else noun
-        r.reason = f"there are only {len(members)} {many}" if len(members) > 1 else f"there is only one {noun}"
+        mask = np.zeros(len(scene.names), dtype=bool)
+        mask[node.beyond] = True
+        span = ordinal_span(d, mask, scene, asset.graph.frame)
+        count = f"{len(members)} {many}"
+        if 1 < span < len(members):  # "the third door" of a 2 × 2 grid
+            count = f"{span} {plural_noun(noun)} from the {getattr(d.ordinal.from_, 'value', d.ordinal.from_)}"
+        r.reason = f"there are only {count}" if len(members) > 1 else f"there is only one {noun}"
         opts = part_phrases(members[:6], scene, asset.graph.frame, d.frame, among_all=True)
-        r.question = f"I see only {len(members)} {many}. Which do you mean: {spoken_list(opts)}?" \
+        r.question = f"I see only {count}. Which do you mean: {spoken_list(opts)}?" \
             if len(members) > 1 else f"I see only one {noun}. Do you mean {opts[0]}?"
         return r
     unmet = _state_unmet(node)

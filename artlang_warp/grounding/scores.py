@@ -290,8 +290,14 @@ def ordinal_beyond(d: Directive, sem: np.ndarray, scene: Scene, frame_obj, allow
     members = _members(sem, allowed) & np.array([t.split()[-1:] == kind for t in scene.anchor_texts], bool)
     if not members.any():
         return None  # no part of that kind: "the third drawer" of a laptop matches nothing
-    ranks = _ordinal_ranks(d, scene, frame_axes(frame_obj, d.frame), members, 0.02 * scene.size)
-    return [int(m) for m in np.flatnonzero(members)] if d.ordinal.index > int(ranks.max()) else None
+    return [int(m) for m in np.flatnonzero(members)] if d.ordinal.index > ordinal_span(d, members, scene, frame_obj) \
+        else None
+
+
+def ordinal_span(d: Directive, members: np.ndarray, scene: Scene, frame_obj) -> int:
+    """How many places the directive's ordinal can count among the (K,) bool members: 2 across a grid
+    of four doors counted from the left."""
+    return int(_ordinal_ranks(d, scene, frame_axes(frame_obj, d.frame), members, 0.02 * scene.size).max())
 
 
 SIZE_WORDS: dict[str, tuple[str, float, bool]] = {
