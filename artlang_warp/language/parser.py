@@ -464,8 +464,7 @@ def _instruments(clauses: list[Clause], w: list[str]) -> None:
             target.rels.extend((RelationType.ATTACHED_TO, np, None) for np in cl.nps)
         elif not any(c.nps for c in clauses[:k]):  # "use the left knob to turn it on": it is the knob
             _stand_in(host, cl.nps)
-        cl.nps, cl.verb, cl.lemma, cl.verb_words = [], None, None, []
-        cl.action_part = cl.direction = cl.pre_amount = None
+        _says_nothing(cl)
 
 
 _GRASP_LEMMAS = frozenset({"grab", "grasp"})
@@ -489,8 +488,13 @@ def _grasps(clauses: list[Clause]) -> None:
             _stand_in(host, cl.nps)
         elif target.pron is None and target.head != cl.nps[0].head:
             target.rels.extend((RelationType.ATTACHED_TO, np, None) for np in cl.nps)
-        cl.nps, cl.verb, cl.lemma, cl.verb_words = [], None, None, []
-        cl.action_part = cl.direction = cl.pre_amount = None
+        _says_nothing(cl)
+
+
+def _says_nothing(cl: Clause) -> None:
+    """A clause whose parts went to another ("use the handle", "grab the handle"): no order of its own."""
+    cl.nps, cl.verb, cl.lemma, cl.verb_words = [], None, None, []
+    cl.action_part = cl.direction = cl.pre_amount = None
 
 
 def _stand_in(host: Clause, nps: list[NounPhrase]) -> None:
