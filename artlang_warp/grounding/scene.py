@@ -114,9 +114,9 @@ def _geometry(asset: Asset, names: list[str]):
 def scene_for(asset: Asset, encoder: TextEncoder) -> Scene:
     """The cached Scene of an asset for an encoder (recomputed when labels or the encoder change)."""
     g = asset.graph
-    key = (encoder.name, tuple((n, p.label, p.attributes.get("visual_parts")) for n, p in g.parts.items()),
-           g.frame.to_json()["up"],
-           g.frame.to_json()["front"], id(asset.arrays.get("field/features")))
+    parts = tuple((n, p.label, p.attributes.get("visual_parts")) for n, p in g.parts.items())
+    key = (encoder.name, parts, g.frame.to_json()["up"], g.frame.to_json()["front"],
+           id(asset.arrays.get("field/features")))
     cache = getattr(asset, "_scene_cache", None)
     if cache is not None and cache[0] == key:
         return cache[1]
