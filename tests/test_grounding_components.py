@@ -121,7 +121,8 @@ def test_the_drawer_with_a_handle_is_the_one_that_has_one():
 
 
 @pytest.mark.parametrize("phrase", ["without a handle", "with no handle", "that has no handle",
-                                    "that doesn't have a handle", "that does not have a handle"])
+                                    "that doesn't have a handle", "that does not have a handle",
+                                    "that doesnt have a handle"])
 def test_the_drawer_without_a_handle_is_the_one_that_has_none(phrase):
     from artlang_warp.language import parse
 

@@ -183,6 +183,7 @@ LACKING_PHRASES = PhraseTable(
         ("with no", True),
         ("that|which has|have no", True),
         ("that|which doesn|don 't have", True),
+        ("that|which doesn|dont have", True),
         ("that|which does|do not have", True),
     ]
 )
