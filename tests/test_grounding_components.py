@@ -116,8 +116,11 @@ def test_which_handle_options_said_back_pull_that_part(partnet_dir, pid):
 
 def test_the_drawer_with_a_handle_is_the_one_that_has_one():
     cabinet = load_asset("procedural:cabinet:0")  # only the right drawer has a handle
-    for command in ("open the drawer with a handle", "open the drawer that has a handle"):
+    for command in ("open the drawer with a handle", "open the drawer that has a handle",
+                    "open all the drawers with a handle"):
         assert _acted(cabinet.ground(command)) == [("right_drawer", Status.EXECUTED)], command
+    every = cabinet.ground("open every door that has a handle")  # each on a handle of its own
+    assert sorted(_acted(every)) == [(f"{s}_door", Status.EXECUTED) for s in ("left", "middle", "right")]
 
 
 @pytest.mark.parametrize("phrase", ["without a handle", "with no handle", "that has no handle",

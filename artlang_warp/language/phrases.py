@@ -547,6 +547,8 @@ class PhraseReader(AmountReader):
         if got is None:
             return None
         lm, j = got
+        if w[k] in ("a", "an") and np.plural and not lm.plural:
+            lm.head_plural = True  # "every door with a handle": each on a handle of its own
         if rel == RelationType.BETWEEN:
             lms = [lm]
             if j < n and w[j] in ("and", "&", ","):
