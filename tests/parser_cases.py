@@ -247,6 +247,8 @@ ACTIONS = _c("actions", [
     ("open the left door using the handle", [D("open", "door", ("left",)), L("handle")], [R(0, 1, "attached_to")]),
     ("use the left knob to turn it on", D("open", "knob", ("left",))),
     ("open the drawer with a handle", [D("open", "drawer"), L("handle")], [R(0, 1, "attached_to")]),
+    ("open the door with a push", D("open", "door")),
+    ("close the drawer with a quick shove", D("close", "drawer")),
     ("open the drawer that has a handle", [D("open", "drawer"), L("handle")], [R(0, 1, "attached_to")]),
     ("open the doors that have handles", [D("open", "door", plural=True), L("handle", plural=True)],
      [R(0, 1, "attached_to")]),

@@ -457,6 +457,10 @@ class PhraseReader(AmountReader):
                     # "with a handle" relates; "with 2" / "by a third" are amounts (``_relation_ok``)
                     article = k < n and w[k] in ("a", "an") and self.amount(k, n) is None and \
                         not self.is_number_start(k + 1, n)  # "at a 100 degree angle"
+                    how = next((i for i in range(k + 1, min(k + 3, n)) if g[i] & lx.VERB), None) if article else None
+                    if how is not None and not any(g[i] & lx.NOUN for i in range(k + 1, how + 2) if i < n and i != how):
+                        j = how + 1  # "with a push", "with a quick twist": how it moves, not a part
+                        continue
                     if k < n and self.np_start(k, n) and (article or not self.is_number_start(k, n)):
                         got = self.landmarks(np, rel, k, n, depth)  # type: ignore[arg-type]
                         if got is not None and rel == RelationType.MATCHES and np.text_end is None:
