@@ -149,3 +149,13 @@ def test_nothing_without_what_every_candidate_carries():
 
     order = parse("open all the doors without the left one").directives[0]
     assert order.exclude and not order.lacks
+
+
+def test_the_cli_says_what_a_drawer_without_a_handle_is_without(capsys):
+    from artlang_warp.cli.main import main
+
+    assert main(["ground", "procedural:cabinet:0", "open the drawer without a handle"]) == 0
+    rows = capsys.readouterr().out.splitlines()
+    assert any(r.split()[2:4] == ["executed", "left_drawer"] for r in rows[2:])
+    assert [r.split()[3] for r in rows if r.endswith("not on it")] == \
+        ["left_door_handle", "middle_door_handle", "right_door_handle", "right_drawer_handle"]

@@ -61,7 +61,9 @@ def print_result_table(res, extra: dict | None = None) -> None:
     for d in res.directives:
         tgt = "-" if d.target is None else format_value(d.target.value, d.target.unit)
         negated = d.id < len(parsed) and parsed[d.id].negated
-        note = d.question or d.reason or (("excluded" if negated else "landmark") if not d.actionable else "")
+        lacked = any(d.id in p.lacks for p in parsed)  # "the drawer without a handle": the handles
+        kind = "not on it" if lacked else "excluded" if negated else "landmark"
+        note = d.question or d.reason or (kind if not d.actionable else "")
         if extra and (d.id, d.part) in extra:
             note = (note + " " + extra[(d.id, d.part)]).strip()
         print(f"{d.id:>2} {d.stage:>5} {d.status.value:<10} {str(d.part or '-'):<{wp}} {str(d.joint or '-'):<{wj}} "
