@@ -82,8 +82,8 @@ def relation_holds(scene: Scene, rel: RelationType, frame_obj, frame: Frame, k: 
     itself (a component modelled inside its host's mesh), for parts on one path to the root (the
     handle on the drawer, the drawer in the cabinet) and for a part mounted on a static one
     (``_mounted``: a button on a separate control panel; a door's handle moves with the door, so the
-    door beside a drawer is not the drawer's handle). "Next to" and "farthest from" only rank, so they always hold; "between" is checked on its two
-    landmarks together (``lies_between``).
+    door beside a drawer is not the drawer's handle). "Next to" and "farthest from" only rank, so they
+    always hold; "between" is checked on its two landmarks together (``lies_between``).
     """
     if rel in DIRECTIONAL:  # a drawer's own handle is not below, above or beside it
         return not moves_with(scene)[k, l] and _side_cos(scene, rel, frame_obj, frame, k, l) >= SIDE_MIN_COS

@@ -294,4 +294,3 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         r.reason = note  # "it stops 5° short of upright"
     config_now[jn] = out.value + 0.0
     used.add(jn)
-
