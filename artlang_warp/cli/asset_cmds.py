@@ -7,7 +7,6 @@ import math
 import re
 
 from ..errors import ArtLangError, ExportError
-from ..grounding.scene import anchor_text, inner_components
 from ..io import atomic_path
 from .common import add_asset_arguments, add_state_argument, asset_from_args, print_json, read_state
 
@@ -34,6 +33,8 @@ def run_info(args) -> int:
     print(f"{info['name']}  ({info['source']})")
     print(f"frame: up {info['frame']['up']}, front {info['frame']['front']}; root {info['root']}")
     print(f"{'part':<20} {'label':<28} {'movable':<8} faces")
+    from ..grounding.scene import anchor_text, inner_components  # grounding loads only for this table
+
     for p in info["parts"]:
         label = str(p["label"] or "-")
         inner = inner_components(asset.graph.parts[p["name"]], anchor_text(p["label"]))

@@ -154,8 +154,8 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
                 if own:
                     noun = nodes[s].d.head if nodes[s].d.head in COMPONENT_NOUNS else nodes[t].d.head
                     # a part is its own component unless its mesh is listed without one (no knob on a door)
-                    lacks = np.array([carries(scene, o, noun) is False for o in range(k)], dtype=bool)
-                    p[np.diag_indices(k)] = np.where(lacks, NEG, np.diag(p))
+                    without = np.array([carries(scene, o, noun) is False for o in range(k)], dtype=bool)
+                    p[np.diag_indices(k)] = np.where(without, NEG, np.diag(p))
                 m = np.zeros((k + 1, k + 1))
                 m[:k, :k] = p
                 pairwise.append((var_of[s], var_of[t], m))
