@@ -336,6 +336,12 @@ MAGNITUDES = _c("magnitudes", [
     ("rotate the dial one full turn", D("turn", "dial", mag=rm(1, "turn"))),
     ("spin the wheel two turns", D("turn", "wheel", mag=rm(2, "turn"))),
     ("turn the handle one and a half turns", D("turn", "handle", mag=rm(1.5, "turn"))),
+    # A turn said after its count is the amount's unit, not a second order.
+    ("turn the knob a half turn clockwise", D("turn", "knob", direction="right", mag=rm(0.5, "turn"))),
+    ("give the right knob a half turn clockwise", D("turn", "knob", ("right",), direction="right",
+                                                    mag=rm(0.5, "turn"))),
+    ("turn the dial one full turn counterclockwise", D("turn", "dial", direction="left", mag=rm(1, "turn"))),
+    ("rotate the knob 1 full turn to the right", D("turn", "knob", direction="right", mag=rm(1, "turn"))),
     ("open the door about 30 degrees", D("open", "door", mag=am(30, "deg"))),
     ("open the door to approximately 45°", D("open", "door", mag=am(45, "deg"))),
     ("open the door roughly halfway", D("open", "door", mag=af(0.5))),

@@ -289,6 +289,10 @@ def test_lift_and_lower_go_up_and_down_whichever_way_the_part_opens(category):
     asset = load_asset(f"procedural:{category}:0")
     (down,) = [d for d in asset.ground("lower the door").directives if d.actionable]
     assert down.status is Status.EXECUTED and down.action == "open" and down.target.openness == pytest.approx(1.0)
+    for command in ("drop the door", "drop the door down fully", "have the door dropped", "hoist the door up"):
+        (d,) = [d for d in asset.ground(command, state={down.joint: 0.5 * down.target.value}).directives
+                if d.actionable]  # every verb of the class, from half open
+        assert d.target.openness == pytest.approx(0.0 if "hoist" in command else 1.0), command
     (up,) = [d for d in asset.ground("lift the door").directives if d.actionable]
     assert up.status is Status.EXECUTED and up.action == "close" and up.target.openness == pytest.approx(0.0)
     state = {down.joint: down.target.value}

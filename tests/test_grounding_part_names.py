@@ -115,3 +115,38 @@ def test_a_fridges_freezer_is_its_smaller_compartment():
         assert (d.status, d.part) == (Status.EXECUTED, want), d.to_json()
     (d,) = load_asset("procedural:fridge:4").ground("open the freezer").directives
     assert d.status is Status.ABSTAINED
+
+
+@pytest.mark.parametrize("command, want", [
+    ("open the freezer compartment", "top_door"),  # the smaller of a top-freezer's two doors
+    ("open the freezer section", "top_door"),
+    ("open the bottom compartment", "bottom_door"),
+    ("open the lower section halfway", "bottom_door"),
+    ("open the top half", "top_door"),
+])
+def test_a_region_of_the_object_is_the_part_that_closes_it(command, want):
+    fridge = load_asset("procedural:fridge:2")
+    (d,) = _acted(fridge.ground(command))
+    assert (d.status, d.part) == (Status.EXECUTED, want), d.to_json()
+    assert d.text.split()[-1] in ("compartment", "section", "top")  # said as it was said
+
+
+def test_a_region_alone_is_the_object():
+    """"Open the compartment" of a microwave is its door; of a fridge, one of its doors (which?);
+    "both compartments" are both."""
+    (d,) = _acted(load_asset("procedural:microwave:0").ground("open the cooking chamber"))
+    assert d.status is Status.EXECUTED and d.label.endswith("door"), d.to_json()
+    fridge = load_asset("procedural:fridge:2")
+    (d,) = _acted(fridge.ground("open the compartment"))
+    assert d.status is Status.ABSTAINED and d.question.startswith("Which door"), d.to_json()
+    both = _acted(fridge.ground("open both compartments"))
+    assert sorted(d.part for d in both if d.status is Status.EXECUTED) == ["bottom_door", "top_door"]
+
+
+def test_a_part_named_by_a_region_word_keeps_it():
+    """Where a part's own name has the word, it is that part: a fridge whose top door is labelled
+    "compartment door"."""
+    fridge = load_asset("procedural:fridge:2")
+    fridge.graph.parts["top_door"].label = "compartment door"
+    (d,) = _acted(fridge.ground("open the compartment"))
+    assert (d.status, d.part) == (Status.EXECUTED, "top_door"), d.to_json()

@@ -24,6 +24,7 @@ from ..language.lexicon import COMPONENT_NOUNS
 from .groups import group_relation_features
 from .nodes import Node, apart_pairs, build_nodes, goes_to_an_end, on_the_object, root_of
 from .outcome import actuate_part, null_result, one_per_joint, part_name, result, sole_mover
+from .part_names import regions_as_parts
 from .plural import (expand_plural, group_landmarks, group_results, landmark_of_members, plural_members,
                      relation_filter, unnamed_exception)
 from .question import clarifying_question
@@ -65,6 +66,7 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
     scene = scene_for(asset, encoder)
     if not scene.names:
         raise GroundingError("the asset has no parts with geometry to ground on")
+    graph = regions_as_parts(graph, asset, scene)  # "the bottom compartment": the part that closes it
     # A state word or a direction of motion in a later stage ("open the left door, then close the open
     # doors", "lift the seat, then put it down") is read in the configuration the earlier stages leave;
     # that depends on their grounding, so ground again with the stage starts the last pass produced

@@ -12,6 +12,7 @@ from ..actuation.targets import convert_target
 from ..asset.model import Asset
 from ..config import ActuationConfig
 from ..language.graph import GENERIC_HEAD, Action, Direction, Directive, MagnitudeType
+from ..language.lexicon import PARTICIPLES, VERBS
 from .nodes import Node
 from .arrangement import plural_noun
 from .matched import matched_position
@@ -201,9 +202,9 @@ def _state_unmet(node: Node) -> list[int]:
     return [] if (kind & node.state_ok).any() else [int(o) for o in np.flatnonzero(kind)]
 
 
-_UP_DOWN_VERBS = frozenset({"lift", "raise", "lower"})
+_UP_DOWN_VERBS = frozenset(v for table in (VERBS, PARTICIPLES) for v, (c, _) in table.items() if c in ("lift", "lower"))
 """Verbs that say which way the part goes, up or down: where opening moves a part steadily down
-(``scores.opening_goes``), "lower the door" opens it and "lift the door" closes it; elsewhere they
+(``scores.opening_goes``), "lower the door" or "drop it" opens it and "lift the door" closes it; elsewhere they
 open and close ("lower the lid" closes a laptop)."""
 
 
@@ -247,7 +248,7 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
                    f"(endpoint margin {0.0 if dec is None else dec.margin:.2f})"
         r.question = f"Which position of {what} is {'on' if on else 'open'}?"
         return
-    if known and d.verb in _UP_DOWN_VERBS and d.action in (Action.OPEN, Action.CLOSE) and d.direction is not None \
+    if known and d.verb and d.verb.split()[0] in _UP_DOWN_VERBS and d.action in (Action.OPEN, Action.CLOSE) and d.direction is not None \
             and scene.anchor_texts[opt].split()[-1] not in _LIFTED_OPEN:
         up = frame_axes(asset.graph.frame, d.frame)["up"]
         goes = opening_goes(asset, scene, opt, dec.q_closed(j), dec.q_open(j), up)  # "lower the dishwasher door"

@@ -10,12 +10,15 @@ The table is per category because the words are: a "screen" is not a lid on a mi
 
 from __future__ import annotations
 
-from ..asset.model import Asset
-from .scene import Scene, moving_kinds
-from .whole import EVERYDAY_NAMES, object_category
+from dataclasses import replace
 
-__all__ = ["EVERYDAY_PART_NAMES", "ANY_CATEGORY_NAMES", "IMPLIED_SIZE", "as_part_kind", "without_unknown_compounds",
-           "implied_attributes"]
+from ..asset.model import Asset
+from ..language.graph import GENERIC_HEAD, DirectiveGraph
+from .scene import Scene, moving_kinds
+from .whole import EVERYDAY_NAMES, object_category, object_names
+
+__all__ = ["EVERYDAY_PART_NAMES", "ANY_CATEGORY_NAMES", "IMPLIED_SIZE", "REGION_NOUNS", "as_part_kind",
+           "without_unknown_compounds", "implied_attributes", "regions_as_parts"]
 
 EVERYDAY_PART_NAMES: dict[str, dict[str, tuple[str, ...]]] = {
     "laptop": {"lid": ("screen", "display", "monitor", "lcd")},
@@ -95,3 +98,34 @@ def without_unknown_compounds(phrase: str, head: str, scene: Scene) -> str:
     kept = [w for w in heads[:-1] if w in known]
     return " ".join([*words[: len(words) - len(heads)], *kept, heads[-1]])
 
+
+
+REGION_NOUNS = frozenset({"compartment", "section", "side", "half", "chamber", "bay", "area", "portion",
+                          "cavity", "space", "zone", "storage"})
+"""Nouns that name a region of the object, not a part: "open the bottom compartment" opens the part
+that closes it, the bottom one; "the freezer section" is the freezer."""
+
+
+def regions_as_parts(graph: DirectiveGraph, asset: Asset, scene: Scene) -> DirectiveGraph:
+    """``graph`` with each head that ends in a region noun no part's name has (``REGION_NOUNS``) read as
+    the part that closes the region: "the freezer compartment" → "freezer", "the bottom section" →
+    the bottom part (``GENERIC_HEAD``: placed by its words among the parts that can do the action),
+    "both compartments" → both parts, "the compartment" alone → the object ("open the compartment" of a
+    microwave opens its door). Words before the region noun stay where a part, the object or an
+    everyday part name of its category has them ("drawer", "microwave", "freezer"), else go ("the
+    cooking chamber"). Directives keep their text."""
+    named = {w for t in scene.anchor_texts for w in t.split()}
+    objects = object_names(asset, scene)
+    table = EVERYDAY_PART_NAMES.get(object_category(asset, EVERYDAY_PART_NAMES), {})
+    known = named | _OBJECT_WORDS | {w for n in objects for w in n.split()} | {
+        w for names in table.values() for n in names for w in n.split()}
+    out = []
+    for d in graph.directives:
+        words = d.head.split()
+        if words and words[-1] in REGION_NOUNS and words[-1] not in named:
+            kept = [w for w in words[:-1] if w in known and w not in REGION_NOUNS]
+            alone = not (kept or d.modifiers or d.ordinal or d.attributes or d.owner or d.plural)
+            head = " ".join(kept) or (objects[0] if alone and objects else GENERIC_HEAD)
+            d = replace(d, head=head, modifiers=[m for m in d.modifiers if m != words[-1]])
+        out.append(d)
+    return replace(graph, directives=out) if out != graph.directives else graph

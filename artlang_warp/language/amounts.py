@@ -102,6 +102,9 @@ class AmountReader:
         vague_values, few = self.vague, self.few
         if not g[i] & (lx.AMT | lx.MARK | lx.NUMW | lx.DIGIT | lx.UNIT):
             return None
+        if w[i] == "half" and i >= 2 and w[i - 1] in lx.MODIFIERS and g[i - 2] & lx.DET and not (
+                i + 1 < n and w[i + 1] in ("a", "an", "way")):
+            return None  # "open the top half": a region, not an amount
         k = i
         rel: bool | None = None
         while k < n:

@@ -141,6 +141,17 @@ def correction_end(toks: Tokens, i: int, n: int) -> int | None:
     return j if said and j < n else None
 
 
+def _unit_of_amount(reader: PhraseReader, a: int, i: int) -> bool:
+    """Whether verb i is the unit of an amount said just before it ("a half turn clockwise", "one full
+    turn to the left"), not a new clause's verb."""
+    n = len(reader.w)
+    for k in range(max(a, i - 3), i):
+        got = reader.amount(k, n)
+        if got is not None and got[1] > i:
+            return True
+    return False
+
+
 def split_clauses(reader: PhraseReader) -> list[Clause]:
     """Cut the token list into clauses and give each a stage key (a float; ranks become stages)."""
     toks = reader.t
@@ -303,7 +314,7 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
             # A verb right after a finished object starts a new clause even without "and".
             prev = g[i - 1]
             ends_phrase = prev == 0 or prev & (lx.NOUN | lx.PART | lx.DIGIT | lx.UNIT | lx.PRON | lx.AMT)
-            if ends_phrase and not prev & (lx.DET | lx.QUANT) and not tag & lx.NOUN:
+            if ends_phrase and not prev & (lx.DET | lx.QUANT) and not tag & lx.NOUN and not _unit_of_amount(reader, a, i):
                 if g[i + 1] & (lx.DET | lx.PRON | lx.QUANT | lx.PART) and (
                     not tag & lx.PART or light_clause is False and reader.amount(i + 1, n) is None
                 ):  # "leave the door open", "crack the window open a bit": complements, not verbs
