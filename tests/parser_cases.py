@@ -937,7 +937,9 @@ _RELATIONS = [("below", "below"), ("under", "below"), ("beneath", "below"), ("ab
               ("right of", "right_of"), ("to the right of", "right_of"), ("next to", "next_to"),
               ("beside", "next_to"), ("closest to", "next_to"), ("nearest to", "next_to"),
               ("in front of", "in_front_of"), ("behind", "behind"), ("attached to", "attached_to"),
-              ("on", "attached_to")]  # fmt: skip
+              ("on", "attached_to"), ("diagonal from", "diagonal_to"), ("diagonally opposite", "diagonal_to"),
+              ("diagonally across from", "diagonal_to"), ("catty-corner to", "diagonal_to"),
+              ("kitty corner from", "diagonal_to")]  # fmt: skip
 _POLITE = ["could you please {}", "please {}", "{} please", "can you {}?", "would you kindly {}",
            "I want you to {}", "{}, thanks", "Please, {}!", "kindly {}", "hey, {} for me"]  # fmt: skip
 _POLITE_BASE = [("open the left door", D("open", "door", ("left",))),

@@ -115,3 +115,43 @@ def test_the_small_drawers_of_a_dresser_are_its_top_row():
     assert (d.status, d.part) == (Status.EXECUTED, "top_left_drawer")
     (d,) = dresser.ground("open the big drawer").directives  # four of one size
     assert d.status is Status.ABSTAINED and len(d.candidates) == 4
+
+
+def _only(res, status=Status.EXECUTED):
+    (d,) = [d for d in res.directives if d.actionable]
+    assert d.status is status, res.to_json()
+    return d
+
+
+@pytest.mark.parametrize("command, want", [
+    ("open the drawer next to the middle left drawer", "middle_right_drawer"),  # not the ones above and below
+    ("open the drawer beside the top right one", "top_left_drawer"),
+    ("open the drawer diagonal from the top left drawer", "middle_right_drawer"),  # the nearest across a corner
+    ("open the drawer diagonally opposite the bottom right drawer", "middle_left_drawer"),
+    ("open the drawer catty-corner to the top right drawer", "middle_left_drawer"),
+])
+def test_next_to_is_beside_and_diagonal_is_across_a_corner(command, want):
+    """In a dresser's 3 × 2 grid of drawers, "next to" a drawer is the one in its row before those
+    stacked on it; "diagonal from" one is in another row and another column."""
+    assert _only(load_asset("procedural:dresser:0").ground(command)).part == want
+
+
+def test_the_drawers_diagonal_to_one_are_all_off_its_row_and_column():
+    res = load_asset("procedural:dresser:0").ground("open the drawers diagonal to the top left drawer")
+    assert _executed(res) == {"middle_right_drawer", "bottom_right_drawer"}, res.to_json()
+
+
+def test_a_column_has_no_diagonal():
+    d = _only(load_asset("procedural:filing_cabinet:0").ground("open the drawer diagonal from the top drawer"),
+              Status.ABSTAINED)
+    assert d.reason == "no drawer diagonal from the top drawer on this asset", d
+
+
+def test_the_question_lists_what_stands_next_to_the_settled_landmark(partnet_dir):
+    """"The drawer next to the middle drawer" of a chest of five asks about the two beside it: not the
+    middle drawer itself, nor the bottom one (next to another landmark)."""
+    d = _only(load_asset(partnet_dir / "45261").ground("open the drawer next to the middle drawer"), Status.ABSTAINED)
+    assert d.question == "Which drawer: the second drawer from the top or the second drawer from the bottom?", d
+    grid = load_asset(partnet_dir / "46108")  # four doors, 2 × 2
+    d = _only(grid.ground("open the door next to the bottom left one"))
+    assert grid.ground("open the bottom right door").directives[0].part == d.part

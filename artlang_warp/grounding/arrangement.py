@@ -32,6 +32,7 @@ RELATION_WORDS = {
     RelationType.BELOW: "below", RelationType.IN_FRONT_OF: "in front of", RelationType.BEHIND: "behind",
     RelationType.ATTACHED_TO: "attached to", RelationType.NEXT_TO: "next to", RelationType.BETWEEN: "between",
     RelationType.FAR_FROM: "farthest from", RelationType.MATCHES: "as far as",
+    RelationType.DIAGONAL_TO: "diagonal from",
 }
 """How a relation reads in a question: "no handle *attached to* the right door" ("attached to" reads
 right for "on", "of" and "with" alike)."""
@@ -82,7 +83,8 @@ def relation_holds(scene: Scene, rel: RelationType, frame_obj, frame: Frame, k: 
     itself (a component modelled inside its host's mesh), for parts on one path to the root (the
     handle on the drawer, the drawer in the cabinet) and for a part mounted on a static one
     (``_mounted``: a button on a separate control panel; a door's handle moves with the door, so the
-    door beside a drawer is not the drawer's handle). "Next to" and "farthest from" only rank, so they
+    door beside a drawer is not the drawer's handle). "Diagonal from" holds when k lies in neither l's
+    row nor its column (``in_line`` both ways). "Next to" and "farthest from" only rank, so they
     always hold; "between" is checked on its two landmarks together (``lies_between``).
     """
     if rel in DIRECTIONAL:  # a drawer's own handle is not below, above or beside it
@@ -91,6 +93,9 @@ def relation_holds(scene: Scene, rel: RelationType, frame_obj, frame: Frame, k: 
         m = scene.movable
         return bool(k == l or scene.lineal[k, l] or (_mounted(scene, k, l) and not m[l])
                     or (_mounted(scene, l, k) and not m[k]))
+    if rel is RelationType.DIAGONAL_TO:
+        return k != l and not in_line(scene, RelationType.ABOVE, frame_obj, frame, k, l) and \
+            not in_line(scene, RelationType.RIGHT_OF, frame_obj, frame, k, l)
     return True
 
 

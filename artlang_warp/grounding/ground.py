@@ -184,8 +184,11 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
             by_dir[i] = result(d, Status.EXECUTED, scene, asset, opt, margin)
         elif opt < k:
             chosen[i] = None
+            band = max(10 * config.gamma, 0.05)
+            beside = _with_settled_neighbours(v, unary, pairwise, sol, config.gamma)
             ranked = [int(o) for o in np.argsort(-marg[:k], kind="stable")
-                      if np.isfinite(marg[o]) and marg[o] >= sol.energy - max(10 * config.gamma, 0.05)][:6]
+                      if np.isfinite(marg[o]) and marg[o] >= sol.energy - band
+                      and beside[o] >= beside[opt] - band][:6]
             if len(ranked) < 2:
                 ranked = [int(o) for o in np.argsort(-marg[:k], kind="stable") if np.isfinite(marg[o])][:2]
             if node.state is None and goes_to_an_end(d):  # settled at its stage's start ("close the door")
@@ -273,6 +276,22 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
     final_results.sort(key=lambda r: r.id)
     res = GroundingResult(graph.command, final_results, initial, stage_cfgs, parsed=graph, solver=sol.solver)
     return res, nodes, starts
+
+
+def _with_settled_neighbours(v: int, unary: list[np.ndarray], pairwise: list, sol, gamma: float) -> np.ndarray:
+    """Variable v's energy per option with each neighbour whose margin clears γ held at its part: the
+    alternatives a question about v may list. "The drawer next to the middle drawer" asks about the two
+    beside the middle drawer, not the middle one itself or the bottom one, whose max-marginals (0.65
+    and 0.78 below the best on a chest of five) only moved the landmark too."""
+    e = np.asarray(unary[v], dtype=np.float64).copy()
+    for a, b, m in pairwise:
+        if v not in (a, b):
+            continue
+        w = b if a == v else a
+        if sol.margin(w) < gamma:
+            return np.zeros_like(e)  # an unsettled neighbour: the max-marginals alone
+        e += m[:, sol.assignment[w]] if a == v else m[sol.assignment[w], :]
+    return e
 
 
 def _ambiguous(d, ranked: list[int], margin, scene, asset: Asset) -> DirectiveResult:

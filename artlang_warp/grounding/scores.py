@@ -358,6 +358,21 @@ _REL_AXIS = {
 }
 
 
+BESIDE_WEIGHT = 0.5
+"""How much less a part stacked on the landmark is next to it than one beside it, in φ₂ units: "the door
+next to the bottom left one" of a 2 × 2 grid is the bottom right door, whose height it shares."""
+
+
+def _height_overlap(lo: np.ndarray, hi: np.ndarray, up: np.ndarray) -> np.ndarray:
+    """(K, K): the overlap of two parts' extents along ``up``, over the shorter extent (1: side by side,
+    0: one above the other); along the right axis, their shared width."""
+    a = lo @ np.where(up > 0, up, 0) + hi @ np.where(up < 0, up, 0)
+    b = hi @ np.where(up > 0, up, 0) + lo @ np.where(up < 0, up, 0)
+    shared = np.minimum(b[:, None], b[None, :]) - np.maximum(a[:, None], a[None, :])
+    shorter = np.maximum(np.minimum((b - a)[:, None], (b - a)[None, :]), 1e-9)
+    return np.clip(shared / shorter, 0.0, 1.0)
+
+
 def relation_features(scene: Scene, rel: RelationType, frame_obj, frame: Frame) -> np.ndarray:
     """The oriented 6-D feature φ(k, l) for source part k and landmark l (Eq. relation_score).
 
@@ -367,9 +382,12 @@ def relation_features(scene: Scene, rel: RelationType, frame_obj, frame: Frame) 
          when the source lies beyond the landmark (s ≥ −0.1: adjacent scores highest), else max(s, −1),
     for far_from ("the door farthest from the drawers") the proximity φ₁, φ₂ and φ₄ negated and the
     rest 0 (farther scores higher), and
-    for proximity relations (next_to, between, attached_to):
-      φ₁ = 1 − |x_k − x_l| / s, φ₂ = 1 − 4·gap(k, l) / s, with s the asset's size (attached_to adds 1
-      to φ₂ for parts adjacent in the articulation graph, and scores two parts on one kinematic chain
+    for proximity relations (next_to, diagonal_to, between, attached_to):
+      φ₁ = 1 − |x_k − x_l| / s, φ₂ = 1 − 4·gap(k, l) / s, with s the asset's size (next_to subtracts
+      ``BESIDE_WEIGHT`` · (1 − the parts' shared height over the shorter one's), beside before stacked;
+      diagonal_to subtracts the shared height and the shared width, each over the smaller part's: in
+      another row and another column, the nearest first; attached_to adds 1 to φ₂ for parts adjacent
+      in the articulation graph, and scores two parts on one kinematic chain
       by the ideal φ₁ = 1, φ₂ = 1 (+1), φ₄ = 1 and φ₃ averaged over the pairs of one kind),
     and for all: φ₃ log size ratio log(diag_k / diag_l), φ₄ box IoU, φ₅ −min(graph distance, 4) / 4,
     φ₆ −|perpendicular centroid offset| / s. Oriented so that "satisfied" is positive. ``matches`` ("as
@@ -406,6 +424,11 @@ def relation_features(scene: Scene, rel: RelationType, frame_obj, frame: Frame) 
     else:
         phi[..., 0] = 1.0 - dist / s
         phi[..., 1] = 1.0 - 4.0 * gap / s
+        if rel is RelationType.NEXT_TO:
+            phi[..., 1] -= BESIDE_WEIGHT * (1.0 - _height_overlap(lo, hi, frame_axes(frame_obj, frame)["up"]))
+        if rel is RelationType.DIAGONAL_TO:  # in neither the landmark's row nor its column
+            axes = frame_axes(frame_obj, frame)
+            phi[..., 1] -= _height_overlap(lo, hi, axes["up"]) + _height_overlap(lo, hi, axes["right"])
         if rel is RelationType.ATTACHED_TO:
             phi[..., 1] += (scene.graph_distance == 1).astype(np.float64)
         phi[..., 5] = 0.0

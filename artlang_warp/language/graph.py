@@ -128,6 +128,9 @@ class RelationType(str, Enum):
     """Adjacent or nearest: "next to", "beside", "near", "nearest to", "closest to"."""
     FAR_FROM = "far_from"
     """Farthest: "the door farthest from the drawers", "furthest away from the sink"."""
+    DIAGONAL_TO = "diagonal_to"
+    """Across a corner, in another row and another column: "the door diagonal from the top left one",
+    "diagonally opposite the left drawer"."""
     ATTACHED_TO = "attached_to"
     """Mounted on, part of or containing: "the handle on the left door", "the shelf in the fridge"."""
     IN_FRONT_OF = "in_front_of"
