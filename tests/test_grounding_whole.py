@@ -278,3 +278,23 @@ def test_everyday_names_of_the_object(spec, command, label):
     asset = load_asset(spec)
     (d,) = [r for r in asset.ground(command).directives if r.actionable]
     assert d.status is Status.EXECUTED and d.label == label, d
+
+
+@pytest.mark.parametrize("command", ["roll the trash can forward", "push the bin back", "lift the trash can",
+                                     "move the trash can to the left", "pull the trash can"])
+def test_moving_the_whole_object_is_rejected_not_done_to_a_part(command, partnet_dir):
+    """A moving verb said of the object with no word for the state it should end in moves the object
+    itself, which stands fixed: the lid stays shut and the reason says what does move."""
+    can = load_asset(partnet_dir / "11361")
+    res = can.ground(command)
+    d = _actionable(res)
+    assert d.status is Status.REJECTED, res.to_json()
+    assert d.reason.endswith("it stands fixed as a whole; its lid and wheels move"), d.reason
+    assert res.configuration == can.graph.rest_configuration()
+
+
+@pytest.mark.parametrize("command", ["pull the trash can open", "open the trash can", "lift the lid of the trash can"])
+def test_a_state_word_still_opens_the_object(command, partnet_dir):
+    can = load_asset(partnet_dir / "11361")
+    d = _actionable(can.ground(command))
+    assert d.status is Status.EXECUTED and d.label == "lid" and d.target.openness == pytest.approx(1.0), d

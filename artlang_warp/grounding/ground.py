@@ -177,7 +177,8 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
             chosen[i] = None
             r = result(d, Status.REJECTED, scene, asset, blocked, margin)
             r.joint = scene.joints[blocked]
-            r.reason = f"{part_name(asset, scene, blocked)}: {node.act_reasons[blocked]}"
+            what = d.text if node.whole and d.text else part_name(asset, scene, blocked)  # "the trash can"
+            r.reason = f"{what}: {node.act_reasons[blocked]}"
             by_dir[i] = r
         elif opt < k and margin >= config.gamma:
             chosen[i] = opt

@@ -12,6 +12,8 @@ from ..asset.model import Asset
 from ..config import DEFAULT_ACTUATION, GroundingConfig
 from ..encoders.text import TextEncoder
 from ..language.graph import Action, Directive, DirectiveGraph, Frame, MagnitudeType, RelationType
+from ..language.lexicon import VERBS
+from .arrangement import plural_noun
 from .part_names import as_part_kind, implied_attributes, without_unknown_compounds
 from .scene import Scene, carries
 from .scores import SIZE_WORDS, action_scores, null_score, ordinal_beyond, semantic_scores, spatial_scores
@@ -100,8 +102,8 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
     allowed = np.ones(k, dtype=bool)
     nodes = []
     together, openings, controls, valves = _ways(asset, scene)
-    names_it = [not d.actionable and not d.negated and d.refers_to is None and not scene.movable.all()
-                and names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match)
+    names_it = [(not d.actionable and not d.negated or moves_whole(d)) and d.refers_to is None
+                and not scene.movable.all() and names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match)
                 for i, d in enumerate(graph.directives)]
     sides = object_sides(graph, names_it)
     for i, d in enumerate(graph.directives):
@@ -122,8 +124,8 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
         if not switching and not openings.any():
             ways = valves  # "open the faucet", with nothing that opens: the control it turns, not a button
         if d.actionable and d.action in (Action.OPEN, Action.CLOSE) and not d.plural and d.refers_to is None \
-                and ways.any() and (bare_pronoun(d) or
-                                    names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match)):
+                and ways.any() and not names_it[i] and (bare_pronoun(d) or names_object(
+                    texts[i], queries[i], asset, scene, encoder, cfg.object_match)):
             sem = _opening_scores(scene, ways, encoder, cfg, semantic_mode, float(sem.min()))
             if not switching and (together is not None or shuts_all(d)):
                 d = replace(d, plural=True)  # "open the box": all its flaps at once; "close the fridge": every door
@@ -143,6 +145,8 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
             sem = np.full(k, -np.inf)  # "the third drawer" of two: none of them
         if d.actionable:
             act, reasons, sense = action_scores(d, asset, scene, at)
+            if whole and moves_whole(d):  # "roll the trash can forward": the object, which stands fixed
+                reasons = [_fixed_whole(scene) if not m else why for m, why in zip(scene.movable, reasons)]
         else:
             act, reasons, sense = np.zeros(k), [None] * k, np.ones(k)
         away = not_there(d.action is Action.OPEN, asset, scene, at, endpoint_margin) \
@@ -194,6 +198,33 @@ def _ways(asset: Asset, scene: Scene) -> tuple:
         cached = scene.extras["ways"] = (key, together, opening_parts(scene, together or frozenset()), controls,
                                          controls & turning)
     return cached[1:]
+
+
+_WHOLE_MOTION = frozenset({"push", "pull", "move", "lift", "lower"})
+"""Verb classes that move a thing from where it stands: said of the object itself with no word for
+the state it should end in ("roll the trash can forward", "lift the box", "push the bin back"), they ask
+to move the object as a whole, which stands fixed; "pull the microwave open" opens it."""
+_STATE_COMPLEMENTS = frozenset({"open", "close", "ajar", "on", "off"})
+
+
+def moves_whole(d: Directive) -> bool:
+    """Whether an order with a moving verb and no state word would move the object it names as a whole
+    (``_WHOLE_MOTION``)."""
+    if not d.actionable or d.negated or not d.verb or d.complement in _STATE_COMPLEMENTS:
+        return False
+    entry = VERBS.get(d.verb.split()[0])
+    return entry is not None and entry[0] in _WHOLE_MOTION
+
+
+def _fixed_whole(scene: Scene) -> str:
+    """Why the object named as a whole cannot be moved: "it stands fixed as a whole; its lid and wheels
+    move"."""
+    kinds = [t.split()[-1] for t, m in zip(scene.anchor_texts, scene.movable) if m and t]
+    said = [plural_noun(w) if kinds.count(w) > 1 else w for w in dict.fromkeys(kinds)]
+    if not said:
+        return "it stands fixed as a whole"
+    listed = said[0] if len(said) == 1 else f"{', '.join(said[:-1])} and {said[-1]}"
+    return f"it stands fixed as a whole; {'its ' + listed} {'moves' if len(kinds) == 1 else 'move'}"
 
 
 def shuts_all(d: Directive) -> bool:

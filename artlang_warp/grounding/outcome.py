@@ -152,7 +152,8 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
     if d.actionable and not np.isfinite(node.act[best]) and u[best] > node.null:
         r = result(d, Status.REJECTED, scene, asset, best, margin)
         r.joint = scene.joints[best]
-        r.reason = f"{part_name(asset, scene, best)}: {node.act_reasons[best]}"
+        what = d.text if node.whole and d.text else part_name(asset, scene, best)  # "the trash can", not its body
+        r.reason = f"{what}: {node.act_reasons[best]}"
         return r
     r = result(d, Status.ABSTAINED, scene, asset, None, margin)
     head = d.head.split()[-1:] if d.head else []

@@ -245,6 +245,9 @@ class Directive:
     """True for "not the right one", "don't open the drawer": such a directive is never actionable."""
     verb: str | None = None
     """The verb as written, lemmatised ("pull out", "slide", "yeet"); None when the clause has none."""
+    complement: str | None = None
+    """The word after the verb or its object that set the action, when one did: "open" in "push the door
+    open", "off" in "take the lid off", "back" in "put the screen back"; None when the verb alone did."""
     in_turn: str | None = None
     """How a plural moves when the command says "one by one", "in turn", "from left to right": its
     parts one after another, from the named side ("left", "right", "top", "bottom") or in reading
@@ -287,6 +290,7 @@ class Directive:
             "count": self.count,
             "negated": self.negated,
             "verb": self.verb,
+            "complement": self.complement,
             "stride": self.stride,
             "in_turn": self.in_turn,
         }

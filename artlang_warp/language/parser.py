@@ -207,6 +207,7 @@ class _Resolver:
             d.magnitude = magnitude
             d.actionable = not d.negated
             d.verb = " ".join(cl.verb_words) if cl.verb_words else None
+            d.complement = np.action_part or cl.action_part
             d.confidence = round(min(1.0, max(0.0, d.confidence * factor * mfactor)), 4)
         return made
 
