@@ -163,6 +163,7 @@ ACTIONS = _c("actions", [
     ("turn the faucet handle", D("turn", "faucet handle")),
     ("turn on the faucet", D("open", "faucet")),
     ("turn the tap off", D("close", "tap")),
+    ("turn on the water", D("open", "water")),  # a noun, not a typo of "later"
     ("switch off the lamp", D("close", "lamp")),
     ("switch on the light", D("open", "light")),
     ("twist the cap open", D("open", "cap")),

@@ -215,12 +215,18 @@ def test_starting_a_dishwasher_presses_its_button(partnet_dir):
 
 def test_a_switch_whose_on_position_is_unknown_asks_which_is_on(partnet_dir):
     faucet = load_asset(partnet_dir / "148")
-    for command in ("turn on the faucet", "turn the tap off", "turn it on"):
+    for command, question in [("turn on the faucet", "Which position of the switch turns the faucet on?"),
+                              ("turn the tap off", "Which position of the switch turns the tap on?"),
+                              ("turn it on", "Which position of the switch is on?"),
+                              ("turn on the water", "Which position of the switch turns the water on?"),
+                              ("shut off the water", "Which position of the switch turns the water on?"),
+                              ("turn the switch off", "Which position of the switch is on?")]:
         (d,) = faucet.ground(command).directives
         assert d.status is Status.ABSTAINED and d.part == "link_0", (command, d)
-        assert d.question.startswith("Which position of") and d.question.endswith("is on?")
+        assert d.question == question, (command, d.question)
     (d,) = faucet.ground("open the faucet").directives  # nothing opens: its turning control, not its base
-    assert d.status is Status.ABSTAINED and d.part == "link_0" and d.question.endswith("is open?"), d
+    assert d.status is Status.ABSTAINED and d.part == "link_0", d
+    assert d.question == "Which position of the switch opens the faucet?", d
     (d,) = load_asset(partnet_dir / "102873").ground("open the camera").directives  # buttons do not open it
     assert d.status is Status.REJECTED and "fixed" in d.reason
 

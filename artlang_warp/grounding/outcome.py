@@ -248,6 +248,10 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         r.reason = f"cannot tell which way {what} {'turns on' if on else 'opens'} " \
                    f"(endpoint margin {0.0 if dec is None else dec.margin:.2f})"
         r.question = f"Which position of {what} is {'on' if on else 'open'}?"
+        if named and d.head and d.head.split()[-1] not in scene.anchor_texts[opt].split():
+            # the object or what it gives ("turn on the water"): ask about the part that does it
+            part = part_name(asset, scene, opt)
+            r.question = f"Which position of {part} turns {what} on?" if on else f"Which position of {part} opens {what}?"
         return
     if known and d.verb and d.verb.split()[0] in _UP_DOWN_VERBS and d.action in (Action.OPEN, Action.CLOSE) and d.direction is not None \
             and scene.anchor_texts[opt].split()[-1] not in _LIFTED_OPEN:

@@ -56,7 +56,7 @@ EVERYDAY_NAMES = {
     "kitchen pot": ("pot", "saucepan"), "eyeglasses": ("glasses", "spectacles"),
     "trash can": ("bin", "trash bin", "garbage can", "rubbish bin", "waste bin"),
     "washing machine": ("washer", "machine", "laundry machine"), "refrigerator": ("fridge",), "table": ("desk",),
-    "microwave": ("microwave oven",), "oven": ("cooker",), "faucet": ("tap",), "safe": ("strongbox",),
+    "microwave": ("microwave oven",), "oven": ("cooker",), "faucet": ("tap", "water", "sink"), "safe": ("strongbox",),
     "coffee machine": ("coffee maker",), "filing cabinet": ("file cabinet", "cabinet"),
     "cabinet": ("cupboard",), "wardrobe": ("closet",), "nightstand": ("bedside table",),
     "dresser": ("chest of drawers",), "toilet": ("loo",), "laptop": ("notebook", "computer"),
@@ -93,8 +93,12 @@ def object_names(asset: Asset, scene: Scene) -> list[str]:
 
 
 def switches_object(d: Directive) -> bool:
-    """An on/off order: open/close said with a switching verb ("turn on", "switch the tap off")."""
-    return bool(d.verb) and d.verb.split()[0] in SWITCH_VERBS
+    """An on/off order: open/close said with a switching verb ("turn on", "switch the tap off", "shut off
+    the water")."""
+    if not d.verb:
+        return False
+    verb = d.verb.split()[0]
+    return verb in SWITCH_VERBS or (verb == "shut" and d.complement == "off")
 
 
 def _movable_ending_in(scene: Scene, nouns: frozenset[str]) -> np.ndarray:

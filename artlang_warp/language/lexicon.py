@@ -302,7 +302,7 @@ NOUNS = frozenset(
     belt buckle zipper zip velcro magnet sensor indicator gauge meter timer clock watch alarm bell
     buzzer keypad pushbutton toggle rocker paddle wing fin flap leaf hinge visor shield guard start stop
     grate filter tray crisper bucket pail mop broom brush sponge towel rack hanger rod stopper
-    plug cork spigot tap mixer showerhead nob grip hilt tip point edge corner rim lip ledge
+    plug cork spigot tap mixer showerhead water sink basin nob grip hilt tip point edge corner rim lip ledge
     flange skirt apron kickplate plinth pedestal platform tabletop worktop countertop island
     bar stool cabinetry drawerfront facade fascia bezel knob dome globe sphere cube block
     cylinder cone ring disc disk wheel tyre tire spoke hub cap hubcap pot pan skillet wok
