@@ -164,6 +164,8 @@ ACTIONS = _c("actions", [
     ("turn on the faucet", D("open", "faucet")),
     ("turn the tap off", D("close", "tap")),
     ("turn on the water", D("open", "water")),  # a noun, not a typo of "later"
+    ("cover the pot", D("close", "pot")),  # "cover" the verb; "open the cover" the noun
+    ("open the cover", D("open", "cover")),
     ("switch off the lamp", D("close", "lamp")),
     ("switch on the light", D("open", "light")),
     ("twist the cap open", D("open", "cap")),

@@ -82,7 +82,7 @@ _VERB_LEMMAS: dict[str, tuple[str, ...]] = {
     "open": ("open", "unfold", "uncover", "unlatch", "unseal", "reopen", "extend", "deploy", "unclose",
              "unshut", "expand", "unzip", "unscrew", "uncap", "unlid", "pry", "prise", "start"),
     "close": ("close", "shut", "fold", "retract", "latch", "seal", "slam", "reclose", "stow", "tuck",
-              "collapse", "cap", "stop"),
+              "collapse", "cap", "stop", "cover"),
     "turn": ("turn", "rotate", "twist", "spin", "crank", "wind", "swivel", "pivot", "dial", "revolve",
              "screw"),
     "press": ("press", "depress", "hit", "click", "tap", "toggle", "activate", "trigger", "punch",
