@@ -339,6 +339,10 @@ MAGNITUDES = _c("magnitudes", [
     ("rotate the dial one full turn", D("turn", "dial", mag=rm(1, "turn"))),
     ("spin the wheel two turns", D("turn", "wheel", mag=rm(2, "turn"))),
     ("turn the handle one and a half turns", D("turn", "handle", mag=rm(1.5, "turn"))),
+    ("open the door to minus 10 degrees", D("open", "door", mag=am(-10, "deg"))),  # then out of range
+    ("turn the knob negative 45 degrees", D("turn", "knob", mag=rm(-45, "deg"))),
+    ("open the door pi over 4", D("open", "door", mag=am(45, "deg"))),
+    ("open the door to pi over two", D("open", "door", mag=am(90, "deg"))),
     # A turn said after its count is the amount's unit, not a second order.
     ("turn the knob a half turn clockwise", D("turn", "knob", direction="right", mag=rm(0.5, "turn"))),
     ("give the right knob a half turn clockwise", D("turn", "knob", ("right",), direction="right",

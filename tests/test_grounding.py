@@ -67,6 +67,8 @@ def test_relation_with_reference_only_landmark(cabinet):
     ("open the drawer by 10 degrees", "slides"),
     ("pull the drawer out by 90 cm", "outside its range"),
     ("turn the drawer", "slides"),
+    ("open the left door to minus 10 degrees", "the left door stops at fully closed; the request would take it 10° past"),
+    ("close the left door by 30 degrees", "stops at fully closed; the request would take it 30° past closed"),
 ])
 def test_rejected_requests_say_why_and_never_clip(cabinet, command, reason_word):
     res = cabinet.ground(command)

@@ -119,12 +119,11 @@ def convert_target(d: Directive, joint: Joint, q_now: float, *, q_closed: float 
         lo, hi = joint.lower, joint.upper
         if opening:
             limit = max(abs(qo - qc), 0.0)
-            verb = "opens" if d.action is Action.OPEN else "closes"
-            if d.action is Action.OPEN:
+            if (target - qc) * u >= 0:  # beyond the open end
                 reason = (f"{what} opens at most {format_value(limit, unit)}; "
                           f"{format_value(abs(target - qc), unit)} is outside its range")
-            else:
-                reason = (f"{what} {verb} only down to fully closed; the request would take it "
+            else:  # "close it 30 degrees" from 20 open, "open it to minus 10 degrees"
+                reason = (f"{what} stops at fully closed; the request would take it "
                           f"{format_value(abs(target - qc), unit)} past closed")
         else:
             reason = (f"{what} moves between {format_value(lo, unit)} and {format_value(hi, unit)}; "

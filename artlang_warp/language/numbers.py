@@ -71,7 +71,8 @@ _UNICODE_FRACTIONS = {
     "⅘": 0.8, "⅙": 1 / 6, "⅚": 5 / 6, "⅛": 0.125, "⅜": 0.375, "⅝": 0.625, "⅞": 0.875,
 }  # fmt: skip
 
-NUMBER_WORDS = frozenset(CARDINALS) | frozenset(_SCALES) | frozenset(FRACTION_WORDS) | {"point", "couple"}
+_SIGN_WORDS = frozenset({"minus", "negative"})
+NUMBER_WORDS = frozenset(CARDINALS) | frozenset(_SCALES) | frozenset(FRACTION_WORDS) | {"point", "couple"} | _SIGN_WORDS
 """Every word that can start or continue a spelled-out number."""
 
 _DIGIT_WORDS = {w: i for w, i in CARDINALS.items() if i < 10}
@@ -132,10 +133,17 @@ def parse_number(w: list[str], i: int, n: int) -> tuple[Number, int] | None:
     "a couple (of)".
     """
     tok = w[i]
+    if tok in _SIGN_WORDS:  # "minus 10 degrees", "negative forty five"
+        got = parse_number(w, i + 1, n) if i + 1 < n and w[i + 1] not in _SIGN_WORDS else None
+        return (Number(-got[0].value, got[0].fraction), got[1]) if got is not None else None
     v = parse_digits(tok)
     if v is not None:
         frac = _is_fraction_token(tok)
         j = i + 1
+        if "pi" in tok and j + 1 < n and w[j] == "over":  # "pi over 4"
+            den = parse_number(w, j + 1, n)
+            if den is not None and den[0].value:
+                return Number(v / den[0].value, False), den[1]
         # "1 1/2", "2½": a whole number followed by a fraction token.
         if not frac and j < n and _is_fraction_token(w[j]) and float(v).is_integer():
             extra = parse_digits(w[j])
