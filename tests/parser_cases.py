@@ -643,6 +643,7 @@ PLURALS = _c("plurals", [
     ("close all but two drawers",
      [D("close", "drawer", plural=True, excl=(1,)), D("close", "drawer", act=False, neg=True, plural=True, count=2)]),
     ("open every other drawer", D("open", "drawer", plural=True, stride=2)),
+    ("open every other drawer from the bottom", D("open", "drawer", plural=True, stride=2)),  # stride_from: bottom
     ("open alternate drawers", D("open", "drawer", plural=True, stride=2)),
     ("close every second door", D("close", "door", plural=True, stride=2)),
     ("open every third drawer halfway", D("open", "drawer", plural=True, stride=3, mag=af(0.5))),

@@ -270,6 +270,19 @@ def test_every_other_takes_every_nth_row_of_a_column_from_the_top(command, strid
         assert _executed(res) == want, (seed, res.to_json())
 
 
+@pytest.mark.parametrize("command", ["open every other drawer from the bottom", "open alternate drawers from the bottom",
+                                     "open every other drawer counting from the bottom",
+                                     "open every other drawer starting from the bottom"])
+def test_every_other_counts_from_the_end_it_names(command, partnet_dir):
+    """Four drawers in a column: from the bottom, every other one is the bottom and the second from the top."""
+    table = load_asset(partnet_dir / "23807")
+    drawers = [n for n, p in table.graph.parts.items() if p.label == "drawer"]
+    order = sorted(drawers, key=_heights(table, drawers).get)  # bottom first
+    res = table.ground(command)
+    assert _executed(res) == {order[0], order[2]}, res.to_json()
+    assert _executed(table.ground("open every other drawer from the top")) == {order[1], order[3]}
+
+
 def test_every_other_in_a_grid_asks_for_a_row_or_column_and_takes_one_when_named():
     asset = load_asset("procedural:dresser:0")  # 3 rows × 2 columns
     (d,) = asset.ground("open every other drawer").directives

@@ -230,7 +230,8 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
         return [null_result(node, scene, asset, None)]
     stride = d.stride or source.d.stride
     if stride:
-        members, why = every_nth(members, stride, scene, asset.graph.frame, d.frame)
+        side = d.stride_from or source.d.stride_from or d.in_turn or source.d.in_turn
+        members, why = every_nth(members, stride, scene, asset.graph.frame, d.frame, side)
         if why is not None:
             r = result(d, Status.ABSTAINED, scene, asset, None, None)
             r.candidates = [scene.names[m] for m in members]

@@ -33,11 +33,13 @@ def _lines(scene: Scene, members: list[int], across: np.ndarray) -> list[int]:
     return label
 
 
-def every_nth(members: list[int], stride: int, scene: Scene, frame_obj, frame) -> tuple[list[int], tuple | None]:
+def every_nth(members: list[int], stride: int, scene: Scene, frame_obj, frame,
+              start: str | None = None) -> tuple[list[int], tuple | None]:
     """"Every other drawer", "every third door": of members stacked in one column, those of every
-    stride-th row from the top (two drawers side by side in a row go together); of members in one
-    row, every stride-th column from the left. Members in a grid have no one order, so that is asked:
-    (members kept, None) or (all members, (reason, question))."""
+    stride-th row from the top (two drawers side by side in a row go together), or from the bottom
+    when ``start`` says so ("every other drawer starting from the bottom"); of members in one row,
+    every stride-th column from the left (or the right). Members in a grid have no one order, so that
+    is asked: (members kept, None) or (all members, (reason, question))."""
     axes = frame_axes(frame_obj, frame)
     if len(members) <= 1:
         return members, None
@@ -45,6 +47,8 @@ def every_nth(members: list[int], stride: int, scene: Scene, frame_obj, frame) -
     n_cols, n_rows = len(set(columns)), len(set(rows))
     if n_cols == 1 or n_rows == 1:
         lines, axis, sign = (rows, axes["up"], -1.0) if n_cols == 1 else (columns, axes["right"], 1.0)
+        if start in (("bottom",) if n_cols == 1 else ("right",)):
+            sign = -sign  # from the other end
         where = {ln: sign * float(np.mean([scene.centroids[m] @ axis for m, l in zip(members, lines) if l == ln]))
                  for ln in set(lines)}
         kept = set(sorted(where, key=where.get)[::stride])

@@ -254,7 +254,9 @@ class Directive:
     order ("reading": rows from the top, each from the left); None: all together."""
     stride: int | None = None
     """For "every other drawer" (2), "every third door" (3): of the plural's members in one row or
-    column, every stride-th from the top or the left end; None otherwise."""
+    column, every stride-th from the top or the left end (or from ``stride_from``); None otherwise."""
+    stride_from: str | None = None
+    """The end a stride counts from when said ("every other drawer from the bottom": "bottom")."""
 
     @property
     def query_text(self) -> str:
@@ -292,6 +294,7 @@ class Directive:
             "verb": self.verb,
             "complement": self.complement,
             "stride": self.stride,
+            "stride_from": self.stride_from,
             "in_turn": self.in_turn,
         }
 

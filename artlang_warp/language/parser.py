@@ -357,6 +357,7 @@ class _Resolver:
             d.count = np.count
             d.plural = np.plural
             d.stride = np.stride
+            d.stride_from = np.ord_from if np.stride is not None and np.ord_index is None else None
             if np.ord_index is not None:
                 d.ordinal = _ordinal(np, head)
             if np.other:

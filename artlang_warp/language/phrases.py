@@ -357,8 +357,8 @@ class PhraseReader(AmountReader):
                     np.ord_last = np.ord_last or last
                     j += 1
                     continue
-            # "from the top", "counting from the left", "from my left"
-            if np.ord_index is not None and np.ord_from is None:
+            # "from the top", "counting from the left", "from my left"; "every other drawer from the bottom"
+            if (np.ord_index is not None or np.stride is not None) and np.ord_from is None:
                 k = j + 1 if tok in _COUNTING else j
                 if k + 1 < n and w[k] == "from":
                     k2 = k + 1
