@@ -165,6 +165,7 @@ ACTIONS = _c("actions", [
     ("turn the tap off", D("close", "tap")),
     ("turn on the water", D("open", "water")),  # a noun, not a typo of "later"
     ("cover the pot", D("close", "pot")),  # "cover" the verb; "open the cover" the noun
+    ("open the drawer instead of the door", [D("open", "drawer"), D("open", "door", act=False, neg=True)]),
     ("open the cover", D("open", "cover")),
     ("switch off the lamp", D("close", "lamp")),
     ("switch on the light", D("open", "light")),
@@ -277,6 +278,11 @@ MAGNITUDES = _c("magnitudes", [
     ("open the door fully", D("open", "door")),
     ("open the door all the way", D("open", "door")),
     ("completely close the drawer", D("close", "drawer")),
+    ("open the right door 10 degrees further than the left door",
+     [D("open", "door", ("right",), mag=rm(10, "deg")), L("door", ("left",))], [R(0, 1, "matches")]),
+    ("open the right door a bit less than the left one",
+     [D("open", "door", ("right",), mag=rf(-P.vague_little), conf="any", vague=True), L("door", ("left",))],
+     [R(0, 1, "matches")]),
     ("open the door as far as it goes", D("open", "door")),
     ("open the door wide", D("open", "door")),
     ("turn the knob to the max", D("turn", "knob")),

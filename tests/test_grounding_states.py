@@ -184,6 +184,31 @@ def test_as_far_as_another_part_goes_where_that_part_stands():
     assert (d.status, d.joint) == (Status.EXECUTED, "right_knob_joint") and d.target.value == pytest.approx(1.0)
 
 
+def test_more_or_less_than_another_part_steps_from_where_that_part_stands():
+    """"10 degrees further than the left door" is 10° past the left door's opening; "a bit less than
+    the left one" a vague step back from it; the landmark does not move; below closed is rejected."""
+    import math
+
+    cabinet = load_asset("procedural:cabinet:0")
+    ends = {n: (c, o) for js in _kinds(cabinet).values() for n, c, o in js}
+    (lc, lo), (rc, ro) = ends["left_door_joint"], ends["right_door_joint"]
+    left = {"left_door_joint": _at(lc, lo, 0.4)}
+    opened = abs(left["left_door_joint"] - lc)
+    res = cabinet.ground("open the right door 10 degrees further than the left door", state=left)
+    d = res.directives[0]
+    assert (d.status, d.joint) == (Status.EXECUTED, "right_door_joint"), res.to_json()
+    assert abs(d.target.value - rc) == pytest.approx(opened + math.radians(10))
+    assert d.reason.startswith("a step from the left door, which is")
+    assert res.configuration["left_door_joint"] == left["left_door_joint"]
+    for command, sign in (("open the right door a bit more than the left one", 1), ("open the right door a bit less than "
+                                                                                  "the left one", -1)):
+        d = cabinet.ground(command, state=left).directives[0]
+        assert d.status is Status.EXECUTED, (command, d)
+        assert sign * (abs(d.target.value - rc) - opened) > 0, command
+    d = cabinet.ground("open the right door 90 degrees less than the left door", state=left).directives[0]
+    assert d.status is Status.REJECTED and "past closed" in d.reason
+
+
 def test_everything_that_is_closed_leaves_the_open_parts_where_they_are():
     cabinet = load_asset("procedural:cabinet:0")
     kinds = _kinds(cabinet)

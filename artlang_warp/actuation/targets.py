@@ -23,7 +23,7 @@ joints accept any turn.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from ..asset.graph import Joint, JointType
 from ..language.graph import Action, Directive, MagnitudeType
@@ -86,6 +86,10 @@ def convert_target(d: Directive, joint: Joint, q_now: float, *, q_closed: float 
         moves = "slides" if unit == "m" else "rotates"
         return TargetOutcome(None, None, f"{what} {moves}, so {kind} cannot be applied to it")
     v = m.value
+    if m.pose == "matched" and m.type in _STEPS:  # "10 degrees further than the left door": from there
+        if pose_at is None:
+            return TargetOutcome(None, None, f"cannot tell where {what} should step from")
+        q_now, m = pose_at, replace(m, pose=None)
     if m.type is MagnitudeType.ENDPOINT:
         if opening:
             target = qo if d.action is Action.OPEN else qc

@@ -282,6 +282,8 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
     if d.magnitude.pose == "matched":  # "as far as the left door": where that part stands
         mark, name = matched if matched is not None else (None, "")
         pose_at, note = matched_position(asset, scene, j, mark, start, act_cfg.endpoint_margin, name)
+        if pose_at is not None and d.magnitude.type in (MagnitudeType.RELATIVE_FRACTION, MagnitudeType.RELATIVE_METRIC):
+            note = f"a step from {name}, which is " + note.replace(f"as far as {name}: ", "").replace(f"where {name} stands: ", "at ")
         if pose_at is None:
             r.status, r.reason = Status.REJECTED, f"{what}: {note}"
             return

@@ -8,6 +8,8 @@ frames, anaphora ("it", "them", "the other one"), elided heads and ids, edges an
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from ..config import DEFAULT_PARSER, LIMITS, Limits, ParserConfig
 from ..errors import ParseError
 from . import lexicon as lx
@@ -200,6 +202,8 @@ class _Resolver:
             magnitude, mfactor = self._magnitude(amount, action)
             if amount is None and _matches(np):  # "open the right door as far as the left one"
                 magnitude = MATCHED
+            elif _matches(np) and magnitude.type in (MagnitudeType.RELATIVE_FRACTION, MagnitudeType.RELATIVE_METRIC):
+                magnitude = replace(magnitude, pose="matched")  # "a bit more than the left one": from there
             if action is None and cl.verb is None and cl.action_part is None and np.action_part is None:
                 factor *= self.cfg.conf_no_verb
             d.action = action

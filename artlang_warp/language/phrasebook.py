@@ -155,6 +155,7 @@ RELATION_PHRASES = PhraseTable(
         ("the same [amount|way|distance] as", _R.MATCHES),
         ("[just] like", _R.MATCHES),
         ("to match", _R.MATCHES),
+        ("than", _R.MATCHES),  # "a bit more than the left one": a step from where that part stands
         ("matching", _R.MATCHES),
         ("furthest|farthest [away] from", _R.FAR_FROM),
         ("most distant from", _R.FAR_FROM),
@@ -366,7 +367,8 @@ CONJ_PHRASES = PhraseTable(
 
 NEG_PHRASES = PhraseTable([("don|do|doesn|didn|won 't", None), ("do not", None), ("but not", None),
                            ("isn|aren|wasn|weren 't", None),
-                           ("other than", None), ("apart from", None), ("except for", None)])  # fmt: skip
+                           ("other than", None), ("apart from", None), ("except for", None),
+                           ("rather than", None), ("instead of", None)])  # fmt: skip
 
 SEQ_PHRASES = PhraseTable(
     [
