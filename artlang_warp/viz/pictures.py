@@ -55,11 +55,18 @@ def _before_after(asset: Asset, result, device: str, size) -> np.ndarray:
         what = _named(asset, d.part) if d.part else f'"{d.text}"'
         lines.append(f"#{d.id} {d.status.value}: {what}{tgt}")
     before = _caption(before, ["before"])
-    after = _caption(after, ["after"] + lines[:6])
+    after = _caption(after, ["after"])
     strip = hstack([before, after])
     title = np.full((28, strip.shape[1], 3), 255, np.uint8)
     title = _caption(title, [f'"{result.command}"'])
-    return vstack([title, strip], gap=0)
+    if len(lines) > _MAX_LINES:  # the whole list is in the JSON
+        lines = lines[: _MAX_LINES - 1] + [f"... and {len(lines) - _MAX_LINES + 1} more"]
+    notes = _caption(np.full((18 * len(lines) + 14, strip.shape[1], 3), 255, np.uint8), lines) if lines else None
+    return vstack([title, strip] + ([notes] if notes is not None else []), gap=0)
+
+
+_MAX_LINES = 12
+"""Directive lines under a before/after picture, below the renders so they never cover the asset."""
 
 
 def sweep_picture(asset: Asset, joint: str, path, *, values: Sequence[float] = (-1.0, -0.5, 0.0, 0.5, 1.0),
