@@ -124,11 +124,13 @@ def _abstention(asset: Asset, result, device: str, size, title: bool = True):
     draw = ImageDraw.Draw(pil)
     f = font(16)
     posed = asset.graph.posed_vertices(result.initial_configuration)
+    seen = _visible_centres(asset, result.initial_configuration, cam, parts, device)
     lines = [f'"{result.command}"'] if title else []
     for d in abst:
         for rank, name in enumerate(d.candidates, 1):
-            c = posed[name].mean(0)
-            uv = project_points(cam, c[None])[0]
+            uv = seen.get(name)
+            if uv is None:  # hidden: where its centroid projects
+                uv = project_points(cam, posed[name].mean(0)[None])[0]
             if np.all(np.isfinite(uv)):
                 x, y = float(uv[0]), float(uv[1])
                 draw.ellipse([x - 13, y - 13, x + 13, y + 13], fill=(255, 255, 255), outline=(200, 30, 20), width=3)
@@ -137,6 +139,22 @@ def _abstention(asset: Asset, result, device: str, size, title: bool = True):
         lines.append(f"  {d.question}")
         lines.append("  candidates: " + ", ".join(f"{i}={_named(asset, n)}" for i, n in enumerate(d.candidates, 1)))
     return draw_text_block(pil, lines, size=13)
+
+
+def _visible_centres(asset: Asset, state, cam, parts: Sequence[str], device: str) -> dict[str, np.ndarray]:
+    """The pixel centre of each part's visible area (x, y), for its number in an abstention picture:
+    on the drawer's front, not where its centroid, inside the cabinet, projects."""
+    from ..kernels import rasterize
+
+    v, f, ids = asset.graph.posed_mesh(state)
+    buf = rasterize(v, f.astype(np.int32), cam, face_part_ids=ids.astype(np.int32), device=device).part_id
+    names = asset.graph.part_names
+    out = {}
+    for name in parts:
+        ys, xs = np.nonzero(buf == names.index(name))
+        if len(xs):
+            out[name] = np.array([xs.mean(), ys.mean()])
+    return out
 
 
 def contact_sheet(paths: Sequence[Path], out, *, thumb_width: int = 420) -> Path:
