@@ -304,3 +304,15 @@ def test_a_state_word_still_opens_the_object(command, partnet_dir):
     can = load_asset(partnet_dir / "11361")
     d = _actionable(can.ground(command))
     assert d.status is Status.EXECUTED and d.label == "lid" and d.target.openness == pytest.approx(1.0), d
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_the_main_opening_of_a_washer_is_its_door(seed):
+    """A washer's door is four times its detergent drawer: "open the washer" opens the door; a fridge's
+    door and freezer drawer are nearer in size, so it asks; "open the drawer" still opens the drawer."""
+    washer = load_asset(f"procedural:washing_machine:{seed}")
+    d = _actionable(washer.ground("open the washer"))
+    assert d.status is Status.EXECUTED and d.label == "door", d
+    assert _actionable(washer.ground("open the drawer")).label == "drawer"
+    d = _actionable(load_asset("procedural:fridge:1").ground("open the fridge"))
+    assert d.status is Status.ABSTAINED and set(d.candidates) == {"door", "drawer"}, d

@@ -16,7 +16,7 @@ from ..language.lexicon import VERBS
 from .arrangement import plural_noun
 from .part_names import as_part_kind, implied_attributes, without_unknown_compounds
 from .scene import Scene, carries
-from .scores import SIZE_WORDS, action_scores, null_score, ordinal_beyond, semantic_scores, spatial_scores
+from .scores import SIZE_WORDS, action_scores, frame_axes, null_score, ordinal_beyond, semantic_scores, spatial_scores
 from .states import in_state, not_there, state_word
 from .whole import (OPENS_TOGETHER, control_parts, names_object, object_category, opening_parts, switches_object,
                     without_object_words)
@@ -129,6 +129,10 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
             sem = _opening_scores(scene, ways, encoder, cfg, semantic_mode, float(sem.min()))
             if not switching and (together is not None or shuts_all(d)):
                 d = replace(d, plural=True)  # "open the box": all its flaps at once; "close the fridge": every door
+            elif not switching:
+                main = main_opening(scene, ways, asset)
+                if main is not None:  # "open the washer": its door, not its detergent drawer
+                    sem = np.where(np.arange(k) == main, sem, float(sem.min()))
         elif names_it[i]:
             sem = np.where(scene.movable, sem, 1.0)  # a landmark that names the object: its fixed body
             whole = True
@@ -257,6 +261,24 @@ def _query(d: Directive, asset: Asset, scene: Scene, encoder: TextEncoder, cfg: 
     part has ("detergent drawer" → "drawer")."""
     text = without_object_words(d.query_text, asset, scene, encoder, cfg.object_match)
     return without_unknown_compounds(as_part_kind(text, asset, scene), as_part_kind(d.head, asset, scene), scene)
+
+
+MAIN_OPENING_RATIO = 3.0
+"""An object's opening is its main one when its face towards the viewer is at least this many times
+the next largest opening's: a washer's door against its detergent drawer, an oven's door against its
+warming drawer. Openings nearer in size (a fridge's door and freezer drawer, two cabinet doors) ask."""
+
+
+def main_opening(scene: Scene, openings: np.ndarray, asset: Asset) -> int | None:
+    """The scene index of the object's main opening (``MAIN_OPENING_RATIO``), or None."""
+    idx = np.flatnonzero(openings)
+    if len(idx) < 2:
+        return None
+    axes = frame_axes(asset.graph.frame, Frame.CAMERA)
+    ext = np.abs(scene.hi[idx] - scene.lo[idx])
+    area = (ext @ np.abs(axes["right"])) * (ext @ np.abs(axes["up"]))
+    order = np.argsort(-area)
+    return int(idx[order[0]]) if area[order[0]] >= MAIN_OPENING_RATIO * area[order[1]] else None
 
 
 def _opening_scores(scene: Scene, openings: np.ndarray, encoder: TextEncoder, cfg: GroundingConfig,
