@@ -150,3 +150,24 @@ def test_a_part_named_by_a_region_word_keeps_it():
     fridge.graph.parts["top_door"].label = "compartment door"
     (d,) = _acted(fridge.ground("open the compartment"))
     assert (d.status, d.part) == (Status.EXECUTED, "top_door"), d.to_json()
+
+
+@pytest.mark.parametrize("command", ["push the door button", "hit the door release", "press the door latch button"])
+def test_a_thing_named_after_the_part_it_is_on_is_not_that_part(command, partnet_dir):
+    """"The door button" of a microwave without buttons is no button it has, not its door: the door
+    stays shut and the answer says what was not found."""
+    microwave = load_asset(partnet_dir / "7167")
+    res = microwave.ground(command)
+    (d,) = _acted(res)
+    assert d.status is Status.ABSTAINED and d.reason.startswith("nothing on this asset matches"), d.to_json()
+    assert res.configuration == microwave.graph.rest_configuration()
+
+
+def test_the_door_button_among_buttons_is_one_of_the_buttons():
+    microwave = load_asset("procedural:microwave:0")  # a door and three buttons
+    (d,) = _acted(microwave.ground("press the door button"))
+    assert d.status is Status.ABSTAINED and d.question.startswith("Which button"), d.to_json()
+    assert all(microwave.graph.parts[c].label.endswith("button") for c in d.candidates)
+    for command in ("open the door", "open the microwave door"):
+        (d,) = _acted(microwave.ground(command))
+        assert d.status is Status.EXECUTED and d.part == "door", command

@@ -14,7 +14,7 @@ from ..encoders.text import TextEncoder
 from ..language.graph import Action, Directive, DirectiveGraph, Frame, MagnitudeType, RelationType
 from ..language.lexicon import VERBS
 from .arrangement import plural_noun
-from .part_names import as_part_kind, implied_attributes, without_unknown_compounds
+from .part_names import as_part_kind, implied_attributes, named_by_a_modifier, without_unknown_compounds
 from .scene import Scene, carries
 from .scores import SIZE_WORDS, action_scores, frame_axes, null_score, ordinal_beyond, semantic_scores, spatial_scores
 from .states import in_state, not_there, state_word
@@ -98,6 +98,13 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
     texts = [_query(d, asset, scene, encoder, cfg) for d in graph.directives]
     queries = encoder.encode(texts) if texts else np.zeros((0, encoder.dim), np.float32)
     sem_all = semantic_scores(np.asarray(queries, np.float32), scene, cfg, mode=semantic_mode, texts=texts)
+    capped = named_by_a_modifier(texts, scene)
+    if capped:  # "the door button" with no button: not the door
+        last = [w for _, w, _ in capped]
+        own = semantic_scores(np.asarray(encoder.encode(last), np.float32), scene, cfg, mode=semantic_mode, texts=last)
+        sem_all = sem_all.copy()
+        for (i, _, hosts), row in zip(capped, own):
+            sem_all[i] = np.where(hosts, np.minimum(sem_all[i], row), sem_all[i])
     k = len(scene.names)
     allowed = np.ones(k, dtype=bool)
     nodes = []

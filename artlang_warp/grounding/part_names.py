@@ -12,13 +12,16 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+import numpy as np
+
 from ..asset.model import Asset
 from ..language.graph import GENERIC_HEAD, DirectiveGraph
+from ..language.lexicon import COMPONENT_NOUNS
 from .scene import Scene, moving_kinds
 from .whole import EVERYDAY_NAMES, object_category, object_names
 
 __all__ = ["EVERYDAY_PART_NAMES", "ANY_CATEGORY_NAMES", "IMPLIED_SIZE", "REGION_NOUNS", "as_part_kind",
-           "without_unknown_compounds", "implied_attributes", "regions_as_parts"]
+           "without_unknown_compounds", "implied_attributes", "regions_as_parts", "named_by_a_modifier"]
 
 EVERYDAY_PART_NAMES: dict[str, dict[str, tuple[str, ...]]] = {
     "laptop": {"lid": ("screen", "display", "monitor", "lcd")},
@@ -129,3 +132,30 @@ def regions_as_parts(graph: DirectiveGraph, asset: Asset, scene: Scene) -> Direc
             d = replace(d, head=head, modifiers=[m for m in d.modifiers if m != words[-1]])
         out.append(d)
     return replace(graph, directives=out) if out != graph.directives else graph
+
+
+PIECE_NOUNS = frozenset({"front", "face", "panel", "edge", "surface", "frame", "glass", "window", "corner", "rim",
+                         "top", "bottom", "end", "lip", "border", "part", "piece", "cover", "plate"})
+"""Nouns that name a piece of a part, and so the part itself: "the drawer front", "the door panel"."""
+
+
+def named_by_a_modifier(texts: list[str], scene: Scene) -> list[tuple[int, str, np.ndarray]]:
+    """Queries whose last word names another kind of thing than the word before it, a kind of moving
+    part on the asset: "the door button" (of a microwave with or without buttons), "the oven light",
+    "the door release". Per such query: (its index, that last word, (K,) bool of the parts whose kind
+    the earlier word names). Those parts are what the thing is on, not the thing: their score is
+    capped at the last word's own (``build_nodes``), so "push the door button" asks which button, or
+    finds none, rather than pushing the door. Components ("door handle", a handle in the door's mesh),
+    pieces ("the drawer front", ``PIECE_NOUNS``) and regions are the part itself, or are left to
+    ``scores._with_components`` and ``regions_as_parts``."""
+    kinds = moving_kinds(scene)
+    out = []
+    for i, text in enumerate(texts):
+        words = text.split()
+        if len(words) < 2 or words[-1] in COMPONENT_NOUNS | PIECE_NOUNS | REGION_NOUNS or words[-1] in words[:-1]:
+            continue
+        hosts = (set(words[:-1]) & kinds) - {words[-1]}
+        if hosts:
+            mask = np.array([bool(t) and t.split()[-1] in hosts for t in scene.anchor_texts], dtype=bool)
+            out.append((i, words[-1], mask))
+    return out
