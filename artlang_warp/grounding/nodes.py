@@ -134,7 +134,7 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
                 and ways.any() and not names_it[i] and (bare_pronoun(d) or names_object(
                     texts[i], queries[i], asset, scene, encoder, cfg.object_match)):
             sem = _opening_scores(scene, ways, encoder, cfg, semantic_mode, float(sem.min()))
-            if not switching and (together is not None or shuts_all(d)):
+            if d.asks or not switching and (together is not None or shuts_all(d)):  # "is the fridge open?": each door
                 d = replace(d, plural=True)  # "open the box": all its flaps at once; "close the fridge": every door
             elif not switching:
                 main = main_opening(scene, ways, asset)
@@ -154,7 +154,7 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
         beyond = ordinal_beyond(d, sem, scene, asset.graph.frame, allowed)
         if beyond is not None:
             sem = np.full(k, -np.inf)  # "the third drawer" of two: none of them
-        if d.actionable:
+        if d.actionable and not d.asks:  # a question fits any part: it only reads where it stands
             act, reasons, sense = action_scores(d, asset, scene, at)
             if whole and moves_whole(d):  # "roll the trash can forward": the object, which stands fixed
                 reasons = [_fixed_whole(scene) if not m else why for m, why in zip(scene.movable, reasons)]

@@ -14,6 +14,7 @@ from ..config import ActuationConfig
 from ..language.graph import GENERIC_HEAD, Action, Direction, Directive, MagnitudeType
 from ..language.lexicon import PARTICIPLES, VERBS
 from .nodes import Node
+from .answers import state_answer
 from .arrangement import plural_noun
 from .matched import matched_position
 from .poses import distance_as_angle, upright_angle
@@ -229,6 +230,14 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
     named = d.text and d.text.lower() not in ("it", "them", "that", "this") and not means_everything(d) \
         and not d.plural  # one part of "the knobs" is "the knob"
     what = d.text if named else part_name(asset, scene, opt)
+    if d.asks:  # "is the left door open?": nothing moves; the reason answers
+        r.status, r.action = Status.REJECTED, None
+        name = part_phrases([opt], scene, asset.graph.frame, d.frame, among_all=True)[0]  # "the left door"
+        asked = d.complement or (d.action.value if d.action is not None and d.direction not in (Direction.UP, Direction.DOWN)
+                                 else None)  # "pressed": press; "lowered": depends on the way it opens
+        r.reason = "a question, not an order: " + state_answer(asset, scene, opt, start, asked, name,
+                                                               act_cfg.endpoint_margin)
+        return
     if d.action is None:
         r.status, r.reason = Status.ABSTAINED, f"I do not know how to '{d.verb or 'do that'}'"
         r.question = f"What should I do with {what}: open, close, turn or press it?"

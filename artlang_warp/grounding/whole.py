@@ -96,7 +96,7 @@ def switches_object(d: Directive) -> bool:
     """An on/off order: open/close said with a switching verb ("turn on", "switch the tap off", "shut off
     the water")."""
     if not d.verb:
-        return False
+        return d.asks and d.complement in ("on", "off")  # "is the oven on?"
     verb = d.verb.split()[0]
     return verb in SWITCH_VERBS or (verb == "shut" and d.complement == "off")
 

@@ -33,7 +33,7 @@ class Clause:
     """One clause: its verb, particles, amounts and noun phrases, and its stage key."""
 
     __slots__ = ("a", "b", "key", "verb", "lemma", "verb_words", "action_part", "direction", "dir_frame",
-                 "pre_amount", "nps", "frame", "neg", "stray", "typos", "in_turn", "corrects")  # fmt: skip
+                 "pre_amount", "nps", "frame", "neg", "stray", "typos", "in_turn", "corrects", "asks")  # fmt: skip
 
     def __init__(self, a: int, b: int, key: float) -> None:
         self.a, self.b, self.key = a, b, key
@@ -56,6 +56,8 @@ class Clause:
         self.corrects = False
         """Said after "no," / "wait, make that" / "sorry, I mean": it takes back the clause before it
         (``take_back``)."""
+        self.asks = False
+        """Opens with "is" / "are" ("is the left door open?"): with no verb, a question about a state."""
 
 
 def is_filler(toks: Tokens, i: int, n: int) -> bool:
@@ -150,6 +152,9 @@ def _unit_of_amount(reader: PhraseReader, a: int, i: int) -> bool:
         if got is not None and got[1] > i:
             return True
     return False
+
+
+_ASKING = frozenset({"is", "are", "was", "were"})
 
 
 def split_clauses(reader: PhraseReader) -> list[Clause]:
@@ -343,6 +348,7 @@ def read_clause(reader: PhraseReader, cl: Clause) -> None:
     w, g = toks.words, toks.tags
     i, b = cl.a, cl.b
     cl.typos = sum(toks.typos[cl.a : cl.b])
+    cl.asks = i < b and w[i] in _ASKING
     # Preamble: politeness, negation, pre-verb amounts ("fully open"), the verb and its particles.
     while i < b:
         tok, tag = w[i], g[i]
@@ -620,7 +626,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                 continue
         if tag & lx.PARTICIPLE and open_nps and cl.verb in (None, "light") and not reader.noun_follows(i + 1, b):
             cl.verb, cl.lemma = lx.PARTICIPLES[tok]  # "have the drawer pulled out", "I want the lid lifted"
-            cl.verb_words = [cl.lemma]
+            cl.verb_words = [] if cl.asks else [cl.lemma]  # "is the button pressed?" says a state, not an order
             i += 1
             continue
         if reader.np_start(i, b) or tag & (lx.ORD | lx.DIGIT | lx.NUMW):

@@ -247,6 +247,9 @@ class Directive:
     """True for "not the right one", "don't open the drawer": such a directive is never actionable."""
     verb: str | None = None
     """The verb as written, lemmatised ("pull out", "slide", "yeet"); None when the clause has none."""
+    asks: bool = False
+    """A yes/no question about the part's state, not an order ("is the left door open?", "are the
+    drawers closed?"): nothing moves; grounding answers where the part stands."""
     complement: str | None = None
     """The word after the verb or its object that set the action, when one did: "open" in "push the door
     open", "off" in "take the lid off", "back" in "put the screen back"; None when the verb alone did."""
@@ -295,6 +298,7 @@ class Directive:
             "negated": self.negated,
             "verb": self.verb,
             "complement": self.complement,
+            "asks": self.asks,
             "stride": self.stride,
             "stride_from": self.stride_from,
             "in_turn": self.in_turn,

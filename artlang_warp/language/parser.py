@@ -212,6 +212,8 @@ class _Resolver:
             d.actionable = not d.negated
             d.verb = " ".join(cl.verb_words) if cl.verb_words else None
             d.complement = np.action_part or cl.action_part
+            # "is the left door open?", "is the button pressed?": a state asked about, with no verb said
+            d.asks = cl.asks and not cl.verb_words and (d.complement is not None or cl.verb is not None)
             d.confidence = round(min(1.0, max(0.0, d.confidence * factor * mfactor)), 4)
         return made
 

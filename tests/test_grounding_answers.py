@@ -1,0 +1,48 @@
+"""A question about a part's state ("is the left door open?") moves nothing and answers where it stands."""
+
+from __future__ import annotations
+
+import pytest
+
+from artlang_warp.asset import load_asset
+from artlang_warp.grounding import Status
+from artlang_warp.language import parse
+
+
+@pytest.fixture(scope="module")
+def cabinet(partnet_dir):
+    return load_asset(partnet_dir / "44781")  # two doors below a drawer
+
+
+AJAR = {"joint_1": 0.6}  # the left door 34° open
+
+
+@pytest.mark.parametrize("command, answers", [
+    ("is the left door open?", ["yes: the left door is 38% open (34.38°)"]),
+    ("is the right door open", ["no: the right door is closed"]),
+    ("is the drawer shut?", ["yes: the drawer is closed"]),
+    ("are the doors closed?", ["yes: the right door is closed", "no: the left door is 38% open (34.38°)"]),
+    ("is the cabinet open?", ["no: the right door is closed", "yes: the left door is 38% open (34.38°)",
+                              "no: the drawer is closed"]),
+])
+def test_a_question_moves_nothing_and_answers(cabinet, command, answers):
+    res = cabinet.ground(command, state=AJAR)
+    assert [d.reason for d in res.directives] == [f"a question, not an order: {a}" for a in answers], res.to_json()
+    assert all(d.status is Status.REJECTED and d.target is None for d in res.directives)
+    assert res.configuration == cabinet.graph.configuration(AJAR)
+
+
+def test_asking_is_not_a_polite_order(cabinet):
+    for command in ("is it possible to open the drawer?", "can you open the drawer?"):
+        (d,) = cabinet.ground(command).directives
+        assert d.status is Status.EXECUTED and d.target.openness == pytest.approx(1.0), command
+    assert [d.asks for d in parse("is the button pressed?").directives] == [True]
+    assert not any(d.asks for d in parse("the door is open, close it").directives)  # a statement: a goal
+
+
+def test_a_control_whose_on_position_is_unknown_says_where_it_stands(partnet_dir):
+    oven = load_asset(partnet_dir / "101773")
+    res = oven.ground("is the left knob on?", state={"joint_1": 0.6})
+    (d,) = res.directives
+    assert d.reason == "a question, not an order: the left knob stands at 34.38°: I cannot tell whether that is on"
+    assert res.configuration == oven.graph.configuration({"joint_1": 0.6})
