@@ -314,5 +314,6 @@ def test_the_main_opening_of_a_washer_is_its_door(seed):
     d = _actionable(washer.ground("open the washer"))
     assert d.status is Status.EXECUTED and d.label == "door", d
     assert _actionable(washer.ground("open the drawer")).label == "drawer"
+    assert _actionable(washer.ground("open it 10 cm")).label == "drawer"  # a distance fits the slider
     d = _actionable(load_asset("procedural:fridge:1").ground("open the fridge"))
     assert d.status is Status.ABSTAINED and set(d.candidates) == {"door", "drawer"}, d

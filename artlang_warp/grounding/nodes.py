@@ -136,7 +136,7 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
             sem = _opening_scores(scene, ways, encoder, cfg, semantic_mode, float(sem.min()))
             if d.asks or not switching and (together is not None or shuts_all(d)):  # "is the fridge open?": each door
                 d = replace(d, plural=True)  # "open the box": all its flaps at once; "close the fridge": every door
-            elif not switching:
+            elif not switching and d.magnitude.unit != "m":  # "open it 10 cm" still fits a drawer best
                 main = main_opening(scene, ways, asset)
                 if main is not None:  # "open the washer": its door, not its detergent drawer
                     sem = np.where(np.arange(k) == main, sem, float(sem.min()))
@@ -273,7 +273,8 @@ def _query(d: Directive, asset: Asset, scene: Scene, encoder: TextEncoder, cfg: 
 MAIN_OPENING_RATIO = 3.0
 """An object's opening is its main one when its face towards the viewer is at least this many times
 the next largest opening's: a washer's door against its detergent drawer, an oven's door against its
-warming drawer. Openings nearer in size (a fridge's door and freezer drawer, two cabinet doors) ask."""
+warming drawer. Openings nearer in size (a fridge's door and freezer drawer, two cabinet doors) ask. A
+distance ("open it 10 cm") still fits a sliding opening best, so it is left to the scores."""
 
 
 def main_opening(scene: Scene, openings: np.ndarray, asset: Asset) -> int | None:
