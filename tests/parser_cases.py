@@ -346,6 +346,9 @@ MAGNITUDES = _c("magnitudes", [
     ("spin the wheel two turns", D("turn", "wheel", mag=rm(2, "turn"))),
     ("turn the handle one and a half turns", D("turn", "handle", mag=rm(1.5, "turn"))),
     ("open the door to minus 10 degrees", D("open", "door", mag=am(-10, "deg"))),  # then out of range
+    ("turn the middle knob to medium", D("turn", "knob", ("middle",), mag=af(0.5))),
+    ("set the knob at medium heat", D("move", "knob", mag=af(0.5))),
+    ("open the medium drawer", D("open", "medium drawer")),  # a size, not a setting
     ("turn the knob negative 45 degrees", D("turn", "knob", mag=rm(-45, "deg"))),
     ("open the door pi over 4", D("open", "door", mag=am(45, "deg"))),
     ("open the door to pi over two", D("open", "door", mag=am(90, "deg"))),

@@ -60,8 +60,11 @@ def _check_graph(text: str, g: DirectiveGraph) -> None:
         m = d.magnitude
         if m.type is MagnitudeType.ENDPOINT:
             assert m.value is None and m.unit is None
-        elif m.pose is not None:  # "until it is upright": a position the part's geometry gives
-            assert m.type is MagnitudeType.ABSOLUTE_METRIC and m.value is None and m.unit is None
+        elif m.pose is not None and m.type is MagnitudeType.ABSOLUTE_METRIC:  # "until it is upright": from the geometry
+            assert m.value is None and m.unit is None
+        elif m.pose is not None:  # "10 degrees further than the left door": a step from a matched position
+            assert m.pose == "matched" and m.type in (MagnitudeType.RELATIVE_METRIC, MagnitudeType.RELATIVE_FRACTION)
+            assert m.value is not None and math.isfinite(m.value)
         else:
             assert m.value is not None and math.isfinite(m.value)
             if m.type in (MagnitudeType.ABSOLUTE_FRACTION, MagnitudeType.RELATIVE_FRACTION):

@@ -22,6 +22,8 @@ _TIMES_WORDS = {"once": 1, "twice": 2, "thrice": 3}
 """Counts of whole turns said in one word ("spin the wheel twice")."""
 
 _AMOUNT_NOUNS = frozenset({"angle", "position", "opening", "tilt", "incline", "setting", "mark", "gap"})
+_SETTING_NOUNS = frozenset({"setting", "heat", "power", "speed", "level", "position", "flame"})
+"""Nouns after a setting word: "to medium heat", "at medium power"."""
 """Nouns that an amount with a unit describes rather than a part ("a 100 degree angle")."""
 
 
@@ -161,6 +163,9 @@ class AmountReader:
         if amt is None and (tok in ("halfway", "midway") or half_way):
             amt = Amount("fraction", 0.5, "fraction")
             k += 1 if tok in ("halfway", "midway") else 2
+        if amt is None and tok == "medium" and k > i and (k + 1 >= n or w[k + 1] in _SETTING_NOUNS
+                                                           or not self.np_cont(k + 1, n)):  # "turn it to medium (heat)"
+            amt, k = Amount("fraction", 0.5, "fraction"), k + 2 if k + 1 < n and w[k + 1] in _SETTING_NOUNS else k + 1
         if amt is None and (tok in ("few", "several") or (tok == "a" and k + 1 < n and w[k + 1] == "few")):
             j = k + (2 if tok == "a" else 1)
             if j < n and w[j] in UNITS:

@@ -235,7 +235,7 @@ ENDPOINT_PHRASES = PhraseTable(
         ("to the max|maximum|end|limit|stop|extreme", None),
         ("to its|their max|maximum|end|limit|limits|stop|extreme", None),
         ("to max|maximum|full", None),
-        ("to [the|its|their] high|highest [setting|position|level]", None),
+        ("to [the|its|their] high|highest [setting|position|level|heat|power|speed|flame]", None),
         ("the max|maximum", None),
         ("until it|they stops|stop", None),
         ("until the end", None),
@@ -253,7 +253,7 @@ POSE_PHRASES = PhraseTable(
 
 LOW_END_PHRASES = PhraseTable(
     [
-        ("to [the|its|their] min|minimum|lowest|low|zero [setting|position|level]", None),
+        ("to [the|its|their] min|minimum|lowest|low|zero [setting|position|level|heat|power|speed|flame]", None),
     ]
 )
 """The low end of a range ("turn the dial to zero", "set the knob to the minimum"): 0 % of the way."""
