@@ -195,6 +195,14 @@ def test_turn_on_the_object_works_its_controls_never_its_openings(category):
                 assert set(d.candidates) <= controls, (command, seed, res.to_json())
 
 
+@pytest.mark.parametrize("command, openness", [("flip the laptop open", 1.0), ("flip the laptop closed", 0.0)])
+def test_a_switching_verb_with_a_state_word_opens_or_closes(command, openness):
+    """"Flip" switches things on and off, but "flip the laptop open" says the state: its lid opens."""
+    laptop = load_asset("procedural:laptop:0")
+    d = _actionable(laptop.ground(command, state={"lid_joint": 0.5}))
+    assert d.status is Status.EXECUTED and d.part == "lid" and d.target.openness == pytest.approx(openness), d
+
+
 def test_turning_a_button_on_or_off_presses_it():
     microwave = load_asset("procedural:microwave:0")
     (pressed,) = microwave.ground("press the top button").directives

@@ -98,6 +98,8 @@ def switches_object(d: Directive) -> bool:
     if not d.verb:
         return d.asks and d.complement in ("on", "off")  # "is the oven on?"
     verb = d.verb.split()[0]
+    if d.complement in ("open", "close", "ajar"):
+        return False  # "flip the laptop open", "turn the door closed": a state of the part, not on/off
     return verb in SWITCH_VERBS or (verb == "shut" and d.complement == "off")
 
 
