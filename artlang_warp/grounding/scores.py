@@ -16,7 +16,7 @@ from ..config import GroundingConfig
 from ..encoders.vlm import GENERIC_LABEL
 from ..language.graph import Action, Direction, Directive, Frame, MagnitudeType, RelationType, Side
 from .poses import takes_distance
-from .scene import Scene
+from .scene import Scene, moves_with
 
 __all__ = [
     "frame_axes",
@@ -360,7 +360,22 @@ _REL_AXIS = {
 
 BESIDE_WEIGHT = 0.5
 """How much less a part stacked on the landmark is next to it than one beside it, in φ₂ units: "the door
-next to the bottom left one" of a 2 × 2 grid is the bottom right door, whose height it shares."""
+next to the bottom left one" of a 2 × 2 grid is the bottom right door, whose height it shares. Only
+where something stands beside the landmark (``_stacked``): in a column of drawers nothing is, and the
+drawer above or below is next to it as before."""
+
+NEAR_GAP = 0.05
+"""Box gap, as a fraction of the asset's size, within which a moving part is the landmark's neighbour."""
+
+
+def _stacked(scene: Scene, lo: np.ndarray, hi: np.ndarray, up: np.ndarray, gap: np.ndarray) -> np.ndarray:
+    """(K, K): how much more source k is stacked on landmark l (1 − shared height) than the landmark's
+    most side-by-side moving neighbour (not moving with it, box gap within ``NEAR_GAP``), clipped at
+    0: zero for every part where no neighbour stands beside the landmark."""
+    pen = 1.0 - _height_overlap(lo, hi, up)
+    near = scene.movable[:, None] & ~(scene.lineal | moves_with(scene)) & (gap <= NEAR_GAP * scene.size)
+    beside = np.where(near, pen, np.inf).min(axis=0)  # per landmark: its most side-by-side neighbour
+    return np.where(np.isfinite(beside)[None, :], np.clip(pen - beside[None, :], 0.0, None), 0.0)
 
 
 def _height_overlap(lo: np.ndarray, hi: np.ndarray, up: np.ndarray) -> np.ndarray:
@@ -384,7 +399,8 @@ def relation_features(scene: Scene, rel: RelationType, frame_obj, frame: Frame) 
     rest 0 (farther scores higher), and
     for proximity relations (next_to, diagonal_to, between, attached_to):
       φ₁ = 1 − |x_k − x_l| / s, φ₂ = 1 − 4·gap(k, l) / s, with s the asset's size (next_to subtracts
-      ``BESIDE_WEIGHT`` · (1 − the parts' shared height over the shorter one's), beside before stacked;
+      ``BESIDE_WEIGHT`` · how much more k is stacked on l than l's most side-by-side neighbour, beside
+      before stacked, ``_stacked``;
       diagonal_to subtracts the shared height and the shared width, each over the smaller part's: in
       another row and another column, the nearest first; attached_to adds 1 to φ₂ for parts adjacent
       in the articulation graph, and scores two parts on one kinematic chain
@@ -425,7 +441,7 @@ def relation_features(scene: Scene, rel: RelationType, frame_obj, frame: Frame) 
         phi[..., 0] = 1.0 - dist / s
         phi[..., 1] = 1.0 - 4.0 * gap / s
         if rel is RelationType.NEXT_TO:
-            phi[..., 1] -= BESIDE_WEIGHT * (1.0 - _height_overlap(lo, hi, frame_axes(frame_obj, frame)["up"]))
+            phi[..., 1] -= BESIDE_WEIGHT * _stacked(scene, lo, hi, frame_axes(frame_obj, frame)["up"], gap)
         if rel is RelationType.DIAGONAL_TO:  # in neither the landmark's row nor its column
             axes = frame_axes(frame_obj, frame)
             phi[..., 1] -= _height_overlap(lo, hi, axes["up"]) + _height_overlap(lo, hi, axes["right"])
