@@ -28,8 +28,6 @@ def state_answer(asset: Asset, scene: Scene, opt: int, start: dict, asked: str |
     j = asset.graph.joint(jn)
     q = float(start[jn])
     word = _ASKED.get(asked or "", "open")
-    if asked is None:
-        word = "open"
     dec = scene.endpoints.get(jn)
     if dec is None or dec.margin < endpoint_margin:
         return f"{what} stands at {format_value(q, j.unit)}: I cannot tell whether that is {word}"

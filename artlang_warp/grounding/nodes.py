@@ -110,7 +110,8 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
     nodes = []
     together, openings, controls, valves = _ways(asset, scene)
     names_it = [(not d.actionable and not d.negated or moves_whole(d)) and d.refers_to is None
-                and not scene.movable.all() and names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match)
+                and not scene.movable.all()
+                and names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match)
                 for i, d in enumerate(graph.directives)]
     sides = object_sides(graph, names_it)
     for i, d in enumerate(graph.directives):

@@ -233,8 +233,8 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
     if d.asks:  # "is the left door open?": nothing moves; the reason answers
         r.status, r.action = Status.REJECTED, None
         name = part_phrases([opt], scene, asset.graph.frame, d.frame, among_all=True)[0]  # "the left door"
-        asked = d.complement or (d.action.value if d.action is not None and d.direction not in (Direction.UP, Direction.DOWN)
-                                 else None)  # "pressed": press; "lowered": depends on the way it opens
+        vertical = d.direction in (Direction.UP, Direction.DOWN)  # "lowered": depends on the way it opens
+        asked = d.complement or (d.action.value if d.action is not None and not vertical else None)
         r.reason = "a question, not an order: " + state_answer(asset, scene, opt, start, asked, name,
                                                                act_cfg.endpoint_margin)
         return
@@ -260,9 +260,10 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         if named and d.head and d.head.split()[-1] not in scene.anchor_texts[opt].split():
             # the object or what it gives ("turn on the water"): ask about the part that does it
             part = part_name(asset, scene, opt)
-            r.question = f"Which position of {part} turns {what} on?" if on else f"Which position of {part} opens {what}?"
+            r.question = f"Which position of {part} {'turns' if on else 'opens'} {what}{' on' if on else ''}?"
         return
-    if known and d.verb and d.verb.split()[0] in _UP_DOWN_VERBS and d.action in (Action.OPEN, Action.CLOSE) and d.direction is not None \
+    up_down = bool(d.verb) and d.verb.split()[0] in _UP_DOWN_VERBS
+    if known and up_down and d.action in (Action.OPEN, Action.CLOSE) and d.direction is not None \
             and scene.anchor_texts[opt].split()[-1] not in _LIFTED_OPEN:
         up = frame_axes(asset.graph.frame, d.frame)["up"]
         goes = opening_goes(asset, scene, opt, dec.q_closed(j), dec.q_open(j), up)  # "lower the dishwasher door"
@@ -292,7 +293,8 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         mark, name = matched if matched is not None else (None, "")
         pose_at, note = matched_position(asset, scene, j, mark, start, act_cfg.endpoint_margin, name)
         if pose_at is not None and d.magnitude.type in (MagnitudeType.RELATIVE_FRACTION, MagnitudeType.RELATIVE_METRIC):
-            note = f"a step from {name}, which is " + note.replace(f"as far as {name}: ", "").replace(f"where {name} stands: ", "at ")
+            where = note.replace(f"as far as {name}: ", "").replace(f"where {name} stands: ", "at ")
+            note = f"a step from {name}, which is {where}"
         if pose_at is None:
             r.status, r.reason = Status.REJECTED, f"{what}: {note}"
             return

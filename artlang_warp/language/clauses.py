@@ -319,7 +319,8 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
             # A verb right after a finished object starts a new clause even without "and".
             prev = g[i - 1]
             ends_phrase = prev == 0 or prev & (lx.NOUN | lx.PART | lx.DIGIT | lx.UNIT | lx.PRON | lx.AMT)
-            if ends_phrase and not prev & (lx.DET | lx.QUANT) and not tag & lx.NOUN and not _unit_of_amount(reader, a, i):
+            if ends_phrase and not prev & (lx.DET | lx.QUANT) and not tag & lx.NOUN \
+                    and not _unit_of_amount(reader, a, i):  # "a half turn clockwise": the amount's unit
                 if g[i + 1] & (lx.DET | lx.PRON | lx.QUANT | lx.PART) and (
                     not tag & lx.PART or light_clause is False and reader.amount(i + 1, n) is None
                 ):  # "leave the door open", "crack the window open a bit": complements, not verbs
