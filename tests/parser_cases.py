@@ -347,6 +347,9 @@ MAGNITUDES = _c("magnitudes", [
     ("turn the handle one and a half turns", D("turn", "handle", mag=rm(1.5, "turn"))),
     ("open the door to minus 10 degrees", D("open", "door", mag=am(-10, "deg"))),  # then out of range
     ("turn the middle knob to medium", D("turn", "knob", ("middle",), mag=af(0.5))),
+    ("open the door no more than 30 degrees", D("open", "door", mag=am(30, "deg"), conf="any")),  # the bound
+    ("open the door more than halfway", D("open", "door", mag=af(0.5 + 0.5 * P.vague_little), conf="any", vague=True)),
+    ("open the drawer less than 10 cm", D("open", "drawer", mag=am(9, "cm"), conf="any", vague=True)),
     ("set the knob at medium heat", D("move", "knob", mag=af(0.5))),
     ("open the medium drawer", D("open", "medium drawer")),  # a size, not a setting
     ("turn the knob negative 45 degrees", D("turn", "knob", mag=rm(-45, "deg"))),

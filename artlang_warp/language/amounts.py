@@ -188,6 +188,9 @@ class AmountReader:
             while k < n and w[k] in lx.HEDGES:
                 k += 1
             if k < n and w[k] in _BARE_RELATIVE:
+                bound = self._past_a_bound(k, n)
+                if bound is not None:  # "more than halfway", "less than 10 cm"
+                    return bound
                 amt = Amount("fraction", vague_values["little"] * _BARE_RELATIVE[w[k]], "fraction")
                 amt.vague = True
                 amt.rel = True
@@ -207,6 +210,24 @@ class AmountReader:
                 amt.value = -amt.value
             k = m[1]
         return amt, k
+
+    def _past_a_bound(self, k: int, n: int) -> tuple[Amount, int] | None:
+        """"More than halfway", "less than 10 cm", "no more than 30 degrees": the amount said after
+        "than", a little past it (an eighth of the range, or a tenth of a metric amount) the way the
+        comparative points; "no more" / "no less" than it is the bound itself. None when no amount
+        follows "than" ("more than the left door" compares with a part)."""
+        w = self.w
+        if k + 2 > n or w[k + 1] != "than":
+            return None
+        got = self.amount(k + 2, n)
+        if got is None or got[0].kind not in ("fraction", "metric") or got[0].value is None:
+            return None
+        amt, j = got
+        if not (k > 0 and w[k - 1] in ("no", "not")):
+            step = 0.5 * self.vague["little"] if amt.kind == "fraction" else 0.1 * abs(amt.value)
+            amt.value = amt.value + _BARE_RELATIVE[w[k]] * step
+            amt.vague = True
+        return amt, j
 
     def _named_angle(self, k: int, n: int) -> tuple[Amount, int] | None:
         """"full turn" (2π) or "right angle" (π/2) at k, after "a"/"one" ("by a full turn", "to a
