@@ -325,3 +325,14 @@ def test_the_main_opening_of_a_washer_is_its_door(seed):
     assert _actionable(washer.ground("open it 10 cm")).label == "drawer"  # a distance fits the slider
     d = _actionable(load_asset("procedural:fridge:1").ground("open the fridge"))
     assert d.status is Status.ABSTAINED and set(d.candidates) == {"door", "drawer"}, d
+
+
+def test_a_pronoun_after_something_not_on_the_asset_is_the_order_before_it(partnet_dir):
+    """"Open the top door, take out the milk, then close it": the milk is not part of the fridge, so
+    "it" is the door; the milk itself is not found."""
+    fridge = load_asset(partnet_dir / "12036")
+    opened, milk, closed = fridge.ground("open the top door, take out the milk, then close it").directives
+    assert opened.status is closed.status is Status.EXECUTED and opened.part == closed.part == "link_1"
+    assert closed.target.openness == pytest.approx(0.0) and milk.status is Status.ABSTAINED
+    (d,) = [d for d in fridge.ground("open the top door and close it").directives if d.text == "it"]
+    assert d.part == "link_1"  # a pronoun whose antecedent is found stays with it

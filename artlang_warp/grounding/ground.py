@@ -11,6 +11,7 @@ assignment_constraints). A directive executes only when its structured margin Δ
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import Mapping, Sequence
 
 import numpy as np
@@ -67,6 +68,19 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
     if not scene.names:
         raise GroundingError("the asset has no parts with geometry to ground on")
     graph = regions_as_parts(graph, asset, scene)  # "the bottom compartment": the part that closes it
+    res = _ground_settled(asset, graph, scene, encoder, config, actuation, solver, mode, semantic_mode, initial)
+    repointed = _repointed(graph, res)
+    if repointed is not None:  # "take out the milk, then close it": it is the fridge
+        res = _ground_settled(asset, repointed, scene, encoder, config, actuation, solver, mode, semantic_mode,
+                              initial)
+        res.parsed = graph
+    return res
+
+
+def _ground_settled(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncoder, config: GroundingConfig,
+                    actuation: ActuationConfig, solver: str, mode: str, semantic_mode: str,
+                    initial: dict) -> GroundingResult:
+    """Ground ``graph`` until the stage starts its later stages read stop changing (see below)."""
     # A state word or a direction of motion in a later stage ("open the left door, then close the open
     # doors", "lift the seat, then put it down") is read in the configuration the earlier stages leave;
     # that depends on their grounding, so ground again with the stage starts the last pass produced
@@ -85,6 +99,34 @@ def ground(asset: Asset, command: str | DirectiveGraph, state: Mapping[str, floa
         previous = (nodes, {st for st in later if found[st] != stage_states[st]})  # rebuild only those stages
         stage_states = found
     return res
+
+
+_NOT_FOUND = "nothing on this asset matches"
+
+
+def _repointed(graph: DirectiveGraph, res: GroundingResult) -> DirectiveGraph | None:
+    """The graph with each bare pronoun whose antecedent names nothing on the asset pointed at the
+    order before that antecedent ("open the fridge, take out the milk, then close it": the milk is not
+    part of the fridge, so "it" is the fridge); None when there is none to repoint. Only an antecedent
+    said in an earlier clause than the pronoun, and only to an order that found a part or asked which."""
+    by_id = {r.id: r for r in res.directives}
+    ds = graph.directives
+    changed = []
+    for d in ds:
+        if d.refers_to is None or d.text.lower() not in ("it", "them", "that", "this"):
+            continue
+        ante = by_id.get(d.refers_to)
+        if ante is None or not (ante.reason or "").startswith(_NOT_FOUND) or ds[d.refers_to].stage >= d.stage:
+            continue
+        earlier = [e for e in ds[: d.refers_to] if e.actionable and e.refers_to is None
+                   and e.stage < ds[d.refers_to].stage and not (by_id[e.id].reason or "").startswith(_NOT_FOUND)]
+        if earlier:
+            changed.append((d.id, earlier[-1].id))
+    if not changed:
+        return None
+    new = {i: e for i, e in changed}
+    return replace(graph, directives=[replace(d, refers_to=new[d.id], head=ds[new[d.id]].head) if d.id in new else d
+                                      for d in ds])
 
 
 STATE_PASSES = 3
