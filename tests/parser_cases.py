@@ -347,6 +347,7 @@ MAGNITUDES = _c("magnitudes", [
     ("turn the handle one and a half turns", D("turn", "handle", mag=rm(1.5, "turn"))),
     ("open the door to minus 10 degrees", D("open", "door", mag=am(-10, "deg"))),  # then out of range
     ("turn the middle knob to medium", D("turn", "knob", ("middle",), mag=af(0.5))),
+    ("reset the drawer", D("move", "drawer", mag=("absolute_metric", None, None))),  # pose "rest"
     ("open the door no more than 30 degrees", D("open", "door", mag=am(30, "deg"), conf="any")),  # the bound
     ("open the door more than halfway", D("open", "door", mag=af(0.5 + 0.5 * P.vague_little), conf="any", vague=True)),
     ("open the drawer less than 10 cm", D("open", "drawer", mag=am(9, "cm"), conf="any", vague=True)),

@@ -315,3 +315,22 @@ def test_a_turn_with_no_direction_goes_the_way_the_joint_can(partnet_dir):
     assert d.target.value == pytest.approx(-1.0 - math.pi / 2)  # +90° would pass 0°: the other way
     (d,) = knife.ground("turn the blade by 30 degrees", state={"joint_0": -1.0}).directives
     assert d.target.value == pytest.approx(-1.0 + math.pi / 6)  # both ways fit: the first observed sense
+
+
+def test_reset_goes_back_to_the_rest_position(partnet_dir):
+    """"Reset the drawer" puts it back where it stands at rest (it opened it); "reset everything",
+    "reset the box" and "reset it" do so for every moving part, the box's flaps included, whose rest
+    is part open rather than closed."""
+    cabinet = load_asset(partnet_dir / "44781")
+    moved = {"joint_1": 0.6, "joint_2": 0.2}
+    (d,) = cabinet.ground("reset the drawer", state=moved).directives
+    assert d.status is Status.EXECUTED and d.target.value == pytest.approx(0.0) and "rest" in d.reason
+    for command in ("reset everything", "reset the cabinet"):
+        res = cabinet.ground(command, state=moved)
+        assert res.configuration == cabinet.graph.rest_configuration(), command
+    box = load_asset(partnet_dir / "100129")
+    rest = box.graph.rest_configuration()
+    for command in ("reset the box", "reset it"):
+        res = box.ground(command, state={"joint_0": -1.0, "joint_1": -1.5})
+        assert res.configuration == pytest.approx(rest), command
+    assert box.ground("close the box").configuration != pytest.approx(rest)  # closed is not its rest

@@ -144,6 +144,9 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
         elif names_it[i]:
             sem = np.where(scene.movable, sem, 1.0)  # a landmark that names the object: its fixed body
             whole = True
+        elif d.actionable and d.magnitude.pose == "rest" and d.refers_to is None and (bare_pronoun(d) or names_object(
+                texts[i], queries[i], asset, scene, encoder, cfg.object_match)):
+            d, whole = replace(d, plural=True), True  # "reset the box": every part of it
         if d.lacks:  # "the drawer without a handle": none that carries one
             sem = np.where(_lacking(d, graph, sem_all, scene, asset, cfg), sem, -np.inf)
         at = (stage_states or {}).get(d.stage, state)  # the configuration the directive's stage starts from
@@ -222,8 +225,8 @@ _STATE_COMPLEMENTS = frozenset({"open", "close", "ajar", "on", "off"})
 def moves_whole(d: Directive) -> bool:
     """Whether an order with a moving verb and no state word would move the object it names as a whole
     (``_WHOLE_MOTION``)."""
-    if not d.actionable or d.negated or not d.verb or d.complement in _STATE_COMPLEMENTS:
-        return False
+    if not d.actionable or d.negated or not d.verb or d.complement in _STATE_COMPLEMENTS or d.magnitude.pose == "rest":
+        return False  # "reset the box": each of its parts
     entry = VERBS.get(d.verb.split()[0])
     return entry is not None and entry[0] in _WHOLE_MOTION
 

@@ -298,6 +298,8 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         if pose_at is None:
             r.status, r.reason = Status.REJECTED, f"{what}: {note}"
             return
+    elif d.magnitude.pose == "rest":  # "reset the drawer": where it stands at rest
+        pose_at, note = float(j.rest), "back to its rest position"
     elif d.magnitude.pose is not None:  # "set the screen upright": the angle its geometry gives
         pose_at, note = upright_angle(asset.graph, j, start, frame_axes(asset.graph.frame, d.frame)["up"])
         if pose_at is None:

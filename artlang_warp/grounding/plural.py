@@ -162,17 +162,20 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
             r.question = "Which part should I leave out?"
         return [r]
     busy = {scene.joints[m] for m in taken}
-    everything = means_everything(source.d)
+    resets = d.magnitude.pose == "rest"  # "reset everything": every part that moves, to its rest position
+    everything = means_everything(source.d) or (resets and source.whole)  # "reset the box" too
     # "open both" with nothing before it, "close the open ones", "the bottom ones": the parts that can
     # (in that state, placed there)
     counted_generic = source is node and d.head == GENERIC_HEAD and d.actionable and (
         d.count is not None or node.state is not None or placed(d))  # "close the bottom row", "the left ones"
-    if everything and d.action not in (Action.OPEN, Action.CLOSE):
+    if everything and d.action not in (Action.OPEN, Action.CLOSE) and not resets:
         r = result(d, Status.ABSTAINED, scene, asset, None, None)
         r.reason = f"'{d.text}' is understood with open and close only"
         r.question = f"Which part should I {d.verb or (d.action.value if d.action else 'move')}?"
         return [r]
-    if everything:  # everything that opens and closes: doors, lids, drawers with known ends
+    if everything and resets:
+        members = one_per_joint([m for m in range(len(scene.names)) if scene.movable[m]], asset, scene)
+    elif everything:  # everything that opens and closes: doors, lids, drawers with known ends
         known = {j for j, e in scene.endpoints.items() if e.margin >= act_cfg.endpoint_margin}
         openings = opening_parts(scene)
         members = [m for m in range(len(scene.names)) if openings[m] and scene.joints[m] in known

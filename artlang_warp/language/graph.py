@@ -158,7 +158,8 @@ class Magnitude:
     pose: str | None = None
     """A position named by the part's pose rather than an amount: "upright" ("open the lid until it is
     upright", "set the screen upright"), the angle the part's geometry gives
-    (``grounding.poses.upright_angle``); or "matched" ("as far as the left door"), the position of the
+    (``grounding.poses.upright_angle``); "rest" ("reset the drawer", "reset everything"), the joint's
+    rest value; or "matched" ("as far as the left door"), the position of the
     landmark of its ``matches`` relation. The type is absolute_metric, ``value`` and ``unit`` None;
     except for a step from the landmark's position ("10 degrees further than the left door", "a bit
     less than the left one"): a relative type with its value, taken from there."""

@@ -202,6 +202,8 @@ class _Resolver:
             magnitude, mfactor = self._magnitude(amount, action)
             if amount is None and _matches(np):  # "open the right door as far as the left one"
                 magnitude = MATCHED
+            elif amount is None and cl.lemma == "reset":  # "reset the drawer": back to its rest position
+                magnitude = REST
             elif _matches(np) and magnitude.type in (MagnitudeType.RELATIVE_FRACTION, MagnitudeType.RELATIVE_METRIC):
                 magnitude = replace(magnitude, pose="matched")  # "a bit more than the left one": from there
             if action is None and cl.verb is None and cl.action_part is None and np.action_part is None:
@@ -274,7 +276,7 @@ class _Resolver:
                 act = Action.CLOSE if verb == "flip" else Action.MOVE
             else:
                 act = {"push": Action.CLOSE, "pull": Action.OPEN, "move": Action.MOVE, "flip": Action.OPEN}[verb]
-                if not (verb == "move" and (np.amount or cl.pre_amount)):
+                if not (verb == "move" and (np.amount or cl.pre_amount or cl.lemma == "reset")):
                     factor = c.conf_ambiguous_verb
         elif verb == "light":
             # "set the door to 30 degrees", "put the slider to the left", "set it like the other one";
@@ -443,6 +445,7 @@ class _Resolver:
 
 
 MATCHED = Magnitude(MagnitudeType.ABSOLUTE_METRIC, None, None, pose="matched")
+REST = Magnitude(MagnitudeType.ABSOLUTE_METRIC, None, None, pose="rest")
 """The magnitude of an order said to go where another part stands ("as far as the left door")."""
 
 
