@@ -117,6 +117,8 @@ def regions_as_parts(graph: DirectiveGraph, asset: Asset, scene: Scene) -> Direc
     microwave opens its door). Words before the region noun stay where a part, the object or an
     everyday part name of its category has them ("drawer", "microwave", "freezer"), else go ("the
     cooking chamber"). Directives keep their text."""
+    if not any(d.head.split()[-1:] and d.head.split()[-1] in REGION_NOUNS for d in graph.directives):
+        return graph
     named = {w for t in scene.anchor_texts for w in t.split()}
     objects = object_names(asset, scene)
     table = EVERYDAY_PART_NAMES.get(object_category(asset, EVERYDAY_PART_NAMES), {})
