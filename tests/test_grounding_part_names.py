@@ -128,6 +128,7 @@ def test_a_region_of_the_object_is_the_part_that_closes_it(command, want):
     fridge = load_asset("procedural:fridge:2")
     (d,) = _acted(fridge.ground(command))
     assert (d.status, d.part) == (Status.EXECUTED, want), d.to_json()
+    assert d.target.openness == pytest.approx(0.5 if "halfway" in command else 1.0)  # "half" is no amount
     assert d.text.split()[-1] in ("compartment", "section", "top")  # said as it was said
 
 
