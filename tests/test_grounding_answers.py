@@ -40,6 +40,17 @@ def test_asking_is_not_a_polite_order(cabinet):
     assert not any(d.asks for d in parse("the door is open, close it").directives)  # a statement: a goal
 
 
+@pytest.mark.parametrize("spec", ["procedural:laptop:0", "procedural:wardrobe:0"])
+def test_a_question_about_what_is_not_there_finds_nothing(spec):
+    """"Are the drawers closed?" of a laptop or a wardrobe without drawers: nothing matches (it crashed on
+    the fixed body); "is the body open?" says it does not move."""
+    asset = load_asset(spec)
+    res = asset.ground("are the drawers closed")
+    assert [d.status for d in res.directives] == [Status.ABSTAINED], res.to_json()
+    (d,) = asset.ground("is the body open?").directives
+    assert d.status is Status.REJECTED and d.reason.endswith("it is fixed and does not move"), d
+
+
 def test_a_control_whose_on_position_is_unknown_says_where_it_stands(partnet_dir):
     oven = load_asset(partnet_dir / "101773")
     res = oven.ground("is the left knob on?", state={"joint_1": 0.6})

@@ -162,6 +162,10 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
             act, reasons, sense = action_scores(d, asset, scene, at)
             if whole and moves_whole(d):  # "roll the trash can forward": the object, which stands fixed
                 reasons = [_fixed_whole(scene) if not m else why for m, why in zip(scene.movable, reasons)]
+        elif d.actionable:  # a question reads where a part stands: any part with a joint
+            fixed = np.array([jn is None for jn in scene.joints], dtype=bool)
+            act, sense = np.where(fixed, -np.inf, 0.0), np.ones(k)
+            reasons = ["it is fixed and does not move" if f else None for f in fixed]
         else:
             act, reasons, sense = np.zeros(k), [None] * k, np.ones(k)
         away = not_there(d.action is Action.OPEN, asset, scene, at, endpoint_margin) \

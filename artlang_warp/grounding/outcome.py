@@ -225,11 +225,6 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
     if switches_object(d) and d.action in (Action.OPEN, Action.CLOSE) and scene.anchor_texts[opt].split()[-1:] == ["button"]:
         d = replace(d, action=Action.PRESS)  # "turn on the top button", "switch the oven off" at a button: press it
         r.action = d.action.value
-    jn = scene.joints[opt]
-    j = asset.graph.joint(jn)
-    named = d.text and d.text.lower() not in ("it", "them", "that", "this") and not means_everything(d) \
-        and not d.plural  # one part of "the knobs" is "the knob"
-    what = d.text if named else part_name(asset, scene, opt)
     if d.asks:  # "is the left door open?": nothing moves; the reason answers
         r.status, r.action = Status.REJECTED, None
         name = part_phrases([opt], scene, asset.graph.frame, d.frame, among_all=True)[0]  # "the left door"
@@ -238,6 +233,11 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         r.reason = "a question, not an order: " + state_answer(asset, scene, opt, start, asked, name,
                                                                act_cfg.endpoint_margin)
         return
+    jn = scene.joints[opt]
+    j = asset.graph.joint(jn)
+    named = d.text and d.text.lower() not in ("it", "them", "that", "this") and not means_everything(d) \
+        and not d.plural  # one part of "the knobs" is "the knob"
+    what = d.text if named else part_name(asset, scene, opt)
     if d.action is None:
         r.status, r.reason = Status.ABSTAINED, f"I do not know how to '{d.verb or 'do that'}'"
         r.question = f"What should I do with {what}: open, close, turn or press it?"
