@@ -166,6 +166,8 @@ ACTIONS = _c("actions", [
     ("turn on the water", D("open", "water")),  # a noun, not a typo of "later"
     ("cover the pot", D("close", "pot")),  # "cover" the verb; "open the cover" the noun
     ("open the drawer instead of the door", [D("open", "drawer"), D("open", "door", act=False, neg=True)]),
+    # A size said against another part is not read as a size; at least the other part is not the one
+    ("open the door bigger than the left one", [D("open", "door"), D("open", "door", ("left",), act=False, neg=True)]),
     ("open the cover", D("open", "cover")),
     ("switch off the lamp", D("close", "lamp")),
     ("switch on the light", D("open", "light")),

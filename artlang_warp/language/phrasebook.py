@@ -368,7 +368,8 @@ CONJ_PHRASES = PhraseTable(
 NEG_PHRASES = PhraseTable([("don|do|doesn|didn|won 't", None), ("do not", None), ("but not", None),
                            ("isn|aren|wasn|weren 't", None),
                            ("other than", None), ("apart from", None), ("except for", None),
-                           ("rather than", None), ("instead of", None)])  # fmt: skip
+                           ("rather than", None), ("instead of", None),
+                           ("bigger|larger|smaller|taller|shorter|longer|narrower than", None)])  # fmt: skip
 
 SEQ_PHRASES = PhraseTable(
     [
