@@ -445,8 +445,9 @@ class _Resolver:
 
 
 MATCHED = Magnitude(MagnitudeType.ABSOLUTE_METRIC, None, None, pose="matched")
-REST = Magnitude(MagnitudeType.ABSOLUTE_METRIC, None, None, pose="rest")
 """The magnitude of an order said to go where another part stands ("as far as the left door")."""
+REST = Magnitude(MagnitudeType.ABSOLUTE_METRIC, None, None, pose="rest")
+"""The magnitude of "reset": back to where the part stands at rest."""
 
 
 def _matches(np: NounPhrase) -> bool:
