@@ -24,7 +24,8 @@ from ..language.graph import Action, DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
 from .groups import group_relation_features
 from .nodes import Node, apart_pairs, build_nodes, goes_to_an_end, on_the_object, root_of
-from .outcome import actuate_part, null_result, one_per_joint, part_name, result, sole_mover
+from .outcome import (PRONOUN_TEXTS, actuate_part, null_result, one_per_joint, part_name, rejected_name, result,
+                      sole_mover)
 from .part_names import regions_as_parts
 from .plural import (expand_plural, group_landmarks, group_results, landmark_of_members, plural_members,
                      relation_filter, unnamed_exception)
@@ -113,7 +114,7 @@ def _repointed(graph: DirectiveGraph, res: GroundingResult) -> DirectiveGraph | 
     ds = graph.directives
     changed = []
     for d in ds:
-        if d.refers_to is None or d.text.lower() not in ("it", "them", "that", "this"):
+        if d.refers_to is None or d.text.lower() not in PRONOUN_TEXTS:
             continue
         ante = by_id.get(d.refers_to)
         if ante is None or not (ante.reason or "").startswith(_NOT_FOUND) or ds[d.refers_to].stage >= d.stage:
@@ -219,8 +220,7 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
             chosen[i] = None
             r = result(d, Status.REJECTED, scene, asset, blocked, margin)
             r.joint = scene.joints[blocked]
-            what = d.text if node.whole and d.text else part_name(asset, scene, blocked)  # "the trash can"
-            r.reason = f"{what}: {node.act_reasons[blocked]}"
+            r.reason = f"{rejected_name(node, asset, scene, blocked)}: {node.act_reasons[blocked]}"
             by_dir[i] = r
         elif opt < k and margin >= config.gamma:
             chosen[i] = opt

@@ -32,6 +32,16 @@ def part_name(asset: Asset, scene: Scene, opt: int) -> str:
     return f"the {label}" if label else f"part {scene.names[opt]}"
 
 
+def rejected_name(node: Node, asset: Asset, scene: Scene, opt: int) -> str:
+    """What a rejection names: the words, where they name the whole object ("the trash can", not its
+    body); else the part."""
+    return node.d.text if node.whole and node.d.text else part_name(asset, scene, opt)
+
+
+PRONOUN_TEXTS = frozenset({"it", "them", "that", "this"})
+"""Directive texts that are a pronoun alone: they name no part by their words."""
+
+
 GENERIC_BAND = 0.5
 """Spatial-score band (siblings span about [−1, 1]) within which a phrase with no kind ("the left
 one") leaves several movers in play; a single mover ahead of the rest by this much is the one meant."""
@@ -153,8 +163,7 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
     if d.actionable and not np.isfinite(node.act[best]) and u[best] > node.null:
         r = result(d, Status.REJECTED, scene, asset, best, margin)
         r.joint = scene.joints[best]
-        what = d.text if node.whole and d.text else part_name(asset, scene, best)  # "the trash can", not its body
-        r.reason = f"{what}: {node.act_reasons[best]}"
+        r.reason = f"{rejected_name(node, asset, scene, best)}: {node.act_reasons[best]}"
         return r
     r = result(d, Status.ABSTAINED, scene, asset, None, margin)
     head = d.head.split()[-1:] if d.head else []
@@ -235,7 +244,7 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         return
     jn = scene.joints[opt]
     j = asset.graph.joint(jn)
-    named = d.text and d.text.lower() not in ("it", "them", "that", "this") and not means_everything(d) \
+    named = d.text and d.text.lower() not in PRONOUN_TEXTS and not means_everything(d) \
         and not d.plural  # one part of "the knobs" is "the knob"
     what = d.text if named else part_name(asset, scene, opt)
     if d.action is None:
