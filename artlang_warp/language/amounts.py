@@ -102,7 +102,10 @@ class AmountReader:
         """Parse an amount at ``w[i]`` ("to 30%", "by 20 degrees", "a little more", "halfway")."""
         w, g = self.w, self.g
         vague_values, few = self.vague, self.few
-        if not g[i] & (lx.AMT | lx.MARK | lx.NUMW | lx.DIGIT | lx.UNIT):
+        # "medium" is a setting only after "to" / "at" (read here or by the relation before it):
+        # "turn it to medium", "at medium heat"; "the medium drawer" is a size
+        setting = w[i] == "medium" and i > 0 and w[i - 1] in ("to", "at")
+        if not g[i] & (lx.AMT | lx.MARK | lx.NUMW | lx.DIGIT | lx.UNIT) and not setting:
             return None
         if w[i] == "half" and i >= 2 and w[i - 1] in lx.MODIFIERS and g[i - 2] & lx.DET and not (
                 i + 1 < n and w[i + 1] in ("a", "an", "way")):
@@ -163,7 +166,7 @@ class AmountReader:
         if amt is None and (tok in ("halfway", "midway") or half_way):
             amt = Amount("fraction", 0.5, "fraction")
             k += 1 if tok in ("halfway", "midway") else 2
-        if amt is None and tok == "medium" and k > i and (k + 1 >= n or w[k + 1] in _SETTING_NOUNS
+        if amt is None and tok == "medium" and (k > i or setting) and (k + 1 >= n or w[k + 1] in _SETTING_NOUNS
                                                            or not self.np_cont(k + 1, n)):  # "turn it to medium (heat)"
             amt, k = Amount("fraction", 0.5, "fraction"), k + 2 if k + 1 < n and w[k + 1] in _SETTING_NOUNS else k + 1
         if amt is None and (tok in ("few", "several") or (tok == "a" and k + 1 < n and w[k + 1] == "few")):
