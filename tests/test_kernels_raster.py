@@ -378,6 +378,10 @@ def test_render_rgb(device):
     assert (np.abs(lit.astype(int) - img.astype(int)).sum(-1)[res.coverage] > 0).mean() > 0.1
     colours = render_rgb(v, f, cam, face_colors=np.tile([[255, 0, 0]], (len(f), 1)), device=device)
     assert np.all(colours[res.coverage][:, 1:] == 0) and np.all(colours[res.coverage][:, 0] > 0)
+    # a rasterization the caller has already (its part ids for numbers in a picture) gives the same picture
+    np.testing.assert_array_equal(render_rgb(v, f, cam, face_part_ids=parts, device=device, raster=res), img)
+    with pytest.raises(KernelError, match="raster"):
+        render_rgb(v, f, camera(32, 24), face_part_ids=parts, device=device, raster=res)
 
 
 @pytest.mark.parametrize("device", DEVICES)

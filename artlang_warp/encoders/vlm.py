@@ -183,7 +183,7 @@ class ViewImage:
             from ..kernels import render_rgb
 
             v, f, ids = self.posed_mesh()
-            self.rgb = render_rgb(v, f, self.camera, face_part_ids=ids, device=self.device)
+            self.rgb = render_rgb(v, f, self.camera, face_part_ids=ids, device=self.device, raster=self.raster())
         return self.rgb
 
 

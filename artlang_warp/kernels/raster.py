@@ -418,6 +418,7 @@ def render_rgb(
     highlight_color=(1.0, 0.2, 0.1),
     background=(1.0, 1.0, 1.0),
     device=None,
+    raster: RasterResult | None = None,
 ) -> np.ndarray:
     """Lambert-shaded picture of a mesh: (H, W, 3) uint8.
 
@@ -425,9 +426,14 @@ def render_rgb(
     default palette indexed by part id (colours in [0, 1], or uint8). Shading is two-sided
     ``ambient + (1 − ambient)|n · l|`` with ``light_dir`` pointing from the surface toward the light
     (default: from above-left behind the camera). Faces in ``highlight_mask`` (F,) bool are tinted
-    toward ``highlight_color`` and outlined.
+    toward ``highlight_color`` and outlined. ``raster`` is this mesh's ``rasterize`` by this camera where
+    the caller has it already (its part-id buffer, say); else it is rasterized here.
     """
-    raster = rasterize(vertices, faces, camera, face_part_ids=face_part_ids, device=device)
+    if raster is None:
+        raster = rasterize(vertices, faces, camera, face_part_ids=face_part_ids, device=device)
+    elif raster.coverage.shape != (camera.height, camera.width):
+        raise KernelError(f"raster: expected buffers of shape ({camera.height}, {camera.width}), "
+                          f"got {raster.coverage.shape}")
     v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
     F = len(f)

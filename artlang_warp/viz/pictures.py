@@ -119,12 +119,18 @@ def _abstention(asset: Asset, result, device: str, size, title: bool = True):
     w, h = size
     abst = [d for d in result.directives if d.status.value == "abstained" and d.candidates]
     parts = sorted({c for d in abst for c in d.candidates})
-    img, cam = render_asset(asset, result.initial_configuration, highlight=parts, device=device, width=w, height=h)
+    from ..kernels import rasterize
+
+    state = result.initial_configuration
+    cam = viewer_camera(asset, state, width=w, height=h)
+    v, faces, ids = asset.graph.posed_mesh(state)
+    raster = rasterize(v, faces.astype(np.int32), cam, face_part_ids=ids.astype(np.int32), device=device)
+    img, _ = render_asset(asset, state, cam, highlight=parts, device=device, raster=raster)  # one rasterization
     pil = Image.fromarray(img)
     draw = ImageDraw.Draw(pil)
     f = font(16)
-    posed = asset.graph.posed_vertices(result.initial_configuration)
-    seen = _visible_centres(asset, result.initial_configuration, cam, parts, device)
+    posed = asset.graph.posed_vertices(state)
+    seen = _visible_centres(asset, raster.part_id, parts)
     lines = [f'"{result.command}"'] if title else []
     for d in abst:
         for rank, name in enumerate(d.candidates, 1):
@@ -141,13 +147,9 @@ def _abstention(asset: Asset, result, device: str, size, title: bool = True):
     return draw_text_block(pil, lines, size=13)
 
 
-def _visible_centres(asset: Asset, state, cam, parts: Sequence[str], device: str) -> dict[str, np.ndarray]:
-    """The pixel centre of each part's visible area (x, y), for its number in an abstention picture:
-    on the drawer's front, not where its centroid, inside the cabinet, projects."""
-    from ..kernels import rasterize
-
-    v, f, ids = asset.graph.posed_mesh(state)
-    buf = rasterize(v, f.astype(np.int32), cam, face_part_ids=ids.astype(np.int32), device=device).part_id
+def _visible_centres(asset: Asset, buf: np.ndarray, parts: Sequence[str]) -> dict[str, np.ndarray]:
+    """The pixel centre of each part's visible area (x, y) in the part-id buffer ``buf``, for its number
+    in an abstention picture: on the drawer's front, not where its centroid, inside the cabinet, projects."""
     names = asset.graph.part_names
     out = {}
     for name in parts:

@@ -38,8 +38,10 @@ def viewer_camera(asset: Asset, state: Mapping[str, float] | None = None, *, wid
 
 
 def render_asset(asset: Asset, state: Mapping[str, float] | None = None, camera=None, *,
-                 highlight: Sequence[str] = (), device: str = "cpu", **camera_options) -> tuple[np.ndarray, object]:
-    """RGB (H, W, 3) uint8 of the asset at a configuration, highlighted parts tinted and outlined."""
+                 highlight: Sequence[str] = (), device: str = "cpu", raster=None,
+                 **camera_options) -> tuple[np.ndarray, object]:
+    """RGB (H, W, 3) uint8 of the asset at a configuration, highlighted parts tinted and outlined;
+    ``raster``: the posed mesh's rasterization by ``camera``, when the caller has it already."""
     from ..kernels import render_rgb
 
     camera = camera or viewer_camera(asset, state, **camera_options)
@@ -49,7 +51,7 @@ def render_asset(asset: Asset, state: Mapping[str, float] | None = None, camera=
     colors = np.array([PALETTE[0] if n in static else PALETTE[1 + i % (len(PALETTE) - 1)] for i, n in enumerate(names)])
     hl = np.isin(ids, [names.index(h) for h in highlight if h in names]) if highlight else None
     img = render_rgb(v, f.astype(np.int32), camera, face_part_ids=ids.astype(np.int32), part_colors=colors,
-                     highlight_mask=hl, device=device)
+                     highlight_mask=hl, device=device, raster=raster)
     return img, camera
 
 
