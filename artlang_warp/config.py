@@ -345,6 +345,9 @@ class ParserConfig:
     """"mostly", "most of the way"."""
     vague_nearly: float = 0.9
     """"almost fully", "nearly all the way"."""
+    setting_low: float = 0.15
+    """The "low" setting ("turn the burner to low", "put it on low heat"): on, just past the low end
+    (0 % is off: "to zero", "to the minimum"); "medium" is halfway and "high" the far end."""
     vague_few: float = 3.0
     """Count meant by "a few" before a unit ("a few degrees" → 3°, "a few cm" → 3 cm)."""
     vague_several: float = 5.0

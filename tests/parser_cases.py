@@ -250,6 +250,7 @@ ACTIONS = _c("actions", [
     ("have the knob rotated 90 degrees", D("turn", "knob", mag=rm(90, "deg"))),
     ("after the drawer is pulled out, open the door", [D("open", "drawer", direction="out"), D("open", "door", stage=2)]),
     ("use the handle to open the left door", [D("open", "door", ("left",)), L("handle")], [R(0, 1, "attached_to")]),
+    ("put the pot on the low shelf", [D("open", "pot"), L("shelf", ("bottom",))], [R(0, 1, "attached_to")]),
     ("open the left door using the handle", [D("open", "door", ("left",)), L("handle")], [R(0, 1, "attached_to")]),
     ("use the left knob to turn it on", D("open", "knob", ("left",))),
     ("open the drawer with a handle", [D("open", "drawer"), L("handle")], [R(0, 1, "attached_to")]),
@@ -355,6 +356,13 @@ MAGNITUDES = _c("magnitudes", [
     ("open the drawer less than 10 cm", D("open", "drawer", mag=am(9, "cm"), conf="any", vague=True)),
     ("set the knob at medium heat", D("move", "knob", mag=af(0.5))),
     ("open the medium drawer", D("open", "medium drawer")),  # a size, not a setting
+    # Settings after "on" are the amount, not "switch on"; "low" is on, just past the low end.
+    ("put the burner on medium", D("move", "burner", mag=af(0.5))),
+    ("leave the knob on the high setting", D("move", "knob")),
+    ("put the left knob on low", D("move", "knob", ("left",), mag=af(P.setting_low))),
+    ("switch the burner on low heat", D("open", "burner", mag=af(P.setting_low))),
+    ("turn the burner to low", D("turn", "burner", mag=af(P.setting_low))),
+    ("turn the stove on to medium", D("open", "stove", mag=af(0.5))),
     ("turn the knob negative 45 degrees", D("turn", "knob", mag=rm(-45, "deg"))),
     ("open the door pi over 4", D("open", "door", mag=am(45, "deg"))),
     ("open the door to pi over two", D("open", "door", mag=am(90, "deg"))),

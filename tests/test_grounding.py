@@ -405,3 +405,18 @@ def test_two_knobs_alike_still_ask_which_when_turned_one_way():
     """Both of an oven's knobs can turn clockwise, so "turn the knob clockwise" asks which."""
     (d,) = load_asset("procedural:oven:0").ground("turn the knob clockwise").directives
     assert d.status is Status.ABSTAINED and "Which knob" in d.question
+
+
+def test_a_knob_setting_said_after_on_is_where_it_turns_to():
+    """"Put the left knob on medium" turns it halfway through its range (it used to look for a part
+    named "medium"); "to low" is on, just past the low end; "on high" the far end; "to the minimum" 0."""
+    from artlang_warp.config import DEFAULT_PARSER
+
+    oven = load_asset("procedural:oven:0")
+    j = oven.graph.joint("left_knob_joint")
+    lo, hi = j.lower, j.upper
+    for cmd, frac in (("put the left knob on medium", 0.5), ("turn the left knob to low", DEFAULT_PARSER.setting_low),
+                      ("set the left knob on high", 1.0), ("turn the left knob to the minimum", 0.0)):
+        d = _only(oven.ground(cmd))
+        assert d.status is Status.EXECUTED and d.part == "left_knob", (cmd, d.reason, d.question)
+        assert math.isclose(d.target.value, lo + frac * (hi - lo), abs_tol=1e-9), (cmd, d.target.value)

@@ -384,3 +384,27 @@ def test_a_plural_none_of_whose_parts_can_act_rejects_each_and_moves_nothing_els
     assert res.configuration == oven.graph.rest_configuration()
     for d in oven.ground("turn the knobs to the right").directives:
         assert d.reason.startswith("the knob turns without end")  # one knob of "the knobs"
+
+
+def test_knobs_that_turn_without_end_turn_off_to_their_rest_angle(partnet_dir):
+    """The PartNet oven's knobs have no closed stop: "turn the left knob off", "turn all the knobs
+    off", "turn the knobs back to zero" take each to its rest angle (the URDF's 0), saying so; a bare
+    "close" of a knob, "turn it on" and a setting ("to low") have no position there and are rejected;
+    "turn off the oven" still keeps to the controls that have a closed end."""
+    oven = load_asset(partnet_dir / "101773")
+    g = oven.graph
+    knobs = {n for n, p in g.parts.items() if p.label == "knob"}
+    joint_of = {j.child: j.name for j in g.movable_joints}
+    state = {joint_of[n]: 1.0 + i for i, n in enumerate(sorted(knobs))}
+    (d,) = oven.ground("turn the left knob off", state=state).directives
+    assert d.status is Status.EXECUTED and d.part in knobs and d.target.value == g.joint(d.joint).rest
+    assert "rest angle" in d.reason and state[d.joint] != 0.0
+    for cmd in ("turn all the knobs off", "turn the knobs back to zero", "turn the knobs back"):
+        res = oven.ground(cmd, state=state)
+        assert _executed(res) == knobs, (cmd, res.to_json())
+        assert all(res.configuration[joint_of[n]] == g.joint(joint_of[n]).rest for n in knobs), cmd
+    for cmd in ("close the left knob", "turn the left knob on", "turn the middle knob to low"):
+        (d,) = oven.ground(cmd, state=state).directives
+        assert d.status is Status.REJECTED and "turns without end" in d.reason, (cmd, d.reason)
+    res = oven.ground("turn off the oven", state=state)
+    assert not _executed(res) & knobs, res.to_json()

@@ -97,6 +97,9 @@ def convert_target(d: Directive, joint: Joint, q_now: float, *, q_closed: float 
             return TargetOutcome(None, None, f"{what} turns without end; say by how much (e.g. 'by 90 degrees')")
         else:
             target = qo if sigma > 0 else qc
+    elif m.type is MagnitudeType.ABSOLUTE_FRACTION and joint.type is JointType.CONTINUOUS and v != 0.0:
+        return TargetOutcome(None, None, f"{what} turns without end and has no range to take {v:.0%} of; "
+                                         "say by how much (e.g. 'by 90 degrees') or to which angle")
     elif m.pose is not None:
         if pose_at is None:
             return TargetOutcome(None, None, f"cannot tell at which angle {what} is {m.pose}")

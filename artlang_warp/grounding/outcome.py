@@ -9,10 +9,12 @@ from dataclasses import replace
 import numpy as np
 
 from ..actuation.targets import convert_target
+from ..asset.graph import JointType
 from ..asset.model import Asset
 from ..config import ActuationConfig
 from ..language.graph import GENERIC_HEAD, Action, Direction, Directive, MagnitudeType
 from ..language.lexicon import PARTICIPLES, VERBS
+from ..language.parser import REST
 from .nodes import Node
 from .answers import state_answer
 from .arrangement import plural_noun
@@ -21,7 +23,8 @@ from .poses import distance_as_angle, upright_angle
 from .question import clarifying_question, part_phrases, shared_noun, spoken_list
 from .result import DirectiveResult, Status, Target
 from .scene import Scene, carries
-from .scores import _members, frame_axes, opening_goes, ordinal_span, placed, placed_band, spatial_scores
+from .scores import _members, frame_axes, opening_goes, ordinal_span, placed, placed_band, spatial_scores, \
+    turns_back_to_rest
 from .whole import means_everything, switches_object
 
 __all__ = ["part_name", "result", "null_result", "actuate_part", "one_per_joint"]
@@ -260,6 +263,10 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         return
     dec = scene.endpoints.get(jn)
     known = dec is not None and dec.margin >= act_cfg.endpoint_margin
+    rest_note = None
+    if j.type is JointType.CONTINUOUS and turns_back_to_rest(d):  # "turn the knob off": no stop to close on
+        d = replace(d, action=Action.TURN, magnitude=REST)
+        rest_note = "back to its rest angle, taken as off (it turns without end and has no closed stop)"
     if d.action in (Action.OPEN, Action.CLOSE) and not known:
         on = switches_object(d)  # "turn on the faucet": its on position is its open end
         r.status = Status.ABSTAINED
@@ -308,7 +315,7 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
             r.status, r.reason = Status.REJECTED, f"{what}: {note}"
             return
     elif d.magnitude.pose == "rest":  # "reset the drawer": where it stands at rest
-        pose_at, note = float(j.rest), "back to its rest position"
+        pose_at, note = float(j.rest), rest_note or "back to its rest position"
     elif d.magnitude.pose is not None:  # "set the screen upright": the angle its geometry gives
         pose_at, note = upright_angle(asset.graph, j, start, frame_axes(asset.graph.frame, d.frame)["up"])
         if pose_at is None:

@@ -575,6 +575,20 @@ def endpoint_displacements(asset, scene: Scene, part_index: int, state: dict[str
     return out[0], out[1]
 
 
+OFF_AT_REST = -1.0
+"""Action score of a part that turns without end for "turn it off" (its rest angle): below a part
+with a closed end, so "turn off the oven" keeps to the controls that have one."""
+
+
+def turns_back_to_rest(d: Directive) -> bool:
+    """Whether a close order reads, for a part that turns without end, as "back to its rest angle":
+    "turn the knob off", "turn the knobs back (to zero)". Such a part has no closed stop; its rest
+    angle (the URDF's 0) is where a modelled knob points when off."""
+    m = d.magnitude
+    return d.action is Action.CLOSE and d.complement in ("off", "back") and (
+        m.type is MagnitudeType.ENDPOINT or m.type is MagnitudeType.ABSOLUTE_FRACTION and m.value == 0.0)
+
+
 def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) -> tuple[np.ndarray, list[str | None], np.ndarray]:
     """s_act(i, k) (Eq. action_score), a reason per −inf entry, and the motion sense σ per part.
 
@@ -610,7 +624,9 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
                     "it rotates, so a distance does not apply"
                 continue
         if a in (Action.OPEN, Action.CLOSE):
-            if j.type is JointType.CONTINUOUS:
+            if j.type is JointType.CONTINUOUS and turns_back_to_rest(d):
+                score[i] = -2.0  # "turn the knob off": its rest angle, where a part with a closed end fits better
+            elif j.type is JointType.CONTINUOUS:
                 score[i], reasons[i] = NEG, "it turns without end and has no open or closed position"
         elif a is Action.TURN:
             if j.type is JointType.PRISMATIC:

@@ -22,9 +22,11 @@ _TIMES_WORDS = {"once": 1, "twice": 2, "thrice": 3}
 """Counts of whole turns said in one word ("spin the wheel twice")."""
 
 _AMOUNT_NOUNS = frozenset({"angle", "position", "opening", "tilt", "incline", "setting", "mark", "gap"})
+"""Nouns that an amount with a unit describes rather than a part ("a 100 degree angle")."""
 _SETTING_NOUNS = frozenset({"setting", "heat", "power", "speed", "level", "position", "flame"})
 """Nouns after a setting word: "to medium heat", "at medium power"."""
-"""Nouns that an amount with a unit describes rather than a part ("a 100 degree angle")."""
+_SETTING_WORDS = frozenset({"medium", "high", "highest", "max", "maximum", "full", "low", "lowest", "min", "minimum"})
+"""Settings said after "on" ("put the burner on medium", "leave it on high"): the amount, not "switch on"."""
 
 
 class Amount:
@@ -65,7 +67,7 @@ class AmountReader:
         self.g = toks.tags
         self.max_depth = max_depth
         self.vague = vague
-        """Vague amount key → fraction (``ParserConfig.vague_*``)."""
+        """Vague amount key → fraction (``ParserConfig.vague_*``; "low": ``setting_low``)."""
         self.few = few
         """Counts meant by "a few" and "several"."""
 
@@ -86,6 +88,16 @@ class AmountReader:
             return False
         return self.w[i] not in lx.STATE_ATTRIBUTES or self.np_cont(i + 1, n)
 
+    def _setting_after_on(self, i: int, n: int) -> bool:
+        """Whether "on" before token i names a setting: "on medium", "on the high setting", "on low
+        heat"; not "on the low shelf" (a part) nor "on the top" (a position)."""
+        w = self.w
+        if i < n and w[i] in ("the", "its", "their"):
+            i += 1
+        if i >= n or w[i] not in _SETTING_WORDS:
+            return False
+        return i + 1 >= n or w[i + 1] in _SETTING_NOUNS or not self.np_cont(i + 1, n)
+
     def np_start(self, i: int, n: int) -> bool:
         if i >= n:
             return False
@@ -102,11 +114,17 @@ class AmountReader:
         """Parse an amount at ``w[i]`` ("to 30%", "by 20 degrees", "a little more", "halfway")."""
         w, g = self.w, self.g
         vague_values, few = self.vague, self.few
-        # "medium" is a setting only after "to" / "at" (read here or by the relation before it):
+        # "medium" is a setting only after "to" / "at" / "on" (read here or by the relation before it):
         # "turn it to medium", "at medium heat"; "the medium drawer" is a size
-        setting = w[i] == "medium" and i > 0 and w[i - 1] in ("to", "at")
-        if not g[i] & (lx.AMT | lx.MARK | lx.NUMW | lx.DIGIT | lx.UNIT) and not setting:
+        setting = w[i] == "medium" and i > 0 and w[i - 1] in ("to", "at", "on")
+        on_setting = w[i] == "on" and self._setting_after_on(i + 1, n)
+        if not g[i] & (lx.AMT | lx.MARK | lx.NUMW | lx.DIGIT | lx.UNIT) and not (setting or on_setting):
             return None
+        if on_setting and w[i + 1] == "medium":
+            got = self.amount(i + 1, n)
+            if got is not None:
+                got[0].rel = False  # a setting is a position, not a step
+            return got
         if w[i] == "half" and i >= 2 and w[i - 1] in lx.MODIFIERS and g[i - 2] & lx.DET and not (
                 i + 1 < n and w[i + 1] in ("a", "an", "way")):
             return None  # "open the top half": a region, not an amount
@@ -146,8 +164,8 @@ class AmountReader:
         if m is not None and not (tok in ("full", "wide", "max") and self.noun_follows(m[1], n)):
             amt, k = Amount("endpoint"), m[1]
         m = lx.LOW_END_PHRASES.match(w, k, n) if amt is None else None
-        if m is not None and not self.noun_follows(m[1], n):  # "to zero": none of the way
-            amt, k = Amount("fraction", 0.0, "fraction"), m[1]
+        if m is not None and not self.noun_follows(m[1], n):  # "to zero": none of the way; "to low": on, low
+            amt, k = Amount("fraction", vague_values["low"] if m[0] == "low" else 0.0, "fraction"), m[1]
             amt.rel = False
         m = lx.POSE_PHRASES.match(w, k, n) if amt is None else None
         if m is not None and not self.np_cont(m[1], n):  # "until it is upright", not "the upright freezer"

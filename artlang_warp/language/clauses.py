@@ -581,9 +581,12 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                     take(np)
                     i = idx[1]
                     continue
-        if tag & (lx.AMT | lx.MARK | lx.NUMW | lx.DIGIT | lx.UNIT):
+        if tag & (lx.AMT | lx.MARK | lx.NUMW | lx.DIGIT | lx.UNIT) or tok == "on":  # "on medium": a setting
             got = reader.amount(i, b)
             if got is not None:
+                if tok == "on" and cl.verb in ("turn", "flip"):
+                    for t in open_nps or [cl]:  # "turn the burner on low": on, at that setting
+                        _set_particle(t, "on")
                 amt, i = got
                 if open_nps:
                     for np in open_nps:

@@ -90,7 +90,7 @@ class _Resolver:
         vague = {
             "crack": config.vague_crack, "slight": config.vague_slight, "little": config.vague_little,
             "some": config.vague_some, "partial": config.vague_partial, "lot": config.vague_lot,
-            "mostly": config.vague_mostly, "nearly": config.vague_nearly,
+            "mostly": config.vague_mostly, "nearly": config.vague_nearly, "low": config.setting_low,
         }  # fmt: skip
         self.reader = PhraseReader(toks, config.max_relation_depth, vague, (config.vague_few, config.vague_several))
         self.directives: list[Directive] = []

@@ -235,7 +235,8 @@ ENDPOINT_PHRASES = PhraseTable(
         ("to the max|maximum|end|limit|stop|extreme", None),
         ("to its|their max|maximum|end|limit|limits|stop|extreme", None),
         ("to max|maximum|full", None),
-        ("to [the|its|their] high|highest [setting|position|level|heat|power|speed|flame]", None),
+        ("to|on [the|its|their] high|highest [setting|position|level|heat|power|speed|flame]", None),
+        ("on max|maximum|full [setting|position|level|heat|power|speed|flame]", None),
         ("the max|maximum", None),
         ("until it|they stops|stop", None),
         ("until the end", None),
@@ -253,10 +254,13 @@ POSE_PHRASES = PhraseTable(
 
 LOW_END_PHRASES = PhraseTable(
     [
-        ("to [the|its|their] min|minimum|lowest|low|zero [setting|position|level|heat|power|speed|flame]", None),
+        ("to [the|its|their] min|minimum|lowest|zero [setting|position|level|heat|power|speed|flame]", None),
+        ("on [the|its|their] min|minimum|lowest [setting|position|level|heat|power|speed|flame]", None),
+        ("to|on [the|its|their] low [setting|position|level|heat|power|speed|flame]", "low"),
     ]
 )
-"""The low end of a range ("turn the dial to zero", "set the knob to the minimum"): 0 % of the way."""
+"""The low end of a range ("turn the dial to zero", "set the knob to the minimum"): 0 % of the way;
+the "low" setting ("turn the burner to low"), which is on, ``ParserConfig.setting_low`` of it."""
 
 VAGUE_PHRASES = PhraseTable(
     [

@@ -545,8 +545,8 @@ class PhraseReader(AmountReader):
     def landmarks(self, np: NounPhrase, rel: RelationType, k: int, n: int, depth: int) -> int | None:
         """Parse the landmark(s) of relation ``rel`` at k and attach them to ``np``; index after, or None."""
         w = self.w
-        if rel == RelationType.ATTACHED_TO and self.amount_at(k, n):
-            return None  # "with a quarter turn", "at medium heat": amounts
+        if rel == RelationType.ATTACHED_TO and (self.amount_at(k, n) or self.amount_at(k - 1, n)):
+            return None  # "with a quarter turn", "at medium heat", "on low": amounts
         got = self.noun_phrase(k, n, depth + 1)
         if got is None:
             return None
