@@ -272,6 +272,9 @@ ACTIONS = _c("actions", [
     ("put the lid on", D("close", "lid")),
     ("put the lid back on the pot", [D("close", "lid"), L("pot")], [R(0, 1, "attached_to")]),
     ("put the light on", D("open", "light")),
+    ("light the burner", D("open", "burner")),  # to light: to switch on
+    ("ignite the left burner", D("open", "burner", ("left",))),
+    ("turn the light off", D("close", "light")),
     ("pull the handle on the door", [D("open", "handle", conf="mid"), L("door")], [R(0, 1, "attached_to")]),
 ])
 

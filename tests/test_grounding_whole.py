@@ -336,3 +336,28 @@ def test_a_pronoun_after_something_not_on_the_asset_is_the_order_before_it(partn
     assert closed.target.openness == pytest.approx(0.0) and milk.status is Status.ABSTAINED
     (d,) = [d for d in fridge.ground("open the top door and close it").directives if d.text == "it"]
     assert d.part == "link_1"  # a pronoun whose antecedent is found stays with it
+
+
+def test_a_burner_of_a_stove_is_the_knob_that_turns_it(partnet_dir):
+    """A stove's burners are not parts: "turn the right burner off" is its right knob (back to its rest
+    angle: the PartNet oven's knobs turn without end), "turn off the burners" every knob, "turn the
+    right burner to medium" the procedural oven's right knob, halfway; the oven answers to "stove".
+    A microwave has no burner to find."""
+    oven = load_asset(partnet_dir / "101773")
+    knobs = {n for n, p in oven.graph.parts.items() if p.label == "knob"}
+    d = _actionable(oven.ground("turn the right burner off", state={"joint_3": 1.0}))
+    knob = _actionable(oven.ground("turn the right knob off", state={"joint_3": 1.0}))
+    assert d.status is Status.EXECUTED and d.part == knob.part and d.target.value == 0.0, d.reason
+    res = oven.ground("turn off the burners")
+    assert {x.part for x in res.directives if x.status is Status.EXECUTED} == knobs, res.to_json()
+    d = _actionable(oven.ground("turn off the stove"))
+    assert "could not find" not in (d.question or "") and d.part not in knobs, d.question
+    gen = load_asset("procedural:oven:0")
+    d = _actionable(gen.ground("turn the right burner to medium"))
+    j = gen.graph.joint(d.joint)
+    assert d.status is Status.EXECUTED and d.part == "right_knob"
+    assert math.isclose(d.target.value, 0.5 * (j.lower + j.upper))
+    d = _actionable(gen.ground("turn on the left burner"))
+    assert d.part == "left_knob" and d.question == "Which position of the left knob turns the left burner on?"
+    d = _actionable(load_asset(partnet_dir / "7167").ground("turn the left burner on"))
+    assert d.status is Status.ABSTAINED and d.part is None

@@ -19,7 +19,7 @@ from .scene import Scene, carries
 from .scores import SIZE_WORDS, action_scores, frame_axes, null_score, ordinal_beyond, semantic_scores, spatial_scores
 from .states import in_state, not_there, state_word
 from .whole import (OPENS_TOGETHER, control_parts, names_object, object_category, opening_parts, switches_object,
-                    without_object_words)
+                    set_by_a_turn, without_object_words)
 
 __all__ = ["Node", "build_nodes", "root_of", "apart_pairs", "bare_pronoun", "on_the_object"]
 
@@ -127,6 +127,8 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
             d = replace(d, attributes=[*d.attributes, *implied])  # "open the freezer": the smaller door
         sem = sem_all[i]
         whole = False
+        if valves.any() and set_by_a_turn(d.head, asset, scene):  # "turn on the left burner": the left knob
+            sem = _opening_scores(scene, valves, encoder, cfg, semantic_mode, float(sem.min()))
         switching = switches_object(d)
         ways = controls if switching else openings  # "turn on the oven": a knob, not its door
         if not switching and not openings.any():

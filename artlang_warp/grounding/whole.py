@@ -29,8 +29,8 @@ from ..encoders.text import TextEncoder
 from ..language.graph import GENERIC_HEAD, Directive
 from .scene import Scene, moving_kinds
 
-__all__ = ["OPENING_NOUNS", "CONTROL_NOUNS", "OPENS_TOGETHER", "plain_words", "object_category", "object_names",
-           "opening_parts", "control_parts", "switches_object", "names_object", "without_object_words",
+__all__ = ["OPENING_NOUNS", "CONTROL_NOUNS", "OPENS_TOGETHER", "set_by_a_turn", "plain_words", "object_category",
+           "object_names", "opening_parts", "control_parts", "switches_object", "names_object", "without_object_words",
            "means_everything"]
 
 OPENING_NOUNS = frozenset({"door", "drawer", "lid", "flap", "hatch", "cover", "gate", "window", "shutter", "screen"})
@@ -40,6 +40,23 @@ CONTROL_NOUNS = frozenset({"switch", "knob", "button", "dial", "lever", "toggle"
 """Last words of the anchor phrases of parts that switch the object on and off: "turn on the faucet"
 turns its switch, "turn the oven on" one of its knobs or buttons (never its door)."""
 
+SET_BY_A_TURN: dict[str, frozenset[str]] = {
+    "heat": frozenset(), "burner": frozenset({"oven"}), "flame": frozenset({"oven"}), "gas": frozenset({"oven"}),
+}
+"""What a turning control sets, said in its place, and the categories where it is said (empty: any):
+"turn on the left burner" of a stove is its left knob, "turn the heat down" a knob (where no part is
+named so)."""
+
+
+def set_by_a_turn(head: str, asset: Asset, scene: Scene) -> bool:
+    """Whether ``head`` names what a turning control sets on this asset ("burner" on a stove, "heat")
+    rather than a part: no part's anchor phrase has the word."""
+    last = head.split()[-1] if head.split() else ""
+    where = SET_BY_A_TURN.get(last)
+    if where is None or where and object_category(asset, SET_BY_A_TURN_CATEGORIES) not in where:
+        return False
+    return not any(last in text.split() for text in scene.anchor_texts)
+
 OPENS_TOGETHER: dict[str, frozenset[str]] = {
     "box": frozenset(), "eyeglasses": frozenset({"leg"}), "trash can": frozenset(),
 }
@@ -47,7 +64,7 @@ OPENS_TOGETHER: dict[str, frozenset[str]] = {
 "fold the glasses" folds both legs (a pair of glasses opens by its legs, so "leg" is one of its
 opening nouns). Elsewhere several openings ask which ("open the fridge": which door)."""
 
-SWITCH_VERBS = frozenset({"turn", "switch", "power", "flip", "start", "stop"})
+SWITCH_VERBS = frozenset({"turn", "switch", "power", "flip", "start", "stop", "light", "ignite"})
 """Verbs that, read as open/close, mean on/off ("turn on", "switch off", "turn the oven on", "start the
 dishwasher")."""
 
@@ -56,7 +73,7 @@ EVERYDAY_NAMES = {
     "kitchen pot": ("pot", "saucepan"), "eyeglasses": ("glasses", "spectacles"),
     "trash can": ("bin", "trash bin", "garbage can", "rubbish bin", "waste bin"),
     "washing machine": ("washer", "machine", "laundry machine"), "refrigerator": ("fridge",), "table": ("desk",),
-    "microwave": ("microwave oven",), "oven": ("cooker",), "faucet": ("tap", "water", "sink"), "safe": ("strongbox",),
+    "microwave": ("microwave oven",), "oven": ("cooker", "stove"), "faucet": ("tap", "water", "sink"), "safe": ("strongbox",),
     "coffee machine": ("coffee maker",), "filing cabinet": ("file cabinet", "cabinet"),
     "cabinet": ("cupboard",), "wardrobe": ("closet",), "nightstand": ("bedside table",),
     "dresser": ("chest of drawers",), "toilet": ("loo",), "laptop": ("notebook", "computer"),
@@ -112,6 +129,10 @@ def _movable_ending_in(scene: Scene, nouns: frozenset[str]) -> np.ndarray:
 def control_parts(scene: Scene) -> np.ndarray:
     """(K,) bool: movable parts whose anchor phrase ends in a control noun ("knob", "top button")."""
     return _movable_ending_in(scene, CONTROL_NOUNS)
+
+
+SET_BY_A_TURN_CATEGORIES = {"oven": ()}
+"""The categories ``SET_BY_A_TURN`` names, as a table for ``object_category`` ("stove" → "oven")."""
 
 
 def object_category(asset: Asset, among=None) -> str:

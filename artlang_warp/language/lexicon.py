@@ -80,7 +80,7 @@ NP_CONT = MOD | ATTR | NOUN | ORD
 
 _VERB_LEMMAS: dict[str, tuple[str, ...]] = {
     "open": ("open", "unfold", "uncover", "unlatch", "unseal", "reopen", "extend", "deploy", "unclose",
-             "unshut", "expand", "unzip", "unscrew", "uncap", "unlid", "pry", "prise", "start"),
+             "unshut", "expand", "unzip", "unscrew", "uncap", "unlid", "pry", "prise", "start", "light", "ignite"),
     "close": ("close", "shut", "fold", "retract", "latch", "seal", "slam", "reclose", "stow", "tuck",
               "collapse", "cap", "stop", "cover"),
     "turn": ("turn", "rotate", "twist", "spin", "crank", "wind", "swivel", "pivot", "dial", "revolve",
