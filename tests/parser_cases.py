@@ -273,6 +273,11 @@ ACTIONS = _c("actions", [
     ("put the lid back on the pot", [D("close", "lid"), L("pot")], [R(0, 1, "attached_to")]),
     ("put the light on", D("open", "light")),
     ("light the burner", D("open", "burner")),  # to light: to switch on
+    # "Front" after a noun that ends the phrase is a piece of it, not a second part.
+    ("pull the drawer front", D("open", "drawer front", conf="mid")),  # "pull" alone: open, less sure
+    ("open the top drawer front", D("open", "drawer front", ("top",))),
+    ("close the drawer fronts", D("close", "drawer front", plural=True)),
+    ("open the drawer in front", D("open", "drawer", ("front",))),
     ("ignite the left burner", D("open", "burner", ("left",))),
     ("turn the light off", D("close", "light")),
     ("pull the handle on the door", [D("open", "handle", conf="mid"), L("door")], [R(0, 1, "attached_to")]),

@@ -172,3 +172,16 @@ def test_the_door_button_among_buttons_is_one_of_the_buttons():
     for command in ("open the door", "open the microwave door"):
         (d,) = _acted(microwave.ground(command))
         assert d.status is Status.EXECUTED and d.part == "door", command
+
+
+@pytest.mark.parametrize("command, plain", [("pull the top drawer front", "pull the top drawer"),
+                                            ("push the bottom drawer front in", "push the bottom drawer in"),
+                                            ("close the drawer fronts", "close the drawers")])
+def test_a_drawer_front_is_the_drawer(command, plain, partnet_dir):
+    """"The drawer front" is the drawer itself (it had been read as the drawer and a second part named
+    "front"): the same parts move to the same places as the order without "front"."""
+    chest = load_asset(partnet_dir / "45261")
+    state = {j.name: 0.5 * j.upper for j in chest.graph.movable_joints}
+    res, want = chest.ground(command, state=state), chest.ground(plain, state=state)
+    assert [(d.part, d.status) for d in res.directives] == [(d.part, d.status) for d in want.directives]
+    assert res.configuration == want.configuration and res.configuration != state

@@ -307,6 +307,8 @@ class PhraseReader(AmountReader):
                 return not self.np_start(j + 1, n) or bool(self.g[j + 1] & lx.NOUN)
             if tok == "top" and np.head and np.head[-1] in _HAS_A_TOP and not self.np_cont(j + 1, n):
                 return True  # "under the desk top": the desk's top, one noun
+            if tok in ("front", "fronts") and np.head and not self.np_cont(j + 1, n):
+                return True  # "pull the drawer front": the drawer's front, one noun
             if tag & (lx.PART | lx.MOD) and np.head:
                 return False  # "the drawer up", "the door back"
             if tag & lx.UNIT and np.head:
