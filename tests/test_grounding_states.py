@@ -184,6 +184,29 @@ def test_as_far_as_another_part_goes_where_that_part_stands():
     assert (d.status, d.joint) == (Status.EXECUTED, "right_knob_joint") and d.target.value == pytest.approx(1.0)
 
 
+def test_a_multiple_of_another_parts_opening_is_that_many_times_as_far():
+    """"Open the right door twice as far as the left one" is twice the left door's angle from its
+    closed end, "half as far" half of it; past the range it is rejected, never clipped; the landmark
+    does not move; two knobs with no known ends cannot tell a multiple."""
+    cabinet = load_asset("procedural:cabinet:0")
+    ends = {n: (c, o) for js in _kinds(cabinet).values() for n, c, o in js}
+    (lc, lo), rc = ends["left_door_joint"], ends["right_door_joint"][0]
+    left = {"left_door_joint": _at(lc, lo, 0.3)}
+    opened = abs(left["left_door_joint"] - lc)
+    for cmd, factor in (("open the right door twice as far as the left one", 2.0),
+                        ("open the right door half as far as the left door", 0.5)):
+        res = cabinet.ground(cmd, state=left)
+        d = res.directives[0]
+        assert (d.status, d.joint) == (Status.EXECUTED, "right_door_joint"), res.to_json()
+        assert abs(d.target.value - rc) == pytest.approx(factor * opened)
+        assert res.configuration["left_door_joint"] == left["left_door_joint"]
+    d = cabinet.ground("open the right door four times as far as the left one", state=left).directives[0]
+    assert d.status is Status.REJECTED and "outside its range" in d.reason
+    oven = load_asset("procedural:oven:0")
+    d = oven.ground("turn the right knob twice as far as the left knob", state={"left_knob_joint": 1.0}).directives[0]
+    assert d.status is Status.REJECTED and d.target is None, d.reason
+
+
 def test_more_or_less_than_another_part_steps_from_where_that_part_stands():
     """"10 degrees further than the left door" is 10° past the left door's opening; "a bit less than
     the left one" a vague step back from it; the landmark does not move; below closed is rejected."""

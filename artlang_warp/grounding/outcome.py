@@ -307,7 +307,8 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         d = replace(d, magnitude=replace(m, value=theta, unit="rad"))
     if d.magnitude.pose == "matched":  # "as far as the left door": where that part stands
         mark, name = matched if matched is not None else (None, "")
-        pose_at, note = matched_position(asset, scene, j, mark, start, act_cfg.endpoint_margin, name)
+        factor = d.magnitude.value if d.magnitude.type is MagnitudeType.ABSOLUTE_FRACTION else 1.0  # "twice as far"
+        pose_at, note = matched_position(asset, scene, j, mark, start, act_cfg.endpoint_margin, name, factor)
         if pose_at is not None and d.magnitude.type in (MagnitudeType.RELATIVE_FRACTION, MagnitudeType.RELATIVE_METRIC):
             where = note.replace(f"as far as {name}: ", "").replace(f"where {name} stands: ", "at ")
             note = f"a step from {name}, which is {where}"

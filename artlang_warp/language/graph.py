@@ -162,7 +162,9 @@ class Magnitude:
     rest value; or "matched" ("as far as the left door"), the position of the
     landmark of its ``matches`` relation. The type is absolute_metric, ``value`` and ``unit`` None;
     except for a step from the landmark's position ("10 degrees further than the left door", "a bit
-    less than the left one"): a relative type with its value, taken from there."""
+    less than the left one"): a relative type with its value, taken from there; and a multiple of the
+    landmark's opening ("twice as far as the left door", "half as wide as it"): absolute_fraction
+    with the factor in ``value``."""
 
     def to_json(self) -> dict:
         out = {"type": self.type.value, "value": self.value, "unit": self.unit, "vague": self.vague}

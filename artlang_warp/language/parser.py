@@ -8,6 +8,8 @@ frames, anaphora ("it", "them", "the other one"), elided heads and ids, edges an
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import replace
 
 from ..config import DEFAULT_PARSER, LIMITS, Limits, ParserConfig
@@ -202,6 +204,8 @@ class _Resolver:
             magnitude, mfactor = self._magnitude(amount, action)
             if amount is None and _matches(np):  # "open the right door as far as the left one"
                 magnitude = MATCHED
+            elif _matches(np) and _factor(amount) is not None:  # "twice as far as the left one"
+                magnitude = Magnitude(MagnitudeType.ABSOLUTE_FRACTION, _factor(amount), UNIT_FRACTION, pose="matched")
             elif amount is None and cl.lemma == "reset":  # "reset the drawer": back to its rest position
                 magnitude = REST
             elif _matches(np) and magnitude.type in (MagnitudeType.RELATIVE_FRACTION, MagnitudeType.RELATIVE_METRIC):
@@ -452,6 +456,18 @@ REST = Magnitude(MagnitudeType.ABSOLUTE_METRIC, None, None, pose="rest")
 
 def _matches(np: NounPhrase) -> bool:
     return any(rel == RelationType.MATCHES for rel, _, _ in np.rels)
+
+
+def _factor(amt: Amount | None) -> float | None:
+    """The multiple an amount says of a matched position: "twice" / "three times" (as far as the left
+    door), "half"; None for a step or a vague amount ("a bit more than the left one")."""
+    if amt is None:
+        return None
+    if amt.times:
+        return float(amt.value) / (2.0 * math.pi)  # counted as whole turns
+    if amt.kind == "fraction" and not (amt.vague or amt.rel or amt.bare) and amt.value is not None and amt.value > 0.0:
+        return float(amt.value)
+    return None
 
 
 def _instruments(clauses: list[Clause], w: list[str]) -> None:
