@@ -361,3 +361,19 @@ def test_a_burner_of_a_stove_is_the_knob_that_turns_it(partnet_dir):
     assert d.part == "left_knob" and d.question == "Which position of the left knob turns the left burner on?"
     d = _actionable(load_asset(partnet_dir / "7167").ground("turn the left burner on"))
     assert d.status is Status.ABSTAINED and d.part is None
+
+
+def test_pressing_the_whole_object_presses_its_button_or_shuts_it(partnet_dir):
+    """"Press the dishwasher" presses its one button (it had been rejected as its fixed body); "press
+    the oven" asks which of its buttons (its knobs turn and cannot be pressed); "press the stapler",
+    which has nothing to press, shuts it as "close the stapler" does (it had swung its magazine arm
+    160° open)."""
+    washer = load_asset(partnet_dir / "12553")
+    d = _actionable(washer.ground("press the dishwasher"))
+    assert d.status is Status.EXECUTED and washer.graph.parts[d.part].label == "button"
+    d = _actionable(load_asset(partnet_dir / "101773").ground("press the oven"))
+    assert d.status is Status.ABSTAINED and d.question.startswith("Which button")
+    stapler = load_asset(partnet_dir / "103100")
+    for cmd in ("press the stapler", "press down on the stapler"):
+        res, shut = stapler.ground(cmd), stapler.ground("close the stapler")
+        assert res.configuration == shut.configuration and _actionable(res).status is Status.EXECUTED, cmd

@@ -62,9 +62,12 @@ def _check_graph(text: str, g: DirectiveGraph) -> None:
             assert m.value is None and m.unit is None
         elif m.pose is not None and m.type is MagnitudeType.ABSOLUTE_METRIC:  # "until it is upright": from the geometry
             assert m.value is None and m.unit is None
-        elif m.pose is not None:  # "10 degrees further than the left door": a step from a matched position
-            assert m.pose == "matched" and m.type in (MagnitudeType.RELATIVE_METRIC, MagnitudeType.RELATIVE_FRACTION)
+        elif m.pose is not None:  # "10 degrees further than the left door": a step from a matched position;
+            # "twice as far as the left door": a multiple of it
+            assert m.pose == "matched" and m.type in (MagnitudeType.RELATIVE_METRIC, MagnitudeType.RELATIVE_FRACTION,
+                                                      MagnitudeType.ABSOLUTE_FRACTION)
             assert m.value is not None and math.isfinite(m.value)
+            assert m.type is not MagnitudeType.ABSOLUTE_FRACTION or m.value > 0.0
         else:
             assert m.value is not None and math.isfinite(m.value)
             if m.type in (MagnitudeType.ABSOLUTE_FRACTION, MagnitudeType.RELATIVE_FRACTION):

@@ -129,6 +129,13 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
         whole = False
         if valves.any() and set_by_a_turn(d.head, asset, scene):  # "turn on the left burner": the left knob
             sem = _opening_scores(scene, valves, encoder, cfg, semantic_mode, float(sem.min()))
+        if d.actionable and d.action is Action.PRESS and (controls.any() or openings.any()) and not d.plural \
+                and d.refers_to is None and not names_it[i] \
+                and names_object(texts[i], queries[i], asset, scene, encoder, cfg.object_match):
+            if controls.any():  # "press the dishwasher": its button
+                sem = _opening_scores(scene, controls, encoder, cfg, semantic_mode, float(sem.min()))
+            else:
+                d = replace(d, action=Action.CLOSE)  # "press the stapler", with nothing to press: its lid, shut
         switching = switches_object(d)
         ways = controls if switching else openings  # "turn on the oven": a knob, not its door
         if not switching and not openings.any():
