@@ -21,7 +21,7 @@ __all__ = ["Case", "D", "L", "R", "FREE_FORM", "TEMPLATED", "ALL_CASES"]
 
 _SI = {"deg": ("rad", math.pi / 180), "rad": ("rad", 1.0), "m": ("m", 1.0), "cm": ("m", 0.01),
        "mm": ("m", 0.001), "in": ("m", 0.0254), "turn": ("rad", 2 * math.pi),
-       "ft": ("m", 0.3048)}  # fmt: skip
+       "ft": ("m", 0.3048), "min": ("s", 60.0), "s": ("s", 1.0)}  # fmt: skip
 
 END = ("endpoint", None, None)
 
@@ -274,6 +274,11 @@ ACTIONS = _c("actions", [
     ("put the light on", D("open", "light")),
     ("light the burner", D("open", "burner")),  # to light: to switch on
     # "Front" after a noun that ends the phrase is a piece of it, not a second part.
+    # A time is a setting only for a timer, and no joint is marked in one; elsewhere a duration is skipped.
+    ("set the timer knob to 2 minutes", D("move", "timer knob", mag=am(2, "min"))),
+    ("set the timer for 5 minutes", D("move", "timer", mag=am(5, "min"))),
+    ("turn the timer to 30 seconds", D("turn", "timer", mag=am(30, "s"))),
+    ("hold the door open for 5 seconds", D("open", "door")),
     ("pull the drawer front", D("open", "drawer front", conf="mid")),  # "pull" alone: open, less sure
     ("open the top drawer front", D("open", "drawer front", ("top",))),
     ("close the drawer fronts", D("close", "drawer front", plural=True)),

@@ -377,3 +377,18 @@ def test_pressing_the_whole_object_presses_its_button_or_shuts_it(partnet_dir):
     for cmd in ("press the stapler", "press down on the stapler"):
         res, shut = stapler.ground(cmd), stapler.ground("close the stapler")
         assert res.configuration == shut.configuration and _actionable(res).status is Status.EXECUTED, cmd
+
+
+def test_a_time_set_on_a_timer_moves_nothing_and_says_why(partnet_dir):
+    """A microwave's timer is one of its knobs, and no knob is marked in minutes: "set the timer for 5
+    minutes" / "set the timer knob to 2 minutes" move nothing and say how to ask instead (the first had
+    been "I could not find the timer", the second a turn to 2 % of the range); a duration said of
+    another order is still skipped ("open the door for 5 seconds" opens it)."""
+    microwave = load_asset(partnet_dir / "7167")
+    knobs = {n for n, p in microwave.graph.parts.items() if p.label == "knob"}
+    for cmd in ("set the timer for 5 minutes", "set the timer knob to 2 minutes"):
+        res = microwave.ground(cmd)
+        d = _actionable(res)
+        assert d.status is Status.REJECTED and d.part in knobs and "not marked in time" in d.reason, (cmd, d.reason)
+        assert res.configuration == microwave.graph.rest_configuration()
+    assert _actionable(microwave.ground("open the door for 5 seconds")).status is Status.EXECUTED

@@ -172,7 +172,7 @@ def test_json_shape() -> None:
         m = d["magnitude"]
         assert m["type"] in {t.value for t in MagnitudeType}
         assert m["value"] is None or isinstance(m["value"], float)
-        assert m["unit"] in {"fraction", "rad", "m", None}
+        assert m["unit"] in {"fraction", "rad", "m", "s", None}
         assert d["frame"] in {"camera", "user", "object"}
         assert isinstance(d["stage"], int) and d["stage"] >= 1
         assert isinstance(d["actionable"], bool) and isinstance(d["plural"], bool)

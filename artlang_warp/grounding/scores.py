@@ -575,6 +575,9 @@ def endpoint_displacements(asset, scene: Scene, part_index: int, state: dict[str
     return out[0], out[1]
 
 
+TIME_REASON = "its positions are not marked in time; say how far to turn it (e.g. 'by 90 degrees')"
+"""Why a time said as a setting ("set the timer to 2 minutes") moves no joint."""
+
 OFF_AT_REST = -1.0
 """Action score of a part that turns without end for "turn it off" (its rest angle): below a part
 with a closed end, so "turn off the oven" keeps to the controls that have one."""
@@ -620,8 +623,8 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
                 score[i] = ARC_PENALTY  # "open the door 3 inches": its edge travels that far
             else:
                 score[i] = NEG
-                reasons[i] = "it slides, so an angle does not apply" if j.unit == "m" else \
-                    "it rotates, so a distance does not apply"
+                reasons[i] = TIME_REASON if m.unit == "s" else "it slides, so an angle does not apply" \
+                    if j.unit == "m" else "it rotates, so a distance does not apply"
                 continue
         if a in (Action.OPEN, Action.CLOSE):
             if j.type is JointType.CONTINUOUS and turns_back_to_rest(d):

@@ -42,10 +42,11 @@ turns its switch, "turn the oven on" one of its knobs or buttons (never its door
 
 SET_BY_A_TURN: dict[str, frozenset[str]] = {
     "heat": frozenset(), "burner": frozenset({"oven"}), "flame": frozenset({"oven"}), "gas": frozenset({"oven"}),
+    "timer": frozenset({"oven", "microwave"}),
 }
 """What a turning control sets, said in its place, and the categories where it is said (empty: any):
-"turn on the left burner" of a stove is its left knob, "turn the heat down" a knob (where no part is
-named so)."""
+"turn on the left burner" of a stove is its left knob, "turn the heat down" a knob, "set the timer" of
+a microwave one of its knobs (where no part is named so)."""
 
 
 def set_by_a_turn(head: str, asset: Asset, scene: Scene) -> bool:
@@ -131,7 +132,7 @@ def control_parts(scene: Scene) -> np.ndarray:
     return _movable_ending_in(scene, CONTROL_NOUNS)
 
 
-SET_BY_A_TURN_CATEGORIES = {"oven": ()}
+SET_BY_A_TURN_CATEGORIES = {"oven": (), "microwave": ()}
 """The categories ``SET_BY_A_TURN`` names, as a table for ``object_category`` ("stove" → "oven")."""
 
 

@@ -21,6 +21,10 @@ __all__ = ["Amount", "AmountReader"]
 _TIMES_WORDS = {"once": 1, "twice": 2, "thrice": 3}
 """Counts of whole turns said in one word ("spin the wheel twice")."""
 
+_SECONDS = {"second": 1.0, "seconds": 1.0, "sec": 1.0, "secs": 1.0, "s": 1.0, "minute": 60.0, "minutes": 60.0,
+            "min": 60.0, "mins": 60.0, "hour": 3600.0, "hours": 3600.0, "ms": 1e-3, "millisecond": 1e-3,
+            "milliseconds": 1e-3}
+"""Time words in an amount, in seconds ("to 2 minutes"); a duration elsewhere is skipped ("wait 2 s")."""
 _AMOUNT_NOUNS = frozenset({"angle", "position", "opening", "tilt", "incline", "setting", "mark", "gap"})
 """Nouns that an amount with a unit describes rather than a part ("a 100 degree angle")."""
 _SETTING_NOUNS = frozenset({"setting", "heat", "power", "speed", "level", "position", "flame"})
@@ -290,6 +294,10 @@ class AmountReader:
         if j < n and w[j] in UNITS and not (w[j] == "in" and self.np_start(j + 1, n)):
             unit, factor = UNITS[w[j]]
             return Amount("metric", value * factor, unit), j + 1
+        if j < n and w[j] in _SECONDS:  # "set the timer to 2 minutes": a time, which no joint is marked in
+            amt = Amount("metric", value * _SECONDS[w[j]], "s")
+            amt.rel = False  # "for 5 minutes" sets the timer to that; "by" still makes a step
+            return amt, j + 1
         if j < n and (w[j] in PERCENT_WORDS or (w[j] == "per" and j + 1 < n and w[j + 1] == "cent")):
             j += 2 if w[j] == "per" else 1
             m = lx.OF_WAY.match(w, j, n) if j < n else None

@@ -567,8 +567,12 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
         if tag & (lx.DIGIT | lx.NUMW) or tok in DURATION_PRE:
             k = i + 1 if tok in DURATION_PRE else i
             got_n = parse_number(w, k, b) if k < b and g[k] & (lx.DIGIT | lx.NUMW) else None
-            if got_n is not None and got_n[1] < b and w[got_n[1]] in lx.TIME_WORDS:
+            timer = bool(open_nps) and "timer" in open_nps[-1].head  # "set the timer for 5 minutes": a setting
+            if got_n is not None and got_n[1] < b and w[got_n[1]] in lx.TIME_WORDS and not timer:
                 i = got_n[1] + 1  # "wait 2 seconds", "slowly over 3 seconds": durations are not amounts
+                continue
+            if got_n is not None and timer and tok in DURATION_PRE:
+                i += 1  # the amount is read from the number on
                 continue
             last = open_nps[-1] if open_nps else None
             if last is not None and last.indexed and last.conj_after and tok not in DURATION_PRE:

@@ -152,7 +152,8 @@ class Magnitude:
     """The amount in ``unit``; None for an endpoint. Relative values are signed along the action
     (negative for "less"). Parsed faithfully: "by 900%" gives 9.0, left to the target stage to reject."""
     unit: str | None = None
-    """``"fraction"`` for fraction types, ``"rad"`` or ``"m"`` for metric types (SI), None for endpoint."""
+    """``"fraction"`` for fraction types, ``"rad"`` or ``"m"`` for metric types (SI), None for endpoint;
+    ``"s"`` for a time said as a setting ("set the timer to 2 minutes"), which no joint takes."""
     vague: bool = False
     """True when the value comes from a vague amount ("a little", "a crack"); see ``ParserConfig``."""
     pose: str | None = None
