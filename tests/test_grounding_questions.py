@@ -55,3 +55,16 @@ def test_a_plural_with_nothing_before_it_asks_which_ones(category):
     assert every == ("both" if len(options) == 2 else "all of them")
     answers = [_order(asset.ground(f"open {o}")) for o in options]
     assert sorted(a.part for a in answers) == sorted(d.candidates), d.question
+
+
+@pytest.mark.parametrize("command", ["halfway", "a bit more", "go to 50%", "to the left", "bake at 350"])
+def test_a_command_that_names_no_part_asks_which_part(command, partnet_dir):
+    """A command with an amount or a direction and no part at all asks which part, listing the parts
+    that move (it had asked "What should I do with : open, close, turn or press it?" and "I could not
+    find . Did you mean ..."); nothing moves."""
+    asset = load_asset(partnet_dir / "44781")
+    res = asset.ground(command)
+    (d,) = res.directives
+    assert d.status is Status.ABSTAINED and d.reason == "the command names no part", d.reason
+    assert d.question.startswith("Which part should I move: ") and "the drawer" in d.question, d.question
+    assert res.configuration == asset.graph.rest_configuration()

@@ -180,6 +180,17 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
         r.reason = "ambiguous: several parts fit equally well"
         r.question = clarifying_question(d.head, ties[:6], scene, asset.graph.frame, d.frame)
         return r
+    if d.actionable and not d.text.strip():  # "halfway", "a bit more", "go to 50%": no part said at all
+        movers = generic_movers(node, scene, asset) if d.action is not None else \
+            [o for o in range(len(scene.names)) if scene.joints[o] is not None]
+        entry = VERBS.get(d.verb.split()[0]) if d.verb else None
+        verb = d.verb if entry is not None and entry[0] not in ("unknown", "light") else \
+            d.action.value if d.action is not None else "move"
+        r.candidates = [scene.names[o] for o in movers[:6]]
+        r.reason = "the command names no part"
+        opts = part_phrases(movers, scene, asset.graph.frame, d.frame, among_all=True) if 1 < len(movers) <= 6 else []
+        r.question = f"Which part should I {verb}" + (f": {spoken_list(opts)}?" if opts else "?")
+        return r
     if d.actionable and d.action is not None and names_no_kind(d):
         # "open the one on the right" with nothing before it: the parts that could do it, one per joint.
         movers = generic_movers(node, scene, asset)
