@@ -185,3 +185,14 @@ def test_a_drawer_front_is_the_drawer(command, plain, partnet_dir):
     res, want = chest.ground(command, state=state), chest.ground(plain, state=state)
     assert [(d.part, d.status) for d in res.directives] == [(d.part, d.status) for d in want.directives]
     assert res.configuration == want.configuration and res.configuration != state
+
+
+def test_a_cameras_shutter_is_one_of_its_buttons(partnet_dir):
+    """"Press the shutter" on the PartNet camera asks which of its two buttons (it had found nothing),
+    as "press the button" does; the lens is its "zoom ring"."""
+    camera = load_asset(partnet_dir / "102873")
+    (d,) = _acted(camera.ground("press the shutter"))
+    (b,) = _acted(camera.ground("press the button"))
+    assert d.status is Status.ABSTAINED and set(d.candidates) == set(b.candidates) and d.question.startswith("Which button")
+    (z,) = _acted(camera.ground("turn the zoom ring by 30 degrees"))
+    assert z.status is Status.EXECUTED and camera.graph.parts[z.part].label == "lens"

@@ -33,7 +33,7 @@ EVERYDAY_PART_NAMES: dict[str, dict[str, tuple[str, ...]]] = {
     "toilet": {"lid": ("cover",)},
     "stapler": {"lid": ("top", "arm", "head")},
     "washing machine": {"door": ("hatch", "porthole", "window")},
-    "camera": {"lens": ("zoom", "zoom ring", "focus ring")},
+    "camera": {"lens": ("zoom", "zoom ring", "focus ring"), "button": ("shutter", "shutter release", "trigger")},
     "refrigerator": {"drawer": ("freezer", "freezer drawer", "crisper"), "door": ("freezer", "freezer door")},
 }
 """Category → part kind (the last word of its anchor phrase) → what people call it."""
