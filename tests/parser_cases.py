@@ -378,6 +378,8 @@ MAGNITUDES = _c("magnitudes", [
     # Settings after "on" are the amount, not "switch on"; "low" is on, just past the low end.
     ("put the burner on medium", D("move", "burner", mag=af(0.5))),
     ("leave the knob on the high setting", D("move", "knob")),
+    ("put the knob on the medium setting", D("move", "knob", mag=af(0.5))),
+    ("turn the knob to the medium setting", D("turn", "knob", mag=af(0.5))),
     ("put the left knob on low", D("move", "knob", ("left",), mag=af(P.setting_low))),
     ("switch the burner on low heat", D("open", "burner", mag=af(P.setting_low))),
     ("turn the burner to low", D("turn", "burner", mag=af(P.setting_low))),

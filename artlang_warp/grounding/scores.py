@@ -628,7 +628,7 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
                 continue
         if a in (Action.OPEN, Action.CLOSE):
             if j.type is JointType.CONTINUOUS and turns_back_to_rest(d):
-                score[i] = -2.0  # "turn the knob off": its rest angle, where a part with a closed end fits better
+                score[i] = OFF_AT_REST  # "turn the knob off": its rest angle
             elif j.type is JointType.CONTINUOUS:
                 score[i], reasons[i] = NEG, "it turns without end and has no open or closed position"
         elif a is Action.TURN:

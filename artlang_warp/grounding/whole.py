@@ -48,6 +48,9 @@ SET_BY_A_TURN: dict[str, frozenset[str]] = {
 "turn on the left burner" of a stove is its left knob, "turn the heat down" a knob, "set the timer" of
 a microwave one of its knobs (where no part is named so)."""
 
+SET_BY_A_TURN_CATEGORIES = {"oven": (), "microwave": ()}
+"""The categories ``SET_BY_A_TURN`` names, as a table for ``object_category`` ("stove" → "oven")."""
+
 
 def set_by_a_turn(head: str, asset: Asset, scene: Scene) -> bool:
     """Whether ``head`` names what a turning control sets on this asset ("burner" on a stove, "heat")
@@ -57,6 +60,7 @@ def set_by_a_turn(head: str, asset: Asset, scene: Scene) -> bool:
     if where is None or where and object_category(asset, SET_BY_A_TURN_CATEGORIES) not in where:
         return False
     return not any(last in text.split() for text in scene.anchor_texts)
+
 
 OPENS_TOGETHER: dict[str, frozenset[str]] = {
     "box": frozenset(), "eyeglasses": frozenset({"leg"}), "trash can": frozenset(),
@@ -130,10 +134,6 @@ def _movable_ending_in(scene: Scene, nouns: frozenset[str]) -> np.ndarray:
 def control_parts(scene: Scene) -> np.ndarray:
     """(K,) bool: movable parts whose anchor phrase ends in a control noun ("knob", "top button")."""
     return _movable_ending_in(scene, CONTROL_NOUNS)
-
-
-SET_BY_A_TURN_CATEGORIES = {"oven": (), "microwave": ()}
-"""The categories ``SET_BY_A_TURN`` names, as a table for ``object_category`` ("stove" → "oven")."""
 
 
 def object_category(asset: Asset, among=None) -> str:

@@ -120,12 +120,14 @@ class AmountReader:
         vague_values, few = self.vague, self.few
         # "medium" is a setting only after "to" / "at" / "on" (read here or by the relation before it):
         # "turn it to medium", "at medium heat"; "the medium drawer" is a size
-        setting = w[i] == "medium" and i > 0 and w[i - 1] in ("to", "at", "on")
+        before = i - 2 if i > 1 and w[i - 1] in ("the", "its", "their") else i - 1  # "to the medium setting"
+        setting = w[i] == "medium" and before >= 0 and w[before] in ("to", "at", "on")
         on_setting = w[i] == "on" and self._setting_after_on(i + 1, n)
         if not g[i] & (lx.AMT | lx.MARK | lx.NUMW | lx.DIGIT | lx.UNIT) and not (setting or on_setting):
             return None
-        if on_setting and w[i + 1] == "medium":
-            got = self.amount(i + 1, n)
+        said = i + 2 if on_setting and w[i + 1] in ("the", "its", "their") else i + 1
+        if on_setting and w[said] == "medium":
+            got = self.amount(said, n)
             if got is not None:
                 got[0].rel = False  # a setting is a position, not a step
             return got
@@ -188,8 +190,10 @@ class AmountReader:
         if amt is None and (tok in ("halfway", "midway") or half_way):
             amt = Amount("fraction", 0.5, "fraction")
             k += 1 if tok in ("halfway", "midway") else 2
-        if amt is None and tok == "medium" and (k > i or setting) and (k + 1 >= n or w[k + 1] in _SETTING_NOUNS
-                                                           or not self.np_cont(k + 1, n)):  # "turn it to medium (heat)"
+        if amt is None and tok in ("the", "its", "their") and k > i and k + 1 < n and w[k + 1] == "medium":
+            k, tok = k + 1, "medium"  # "to the medium setting"
+        if amt is None and tok == "medium" and (k > i or setting) and (k + 1 >= n or w[k + 1] in _SETTING_NOUNS or not (
+                self.np_cont(k + 1, n) or w[k + 1] in ("one", "ones"))):  # "turn it to medium (heat)", not "the medium one"
             amt, k = Amount("fraction", 0.5, "fraction"), k + 2 if k + 1 < n and w[k + 1] in _SETTING_NOUNS else k + 1
         if amt is None and (tok in ("few", "several") or (tok == "a" and k + 1 < n and w[k + 1] == "few")):
             j = k + (2 if tok == "a" else 1)
