@@ -357,3 +357,15 @@ def test_reset_goes_back_to_the_rest_position(partnet_dir):
         res = box.ground(command, state={"joint_0": -1.0, "joint_1": -1.5})
         assert res.configuration == pytest.approx(rest), command
     assert box.ground("close the box").configuration != pytest.approx(rest)  # closed is not its rest
+
+
+def test_closing_most_of_the_way_what_is_closed_further_moves_nothing():
+    """"Close the lid most of the way" on a closed laptop is already done: rejected with where it stands
+    (it had read as a step past closed: "would take it 29.76° past closed"); from wide open it closes
+    to a quarter open."""
+    laptop = load_asset("procedural:laptop:0")
+    (d,) = laptop.ground("close the lid most of the way").directives
+    assert d.status is Status.REJECTED and d.reason == "the lid is already closed further than that (0% open)"
+    j = laptop.graph.joint("lid_joint")
+    (d,) = laptop.ground("close the lid most of the way", state={"lid_joint": j.upper}).directives
+    assert d.status is Status.EXECUTED and d.target.openness == pytest.approx(0.25)
