@@ -17,6 +17,7 @@ from ..encoders.vlm import GENERIC_LABEL
 from ..language.graph import Action, Direction, Directive, Frame, MagnitudeType, RelationType, Side
 from .poses import takes_distance
 from .scene import Scene, moves_with
+from .whole import switches_object
 
 __all__ = [
     "frame_axes",
@@ -629,6 +630,9 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
         if a in (Action.OPEN, Action.CLOSE):
             if j.type is JointType.CONTINUOUS and turns_back_to_rest(d):
                 score[i] = OFF_AT_REST  # "turn the knob off": its rest angle
+            elif j.type is JointType.CONTINUOUS and a is Action.OPEN and switches_object(d):  # "turn the knob on"
+                score[i], reasons[i] = NEG, "it turns without end, so no angle of it is known to be on; say by " \
+                                            "how much to turn it (e.g. 'by 90 degrees')"
             elif j.type is JointType.CONTINUOUS:
                 score[i], reasons[i] = NEG, "it turns without end and has no open or closed position"
         elif a is Action.TURN:
