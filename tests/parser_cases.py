@@ -780,6 +780,11 @@ ROBUSTNESS = _c("robustness", [
     ("open the tabel drawer", D("open", "table drawer")),
     ("rotate the knob 90 degres", D("turn", "knob", mag=rm(90, "deg"))),
     ("trun the knbo", D("turn", "knob", conf="mid")),
+    # A common English word is what was meant, unless a letter was left out or two swapped.
+    ("cook the food", D(None, "food", conf="low")),  # not "look the fold"
+    ("bake a cake", D(None, "cake", conf="low")),
+    ("open the drawer with the spoons", [D("open", "drawer"), L("spoon", plural=True)], [R(0, 1, "attached_to")]),
+    ("lose the door", D("close", "door", conf="any")),  # "close", a letter left out
     ("open the smal drawr", D("open", "drawer", attrs=("small",), conf="mid")),
     ("pull out the botom drwer", D("open", "drawer", ("bottom",), direction="out", conf="mid")),
     ("open link 3", D("open", "link", ordinal=(3, "left"))),

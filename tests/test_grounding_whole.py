@@ -392,3 +392,26 @@ def test_a_time_set_on_a_timer_moves_nothing_and_says_why(partnet_dir):
         assert d.status is Status.REJECTED and d.part in knobs and "not marked in time" in d.reason, (cmd, d.reason)
         assert res.configuration == microwave.graph.rest_configuration()
     assert _actionable(microwave.ground("open the door for 5 seconds")).status is Status.EXECUTED
+
+
+@pytest.mark.parametrize("command", ["preheat the oven", "bake a cake", "cook the food"])
+def test_a_verb_that_moves_no_joint_asks_what_to_do(command, partnet_dir):
+    """Cooking verbs name no motion: "preheat the oven" asks what to do with it (it had been rejected
+    as moving the fixed oven body), "bake a cake" / "cook the food" ask too (they had been corrected to
+    "make a" and "look the fold"); nothing moves."""
+    oven = load_asset(partnet_dir / "101773")
+    res = oven.ground(command)
+    d = _actionable(res)
+    assert d.status is Status.ABSTAINED and d.question.startswith("What should I do with"), (d.reason, d.question)
+    assert d.reason == f"I do not know how to '{command.split()[0]}'"
+    assert res.configuration == oven.graph.rest_configuration()
+
+
+def test_an_action_on_the_fixed_body_named_is_rejected_with_why(partnet_dir):
+    """"Open the oven body" is found and cannot open: rejected with why (it had asked "I could not find
+    the oven body. Did you mean the oven body, ...?")."""
+    oven = load_asset(partnet_dir / "101773")
+    for cmd in ("open the oven body", "press the body"):
+        d = _actionable(oven.ground(cmd))
+        assert d.status is Status.REJECTED and d.reason == "the oven body: it is fixed and cannot move", cmd
+        assert oven.graph.parts[d.part].label == "oven body"

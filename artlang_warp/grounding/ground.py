@@ -383,7 +383,7 @@ def _blocked_referent(node: Node, opt: int, k: int) -> int | None:
     Executing on another kind of part instead would act on something the user did not name, so the
     directive is rejected with the reason the named part cannot do it.
     """
-    if not node.d.actionable:
+    if not node.d.actionable or node.d.action is None:  # an unknown verb: ask what to do, not why not
         return None
     named = int(np.argmax(node.unary_without_action))
     if np.isfinite(node.act[named]) or node.unary_without_action[named] <= node.null:

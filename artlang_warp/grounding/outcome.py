@@ -163,7 +163,7 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
         return r
     u = node.unary_without_action
     best = int(np.argmax(u))
-    if d.actionable and not np.isfinite(node.act[best]) and u[best] > node.null:
+    if d.actionable and d.action is not None and not np.isfinite(node.act[best]) and u[best] > node.null:
         r = result(d, Status.REJECTED, scene, asset, best, margin)
         r.joint = scene.joints[best]
         r.reason = f"{rejected_name(node, asset, scene, best)}: {node.act_reasons[best]}"
@@ -204,6 +204,12 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
             else:
                 r.question = clarifying_question(GENERIC_HEAD, movers, scene, asset.graph.frame, d.frame)
             return r
+    said = [o for o, t in enumerate(scene.anchor_texts) if d.head and (t == d.head or t.endswith(" " + d.head))]
+    if d.actionable and d.action is not None and len(said) == 1 and not np.isfinite(node.act[said[0]]):
+        r = result(d, Status.REJECTED, scene, asset, said[0], margin)  # "open the oven body": it cannot
+        r.joint = scene.joints[said[0]]
+        r.reason = f"{rejected_name(node, asset, scene, said[0])}: {node.act_reasons[said[0]]}"
+        return r
     ranked = [int(o) for o in np.argsort(-node.sem, kind="stable")][:3]
     r.candidates = [scene.names[o] for o in ranked]
     names = list(dict.fromkeys(scene.anchor_texts[o] for o in ranked))

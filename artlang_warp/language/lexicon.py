@@ -103,7 +103,7 @@ _VERB_LEMMAS: dict[str, tuple[str, ...]] = {
     # one letter from "fold") but read like an unknown verb.
     "unknown": ("grab", "grasp", "touch", "clean", "wipe", "inspect", "remove", "wash", "lock", "unlock",
                 "knock", "kick", "tighten", "loosen", "repair", "paint", "dust", "polish", "examine", "lick",
-                "shake", "hug"),
+                "shake", "hug", "bake", "cook", "preheat", "reheat", "boil", "fry", "toast", "defrost", "thaw"),
 }  # fmt: skip
 
 _DOUBLING = {"shut", "pop", "tap", "drag", "spin", "flip", "slam", "hit", "set", "put", "get", "let",
