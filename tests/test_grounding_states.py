@@ -301,6 +301,18 @@ def test_a_vague_open_past_its_point_goes_a_little_further_never_back(category):
     assert checked >= 4
 
 
+def test_a_few_inches_out_of_a_drawer_out_further_is_that_much_further(partnet_dir):
+    """The PartNet table 23807's drawers rest 8.8 cm out of closed: "pull out the lowest drawer a few
+    inches" moves it 3 inches further out (it had pushed it in to 3 inches from closed); a stated
+    distance ("open it 3 cm") stays a position from closed."""
+    desk = load_asset(partnet_dir / "23807")
+    d = [x for x in desk.ground("pull out the lowest drawer a few inches").directives if x.actionable][0]
+    j = desk.graph.joint(d.joint)
+    assert d.status is Status.EXECUTED and d.target.value == pytest.approx(j.rest + DEFAULT_PARSER.vague_few * 0.0254)
+    d = [x for x in desk.ground("open the lowest drawer 3 cm").directives if x.actionable][0]
+    assert d.target.value == pytest.approx(j.lower + 0.03)
+
+
 def test_close_whatever_is_open_closes_every_open_part():
     """"Close whatever is open" closes the open door and the open drawer, not a question between them."""
     cabinet = load_asset("procedural:cabinet:0")

@@ -118,6 +118,8 @@ def convert_target(d: Directive, joint: Joint, q_now: float, *, q_closed: float 
         target = q_now + sigma * v * span
     elif m.type is MagnitudeType.ABSOLUTE_METRIC:
         target = qc + u * v if opening or joint.type is not JointType.CONTINUOUS else v
+        if m.vague and opening and sigma > 0 and (target - q_now) * u < 0:
+            target = q_now + u * v  # "pull it out a few inches" where it is out further: that much further
     else:  # relative metric
         target = q_now + sigma * u * v
     if not opening and d.direction is None and m.type in _STEPS and joint.type is not JointType.CONTINUOUS \

@@ -339,7 +339,8 @@ class PhraseReader(AmountReader):
             tok = w[j]
             order = lx.FILLER_PHRASES.match(w, j, n) if tok in _ORDER_FIRST else None
             if order is not None and not (tok == "from" and np.ord_index is not None and np.ord_from is None
-                                          and w[order[1] - 1] in _UPWARDS):  # "the third from the bottom up"
+                                          and (w[order[1] - 1] in _UPWARDS or "one" in w[j:order[1]]
+                                               or "turn" in w[j:order[1]])):  # "the third from the bottom up"
                 break  # "open the drawers one by one", "the doors from left to right": how, not which
             # Digit index: "drawer 2", "drawer number 2", "door #1", "door two".
             if np.ord_index is None and (np.head or np.one):
