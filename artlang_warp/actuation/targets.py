@@ -114,6 +114,9 @@ def convert_target(d: Directive, joint: Joint, q_now: float, *, q_closed: float 
                                  f"{what} is already closed further than that")
         if m.vague and opening and sigma * (target - q_now) * u < 0:
             target = q_now + sigma * v * span  # "open it a bit" past that point: a bit further, never back
+            if not joint.contains(target, tol=_TOL):
+                return TargetOutcome(None, None, f"{what} is already {(q_now - qc) / span:.0%} open; {v:.0%} "
+                                                 "further would take it past its open end")
     elif m.type is MagnitudeType.RELATIVE_FRACTION:
         target = q_now + sigma * v * span
     elif m.type is MagnitudeType.ABSOLUTE_METRIC:
