@@ -792,6 +792,9 @@ ROBUSTNESS = _c("robustness", [
     ("open the smal drawr", D("open", "drawer", attrs=("small",), conf="mid")),
     ("pull out the botom drwer", D("open", "drawer", ("bottom",), direction="out", conf="mid")),
     ("open link 3", D("open", "link", ordinal=(3, "left"))),
+    ("open link_3", D("open", "link_3")),  # a name, as the URDF spells it
+    ("set joint_0 to 30 degrees", D("move", "joint_0", mag=am(30, "deg"))),
+    ("open left_door and right_door", [D("open", "left_door"), D("open", "right_door")]),
     ("open the oven", D("open", "oven")),
     ("open the café door", D("open", "cafe door")),
     ("open the ｄｏｏｒ", D("open", "door")),

@@ -196,3 +196,24 @@ def test_a_cameras_shutter_is_one_of_its_buttons(partnet_dir):
     assert d.status is Status.ABSTAINED and set(d.candidates) == set(b.candidates) and d.question.startswith("Which button")
     (z,) = _acted(camera.ground("turn the zoom ring by 30 degrees"))
     assert z.status is Status.EXECUTED and camera.graph.parts[z.part].label == "lens"
+
+
+def test_a_part_or_joint_named_as_the_urdf_names_it_is_that_part(partnet_dir):
+    """Scripts name links and joints as the files do: "open link_1" opens link_1, "set joint_0 to 30
+    degrees" moves joint_0's part to 30°, "the drawer above link_0" uses link_0 as the landmark (they
+    had found nothing: "link_1" was read as "link" number 1, "joint_0" as "joint" and an amount 0); a
+    name the asset lacks finds nothing."""
+    import math
+
+    asset = load_asset(partnet_dir / "44781")
+    (d,) = _acted(asset.ground("open link_1"))
+    assert (d.status, d.part, d.joint) == (Status.EXECUTED, "link_1", "joint_1")
+    (d,) = _acted(asset.ground("set joint_0 to 30 degrees"))
+    assert (d.status, d.part) == (Status.EXECUTED, "link_0") and d.target.value == pytest.approx(math.radians(30))
+    (d,) = _acted(asset.ground("open the drawer above link_0"))
+    assert d.status is Status.EXECUTED and asset.graph.parts[d.part].label == "drawer"
+    (d,) = _acted(asset.ground("open link_9"))
+    assert d.status is Status.ABSTAINED
+    cabinet = load_asset("procedural:cabinet:0")
+    (d,) = _acted(cabinet.ground("open left_door halfway"))
+    assert (d.status, d.part) == (Status.EXECUTED, "left_door") and d.target.openness == pytest.approx(0.5)

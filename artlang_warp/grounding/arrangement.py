@@ -160,4 +160,6 @@ def describe(d: Directive) -> str:
         n = d.ordinal.index
         nth = _ORDINALS[n - 1] if 1 <= n <= len(_ORDINALS) else f"{n}th"
         phrase = f"{nth} {phrase} from the {d.ordinal.from_.value}"
+    if not d.modifiers and not d.attributes and d.ordinal is None and "_" in d.head:
+        return d.head  # a name as the asset's files spell it: "link_0"
     return f"the {phrase}"

@@ -14,7 +14,7 @@ from ..encoders.text import TextEncoder
 from ..language.graph import Action, Directive, DirectiveGraph, Frame, MagnitudeType, RelationType
 from ..language.lexicon import VERBS
 from .arrangement import plural_noun
-from .part_names import as_part_kind, implied_attributes, named_by_a_modifier, without_unknown_compounds
+from .part_names import as_part_kind, implied_attributes, named_by_a_modifier, named_link, without_unknown_compounds
 from .scene import Scene, carries
 from .scores import SIZE_WORDS, action_scores, frame_axes, null_score, ordinal_beyond, semantic_scores, spatial_scores
 from .states import in_state, not_there, state_word
@@ -127,6 +127,9 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
             d = replace(d, attributes=[*d.attributes, *implied])  # "open the freezer": the smaller door
         sem = sem_all[i]
         whole = False
+        link = named_link(d.head, asset, scene)
+        if link is not None:  # "open link_1", "set joint_0 to 30 degrees": that part, by its own name
+            sem = np.where(np.arange(k) == link, max(1.0, float(sem.max())), float(sem.min()))
         if valves.any() and set_by_a_turn(d.head, asset, scene):  # "turn on the left burner": the left knob
             sem = _opening_scores(scene, valves, encoder, cfg, semantic_mode, float(sem.min()))
         if d.actionable and d.action is Action.PRESS and (controls.any() or openings.any()) and not d.plural \

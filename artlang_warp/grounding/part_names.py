@@ -20,7 +20,7 @@ from ..language.lexicon import COMPONENT_NOUNS
 from .scene import Scene, moving_kinds
 from .whole import EVERYDAY_NAMES, object_category, object_names
 
-__all__ = ["EVERYDAY_PART_NAMES", "ANY_CATEGORY_NAMES", "IMPLIED_SIZE", "REGION_NOUNS", "as_part_kind",
+__all__ = ["EVERYDAY_PART_NAMES", "ANY_CATEGORY_NAMES", "IMPLIED_SIZE", "REGION_NOUNS", "as_part_kind", "named_link",
            "without_unknown_compounds", "implied_attributes", "regions_as_parts", "named_by_a_modifier"]
 
 EVERYDAY_PART_NAMES: dict[str, dict[str, tuple[str, ...]]] = {
@@ -161,3 +161,21 @@ def named_by_a_modifier(texts: list[str], scene: Scene) -> list[tuple[int, str, 
             mask = np.array([bool(t) and t.split()[-1] in hosts for t in scene.anchor_texts], dtype=bool)
             out.append((i, words[-1], mask))
     return out
+
+
+def named_link(head: str, asset: Asset, scene: Scene) -> int | None:
+    """The scene index of the part a word of ``head`` names as the asset's own files do: a link name
+    ("open link_1", "the link_2 drawer") or the name of the joint that moves it ("set joint_0 to 30
+    degrees"), compared without case. Only names joined by underscores or with digits count, so a
+    plain word ("door") stays a description."""
+    words = [w for w in head.split() if "_" in w or any(c.isdigit() for c in w)]
+    if not words:
+        return None
+    by_name = {n.lower(): o for o, n in enumerate(scene.names)}
+    for w in words:
+        if w in by_name:
+            return by_name[w]
+        for j in asset.graph.movable_joints:
+            if j.name.lower() == w and j.child in scene.names:
+                return scene.names.index(j.child)
+    return None

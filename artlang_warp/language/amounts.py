@@ -83,7 +83,7 @@ class AmountReader:
         if i >= n:
             return False
         tag = self.g[i]
-        return (tag == 0 and self.w[i].isalpha()) or bool(tag & lx.NP_CONT)
+        return (tag == 0 and lx.is_word(self.w[i])) or bool(tag & lx.NP_CONT)
 
     def noun_follows(self, i: int, n: int) -> bool:
         """Like ``np_cont``, but "open"/"shut" count only before a noun ("on the left shut": a
@@ -106,7 +106,7 @@ class AmountReader:
         if i >= n:
             return False
         tag = self.g[i]
-        return (tag == 0 and self.w[i].isalpha()) or bool(tag & lx.NP_START)
+        return (tag == 0 and lx.is_word(self.w[i])) or bool(tag & lx.NP_START)
 
     def is_number_start(self, i: int, n: int) -> bool:
         return i < n and bool(self.g[i] & (lx.DIGIT | lx.NUMW))

@@ -434,7 +434,7 @@ def _verb_reading(reader: PhraseReader, i: int, b: int) -> bool:
     j = i + 1
     if j >= b:
         return not tag & lx.NOUN
-    return not (g[j] & lx.NOUN and not g[j] & lx.MOD) and not (g[j] == 0 and reader.w[j].isalpha())
+    return not (g[j] & lx.NOUN and not g[j] & lx.MOD) and not (g[j] == 0 and lx.is_word(reader.w[j]))
 
 
 def _particle_after_verb(reader: PhraseReader, i: int, b: int) -> bool:

@@ -322,6 +322,12 @@ IRREGULAR_PLURALS = {"shelves": "shelf", "knives": "knife", "leaves": "leaf", "h
                      "scarves": "scarf", "hooves": "hoof", "lives": "life", "wives": "wife"}  # fmt: skip
 
 
+def is_word(tok: str) -> bool:
+    """A token that can name something: letters, or a name joined by underscores ("link_1",
+    "left_door_joint", as URDF links and joints are named)."""
+    return tok.isalpha() or ("_" in tok and tok[0].isalpha() and tok.replace("_", "").isalnum())
+
+
 def singular(word: str) -> tuple[str, bool]:
     """Singular of a noun and whether ``word`` was plural ("shelves" → ("shelf", True))."""
     if word in INVARIANT_NOUNS or len(word) <= 3:

@@ -298,7 +298,7 @@ class PhraseReader(AmountReader):
         if tok in _DIRECTION_FIRST and lx.DIRECTION_PHRASES.match(self.w, j, n) is not None:
             return False  # "counter clockwise", "towards me"
         if tag == 0:
-            return tok.isalpha() and not tok.endswith("ly")
+            return lx.is_word(tok) and not tok.endswith("ly")
         if not tag & ~(lx.SEQ | lx.PHRASE) and not np.head and (opened or np.mods or np.attrs):
             return tok.isalpha()  # a word known only inside phrases ("start", "end") is a noun here
         if tag & lx.NOUN:
