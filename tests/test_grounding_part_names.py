@@ -193,7 +193,8 @@ def test_a_cameras_shutter_is_one_of_its_buttons(partnet_dir):
     camera = load_asset(partnet_dir / "102873")
     (d,) = _acted(camera.ground("press the shutter"))
     (b,) = _acted(camera.ground("press the button"))
-    assert d.status is Status.ABSTAINED and set(d.candidates) == set(b.candidates) and d.question.startswith("Which button")
+    assert d.status is Status.ABSTAINED and set(d.candidates) == set(b.candidates)
+    assert d.question.startswith("Which button")
     (z,) = _acted(camera.ground("turn the zoom ring by 30 degrees"))
     assert z.status is Status.EXECUTED and camera.graph.parts[z.part].label == "lens"
 

@@ -214,7 +214,7 @@ def test_more_or_less_than_another_part_steps_from_where_that_part_stands():
 
     cabinet = load_asset("procedural:cabinet:0")
     ends = {n: (c, o) for js in _kinds(cabinet).values() for n, c, o in js}
-    (lc, lo), (rc, ro) = ends["left_door_joint"], ends["right_door_joint"]
+    (lc, lo), rc = ends["left_door_joint"], ends["right_door_joint"][0]
     left = {"left_door_joint": _at(lc, lo, 0.4)}
     opened = abs(left["left_door_joint"] - lc)
     res = cabinet.ground("open the right door 10 degrees further than the left door", state=left)

@@ -193,7 +193,7 @@ class AmountReader:
         if amt is None and tok in ("the", "its", "their") and k > i and k + 1 < n and w[k + 1] == "medium":
             k, tok = k + 1, "medium"  # "to the medium setting"
         if amt is None and tok == "medium" and (k > i or setting) and (k + 1 >= n or w[k + 1] in _SETTING_NOUNS or not (
-                self.np_cont(k + 1, n) or w[k + 1] in ("one", "ones"))):  # "turn it to medium (heat)", not "the medium one"
+                self.np_cont(k + 1, n) or w[k + 1] in ("one", "ones"))):  # "to medium (heat)", not "the medium one"
             amt, k = Amount("fraction", 0.5, "fraction"), k + 2 if k + 1 < n and w[k + 1] in _SETTING_NOUNS else k + 1
         if amt is None and (tok in ("few", "several") or (tok == "a" and k + 1 < n and w[k + 1] == "few")):
             j = k + (2 if tok == "a" else 1)

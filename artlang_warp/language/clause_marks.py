@@ -34,7 +34,8 @@ def bare_count(w: list[str], i: int, b: int, g: list[int] | None = None) -> tupl
     if j + 2 <= b and w[j] == "of" and w[j + 1] in ("them", "those", "these"):
         j += 2
     noun = None
-    if g is not None and j < b and (g[j] & lx.NOUN or (g[j] == 0 and lx.is_word(w[j]))) and (j + 1 >= b or w[j + 1] in _CLAUSE_END):
+    if g is not None and j < b and (g[j] & lx.NOUN or (g[j] == 0 and lx.is_word(w[j]))) and (
+            j + 1 >= b or w[j + 1] in _CLAUSE_END):
         noun, j = w[j], j + 1
     if j < b and w[j] not in _CLAUSE_END:
         return None

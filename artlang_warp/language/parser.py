@@ -9,7 +9,6 @@ frames, anaphora ("it", "them", "the other one"), elided heads and ids, edges an
 from __future__ import annotations
 
 import math
-
 from dataclasses import replace
 
 from ..config import DEFAULT_PARSER, LIMITS, Limits, ParserConfig
