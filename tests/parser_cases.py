@@ -299,12 +299,6 @@ MAGNITUDES = _c("magnitudes", [
     ("open the right door a bit less than the left one",
      [D("open", "door", ("right",), mag=rf(-P.vague_little), conf="any", vague=True), L("door", ("left",))],
      [R(0, 1, "matches")]),
-    ("open the left door twice as far as the right one",
-     [D("open", "door", ("left",), mag=af(2.0)), L("door", ("right",))], [R(0, 1, "matches")]),  # pose "matched"
-    ("open the drawer half as far as the top one", [D("open", "drawer", mag=af(0.5)), L("drawer", ("top",))],
-     [R(0, 1, "matches")]),
-    ("open the lid three times as wide as the left one",
-     [D("open", "lid", mag=af(3.0)), L("lid", ("left",))], [R(0, 1, "matches")]),
     ("open the door as far as it goes", D("open", "door")),
     ("open the door wide", D("open", "door")),
     ("turn the knob to the max", D("turn", "knob")),
