@@ -21,7 +21,8 @@ __all__ = ["Case", "D", "L", "R", "FREE_FORM", "TEMPLATED", "ALL_CASES"]
 
 _SI = {"deg": ("rad", math.pi / 180), "rad": ("rad", 1.0), "m": ("m", 1.0), "cm": ("m", 0.01),
        "mm": ("m", 0.001), "in": ("m", 0.0254), "turn": ("rad", 2 * math.pi),
-       "ft": ("m", 0.3048), "min": ("s", 60.0), "s": ("s", 1.0)}  # fmt: skip
+       "ft": ("m", 0.3048), "min": ("s", 60.0), "s": ("s", 1.0),
+       "C": ("degC", 1.0), "heat": ("deg", 1.0)}  # fmt: skip
 
 END = ("endpoint", None, None)
 
@@ -279,6 +280,24 @@ ACTIONS = _c("actions", [
     ("set the timer for 5 minutes", D("move", "timer", mag=am(5, "min"))),
     ("turn the timer to 30 seconds", D("turn", "timer", mag=am(30, "s"))),
     ("hold the door open for 5 seconds", D("open", "door")),
+    # A temperature is a setting no joint is marked in: with its scale ("°C", "degrees Fahrenheit", "400F",
+    # converted to °C), or degrees of heat on an unsaid scale where a heating verb or a cooker's setting
+    # says so; the degrees of a knob, of an opening verb or of a step stay an angle.
+    ("set the oven to 180 °C", D("move", "oven", mag=am(180, "C"))),
+    ("set the oven to 180°C", D("move", "oven", mag=am(180, "C"))),
+    ("turn the oven to 200 degrees celsius", D("turn", "oven", mag=am(200, "C"))),
+    ("heat the oven to 392 F", D("turn", "oven", mag=am(200, "C"))),
+    ("set the left knob to 356 degrees fahrenheit", D("move", "knob", ("left",), mag=am(180, "C"))),
+    ("set the oven to 180 degrees", D("move", "oven", mag=am(180, "heat"))),
+    ("preheat the oven to 350", D("turn", "oven", mag=am(350, "heat"), conf="low")),
+    ("set the temperature to 200", D("move", "temperature", mag=am(200, "heat"))),
+    ("lower the temperature to 150 degrees", D("close", "temperature", direction="down", mag=am(150, "heat"))),
+    ("raise the temperature by 20 degrees", D("open", "temperature", direction="up", mag=rm(20, "heat"))),
+    ("set the fridge to 4 degrees", D("move", "fridge", mag=am(4, "heat"))),
+    ("turn the knob to 180 degrees", D("turn", "knob", mag=am(180, "deg"))),
+    ("open the oven 90 degrees", D("open", "oven", mag=am(90, "deg"))),
+    ("turn the oven by 90 degrees", D("turn", "oven", mag=rm(90, "deg"))),
+    ("move the oven 30 degrees", D("move", "oven", mag=rm(30, "deg"))),
     ("pull the drawer front", D("open", "drawer front", conf="mid")),  # "pull" alone: open, less sure
     ("open the top drawer front", D("open", "drawer front", ("top",))),
     ("close the drawer fronts", D("close", "drawer front", plural=True)),

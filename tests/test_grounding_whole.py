@@ -394,6 +394,33 @@ def test_a_time_set_on_a_timer_moves_nothing_and_says_why(partnet_dir):
     assert _actionable(microwave.ground("open the door for 5 seconds")).status is Status.EXECUTED
 
 
+@pytest.mark.parametrize("command", ["set the oven to 180 degrees", "preheat the oven to 350", "heat it to 400 F",
+                                     "turn the oven to 200 degrees celsius", "set the temperature to 200 °C"])
+def test_a_temperature_moves_no_knob_and_says_why(command, partnet_dir):
+    """An oven's knobs are not marked in degrees of heat: a temperature moves nothing and says how to ask
+    instead, naming a knob (the first had been "the oven body: it is fixed", the second asked what to do,
+    the third split "F" off as a part, the fourth split "celsius" off); an angle of a knob stays one."""
+    oven = load_asset(partnet_dir / "101773")
+    knobs = {n for n, p in oven.graph.parts.items() if p.label == "knob"}
+    res = oven.ground(command)
+    assert len(res.directives) == 1, [d.to_json() for d in res.directives]
+    d = res.directives[0]
+    assert d.status is Status.REJECTED and d.part in knobs and "marked as a temperature" in d.reason, d.reason
+    assert res.configuration == oven.graph.rest_configuration()
+    turned = oven.ground("turn the left knob to 180 degrees").directives[0]
+    assert turned.status is Status.EXECUTED and turned.target.value == pytest.approx(math.pi)
+
+
+def test_a_temperature_on_an_object_without_controls_says_so(partnet_dir):
+    """A fridge with no knob: "set the fridge to 4 degrees" says no part is marked as a temperature (it
+    had been read as turning the whole fridge by 4°); "open the fridge to 90 degrees" is still an angle."""
+    fridge = load_asset(partnet_dir / "12036")
+    d = fridge.ground("set the fridge to 4 degrees").directives[0]
+    assert d.status is Status.REJECTED and "marked as a temperature" in d.reason, d.reason
+    opened = fridge.ground("open the top door to 90 degrees").directives[0]
+    assert opened.status is Status.EXECUTED and opened.target.value == pytest.approx(math.pi / 2), opened.reason
+
+
 @pytest.mark.parametrize("command", ["preheat the oven", "bake a cake", "cook the food"])
 def test_a_verb_that_moves_no_joint_asks_what_to_do(command, partnet_dir):
     """Cooking verbs name no motion: "preheat the oven" asks what to do with it (it had been rejected

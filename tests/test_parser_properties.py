@@ -73,7 +73,8 @@ def _check_graph(text: str, g: DirectiveGraph) -> None:
             if m.type in (MagnitudeType.ABSOLUTE_FRACTION, MagnitudeType.RELATIVE_FRACTION):
                 assert m.unit == "fraction"
             else:
-                assert m.unit in ("rad", "m", "s")  # "s": a time said as a setting
+                # "s": a time said as a setting; "degC"/"deg": a temperature ("set the oven to 180 °C")
+                assert m.unit in ("rad", "m", "s", "degC", "deg")
     assert g.stages() == list(range(1, len(g.stages()) + 1))
     for r in g.relations:
         assert 0 <= r.source < n and 0 <= r.target < n and r.source != r.target

@@ -24,6 +24,12 @@ def _magnitude(m) -> str:
         shown = f"{math.degrees(m.value):.4g}°"
     elif m.unit == "m":
         shown = f"{m.value * 100:.4g} cm"
+    elif m.unit == "s":
+        shown = f"{m.value:.4g} s"
+    elif m.unit == "degC":
+        shown = f"{m.value:.4g} °C"
+    elif m.unit == "deg":
+        shown = f"{m.value:.4g} degrees of heat"
     else:
         shown = f"{m.value * 100:.4g}%"
     return f"{m.type.value} {shown}{' (vague)' if m.vague else ''}"

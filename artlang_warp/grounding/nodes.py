@@ -13,6 +13,7 @@ from ..config import DEFAULT_ACTUATION, GroundingConfig
 from ..encoders.text import TextEncoder
 from ..language.graph import Action, Directive, DirectiveGraph, Frame, MagnitudeType, RelationType
 from ..language.lexicon import VERBS
+from ..language.amounts import TEMPERATURE_UNITS
 from .arrangement import plural_noun
 from .part_names import as_part_kind, implied_attributes, named_by_a_modifier, named_link, without_unknown_compounds
 from .scene import Scene, carries
@@ -130,7 +131,11 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
         link = named_link(d.head, asset, scene)
         if link is not None:  # "open link_1", "set joint_0 to 30 degrees": that part, by its own name
             sem = np.where(np.arange(k) == link, max(1.0, float(sem.max())), float(sem.min()))
-        if valves.any() and set_by_a_turn(d.head, asset, scene):  # "turn on the left burner": the left knob
+        if valves.any() and d.magnitude.unit in TEMPERATURE_UNITS and d.refers_to is None and (bare_pronoun(d) or names_object(
+                texts[i], queries[i], asset, scene, encoder, cfg.object_match)):
+            names_it[i] = False  # "set the oven to 180 °C", "preheat it to 350": what its knobs set, not its body
+            sem = _opening_scores(scene, valves, encoder, cfg, semantic_mode, float(sem.min()))
+        elif valves.any() and set_by_a_turn(d.head, asset, scene):  # "turn on the left burner": the left knob
             sem = _opening_scores(scene, valves, encoder, cfg, semantic_mode, float(sem.min()))
         if d.actionable and d.action is Action.PRESS and (controls.any() or openings.any()) and not d.plural \
                 and d.refers_to is None and not names_it[i] \

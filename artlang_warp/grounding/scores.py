@@ -14,6 +14,7 @@ import numpy as np
 from ..asset.graph import JointType
 from ..config import GroundingConfig
 from ..encoders.vlm import GENERIC_LABEL
+from ..language.amounts import TEMPERATURE_UNITS
 from ..language.graph import Action, Direction, Directive, Frame, MagnitudeType, RelationType, Side
 from .poses import takes_distance
 from .scene import Scene, moves_with
@@ -579,6 +580,9 @@ def endpoint_displacements(asset, scene: Scene, part_index: int, state: dict[str
 TIME_REASON = "its positions are not marked in time; say how far to turn it (e.g. 'by 90 degrees')"
 """Why a time said as a setting ("set the timer to 2 minutes") moves no joint."""
 
+TEMPERATURE_REASON = ("no angle of it is marked as a temperature; say how far to turn it (e.g. 'by 90 degrees')")
+"""Why a temperature ("set the oven to 180 °C", "preheat it to 350") moves no joint."""
+
 OFF_AT_REST = -1.0
 """Action score of a part that turns without end for "turn it off" (its rest angle): below a part
 with a closed end, so "turn off the oven" keeps to the controls that have one."""
@@ -614,7 +618,8 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
     for i in range(k):
         jn = scene.joints[i]
         if jn is None:
-            score[i], reasons[i] = NEG, "it is fixed and cannot move"
+            score[i], reasons[i] = NEG, "it is fixed, and no part of it is marked as a temperature" \
+                if m.unit in TEMPERATURE_UNITS else "it is fixed and cannot move"
             continue
         j = g.joint(jn)
         a = d.action
@@ -624,8 +629,8 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
                 score[i] = ARC_PENALTY  # "open the door 3 inches": its edge travels that far
             else:
                 score[i] = NEG
-                reasons[i] = TIME_REASON if m.unit == "s" else "it slides, so an angle does not apply" \
-                    if j.unit == "m" else "it rotates, so a distance does not apply"
+                reasons[i] = TIME_REASON if m.unit == "s" else TEMPERATURE_REASON if m.unit in TEMPERATURE_UNITS \
+                    else "it slides, so an angle does not apply" if j.unit == "m" else "it rotates, so a distance does not apply"
                 continue
         if a in (Action.OPEN, Action.CLOSE):
             if j.type is JointType.CONTINUOUS and turns_back_to_rest(d):

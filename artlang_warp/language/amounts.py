@@ -15,7 +15,7 @@ from . import lexicon as lx
 from .numbers import FRACTION_WORDS, PERCENT_WORDS, UNITS, parse_number
 from .tokens import Tokens
 
-__all__ = ["Amount", "AmountReader"]
+__all__ = ["Amount", "AmountReader", "TEMPERATURE_UNITS", "temperature"]
 
 
 _TIMES_WORDS = {"once": 1, "twice": 2, "thrice": 3}
@@ -25,6 +25,25 @@ _SECONDS = {"second": 1.0, "seconds": 1.0, "sec": 1.0, "secs": 1.0, "s": 1.0, "m
             "min": 60.0, "mins": 60.0, "hour": 3600.0, "hours": 3600.0, "ms": 1e-3, "millisecond": 1e-3,
             "milliseconds": 1e-3}
 """Time words in an amount, in seconds ("to 2 minutes"); a duration elsewhere is skipped ("wait 2 s")."""
+_SCALES = {"celsius": "C", "centigrade": "C", "c": "C", "°c": "C", "ºc": "C", "fahrenheit": "F", "f": "F",
+           "°f": "F", "ºf": "F"}
+"""Temperature scales said after a number ("180 °C", "350 degrees Fahrenheit", "400F")."""
+_DEGREE_WORDS = frozenset({"deg", "degs", "degree", "degrees", "°", "º"})
+TEMPERATURE_UNITS = frozenset({"degC", "deg"})
+"""Units of a temperature amount: ``degC`` (degrees Celsius, Fahrenheit converted) or ``deg`` (degrees of
+heat on a scale not said: "preheat the oven to 350"). No joint is marked in either."""
+
+
+def temperature(value: float, scale: str | None) -> Amount:
+    """A temperature set ("to 180 °C"), absolute unless "by" makes it a step: degrees Celsius, or
+    degrees on an unsaid scale when ``scale`` is None."""
+    if scale == "F":
+        value = (value - 32.0) * 5.0 / 9.0
+    amt = Amount("metric", value, "deg" if scale is None else "degC")
+    amt.rel = False
+    return amt
+
+
 _AMOUNT_NOUNS = frozenset({"angle", "position", "opening", "tilt", "incline", "setting", "mark", "gap"})
 """Nouns that an amount with a unit describes rather than a part ("a 100 degree angle")."""
 _SETTING_NOUNS = frozenset({"setting", "heat", "power", "speed", "level", "position", "flame"})
@@ -37,7 +56,7 @@ class Amount:
     """An amount before its type is fixed: kind endpoint | fraction | metric | pose, SI value (for a
     pose: its name in ``unit``), relativity."""
 
-    __slots__ = ("kind", "value", "unit", "rel", "vague", "bare", "times", "extent")
+    __slots__ = ("kind", "value", "unit", "rel", "vague", "bare", "number", "times", "extent")
 
     def __init__(self, kind: str, value: float | None = None, unit: str | None = None) -> None:
         self.kind = kind
@@ -48,6 +67,8 @@ class Amount:
         self.vague = False
         self.bare = False
         """A number with no unit, no "%" and no "of the way" ("open it to 30")."""
+        self.number: float | None = None
+        """The number said, for a bare one (its ``value`` is a fraction: 30 → 0.3)."""
         self.times = False
         """A count of whole turns ("turn the dial three times", "twice"): a turn for turning verbs only."""
         self.extent = False
@@ -295,6 +316,9 @@ class AmountReader:
             amt = Amount("metric", value * factor * _BARE_RELATIVE[w[j]], unit)
             amt.rel = True
             return amt, j + 2
+        scaled = self._scale(j, n)
+        if scaled is not None:  # "to 180 degrees Celsius", "350F": a temperature, which no joint is marked in
+            return temperature(value, scaled[0]), scaled[1]
         if j < n and w[j] in UNITS and not (w[j] == "in" and self.np_start(j + 1, n)):
             unit, factor = UNITS[w[j]]
             return Amount("metric", value * factor, unit), j + 1
@@ -321,8 +345,21 @@ class AmountReader:
         if self.np_cont(j, n) and not (j < n and g[j] & (lx.PART | lx.MARK)):
             return None, k
         amt = Amount("fraction", value if abs(value) <= 1.0 else value / 100.0, "fraction")
-        amt.bare = True
+        amt.bare, amt.number = True, value
         return amt, j
+
+    def _scale(self, j: int, n: int) -> tuple[str, int] | None:
+        """The temperature scale said at j, as (scale, end): "°C", "degrees F", "Fahrenheit";
+        a bare "c" or "f" only where no noun follows ("400 f", not "2 f drawers")."""
+        w = self.w
+        k = j
+        if k < n and w[k] in _DEGREE_WORDS:
+            k += 1
+        if k >= n or w[k] not in _SCALES:
+            return None
+        if len(w[k]) == 1 and self.np_cont(k + 1, n):
+            return None
+        return _SCALES[w[k]], k + 1
 
     def amount_at(self, k: int, n: int) -> bool:
         """Whether an amount starts at k (keeps "with a quarter turn" from being a relation)."""

@@ -153,7 +153,9 @@ class Magnitude:
     (negative for "less"). Parsed faithfully: "by 900%" gives 9.0, left to the target stage to reject."""
     unit: str | None = None
     """``"fraction"`` for fraction types, ``"rad"`` or ``"m"`` for metric types (SI), None for endpoint;
-    ``"s"`` for a time said as a setting ("set the timer to 2 minutes"), which no joint takes."""
+    ``"s"`` for a time said as a setting ("set the timer to 2 minutes"), ``"degC"`` for a temperature
+    in degrees Celsius ("set the oven to 180 °C", "350 °F" converted) and ``"deg"`` for one whose scale
+    is not said ("preheat the oven to 350", "set the oven to 180 degrees"): no joint takes those."""
     vague: bool = False
     """True when the value comes from a vague amount ("a little", "a crack"); see ``ParserConfig``."""
     pose: str | None = None

@@ -31,6 +31,7 @@ from .graph import (
     RelationType,
     Side,
 )
+from .amounts import TEMPERATURE_UNITS, temperature
 from .phrases import Amount, NounPhrase, PhraseReader, share_heads
 from .tokens import tokenize
 
@@ -53,6 +54,17 @@ _TIPPED_BACK = frozenset({"screen", "display", "monitor", "seat", "lid"})
 where a drawer or door pushed back goes back to closed."""
 _BACK_FORTH = frozenset({"back", "backward", "backwards", "forward", "forwards"})
 """The words of "push the screen back / forward" (not "push the lid in")."""
+_HEAT_VERBS = frozenset({"preheat", "heat", "reheat", "warm"})
+"""Verbs whose amount is a temperature ("preheat the oven to 350", "heat it to 200 degrees")."""
+_TEMPERATURE_HEADS = frozenset({"oven", "stove", "cooker", "grill", "broiler",
+                                "toaster", "heat", "fridge", "refrigerator"})
+"""Heads whose setting in degrees is a temperature under a setting verb ("set the oven to 180 degrees",
+"the fridge to 4 degrees"): a knob turned to 180 degrees is an angle."""
+_HEAT_NOUNS = frozenset({"temperature", "temp", "thermostat"})
+"""Heads whose degrees are a temperature under any verb ("lower the temperature to 150")."""
+_SETTING_VERB_CLASSES = frozenset({"light", "turn", "move", None})
+"""Verb classes under which a cooker's degrees are a temperature ("set the oven to 180 degrees", "turn
+the oven to 200 degrees", "the oven to 180 degrees"), where "open the oven 90 degrees" opens its door."""
 _TILT_VERBS = frozenset({"tilt", "lean", "angle", "rock", "recline", "tip"})
 """Verbs after which "back" is a direction (towards the back: "tilt the screen back") rather than a
 return to the closed state ("push the drawer back"), and "forward"/"back" move the part that way
@@ -196,7 +208,9 @@ class _Resolver:
         for d in made:
             # The head is known only now for "it"/"them" ("press the button, then push it again").
             action, direction, factor = self._action(cl, np, d.head)
-            amount = np.amount or cl.pre_amount
+            amount = _as_temperature(np.amount or cl.pre_amount, cl, d.head)
+            if action is None and amount is not None and amount.unit in TEMPERATURE_UNITS:
+                action = Action.TURN  # "preheat the oven to 350": what a knob sets, if one is marked so
             if amount is None and (np.action_part == "ajar" or cl.action_part == "ajar" or cl.verb == "crack"):
                 amount = Amount("fraction", self.cfg.vague_crack, UNIT_FRACTION)
                 amount.vague = True
@@ -455,6 +469,31 @@ REST = Magnitude(MagnitudeType.ABSOLUTE_METRIC, None, None, pose="rest")
 
 def _matches(np: NounPhrase) -> bool:
     return any(rel == RelationType.MATCHES for rel, _, _ in np.rels)
+
+
+def _as_temperature(amt: Amount | None, cl: Clause, head: str) -> Amount | None:
+    """The amount as a temperature where degrees or a bare number set heat: after a heating verb
+    ("preheat the oven to 350", "heat it to 200 degrees") or of a head that names heat or a cooker
+    ("set the oven to 180 degrees", "the temperature to 200", "raise the temperature by 20 degrees");
+    else as read."""
+    if amt is None or amt.unit in TEMPERATURE_UNITS or amt.times or amt.vague:
+        return amt
+    noun = head.rsplit(" ", 1)[-1]
+    heat = noun in _HEAT_NOUNS
+    if not (heat or cl.lemma in _HEAT_VERBS or noun in _TEMPERATURE_HEADS and cl.verb in _SETTING_VERB_CLASSES):
+        return amt  # "open the oven 90 degrees": its door
+    step = amt.rel is None and cl.verb in ("turn", "move")
+    if not heat and (amt.rel or step):
+        return amt  # "turn the oven by 90 degrees", "move the oven 30 degrees": an angle of it, a step
+    if amt.kind == "metric" and amt.unit == "rad":
+        value = math.degrees(float(amt.value))  # type: ignore[arg-type]
+    elif amt.bare and amt.number is not None and abs(amt.number) > 1.0:
+        value = amt.number
+    else:
+        return amt
+    out = temperature(value, None)
+    out.rel = bool(amt.rel) or step  # "turn up the temperature 20 degrees": a step
+    return out
 
 
 def _factor(amt: Amount | None) -> float | None:
