@@ -764,6 +764,10 @@ CORRECTIONS = _c("corrections", [
      [D("open", "door", ("right",)), D("close", "drawer", stage=2)]),
     ("No, open the right door", D("open", "door", ("right",))),
     ("open the door, wait 2 seconds, then close it", [D("open", "door"), D("close", "door", stage=2, ref=0)]),
+    # "wait" with an order after "then" / "and" is a pause; with a part or an amount it takes back.
+    ("open the door, wait, then close it", [D("open", "door"), D("close", "door", stage=2, ref=0)]),
+    ("open the door, then wait, and then close it", [D("open", "door"), D("close", "door", stage=2, ref=0)]),
+    ("open the left door, wait, the right door", D("open", "door", ("right",))),
     ("open it all the way", D("open", "part", conf="mid")),
     ("close them all the way", D("close", "part", plural=True, conf="mid")),
 ])

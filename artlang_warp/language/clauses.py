@@ -137,10 +137,23 @@ def correction_end(toks: Tokens, i: int, n: int) -> int | None:
                                    or (w[j] != "wait" and g[nxt] & (lx.DET | lx.DIGIT | lx.NUMW | lx.VERB)))
             if not follows or (w[j] in ("no", "nope", "nah") and nxt < n and w[nxt] in _NOT_AFTER_NO):
                 break
+            if w[j] == "wait" and _pause(w, nxt, n):
+                break  # "open the door, wait, then close it": a pause between two orders
         j, said = nxt, said + 1
     while said and j < n and w[j] in _BREAKS:
         j += 1
     return j if said and j < n else None
+
+
+_THEN = frozenset({"then", "and", "before", "after", "afterwards", "next", "finally", "now"})
+
+
+def _pause(w: list[str], k: int, n: int) -> bool:
+    """Whether "wait" before token k is a pause in a sequence ("wait, then close it", "wait, and
+    close it"): an order follows after the break. "Wait, the right door" takes back what was said."""
+    while k < n and w[k] in _BREAKS:
+        k += 1
+    return k < n and w[k] in _THEN
 
 
 def _unit_of_amount(reader: PhraseReader, a: int, i: int) -> bool:
