@@ -678,6 +678,10 @@ PLURALS = _c("plurals", [
     ("open each drawer", D("open", "drawer", plural=True)),
     ("open both doors", D("open", "door", plural=True, count=2)),
     ("close both of the doors", D("close", "door", plural=True, count=2)),
+    # A count said of a set is that many of it: "one of the drawers" is a drawer, not all of them.
+    ("open one of the drawers", D("open", "drawer", count=1)),
+    ("open any one of the drawers", D("open", "drawer", count=1)),
+    ("open two of the doors", D("open", "door", plural=True, count=2)),
     ("close all three drawers", D("close", "drawer", plural=True, count=3)),
     ("open the two top drawers", D("open", "drawer", ("top",), plural=True, count=2)),
     ("close the top two drawers", D("close", "drawer", ("top",), plural=True, count=2)),

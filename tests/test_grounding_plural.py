@@ -383,7 +383,8 @@ def test_a_plural_none_of_whose_parts_can_act_rejects_each_and_moves_nothing_els
     assert all(d.status is Status.REJECTED and "turns without end" in d.reason for d in res.directives)
     assert res.configuration == oven.graph.rest_configuration()
     for d in oven.ground("turn the knobs to the right").directives:
-        assert d.reason.startswith("the knob turns without end")  # one knob of "the knobs"
+        assert d.status is Status.REJECTED and d.reason.startswith("the knob") and "turns without end" in d.reason
+        # one knob of "the knobs"
 
 
 def test_knobs_that_turn_without_end_turn_off_to_their_rest_angle(partnet_dir):
@@ -408,3 +409,14 @@ def test_knobs_that_turn_without_end_turn_off_to_their_rest_angle(partnet_dir):
         assert d.status is Status.REJECTED and "turns without end" in d.reason, (cmd, d.reason)
     res = oven.ground("turn off the oven", state=state)
     assert not _executed(res) & knobs, res.to_json()
+
+
+def test_one_of_a_set_asks_which_instead_of_moving_them_all(partnet_dir):
+    """"Open one of the drawers" is one drawer, not said which: it asks, as "open a drawer" does (it had
+    opened all five); "two of the drawers" asks which two."""
+    dresser = load_asset(partnet_dir / "45261")
+    for cmd, start in (("open one of the drawers", "Which drawer"), ("open two of the drawers", "Which 2")):
+        res = dresser.ground(cmd)
+        assert [d.status for d in res.directives] == [Status.ABSTAINED], (cmd, [d.to_json() for d in res.directives])
+        assert res.directives[0].question.startswith(start), res.directives[0].question
+        assert res.configuration == dresser.graph.rest_configuration()

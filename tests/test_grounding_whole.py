@@ -222,13 +222,15 @@ def test_starting_a_dishwasher_presses_its_button(partnet_dir):
 
 
 def test_a_switch_whose_on_position_is_unknown_asks_which_is_on(partnet_dir):
+    """The question asks for the position the command wants: on for "turn on", off for "turn off" (an
+    off command had asked which position is on)."""
     faucet = load_asset(partnet_dir / "148")
     for command, question in [("turn on the faucet", "Which position of the switch turns the faucet on?"),
-                              ("turn the tap off", "Which position of the switch turns the tap on?"),
+                              ("turn the tap off", "Which position of the switch turns the tap off?"),
                               ("turn it on", "Which position of the switch is on?"),
                               ("turn on the water", "Which position of the switch turns the water on?"),
-                              ("shut off the water", "Which position of the switch turns the water on?"),
-                              ("turn the switch off", "Which position of the switch is on?")]:
+                              ("shut off the water", "Which position of the switch turns the water off?"),
+                              ("turn the switch off", "Which position of the switch is off?")]:
         (d,) = faucet.ground(command).directives
         assert d.status is Status.ABSTAINED and d.part == "link_0", (command, d)
         assert d.question == question, (command, d.question)
@@ -409,6 +411,21 @@ def test_a_temperature_moves_no_knob_and_says_why(command, partnet_dir):
     assert res.configuration == oven.graph.rest_configuration()
     turned = oven.ground("turn the left knob to 180 degrees").directives[0]
     assert turned.status is Status.EXECUTED and turned.target.value == pytest.approx(math.pi)
+
+
+@pytest.mark.parametrize("command", ["set the power to high", "turn the knob", "turn the power up to full"])
+def test_a_setting_no_endless_knob_has_is_rejected_without_asking_which(command, partnet_dir):
+    """A microwave's two knobs turn without end: an end or a share of a range they do not have is
+    rejected at once with how to say it instead; asking "which knob?" first (as it had) led only to the
+    same rejection. ("power" is a microwave's knob, as its "timer" is.)"""
+    microwave = load_asset(partnet_dir / "7167")
+    knobs = {n for n, p in microwave.graph.parts.items() if p.label == "knob"}
+    res = microwave.ground(command)
+    assert len(res.directives) == 1, [d.to_json() for d in res.directives]
+    d = res.directives[0]
+    assert d.status is Status.REJECTED and d.part in knobs and "turns without end" in d.reason, d
+    turned = microwave.ground("turn the top knob by 90 degrees").directives[0]
+    assert turned.status is Status.EXECUTED and turned.target.value == pytest.approx(math.pi / 2)
 
 
 def test_a_temperature_on_an_object_without_controls_says_so(partnet_dir):

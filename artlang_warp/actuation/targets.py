@@ -82,7 +82,7 @@ def convert_target(d: Directive, joint: Joint, q_now: float, *, q_closed: float 
     span = qo - qc
     u = 1.0 if span >= 0 else -1.0
     if m.type in (MagnitudeType.ABSOLUTE_METRIC, MagnitudeType.RELATIVE_METRIC) and m.unit != unit and m.pose is None:
-        kind = "an angle" if m.unit == "rad" else "a distance" if m.unit == "m" else "a time"
+        kind = {"rad": "an angle", "m": "a distance", "s": "a time"}.get(m.unit or "", "a temperature")
         moves = "slides" if unit == "m" else "rotates"
         return TargetOutcome(None, None, f"{what} {moves}, so {kind} cannot be applied to it")
     v = m.value

@@ -286,14 +286,18 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         rest_note = "back to its rest angle, taken as off (it turns without end and has no closed stop)"
     if d.action in (Action.OPEN, Action.CLOSE) and not known:
         on = switches_object(d)  # "turn on the faucet": its on position is its open end
+        opens = d.action is Action.OPEN
+        state = ("on" if opens else "off") if on else "open" if opens else "closed"
+        verb = "turns" if on else "opens" if opens else "closes"
+        particle = f" {state}" if on else ""  # "turns the tap off", "opens the tap"
         r.status = Status.ABSTAINED
-        r.reason = f"cannot tell which way {what} {'turns on' if on else 'opens'} " \
+        r.reason = f"cannot tell which way {what} {verb}{particle} " \
                    f"(endpoint margin {0.0 if dec is None else dec.margin:.2f})"
-        r.question = f"Which position of {what} is {'on' if on else 'open'}?"
+        r.question = f"Which position of {what} is {state}?"
         if named and d.head and d.head.split()[-1] not in scene.anchor_texts[opt].split():
-            # the object or what it gives ("turn on the water"): ask about the part that does it
+            # the object or what it gives ("turn off the water"): ask about the part that does it
             part = part_name(asset, scene, opt)
-            r.question = f"Which position of {part} {'turns' if on else 'opens'} {what}{' on' if on else ''}?"
+            r.question = f"Which position of {part} {verb} {what}{particle}?"
         return
     up_down = bool(d.verb) and d.verb.split()[0] in _UP_DOWN_VERBS
     if known and up_down and d.action in (Action.OPEN, Action.CLOSE) and d.direction is not None \

@@ -632,6 +632,14 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
                 reasons[i] = TIME_REASON if m.unit == "s" else TEMPERATURE_REASON if m.unit in TEMPERATURE_UNITS \
                     else "it slides, so an angle does not apply" if j.unit == "m" else "it rotates, so a distance does not apply"
                 continue
+        if j.type is JointType.CONTINUOUS and m.type is MagnitudeType.ABSOLUTE_FRACTION and m.pose is None \
+                and m.value is not None and m.value != 0.0:  # "set the power to high" of an endless knob
+            score[i], reasons[i] = NEG, f"it turns without end and has no range to take {m.value:.0%} of; say by how " \
+                                        "much (e.g. 'by 90 degrees') or to which angle"
+            continue
+        if j.type is JointType.CONTINUOUS and m.type is MagnitudeType.ENDPOINT and a in (Action.TURN, Action.MOVE):
+            score[i], reasons[i] = NEG, "it turns without end; say by how much (e.g. 'by 90 degrees')"
+            continue  # "set the power to high", "turn the knob": no end to turn it to
         if a in (Action.OPEN, Action.CLOSE):
             if j.type is JointType.CONTINUOUS and turns_back_to_rest(d):
                 score[i] = OFF_AT_REST  # "turn the knob off": its rest angle

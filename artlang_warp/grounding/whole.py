@@ -42,12 +42,12 @@ turns its switch, "turn the oven on" one of its knobs or buttons (never its door
 
 SET_BY_A_TURN: dict[str, frozenset[str]] = {
     "heat": frozenset(), "burner": frozenset({"oven"}), "flame": frozenset({"oven"}), "gas": frozenset({"oven"}),
-    "timer": frozenset({"oven", "microwave"}), "temperature": frozenset(), "temp": frozenset(),
+    "timer": frozenset({"oven", "microwave"}), "power": frozenset({"microwave"}), "temperature": frozenset(), "temp": frozenset(),
     "thermostat": frozenset(),
 }
 """What a turning control sets, said in its place, and the categories where it is said (empty: any):
 "turn on the left burner" of a stove is its left knob, "turn the heat down" a knob, "set the timer" of
-a microwave one of its knobs (where no part is named so)."""
+a microwave one of its knobs, as its "power" is (where no part is named so)."""
 
 SET_BY_A_TURN_CATEGORIES = {"oven": (), "microwave": ()}
 """The categories ``SET_BY_A_TURN`` names, as a table for ``object_category`` ("stove" → "oven")."""

@@ -49,7 +49,7 @@ class NounPhrase:
         "start", "end", "head", "head_plural", "mods", "sup", "attrs", "ord_index", "ord_from",
         "ord_last", "quant", "count", "frame", "owner", "pron", "other", "one", "rels", "neg",
         "amount", "direction", "dir_frame", "action_part", "rel_particle", "conj_after", "disjunct", "landmark",
-        "except_", "except_and", "indexed", "text_end", "stride",
+        "except_", "except_and", "indexed", "text_end", "stride", "partitive",
     )  # fmt: skip
 
     def __init__(self, start: int) -> None:
@@ -68,6 +68,8 @@ class NounPhrase:
         self.frame: Frame | None = None
         self.owner: str | None = None
         self.pron: str | None = None  # "it" | "them" | "implicit"
+        self.partitive = False
+        """A count said of a set ("one of the drawers", "two of the doors"): that many of them."""
         self.other = False
         self.one = False
         self.rels: list[tuple[RelationType, NounPhrase, Frame | None]] = []
@@ -92,8 +94,8 @@ class NounPhrase:
 
     @property
     def plural(self) -> bool:
-        if self.quant in ("either", "any"):
-            return False
+        if self.quant in ("either", "any") or self.partitive and self.count == 1:
+            return False  # "one of the drawers": a drawer, not said which
         return bool(
             self.head_plural or self.quant or (self.count is not None and self.count > 1)
             or self.pron == "them"
@@ -199,6 +201,13 @@ class PhraseReader(AmountReader):
                 parsed = parse_number(w, j, n) if w[j] not in ("a", "an", "half") else None
                 nxt = parsed[1] if parsed is not None else n
                 count_ok = self.np_cont(nxt, n) and w[nxt] not in UNITS and w[nxt] not in lx.STATE_ATTRIBUTES
+                if parsed is not None and np.count is None and nxt + 2 < n and w[nxt] == "of" \
+                        and w[nxt + 1] in ("the", "these", "those", "your", "its", "their") and self.np_cont(nxt + 2, n):
+                    val = parsed[0].value  # "one of the drawers", "two of the doors": that many of the set
+                    if float(val).is_integer() and 1 <= val < 10_000:
+                        np.count, np.partitive, opened = int(val), True, True
+                        j = nxt + 2
+                        continue
                 if parsed is not None and count_ok:
                     val = parsed[0].value
                     if math.isfinite(val) and val >= 0 and float(val).is_integer() and val < 10_000:
