@@ -298,6 +298,12 @@ ACTIONS = _c("actions", [
     ("open the oven 90 degrees", D("open", "oven", mag=am(90, "deg"))),
     ("turn the oven by 90 degrees", D("turn", "oven", mag=rm(90, "deg"))),
     ("move the oven 30 degrees", D("move", "oven", mag=rm(30, "deg"))),
+    # A control set to a name ("cotton", "defrost", "the grill setting") is a setting, not a part.
+    ("turn the dial to cotton", D("turn", "dial", mag=("absolute_metric", None, None))),
+    ("set the washer to the delicates program", D("move", "washer", mag=("absolute_metric", None, None))),
+    ("set the microwave to defrost", D("move", "microwave", mag=("absolute_metric", None, None))),
+    ("turn the knob to the grill setting", D("turn", "knob", mag=("absolute_metric", None, None))),
+    ("turn the dial to the drawer", [D("turn", "dial"), L("drawer")], [R(0, 1, "attached_to")]),
     ("pull the drawer front", D("open", "drawer front", conf="mid")),  # "pull" alone: open, less sure
     ("open the top drawer front", D("open", "drawer front", ("top",))),
     ("close the drawer fronts", D("close", "drawer front", plural=True)),

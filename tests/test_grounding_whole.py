@@ -428,6 +428,25 @@ def test_a_setting_no_endless_knob_has_is_rejected_without_asking_which(command,
     assert turned.status is Status.EXECUTED and turned.target.value == pytest.approx(math.pi / 2)
 
 
+@pytest.mark.parametrize("source,command,name", [
+    ("procedural:washing_machine:0", "turn the dial to cotton", "cotton"),
+    ("procedural:washing_machine:0", "set the washer to the delicates program", "delicates"),
+    ("7167", "set the microwave to defrost", "defrost"),
+    ("101773", "turn the left knob to grill", "grill"),
+])
+def test_a_setting_said_by_its_name_moves_nothing_and_says_why(source, command, name, partnet_dir):
+    """No joint's positions carry names: "turn the dial to cotton" rejects on the knob with how to say
+    it instead (it had been two orders, the knob turned with no amount and "I could not find
+    cotton"; "set the microwave to defrost" had asked what to do with the microwave)."""
+    asset = load_asset(source if source.startswith("procedural") else partnet_dir / source)
+    res = asset.ground(command)
+    assert len(res.directives) == 1, [d.to_json() for d in res.directives]
+    d = res.directives[0]
+    assert d.status is Status.REJECTED and "knob" in asset.graph.parts[d.part].label, d
+    assert f"where '{name}' is is not known" in d.reason, d.reason
+    assert res.configuration == asset.graph.rest_configuration()
+
+
 def test_a_temperature_on_an_object_without_controls_says_so(partnet_dir):
     """A fridge with no knob: "set the fridge to 4 degrees" says no part is marked as a temperature (it
     had been read as turning the whole fridge by 4°); "open the fridge to 90 degrees" is still an angle."""

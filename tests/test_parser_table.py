@@ -143,6 +143,18 @@ def test_possessives_compose() -> None:
     assert [(x.head, x.owner, x.frame) for x in d] == [("handle", "cabinet door", Frame.OBJECT)]
 
 
+@pytest.mark.parametrize("command,name", [
+    ("turn the dial to cotton", "cotton"), ("set the washer to the delicates program", "delicates"),
+    ("turn the knob to quick wash", "quick wash"), ("set the microwave to defrost", "defrost"),
+    ("turn the knob to grill", "grill"), ("turn the knob to the grill setting", "grill"),
+])
+def test_a_setting_said_by_its_name_keeps_the_name(command: str, name: str) -> None:
+    (d,) = parse(command).directives
+    m = d.magnitude
+    assert (m.type, m.pose, m.setting) == (MagnitudeType.ABSOLUTE_METRIC, "setting", name)
+    assert d.to_json()["magnitude"]["setting"] == name
+
+
 def test_greeting_has_no_directives() -> None:
     g = parse("thanks!")
     assert g.directives == [] and g.relations == [] and g.stages() == []

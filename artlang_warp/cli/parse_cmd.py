@@ -16,6 +16,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _magnitude(m) -> str:
+    if m.setting is not None:
+        return f"{m.type.value} (setting {m.setting!r})"
     if m.pose is not None:
         return f"{m.type.value} ({m.pose})"
     if m.value is None:

@@ -131,9 +131,10 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
         link = named_link(d.head, asset, scene)
         if link is not None:  # "open link_1", "set joint_0 to 30 degrees": that part, by its own name
             sem = np.where(np.arange(k) == link, max(1.0, float(sem.max())), float(sem.min()))
-        if valves.any() and d.magnitude.unit in TEMPERATURE_UNITS and d.refers_to is None and (bare_pronoun(d) or names_object(
+        setting = d.magnitude.unit in TEMPERATURE_UNITS or d.magnitude.setting is not None
+        if valves.any() and setting and d.refers_to is None and (bare_pronoun(d) or names_object(
                 texts[i], queries[i], asset, scene, encoder, cfg.object_match)):
-            names_it[i] = False  # "set the oven to 180 °C", "preheat it to 350": what its knobs set, not its body
+            names_it[i] = False  # "set the oven to 180 °C", "the microwave to defrost": what its knobs set
             sem = _opening_scores(scene, valves, encoder, cfg, semantic_mode, float(sem.min()))
         elif valves.any() and set_by_a_turn(d.head, asset, scene):  # "turn on the left burner": the left knob
             sem = _opening_scores(scene, valves, encoder, cfg, semantic_mode, float(sem.min()))

@@ -24,7 +24,7 @@ from .question import clarifying_question, part_phrases, shared_noun, spoken_lis
 from .result import DirectiveResult, Status, Target
 from .scene import Scene, carries
 from .scores import _members, frame_axes, opening_goes, ordinal_span, placed, placed_band, spatial_scores, \
-    turns_back_to_rest
+    setting_reason, turns_back_to_rest
 from .whole import means_everything, switches_object
 
 __all__ = ["part_name", "result", "null_result", "actuate_part", "one_per_joint"]
@@ -336,6 +336,9 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         if pose_at is None:
             r.status, r.reason = Status.REJECTED, f"{what}: {note}"
             return
+    elif d.magnitude.setting is not None:  # "turn the dial to cotton": no position is named so
+        r.status, r.reason = Status.REJECTED, f"{what}: {setting_reason(d.magnitude.setting)}"
+        return
     elif d.magnitude.pose == "rest":  # "reset the drawer": where it stands at rest
         pose_at, note = float(j.rest), rest_note or "back to its rest position"
     elif d.magnitude.pose is not None:  # "set the screen upright": the angle its geometry gives

@@ -583,6 +583,11 @@ TIME_REASON = "its positions are not marked in time; say how far to turn it (e.g
 TEMPERATURE_REASON = ("no angle of it is marked as a temperature; say how far to turn it (e.g. 'by 90 degrees')")
 """Why a temperature ("set the oven to 180 °C", "preheat it to 350") moves no joint."""
 
+def setting_reason(name: str) -> str:
+    """Why a setting said by its name ("turn the dial to cotton") moves no joint."""
+    return f"its positions carry no names, so where '{name}' is is not known; say how far to turn it (e.g. 'by 90 degrees')"
+
+
 OFF_AT_REST = -1.0
 """Action score of a part that turns without end for "turn it off" (its rest angle): below a part
 with a closed end, so "turn off the oven" keeps to the controls that have one."""
@@ -619,7 +624,11 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
         jn = scene.joints[i]
         if jn is None:
             score[i], reasons[i] = NEG, "it is fixed, and no part of it is marked as a temperature" \
-                if m.unit in TEMPERATURE_UNITS else "it is fixed and cannot move"
+                if m.unit in TEMPERATURE_UNITS else f"it is fixed, and no part of it has a setting named " \
+                f"'{m.setting}'" if m.setting is not None else "it is fixed and cannot move"
+            continue
+        if m.setting is not None:  # "turn the dial to cotton": no position of a joint carries a name
+            score[i], reasons[i] = NEG, setting_reason(m.setting)
             continue
         j = g.joint(jn)
         a = d.action

@@ -56,7 +56,7 @@ class Amount:
     """An amount before its type is fixed: kind endpoint | fraction | metric | pose, SI value (for a
     pose: its name in ``unit``), relativity."""
 
-    __slots__ = ("kind", "value", "unit", "rel", "vague", "bare", "number", "times", "extent")
+    __slots__ = ("kind", "value", "unit", "rel", "vague", "bare", "number", "times", "extent", "name")
 
     def __init__(self, kind: str, value: float | None = None, unit: str | None = None) -> None:
         self.kind = kind
@@ -67,6 +67,8 @@ class Amount:
         self.vague = False
         self.bare = False
         """A number with no unit, no "%" and no "of the way" ("open it to 30")."""
+        self.name: str | None = None
+        """The name of a setting (kind pose, unit "setting"): "turn the dial to cotton"."""
         self.number: float | None = None
         """The number said, for a bare one (its ``value`` is a fraction: 30 → 0.3)."""
         self.times = False

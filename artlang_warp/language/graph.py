@@ -167,12 +167,17 @@ class Magnitude:
     except for a step from the landmark's position ("10 degrees further than the left door", "a bit
     less than the left one"): a relative type with its value, taken from there; and a multiple of the
     landmark's opening ("twice as far as the left door", "half as wide as it"): absolute_fraction
-    with the factor in ``value``."""
+    with the factor in ``value``; or "setting" ("turn the dial to cotton", "set the microwave to
+    defrost"), a position named by what it does, its name in ``setting``."""
+    setting: str | None = None
+    """The name of a setting said instead of an amount (pose "setting"): "cotton", "defrost"."""
 
     def to_json(self) -> dict:
         out = {"type": self.type.value, "value": self.value, "unit": self.unit, "vague": self.vague}
         if self.pose is not None:
             out["pose"] = self.pose
+        if self.setting is not None:
+            out["setting"] = self.setting
         return out
 
 

@@ -313,7 +313,7 @@ class _Resolver:
         if amt is None or amt.kind == "endpoint" or (amt.times and action not in (Action.TURN, Action.MOVE)):
             return ENDPOINT, 1.0  # "press the button twice" presses it
         if amt.kind == "pose":  # "until it is upright": an angle the part's geometry gives
-            return Magnitude(MagnitudeType.ABSOLUTE_METRIC, None, None, pose=amt.unit), 1.0
+            return Magnitude(MagnitudeType.ABSOLUTE_METRIC, None, None, pose=amt.unit, setting=amt.name), 1.0
         c = self.cfg
         factor = (c.conf_vague if amt.vague else 1.0) * (c.conf_bare_number if amt.bare else 1.0)
         value = float(amt.value)  # type: ignore[arg-type]

@@ -42,6 +42,17 @@ _STRIDES = {"second": 2, "third": 3, "fourth": 4}
 """Ordinals after "every": the stride of "every second drawer", "every third door"."""
 
 
+_SETTING_HOSTS = frozenset({"knob", "dial", "selector", "switch", "control", "timer", "thermostat", "programmer",
+                            "microwave", "oven", "stove", "cooker", "washer", "machine", "dishwasher", "dryer",
+                            "toaster", "power", "heat", "fridge", "refrigerator", "freezer"})
+"""Heads whose "to" + a name is a setting ("turn the dial to cotton", "set the microwave to defrost")."""
+_SETTING_TAILS = frozenset({"setting", "settings", "program", "programme", "mode", "cycle", "option", "function"})
+"""Nouns that end a setting's name ("the cotton program")."""
+_NOT_A_SETTING = frozenset({"where", "what", "how", "when", "which", "whatever", "wherever", "there", "here",
+                            "same", "it", "that", "this", "them", "me", "you", "us", "position", "angle"})
+_SETTING_STOPS = frozenset({",", ".", ";", "!", "?", ":", "and", "then", "or", "but", "please", "for", "until"})
+
+
 class NounPhrase:
     """A referring expression being parsed; becomes one (or, for "them", several) directives."""
 
@@ -458,6 +469,12 @@ class PhraseReader(AmountReader):
                 j = got[1]
                 continue
             # Relations.
+            if w[j] == "to" and np.head and np.head[-1] in _SETTING_HOSTS and np.amount is None \
+                    and self._relation_ok(j, j + 1, n) and (lx.RELATION_PHRASES.match(w, j, n) or (None, j + 1))[1] == j + 1:
+                got_s = self.named_setting(j + 1, n)
+                if got_s is not None:  # "turn the dial to cotton": a setting by its name, not a part
+                    np.amount, j = got_s
+                    continue
             if g[j] & lx.PREP:
                 m = lx.RELATION_PHRASES.match(w, j, n)
                 if m is not None and depth < self.max_depth and self._relation_ok(j, m[1], n):
@@ -488,6 +505,34 @@ class PhraseReader(AmountReader):
                     continue
             break
         return j
+
+    def named_setting(self, k: int, n: int) -> tuple[Amount, int] | None:
+        """A setting named by what it does at k ("cotton", "the delicates program", "quick wash",
+        "defrost", "grill", "the grill setting"): words that name no place, amount or direction, up
+        to the next break; a part's noun only bare or before a word like "setting" ("to the grill" is
+        a part). As (pose amount "setting" with the name, end), or None."""
+        w, g = self.w, self.g
+        i = k + 1 if k < n and w[k] in ("the", "its", "their") else k
+        bare = i == k
+        words: list[str] = []
+        noun = tail = False
+        while i < n and w[i] not in _SETTING_STOPS:
+            tag = g[i]
+            if w[i] in _SETTING_TAILS:
+                i, tail = i + 1, True
+                break
+            if tag & (lx.MOD | lx.DIGIT | lx.NUMW | lx.ORD) or w[i] in _NOT_A_SETTING:
+                return None  # "to the top", "to the second mark", "to where it was"
+            if tag & ~(lx.ATTR | lx.FILL | lx.NOUN) and lx.VERBS.get(w[i], ("",))[0] != "unknown":
+                break  # "defrost", "quick wash" name settings; "to close it" does not
+            noun = noun or bool(tag & lx.NOUN)
+            words.append(w[i])
+            i += 1
+        if not words or noun and not (bare or tail):
+            return None  # "turn the dial to the drawer": a part
+        amt = Amount("pose", None, "setting")
+        amt.name, amt.rel = " ".join(words), False
+        return amt, i
 
     def _relation_ok(self, j: int, k: int, n: int) -> bool:
         """A bare "to" relates ("the door to the balcony") unless it starts an amount or a direction
