@@ -32,6 +32,22 @@ def test_a_question_moves_nothing_and_answers(cabinet, command, answers):
     assert res.configuration == cabinet.graph.configuration(AJAR)
 
 
+@pytest.mark.parametrize("command, answers", [
+    ("how far is the left door open?", ["the left door is 38% open (34.38°)"]),
+    ("how much is the drawer open", ["the drawer is closed"]),
+    ("what angle is the left door at?", ["the left door is 38% open (34.38°)"]),
+    ("how far are the doors open?", ["the right door is closed", "the left door is 38% open (34.38°)"]),
+])
+def test_how_far_a_part_stands_is_answered_not_done(cabinet, command, answers):
+    """"How far is the left door open?" answers where it stands (it had been read as "open the left
+    door far": rejected as an opening past its end, or done)."""
+    res = cabinet.ground(command, state=AJAR)
+    assert [d.reason for d in res.directives] == [f"a question, not an order: {a}" for a in answers], res.to_json()
+    assert all(d.status is Status.REJECTED and d.target is None for d in res.directives)
+    assert res.configuration == cabinet.graph.configuration(AJAR)
+    assert all(d.asks and d.action is None for d in parse(command).directives)
+
+
 def test_asking_is_not_a_polite_order(cabinet):
     for command in ("is it possible to open the drawer?", "can you open the drawer?"):
         (d,) = cabinet.ground(command).directives

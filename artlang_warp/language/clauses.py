@@ -33,7 +33,7 @@ class Clause:
     """One clause: its verb, particles, amounts and noun phrases, and its stage key."""
 
     __slots__ = ("a", "b", "key", "verb", "lemma", "verb_words", "action_part", "direction", "dir_frame",
-                 "pre_amount", "nps", "frame", "neg", "stray", "typos", "in_turn", "corrects", "asks")  # fmt: skip
+                 "pre_amount", "nps", "frame", "neg", "stray", "typos", "in_turn", "corrects", "asks", "how")  # fmt: skip
 
     def __init__(self, a: int, b: int, key: float) -> None:
         self.a, self.b, self.key = a, b, key
@@ -57,6 +57,8 @@ class Clause:
         """Said after "no," / "wait, make that" / "sorry, I mean": it takes back the clause before it
         (``take_back``)."""
         self.asks = False
+        self.how = False
+        """Asks how far a part stands ("how far is the door open?"): its state alone, not yes or no."""
         """Opens with "is" / "are" ("is the left door open?"): with no verb, a question about a state."""
 
 
@@ -356,6 +358,23 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
     return out
 
 
+_HOW_WORDS = frozenset({"far", "much", "wide", "open", "high", "long"})
+_WHAT_WORDS = frozenset({"angle", "position", "state", "setting"})
+
+
+def _how_question(w: list[str], i: int, b: int) -> int | None:
+    """Where the copula of a question about how far a part stands starts ("how far (open) is", "how
+    much is", "how open is", "what angle is", "what position are"), or None."""
+    if i + 2 < b and w[i] == "how" and w[i + 1] in _HOW_WORDS:
+        k = i + 2
+        if k < b and w[k] in ("open", "out", "up"):
+            k += 1
+        return k if k < b and w[k] in _ASKING else None
+    if i + 2 < b and w[i] == "what" and w[i + 1] in _WHAT_WORDS and w[i + 2] in _ASKING:
+        return i + 2
+    return None
+
+
 def read_clause(reader: PhraseReader, cl: Clause) -> None:
     """Fill a clause from its tokens: verb and particles, then the body of phrases and amounts."""
     toks = reader.t
@@ -363,6 +382,10 @@ def read_clause(reader: PhraseReader, cl: Clause) -> None:
     i, b = cl.a, cl.b
     cl.typos = sum(toks.typos[cl.a : cl.b])
     cl.asks = i < b and w[i] in _ASKING
+    k = _how_question(w, i, b)
+    if k is not None:  # "how far is the door open?", "what angle is the lid at?": its state, asked
+        cl.asks = cl.how = True
+        i = k
     # Preamble: politeness, negation, pre-verb amounts ("fully open"), the verb and its particles.
     while i < b:
         tok, tag = w[i], g[i]

@@ -223,7 +223,7 @@ class _Resolver:
                 magnitude = REST
             elif _matches(np) and magnitude.type in (MagnitudeType.RELATIVE_FRACTION, MagnitudeType.RELATIVE_METRIC):
                 magnitude = replace(magnitude, pose="matched")  # "a bit more than the left one": from there
-            if action is None and cl.verb is None and cl.action_part is None and np.action_part is None:
+            if action is None and cl.verb is None and cl.action_part is None and np.action_part is None and not cl.how:
                 factor *= self.cfg.conf_no_verb
             d.action = action
             d.direction = direction
@@ -232,7 +232,9 @@ class _Resolver:
             d.verb = " ".join(cl.verb_words) if cl.verb_words else None
             d.complement = np.action_part or cl.action_part
             # "is the left door open?", "is the button pressed?": a state asked about, with no verb said
-            d.asks = cl.asks and not cl.verb_words and (d.complement is not None or cl.verb is not None)
+            d.asks = cl.asks and not cl.verb_words and (d.complement is not None or cl.verb is not None) or cl.how
+            if cl.how:  # "how far is the door open?": the state alone is the answer
+                d.action, d.direction, d.complement, d.magnitude = None, None, None, ENDPOINT
             d.confidence = round(min(1.0, max(0.0, d.confidence * factor * mfactor)), 4)
         return made
 
