@@ -684,6 +684,13 @@ PLURALS = _c("plurals", [
     ("open each drawer", D("open", "drawer", plural=True)),
     ("open both doors", D("open", "door", plural=True, count=2)),
     ("close both of the doors", D("close", "door", plural=True, count=2)),
+    # "each" after a plural's amount is each one's; "clockwise" on an opening verb is the way it swings;
+    # a bare number after a named part is an amount, not an index.
+    ("open the doors to 45 degrees each", D("open", "door", plural=True, mag=am(45, "deg"))),
+    ("open the left door 45 degrees clockwise", D("open", "door", ("left",), mag=am(45, "deg"))),
+    ("open the right door 30 degrees counterclockwise", D("open", "door", ("right",), mag=am(30, "deg"))),
+    ("open the left door 45", D("open", "door", ("left",), mag=("absolute_fraction", 0.45, "fraction"), conf="mid")),
+    ("open door two", D("open", "door", ordinal=(2, "left"))),
     # A count said of a set is that many of it: "one of the drawers" is a drawer, not all of them.
     ("open one of the drawers", D("open", "drawer", count=1)),
     ("open any one of the drawers", D("open", "drawer", count=1)),

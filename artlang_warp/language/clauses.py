@@ -490,6 +490,9 @@ def _set_particle(target: NounPhrase | Clause, code: str, frame: Frame | None = 
             target.dir_frame = frame
 
 
+_ROTATIONS = frozenset({"clockwise", "cw", "counterclockwise", "anticlockwise", "ccw", "widdershins"})
+
+
 def _side_as(cl: Clause, nps: list[NounPhrase], side: str, frame: Frame | None) -> None:
     """A side after the object: a direction for motion verbs ("slide it left"), else a modifier."""
     if cl.verb in MOTION_VERBS or cl.verb is None and not nps or side not in _SIDE_TO_DIRECTION:
@@ -517,6 +520,10 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
 
     while i < b:
         tok, tag = w[i], g[i]
+        if tok in ("each", "apiece") and open_nps and open_nps[-1].plural and (
+                i + 1 >= b or w[i + 1] in _BREAKS or w[i + 1] in ("and", "then")):
+            i += 1  # "open the doors 45 degrees each": the amount is each one's
+            continue
         counted = bare_count(w, i, b, g if open_nps and not open_nps[-1].head else None) \
             if except_next and open_nps else None
         span = index_range(reader, open_nps, i, b)
@@ -644,6 +651,9 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
         if tag & lx.PART and tok in lx.PARTICLES and _particle_after_object(reader, i, b):
             code = lx.PARTICLES[tok]
             excepted = [np for np in open_nps if np.except_ or np.except_and]
+            if code in ("left", "right") and open_nps and cl.verb not in MOTION_VERBS and tok in _ROTATIONS:
+                i += 1  # "open the left door 45 degrees clockwise": the way it swings, not which door
+                continue
             if code in ("left", "right") and open_nps and cl.verb not in MOTION_VERBS:
                 _side_as(cl, open_nps, code, None)
             elif excepted and open_nps[-1] in excepted:

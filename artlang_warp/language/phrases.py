@@ -366,7 +366,8 @@ class PhraseReader(AmountReader):
             if np.ord_index is None and (np.head or np.one):
                 k = j + 1 if tok in _INDEX_WORDS and j + 1 < n and g[j + 1] & (lx.DIGIT | lx.NUMW) else j
                 spelled = w[k] in _SMALL_NUMBER_WORDS and not self._amount_follows(k + 1, n)
-                if g[k] & lx.DIGIT or (k > j and g[k] & lx.NUMW) or spelled:
+                placed = bool(np.mods) and k == j  # "the left door 45": an amount, the door is named
+                if (g[k] & lx.DIGIT or (k > j and g[k] & lx.NUMW) or spelled) and not placed:
                     idx = self.index_at(k, n)
                     if idx is not None:
                         np.ord_index, j = idx
