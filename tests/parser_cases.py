@@ -286,7 +286,7 @@ ACTIONS = _c("actions", [
     ("set the oven to 180 °C", D("move", "oven", mag=am(180, "C"))),
     ("set the oven to 180°C", D("move", "oven", mag=am(180, "C"))),
     ("turn the oven to 200 degrees celsius", D("turn", "oven", mag=am(200, "C"))),
-    ("heat the oven to 392 F", D("turn", "oven", mag=am(200, "C"))),
+    ("heat the oven to 392 F", D("move", "oven", mag=am(200, "C"))),
     ("set the left knob to 356 degrees fahrenheit", D("move", "knob", ("left",), mag=am(180, "C"))),
     ("set the oven to 180 degrees", D("move", "oven", mag=am(180, "heat"))),
     ("preheat the oven to 350", D("turn", "oven", mag=am(350, "heat"), conf="low")),
@@ -691,6 +691,16 @@ PLURALS = _c("plurals", [
     ("open the right door 30 degrees counterclockwise", D("open", "door", ("right",), mag=am(30, "deg"))),
     ("open the left door 45", D("open", "door", ("left",), mag=("absolute_fraction", 0.45, "fraction"), conf="mid")),
     ("open door two", D("open", "door", ordinal=(2, "left"))),
+    # With no verb, an amount sets the part to it; a part named alone before an order on "it" is its topic.
+    ("left door 30°", D("move", "door", ("left",), mag=am(30, "deg"))),
+    ("the drawer 10 cm", D("move", "drawer", mag=am(10, "cm"))),
+    ("left door: 30 degrees", D("move", "door", ("left",), mag=am(30, "deg"))),
+    ("the drawer, open it", D("open", "drawer")),
+    ("the left door, close it and then open the drawer", [D("close", "door", ("left",)), D("open", "drawer", stage=2)]),
+    # "until it stops", "till the end", "until it won't go further": the open end.
+    ("open the drawer till the end", D("open", "drawer")),
+    ("open the drawer until it won't go further", D("open", "drawer")),
+    ("pull the drawer until it can't", D("open", "drawer", conf="mid")),
     # A count said of a set is that many of it: "one of the drawers" is a drawer, not all of them.
     ("open one of the drawers", D("open", "drawer", count=1)),
     ("open any one of the drawers", D("open", "drawer", count=1)),

@@ -73,3 +73,16 @@ def test_a_control_whose_on_position_is_unknown_says_where_it_stands(partnet_dir
     (d,) = res.directives
     assert d.reason == "a question, not an order: the left knob stands at 34.38°: I cannot tell whether that is on"
     assert res.configuration == oven.graph.configuration({"joint_1": 0.6})
+
+
+@pytest.mark.parametrize("command, part, openness", [
+    ("left door 30°", "link_1", 1 / 3), ("left door: 45 degrees", "link_1", 0.5), ("the drawer 22 cm", "link_2", 0.5),
+    ("the drawer, open it", "link_2", 1.0), ("the right door, close it", "link_0", 0.0),
+])
+def test_a_terse_order_sets_the_part_and_a_topic_is_not_an_order(cabinet, command, part, openness):
+    """With no verb, an amount sets the part to it ("left door 30°" had asked what to do with the left
+    door); a part named before an order on "it" ("the drawer, open it") is that order's part, not an
+    order of its own (it had asked what to do with the drawer, then opened it)."""
+    res = cabinet.ground(command, state={"joint_0": 1.0})
+    assert [(d.status, d.part) for d in res.directives] == [(Status.EXECUTED, part)], res.to_json()
+    assert res.directives[0].target.openness == pytest.approx(openness, abs=1e-3)

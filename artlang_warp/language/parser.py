@@ -150,8 +150,37 @@ class _Resolver:
         for cl in active:
             share_heads(cl.nps)
             self._emit_clause(cl, stage_of[cl.key])
+        self._topics()
         self._one_after_the_other()
+        ranks = {s: k + 1 for k, s in enumerate(sorted({d.stage for d in self.directives}))}
+        for d in self.directives:  # stages 1, 2, ... with none left empty (a topic joins its order's)
+            d.stage = ranks[d.stage]
         return DirectiveGraph(self.command, self.directives, self.relations)
+
+    def _topics(self) -> None:
+        """"The drawer, open it", "left door: 30 degrees": a part named alone, with no verb, amount or
+        state, that a later order takes up ("it", the same part) is that order's topic, not an order
+        of its own: it is dropped, and the order names the part itself."""
+        topics = set()
+        for d in self.directives:
+            if not d.actionable or d.action is not None or d.verb or d.complement or d.asks \
+                    or d.magnitude.type is not MagnitudeType.ENDPOINT \
+                    or any(d.id in (r.source, r.target) for r in self.relations):
+                continue
+            if any(e.refers_to == d.id and e.id > d.id and e.actionable for e in self.directives):
+                topics.add(d.id)
+        if not topics:
+            return
+        kept = [d for d in self.directives if d.id not in topics]
+        new_id = {d.id: k for k, d in enumerate(kept)}
+        for d in kept:  # the order names the part itself now ("open it" of "the drawer, open it")
+            if d.refers_to in topics:
+                d.text = self.directives[d.refers_to].text
+            d.id = new_id[d.id]
+            d.refers_to = None if d.refers_to in topics else new_id.get(d.refers_to) if d.refers_to is not None else None
+            d.exclude = [new_id[x] for x in d.exclude if x in new_id]
+        self.relations = [replace(r, source=new_id[r.source], target=new_id[r.target]) for r in self.relations]
+        self.directives = kept
 
     def _one_after_the_other(self) -> None:
         """"Open the left door and close it again": an order on a part an earlier order of its stage
@@ -303,6 +332,8 @@ class _Resolver:
             act = Action.MOVE if d is not None or np.amount or cl.pre_amount or _matches(np) else None
             if act is None:
                 factor = c.conf_no_verb
+        elif verb is None and part is None and d is None and _set_to(np.amount or cl.pre_amount):
+            act = Action.MOVE  # "left door 30°", "drawer 10 cm": set to that amount
         else:
             act = None  # unknown verb (already penalised) or no verb
         if verb == "unknown" and part is not None:
@@ -471,6 +502,17 @@ REST = Magnitude(MagnitudeType.ABSOLUTE_METRIC, None, None, pose="rest")
 
 def _matches(np: NounPhrase) -> bool:
     return any(rel == RelationType.MATCHES for rel, _, _ in np.rels)
+
+
+def _set_to(amt: Amount | None) -> bool:
+    """Whether an amount said with no verb sets the part to it ("left door 30°", "the drawer 10 cm",
+    "top drawer halfway"): a metric amount or a share of the way, not a count of turns or a vague
+    step; it is then a position (absolute) unless "by" made it a step."""
+    if amt is None or amt.times or amt.kind not in ("metric", "fraction") or amt.vague and not amt.extent:
+        return False
+    if amt.rel is None:
+        amt.rel = False
+    return True
 
 
 def _as_temperature(amt: Amount | None, cl: Clause, head: str) -> Amount | None:

@@ -238,8 +238,10 @@ ENDPOINT_PHRASES = PhraseTable(
         ("to|on [the|its|their] high|highest [setting|position|level|heat|power|speed|flame]", None),
         ("on max|maximum|full [setting|position|level|heat|power|speed|flame]", None),
         ("the max|maximum", None),
-        ("until it|they stops|stop", None),
-        ("until the end", None),
+        ("until|till|til it|they stops|stop|cannot", None),
+        ("until|till|til it|they can|won|doesn|don 't [go|move] [any] [further|farther|more]", None),
+        ("until|till|til it|they will|can go|move no further|farther|more", None),
+        ("until|till|til the|its|their end|stop|limit", None),
     ]
 )
 
