@@ -697,6 +697,13 @@ PLURALS = _c("plurals", [
     ("left door: 30 degrees", D("move", "door", ("left",), mag=am(30, "deg"))),
     ("the drawer, open it", D("open", "drawer")),
     ("the left door, close it and then open the drawer", [D("close", "door", ("left",)), D("open", "drawer", stage=2)]),
+    # "The same amount" is the amount said last; "the same angle as" a matched position.
+    ("open the left door halfway and the right door the same amount",
+     [D("open", "door", ("left",), mag=af(0.5)), D("open", "door", ("right",), mag=af(0.5))]),
+    ("open the left door 30 degrees, then open the right door by the same amount",
+     [D("open", "door", ("left",), mag=am(30, "deg")), D("open", "door", ("right",), mag=rm(30, "deg"), stage=2)]),
+    ("open the right door the same angle as the left one",
+     [D("open", "door", ("right",), mag=("absolute_metric", None, None)), L("door", ("left",))], [R(0, 1, "matches")]),
     # "until it stops", "till the end", "until it won't go further": the open end.
     ("open the drawer till the end", D("open", "drawer")),
     ("open the drawer until it won't go further", D("open", "drawer")),

@@ -420,3 +420,17 @@ def test_one_of_a_set_asks_which_instead_of_moving_them_all(partnet_dir):
         assert [d.status for d in res.directives] == [Status.ABSTAINED], (cmd, [d.to_json() for d in res.directives])
         assert res.directives[0].question.startswith(start), res.directives[0].question
         assert res.configuration == dresser.graph.rest_configuration()
+
+
+def test_the_rest_after_a_counted_plural_is_every_other_part(partnet_dir):
+    """"Open the top two drawers halfway and the rest fully": the rest are the three the count left (it
+    had asked which drawer to leave out); "the same amount" repeats the amount said before."""
+    dresser = load_asset(partnet_dir / "45261")
+    res = dresser.ground("open the top two drawers halfway and the rest fully")
+    got = {d.part: d.target.openness for d in res.directives if d.status is Status.EXECUTED}
+    assert got == {"link_0": 0.5, "link_1": 0.5, "link_2": 1.0, "link_3": 1.0, "link_4": 1.0}, res.to_json()
+    res = dresser.ground("open the top three drawers, then close the rest", state={"joint_3": 0.4, "joint_4": 0.4})
+    assert {d.part for d in res.directives if d.stage == 2 and d.target.openness == 0.0} == {"link_3", "link_4"}
+    cabinet = load_asset(partnet_dir / "44781")
+    res = cabinet.ground("open the left door halfway and the right door the same amount")
+    assert [(d.part, d.target.openness) for d in res.directives] == [("link_1", 0.5), ("link_0", 0.5)]

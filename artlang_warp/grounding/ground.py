@@ -294,6 +294,9 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
                         excl, unnamed = None, nodes[x]
                         continue
                     got = set(groups.get(root[x], [])) | ({chosen.get(root[x])} - {None})
+                    if not got and x < i:  # "the top two drawers halfway and the rest fully": what it acted on
+                        got = {scene.names.index(r.part) for r in final_results
+                               if r.id == x and r.part in scene.names and r.status is not Status.ABSTAINED}
                     excl = None if not got or excl is None else excl | got  # "except the top one"
                 keep = relation_filter(root[i], graph, nodes, root, groups, chosen, by_dir)
                 final_results += expand_plural(node, nodes[root[i]], asset, scene, start, config_now,

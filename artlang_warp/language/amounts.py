@@ -44,6 +44,8 @@ def temperature(value: float, scale: str | None) -> Amount:
     return amt
 
 
+_SAME_NOUNS = frozenset({"amount", "angle", "distance", "extent", "degree", "way", "much", "bit"})
+"""Nouns of "the same amount" ("open the right door the same amount"): the last amount said again."""
 _AMOUNT_NOUNS = frozenset({"angle", "position", "opening", "tilt", "incline", "setting", "mark", "gap"})
 """Nouns that an amount with a unit describes rather than a part ("a 100 degree angle")."""
 _SETTING_NOUNS = frozenset({"setting", "heat", "power", "speed", "level", "position", "flame"})
@@ -154,6 +156,9 @@ class AmountReader:
             if got is not None:
                 got[0].rel = False  # a setting is a position, not a step
             return got
+        same = self._same_amount(i, n)
+        if same is not None:  # "and the right door the same amount": as much as the order before
+            return same
         if w[i] == "half" and i >= 2 and w[i - 1] in lx.MODIFIERS and g[i - 2] & lx.DET and not (
                 i + 1 < n and w[i + 1] in ("a", "an", "way")):
             return None  # "open the top half": a region, not an amount
@@ -262,6 +267,24 @@ class AmountReader:
                 amt.value = -amt.value
             k = m[1]
         return amt, k
+
+    def _same_amount(self, i: int, n: int) -> tuple[Amount, int] | None:
+        """ "(by) the same amount / angle / distance", "the same": the amount said last, as kind "same"
+        (the parser puts that amount in its place); None elsewhere ("the same door")."""
+        w = self.w
+        k = i + 1 if w[i] in ("by", "to") else i
+        if k + 1 >= n or w[k] != "the" or w[k + 1] != "same":
+            return None
+        j = k + 2
+        if j < n and w[j] in _SAME_NOUNS:
+            j += 1
+        elif j < n and self.np_cont(j, n):
+            return None  # "the same door"
+        if j < n and w[j] == "as":
+            return None  # "the same angle as the left one": a match of a position
+        amt = Amount("same")
+        amt.rel = True if w[i] == "by" else None
+        return amt, j
 
     def _past_a_bound(self, k: int, n: int) -> tuple[Amount, int] | None:
         """"More than halfway", "less than 10 cm", "no more than 30 degrees": the amount said after

@@ -53,6 +53,8 @@ def note_order(cl: Clause, w: list[str], i: int, m: tuple) -> None:
     if m[0] != "turn":
         return
     side = next((t for t in w[i:m[1]] if t in _ORDER_SIDES), None)
+    if side is None and cl.in_turn not in (None, "reading"):
+        return  # "from top to bottom one at a time": the side said first stands
     cl.in_turn = side or "reading"
 
 

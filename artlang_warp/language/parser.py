@@ -109,6 +109,7 @@ class _Resolver:
         self.directives: list[Directive] = []
         self.relations: list[Relation] = []
         self.last_group: list[Directive] = []
+        self.last_amount: Amount | None = None
 
     def run(self) -> DirectiveGraph:
         clauses = split_clauses(self.reader)
@@ -237,7 +238,12 @@ class _Resolver:
         for d in made:
             # The head is known only now for "it"/"them" ("press the button, then push it again").
             action, direction, factor = self._action(cl, np, d.head)
-            amount = _as_temperature(np.amount or cl.pre_amount, cl, d.head)
+            amount = np.amount or cl.pre_amount
+            if amount is not None and amount.kind == "same":  # "the right door the same amount"
+                amount = _said_again(self.last_amount, amount.rel)
+            elif amount is not None:
+                self.last_amount = amount
+            amount = _as_temperature(amount, cl, d.head)
             if action is None and amount is not None and amount.unit in TEMPERATURE_UNITS:
                 action = Action.TURN  # "preheat the oven to 350": what a knob sets, if one is marked so
             if amount is None and (np.action_part == "ajar" or cl.action_part == "ajar" or cl.verb == "crack"):
@@ -502,6 +508,19 @@ REST = Magnitude(MagnitudeType.ABSOLUTE_METRIC, None, None, pose="rest")
 
 def _matches(np: NounPhrase) -> bool:
     return any(rel == RelationType.MATCHES for rel, _, _ in np.rels)
+
+
+def _said_again(amt: Amount | None, rel: bool | None) -> Amount | None:
+    """The amount said last, for "the same amount" ("by the same amount": a step of it); None when no
+    amount was said before."""
+    if amt is None:
+        return None
+    out = Amount(amt.kind, amt.value, amt.unit)
+    for name in Amount.__slots__:
+        setattr(out, name, getattr(amt, name))
+    if rel is not None:
+        out.rel = rel
+    return out
 
 
 def _set_to(amt: Amount | None) -> bool:

@@ -152,7 +152,7 @@ RELATION_PHRASES = PhraseTable(
         ("by the side of", _R.NEXT_TO),
         ("as far|much|wide|high|low as", _R.MATCHES),
         ("to|at the same angle|position|place|amount|extent|opening|height|level|setting|point as", _R.MATCHES),
-        ("the same [amount|way|distance] as", _R.MATCHES),
+        ("the same [amount|way|distance|angle|position|extent|opening] as", _R.MATCHES),
         ("[just] like", _R.MATCHES),
         ("to match", _R.MATCHES),
         ("than", _R.MATCHES),  # "a bit more than the left one": a step from where that part stands
