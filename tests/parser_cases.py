@@ -697,6 +697,13 @@ PLURALS = _c("plurals", [
     ("left door: 30 degrees", D("move", "door", ("left",), mag=am(30, "deg"))),
     ("the drawer, open it", D("open", "drawer")),
     ("the left door, close it and then open the drawer", [D("close", "door", ("left",)), D("open", "drawer", stage=2)]),
+    # "Thing", "something" name no kind ("the thing on the left" is "the one on the left"); "that opens"
+    # says nothing more of "everything".
+    ("open the thing on the left", D("open", "part", ("left",), conf="mid")),
+    ("close all the things", D("close", "part", plural=True)),
+    ("open something", D("open", "part", conf="mid")),
+    ("open everything that opens", D("open", "part", plural=True)),
+    ("open everything which can be opened", D("open", "part", plural=True)),
     # "The same amount" is the amount said last; "the same angle as" a matched position.
     ("open the left door halfway and the right door the same amount",
      [D("open", "door", ("left",), mag=af(0.5)), D("open", "door", ("right",), mag=af(0.5))]),

@@ -445,6 +445,9 @@ several may follow one another, with commas between."""
 FILLER_PHRASES = PhraseTable(
     [
         ("for me|us", None),
+        ("that|which opens|open|moves|move", None),  # "open everything that opens": whatever moves
+        ("that|which can|will open|move", None),
+        ("that|which can|will be opened|moved", None),
         ("if you can|could|would", None),
         ("if you don 't mind", None),
         ("if possible", None),

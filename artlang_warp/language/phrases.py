@@ -42,6 +42,8 @@ _STRIDES = {"second": 2, "third": 3, "fourth": 4}
 """Ordinals after "every": the stride of "every second drawer", "every third door"."""
 
 
+_ANY_PART = frozenset({"thing", "item", "piece", "bit", "something", "anything", "stuff"})
+"""Head nouns that name no kind of part: "the thing on the left" is "the one on the left"."""
 _SETTING_HOSTS = frozenset({"knob", "dial", "selector", "switch", "control", "timer", "thermostat", "programmer",
                             "microwave", "oven", "stove", "cooker", "washer", "machine", "dishwasher", "dryer",
                             "toaster", "power", "heat", "fridge", "refrigerator", "freezer"})
@@ -302,6 +304,9 @@ class PhraseReader(AmountReader):
             last, was_plural = lx.singular(np.head[-1])
             np.head[-1] = last
             np.head_plural = np.head_plural or was_plural
+            if len(np.head) == 1 and last in _ANY_PART:  # "the thing on the left", "all the things", "something"
+                np.head = []
+                np.one = True
         elif not (np.mods or np.ord_index is not None or np.attrs or np.one or np.quant or np.other or opened):
             return None
         pre = (list(np.mods), np.sup, np.ord_index)
