@@ -697,6 +697,8 @@ PLURALS = _c("plurals", [
     ("left door: 30 degrees", D("move", "door", ("left",), mag=am(30, "deg"))),
     ("the drawer, open it", D("open", "drawer")),
     ("the left door, close it and then open the drawer", [D("close", "door", ("left",)), D("open", "drawer", stage=2)]),
+    ("open the left door perpendicular", D("open", "door", ("left",), mag=am(90, "deg"))),
+    ("open the door at right angles", D("open", "door", mag=am(90, "deg"))),
     # "Thing", "something" name no kind ("the thing on the left" is "the one on the left"); "that opens"
     # says nothing more of "everything".
     ("open the thing on the left", D("open", "part", ("left",), conf="mid")),
