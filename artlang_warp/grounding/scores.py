@@ -585,7 +585,8 @@ TEMPERATURE_REASON = ("no angle of it is marked as a temperature; say how far to
 
 def setting_reason(name: str) -> str:
     """Why a setting said by its name ("turn the dial to cotton") moves no joint."""
-    return f"its positions carry no names, so where '{name}' is is not known; say how far to turn it (e.g. 'by 90 degrees')"
+    return f"its positions carry no names, so where '{name}' is is not known; say how far to turn it " \
+           "(e.g. 'by 90 degrees')"
 
 
 OFF_AT_REST = -1.0
@@ -639,7 +640,8 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
             else:
                 score[i] = NEG
                 reasons[i] = TIME_REASON if m.unit == "s" else TEMPERATURE_REASON if m.unit in TEMPERATURE_UNITS \
-                    else "it slides, so an angle does not apply" if j.unit == "m" else "it rotates, so a distance does not apply"
+                    else "it slides, so an angle does not apply" if j.unit == "m" \
+                    else "it rotates, so a distance does not apply"
                 continue
         if j.type is JointType.CONTINUOUS and m.type is MagnitudeType.ABSOLUTE_FRACTION and m.pose is None \
                 and m.value is not None and m.value != 0.0:  # "set the power to high" of an endless knob

@@ -42,8 +42,8 @@ turns its switch, "turn the oven on" one of its knobs or buttons (never its door
 
 SET_BY_A_TURN: dict[str, frozenset[str]] = {
     "heat": frozenset(), "burner": frozenset({"oven"}), "flame": frozenset({"oven"}), "gas": frozenset({"oven"}),
-    "timer": frozenset({"oven", "microwave"}), "power": frozenset({"microwave"}), "temperature": frozenset(), "temp": frozenset(),
-    "thermostat": frozenset(),
+    "timer": frozenset({"oven", "microwave"}), "power": frozenset({"microwave"}),
+    "temperature": frozenset(), "temp": frozenset(), "thermostat": frozenset(),
 }
 """What a turning control sets, said in its place, and the categories where it is said (empty: any):
 "turn on the left burner" of a stove is its left knob, "turn the heat down" a knob, "set the timer" of

@@ -33,7 +33,8 @@ class Clause:
     """One clause: its verb, particles, amounts and noun phrases, and its stage key."""
 
     __slots__ = ("a", "b", "key", "verb", "lemma", "verb_words", "action_part", "direction", "dir_frame",
-                 "pre_amount", "nps", "frame", "neg", "stray", "typos", "in_turn", "corrects", "asks", "how")  # fmt: skip
+                 "pre_amount", "nps", "frame", "neg", "stray", "typos", "in_turn", "corrects", "asks",
+                 "how")  # fmt: skip
 
     def __init__(self, a: int, b: int, key: float) -> None:
         self.a, self.b, self.key = a, b, key

@@ -178,7 +178,7 @@ class _Resolver:
             if d.refers_to in topics:
                 d.text = self.directives[d.refers_to].text
             d.id = new_id[d.id]
-            d.refers_to = None if d.refers_to in topics else new_id.get(d.refers_to) if d.refers_to is not None else None
+            d.refers_to = None if d.refers_to is None or d.refers_to in topics else new_id.get(d.refers_to)
             d.exclude = [new_id[x] for x in d.exclude if x in new_id]
         self.relations = [replace(r, source=new_id[r.source], target=new_id[r.target]) for r in self.relations]
         self.directives = kept

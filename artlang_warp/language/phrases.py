@@ -42,6 +42,8 @@ _STRIDES = {"second": 2, "third": 3, "fourth": 4}
 """Ordinals after "every": the stride of "every second drawer", "every third door"."""
 
 
+_PARTITIVE_DETS = frozenset({"the", "these", "those", "your", "its", "their"})
+"""Determiners of the set in "one of the drawers"."""
 _ANY_PART = frozenset({"thing", "item", "piece", "bit", "something", "anything", "stuff"})
 """Head nouns that name no kind of part: "the thing on the left" is "the one on the left"."""
 _SETTING_HOSTS = frozenset({"knob", "dial", "selector", "switch", "control", "timer", "thermostat", "programmer",
@@ -215,7 +217,7 @@ class PhraseReader(AmountReader):
                 nxt = parsed[1] if parsed is not None else n
                 count_ok = self.np_cont(nxt, n) and w[nxt] not in UNITS and w[nxt] not in lx.STATE_ATTRIBUTES
                 if parsed is not None and np.count is None and nxt + 2 < n and w[nxt] == "of" \
-                        and w[nxt + 1] in ("the", "these", "those", "your", "its", "their") and self.np_cont(nxt + 2, n):
+                        and w[nxt + 1] in _PARTITIVE_DETS and self.np_cont(nxt + 2, n):
                     val = parsed[0].value  # "one of the drawers", "two of the doors": that many of the set
                     if float(val).is_integer() and 1 <= val < 10_000:
                         np.count, np.partitive, opened = int(val), True, True
@@ -475,8 +477,9 @@ class PhraseReader(AmountReader):
                 j = got[1]
                 continue
             # Relations.
-            if w[j] == "to" and np.head and np.head[-1] in _SETTING_HOSTS and np.amount is None \
-                    and self._relation_ok(j, j + 1, n) and (lx.RELATION_PHRASES.match(w, j, n) or (None, j + 1))[1] == j + 1:
+            bare_to = w[j] == "to" and (lx.RELATION_PHRASES.match(w, j, n) or (None, j + 1))[1] == j + 1
+            if bare_to and np.head and np.head[-1] in _SETTING_HOSTS and np.amount is None \
+                    and self._relation_ok(j, j + 1, n):
                 got_s = self.named_setting(j + 1, n)
                 if got_s is not None:  # "turn the dial to cotton": a setting by its name, not a part
                     np.amount, j = got_s
