@@ -697,6 +697,11 @@ PLURALS = _c("plurals", [
     ("left door: 30 degrees", D("move", "door", ("left",), mag=am(30, "deg"))),
     ("the drawer, open it", D("open", "drawer")),
     ("the left door, close it and then open the drawer", [D("close", "door", ("left",)), D("open", "drawer", stage=2)]),
+    # A bare number for a further step takes the unit said before ("and then 30 more": degrees).
+    ("open the left door 30 degrees and then 30 more",
+     [D("open", "door", ("left",), mag=am(30, "deg")), D("open", "door", ("left",), mag=rm(30, "deg"), stage=2, ref=0)]),
+    ("open the drawer 10 cm, then another 5",
+     [D("open", "drawer", mag=am(10, "cm")), D("open", "drawer", mag=rm(5, "cm"), stage=2, ref=0)]),
     ("open the left door perpendicular", D("open", "door", ("left",), mag=am(90, "deg"))),
     ("open the door at right angles", D("open", "door", mag=am(90, "deg"))),
     # "Thing", "something" name no kind ("the thing on the left" is "the one on the left"); "that opens"

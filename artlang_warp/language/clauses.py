@@ -16,7 +16,7 @@ from .numbers import parse_number
 from .phrases import Amount, NounPhrase, PhraseReader
 from .tokens import Tokens
 
-__all__ = ["Clause", "split_clauses", "read_clause", "take_back", "correction_end"]
+__all__ = ["Clause", "split_clauses", "read_clause", "take_back", "correction_end", "in_unit_of"]
 
 MOTION_VERBS = frozenset({"turn", "push", "pull", "move", "lift", "lower", "flip", "pop", "light", "unknown"})
 """Verb classes after which "left"/"to the left" is a direction of motion rather than a modifier."""
@@ -757,7 +757,7 @@ def take_back(reader: PhraseReader, clauses: list[Clause]) -> list[Clause]:
         elif new_amount is not None:
             target = next((np for np in reversed(prev.nps) if np.amount is not None), None)
             old = target.amount if target is not None else prev.pre_amount
-            amount = _in_unit_of(new_amount, old, reader, cl)
+            amount = in_unit_of(new_amount, old)
             if amount.rel is None and old is not None:
                 amount.rel = old.rel  # "turn the knob to 3, no, 4": to 4
             if target is not None:
@@ -767,16 +767,13 @@ def take_back(reader: PhraseReader, clauses: list[Clause]) -> list[Clause]:
     return out
 
 
-def _in_unit_of(new: Amount, old: Amount | None, reader: PhraseReader, cl: Clause) -> Amount:
-    """A bare number correcting a metric amount, in that amount's usual unit."""
-    if not new.bare or old is None or old.kind != "metric" or old.unit not in _BARE_UNITS:
-        return new
-    w = reader.t.words
-    at = next((k for k in range(cl.a, cl.b) if reader.is_number_start(k, cl.b)), None)
-    got = parse_number(w, at, cl.b) if at is not None else None
-    if got is None:
+def in_unit_of(new: Amount, old: Amount | None) -> Amount:
+    """A bare number said after a metric amount, in that amount's usual unit: a correction ("45
+    degrees, wait, make that 60", relative as the old one was) or a further step ("30 degrees and then
+    30 more", a step)."""
+    if not new.bare or new.number is None or old is None or old.kind != "metric" or old.unit not in _BARE_UNITS:
         return new
     unit, factor = _BARE_UNITS[old.unit]
-    amount = Amount("metric", got[0].value * factor, unit)
-    amount.rel = old.rel
+    amount = Amount("metric", new.number * factor, unit)
+    amount.rel = old.rel if new.rel is None else new.rel
     return amount

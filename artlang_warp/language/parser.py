@@ -14,7 +14,7 @@ from dataclasses import replace
 from ..config import DEFAULT_PARSER, LIMITS, Limits, ParserConfig
 from ..errors import ParseError
 from . import lexicon as lx
-from .clauses import Clause, read_clause, split_clauses, take_back
+from .clauses import Clause, in_unit_of, read_clause, split_clauses, take_back
 from .graph import (
     ENDPOINT,
     GENERIC_HEAD,
@@ -241,6 +241,8 @@ class _Resolver:
             amount = np.amount or cl.pre_amount
             if amount is not None and amount.kind == "same":  # "the right door the same amount"
                 amount = _said_again(self.last_amount, amount.rel)
+            elif amount is not None and amount.bare and amount.rel and self.last_amount is not None:
+                amount = in_unit_of(amount, self.last_amount)  # "30 degrees and then 30 more": degrees
             elif amount is not None:
                 self.last_amount = amount
             amount = _as_temperature(amount, cl, d.head)
