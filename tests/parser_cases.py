@@ -697,6 +697,11 @@ PLURALS = _c("plurals", [
     ("left door: 30 degrees", D("move", "door", ("left",), mag=am(30, "deg"))),
     ("the drawer, open it", D("open", "drawer")),
     ("the left door, close it and then open the drawer", [D("close", "door", ("left",)), D("open", "drawer", stage=2)]),
+    # A condition on the order's own part narrows it to parts in that state ("unless it is open": closed).
+    ("close the drawer if it is open", D("close", "drawer", attrs=("open",))),
+    ("if the drawer is open, close it", D("close", "drawer", attrs=("open",))),
+    ("open the left door unless it is already open", D("open", "door", ("left",), attrs=("closed",))),
+    ("close the drawers if they aren't closed", D("close", "drawer", plural=True, attrs=("open",))),
     # A bare number for a further step takes the unit said before ("and then 30 more": degrees).
     ("open the left door 30 degrees and then 30 more",
      [D("open", "door", ("left",), mag=am(30, "deg")), D("open", "door", ("left",), mag=rm(30, "deg"), stage=2, ref=0)]),

@@ -393,3 +393,43 @@ def test_closing_most_of_the_way_what_is_closed_further_moves_nothing():
     j = laptop.graph.joint("lid_joint")
     (d,) = laptop.ground("close the lid most of the way", state={"lid_joint": j.upper}).directives
     assert d.status is Status.EXECUTED and d.target.openness == pytest.approx(0.25)
+
+
+@pytest.mark.parametrize("state, drawer", [({"joint_2": 0.2}, 0.0), ({"joint_2": 0.0}, 0.0)])
+def test_a_condition_on_the_part_itself_narrows_the_order(partnet_dir, state, drawer):
+    """"Close the drawer if it is open" closes it when it is open and says so when it is not (it had
+    opened the drawer: "it is open" was read as a second order); "if the drawer is open, close it" too."""
+    cabinet = load_asset(partnet_dir / "44781")
+    for command in ("close the drawer if it is open", "if the drawer is open, close it"):
+        res = cabinet.ground(command, state=state)
+        assert len(res.directives) == 1 and res.configuration["joint_2"] == pytest.approx(drawer), res.to_json()
+        d = res.directives[0]
+        if state["joint_2"] > 0:
+            assert d.status is Status.EXECUTED and d.part == "link_2"
+        else:
+            assert d.status is Status.REJECTED and d.reason == "no drawer is open"
+
+
+@pytest.mark.parametrize("command, drawer_open, runs", [
+    ("open the left door only if the drawer is closed", False, True),
+    ("open the left door only if the drawer is closed", True, False),
+    ("open the left door unless the drawer is open", True, False),
+    ("open the left door if the drawer is open", True, True),
+    ("if the drawer is closed, open the left door", True, False),
+])
+def test_a_condition_on_another_part_gates_the_order(partnet_dir, command, drawer_open, runs):
+    """The order runs only when the other part stands as the condition says, read where its stage
+    starts; the condition moves nothing and reads as one (these had closed the left door, or opened
+    the drawer as an order of its own)."""
+    cabinet = load_asset(partnet_dir / "44781")
+    state = {"joint_2": 0.2 if drawer_open else 0.0}
+    res = cabinet.ground(command, state=state)
+    order = next(d for d in res.directives if d.part == "link_1")
+    cond = next(d for d in res.directives if d.part == "link_2")
+    assert cond.status is Status.REJECTED and cond.reason.startswith("a condition, not an order: ")
+    assert res.configuration["joint_2"] == pytest.approx(state["joint_2"])
+    if runs:
+        assert order.status is Status.EXECUTED and res.configuration["joint_1"] == pytest.approx(math.pi / 2)
+    else:
+        assert order.status is Status.REJECTED and order.reason.startswith("not done: it was to be done ")
+        assert res.configuration["joint_1"] == 0.0

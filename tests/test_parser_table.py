@@ -294,3 +294,23 @@ def test_agrees_with_procedural_dataset() -> None:
         if not (same and rels == want):
             bad.append(r["command"])
     assert len(bad) <= 0.02 * len(records), bad[:10]
+
+
+@pytest.mark.parametrize("command,unless,state,about", [
+    ("open the left door only if the drawer is closed", False, "close", ("drawer", [])),
+    ("open the right door unless the drawer is open", True, "open", ("drawer", [])),
+    ("if the left door is open, close the right door", False, "open", ("door", ["left"])),
+])
+def test_a_condition_on_another_part_gates_the_order(command: str, unless: bool, state: str, about: tuple) -> None:
+    """The order keeps its own part and is gated by a question about the other one, asked in its stage."""
+    g = parse(command)
+    (order,) = [d for d in g.directives if not d.asks]
+    (asked,) = [d for d in g.directives if d.asks]
+    assert (order.condition, order.unless, asked.complement, asked.stage) == (asked.id, unless, state, order.stage)
+    assert order.head == "door" and (asked.head, asked.modifiers) == about
+    assert g.command == command and all(d.text in command for d in g.directives)
+
+
+def test_a_lone_condition_is_a_question() -> None:
+    (d,) = parse("if the drawer is open").directives
+    assert d.asks and d.head == "drawer"

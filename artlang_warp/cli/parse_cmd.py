@@ -59,6 +59,10 @@ def format_table(graph) -> str:
             notes.append("without " + ",".join(f"#{i}" for i in d.lacks))
         if not d.actionable:
             notes.append("negated" if d.negated else "landmark")
+        if d.asks:
+            notes.append("asks")
+        if d.condition is not None:
+            notes.append(f"{'unless' if d.unless else 'if'} #{d.condition}")
         tail = f"  ({'; '.join(notes)})" if notes else ""
         action = d.action.value if d.action is not None else "-"
         direction = d.direction.value if d.direction is not None else "-"

@@ -22,6 +22,7 @@ from ..encoders.text import TextEncoder, default_text_encoder
 from ..errors import GroundingError
 from ..language.graph import Action, DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
+from .conditions import condition_gate, mark_conditions
 from .groups import group_relation_features
 from .nodes import Node, apart_pairs, build_nodes, goes_to_an_end, on_the_object, root_of
 from .outcome import (PRONOUN_TEXTS, actuate_part, null_result, one_per_joint, part_name, rejected_name, result,
@@ -279,6 +280,13 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
             node = nodes[i]
             if node.d.stage != stage:
                 continue
+            c = node.d.condition
+            if c is not None and 0 <= c < n_dir and node.d.actionable:  # "… only if the drawer is closed"
+                gate = condition_gate(node.d, by_dir.get(c), chosen.get(root[c]), asset, scene, start,
+                                      actuation.endpoint_margin, nodes[c].d, chosen.get(root[i]))
+                if gate is not None:
+                    final_results.append(gate)
+                    continue
             if root[i] in groups or i not in by_dir and i not in plural:
                 # a plural landmark, or a reference back to a plural order ("the door next to them")
                 members = groups.get(root[i]) or plural_members(nodes[root[i]], set())
@@ -320,6 +328,7 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
             final_results.append(r)
         stage_cfgs += in_turn_steps(final_results[first:], in_turn, start, config_now, len(stage_cfgs) + 1)
     final_results.sort(key=lambda r: r.id)
+    mark_conditions(final_results, graph.directives)
     res = GroundingResult(graph.command, final_results, initial, stage_cfgs, parsed=graph, solver=sol.solver)
     return res, nodes, starts
 

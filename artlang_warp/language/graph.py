@@ -273,6 +273,11 @@ class Directive:
     column, every stride-th from the top or the left end (or from ``stride_from``); None otherwise."""
     stride_from: str | None = None
     """The end a stride counts from when said ("every other drawer from the bottom": "bottom")."""
+    condition: int | None = None
+    """Id of the question whose answer gates this order ("open the right door only if the drawer is
+    closed": "is the drawer closed?"); it runs when the answer is yes (no, with ``unless``)."""
+    unless: bool = False
+    """The order runs when the answer to ``condition`` is no ("unless the drawer is open")."""
 
     @property
     def query_text(self) -> str:
@@ -313,6 +318,8 @@ class Directive:
             "stride": self.stride,
             "stride_from": self.stride_from,
             "in_turn": self.in_turn,
+            "condition": self.condition,
+            "unless": self.unless,
         }
 
 

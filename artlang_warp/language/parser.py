@@ -15,6 +15,7 @@ from ..config import DEFAULT_PARSER, LIMITS, Limits, ParserConfig
 from ..errors import ParseError
 from . import lexicon as lx
 from .clauses import Clause, in_unit_of, read_clause, split_clauses, take_back
+from .conditions import find_conditions, with_conditions
 from .graph import (
     ENDPOINT,
     GENERIC_HEAD,
@@ -90,6 +91,9 @@ def parse(command: str, *, config: ParserConfig = DEFAULT_PARSER, limits: Limits
     toks = tokenize(command)
     if not any(t.isalnum() for t in toks.words):
         raise ParseError(f"command {command[:60]!r} contains no words")
+    conds = find_conditions(toks)
+    if conds:  # "close the drawer if it is open", "open the door only if the drawer is closed"
+        return with_conditions(command, conds, lambda text: _Resolver(tokenize(text), text, config).run())
     return _Resolver(toks, command, config).run()
 
 

@@ -1,0 +1,58 @@
+"""Orders gated by the state of another part ("open the right door only if the drawer is closed"):
+the condition is read where its stage starts, and the order runs only when it holds."""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+from ..asset.model import Asset
+from ..language.graph import Directive
+from .answers import state_answer
+from .outcome import result
+from .result import DirectiveResult, Status
+from .scene import Scene
+from .states import in_state
+
+__all__ = ["condition_gate", "mark_conditions"]
+
+QUESTION_PREFIX = "a question, not an order: "
+
+
+def condition_gate(d: Directive, condition: DirectiveResult | None, opt: int | None, asset: Asset, scene: Scene,
+                   start: Mapping[str, float], endpoint_margin: float, asked: Directive | None,
+                   own: int | None = None) -> DirectiveResult | None:
+    """None when the order ``d`` may run; else its result. ``condition`` is the result of the question
+    that gates it (``Directive.condition``), ``opt`` the part that question settled on (None when it
+    could not), ``asked`` its directive, ``own`` the part the order settled on. Not settled: the order
+    asks the question's question ("Which drawer: …?"); settled and not holding (holding, for
+    ``unless``): not done, with the answer as why."""
+    if d.condition is None or asked is None:
+        return None
+    word = asked.complement
+    if opt is None or word is None:
+        r = result(d, Status.ABSTAINED, scene, asset, None, None)
+        r.reason = f"cannot tell which part the condition '{asked.text} {word}' is about"
+        r.question = condition.question if condition is not None else None
+        r.candidates = list(condition.candidates) if condition is not None else []
+        return r
+    holds = bool(in_state(word, asset, scene, start, endpoint_margin)[opt])
+    if holds != d.unless:
+        return None
+    r = result(d, Status.REJECTED, scene, asset, own, None)
+    answer = state_answer(asset, scene, opt, start, word, asked.text, endpoint_margin)
+    said = "unless" if d.unless else "only if"
+    state = _STATE_SAID.get(word, word)
+    r.reason = f"not done: it was to be done {said} {asked.text} is {state}, and {answer.split(': ', 1)[-1]}"
+    return r
+
+
+_STATE_SAID = {"close": "closed", "open": "open"}
+"""The state a question's complement names, as said after "is" ("is the drawer closed?": "close")."""
+
+
+def mark_conditions(results: list[DirectiveResult], directives: list[Directive]) -> None:
+    """The answers of questions that gate orders read as conditions, not questions asked."""
+    gating = {d.condition for d in directives if d.condition is not None}
+    for r in results:
+        if r.id in gating and r.reason and r.reason.startswith(QUESTION_PREFIX):
+            r.reason = "a condition, not an order: " + r.reason[len(QUESTION_PREFIX):]

@@ -1,0 +1,182 @@
+"""Conditions on a part's state: "close the drawer if it is open", "if the left door is closed, open it",
+"open the right door only if the drawer is closed", "open the lid unless it is already open".
+
+A condition is cut out of the command before the rest is parsed. Said of the part the order acts on
+("it", "they", or the same noun), it narrows the order to parts in that state (a state attribute, as in
+"close the open drawer"). Said of another part, it becomes a question ("is the drawer closed?") in the
+order's stage, and the order is gated by the answer (``Directive.condition``, ``Directive.unless``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Callable
+
+from ..errors import ParseError
+from .graph import DirectiveGraph
+from .tokens import Tokens
+
+__all__ = ["Condition", "find_conditions", "with_conditions", "OPPOSITE_STATE"]
+
+_MARKS = (("only", "if"), ("as", "long", "as"), ("provided", "that"), ("in", "case"), ("if",), ("provided",),
+          ("unless",))
+"""Words that open a condition. ("When", "once", "after" a state are a state to reach first: "open the
+door once the drawer is closed" closes the drawer, then opens the door.)"""
+_COPULAS = frozenset({"is", "are", "'s", "was", "were", "isn", "aren", "wasn", "weren"})
+_NOT_AFTER = frozenset({"not", "n't", "'t"})
+_FILLERS = frozenset({"already", "still", "now", "currently", "fully", "completely", "all", "the", "way"})
+_STATES = frozenset({"open", "opened", "closed", "shut", "ajar"})
+OPPOSITE_STATE = {"open": "closed", "opened": "closed", "closed": "open", "shut": "open"}
+"""A state and the one that holds where it does not ("unless it is open": closed)."""
+_PRONOUNS = frozenset({"it", "they", "them", "this", "that", "these", "those"})
+_AFTER = frozenset({",", ".", ";", "!", "?", "then", "and"})
+
+
+@dataclass
+class Condition:
+    """A condition cut from the command: its span, its subject and the state the order needs."""
+
+    start: int
+    """Character offset of its first word (the mark) in the command."""
+    end: int
+    """Character offset just after its last word."""
+    subject: str
+    """The subject as written ("the drawer", "it")."""
+    subject_words: list[str]
+    state: str
+    """The state it asks for, as said ("open", "closed"), negation not applied."""
+    holds_when: bool
+    """True when the order runs if the state holds; False for "unless" and "if … not"."""
+    leads: bool
+    """True when it comes before its order ("if the drawer is open, close it"), False after it."""
+
+    @property
+    def pronoun(self) -> bool:
+        return len(self.subject_words) == 1 and self.subject_words[0] in _PRONOUNS
+
+    @property
+    def needed_state(self) -> str | None:
+        """The state the order's own part must be in ("unless it is open": closed), None when it has no
+        plain opposite ("unless it is ajar")."""
+        return self.state if self.holds_when else OPPOSITE_STATE.get(self.state)
+
+
+def find_conditions(toks: Tokens) -> list[Condition]:
+    """The conditions of a command, in order: a mark, a subject of at most six words, a copula,
+    optionally "not" / "already", and a state word, followed by a break, "then", "and" or the end (or,
+    for one that leads, by its order)."""
+    w = toks.words
+    n = len(w)
+    out: list[Condition] = []
+    i = 0
+    while i < n:
+        mark = next((m for m in _MARKS if tuple(w[i:i + len(m)]) == m), None)
+        if mark is None or (mark == ("when",) and i > 0 and w[i - 1] not in _AFTER):
+            i += 1
+            continue
+        got = _condition_at(toks, i, len(mark))
+        if got is None:
+            i += 1
+            continue
+        out.append(got[0])
+        i = got[1]
+    return out
+
+
+def _condition_at(toks: Tokens, i: int, mark_len: int) -> tuple[Condition, int] | None:
+    w = toks.words
+    n = len(w)
+    s = i + mark_len
+    c = next((k for k in range(s + 1, min(s + 7, n)) if w[k] in _COPULAS), None)
+    if c is None or any(x in _AFTER or x in _COPULAS for x in w[s:c]):
+        return None
+    k = c + 1
+    negated = False
+    while k < n and (w[k] in _NOT_AFTER or w[k] in _FILLERS):
+        negated = negated or w[k] in _NOT_AFTER
+        k += 1
+
+    if k >= n or w[k] not in _STATES:
+        return None
+    state = w[k]
+    k += 1
+    while k < n and w[k] in _FILLERS:
+        k += 1
+    first = i == 0 or w[i - 1] in _AFTER
+    rest = [x for x in w[k:] if x not in _AFTER]
+    leads = first and bool(rest)  # "if the drawer is open(,) close it": its order follows
+    if not leads and k < n and w[k] not in _AFTER:
+        return None  # more follows a trailing condition: not one this reads
+    unless = w[i] == "unless"
+    subject = toks.text[toks.starts[s]:toks.ends[c - 1]]
+    cond = Condition(toks.starts[i], toks.ends[k - 1], subject, w[s:c], state, holds_when=negated == unless,
+                     leads=leads)
+    return cond, k
+
+
+def with_conditions(command: str, conds: list[Condition], parse: Callable[[str], DirectiveGraph]) -> DirectiveGraph:
+    """The graph of ``command`` with its conditions applied: the rest parsed on its own, then each
+    condition narrowing or gating the orders of the stage it belongs to (the stage after the words
+    before it when it leads, else the last of them)."""
+    rest, cut_at = _cut(command, conds)
+    if not any(ch.isalnum() for ch in rest):  # only a condition ("if the drawer is open"): the question it asks
+        asked = parse(f"is {conds[0].subject} {conds[0].state}")
+        return DirectiveGraph(command, asked.directives, asked.relations)
+    graph = parse(rest)
+    directives, relations = list(graph.directives), list(graph.relations)
+    for cond, at in zip(conds, cut_at):
+        before = _stages_in(rest[:at], parse)
+        stage = before + 1 if cond.leads else max(before, 1)
+        orders = [d for d in directives if d.actionable and d.stage == stage]
+        if not orders:
+            continue
+        asked = parse(f"is {cond.subject} {cond.state}")
+        q = next((d for d in asked.directives if d.asks), None)
+        if q is None:
+            continue
+        if cond.leads and not cond.pronoun:  # "if the drawer is open, close it": "it" is the drawer
+            for d in orders:
+                if d.text.lower() in _PRONOUNS:  # also "…, then if the door is closed open it": not the drawer
+                    d.refers_to = None
+                    d.text, d.head, d.modifiers, d.ordinal, d.owner = q.text, q.head, list(q.modifiers), q.ordinal, q.owner
+                    d.plural, d.count, d.frame, d.attributes = q.plural, q.count, q.frame, list(q.attributes)
+                    d.confidence = max(d.confidence, q.confidence)  # "it" has its antecedent now
+        same = [d for d in orders if cond.pronoun or q.head == d.head and set(q.modifiers) <= set(d.modifiers)]
+        need = cond.needed_state
+        if same and need is not None:  # "close the drawer if it is open": the open drawer
+            for d in same:
+                d.attributes.append(need)
+            continue
+        offset = len(directives)
+        for d in asked.directives:  # "is the drawer closed?", asked at the start of the order's stage
+            d.id += offset
+            d.stage = stage
+            d.refers_to = None if d.refers_to is None else d.refers_to + offset
+            d.exclude = [x + offset for x in d.exclude]
+            directives.append(d)
+        relations += [replace(r, source=r.source + offset, target=r.target + offset) for r in asked.relations]
+        for d in orders:
+            d.condition, d.unless = q.id, not cond.holds_when
+    return DirectiveGraph(command, directives, relations)
+
+
+def _cut(command: str, conds: list[Condition]) -> tuple[str, list[int]]:
+    """The command without its conditions, and where each was in the text that is left."""
+    parts, at, pos = [], [], 0
+    for c in conds:
+        parts.append(command[pos:c.start])
+        at.append(sum(len(p) for p in parts))
+        pos = c.end
+    parts.append(command[pos:])
+    return "".join(parts), at
+
+
+def _stages_in(text: str, parse: Callable[[str], DirectiveGraph]) -> int:
+    """How many stages the words before a condition make (0 for none: "if …" first)."""
+    if not any(ch.isalnum() for ch in text):
+        return 0
+    try:
+        g = parse(text)
+    except ParseError:
+        return 0
+    return max((d.stage for d in g.directives if d.actionable), default=0)
