@@ -702,6 +702,10 @@ PLURALS = _c("plurals", [
     ("if the drawer is open, close it", D("close", "drawer", attrs=("open",))),
     ("open the left door unless it is already open", D("open", "door", ("left",), attrs=("closed",))),
     ("close the drawers if they aren't closed", D("close", "drawer", plural=True, attrs=("open",))),
+    # "If it isn't already", "unless it already is", "if needed" add nothing to the order.
+    ("open the drawer fully if it isn't already", D("open", "drawer")),
+    ("close the doors if they aren't already", D("close", "door", plural=True)),
+    ("open the left door if needed", D("open", "door", ("left",))),
     # A bare number for a further step takes the unit said before ("and then 30 more": degrees).
     ("open the left door 30 degrees and then 30 more",
      [D("open", "door", ("left",), mag=am(30, "deg")), D("open", "door", ("left",), mag=rm(30, "deg"), stage=2, ref=0)]),

@@ -449,6 +449,12 @@ FILLER_PHRASES = PhraseTable(
     [
         ("for me|us", None),
         ("that|which opens|open|moves|move", None),  # "open everything that opens": whatever moves
+        ("if it|they is|are not already|yet", None),  # "open the drawer if it isn't already": no more than the order
+        ("if it|they isn|aren 't already|yet", None),
+        ("unless it|they already is|are", None),
+        ("unless it|they is|are|'s already", None),
+        ("if not already", None),
+        ("if needed|necessary|required", None),
         ("that|which can|will open|move", None),
         ("that|which can|will be opened|moved", None),
         ("if you can|could|would", None),
