@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 from typing import Callable
 
 from ..errors import ParseError
-from .graph import DirectiveGraph
+from .graph import Directive, DirectiveGraph
 from .tokens import Tokens
 
 __all__ = ["Condition", "find_conditions", "with_conditions", "OPPOSITE_STATE"]
@@ -43,6 +43,7 @@ class Condition:
     subject: str
     """The subject as written ("the drawer", "it")."""
     subject_words: list[str]
+    """Its words, normalised."""
     state: str
     """The state it asks for, as said ("open", "closed"), negation not applied."""
     holds_when: bool
@@ -71,7 +72,7 @@ def find_conditions(toks: Tokens) -> list[Condition]:
     i = 0
     while i < n:
         mark = next((m for m in _MARKS if tuple(w[i:i + len(m)]) == m), None)
-        if mark is None or (mark == ("when",) and i > 0 and w[i - 1] not in _AFTER):
+        if mark is None:
             i += 1
             continue
         got = _condition_at(toks, i, len(mark))
@@ -95,7 +96,6 @@ def _condition_at(toks: Tokens, i: int, mark_len: int) -> tuple[Condition, int] 
     while k < n and (w[k] in _NOT_AFTER or w[k] in _FILLERS):
         negated = negated or w[k] in _NOT_AFTER
         k += 1
-
     if k >= n or w[k] not in _STATES:
         return None
     state = w[k]
@@ -114,11 +114,13 @@ def _condition_at(toks: Tokens, i: int, mark_len: int) -> tuple[Condition, int] 
     return cond, k
 
 
-def with_conditions(command: str, conds: list[Condition], parse: Callable[[str], DirectiveGraph]) -> DirectiveGraph:
-    """The graph of ``command`` with its conditions applied: the rest parsed on its own, then each
-    condition narrowing or gating the orders of the stage it belongs to (the stage after the words
-    before it when it leads, else the last of them)."""
-    rest, cut_at = _cut(command, conds)
+def with_conditions(command: str, text: str, conds: list[Condition],
+                    parse: Callable[[str], DirectiveGraph]) -> DirectiveGraph:
+    """The graph of ``command`` (``text``: its normalised form, which the conditions' spans index) with
+    its conditions applied: the rest parsed on its own, then each condition narrowing or gating the
+    orders of the stage it belongs to (the stage after the words before it when it leads, else the
+    last of them)."""
+    rest, cut_at = _cut(text, conds)
     if not any(ch.isalnum() for ch in rest):  # only a condition ("if the drawer is open"): the question it asks
         asked = parse(f"is {conds[0].subject} {conds[0].state}")
         return DirectiveGraph(command, asked.directives, asked.relations)
@@ -137,10 +139,7 @@ def with_conditions(command: str, conds: list[Condition], parse: Callable[[str],
         if cond.leads and not cond.pronoun:  # "if the drawer is open, close it": "it" is the drawer
             for d in orders:
                 if d.text.lower() in _PRONOUNS:  # also "…, then if the door is closed open it": not the drawer
-                    d.refers_to = None
-                    d.text, d.head, d.modifiers, d.ordinal, d.owner = q.text, q.head, list(q.modifiers), q.ordinal, q.owner
-                    d.plural, d.count, d.frame, d.attributes = q.plural, q.count, q.frame, list(q.attributes)
-                    d.confidence = max(d.confidence, q.confidence)  # "it" has its antecedent now
+                    _take_subject(d, q)
         same = [d for d in orders if cond.pronoun or q.head == d.head and set(q.modifiers) <= set(d.modifiers)]
         need = cond.needed_state
         if same and need is not None:  # "close the drawer if it is open": the open drawer
@@ -158,6 +157,14 @@ def with_conditions(command: str, conds: list[Condition], parse: Callable[[str],
         for d in orders:
             d.condition, d.unless = q.id, not cond.holds_when
     return DirectiveGraph(command, directives, relations)
+
+
+def _take_subject(d: Directive, q: Directive) -> None:
+    """The order's pronoun names the condition's subject ("if the drawer is open, close it")."""
+    d.refers_to = None
+    d.text, d.head, d.modifiers, d.ordinal, d.owner = q.text, q.head, list(q.modifiers), q.ordinal, q.owner
+    d.plural, d.count, d.frame, d.attributes = q.plural, q.count, q.frame, list(q.attributes)
+    d.confidence = max(d.confidence, q.confidence)  # "it" has its antecedent now
 
 
 def _cut(command: str, conds: list[Condition]) -> tuple[str, list[int]]:

@@ -93,7 +93,7 @@ def parse(command: str, *, config: ParserConfig = DEFAULT_PARSER, limits: Limits
         raise ParseError(f"command {command[:60]!r} contains no words")
     conds = find_conditions(toks)
     if conds:  # "close the drawer if it is open", "open the door only if the drawer is closed"
-        return with_conditions(command, conds, lambda text: parse(text, config=config, limits=limits))
+        return with_conditions(command, toks.text, conds, lambda text: parse(text, config=config, limits=limits))
     return _Resolver(toks, command, config).run()
 
 
