@@ -433,3 +433,17 @@ def test_a_condition_on_another_part_gates_the_order(partnet_dir, command, drawe
     else:
         assert order.status is Status.REJECTED and order.reason.startswith("not done: it was to be done ")
         assert res.configuration["joint_1"] == 0.0
+
+
+@pytest.mark.parametrize("state, runs", [({"joint_1": 1.0, "joint_0": 0.0}, True), ({"joint_1": 1.0, "joint_0": 0.5}, False),
+                                         ({"joint_1": 0.0, "joint_0": 0.0}, False)])
+def test_conditions_joined_by_and_must_all_hold(partnet_dir, state, runs):
+    """"Open the drawer if the left door is open and the right door is closed": each condition is asked
+    and the drawer opens only when both hold (the second had been an order to close the right door)."""
+    cabinet = load_asset(partnet_dir / "44781")
+    res = cabinet.ground("open the drawer if the left door is open and the right door is closed", state=state)
+    drawer = next(d for d in res.directives if d.part == "link_2")
+    asked = [d for d in res.directives if d.part in ("link_0", "link_1")]
+    assert len(asked) == 2 and all(d.reason.startswith("a condition, not an order: ") for d in asked)
+    assert (drawer.status is Status.EXECUTED) == runs, drawer
+    assert res.configuration["joint_0"] == state["joint_0"] and res.configuration["joint_1"] == state["joint_1"]

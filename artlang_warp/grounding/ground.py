@@ -280,13 +280,10 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
             node = nodes[i]
             if node.d.stage != stage:
                 continue
-            c = node.d.condition
-            if c is not None and 0 <= c < n_dir and node.d.actionable:  # "… only if the drawer is closed"
-                gate = condition_gate(node.d, by_dir.get(c), chosen.get(root[c]), asset, scene, start,
-                                      actuation.endpoint_margin, nodes[c].d, chosen.get(root[i]))
-                if gate is not None:
-                    final_results.append(gate)
-                    continue
+            gate = _gate(i, nodes, root, chosen, by_dir, asset, scene, start, actuation)
+            if gate is not None:  # "… only if the drawer is closed", and it is not
+                final_results.append(gate)
+                continue
             if root[i] in groups or i not in by_dir and i not in plural:
                 # a plural landmark, or a reference back to a plural order ("the door next to them")
                 members = groups.get(root[i]) or plural_members(nodes[root[i]], set())
@@ -331,6 +328,26 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
     mark_conditions(final_results, graph.directives)
     res = GroundingResult(graph.command, final_results, initial, stage_cfgs, parsed=graph, solver=sol.solver)
     return res, nodes, starts
+
+
+def _gate(i: int, nodes: list[Node], root, chosen: dict, by_dir: dict, asset: Asset, scene, start: dict,
+          actuation: ActuationConfig) -> DirectiveResult | None:
+    """The result of order i when a condition it depends on does not hold (each of a chain: "if the
+    drawer is closed and the left door is open"), else None."""
+    d = nodes[i].d
+    if d.asks or not d.actionable:
+        return None
+    link, seen = d, set()
+    while link.condition is not None and 0 <= link.condition < len(nodes) and link.condition not in seen:
+        c = link.condition
+        seen.add(c)
+        asked = replace(nodes[c].d, condition=None)
+        gate = condition_gate(replace(d, condition=c, unless=link.unless), by_dir.get(c), chosen.get(root[c]), asset,
+                              scene, start, actuation.endpoint_margin, asked, chosen.get(root[i]))
+        if gate is not None:
+            return gate
+        link = nodes[c].d
+    return None
 
 
 def _with_settled_neighbours(v: int, unary: list[np.ndarray], pairwise: list, sol, gamma: float) -> np.ndarray:

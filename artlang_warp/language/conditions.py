@@ -50,6 +50,8 @@ class Condition:
     """True when the order runs if the state holds; False for "unless" and "if … not"."""
     leads: bool
     """True when it comes before its order ("if the drawer is open, close it"), False after it."""
+    conj: int | None = None
+    """For a conjunct ("… and the left door is open"), the index of its "and" / "or"."""
 
     @property
     def pronoun(self) -> bool:
@@ -79,12 +81,26 @@ def find_conditions(toks: Tokens) -> list[Condition]:
         if got is None:
             i += 1
             continue
-        out.append(got[0])
-        i = got[1]
+        group = [got[0]]
+        k = got[1]
+        while k < n and w[k] in ("and", "or"):  # "if the drawer is closed and the left door is open"
+            more = _condition_at(toks, k, 1, unless=w[i] == "unless", first=group[0])
+            if more is None:
+                break
+            group.append(more[0])
+            k = more[1]
+        if any(w[c.conj] == "or" for c in group[1:] if c.conj is not None):
+            i = k  # "if A or B": not read (an order gated by either is not supported); left as it was
+            continue
+        out += group
+        i = k
     return out
 
 
-def _condition_at(toks: Tokens, i: int, mark_len: int) -> tuple[Condition, int] | None:
+def _condition_at(toks: Tokens, i: int, mark_len: int, *, unless: bool | None = None,
+                  first: Condition | None = None) -> tuple[Condition, int] | None:
+    """The condition whose mark (or, for a conjunct, "and" / "or") starts at i; a conjunct takes the
+    mark's sense (``unless``) and the place of the ``first`` condition of its group."""
     w = toks.words
     n = len(w)
     s = i + mark_len
@@ -102,15 +118,16 @@ def _condition_at(toks: Tokens, i: int, mark_len: int) -> tuple[Condition, int] 
     k += 1
     while k < n and w[k] in _FILLERS:
         k += 1
-    first = i == 0 or w[i - 1] in _AFTER
+    starts = i == 0 or w[i - 1] in _AFTER
     rest = [x for x in w[k:] if x not in _AFTER]
-    leads = first and bool(rest)  # "if the drawer is open(,) close it": its order follows
+    leads = first.leads if first is not None else starts and bool(rest)  # "if the drawer is open(,) close it"
     if not leads and k < n and w[k] not in _AFTER:
         return None  # more follows a trailing condition: not one this reads
-    unless = w[i] == "unless"
+    if unless is None:
+        unless = w[i] == "unless"
     subject = toks.text[toks.starts[s]:toks.ends[c - 1]]
     cond = Condition(toks.starts[i], toks.ends[k - 1], subject, w[s:c], state, holds_when=negated == unless,
-                     leads=leads)
+                     leads=leads, conj=i if first is not None else None)
     return cond, k
 
 
@@ -154,7 +171,9 @@ def with_conditions(command: str, text: str, conds: list[Condition],
             d.exclude = [x + offset for x in d.exclude]
             directives.append(d)
         relations += [replace(r, source=r.source + offset, target=r.target + offset) for r in asked.relations]
-        for d in orders:
+        for d in orders:  # with a condition already: both must hold, the earlier one asked by this one
+            if d.condition is not None and q.condition is None:
+                q.condition, q.unless = d.condition, d.unless
             d.condition, d.unless = q.id, not cond.holds_when
     return DirectiveGraph(command, directives, relations)
 
