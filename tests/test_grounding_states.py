@@ -447,3 +447,19 @@ def test_conditions_joined_by_and_must_all_hold(partnet_dir, state, runs):
     assert len(asked) == 2 and all(d.reason.startswith("a condition, not an order: ") for d in asked)
     assert (drawer.status is Status.EXECUTED) == runs, drawer
     assert res.configuration["joint_0"] == state["joint_0"] and res.configuration["joint_1"] == state["joint_1"]
+
+
+def test_a_state_word_before_the_objects_name_keeps_the_object(partnet_dir):
+    """"Close the open microwave door", "close the fridge if it is open": the state word does not hide the
+    object's name (they had said "no microwave door is open" and "no fridge is open" with the door open);
+    a condition's other orders are gated with it ("…, close it and turn the top knob": the knob too)."""
+    microwave = load_asset(partnet_dir / "7167")
+    for command in ("close the open microwave door", "if the microwave door is open, close it"):
+        d = microwave.ground(command, state={"joint_0": 1.0}).directives[0]
+        assert (d.status, d.part, d.target.value) == (Status.EXECUTED, "link_0", 0.0), (command, d)
+    res = microwave.ground("if the microwave door is open, close it and turn the top knob 90 degrees")
+    assert res.configuration == microwave.graph.rest_configuration()
+    assert {d.status for d in res.directives} == {Status.REJECTED}
+    fridge = load_asset(partnet_dir / "12036")
+    d = fridge.ground("close the fridge if it is open", state={"joint_1": 1.0}).directives[0]
+    assert (d.status, d.part) == (Status.EXECUTED, "link_1"), d

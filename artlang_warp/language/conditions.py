@@ -162,7 +162,9 @@ def with_conditions(command: str, text: str, conds: list[Condition],
         if same and need is not None:  # "close the drawer if it is open": the open drawer
             for d in same:
                 d.attributes.append(need)
-            continue
+            orders = [d for d in orders if d not in same]  # "…, close it and turn the knob": the knob is gated
+            if not orders or cond.pronoun:
+                continue
         offset = len(directives)
         for d in asked.directives:  # "is the drawer closed?", asked at the start of the order's stage
             d.id += offset
