@@ -706,6 +706,18 @@ PLURALS = _c("plurals", [
     ("open the drawer fully if it isn't already", D("open", "drawer")),
     ("close the doors if they aren't already", D("close", "door", plural=True)),
     ("open the left door if needed", D("open", "door", ("left",))),
+    # "Leave X (as it is / alone)" with nothing to do is not an order, and a plural before leaves X out;
+    # "without touching X" leaves X out; ", just / but the Y" after a negated object is the order.
+    ("close everything but leave the drawer as it is", [D("close", "part", plural=True, excl=(1,)),
+                                                        D(None, "drawer", act=False, neg=True, conf="low")]),
+    ("close the right door and leave the rest", [D("close", "door", ("right",)),
+                                                 D(None, "door", act=False, neg=True, plural=True, excl=(0,), conf="low")]),
+    ("leave the drawer alone", D(None, "drawer", act=False, neg=True, conf="low")),
+    ("close the doors without touching the drawer", [D("close", "door", plural=True, excl=(1,)),
+                                                     D("close", "drawer", act=False, neg=True)]),
+    ("don't close the left door, just the right one", [D("close", "door", ("left",), act=False, neg=True),
+                                                       D("close", "door", ("right",))]),
+    ("don't open the drawer but the door", [D("open", "drawer", act=False, neg=True), D("open", "door")]),
     # A bare number for a further step takes the unit said before ("and then 30 more": degrees).
     ("open the left door 30 degrees and then 30 more",
      [D("open", "door", ("left",), mag=am(30, "deg")), D("open", "door", ("left",), mag=rm(30, "deg"), stage=2, ref=0)]),

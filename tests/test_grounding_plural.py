@@ -434,3 +434,21 @@ def test_the_rest_after_a_counted_plural_is_every_other_part(partnet_dir):
     cabinet = load_asset(partnet_dir / "44781")
     res = cabinet.ground("open the left door halfway and the right door the same amount")
     assert [(d.part, d.target.openness) for d in res.directives] == [("link_1", 0.5), ("link_0", 0.5)]
+
+
+@pytest.mark.parametrize("command, moved", [
+    ("close everything but leave the drawer as it is", {"joint_0", "joint_1"}),
+    ("close the doors without touching the drawer", {"joint_0", "joint_1"}),
+    ("close the right door and leave the rest", {"joint_0"}),
+    ("don't close the left door, just the right one", {"joint_0"}),
+])
+def test_what_is_left_alone_stays_and_nothing_asks_about_it(partnet_dir, command, moved):
+    """The part left alone keeps its place and no question is asked about it ("leave the drawer as it
+    is" had asked what to do with the drawer; "without touching the drawer" had closed it; "…, just the
+    right one" had closed nothing)."""
+    cabinet = load_asset(partnet_dir / "44781")
+    state = {"joint_0": 1.0, "joint_1": 1.0, "joint_2": 0.2}
+    res = cabinet.ground(command, state=state)
+    assert Status.ABSTAINED not in {d.status for d in res.directives}, res.to_json()
+    changed = {j for j, v in res.configuration.items() if abs(v - state.get(j, 0.0)) > 1e-9}
+    assert changed == moved, (command, res.configuration)

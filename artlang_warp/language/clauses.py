@@ -491,6 +491,14 @@ def _set_particle(target: NounPhrase | Clause, code: str, frame: Frame | None = 
             target.dir_frame = frame
 
 
+def _contrast_at(w: list[str], i: int, b: int) -> bool:
+    """ ", just / only …" or "but (just / only) …" after a negated object: the part that is meant."""
+    if w[i] in ("just", "only") and i > 0 and w[i - 1] == ",":
+        return True
+    return w[i] == "but" and i + 1 < b and w[i + 1] != "not" and (w[i + 1] in ("just", "only", "the", "rather")
+                                                               or w[i + 1] in ("this", "that"))
+
+
 _ROTATIONS = frozenset({"clockwise", "cw", "counterclockwise", "anticlockwise", "ccw", "widdershins"})
 
 
@@ -514,6 +522,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
     open_nps: list[NounPhrase] = []
     post_seen = False
     neg_next = except_next = disj = False
+    contrast = False  # "don't close the left door, just the right one": what follows is done
 
     def take(np: NounPhrase) -> None:  # a phrase of this clause, open to the words after it
         open_nps.append(np)
@@ -531,7 +540,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
         if span is not None:  # "drawers 2 through 4": drawers 3 and 4 too
             more, i = span
             for np in more:
-                np.neg, np.disjunct = neg_next or cl.neg, disj
+                np.neg, np.disjunct = neg_next or cl.neg and not contrast, disj
                 take(np)
             continue
         placed = negated_place(reader, open_nps, i, b) if except_next else None
@@ -553,6 +562,10 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
             neg_next = except_next = False
             take(np)
             i = counted[1]
+            continue
+        if cl.neg and open_nps and not contrast and _contrast_at(w, i, b):
+            contrast = True  # "don't close the left door, just the right one"
+            i += 2 if tok == "but" and i + 1 < b and w[i + 1] in ("just", "only") else 1
             continue
         if tag & lx.CONJ:
             m = lx.CONJ_PHRASES.match(w, i, b)
@@ -625,7 +638,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                     np = NounPhrase(i)
                     np.head, np.ord_index, np.indexed, np.end = list(last.head), idx[0], True, idx[1]
                     last.head_plural = False
-                    np.neg, np.disjunct = neg_next or cl.neg, disj
+                    np.neg, np.disjunct = neg_next or cl.neg and not contrast, disj
                     take(np)
                     i = idx[1]
                     continue
@@ -688,7 +701,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
             got = reader.noun_phrase(i, b)
             if got is not None:
                 np, i = got
-                np.neg = neg_next or cl.neg
+                np.neg = neg_next or cl.neg and not contrast
                 np.except_ = except_next
                 prev = open_nps[-1] if open_nps else None
                 np.except_and = not except_next and prev is not None and prev.conj_after and (prev.except_ or prev.except_and)

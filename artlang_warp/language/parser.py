@@ -55,6 +55,8 @@ _TIPPED_BACK = frozenset({"screen", "display", "monitor", "seat", "lid"})
 where a drawer or door pushed back goes back to closed."""
 _BACK_FORTH = frozenset({"back", "backward", "backwards", "forward", "forwards"})
 """The words of "push the screen back / forward" (not "push the lid in")."""
+_KEEP_VERBS = frozenset({"leave", "keep", "let"})
+"""Light verbs that, with no state or amount, leave the part as it is ("leave the drawer alone")."""
 _HEAT_VERBS = frozenset({"preheat", "heat", "reheat", "warm"})
 """Verbs whose amount is a temperature ("preheat the oven to 350", "heat it to 200 degrees")."""
 _TEMPERATURE_HEADS = frozenset({"oven", "stove", "cooker", "grill", "broiler",
@@ -114,6 +116,7 @@ class _Resolver:
         self.relations: list[Relation] = []
         self.last_group: list[Directive] = []
         self.last_amount: Amount | None = None
+        self.kept: list[Directive] = []
 
     def run(self) -> DirectiveGraph:
         clauses = split_clauses(self.reader)
@@ -155,6 +158,11 @@ class _Resolver:
         for cl in active:
             share_heads(cl.nps)
             self._emit_clause(cl, stage_of[cl.key])
+        for k in self.kept:  # "close everything but leave the drawer as it is": not the drawer
+            for e in self.directives:
+                if e.actionable and e.plural and e.id < k.id and k.id not in e.exclude and (
+                        e.head == GENERIC_HEAD or e.head == k.head):
+                    e.exclude.append(k.id)
         self._topics()
         self._one_after_the_other()
         ranks = {s: k + 1 for k, s in enumerate(sorted({d.stage for d in self.directives}))}
@@ -269,6 +277,10 @@ class _Resolver:
             d.action = action
             d.direction = direction
             d.magnitude = magnitude
+            if action is None and cl.lemma in _KEEP_VERBS and d.complement is None and amount is None \
+                    and direction is None and not _matches(np):
+                d.negated = True  # "leave the drawer as it is", "and leave the rest": nothing to do to it
+                self.kept.append(d)
             d.actionable = not d.negated
             d.verb = " ".join(cl.verb_words) if cl.verb_words else None
             d.complement = np.action_part or cl.action_part

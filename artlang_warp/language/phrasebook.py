@@ -378,6 +378,7 @@ NEG_PHRASES = PhraseTable([("don|do|doesn|didn|won 't", None), ("do not", None),
                            ("isn|aren|wasn|weren 't", None),
                            ("other than", None), ("apart from", None), ("except for", None),
                            ("rather than", None), ("instead of", None),
+                           ("without touching|moving|disturbing|changing|bumping|opening|closing", None),
                            ("bigger|larger|smaller|taller|shorter|longer|narrower than", None)])  # fmt: skip
 
 SEQ_PHRASES = PhraseTable(
@@ -455,6 +456,10 @@ FILLER_PHRASES = PhraseTable(
         ("unless it|they is|are|'s already", None),
         ("if not already", None),
         ("if needed|necessary|required", None),
+        ("as it|they is|are|was|were", None),  # "leave the drawer as it is": as it stands
+        ("as is", None),
+        ("where it|they is|are", None),
+        ("alone|untouched|unchanged|be", None),
         ("that|which can|will open|move", None),
         ("that|which can|will be opened|moved", None),
         ("if you can|could|would", None),
