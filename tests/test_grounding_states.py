@@ -463,3 +463,15 @@ def test_a_state_word_before_the_objects_name_keeps_the_object(partnet_dir):
     fridge = load_asset(partnet_dir / "12036")
     d = fridge.ground("close the fridge if it is open", state={"joint_1": 1.0}).directives[0]
     assert (d.status, d.part) == (Status.EXECUTED, "link_1"), d
+
+
+def test_leaving_an_open_part_open_keeps_it_where_it_is(partnet_dir):
+    """"Leave the left door open" of a door 57° open leaves it there (it had swung it to 90°); of a closed
+    door it opens it."""
+    cabinet = load_asset(partnet_dir / "44781")
+    res = cabinet.ground("leave the left door open and close the right door", state={"joint_0": 1.0, "joint_1": 1.0})
+    left = next(d for d in res.directives if d.part == "link_1")
+    assert left.status is Status.EXECUTED and left.target.value == pytest.approx(1.0) and "left as it is" in left.reason
+    assert res.configuration["joint_0"] == 0.0
+    opened = cabinet.ground("leave the left door open").directives[0]
+    assert opened.target.value == pytest.approx(math.pi / 2)

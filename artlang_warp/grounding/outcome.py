@@ -23,6 +23,7 @@ from .poses import distance_as_angle, upright_angle
 from .question import clarifying_question, part_phrases, shared_noun, spoken_list
 from .result import DirectiveResult, Status, Target
 from .scene import Scene, carries
+from .states import OPEN_EPS
 from .scores import _members, frame_axes, opening_goes, ordinal_span, placed, placed_band, spatial_scores, \
     setting_reason, turns_back_to_rest
 from .whole import means_everything, switches_object
@@ -112,6 +113,17 @@ def sole_mover(node: Node, scene: Scene, asset: Asset) -> tuple[int, float] | No
     order = sorted(movers, key=lambda o: -float(sp[o]))
     lead = float(sp[order[0]] - sp[order[1]])
     return (order[0], lead) if lead >= GENERIC_BAND else None
+
+
+_KEEPING = frozenset({"leave", "keep"})
+
+
+def _kept_as_it_is(d: Directive, q: float, q_closed: float | None, q_open: float | None) -> bool:
+    """ "Leave / keep the door open" of a door that is open: it stays where it is, partly open or not."""
+    if d.action is not Action.OPEN or d.magnitude.type is not MagnitudeType.ENDPOINT or not d.verb \
+            or d.verb.split()[0] not in _KEEPING or q_closed is None or q_open is None or q_open == q_closed:
+        return False
+    return (q - q_closed) / (q_open - q_closed) > OPEN_EPS
 
 
 def result(d: Directive, status: Status, scene: Scene, asset: Asset, opt: int | None, margin) -> DirectiveResult:
@@ -346,6 +358,9 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         if pose_at is None:
             r.status, r.reason = Status.REJECTED, f"{what}: {note}"
             return
+    if _kept_as_it_is(d, start[jn], q_closed, q_open):  # "leave the door open" when it is open
+        pose_at, note = float(start[jn]), "already open; left as it is"
+        d = replace(d, magnitude=replace(d.magnitude, type=MagnitudeType.ABSOLUTE_METRIC, pose="kept"))
     out = convert_target(d, j, start[jn], q_closed=q_closed, q_open=q_open, sense=sense, what=what,
                          pose_at=pose_at)
     if out.value is None:
