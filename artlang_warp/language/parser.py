@@ -8,12 +8,13 @@ frames, anaphora ("it", "them", "the other one"), elided heads and ids, edges an
 
 from __future__ import annotations
 
-import math
 from dataclasses import replace
 
 from ..config import DEFAULT_PARSER, LIMITS, Limits, ParserConfig
 from ..errors import ParseError
 from . import lexicon as lx
+from .amount_context import as_temperature, factor_of, said_again, sets_to
+from .amounts import TEMPERATURE_UNITS
 from .clauses import Clause, in_unit_of, read_clause, split_clauses, take_back
 from .conditions import find_conditions, with_conditions
 from .graph import (
@@ -32,7 +33,6 @@ from .graph import (
     RelationType,
     Side,
 )
-from .amounts import TEMPERATURE_UNITS, temperature
 from .phrases import Amount, NounPhrase, PhraseReader, share_heads
 from .tokens import tokenize
 
@@ -57,17 +57,6 @@ _BACK_FORTH = frozenset({"back", "backward", "backwards", "forward", "forwards"}
 """The words of "push the screen back / forward" (not "push the lid in")."""
 _KEEP_VERBS = frozenset({"leave", "keep", "let"})
 """Light verbs that, with no state or amount, leave the part as it is ("leave the drawer alone")."""
-_HEAT_VERBS = frozenset({"preheat", "heat", "reheat", "warm"})
-"""Verbs whose amount is a temperature ("preheat the oven to 350", "heat it to 200 degrees")."""
-_TEMPERATURE_HEADS = frozenset({"oven", "stove", "cooker", "grill", "broiler",
-                                "toaster", "heat", "fridge", "refrigerator"})
-"""Heads whose setting in degrees is a temperature under a setting verb ("set the oven to 180 degrees",
-"the fridge to 4 degrees"): a knob turned to 180 degrees is an angle."""
-_HEAT_NOUNS = frozenset({"temperature", "temp", "thermostat"})
-"""Heads whose degrees are a temperature under any verb ("lower the temperature to 150")."""
-_SETTING_VERB_CLASSES = frozenset({"light", "turn", "move", None})
-"""Verb classes under which a cooker's degrees are a temperature ("set the oven to 180 degrees", "turn
-the oven to 200 degrees", "the oven to 180 degrees"), where "open the oven 90 degrees" opens its door."""
 _TILT_VERBS = frozenset({"tilt", "lean", "angle", "rock", "recline", "tip"})
 """Verbs after which "back" is a direction (towards the back: "tilt the screen back") rather than a
 return to the closed state ("push the drawer back"), and "forward"/"back" move the part that way
@@ -252,12 +241,12 @@ class _Resolver:
             action, direction, factor = self._action(cl, np, d.head)
             amount = np.amount or cl.pre_amount
             if amount is not None and amount.kind == "same":  # "the right door the same amount"
-                amount = _said_again(self.last_amount, amount.rel)
+                amount = said_again(self.last_amount, amount.rel)
             elif amount is not None and amount.bare and amount.rel and self.last_amount is not None:
                 amount = in_unit_of(amount, self.last_amount)  # "30 degrees and then 30 more": degrees
             elif amount is not None:
                 self.last_amount = amount
-            amount = _as_temperature(amount, cl, d.head)
+            amount = as_temperature(amount, cl, d.head)
             if action is None and amount is not None and amount.unit in TEMPERATURE_UNITS:
                 action = Action.TURN  # "preheat the oven to 350": what a knob sets, if one is marked so
             if amount is None and (np.action_part == "ajar" or cl.action_part == "ajar" or cl.verb == "crack"):
@@ -266,8 +255,8 @@ class _Resolver:
             magnitude, mfactor = self._magnitude(amount, action)
             if amount is None and _matches(np):  # "open the right door as far as the left one"
                 magnitude = MATCHED
-            elif _matches(np) and _factor(amount) is not None:  # "twice as far as the left one"
-                magnitude = Magnitude(MagnitudeType.ABSOLUTE_FRACTION, _factor(amount), UNIT_FRACTION, pose="matched")
+            elif _matches(np) and factor_of(amount) is not None:  # "twice as far as the left one"
+                magnitude = Magnitude(MagnitudeType.ABSOLUTE_FRACTION, factor_of(amount), UNIT_FRACTION, pose="matched")
             elif amount is None and cl.lemma == "reset":  # "reset the drawer": back to its rest position
                 magnitude = REST
             elif _matches(np) and magnitude.type in (MagnitudeType.RELATIVE_FRACTION, MagnitudeType.RELATIVE_METRIC):
@@ -356,7 +345,7 @@ class _Resolver:
             act = Action.MOVE if d is not None or np.amount or cl.pre_amount or _matches(np) else None
             if act is None:
                 factor = c.conf_no_verb
-        elif verb is None and part is None and d is None and _set_to(np.amount or cl.pre_amount):
+        elif verb is None and part is None and d is None and sets_to(np.amount or cl.pre_amount):
             act = Action.MOVE  # "left door 30°", "drawer 10 cm": set to that amount
         else:
             act = None  # unknown verb (already penalised) or no verb
@@ -526,67 +515,6 @@ REST = Magnitude(MagnitudeType.ABSOLUTE_METRIC, None, None, pose="rest")
 
 def _matches(np: NounPhrase) -> bool:
     return any(rel == RelationType.MATCHES for rel, _, _ in np.rels)
-
-
-def _said_again(amt: Amount | None, rel: bool | None) -> Amount | None:
-    """The amount said last, for "the same amount" ("by the same amount": a step of it); None when no
-    amount was said before."""
-    if amt is None:
-        return None
-    out = Amount(amt.kind, amt.value, amt.unit)
-    for name in Amount.__slots__:
-        setattr(out, name, getattr(amt, name))
-    if rel is not None:
-        out.rel = rel
-    return out
-
-
-def _set_to(amt: Amount | None) -> bool:
-    """Whether an amount said with no verb sets the part to it ("left door 30°", "the drawer 10 cm",
-    "top drawer halfway"): a metric amount or a share of the way, not a count of turns or a vague
-    step; it is then a position (absolute) unless "by" made it a step."""
-    if amt is None or amt.times or amt.kind not in ("metric", "fraction") or amt.vague and not amt.extent:
-        return False
-    if amt.rel is None:
-        amt.rel = False
-    return True
-
-
-def _as_temperature(amt: Amount | None, cl: Clause, head: str) -> Amount | None:
-    """The amount as a temperature where degrees or a bare number set heat: after a heating verb
-    ("preheat the oven to 350", "heat it to 200 degrees") or of a head that names heat or a cooker
-    ("set the oven to 180 degrees", "the temperature to 200", "raise the temperature by 20 degrees");
-    else as read."""
-    if amt is None or amt.unit in TEMPERATURE_UNITS or amt.times or amt.vague:
-        return amt
-    noun = head.rsplit(" ", 1)[-1]
-    heat = noun in _HEAT_NOUNS
-    if not (heat or cl.lemma in _HEAT_VERBS or noun in _TEMPERATURE_HEADS and cl.verb in _SETTING_VERB_CLASSES):
-        return amt  # "open the oven 90 degrees": its door
-    step = amt.rel is None and cl.verb in ("turn", "move")
-    if not heat and (amt.rel or step):
-        return amt  # "turn the oven by 90 degrees", "move the oven 30 degrees": an angle of it, a step
-    if amt.kind == "metric" and amt.unit == "rad":
-        value = math.degrees(float(amt.value))  # type: ignore[arg-type]
-    elif amt.bare and amt.number is not None and abs(amt.number) > 1.0:
-        value = amt.number
-    else:
-        return amt
-    out = temperature(value, None)
-    out.rel = bool(amt.rel) or step  # "turn up the temperature 20 degrees": a step
-    return out
-
-
-def _factor(amt: Amount | None) -> float | None:
-    """The multiple an amount says of a matched position: "twice" / "three times" (as far as the left
-    door), "half"; None for a step or a vague amount ("a bit more than the left one")."""
-    if amt is None:
-        return None
-    if amt.times:
-        return float(amt.value) / (2.0 * math.pi)  # counted as whole turns
-    if amt.kind == "fraction" and not (amt.vague or amt.rel or amt.bare) and amt.value is not None and amt.value > 0.0:
-        return float(amt.value)
-    return None
 
 
 def _instruments(clauses: list[Clause], w: list[str]) -> None:
