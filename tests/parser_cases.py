@@ -703,6 +703,7 @@ PLURALS = _c("plurals", [
     ("open the left door unless it is already open", D("open", "door", ("left",), attrs=("closed",))),
     ("close the drawers if they aren't closed", D("close", "drawer", plural=True, attrs=("open",))),
     # "If it isn't already", "unless it already is", "if needed" add nothing to the order.
+    ("open the drawer if it isn't already open", D("open", "drawer", attrs=("closed",))),
     ("open the drawer fully if it isn't already", D("open", "drawer")),
     ("close the doors if they aren't already", D("close", "door", plural=True)),
     ("open the left door if needed", D("open", "door", ("left",))),

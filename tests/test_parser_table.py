@@ -300,6 +300,7 @@ def test_agrees_with_procedural_dataset() -> None:
     ("open the left door only if the drawer is closed", False, "close", ("drawer", [])),
     ("open the right door unless the drawer is open", True, "open", ("drawer", [])),
     ("if the left door is open, close the right door", False, "open", ("door", ["left"])),
+    ("open the left door if the right one is closed", False, "close", ("door", ["right"])),
 ])
 def test_a_condition_on_another_part_gates_the_order(command: str, unless: bool, state: str, about: tuple) -> None:
     """The order keeps its own part and is gated by a question about the other one, asked in its stage."""

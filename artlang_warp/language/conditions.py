@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 from typing import Callable
 
 from ..errors import ParseError
-from .graph import Directive, DirectiveGraph
+from .graph import GENERIC_HEAD, Directive, DirectiveGraph
 from .tokens import Tokens
 
 __all__ = ["Condition", "find_conditions", "with_conditions", "OPPOSITE_STATE"]
@@ -153,6 +153,8 @@ def with_conditions(command: str, text: str, conds: list[Condition],
         q = next((d for d in asked.directives if d.asks), None)
         if q is None:
             continue
+        if q.head == GENERIC_HEAD and not cond.pronoun:  # "… if the right one is closed": the order's kind
+            q.head = orders[0].head
         if cond.leads and not cond.pronoun:  # "if the drawer is open, close it": "it" is the drawer
             for d in orders:
                 if d.text.lower() in _PRONOUNS:  # also "…, then if the door is closed open it": not the drawer
