@@ -86,3 +86,18 @@ def test_a_terse_order_sets_the_part_and_a_topic_is_not_an_order(cabinet, comman
     res = cabinet.ground(command, state={"joint_0": 1.0})
     assert [(d.status, d.part) for d in res.directives] == [(Status.EXECUTED, part)], res.to_json()
     assert res.directives[0].target.openness == pytest.approx(openness, abs=1e-3)
+
+
+def test_a_state_no_joint_tells_is_said_so(cabinet):
+    """"Is the drawer empty?" says it cannot tell, and where the drawer stands (it had asked what to do
+    with the drawer and with "empty"); an order on such a condition asks whether to go on."""
+    (d,) = cabinet.ground("is the drawer empty?", state=AJAR).directives
+    assert d.status is Status.REJECTED and d.reason == (
+        "a question, not an order: I cannot tell whether the drawer is empty, only where it stands: the drawer is closed")
+    for command, part in (("open the left door if the drawer is empty", "link_1"),
+                          ("open the drawer provided it's empty", "link_2")):
+        res = cabinet.ground(command)
+        order = next(r for r in res.directives if r.status is not Status.REJECTED)
+        assert order.status is Status.ABSTAINED and order.part == part, res.to_json()
+        assert order.question.startswith("I cannot tell whether the drawer is empty. Should I open")
+        assert res.configuration == cabinet.graph.rest_configuration()

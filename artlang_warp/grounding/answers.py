@@ -8,12 +8,17 @@ from ..actuation.targets import format_value
 from ..asset.model import Asset
 from .scene import Scene
 
-__all__ = ["state_answer", "AT_AN_END"]
+__all__ = ["state_answer", "told_by_position", "AT_AN_END"]
 
 AT_AN_END = 0.02
 """Fraction of its range within which a part counts as at an end (closed, fully open)."""
 
 _ASKED = {"open": "open", "ajar": "ajar", "close": "closed", "on": "on", "off": "off", "press": "pressed"}
+
+
+def told_by_position(asked: str | None) -> bool:
+    """Whether a joint's position tells the state ``asked`` ("open", "closed", "on"; not "empty")."""
+    return asked is None or asked in _ASKED or asked in _ASKED.values() or asked in ("opened", "shut")
 
 
 def state_answer(asset: Asset, scene: Scene, opt: int, start: dict, asked: str | None, what: str,
@@ -22,6 +27,9 @@ def state_answer(asset: Asset, scene: Scene, opt: int, start: dict, asked: str |
     left door is 35% open (31.5°)", "no: the oven is off"; with no state asked (None: "is the door
     lowered?", whose answer depends on which way it opens), the state alone; where the part's ends are
     unknown, where it stands ("the knob stands at 30°: I cannot tell whether that is on")."""
+    if not told_by_position(asked):  # "is the drawer empty?"
+        told = state_answer(asset, scene, opt, start, None, what, endpoint_margin)
+        return f"I cannot tell whether {what} is {asked}, only where it stands: {told}"
     jn = scene.joints[opt]
     if jn is None:
         return f"{what} does not move"

@@ -7,7 +7,7 @@ from typing import Mapping
 
 from ..asset.model import Asset
 from ..language.graph import Directive
-from .answers import state_answer
+from .answers import state_answer, told_by_position
 from .outcome import result
 from .result import DirectiveResult, Status
 from .scene import Scene
@@ -34,6 +34,12 @@ def condition_gate(d: Directive, condition: DirectiveResult | None, opt: int | N
         r.reason = f"cannot tell which part the condition '{asked.text} {word}' is about"
         r.question = condition.question if condition is not None else None
         r.candidates = list(condition.candidates) if condition is not None else []
+        return r
+    if not told_by_position(word):  # "… if the drawer is empty": nothing here tells
+        r = result(d, Status.ABSTAINED, scene, asset, own, None)
+        r.reason = f"cannot tell whether {asked.text} is {word}"
+        verb = d.action.value if d.action is not None else "do that to"
+        r.question = f"I cannot tell whether {asked.text} is {word}. Should I {verb} {d.text} anyway?"
         return r
     holds = bool(in_state(word, asset, scene, start, endpoint_margin)[opt])
     if holds != d.unless:

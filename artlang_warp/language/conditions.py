@@ -13,10 +13,12 @@ from dataclasses import dataclass, replace
 from typing import Callable
 
 from ..errors import ParseError
+from . import lexicon as lx
 from .graph import GENERIC_HEAD, Directive, DirectiveGraph
 from .tokens import Tokens
 
-__all__ = ["Condition", "find_conditions", "with_conditions", "OPPOSITE_STATE"]
+__all__ = ["Condition", "find_conditions", "with_conditions", "unknown_state_question", "state_question",
+           "OPPOSITE_STATE"]
 
 _MARKS = (("only", "if"), ("as", "long", "as"), ("provided", "that"), ("in", "case"), ("if",), ("provided",),
           ("unless",))
@@ -52,6 +54,11 @@ class Condition:
     """True when it comes before its order ("if the drawer is open, close it"), False after it."""
     conj: int | None = None
     """For a conjunct ("… and the left door is open"), the index of its "and" / "or"."""
+
+    @property
+    def checkable(self) -> bool:
+        """Whether the state is one a joint's position tells ("open"), not one it cannot ("empty")."""
+        return self.state in _STATES
 
     @property
     def pronoun(self) -> bool:
@@ -112,7 +119,7 @@ def _condition_at(toks: Tokens, i: int, mark_len: int, *, unless: bool | None = 
     while k < n and (w[k] in _NOT_AFTER or w[k] in _FILLERS):
         negated = negated or w[k] in _NOT_AFTER
         k += 1
-    if k >= n or w[k] not in _STATES:
+    if k >= n or not (w[k] in _STATES or _unknown_state(toks, k)):
         return None
     state = w[k]
     k += 1
@@ -139,8 +146,7 @@ def with_conditions(command: str, text: str, conds: list[Condition],
     last of them)."""
     rest, cut_at = _cut(text, conds)
     if not any(ch.isalnum() for ch in rest):  # only a condition ("if the drawer is open"): the question it asks
-        asked = parse(f"is {conds[0].subject} {conds[0].state}")
-        return DirectiveGraph(command, asked.directives, asked.relations)
+        return state_question(command, conds[0].subject, conds[0].state, parse)
     graph = parse(rest)
     directives, relations = list(graph.directives), list(graph.relations)
     for cond, at in zip(conds, cut_at):
@@ -159,8 +165,16 @@ def with_conditions(command: str, text: str, conds: list[Condition],
             for d in orders:
                 if d.text.lower() in _PRONOUNS:  # also "…, then if the door is closed open it": not the drawer
                     _take_subject(d, q)
+        same_part = None
+        if not cond.checkable:
+            q.complement = cond.state  # "… if the drawer is empty": asked, and the order asks whether to go on
+            if cond.pronoun:  # "open the drawer provided it's empty": the drawer
+                o = orders[0]
+                q.text, q.head, q.modifiers, q.ordinal, q.owner = o.text, o.head, list(o.modifiers), o.ordinal, o.owner
+                q.confidence = o.confidence
+                same_part = o.id  # the question is about the order's own part
         same = [d for d in orders if cond.pronoun or q.head == d.head and set(q.modifiers) <= set(d.modifiers)]
-        need = cond.needed_state
+        need = cond.needed_state if cond.checkable else None
         if same and need is not None:  # "close the drawer if it is open": the open drawer
             for d in same:
                 d.attributes.append(need)
@@ -175,6 +189,8 @@ def with_conditions(command: str, text: str, conds: list[Condition],
             d.exclude = [x + offset for x in d.exclude]
             directives.append(d)
         relations += [replace(r, source=r.source + offset, target=r.target + offset) for r in asked.relations]
+        if same_part is not None:
+            q.refers_to = same_part
         for d in orders:  # with a condition already: both must hold, the earlier one asked by this one
             if d.condition is not None and q.condition is None:
                 q.condition, q.unless = d.condition, d.unless
@@ -188,6 +204,40 @@ def _take_subject(d: Directive, q: Directive) -> None:
     d.text, d.head, d.modifiers, d.ordinal, d.owner = q.text, q.head, list(q.modifiers), q.ordinal, q.owner
     d.plural, d.count, d.frame, d.attributes = q.plural, q.count, q.frame, list(q.attributes)
     d.confidence = max(d.confidence, q.confidence)  # "it" has its antecedent now
+
+
+def _unknown_state(toks: Tokens, k: int) -> bool:
+    """A word at k that says a state no joint's position tells ("empty", "locked", "stuck", "full"): an
+    adjective or an unknown word, not a noun, a place or a number."""
+    tag = toks.tags[k]
+    return toks.words[k].isalpha() and not tag & (lx.NOUN | lx.MOD | lx.ORD | lx.DIGIT | lx.NUMW | lx.PREP) and (
+        tag == 0 or bool(tag & lx.ATTR))
+
+
+def unknown_state_question(toks: Tokens) -> tuple[str, str] | None:
+    """(subject, state) of a question about a state no joint tells ("is the drawer empty?", "are the
+    doors locked?"), or None."""
+    w = toks.words
+    n = len(w)
+    while n and w[n - 1] in ("?", ".", "!"):
+        n -= 1
+    if n < 3 or w[0] not in ("is", "are") or w[n - 1] in _STATES or not _unknown_state(toks, n - 1):
+        return None
+    if any(x in _AFTER or x in _COPULAS for x in w[1:n - 1]) or n - 2 > 6:
+        return None
+    return toks.text[toks.starts[1]:toks.ends[n - 2]], w[n - 1]
+
+
+def state_question(command: str, subject: str, state: str, parse: Callable[[str], DirectiveGraph]) -> DirectiveGraph:
+    """The graph of a question about ``subject``'s ``state`` ("is the drawer empty?"): its directives ask,
+    with the state said as their complement."""
+    asked = parse(f"is {subject} open")
+    for d in asked.directives:
+        if d.asks:
+            d.complement = state if state not in _STATES else d.complement
+    if state in _STATES:
+        asked = parse(f"is {subject} {state}")
+    return DirectiveGraph(command, asked.directives, asked.relations)
 
 
 def _cut(command: str, conds: list[Condition]) -> tuple[str, list[int]]:

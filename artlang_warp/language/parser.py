@@ -16,7 +16,7 @@ from . import lexicon as lx
 from .amount_context import as_temperature, factor_of, said_again, sets_to
 from .amounts import TEMPERATURE_UNITS
 from .clauses import Clause, in_unit_of, read_clause, split_clauses, take_back
-from .conditions import find_conditions, with_conditions
+from .conditions import find_conditions, state_question, unknown_state_question, with_conditions
 from .graph import (
     ENDPOINT,
     GENERIC_HEAD,
@@ -82,6 +82,9 @@ def parse(command: str, *, config: ParserConfig = DEFAULT_PARSER, limits: Limits
     toks = tokenize(command)
     if not any(t.isalnum() for t in toks.words):
         raise ParseError(f"command {command[:60]!r} contains no words")
+    unknown = unknown_state_question(toks)
+    if unknown is not None:  # "is the drawer empty?": asked, and answered with what can be told
+        return state_question(command, *unknown, lambda text: parse(text, config=config, limits=limits))
     conds = find_conditions(toks)
     if conds:  # "close the drawer if it is open", "open the door only if the drawer is closed"
         return with_conditions(command, toks.text, conds, lambda text: parse(text, config=config, limits=limits))
