@@ -725,7 +725,8 @@ PLURALS = _c("plurals", [
     ("open the drawer 10 cm, then another 5",
      [D("open", "drawer", mag=am(10, "cm")), D("open", "drawer", mag=rm(5, "cm"), stage=2, ref=0)]),
     ("open the left door perpendicular", D("open", "door", ("left",), mag=am(90, "deg"))),
-    ("open the door at right angles", D("open", "door", mag=am(90, "deg"))),
+    ("turn the glasses's right leg to 30 degrees", D("turn", "leg", ("right",), frame="object", owner="glasses",
+                                                     mag=am(30, "deg"))),
     # "Thing", "something" name no kind ("the thing on the left" is "the one on the left"); "that opens"
     # says nothing more of "everything".
     ("open the thing on the left", D("open", "part", ("left",), conf="mid")),

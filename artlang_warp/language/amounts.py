@@ -204,7 +204,7 @@ class AmountReader:
         m = lx.POSE_PHRASES.match(w, k, n) if amt is None else None
         if m is not None and not self.np_cont(m[1], n):  # "until it is upright", not "the upright freezer"
             amt, k = Amount("pose", None, m[0]), m[1]  # type: ignore[arg-type]
-            if m[0] == "perpendicular":  # "open the door perpendicular", "at right angles": 90° open
+            if m[0] == "perpendicular":  # "open the door perpendicular": 90° open
                 amt = Amount("metric", 0.5 * math.pi, "rad")
             amt.rel = False
         if amt is None:

@@ -251,11 +251,10 @@ POSE_PHRASES = PhraseTable(
         ("vertically", "upright"),
         ("straight up and down", "upright"),
         ("[at|to] perpendicular|perpendicularly", "perpendicular"),
-        ("[at|to] right angles", "perpendicular"),
     ]
 )
 """Positions named by the part's pose ("open the lid until it is upright", "set the screen vertical");
-"perpendicular" / "at right angles" is read as 90° open."""
+"perpendicular" is read as 90° open."""
 
 LOW_END_PHRASES = PhraseTable(
     [
