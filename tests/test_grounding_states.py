@@ -475,3 +475,13 @@ def test_leaving_an_open_part_open_keeps_it_where_it_is(partnet_dir):
     assert res.configuration["joint_0"] == 0.0
     opened = cabinet.ground("leave the left door open").directives[0]
     assert opened.target.value == pytest.approx(math.pi / 2)
+
+
+def test_a_condition_on_a_switch_whose_ends_are_unknown_asks(partnet_dir):
+    """"Open the door if the button is pressed" on the dishwasher 12553, whose button's ends are not
+    known: the door does not open on a guess (it had opened, the condition read as an order to press)."""
+    dishwasher = load_asset(partnet_dir / "12553")
+    res = dishwasher.ground("open the door if the button is pressed", state={"joint_1": 0.05})
+    door = next(d for d in res.directives if d.part == "link_0")
+    assert door.status is Status.ABSTAINED and door.question.startswith("I cannot tell whether the button is pressed")
+    assert res.configuration["joint_0"] == 0.0

@@ -13,12 +13,13 @@ __all__ = ["state_answer", "told_by_position", "AT_AN_END"]
 AT_AN_END = 0.02
 """Fraction of its range within which a part counts as at an end (closed, fully open)."""
 
-_ASKED = {"open": "open", "ajar": "ajar", "close": "closed", "on": "on", "off": "off", "press": "pressed"}
+_ASKED = {"open": "open", "ajar": "ajar", "close": "closed", "on": "on", "off": "off", "press": "pressed",
+          "pressed": "pressed", "closed": "closed", "opened": "open", "shut": "closed"}
 
 
 def told_by_position(asked: str | None) -> bool:
     """Whether a joint's position tells the state ``asked`` ("open", "closed", "on"; not "empty")."""
-    return asked is None or asked in _ASKED or asked in _ASKED.values() or asked in ("opened", "shut")
+    return asked is None or asked in _ASKED
 
 
 def state_answer(asset: Asset, scene: Scene, opt: int, start: dict, asked: str | None, what: str,

@@ -35,13 +35,16 @@ def condition_gate(d: Directive, condition: DirectiveResult | None, opt: int | N
         r.question = condition.question if condition is not None else None
         r.candidates = list(condition.candidates) if condition is not None else []
         return r
-    if not told_by_position(word):  # "… if the drawer is empty": nothing here tells
+    jn = scene.joints[opt]
+    dec = scene.endpoints.get(jn) if jn is not None else None
+    if not told_by_position(word) or dec is None or dec.margin < endpoint_margin:
+        # "… if the drawer is empty": nothing here tells; "… if the button is pressed" with its ends unknown
         r = result(d, Status.ABSTAINED, scene, asset, own, None)
         r.reason = f"cannot tell whether {asked.text} is {word}"
         verb = d.action.value if d.action is not None else "do that to"
         r.question = f"I cannot tell whether {asked.text} is {word}. Should I {verb} {d.text} anyway?"
         return r
-    holds = bool(in_state(word, asset, scene, start, endpoint_margin)[opt])
+    holds = bool(in_state(_AS_OPENNESS.get(word, word), asset, scene, start, endpoint_margin)[opt])
     if holds != d.unless:
         return None
     r = result(d, Status.REJECTED, scene, asset, own, None)
@@ -52,7 +55,9 @@ def condition_gate(d: Directive, condition: DirectiveResult | None, opt: int | N
     return r
 
 
-_STATE_SAID = {"close": "closed", "open": "open"}
+_AS_OPENNESS = {"on": "open", "press": "open", "pressed": "open", "off": "closed", "close": "closed"}
+"""A state said as on, off or pressed, as the openness that shows it (on: off its closed end)."""
+_STATE_SAID = {"close": "closed", "open": "open", "press": "pressed"}
 """The state a question's complement names, as said after "is" ("is the drawer closed?": "close")."""
 
 

@@ -28,6 +28,8 @@ _COPULAS = frozenset({"is", "are", "'s", "was", "were", "isn", "aren", "wasn", "
 _NOT_AFTER = frozenset({"not", "n't", "'t"})
 _FILLERS = frozenset({"already", "still", "now", "currently", "fully", "completely", "all", "the", "way"})
 _STATES = frozenset({"open", "opened", "closed", "shut", "ajar"})
+_SWITCHED = frozenset({"on", "off", "pressed"})
+"""States of a switch or button: read from the joint's position too, but not a state word of a part."""
 OPPOSITE_STATE = {"open": "closed", "opened": "closed", "closed": "open", "shut": "open"}
 """A state and the one that holds where it does not ("unless it is open": closed)."""
 _PRONOUNS = frozenset({"it", "they", "them", "this", "that", "these", "those"})
@@ -57,7 +59,8 @@ class Condition:
 
     @property
     def checkable(self) -> bool:
-        """Whether the state is one a joint's position tells ("open"), not one it cannot ("empty")."""
+        """Whether the state is a part's state word ("open"), which narrows an order on that part; a
+        switch's ("on", "pressed") and one no joint tells ("empty") are asked instead."""
         return self.state in _STATES
 
     @property
@@ -119,7 +122,7 @@ def _condition_at(toks: Tokens, i: int, mark_len: int, *, unless: bool | None = 
     while k < n and (w[k] in _NOT_AFTER or w[k] in _FILLERS):
         negated = negated or w[k] in _NOT_AFTER
         k += 1
-    if k >= n or not (w[k] in _STATES or _unknown_state(toks, k)):
+    if k >= n or not (w[k] in _STATES or w[k] in _SWITCHED or _unknown_state(toks, k)):
         return None
     state = w[k]
     k += 1
