@@ -24,6 +24,7 @@ _MARKS = (("only", "if"), ("as", "long", "as"), ("provided", "that"), ("in", "ca
           ("unless",))
 """Words that open a condition. ("When", "once", "after" a state are a state to reach first: "open the
 door once the drawer is closed" closes the drawer, then opens the door.)"""
+_MARK_FIRST = frozenset(m[0] for m in _MARKS)
 _COPULAS = frozenset({"is", "are", "'s", "was", "were", "isn", "aren", "wasn", "weren"})
 _NOT_AFTER = frozenset({"not", "n't", "'t"})
 _FILLERS = frozenset({"already", "still", "now", "currently", "fully", "completely", "all", "the", "way"})
@@ -81,9 +82,11 @@ def find_conditions(toks: Tokens) -> list[Condition]:
     w = toks.words
     n = len(w)
     out: list[Condition] = []
+    if _MARK_FIRST.isdisjoint(w):
+        return out
     i = 0
     while i < n:
-        mark = next((m for m in _MARKS if tuple(w[i:i + len(m)]) == m), None)
+        mark = next((m for m in _MARKS if tuple(w[i:i + len(m)]) == m), None) if w[i] in _MARK_FIRST else None
         if mark is None:
             i += 1
             continue
@@ -222,6 +225,8 @@ def unknown_state_question(toks: Tokens) -> tuple[str, str] | None:
     doors locked?"), or None."""
     w = toks.words
     n = len(w)
+    if not w or w[0] not in ("is", "are"):
+        return None
     while n and w[n - 1] in ("?", ".", "!"):
         n -= 1
     if n < 3 or w[0] not in ("is", "are") or w[n - 1] in _STATES or not _unknown_state(toks, n - 1):
