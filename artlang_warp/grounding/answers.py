@@ -8,13 +8,18 @@ from ..actuation.targets import format_value
 from ..asset.model import Asset
 from .scene import Scene
 
-__all__ = ["state_answer", "told_by_position", "AT_AN_END"]
+__all__ = ["state_answer", "state_said", "told_by_position", "AT_AN_END"]
 
 AT_AN_END = 0.02
 """Fraction of its range within which a part counts as at an end (closed, fully open)."""
 
 _ASKED = {"open": "open", "ajar": "ajar", "close": "closed", "on": "on", "off": "off", "press": "pressed",
           "pressed": "pressed", "closed": "closed", "opened": "open", "shut": "closed"}
+
+
+def state_said(asked: str) -> str:
+    """A question's complement as said after "is" ("close": "closed", "press": "pressed")."""
+    return _ASKED.get(asked, asked)
 
 
 def told_by_position(asked: str | None) -> bool:

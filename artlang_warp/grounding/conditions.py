@@ -7,7 +7,7 @@ from typing import Mapping
 
 from ..asset.model import Asset
 from ..language.graph import Directive
-from .answers import state_answer, told_by_position
+from .answers import state_answer, state_said, told_by_position
 from .outcome import result
 from .result import DirectiveResult, Status
 from .scene import Scene
@@ -18,16 +18,14 @@ __all__ = ["condition_gate", "mark_conditions"]
 QUESTION_PREFIX = "a question, not an order: "
 
 
-def condition_gate(d: Directive, condition: DirectiveResult | None, opt: int | None, asset: Asset, scene: Scene,
-                   start: Mapping[str, float], endpoint_margin: float, asked: Directive | None,
+def condition_gate(d: Directive, unless: bool, asked: Directive, condition: DirectiveResult | None,
+                   opt: int | None, asset: Asset, scene: Scene, start: Mapping[str, float], endpoint_margin: float,
                    own: int | None = None) -> DirectiveResult | None:
-    """None when the order ``d`` may run; else its result. ``condition`` is the result of the question
-    that gates it (``Directive.condition``), ``opt`` the part that question settled on (None when it
-    could not), ``asked`` its directive, ``own`` the part the order settled on. Not settled: the order
-    asks the question's question ("Which drawer: …?"); settled and not holding (holding, for
-    ``unless``): not done, with the answer as why."""
-    if d.condition is None or asked is None:
-        return None
+    """None when the order ``d`` may run under the question ``asked`` (one link of ``Directive.condition``;
+    ``unless``: it runs when the answer is no); else its result. ``condition`` is the question's result,
+    ``opt`` the part it settled on (None when it could not), ``own`` the part the order settled on. Not
+    settled: the order asks the question's question ("Which drawer: …?"); settled and not holding
+    (holding, for ``unless``): not done, with the answer as why."""
     word = asked.complement
     if opt is None or word is None:
         r = result(d, Status.ABSTAINED, scene, asset, None, None)
@@ -45,20 +43,18 @@ def condition_gate(d: Directive, condition: DirectiveResult | None, opt: int | N
         r.question = f"I cannot tell whether {asked.text} is {word}. Should I {verb} {d.text} anyway?"
         return r
     holds = bool(in_state(_AS_OPENNESS.get(word, word), asset, scene, start, endpoint_margin)[opt])
-    if holds != d.unless:
+    if holds != unless:
         return None
     r = result(d, Status.REJECTED, scene, asset, own, None)
     answer = state_answer(asset, scene, opt, start, word, asked.text, endpoint_margin)
-    said = "unless" if d.unless else "only if"
-    state = _STATE_SAID.get(word, word)
-    r.reason = f"not done: it was to be done {said} {asked.text} is {state}, and {answer.split(': ', 1)[-1]}"
+    said = "unless" if unless else "only if"
+    r.reason = f"not done: it was to be done {said} {asked.text} is {state_said(word)}, and " \
+               f"{answer.split(': ', 1)[-1]}"
     return r
 
 
 _AS_OPENNESS = {"on": "open", "press": "open", "pressed": "open", "off": "closed", "close": "closed"}
 """A state said as on, off or pressed, as the openness that shows it (on: off its closed end)."""
-_STATE_SAID = {"close": "closed", "open": "open", "press": "pressed"}
-"""The state a question's complement names, as said after "is" ("is the drawer closed?": "close")."""
 
 
 def mark_conditions(results: list[DirectiveResult], directives: list[Directive]) -> None:

@@ -341,9 +341,8 @@ def _gate(i: int, nodes: list[Node], root, chosen: dict, by_dir: dict, asset: As
     while link.condition is not None and 0 <= link.condition < len(nodes) and link.condition not in seen:
         c = link.condition
         seen.add(c)
-        asked = replace(nodes[c].d, condition=None)
-        gate = condition_gate(replace(d, condition=c, unless=link.unless), by_dir.get(c), chosen.get(root[c]), asset,
-                              scene, start, actuation.endpoint_margin, asked, chosen.get(root[i]))
+        gate = condition_gate(d, link.unless, nodes[c].d, by_dir.get(c), chosen.get(root[c]), asset, scene, start,
+                              actuation.endpoint_margin, chosen.get(root[i]))
         if gate is not None:
             return gate
         link = nodes[c].d

@@ -580,8 +580,9 @@ def endpoint_displacements(asset, scene: Scene, part_index: int, state: dict[str
 TIME_REASON = "its positions are not marked in time; say how far to turn it (e.g. 'by 90 degrees')"
 """Why a time said as a setting ("set the timer to 2 minutes") moves no joint."""
 
-TEMPERATURE_REASON = ("no angle of it is marked as a temperature; say how far to turn it (e.g. 'by 90 degrees')")
+TEMPERATURE_REASON = "no angle of it is marked as a temperature; say how far to turn it (e.g. 'by 90 degrees')"
 """Why a temperature ("set the oven to 180 °C", "preheat it to 350") moves no joint."""
+
 
 def setting_reason(name: str) -> str:
     """Why a setting said by its name ("turn the dial to cotton") moves no joint."""

@@ -27,6 +27,7 @@ import numpy as np
 from ..asset.model import Asset
 from ..encoders.text import TextEncoder
 from ..language.graph import GENERIC_HEAD, Directive
+from ..language.lexicon import STATE_ATTRIBUTES
 from .scene import Scene, moving_kinds
 
 __all__ = ["OPENING_NOUNS", "CONTROL_NOUNS", "OPENS_TOGETHER", "set_by_a_turn", "plain_words", "object_category",
@@ -171,7 +172,7 @@ def names_object(phrase: str, query: np.ndarray | None, asset: Asset, scene: Sce
     if not names or not phrase:
         return False
     words = phrase.split()
-    if len(words) > 1 and words[0] in _STATE_WORDS:  # "the open fridge": the fridge, in that state
+    if len(words) > 1 and words[0] in STATE_ATTRIBUTES:  # "the open fridge": the fridge, in that state
         phrase, query = " ".join(words[1:]), None
     if phrase.split()[-1] in moving_kinds(scene):
         return False  # "the fridge door": a door, whatever the embedding says
@@ -187,7 +188,7 @@ def without_object_words(phrase: str, asset: Asset, scene: Scene, encoder: TextE
     handle" → "door handle", "microwave drawer" → "drawer" (which a microwave may not have: then that
     is what grounding says, instead of matching the fixed "microwave body"); otherwise unchanged."""
     words = phrase.split()
-    if len(words) > 2 and words[0] in _STATE_WORDS:  # "open microwave door": the state, then the name
+    if len(words) > 2 and words[0] in STATE_ATTRIBUTES:  # "open microwave door": the state, then the name
         return f"{words[0]} {without_object_words(' '.join(words[1:]), asset, scene, encoder, threshold)}"
     if len(words) < 2 or phrase in {t for t, m in zip(scene.anchor_texts, scene.movable) if m}:
         return phrase  # "stapler body" is the name of a moving part
@@ -200,8 +201,6 @@ def without_object_words(phrase: str, asset: Asset, scene: Scene, encoder: TextE
     return phrase
 
 
-_STATE_WORDS = frozenset({"open", "opened", "closed", "shut", "ajar"})
-"""State attributes that lead a query ("the open microwave door")."""
 _EVERYTHING_WORDS = frozenset({"everything", "all", "every", "each", "anything", "whole", "entire", "whatever"})
 
 

@@ -58,9 +58,9 @@ class Clause:
         """Said after "no," / "wait, make that" / "sorry, I mean": it takes back the clause before it
         (``take_back``)."""
         self.asks = False
+        """Opens with "is" / "are" ("is the left door open?"): with no verb, a question about a state."""
         self.how = False
         """Asks how far a part stands ("how far is the door open?"): its state alone, not yes or no."""
-        """Opens with "is" / "are" ("is the left door open?"): with no verb, a question about a state."""
 
 
 def is_filler(toks: Tokens, i: int, n: int) -> bool:

@@ -28,7 +28,7 @@ _MARK_FIRST = frozenset(m[0] for m in _MARKS)
 _COPULAS = frozenset({"is", "are", "'s", "was", "were", "isn", "aren", "wasn", "weren"})
 _NOT_AFTER = frozenset({"not", "n't", "'t"})
 _FILLERS = frozenset({"already", "still", "now", "currently", "fully", "completely", "all", "the", "way"})
-_STATES = frozenset({"open", "opened", "closed", "shut", "ajar"})
+_STATES = lx.STATE_ATTRIBUTES
 _SWITCHED = frozenset({"on", "off", "pressed"})
 """States of a switch or button: read from the joint's position too, but not a state word of a part."""
 OPPOSITE_STATE = {"open": "closed", "opened": "closed", "closed": "open", "shut": "open"}
@@ -229,7 +229,7 @@ def unknown_state_question(toks: Tokens) -> tuple[str, str] | None:
         return None
     while n and w[n - 1] in ("?", ".", "!"):
         n -= 1
-    if n < 3 or w[0] not in ("is", "are") or w[n - 1] in _STATES or not _unknown_state(toks, n - 1):
+    if n < 3 or w[n - 1] in _STATES or not _unknown_state(toks, n - 1):
         return None
     if any(x in _AFTER or x in _COPULAS for x in w[1:n - 1]) or n - 2 > 6:
         return None
@@ -239,12 +239,11 @@ def unknown_state_question(toks: Tokens) -> tuple[str, str] | None:
 def state_question(command: str, subject: str, state: str, parse: Callable[[str], DirectiveGraph]) -> DirectiveGraph:
     """The graph of a question about ``subject``'s ``state`` ("is the drawer empty?"): its directives ask,
     with the state said as their complement."""
-    asked = parse(f"is {subject} open")
+    known = state in _STATES
+    asked = parse(f"is {subject} {state if known else 'open'}")
     for d in asked.directives:
-        if d.asks:
-            d.complement = state if state not in _STATES else d.complement
-    if state in _STATES:
-        asked = parse(f"is {subject} {state}")
+        if d.asks and not known:
+            d.complement = state
     return DirectiveGraph(command, asked.directives, asked.relations)
 
 
