@@ -6,6 +6,7 @@ import math
 import re
 from dataclasses import replace
 
+import numpy as np
 import pytest
 
 from artlang_warp.asset import load_asset
@@ -190,3 +191,63 @@ def test_between_is_checked_on_both_landmarks():
     d = _actionable(cabinet.ground("open the drawer between the left door and the right door"))
     assert d.status is Status.ABSTAINED
     assert d.question.startswith("I found no drawer between the left door and the right door.")
+
+
+def _column(asset, kind):
+    """The movable parts labelled ``kind``, highest first, and the viewer's up and right axes."""
+    g = asset.graph
+    up, right = (np.asarray(v, float) for v in (g.frame.up, g.frame.viewer_right))
+    where = {n: np.asarray(v).mean(axis=0) for n, v in g.posed_vertices().items() if len(v)}
+    parts = [j.child for j in g.movable_joints if (g.parts[j.child].label or "").endswith(kind)]
+    return sorted(parts, key=lambda p: -float(where[p] @ up)), {p: float(where[p] @ right) for p in parts}
+
+
+def _acted(res):
+    return [(d.stage, d.part) for d in res.directives if d.actionable and d.status is Status.EXECUTED]
+
+
+@pytest.mark.parametrize("command,first,step", [
+    ("open the top drawer, then the next one", 0, 1),
+    ("open the top drawer then the next", 0, 1),
+    ("open the top drawer, then the next one down", 0, 1),
+    ("open the bottom drawer and the next one up", -1, -1),
+    ("open the second drawer and the one after it", 1, 1),
+    ("open the third drawer, then the previous one", 2, -1),
+    ("open the top drawer, then the next drawer, then the next one", 0, 1),
+])
+@pytest.mark.parametrize("obj", ["45261", "23807"])
+def test_the_next_one_is_the_neighbour_on_from_the_part_said_last(command, first, step, obj, partnet_dir):
+    """"The next one" / "the previous one" / "the one after it" is the drawer beside the one said last,
+    on the side away from where that one was placed (down from the top drawer, up from the bottom one,
+    on in the count of "the second"); a chain of them walks on the same way. Heights from the meshes."""
+    asset = load_asset(partnet_dir / obj)
+    order, _ = _column(asset, "drawer")
+    start = first % len(order)
+    n_steps = command.count("next") + command.count("previous") + command.count("after it")
+    want = [order[start + k * step] for k in range(n_steps + 1)]
+    acted = _acted(asset.ground(command))
+    assert [p for _, p in acted] == want, acted
+    if "then" in command:
+        assert [s for s, _ in acted] == sorted(s for s, _ in acted) and acted[0][0] < acted[-1][0]
+
+
+def test_the_one_to_its_side_is_beside_the_part_said_last(partnet_dir):
+    """"Open the left door, then the one to its right": the right door, after the left; "its" is the
+    door said before, not the cabinet (whose own right is the viewer's left)."""
+    cabinet = load_asset(partnet_dir / "44781")
+    doors, x = _column(cabinet, "door")
+    left, right = sorted(doors, key=lambda p: x[p])
+    assert _acted(cabinet.ground("open the left door, then the one to its right")) == [(1, left), (2, right)]
+    assert _acted(cabinet.ground("open the right door and the one on its left")) == [(1, right), (1, left)]
+
+
+@pytest.mark.parametrize("said,same", [
+    ("open the door on the cabinet's left", "open the cabinet's left door"),
+    ("open the door on the cabinet's right side", "open the cabinet's right door"),
+])
+def test_a_side_of_the_object_after_the_part_is_the_objects_side(said, same, partnet_dir):
+    """"The door on the cabinet's left" is the cabinet's left door (the cabinet's own side), not a door
+    attached to some part called "left"."""
+    cabinet = load_asset(partnet_dir / "44781")
+    got, want = _acted(cabinet.ground(said)), _acted(cabinet.ground(same))
+    assert got == want and len(got) == 1

@@ -452,3 +452,18 @@ def test_what_is_left_alone_stays_and_nothing_asks_about_it(partnet_dir, command
     assert Status.ABSTAINED not in {d.status for d in res.directives}, res.to_json()
     changed = {j for j, v in res.configuration.items() if abs(v - state.get(j, 0.0)) > 1e-9}
     assert changed == moved, (command, res.configuration)
+
+
+@pytest.mark.parametrize("word,sign", [("upper", 1.0), ("top", 1.0), ("lower", -1.0), ("bottom", -1.0)])
+@pytest.mark.parametrize("obj", ["45261", "23807"])
+def test_a_side_plural_of_one_column_takes_that_half_of_it(word, sign, obj, partnet_dir):
+    """"Open the upper drawers" of a single column of four or five: the half of the column on that side
+    (the middle one of five left out), not the one drawer at the very top. Heights from the meshes."""
+    asset = load_asset(partnet_dir / obj)
+    up = np.asarray(asset.graph.frame.up, float)
+    where = {n: np.asarray(v).mean(axis=0) @ up for n, v in asset.graph.posed_vertices().items() if len(v)}
+    drawers = sorted(_labelled(asset, "drawer"), key=lambda p: -sign * where[p])
+    assert len(drawers) >= 4
+    res = asset.ground(f"open the {word} drawers")
+    assert _executed(res) == set(drawers[: len(drawers) // 2]), res.to_json()
+    assert _executed(asset.ground(f"open the {word} drawer")) == {drawers[0]}

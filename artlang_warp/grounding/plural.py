@@ -65,9 +65,28 @@ def plural_members(node: Node, taken: set[int]) -> list[int]:
         if node.sp[order[want - 1]] - node.sp[order[want]] >= COUNT_CUT:
             return [int(i) for i in order[:want] if int(i) not in taken]
     if spatial:
+        kind = members.copy()
         sp_best = float(node.sp[members].max())
         members &= node.sp >= sp_best - placed_band(node.sp[members])
+        if want is None and members.sum() == 1 and kind.sum() >= 4 and node.d.ordinal is None:
+            members = _better_half(node.sp, kind)
     return [int(i) for i in np.flatnonzero(members) if int(i) not in taken]
+
+
+def _better_half(sp: np.ndarray, kind: np.ndarray) -> np.ndarray:
+    """A plural whose side word picks out a single part of a longer line ("the upper drawers" of a chest
+    of five: only the top one is at the top) means the half of the line on that side, the middle one of
+    an odd count left out (the top two of four or five), when the half's last part is placed better than
+    the next by ``COUNT_CUT``; otherwise the single part stays."""
+    idx = np.flatnonzero(kind)
+    order = idx[np.argsort(-sp[idx], kind="stable")]
+    half = len(order) // 2
+    out = np.zeros_like(kind)
+    if sp[order[half - 1]] - sp[order[half]] >= COUNT_CUT:
+        out[order[:half]] = True
+    else:
+        out[order[0]] = True
+    return out
 
 
 def group_landmarks(graph: DirectiveGraph, nodes: list[Node], root: list[int]) -> dict[int, list[int]]:

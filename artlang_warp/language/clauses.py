@@ -617,6 +617,9 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                 if side == "$2":
                     side = w[i + 2]
                     side = {"rear": "back"}.get(side, side)
+                if open_nps and cl.verb not in MOTION_VERBS and reader.beside_it(open_nps[-1], i, m[1]):
+                    i = m[1]  # "then the one to its right": beside the part said last
+                    continue
                 _side_as(cl, open_nps, side, frame)
                 post_seen = True
                 i = m[1]

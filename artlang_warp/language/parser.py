@@ -105,6 +105,7 @@ class _Resolver:
         }  # fmt: skip
         self.reader = PhraseReader(toks, config.max_relation_depth, vague, (config.vague_few, config.vague_several))
         self.directives: list[Directive] = []
+        self.steps: dict[int, RelationType] = {}  # directive id → the way its step went ("the next one")
         self.relations: list[Relation] = []
         self.last_group: list[Directive] = []
         self.last_amount: Amount | None = None
@@ -403,7 +404,7 @@ class _Resolver:
                 d.plural, d.count = np.plural, np.count  # "both of them" with nothing before: two parts
                 made.append(d)
             for r in refs:
-                d = self._new(text, r.head, stage, conf, np, cl, frame_hint)
+                d = self._new(text or r.text, r.head, stage, conf, np, cl, frame_hint)
                 d.modifiers, d.superlative, d.attributes = list(r.modifiers), r.superlative, list(r.attributes)
                 d.ordinal, d.owner, d.count, d.frame = r.ordinal, r.owner, r.count, r.frame
                 d.plural = r.plural or (np.pron == "them" and len(refs) == 1 and np.quant is not None)
@@ -445,6 +446,15 @@ class _Resolver:
             elif d.plural and not d.negated:
                 d.in_turn = cl.in_turn  # "open the drawers one by one", "close them from left to right"
         top = made[0]
+        if np.step is not None and not landmark:
+            step = self._step(np, limit)
+            if step is None and np.step == 0:  # "the one to its right" with nothing said before: the object's
+                for d in made:
+                    d.modifiers.append("left" if np.step_rel == RelationType.LEFT_OF else "right")
+                    d.frame = Frame.OBJECT
+            if step is not None:
+                np.rels.append(step)
+                self.steps.update((d.id, step[0]) for d in made)
         for rel, lm, fr in np.rels:
             lms = self._make(lm, cl, stage, conf, landmark=True, floor=top.id,
                              source_head=top.head if top.head != GENERIC_HEAD else None)
@@ -468,6 +478,28 @@ class _Resolver:
                 for s in made:
                     self.relations.append(Relation(s.id, t.id, rel, frame))
         return made
+
+    def _step(self, np: NounPhrase, limit: int) -> tuple[RelationType, NounPhrase, Frame | None] | None:
+        """"The next one (down)", "the previous drawer", "the one after it": a part beside the one said
+        last, on the side said, else on the side away from where that one was placed ("the top drawer,
+        then the next one": below it), else on either side."""
+        refs = self._referents("it", limit, True)
+        if not refs:
+            return None
+        rel = np.step_rel
+        if rel is None and refs[0].id in self.steps:  # "the next drawer, then the next one": on the same way
+            rel = self.steps[refs[0].id]
+            if np.step < 0:
+                rel = _BACK.get(rel, rel)
+        if rel is None:
+            r = refs[0]
+            sides = ([r.ordinal.from_.value] if r.ordinal is not None else []) + list(r.modifiers)
+            rel = next((_AWAY_FROM[s] for s in sides if s in _AWAY_FROM), RelationType.NEXT_TO)
+            if np.step < 0 and rel in _BACK:
+                rel = _BACK[rel]
+        lm = NounPhrase(np.start)
+        lm.pron, lm.landmark = "it", True
+        return rel, lm, None
 
     def _new(self, text: str, head: str, stage: int, conf: float, np: NounPhrase, cl: Clause,
              frame_hint: Frame | None) -> Directive:
@@ -509,6 +541,12 @@ class _Resolver:
                 return [d]
         return earlier[-1:] if earlier else []
 
+
+_AWAY_FROM = {"top": RelationType.BELOW, "bottom": RelationType.ABOVE, "left": RelationType.RIGHT_OF,
+              "right": RelationType.LEFT_OF}
+"""The way a step goes from a part placed on a side: on from the top drawer is down."""
+_BACK = {RelationType.BELOW: RelationType.ABOVE, RelationType.ABOVE: RelationType.BELOW,
+         RelationType.RIGHT_OF: RelationType.LEFT_OF, RelationType.LEFT_OF: RelationType.RIGHT_OF}
 
 MATCHED = Magnitude(MagnitudeType.ABSOLUTE_METRIC, None, None, pose="matched")
 """The magnitude of an order said to go where another part stands ("as far as the left door")."""

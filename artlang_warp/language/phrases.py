@@ -64,7 +64,7 @@ class NounPhrase:
         "start", "end", "head", "head_plural", "mods", "sup", "attrs", "ord_index", "ord_from",
         "ord_last", "quant", "count", "frame", "owner", "pron", "other", "one", "rels", "neg",
         "amount", "direction", "dir_frame", "action_part", "rel_particle", "conj_after", "disjunct", "landmark",
-        "except_", "except_and", "indexed", "text_end", "stride", "partitive",
+        "except_", "except_and", "indexed", "text_end", "stride", "partitive", "step", "step_rel",
     )  # fmt: skip
 
     def __init__(self, start: int) -> None:
@@ -102,6 +102,8 @@ class NounPhrase:
         self.except_and = False  # joined by "and"/"or" to an exception: "except the left door and the right one"
         self.text_end: int | None = None  # where its words end, when before ``end`` ("the door | that is not ...")
         self.indexed = False  # the ordinal is a digit index ("drawer 2")
+        self.step: int | None = None  # "the next one" +1, "the previous one" −1, "the one to its right" 0
+        self.step_rel: RelationType | None = None  # the side it was said on: "the next one down" BELOW
 
     @property
     def headless(self) -> bool:
@@ -195,6 +197,14 @@ class PhraseReader(AmountReader):
                         and not self.np_cont(j + 2, n):
                     j += 2  # "the rest of them": the others
                 opened = True
+                continue
+            if tok in _STEP_WORDS and opened and not np.head and not np.mods and np.step is None and (
+                    j + 1 >= n or w[j + 1] in lx.PRO_ONE or w[j + 1] in _STEP_ENDS or self.np_cont(j + 1, n)):
+                np.step = _STEP_WORDS[tok]  # "the next one", "the following drawer", "the previous one"
+                j += 1
+                if j >= n or w[j] in _STEP_ENDS:
+                    np.one = True  # "then the next": its noun is the last one's
+                    break
                 continue
             if tok == "next" and opened and not np.head and j + 2 < n and w[j + 1] == "to" and w[j + 2] in ("last", "end"):
                 np.ord_index, np.ord_last = 2, True  # "the next-to-last drawer": the second from the end
@@ -312,11 +322,28 @@ class PhraseReader(AmountReader):
         elif not (np.mods or np.ord_index is not None or np.attrs or np.one or np.quant or np.other or opened):
             return None
         pre = (list(np.mods), np.sup, np.ord_index)
+        j = self._step_side(np, j, n)
         j = self._post_head(np, j, n, depth)
         np.end = j
         _split_component(np, *pre)
         _rows_of(np)
         return np, j
+
+    def _step_side(self, np: NounPhrase, j: int, n: int) -> int:
+        """The side a step is said on ("the next one down", "the next drawer to the right", "the one
+        after it"), read into ``np.step`` / ``np.step_rel``; returns where the phrase goes on."""
+        w = self.w
+        if np.step is None and (np.one or np.head) and j + 1 < n and w[j] in ("after", "before") \
+                and w[j + 1] in ("it", "that", "this") and not self.np_cont(j + 2, n):
+            np.step = 1 if w[j] == "after" else -1  # "the one after it": the next one
+            return j + 2
+        if np.step is None or j >= n:
+            return j
+        k = j + 2 if j + 2 < n and w[j] in ("to", "on") and w[j + 1] == "the" else j
+        if k >= n or w[k] not in _STEP_SIDES or (w[k] in ("below", "under", "above") and self.np_start(k + 1, n)):
+            return j  # "the next one below the sink" has its own landmark
+        np.step_rel = _STEP_SIDES[w[k]]
+        return k + 1
 
     def _is_head_word(self, j: int, n: int, np: NounPhrase, opened: bool) -> bool:
         if j >= n:
@@ -489,6 +516,9 @@ class PhraseReader(AmountReader):
                 if m is not None and depth < self.max_depth and self._relation_ok(j, m[1], n):
                     rel, k = m
                     pos = self.place_at(j, n)
+                    if pos is not None and pos[1] >= k and self.beside_it(np, j, pos[1]):
+                        j = pos[1]
+                        continue
                     if pos is not None and pos[1] >= k:
                         j = self.position(np, j, pos)
                         continue
@@ -509,11 +539,25 @@ class PhraseReader(AmountReader):
                             j = got
                             continue
                 pos = self.place_at(j, n)
+                if pos is not None and self.beside_it(np, j, pos[1]):
+                    j = pos[1]
+                    continue
                 if pos is not None:
                     j = self.position(np, j, pos)
                     continue
             break
         return j
+
+    def beside_it(self, np: NounPhrase, j: int, k: int) -> bool:
+        """"The one to its right", "the one on its left" (a place phrase over ``w[j:k]``): beside the part
+        said last, read into ``np.step`` 0 and ``np.step_rel``; False for any other place."""
+        w = self.w
+        if not (np.one and not np.mods and np.step is None and "its" in w[j:k] and k - j <= 3
+                and w[k - 1] in ("left", "right")):
+            return False
+        np.step = 0
+        np.step_rel = RelationType.LEFT_OF if w[k - 1] == "left" else RelationType.RIGHT_OF
+        return True
 
     def named_setting(self, k: int, n: int) -> tuple[Amount, int] | None:
         """A setting named by what it does at k ("cotton", "the delicates program", "quick wash",
@@ -641,6 +685,12 @@ class PhraseReader(AmountReader):
         ):
             np.owner = " ".join(lm.attrs + lm.head)
             return j
+        if rel == RelationType.ATTACHED_TO and lm.head in ([], ["side"], ["hand"], ["end"]) and lm.mods and lm.owner and not (
+                lm.rels or lm.ord_index is not None or lm.one or lm.pron or lm.attrs):
+            np.mods += lm.mods  # "the door on the cabinet's left": the cabinet's left door
+            np.sup = np.sup or lm.sup
+            np.frame, np.owner = np.frame or lm.frame, np.owner or lm.owner
+            return j
         np.rels.append((rel, lm, None))
         return j
 
@@ -720,6 +770,16 @@ def share_heads(nps: list[NounPhrase]) -> None:
             if not donor.headless:
                 break
 
+
+_STEP_WORDS = {"next": 1, "following": 1, "previous": -1, "preceding": -1}
+"""A step along the row from the part said last: "then the next one", "the previous drawer"."""
+_STEP_ENDS = frozenset({",", ".", ";", "!", "?", "and", "then", "too", "as", "please", "halfway", "fully", "all"})
+_STEP_SIDES = {
+    "down": RelationType.BELOW, "below": RelationType.BELOW, "under": RelationType.BELOW,
+    "up": RelationType.ABOVE, "above": RelationType.ABOVE, "left": RelationType.LEFT_OF,
+    "right": RelationType.RIGHT_OF, "over": None, "along": None, "across": None,
+}
+"""Words that say which way a step goes ("the next one down"); "over", "along" say only that it is one."""
 
 _DIRECTION_FIRST = lx.DIRECTION_PHRASES.first_words()
 _SMALL_NUMBER_WORDS = frozenset(
