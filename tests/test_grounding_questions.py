@@ -68,3 +68,42 @@ def test_a_command_that_names_no_part_asks_which_part(command, partnet_dir):
     assert d.status is Status.ABSTAINED and d.reason == "the command names no part", d.reason
     assert d.question.startswith("Which part should I move: ") and "the drawer" in d.question, d.question
     assert res.configuration == asset.graph.rest_configuration()
+
+
+def _movable_labels(asset):
+    g = asset.graph
+    labels = [g.parts[j.child].label for j in g.movable_joints if g.parts[j.child].label]
+    return [lab for lab in labels if labels.count(lab) == 1 and lab.split()[-1] in VERB]
+
+
+@pytest.mark.parametrize("category", ["cabinet", "dresser", "wardrobe", "fridge", "desk"])
+def test_either_of_two_parts_asks_which_and_moves_nothing(category):
+    """"Open A or B" with both there: one of them is wanted, not both, so nothing moves and the question
+    offers exactly those two; said back, each option moves its own part. With only A there, A moves."""
+    checked = 0
+    for seed in range(4):
+        asset = load_asset(f"procedural:{category}:{seed}")
+        labels = _movable_labels(asset)
+        for a, b in zip(labels, labels[1:]):
+            verb = VERB[a.split()[-1]]
+            if VERB[b.split()[-1]] != verb:
+                continue
+            res = asset.ground(f"{verb} the {a} or the {b}")
+            assert res.configuration == res.initial_configuration, res.to_json()
+            asked = [d.question for d in res.directives if d.question]
+            assert len(asked) == 1 and f"the {a}" in asked[0] and f"the {b}" in asked[0], res.to_json()
+            assert all(d.status is Status.ABSTAINED for d in res.directives if d.actionable)
+            alone = asset.ground(f"{verb} the {a} or the toaster")
+            moved = {j for j, v in alone.configuration.items() if v != alone.initial_configuration[j]}
+            assert moved == {asset.ground(f"{verb} the {a}").directives[0].joint}, alone.to_json()
+            checked += 1
+    assert checked >= 2
+
+
+def test_or_marks_one_list_and_and_does_not():
+    from artlang_warp.language import parse
+
+    assert [d.either for d in parse("open the left door or the right door").directives] == [0, 0]
+    assert [d.either for d in parse("open the left or right door, then close the drawer").directives] == [0, 0, None]
+    assert [d.either for d in parse("open the left door and the right door").directives] == [None, None]
+    assert all(d.either is None for d in parse("don't open the left door or the right door").directives)

@@ -23,6 +23,7 @@ from ..errors import GroundingError
 from ..language.graph import Action, DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
 from .conditions import condition_gate, mark_conditions
+from .either import settle_alternatives
 from .groups import group_relation_features
 from .nodes import Node, apart_pairs, build_nodes, goes_to_an_end, on_the_object, root_of
 from .outcome import (PRONOUN_TEXTS, actuate_part, null_result, one_per_joint, part_name, rejected_name, result,
@@ -263,6 +264,7 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
             r.candidates, r.question, r.reason = list(base.candidates), base.question, base.reason
         by_dir[t] = r
         chosen[t] = opt if r.status is Status.EXECUTED else None
+    settle_alternatives(nodes, by_dir, chosen, scene, asset)  # "the left door or the right door": one of them
     # Actuation, stage by stage from the configuration the previous stage left.
     config_now = dict(initial)
     stage_cfgs = []

@@ -278,6 +278,9 @@ class Directive:
     closed": "is the drawer closed?"); it runs when the answer is yes (no, with ``unless``)."""
     unless: bool = False
     """The order runs when the answer to ``condition`` is no ("unless the drawer is open")."""
+    either: int | None = None
+    """Id of the first order of the "or" list this order is one of ("open the left door or the right
+    door": either will do), None outside one."""
 
     @property
     def query_text(self) -> str:
@@ -320,6 +323,7 @@ class Directive:
             "in_turn": self.in_turn,
             "condition": self.condition,
             "unless": self.unless,
+            "either": self.either,
         }
 
 

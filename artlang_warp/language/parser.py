@@ -215,6 +215,7 @@ class _Resolver:
     def _emit_clause(self, cl: Clause, stage: int) -> None:
         base = self._clause_conf(cl)
         group: list[Directive] = []
+        either: list[Directive] = []  # "the left door or the right door"
         prev = None
         for np in cl.nps:
             made = self._emit_top(np, cl, stage, base)
@@ -234,6 +235,11 @@ class _Resolver:
                 for d in sets:
                     d.exclude.extend(m.id for m in made)
             group.extend(made)
+            if np.disjunct:
+                either += [d for d in made if d.actionable and not d.plural]
+        if len(either) > 1:  # "open the left door or the right door": one of them
+            for d in either:
+                d.either = either[0].id
         acted = [d for d in group if d.actionable]
         if acted:
             self.last_group = acted
