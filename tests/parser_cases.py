@@ -389,6 +389,22 @@ MAGNITUDES = _c("magnitudes", [
     ("open the door to minus 10 degrees", D("open", "door", mag=am(-10, "deg"))),  # then out of range
     ("turn the middle knob to medium", D("turn", "knob", ("middle",), mag=af(0.5))),
     ("reset the drawer", D("move", "drawer", mag=("absolute_metric", None, None))),  # pose "rest"
+    # pose "before": where the part stood when the command began
+    ("open the left door, then put it back where it was",
+     [D("open", "door", ("left",)), D("close", "door", ("left",), stage=2, ref=0, mag=("absolute_metric", None, None))]),
+    ("open the drawer halfway, then undo that",
+     [D("open", "drawer", mag=af(0.5)), D("move", "drawer", stage=2, ref=0, mag=("absolute_metric", None, None))]),
+    ("return the door to its starting position", D("move", "door", mag=("absolute_metric", None, None))),
+    ("open the door, then move it back to the original position",
+     [D("open", "door"), D("close", "door", stage=2, ref=0, mag=("absolute_metric", None, None))]),
+    ("open the drawers, then put them back the way they were",
+     [D("open", "drawer", plural=True),
+      D("close", "drawer", stage=2, ref=0, plural=True, mag=("absolute_metric", None, None))]),
+    ("open the left door and do the same to the right door", [D("open", "door", ("left",)), D("open", "door", ("right",))]),
+    ("open the left door and do the same thing with the right one",
+     [D("open", "door", ("left",)), D("open", "door", ("right",))]),
+    ("open the left door 30 degrees, then do the same for the right door",
+     [D("open", "door", ("left",), mag=am(30, "deg")), D("open", "door", ("right",), mag=am(30, "deg"), stage=2)]),
     ("open the door no more than 30 degrees", D("open", "door", mag=am(30, "deg"), conf="any")),  # the bound
     ("open the door more than halfway", D("open", "door", mag=af(0.5 + 0.5 * P.vague_little), conf="any", vague=True)),
     ("open the drawer less than 10 cm", D("open", "drawer", mag=am(9, "cm"), conf="any", vague=True)),

@@ -485,3 +485,41 @@ def test_a_condition_on_a_switch_whose_ends_are_unknown_asks(partnet_dir):
     door = next(d for d in res.directives if d.part == "link_0")
     assert door.status is Status.ABSTAINED and door.question.startswith("I cannot tell whether the button is pressed")
     assert res.configuration["joint_0"] == 0.0
+
+
+@pytest.mark.parametrize("category", ["cabinet", "dresser", "fridge", "microwave", "laptop"])
+@pytest.mark.parametrize("back", ["put it back where it was", "return it to its original position",
+                                  "undo that", "put it back the way it was"])
+def test_back_where_it_was_is_where_the_command_found_it(category, back):
+    """"Open the X, then <back>": the second stage takes the part to the value it had when the command
+    began (a part-open start included), not to its closed end or its rest; "put everything back the
+    way it was" after opening everything returns every part the command moved."""
+    checked = 0
+    for seed in range(3):
+        asset = load_asset(f"procedural:{category}:{seed}")
+        for kind, joints in _kinds(asset).items():
+            for name, q_closed, q_open in joints[:1]:
+                label = asset.graph.parts[asset.graph.joint(name).child].label
+                if len(joints) > 1 and label.split()[-1] == kind and label == kind:
+                    continue
+                state = {name: _at(q_closed, q_open, 0.3)}
+                res = asset.ground(f"open the {label} all the way, then {back}", state=state)
+                acted = [d for d in res.directives if d.actionable]
+                assert [d.status for d in acted] == [Status.EXECUTED] * 2, res.to_json()
+                assert acted[0].target.value == pytest.approx(q_open), res.to_json()
+                assert acted[1].target.value == pytest.approx(state[name]) and acted[1].stage == 2, res.to_json()
+                assert res.configuration[name] == pytest.approx(state[name])
+                checked += 1
+        start = {j.name: _at(*_ends(asset, j), 0.2) for j in asset.graph.movable_joints if _ends(asset, j)}
+        res = asset.ground("open everything, then put everything back the way it was", state=start)
+        for jn, q in res.initial_configuration.items():
+            assert res.configuration[jn] == pytest.approx(q), (jn, res.to_json())
+    assert checked >= 2
+
+
+def _ends(asset, joint):
+    """(closed, open) of a joint whose open end is known, else None."""
+    dec = scene_for(asset, default_text_encoder()).endpoints.get(joint.name)
+    if dec is None or joint.type is JointType.CONTINUOUS or dec.margin < DEFAULT_ACTUATION.endpoint_margin:
+        return None
+    return dec.q_closed(joint), dec.q_open(joint)

@@ -308,7 +308,7 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
                 keep = relation_filter(root[i], graph, nodes, root, groups, chosen, by_dir)
                 final_results += expand_plural(node, nodes[root[i]], asset, scene, start, config_now,
                                                used_joints, taken, excl, keep, actuation, unnamed,
-                                               _matched(i, graph, nodes, root, chosen))
+                                               _matched(i, graph, nodes, root, chosen), initial)
                 continue
             r = by_dir[i]
             lm = None if r.status is Status.EXECUTED else \
@@ -321,7 +321,7 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
                 chosen[i] = None if r.status is not Status.EXECUTED else scene.names.index(r.part)
             if r.status is Status.EXECUTED and node.d.actionable:
                 actuate_part(r, node, chosen[i], asset, scene, start, config_now, used_joints, actuation,
-                             _matched(i, graph, nodes, root, chosen))
+                             _matched(i, graph, nodes, root, chosen), initial)
             elif r.status is Status.ABSTAINED and unnamed_exception(node.d):
                 r.reason, r.question = f"'{node.d.text}' says how many to leave out, not which", None  # the order asks
             final_results.append(r)

@@ -258,10 +258,11 @@ lid swings back past upright still closes it)."""
 
 def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: Scene, start: dict,
                  config_now: dict, used: set[str], act_cfg: ActuationConfig,
-                 matched: tuple[int | None, str] | None = None) -> None:
+                 matched: tuple[int | None, str] | None = None, initial: dict | None = None) -> None:
     """Turn an executed directive on part ``opt`` into its joint target (or a rejection) from the
     stage's ``start``; ``matched`` is the landmark of its ``matches`` relation: (its part, or None when
-    it has none, and its words)."""
+    it has none, and its words); ``initial`` the configuration the command began in (for "put it back
+    where it was"; the stage's start when None)."""
     d = node.d
     if switches_object(d) and d.action in (Action.OPEN, Action.CLOSE) and scene.anchor_texts[opt].split()[-1:] == ["button"]:
         d = replace(d, action=Action.PRESS)  # "turn on the top button", "switch the oven off" at a button: press it
@@ -353,6 +354,9 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         return
     elif d.magnitude.pose == "rest":  # "reset the drawer": where it stands at rest
         pose_at, note = float(j.rest), rest_note or "back to its rest position"
+    elif d.magnitude.pose == "before":  # "put it back where it was": where it stood when the command began
+        pose_at = float((initial or start)[jn])
+        note = "back where it was" if abs(pose_at - start[jn]) > 1e-9 else "already where it was"
     elif d.magnitude.pose is not None:  # "set the screen upright": the angle its geometry gives
         pose_at, note = upright_angle(asset.graph, j, start, frame_axes(asset.graph.frame, d.frame)["up"])
         if pose_at is None:

@@ -154,12 +154,12 @@ def group_results(node: Node, members: list[int], scene: Scene, asset: Asset) ->
 def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: dict, config_now: dict,
                   used: set[str], taken: set[int], excluded: set[int] | None, keep: "RelationFilter",
                   act_cfg: ActuationConfig, unnamed: Node | None = None,
-                  matched: tuple[int | None, str] | None = None) -> list[DirectiveResult]:
+                  matched: tuple[int | None, str] | None = None, initial: dict | None = None) -> list[DirectiveResult]:
     """A plural directive ("all drawers", "both doors", "them") acts on every matching part that stands
     in its relations (``keep``: "the doors left of the right door"), except the parts it excludes
     ("except the top one") and the joints other directives of the stage move. ``unnamed``: an
     exception that only counts ("everything but one door"), whose kind the question lists; ``matched``
-    as in ``actuate_part``."""
+    and ``initial`` as in ``actuate_part``."""
     d = node.d
     if keep.question is not None:  # its landmark is not one part: ask about that first
         r = result(d, Status.ABSTAINED, scene, asset, None, None)
@@ -181,7 +181,7 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
             r.question = "Which part should I leave out?"
         return [r]
     busy = {scene.joints[m] for m in taken}
-    resets = d.magnitude.pose == "rest"  # "reset everything": every part that moves, to its rest position
+    resets = d.magnitude.pose in ("rest", "before")  # "reset everything", "put everything back the way it was"
     everything = means_everything(source.d) or (resets and source.whole)  # "reset the box" too
     # "open both" with nothing before it, "close the open ones", "the bottom ones": the parts that can
     # (in that state, placed there)
@@ -194,6 +194,8 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
         return [r]
     if everything and resets:
         members = one_per_joint([m for m in range(len(scene.names)) if scene.movable[m]], asset, scene)
+        if d.magnitude.pose == "before" and initial is not None:  # what the command has moved, if anything
+            members = [m for m in members if abs(start[scene.joints[m]] - initial[scene.joints[m]]) > 1e-9] or members
     elif everything:  # everything that opens and closes: doors, lids, drawers with known ends
         known = {j for j, e in scene.endpoints.items() if e.margin >= act_cfg.endpoint_margin}
         openings = opening_parts(scene)
@@ -264,7 +266,7 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
         sorted(members, key=lambda m: scene.names[m])
     for m in ordered:
         r = result(d, Status.EXECUTED, scene, asset, m, None)
-        actuate_part(r, node, m, asset, scene, start, config_now, used, act_cfg, matched)
+        actuate_part(r, node, m, asset, scene, start, config_now, used, act_cfg, matched, initial)
         out.append(r)
     return out + _rejections(node, unable, scene, asset)
 

@@ -317,6 +317,10 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
             j = _skip_fill(toks, i + 1, n)
             while j < n and (g[j] & lx.NEG or w[j] == "'t"):
                 j += 1
+            if content and i + 3 < n and w[i + 1] == "do" and w[i + 2] == "the" and w[i + 3] == "same":
+                close(i, "comma" if tok == "," else "same", i + 1)  # "open the left door and do the same to the right one"
+                i += 1
+                continue
             if j < n and content:
                 if g[j] & lx.SEQ and (lx.SEQ_PHRASES.match(w, j, n) or lx.FIRST_PHRASES.match(w, j, n)):
                     i += 1  # the marker itself closes the clause
@@ -398,6 +402,15 @@ def read_clause(reader: PhraseReader, cl: Clause) -> None:
                 continue
         if tok == "," or tok == "and" and not cl.verb:
             i += 1
+            continue
+        if tok == "do" and not cl.verb and i + 2 < b and w[i + 1] == "the" and w[i + 2] == "same":
+            i += 3  # "(and) do the same (thing) to / with / for the right door": the last order again, there
+            if i < b and w[i] in ("thing", "again"):
+                i += 1
+            if i < b and w[i] in ("to", "with", "for", "on"):
+                i += 1
+            if cl.pre_amount is None:
+                cl.pre_amount = Amount("same")
             continue
         if tok in _FILLER_FIRST:
             m = lx.FILLER_PHRASES.match(w, i, b)
@@ -499,6 +512,7 @@ def _contrast_at(w: list[str], i: int, b: int) -> bool:
                                                                or w[i + 1] in ("this", "that"))
 
 
+_BEFORE_FIRST = lx.BEFORE_PHRASES.first_words()
 _ROTATIONS = frozenset({"clockwise", "cw", "counterclockwise", "anticlockwise", "ccw", "widdershins"})
 
 
@@ -530,6 +544,16 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
 
     while i < b:
         tok, tag = w[i], g[i]
+        m = lx.BEFORE_PHRASES.match(w, i, b) if tok in _BEFORE_FIRST else None
+        if m is not None and not reader.np_cont(m[1], b):  # "put it back where it was": where it stood at first
+            before = Amount("pose", None, "before")
+            before.rel = False
+            if open_nps and open_nps[-1].amount is None:
+                open_nps[-1].amount = before
+            elif cl.pre_amount is None:
+                cl.pre_amount = before
+            i = m[1]
+            continue
         if tok in ("each", "apiece") and open_nps and open_nps[-1].plural and (
                 i + 1 >= b or w[i + 1] in _BREAKS or w[i + 1] in ("and", "then")):
             i += 1  # "open the doors 45 degrees each": the amount is each one's

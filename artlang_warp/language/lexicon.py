@@ -14,6 +14,7 @@ from .numbers import CARDINALS, FRACTION_WORDS, NUMBER_WORDS, ORDINALS, PERCENT_
 from .phrasebook import (  # noqa: F401 - re-exported
     ABS_PRE,
     ATTACH_WORDS,
+    BEFORE_PHRASES,
     CONJ_PHRASES,
     CORRECTION_PHRASES,
     DIRECTION_PHRASES,
@@ -90,7 +91,8 @@ _VERB_LEMMAS: dict[str, tuple[str, ...]] = {
     "push": ("push", "shove"),
     "pull": ("pull", "yank", "tug", "draw", "jerk"),
     "move": ("move", "slide", "shift", "drag", "swing", "nudge", "roll", "bring", "adjust", "position",
-             "reposition", "glide", "tilt", "angle", "rock", "guide", "lean", "return", "reset"),
+             "reposition", "glide", "tilt", "angle", "rock", "guide", "lean", "return", "reset", "undo",
+             "restore", "revert"),
     "lift": ("lift", "raise", "hoist", "elevate"),
     "lower": ("lower", "drop"),
     "pop": ("pop",),
@@ -420,7 +422,7 @@ VOCAB = (
     | {"number", "no", "nr", "num", "counting", "starting", "counted", "numbered", "end"} | TIME_WORDS
     | DIRECTION_PHRASES.words() | NEG_PHRASES.words() | CONJ_PHRASES.words() | FILLER_PHRASES.words()
     | SIMUL_PHRASES.words() | SUB_PHRASES.words() | ABS_PRE.words() | REL_PRE.words() | OF_WAY.words()
-    | TURN_NOUNS.words() | MODIFIER_PHRASES.words() | NEG_WORDS | CONJ_WORDS
+    | TURN_NOUNS.words() | MODIFIER_PHRASES.words() | NEG_WORDS | CONJ_WORDS | BEFORE_PHRASES.words()
 )
 PHRASE = 1048576  # PARTICIPLE is the next bit
 """Bit of words that only occur inside phrases ("way" in "all the way"): known, never corrected."""

@@ -269,6 +269,8 @@ class _Resolver:
                 magnitude = Magnitude(MagnitudeType.ABSOLUTE_FRACTION, factor_of(amount), UNIT_FRACTION, pose="matched")
             elif amount is None and cl.lemma == "reset":  # "reset the drawer": back to its rest position
                 magnitude = REST
+            elif amount is None and cl.lemma in _RESTORE_VERBS:  # "undo that", "restore the drawer"
+                magnitude = BEFORE
             elif _matches(np) and magnitude.type in (MagnitudeType.RELATIVE_FRACTION, MagnitudeType.RELATIVE_METRIC):
                 magnitude = replace(magnitude, pose="matched")  # "a bit more than the left one": from there
             if action is None and cl.verb is None and cl.action_part is None and np.action_part is None and not cl.how:
@@ -347,7 +349,7 @@ class _Resolver:
                 act = Action.CLOSE if verb == "flip" else Action.MOVE
             else:
                 act = {"push": Action.CLOSE, "pull": Action.OPEN, "move": Action.MOVE, "flip": Action.OPEN}[verb]
-                if not (verb == "move" and (np.amount or cl.pre_amount or cl.lemma == "reset")):
+                if not (verb == "move" and (np.amount or cl.pre_amount or cl.lemma == "reset" or cl.lemma in _RESTORE_VERBS)):
                     factor = c.conf_ambiguous_verb
         elif verb == "light":
             # "set the door to 30 degrees", "put the slider to the left", "set it like the other one";
@@ -558,6 +560,9 @@ MATCHED = Magnitude(MagnitudeType.ABSOLUTE_METRIC, None, None, pose="matched")
 """The magnitude of an order said to go where another part stands ("as far as the left door")."""
 REST = Magnitude(MagnitudeType.ABSOLUTE_METRIC, None, None, pose="rest")
 """The magnitude of "reset": back to where the part stands at rest."""
+BEFORE = Magnitude(MagnitudeType.ABSOLUTE_METRIC, None, None, pose="before")
+"""The magnitude of "undo that", "put it back where it was": where the part stood when the command began."""
+_RESTORE_VERBS = frozenset({"undo", "restore", "revert"})
 
 
 def _matches(np: NounPhrase) -> bool:

@@ -256,6 +256,24 @@ POSE_PHRASES = PhraseTable(
 """Positions named by the part's pose ("open the lid until it is upright", "set the screen vertical");
 "perpendicular" is read as 90° open."""
 
+BEFORE_PHRASES = PhraseTable(
+    [
+        (f"{lead} it|they {was} {when}", "before")
+        for lead in ("[to] where", "[to] how", "[to] the way", "as")
+        for was in ("was|were|started", "used to be")
+        for when in (("before|originally|earlier|initially",) if lead == "as" else ("[before|originally|earlier|initially]",))
+    ]
+    + [
+        ("[to] where|how|the way it|they was|were|started at first", "before"),
+        ("[to] where|how|the way it|they was|were|started to begin with", "before"),
+        ("[to] its|their|the original|previous|initial|starting|old|former|earlier position|place|spot|state|angle"
+         "|pose|setting|positions|places|spots|states|angles", "before"),
+        ("[to] where it|they came from", "before"),
+    ]
+)
+"""Where a part stood when the command began ("put it back where it was", "return the door to its
+original position", "put them back the way they were")."""
+
 LOW_END_PHRASES = PhraseTable(
     [
         ("to [the|its|their] min|minimum|lowest|zero [setting|position|level|heat|power|speed|flame]", None),

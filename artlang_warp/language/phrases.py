@@ -391,6 +391,8 @@ class PhraseReader(AmountReader):
         w, g = self.w, self.g
         while j < n:
             tok = w[j]
+            if tok in _BEFORE_FIRST and lx.BEFORE_PHRASES.match(w, j, n) is not None:
+                break  # "return the door to its original position": where it was, not a part
             order = lx.FILLER_PHRASES.match(w, j, n) if tok in _ORDER_FIRST else None
             if order is not None and not (tok == "from" and np.ord_index is not None and np.ord_from is None
                                           and (w[order[1] - 1] in _UPWARDS or "one" in w[j:order[1]]
@@ -782,6 +784,7 @@ _STEP_SIDES = {
 """Words that say which way a step goes ("the next one down"); "over", "along" say only that it is one."""
 
 _DIRECTION_FIRST = lx.DIRECTION_PHRASES.first_words()
+_BEFORE_FIRST = lx.BEFORE_PHRASES.first_words()
 _SMALL_NUMBER_WORDS = frozenset(
     "one two three four five six seven eight nine ten eleven twelve".split()
 )
