@@ -162,7 +162,8 @@ class Magnitude:
     """A position named by the part's pose rather than an amount: "upright" ("open the lid until it is
     upright", "set the screen upright"), the angle the part's geometry gives
     (``grounding.poses.upright_angle``); "rest" ("reset the drawer", "reset everything"), the joint's
-    rest value; or "matched" ("as far as the left door"), the position of the
+    rest value; "before" ("put it back where it was", "undo that"), its value when the command began;
+    or "matched" ("as far as the left door"), the position of the
     landmark of its ``matches`` relation. The type is absolute_metric, ``value`` and ``unit`` None;
     except for a step from the landmark's position ("10 degrees further than the left door", "a bit
     less than the left one"): a relative type with its value, taken from there; and a multiple of the
