@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from artlang_warp.asset import load_asset
@@ -243,7 +244,8 @@ def test_a_switch_whose_on_position_is_unknown_asks_which_is_on(partnet_dir):
 
 def test_a_box_opens_all_its_flaps_and_glasses_fold_both_legs(partnet_dir):
     """Categories whose openings people work at once (``OPENS_TOGETHER``): the object's name acts on
-    every opening, as the plural would; a fridge with two doors still asks which."""
+    every opening, as the plural would; a fridge with two doors opens one of them (its bigger door, see
+    ``test_open_the_fridge_is_its_clearly_bigger_door_and_the_freezer_the_smaller``), not both."""
     box = load_asset(partnet_dir / "100129")  # two lids
     by_name = box.ground("open the box")
     by_plural = box.ground("open both lids")
@@ -255,7 +257,7 @@ def test_a_box_opens_all_its_flaps_and_glasses_fold_both_legs(partnet_dir):
     assert sorted(d.part for d in folded.directives) == ["link_0", "link_1"]
     assert folded.configuration == glasses.ground("fold both legs").configuration
     (d,) = load_asset(partnet_dir / "12036").ground("open the fridge").directives
-    assert d.status is Status.ABSTAINED and d.question.startswith("Which door")
+    assert d.status is Status.EXECUTED and d.part == "link_0"
 
 
 @pytest.mark.parametrize("side", ["left", "right"])
@@ -318,15 +320,42 @@ def test_a_state_word_still_opens_the_object(command, partnet_dir):
 
 @pytest.mark.parametrize("seed", range(4))
 def test_the_main_opening_of_a_washer_is_its_door(seed):
-    """A washer's door is four times its detergent drawer: "open the washer" opens the door; a fridge's
-    door and freezer drawer are nearer in size, so it asks; "open the drawer" still opens the drawer."""
+    """A washer's door is four times its detergent drawer: "open the washer" opens the door; "open the
+    drawer" still opens the drawer. A fridge's fresh-food door is about twice its freezer drawer, and
+    "open the fridge" is that door too."""
     washer = load_asset(f"procedural:washing_machine:{seed}")
     d = _actionable(washer.ground("open the washer"))
     assert d.status is Status.EXECUTED and d.label == "door", d
     assert _actionable(washer.ground("open the drawer")).label == "drawer"
     assert _actionable(washer.ground("open it 10 cm")).label == "drawer"  # a distance fits the slider
     d = _actionable(load_asset("procedural:fridge:1").ground("open the fridge"))
-    assert d.status is Status.ABSTAINED and set(d.candidates) == {"door", "drawer"}, d
+    assert d.status is Status.EXECUTED and d.label == "door", d
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_open_the_fridge_is_its_clearly_bigger_door_and_the_freezer_the_smaller(seed, partnet_dir):
+    """"Open the fridge" opens the opening whose face is at least 1.5 times every other's (the fresh-food
+    door) and asks where two are alike (side-by-side, French doors); "open the freezer" never opens that
+    bigger one; "close the fridge" still closes every door. Areas from the meshes, over generated fridges
+    and the PartNet-Mobility one."""
+    from artlang_warp.grounding.nodes import MAIN_OPENING_RATIOS
+
+    fridge = load_asset(f"procedural:fridge:{seed}") if seed < 5 else load_asset(partnet_dir / "12036")
+    scene = scene_for(fridge, default_text_encoder())
+    ways = [scene.names[m] for m in np.flatnonzero(opening_parts(scene))]
+    g = fridge.graph
+    right, up = (np.abs(np.asarray(v, float)) for v in (g.frame.viewer_right, g.frame.up))
+    ext = {n: np.ptp(np.asarray(g.posed_vertices()[n]), axis=0) for n in ways}
+    area = sorted(((float((e @ right) * (e @ up)), n) for n, e in ext.items()), reverse=True)
+    d = _actionable(fridge.ground("open the fridge"))
+    if area[0][0] >= MAIN_OPENING_RATIOS["refrigerator"] * area[1][0]:
+        assert d.status is Status.EXECUTED and d.part == area[0][1], (area, d)
+        assert _actionable(fridge.ground("open the freezer")).part != area[0][1]
+    else:
+        assert d.status is Status.ABSTAINED, (area, d)
+    doors = {n for n in ways if (g.parts[n].label or "").endswith("door")}
+    closed = fridge.ground("close the fridge")
+    assert {r.part for r in closed.directives if r.status is Status.EXECUTED} >= doors
 
 
 def test_a_pronoun_after_something_not_on_the_asset_is_the_order_before_it(partnet_dir):

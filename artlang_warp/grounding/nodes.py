@@ -299,12 +299,18 @@ def _query(d: Directive, asset: Asset, scene: Scene, encoder: TextEncoder, cfg: 
 MAIN_OPENING_RATIO = 3.0
 """An object's opening is its main one when its face towards the viewer is at least this many times
 the next largest opening's: a washer's door against its detergent drawer, an oven's door against its
-warming drawer. Openings nearer in size (a fridge's door and freezer drawer, two cabinet doors) ask. A
-distance ("open it 10 cm") still fits a sliding opening best, so it is left to the scores."""
+warming drawer. Openings nearer in size (two cabinet doors) ask. A distance ("open it 10 cm") still
+fits a sliding opening best, so it is left to the scores."""
+
+MAIN_OPENING_RATIOS = {"refrigerator": 1.5}
+"""Categories whose main opening may be nearer in size to the next: a fridge's fresh-food door is about
+twice its freezer's (top or bottom third, the narrow side of a side-by-side), and "open the fridge"
+means that one; doors alike (French doors) still ask."""
 
 
 def main_opening(scene: Scene, openings: np.ndarray, asset: Asset) -> int | None:
-    """The scene index of the object's main opening (``MAIN_OPENING_RATIO``), or None."""
+    """The scene index of the object's main opening (``MAIN_OPENING_RATIO``, ``MAIN_OPENING_RATIOS``),
+    or None."""
     idx = np.flatnonzero(openings)
     if len(idx) < 2:
         return None
@@ -312,7 +318,8 @@ def main_opening(scene: Scene, openings: np.ndarray, asset: Asset) -> int | None
     ext = np.abs(scene.hi[idx] - scene.lo[idx])
     area = (ext @ np.abs(axes["right"])) * (ext @ np.abs(axes["up"]))
     order = np.argsort(-area)
-    return int(idx[order[0]]) if area[order[0]] >= MAIN_OPENING_RATIO * area[order[1]] else None
+    ratio = MAIN_OPENING_RATIOS.get(object_category(asset, MAIN_OPENING_RATIOS), MAIN_OPENING_RATIO)
+    return int(idx[order[0]]) if area[order[0]] >= ratio * area[order[1]] else None
 
 
 def _opening_scores(scene: Scene, openings: np.ndarray, encoder: TextEncoder, cfg: GroundingConfig,
