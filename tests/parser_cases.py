@@ -1094,6 +1094,11 @@ GENERAL = _c("general", [
     ("push the drawer in a quarter of the way", D("close", "drawer", direction="in", mag=af(0.75))),
     ("open the topmost and bottommost drawers",
      [D("open", "drawer", ("top",), sup=True), D("open", "drawer", ("bottom",), sup=True)]),
+    ("open the upper left and lower right doors",  # "lower" before side words and a noun is a side word
+     [D("open", "door", ("top", "left")), D("open", "door", ("bottom", "right"))]),
+    ("open the left door and lower left drawer", [D("open", "door", ("left",)), D("open", "drawer", ("bottom", "left"))]),
+    ("can the drawer be opened?", D("open", "drawer")),  # a request, not a can
+    ("could the left door be opened halfway", D("open", "door", ("left",), mag=af(0.5))),
 ])
 
 FREE_FORM: list[Case] = (

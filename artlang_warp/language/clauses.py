@@ -90,6 +90,12 @@ def looks_like_verb(toks: Tokens, i: int, n: int) -> bool:
     j = i + 1
     if j >= n:
         return True
+    if tag & lx.MOD and w[j] in lx.MODIFIERS:  # "… and lower right doors": side words before a noun
+        k = j
+        while k < n and w[k] in lx.MODIFIERS:
+            k += 1
+        if k < n and g[k] & lx.NOUN:
+            return False
     return bool(g[j] & (lx.DET | lx.PRON | lx.QUANT | lx.PART | lx.DIGIT | lx.AMT)) and not g[j] & lx.NOUN
 
 
@@ -421,6 +427,9 @@ def read_clause(reader: PhraseReader, cl: Clause) -> None:
             if not tag & lx.VERB or (_skip_fill(toks, i + 1, b) < b and g[_skip_fill(toks, i + 1, b)] & lx.VERB):
                 i += 1
                 continue
+        if tok in _MODALS and i == cl.a and i + 1 < b and g[i + 1] & lx.DET and "be" in w[i + 2 : b]:
+            i += 1  # "can the drawer be opened?": a request, not a can
+            continue
         if tok == "to" and i + 1 < b and g[i + 1] & lx.VERB:
             i += 1
             continue
@@ -513,6 +522,7 @@ def _contrast_at(w: list[str], i: int, b: int) -> bool:
 
 
 _BEFORE_FIRST = lx.BEFORE_PHRASES.first_words()
+_MODALS = frozenset({"can", "could", "would", "will", "should", "may", "might", "must", "shall"})
 _ROTATIONS = frozenset({"clockwise", "cw", "counterclockwise", "anticlockwise", "ccw", "widdershins"})
 
 
