@@ -133,13 +133,14 @@ def test_a_region_of_the_object_is_the_part_that_closes_it(command, want):
 
 
 def test_a_region_alone_is_the_object():
-    """"Open the compartment" of a microwave is its door; of a fridge, one of its doors (which?);
-    "both compartments" are both."""
+    """"Open the compartment" of a microwave is its door; of a fridge, as "open the fridge", its
+    fresh-food door (twice its freezer's size); "both compartments" are both."""
     (d,) = _acted(load_asset("procedural:microwave:0").ground("open the cooking chamber"))
     assert d.status is Status.EXECUTED and d.label.endswith("door"), d.to_json()
     fridge = load_asset("procedural:fridge:2")
     (d,) = _acted(fridge.ground("open the compartment"))
-    assert d.status is Status.ABSTAINED and d.question.startswith("Which door"), d.to_json()
+    assert (d.status, d.part) == (Status.EXECUTED, _acted(fridge.ground("open the fridge"))[0].part), d.to_json()
+    assert d.part != _acted(fridge.ground("open the freezer"))[0].part
     both = _acted(fridge.ground("open both compartments"))
     assert sorted(d.part for d in both if d.status is Status.EXECUTED) == ["bottom_door", "top_door"]
 
