@@ -467,3 +467,52 @@ def test_a_side_plural_of_one_column_takes_that_half_of_it(word, sign, obj, part
     res = asset.ground(f"open the {word} drawers")
     assert _executed(res) == set(drawers[: len(drawers) // 2]), res.to_json()
     assert _executed(asset.ground(f"open the {word} drawer")) == {drawers[0]}
+
+
+@pytest.mark.parametrize("category", ["cabinet", "desk", "nightstand", "wardrobe", "dresser"])
+@pytest.mark.parametrize("rest", ["the rest", "everything else", "the others"])
+def test_the_rest_after_one_part_is_the_others_of_its_kind_else_every_other_opening(category, rest):
+    """"Open the <part> and close the rest": the other parts of its kind ("leave the left door open
+    and close the rest": the other doors), or, where it is the only one of its kind ("close the drawer
+    and open the others" on a cabinet with one drawer) and always for "everything else", every other
+    door, lid and drawer; the named part opens. "Leave the <part> alone and open <rest>" opens those
+    and leaves it where it stood."""
+    from artlang_warp.config import DEFAULT_ACTUATION
+    from artlang_warp.encoders.text import default_text_encoder
+    from artlang_warp.grounding.scene import scene_for
+    from artlang_warp.grounding.whole import opening_parts
+
+    checked = 0
+    for seed in range(3):
+        asset = load_asset(f"procedural:{category}:{seed}")
+        g = asset.graph
+        scene = scene_for(asset, default_text_encoder())
+        ends = {j: e for j, e in scene.endpoints.items() if e.margin >= DEFAULT_ACTUATION.endpoint_margin}
+        ways = {scene.joints[m]: scene.names[m] for m in np.flatnonzero(opening_parts(scene)) if scene.joints[m] in ends}
+        labels = {j: g.parts[p].label for j, p in ways.items()}
+        for jn, label in labels.items():
+            if list(labels.values()).count(label) != 1 or len(ways) < 3:
+                continue
+            kind = _kind(label)
+            same = {j for j, lab in labels.items() if _kind(lab) == kind}
+            others = set(ways) - {jn} if rest == "everything else" or len(same) == 1 else same - {jn}
+            opened = {j: ends[j].q_open(g.joint(j)) for j in ways}
+            closed = {j: ends[j].q_closed(g.joint(j)) for j in ways}
+            res = asset.ground(f"open the {label} and close {rest}", state=opened)
+            for j in ways:
+                want = closed[j] if j in others else opened[j]
+                assert res.configuration[j] == pytest.approx(want), (label, j, res.to_json())
+            res = asset.ground(f"leave the {label} alone and open {rest}", state=closed)
+            for j in ways:
+                want = opened[j] if j in others else closed[j]
+                assert res.configuration[j] == pytest.approx(want), (label, j, res.to_json())
+            checked += 1
+            break
+    assert checked >= 1
+
+
+def _kind(label):
+    """The head noun of a part's label ("second drawer from the top": drawer)."""
+    from artlang_warp.language import parse
+
+    return parse(f"open the {label}").directives[0].head.split()[-1]

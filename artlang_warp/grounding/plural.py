@@ -216,6 +216,9 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
     unable = [m for m in named if m not in members] if d.actionable and not everything else []
     if unable and not members:
         return _rejections(node, unable, scene, asset)
+    if not members and not unable and excluded and _the_others(d):
+        members = _other_openings(node, scene, asset, act_cfg, busy | {scene.joints[m] for m in excluded})
+        everything = bool(members)
     best_u = max((float(source.unary_without_action[m]) for m in members), default=-math.inf)
     if not members or (best_u < source.null and not (everything or counted_generic)):
         r = null_result(node, scene, asset, None)
@@ -250,6 +253,8 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
         left_out.add(scene.joints[matched[0]])  # "open the doors like the left door": the other doors
     members = [m for m in members if scene.joints[m] not in left_out]
     unable = [m for m in unable if scene.joints[m] not in left_out]
+    if not members and not unable and excluded and _the_others(d):
+        members = _other_openings(node, scene, asset, act_cfg, left_out | busy)
     if not members:
         return [null_result(node, scene, asset, None)]
     stride = d.stride or source.d.stride
@@ -269,6 +274,23 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
         actuate_part(r, node, m, asset, scene, start, config_now, used, act_cfg, matched, initial)
         out.append(r)
     return out + _rejections(node, unable, scene, asset)
+
+
+_OTHERS = frozenset({"rest", "others", "remaining", "remainder"})
+
+
+def _the_others(d) -> bool:
+    """"The rest", "the others", "the remaining ones": the parts not named before it."""
+    return d.refers_to is None and bool(_OTHERS & set(d.text.lower().split()))
+
+
+def _other_openings(node: Node, scene: Scene, asset: Asset, act_cfg: ActuationConfig, left_out: set[str]) -> list[int]:
+    """"Close the drawer and open the others" where the drawer is the only one of its kind: the other
+    doors, lids and drawers (ends known, not ``left_out`` joints) that the order can move."""
+    known = {j for j, e in scene.endpoints.items() if e.margin >= act_cfg.endpoint_margin}
+    openings = opening_parts(scene)
+    return [m for m in one_per_joint([m for m in range(len(scene.names)) if openings[m]], asset, scene)
+            if scene.joints[m] in known and scene.joints[m] not in left_out and np.isfinite(node.act[m])]
 
 
 def _rejections(node: Node, parts: list[int], scene: Scene, asset: Asset) -> list[DirectiveResult]:

@@ -443,7 +443,9 @@ class _Resolver:
             d.stride_from = np.ord_from if np.stride is not None and np.ord_index is None else None
             if np.ord_index is not None:
                 d.ordinal = _ordinal(np, head)
-            if np.other:
+            if np.other and head == GENERIC_HEAD:  # "the rest", "everything else": what was said before
+                d.exclude = [x.id for x in self.directives[:limit] if x.refers_to is None and (x.actionable or x.negated)]
+            elif np.other:
                 d.exclude = [x.id for x in self.directives[:limit] if x.head == head and x.refers_to is None]
                 if not d.exclude and limit > 0:
                     d.exclude = [self.directives[limit - 1].id]

@@ -140,6 +140,9 @@ class PhraseReader(AmountReader):
                 if j < n and w[j] == "of":
                     j += 1
                 opened = True
+                if tok in ("everything", "anything") and j < n and w[j] == "else":
+                    np.other, np.head_plural = True, True  # "close everything else"
+                    j += 1
                 if tok == "everything":
                     break
                 continue
