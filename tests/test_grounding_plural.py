@@ -382,9 +382,11 @@ def test_a_plural_none_of_whose_parts_can_act_rejects_each_and_moves_nothing_els
     assert {d.part for d in res.directives} == knobs
     assert all(d.status is Status.REJECTED and "turns without end" in d.reason for d in res.directives)
     assert res.configuration == oven.graph.rest_configuration()
+    said = []
     for d in oven.ground("turn the knobs to the right").directives:
-        assert d.status is Status.REJECTED and d.reason.startswith("the knob") and "turns without end" in d.reason
-        # one knob of "the knobs"
+        assert d.status is Status.REJECTED and "turns without end" in d.reason
+        said.append(d.reason.split(":")[0])  # one knob of "the knobs", told apart from the other two
+    assert len(set(said)) == 3 and all(s.startswith("the ") and s.endswith(" knob") for s in said), said
 
 
 def test_knobs_that_turn_without_end_turn_off_to_their_rest_angle(partnet_dir):

@@ -314,14 +314,14 @@ def test_a_few_inches_out_of_a_drawer_out_further_is_that_much_further(partnet_d
 
 
 def test_a_little_further_past_the_open_end_says_how_far_open_it_is(partnet_dir):
-    """The PartNet box 100129's front flap rests 81 % open: "open the box a little" would take it a
+    """The PartNet box 100129's back flap rests 81 % open: "open the box a little" would take it a
     quarter further, past its open end; rejected with how far open it is (it had said "opens at most
     160°; 170° is outside its range"), while the other flap, with room, opens to its end."""
     box = load_asset(partnet_dir / "100129")
     res = box.ground("open the box a little")
     rejected = [d for d in res.directives if d.status is Status.REJECTED]
     assert len(rejected) == 1
-    assert rejected[0].reason == "the lid is already 81% open; 25% further would take it past its open end"
+    assert rejected[0].reason == "the back lid is already 81% open; 25% further would take it past its open end"
     assert res.configuration[rejected[0].joint] == box.graph.rest_configuration()[rejected[0].joint]
 
 

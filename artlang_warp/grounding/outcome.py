@@ -32,8 +32,14 @@ __all__ = ["part_name", "result", "null_result", "actuate_part", "one_per_joint"
 
 
 def part_name(asset: Asset, scene: Scene, opt: int) -> str:
+    """How a result names part ``opt``: by its label, told apart from the other parts of that label
+    ("the left knob" of three knobs), else by its link name."""
     label = asset.graph.parts[scene.names[opt]].label
-    return f"the {label}" if label else f"part {scene.names[opt]}"
+    if not label:
+        return f"part {scene.names[opt]}"
+    if sum(asset.graph.parts[n].label == label for n in scene.names) > 1:
+        return part_phrases([opt], scene, asset.graph.frame, among_all=True)[0]
+    return f"the {label}"
 
 
 def rejected_name(node: Node, asset: Asset, scene: Scene, opt: int) -> str:
