@@ -221,11 +221,11 @@ def _bench_pool_dtype(b: Bench, f, queries, weights, ids, K, tau, label, torch_p
     b.add(f"pool_logsumexp fwd {label}", size, tw, tt, bytes_=nbytes, flops=2 * N * D * Q, torch_1t_s=t1, check=diff,
           kernels=b.kernel_times(warp_fwd))  # fmt: skip
     if not b.dev.is_cpu:
-        settings, other = _other_pooling_path(b)
-        with settings:
-            # the product kernels of the other path (tile kernels / one thread per row), side by side
-            b.add(f"pool_logsumexp fwd {label}, {other}", size, b.time(warp_fwd), tt, bytes_=nbytes,
-                  flops=2 * N * D * Q, kernels=b.kernel_times(warp_fwd))  # fmt: skip
+        for settings, other in _other_pooling_paths():
+            with settings:
+                # the product kernels of the other plans (all tiles / one thread per row), side by side
+                b.add(f"pool_logsumexp fwd {label}, {other}", size, b.time(warp_fwd), tt, bytes_=nbytes,
+                      flops=2 * N * D * Q, kernels=b.kernel_times(warp_fwd))  # fmt: skip
     if label != "f32":
         return
     perm = torch.randperm(N, generator=g).to(b.tdev)
@@ -261,10 +261,10 @@ def _bench_pool_dtype(b: Bench, f, queries, weights, ids, K, tau, label, torch_p
     b.add("pool_logsumexp fwd+bwd f32 (grad q, f)", size, twb, ttb, bytes_=fb_bytes,
           flops=6 * N * D * Q, torch_1t_s=t1b, kernels=b.kernel_times(warp_fb))  # fmt: skip
     if not b.dev.is_cpu:
-        settings, other = _other_pooling_path(b)
-        with settings:
-            b.add(f"pool_logsumexp fwd+bwd f32, {other}", size, b.time(warp_fb), ttb, bytes_=fb_bytes,
-                  flops=6 * N * D * Q, kernels=b.kernel_times(warp_fb))  # fmt: skip
+        for settings, other in _other_pooling_paths():
+            with settings:
+                b.add(f"pool_logsumexp fwd+bwd f32, {other}", size, b.time(warp_fb), ttb, bytes_=fb_bytes,
+                      flops=6 * N * D * Q, kernels=b.kernel_times(warp_fb))  # fmt: skip
         if b.tile_sweep:
             _tile_sweep(b, warp_fwd, warp_fb, size, nbytes, fb_bytes, ttb, tt)
 
@@ -284,12 +284,10 @@ def _pooling_settings(**values):
             setattr(pooling, k, v)
 
 
-def _other_pooling_path(b: Bench):
-    """The pooling path this device does not take by default, as (settings, row label)."""
-    from artlang_warp.kernels import pooling
-
-    tiles = not pooling._use_tiles(b.dev)
-    return _pooling_settings(TILED=tiles), "tile kernels" if tiles else "one thread per row"
+def _other_pooling_paths():
+    """The pooling plans beside the default one (``pooling.TILED`` None: per product), as (settings,
+    row label): every product one thread per row, and every product a tile kernel."""
+    return [(_pooling_settings(TILED=False), "one thread per row"), (_pooling_settings(TILED=True), "tile kernels")]
 
 
 def _tile_sweep(b: Bench, warp_fwd, warp_fb, size, nbytes, fb_bytes, tt_fwd, tt_fb):

@@ -58,14 +58,18 @@ def reference(q, f, w, ids, K, tau):
     return pool_logsumexp_reference(t(q), t(f.astype(np.float64)), t(w), torch.tensor(ids), K, tau=tau).numpy()
 
 
-@pytest.fixture(params=["serial", "chunked", "tiled", "tiled-default"])
+@pytest.fixture(params=["serial", "chunked", "tiled", "mixed", "tiled-default"])
 def launch_mode(request, monkeypatch):
     """'chunked' forces the GPU launch shapes of the segment reductions (many short chunks, replicas)
     and the one-row-per-thread product kernels on every device; 'tiled' forces the tile kernels of the
     CUDA path, with small tiles so that even small cases span several partial row, column and query
-    tiles. Together they run every kernel of the GPU path on the CPU too. 'tiled-default' runs the tile
-    kernels at the shipped tile shape, on CUDA devices only (the shape whose block size and shared
-    memory only a GPU exercises)."""
+    tiles; 'mixed' forces the default CUDA plan (tile feature gradient, tile logits for float16 only,
+    the rest one thread per row) with small tiles. Together they run every kernel and combination of
+    the GPU path on the CPU too. 'tiled-default' runs the tile kernels at the shipped tile shape, on
+    CUDA devices only (the shape whose block size and shared memory only a GPU exercises)."""
+    if request.param == "mixed":
+        monkeypatch.setattr(pooling_module, "_plan", lambda dev, half: pooling_module._Plan(half, False, True))
+        monkeypatch.setattr(pooling_module, "TILE_SHAPE", SMALL_TILES)
     if request.param == "tiled-default":
         if not str(request.node.callspec.params.get("device", "cpu")).startswith("cuda"):
             pytest.skip("the shipped tile shape is checked on CUDA devices; 'tiled' covers the CPU")

@@ -17,9 +17,10 @@ Layout: features are stored float32 or float16, D padded to a multiple of 4 with
 changes no dot product). The matrix products run one thread per sample row (on the CPU, where a
 launch runs on one thread, four rows per thread with 8-wide accumulators: 8 queries for the logits,
 8 components for the feature gradient when D is a multiple of 8, so that each update is one AVX
-multiply-add). With ``TILED`` set, the matrix products (logits and both gradients) run instead as
-block-cooperative tile kernels (:mod:`artlang_warp.kernels.pooling_tiles`): a block loads a tile of
-consecutive feature rows together, so the loads coalesce on a GPU.
+multiply-add). Products may run instead as block-cooperative tile kernels
+(:mod:`artlang_warp.kernels.pooling_tiles`): a block loads a tile of consecutive feature rows
+together, so the loads coalesce on a GPU; ``TILED`` says which (by default, per product, the faster
+one measured on a GPU: the feature gradient always, the logits of float16 features).
 Segment reductions accumulate runs of equal part id in registers and flush them with atomics into a
 few replicas, so part ids need not be sorted (sorted ids are fastest).
 """
@@ -52,11 +53,14 @@ __all__ = ["pool_logsumexp", "part_prototypes"]
 
 QUERY_BLOCK = 8
 """Queries handled per thread: each feature row is loaded once per block of this many queries."""
-TILED: bool | None = False
-"""Whether the matrix products run as tile kernels: False (the default) = one thread per row on
-every device, the path measured on the H100 in ``benchmarks/RESULTS.md``; True = tile kernels on
-every device; None = tile kernels on CUDA devices only. The tile kernels are checked on the CPU
-by the tests (both paths, values and gradients) but not yet timed on a GPU, hence opt-in."""
+TILED: bool | None = None
+"""Whether the matrix products run as tile kernels: False = one thread per row on every device;
+True = tile kernels on every device; None (the default) = per product, the faster of the two as
+measured side by side on an H200 (``benchmarks/RESULTS.md``, N = 1M, D = 512, Q = 8): on CUDA the
+feature gradient as a tile kernel (0.8 ms against 8.4 ms one thread per row), the logits as a tile
+kernel for float16 features (forward 3.75 against 4.99 ms) but one thread per row for float32 (2.7
+against 4.4 ms for the kernel), the query gradient one thread per row (0.8 against 1.0 ms); on the
+CPU one thread per row throughout."""
 TILE_SHAPE = _tiles.DEFAULT_TILE_SHAPE
 """Tile extents of the CUDA path (see :class:`artlang_warp.kernels.pooling_tiles.TileShape`)."""
 _vec4h = wp.vec4h
@@ -523,8 +527,34 @@ def _query_columns(blocks: wp.array) -> wp.array:
     return wp.from_torch(t, dtype=_vec8)
 
 
+@dataclass(frozen=True)
+class _Plan:
+    """Which products of one pooling call run as tile kernels (see ``TILED``)."""
+
+    logits: bool
+    grad_queries: bool
+    grad_features: bool
+
+    @property
+    def any(self) -> bool:
+        return self.logits or self.grad_queries or self.grad_features
+
+    @property
+    def all(self) -> bool:
+        return self.logits and self.grad_queries and self.grad_features
+
+
+def _plan(device, half: bool) -> _Plan:
+    """The tile / one-thread-per-row choice per product for ``device`` and the feature storage."""
+    if TILED is not None:
+        return _Plan(bool(TILED), bool(TILED), bool(TILED))
+    cuda = bool(device.is_cuda)
+    return _Plan(logits=cuda and half, grad_queries=False, grad_features=cuda)
+
+
 def _use_tiles(device) -> bool:
-    return device.is_cuda if TILED is None else bool(TILED)
+    """Whether every product runs as a tile kernel on ``device`` (float32 features)."""
+    return _plan(device, False).all
 
 
 def _segments(weights, part_ids, N: int, part_count: int, device, name="weights"):
@@ -574,8 +604,11 @@ class _PoolState:
 
     features: wp.array
     """(N, Dp) float32 / float16 feature rows, D zero padded to Dp = 4·ceil(D/4)."""
-    queries: wp.array
-    """The queries as the path's kernels read them (see :func:`_query_operand`)."""
+    queries: wp.array | None
+    """The queries as the one-thread-per-row kernels read them (4×4 blocks, :func:`_query_operand`),
+    None when no product of the plan runs that way."""
+    query_rows: wp.array | None
+    """The queries as the tile kernels read them ((Qp, Dp) rows), None when no product runs as tiles."""
     weights: wp.array
     part_ids: wp.array
     logits: wp.array
@@ -585,26 +618,27 @@ class _PoolState:
     query_count: int
     feature_dim: int
     device: Any
-    tiled: bool
+    plan: _Plan
 
 
 def _pool_forward(queries, features, weights, part_ids, part_count: int, tau: float, device) -> _PoolState:
     if not (isinstance(tau, (float, int)) and np.isfinite(tau) and tau > 0):
         raise KernelError(f"tau must be a positive finite number, got {tau!r}")
     rows, N, D = _feature_rows(features, device)
-    tiled = _use_tiles(device)
-    qarr, Q = _query_operand(queries, D, device, tiled)
+    plan = _plan(device, rows.dtype == wp.float16)
+    qrows = _query_operand(queries, D, device, True)[0] if plan.any else None
+    qarr, Q = _query_operand(queries, D, device, False) if not plan.all else (None, _query_rows(queries, D)[1])
     w, ids = _segments(weights, part_ids, N, part_count, device)
-    Qp, K = (qarr.shape[0] if tiled else 4 * qarr.shape[0]), part_count
+    Qp, K = (qrows.shape[0] if qrows is not None else 4 * qarr.shape[0]), part_count
     logits = output_array((Qp, N), float, device)
     seg_max = wp.full((max(Q, 1), K), value=-np.inf, dtype=float, device=device)
     seg_sum = wp.zeros((max(Q, 1), K), dtype=float, device=device)
     pooled = wp.full((Q, K), value=-np.inf, dtype=float, device=device)
-    state = _PoolState(rows, qarr, w, ids, logits, seg_max, seg_sum, pooled, Q, D, device, tiled)
+    state = _PoolState(rows, qarr, qrows, w, ids, logits, seg_max, seg_sum, pooled, Q, D, device, plan)
     if Q == 0 or K == 0 or N == 0:
         return state
-    if tiled:
-        _tiles.launch_logits(rows, qarr, 1.0 / float(tau), logits, TILE_SHAPE, device)
+    if plan.logits:
+        _tiles.launch_logits(rows, qrows, 1.0 / float(tau), logits, TILE_SHAPE, device)
     else:
         if _rows_per_thread(device) == 4:
             kernel, threads, blocks = _pool_logits_rows4_kernel, -(-N // 4), _query_columns(qarr)
@@ -685,7 +719,7 @@ def _pool_backward(state: _PoolState, grad_pooled: wp.array, need_queries: bool,
 def _grad_queries(state: _PoolState, grad_dots: wp.array, out) -> None:
     """out (Qp, Dp) += grad_dotsᵀ F: grad t_q = Σ_x g_qx f_x."""
     dev = state.device
-    if state.tiled:
+    if state.plan.grad_queries:
         _tiles.launch_grad_queries(state.features, grad_dots, wp.from_torch(out), TILE_SHAPE, dev)
         return
     N, Dp = state.features.shape
@@ -705,8 +739,8 @@ def _grad_queries(state: _PoolState, grad_dots: wp.array, out) -> None:
 def _grad_features(state: _PoolState, grad_dots: wp.array, out) -> None:
     """out (N, Dp) = grad_dots T: grad f_x = Σ_q g_qx t_q."""
     dev = state.device
-    if state.tiled:
-        _tiles.launch_grad_features(grad_dots, state.queries, wp.from_torch(out), TILE_SHAPE, dev)
+    if state.plan.grad_features:
+        _tiles.launch_grad_features(grad_dots, state.query_rows, wp.from_torch(out), TILE_SHAPE, dev)
         return
     N, Dp = out.shape
     G, D4 = state.queries.shape
