@@ -608,7 +608,7 @@ class _PoolState:
     """The queries as the one-thread-per-row kernels read them (4×4 blocks, :func:`_query_operand`),
     None when no product of the plan runs that way."""
     query_rows: wp.array | None
-    """The queries as the tile kernels read them ((Qp, Dp) rows), None when no product runs as tiles."""
+    """The queries as the tile kernels read them ((Qp, Dp) rows), None until a tile kernel needs them."""
     weights: wp.array
     part_ids: wp.array
     logits: wp.array
@@ -626,7 +626,8 @@ def _pool_forward(queries, features, weights, part_ids, part_count: int, tau: fl
         raise KernelError(f"tau must be a positive finite number, got {tau!r}")
     rows, N, D = _feature_rows(features, device)
     plan = _plan(device, rows.dtype == wp.float16)
-    qrows = _query_operand(queries, D, device, True)[0] if plan.any else None
+    # the layouts the plan's forward reads; a backward-only tile kernel gets its rows from the blocks
+    qrows = _query_operand(queries, D, device, True)[0] if plan.logits or plan.all else None
     qarr, Q = _query_operand(queries, D, device, False) if not plan.all else (None, _query_rows(queries, D)[1])
     w, ids = _segments(weights, part_ids, N, part_count, device)
     Qp, K = (qrows.shape[0] if qrows is not None else 4 * qarr.shape[0]), part_count
@@ -716,6 +717,16 @@ def _pool_backward(state: _PoolState, grad_pooled: wp.array, need_queries: bool,
     return gq, gf
 
 
+def _rows_of(state: _PoolState) -> wp.array:
+    """The (Qp, Dp) float32 query rows the tile kernels read, made on the device from the 4×4 blocks
+    when the forward did not need them (and kept)."""
+    if state.query_rows is None:
+        G, D4 = state.queries.shape
+        rows = wp.to_torch(state.queries).view(G, D4, 4, 4).permute(0, 2, 1, 3).reshape(G * 4, D4 * 4)
+        state.query_rows = wp.from_torch(rows.contiguous(), dtype=wp.float32)
+    return state.query_rows
+
+
 def _grad_queries(state: _PoolState, grad_dots: wp.array, out) -> None:
     """out (Qp, Dp) += grad_dotsᵀ F: grad t_q = Σ_x g_qx f_x."""
     dev = state.device
@@ -740,7 +751,7 @@ def _grad_features(state: _PoolState, grad_dots: wp.array, out) -> None:
     """out (N, Dp) = grad_dots T: grad f_x = Σ_q g_qx t_q."""
     dev = state.device
     if state.plan.grad_features:
-        _tiles.launch_grad_features(grad_dots, state.query_rows, wp.from_torch(out), TILE_SHAPE, dev)
+        _tiles.launch_grad_features(grad_dots, _rows_of(state), wp.from_torch(out), TILE_SHAPE, dev)
         return
     N, Dp = out.shape
     G, D4 = state.queries.shape

@@ -173,10 +173,16 @@ BATCH_CHUNK_CPU = 8
 for all of them): 1.5× faster than one per thread on the 2-core CPU (B = 1024, V = 100k)."""
 
 
+BATCH_CHUNK_CUDA = 4
+"""Configurations one CUDA thread poses per vertex: on an H200 (``bench_skin_forms.py``, B = 1024,
+V = 100k, into preallocated outputs) 1.22 ms against 1.86 ms for one per thread, 1.73 for two, 1.37
+for eight and 1.51 for sixteen; outputs identical to one per thread."""
+
+
 def _batch_chunk(device, B: int) -> int:
-    """Configurations per thread of the skinning launch: BATCH_CHUNK_CPU on the CPU; 1 on CUDA
-    devices, where (B, V) threads keep the card full (the launch shape timed on the H100)."""
-    return 1 if device.is_cuda else max(1, min(BATCH_CHUNK_CPU, B))
+    """Configurations per thread of the skinning launch: BATCH_CHUNK_CUDA on CUDA devices,
+    BATCH_CHUNK_CPU on the CPU (never more than B)."""
+    return max(1, min(BATCH_CHUNK_CUDA if device.is_cuda else BATCH_CHUNK_CPU, B))
 
 
 def _launch_transforms(parents_w, twists_w, j0_w, q0_w, q_w, transforms, device) -> wp.array:
