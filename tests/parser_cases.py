@@ -1102,6 +1102,8 @@ GENERAL = _c("general", [
      [D("open", "door", ("top", "left")), D("open", "door", ("bottom", "right"))]),
     ("open the left door and lower left drawer", [D("open", "door", ("left",)), D("open", "drawer", ("bottom", "left"))]),
     ("can the drawer be opened?", D("open", "drawer")),  # a request, not a can
+    ("open the drawer back up", D("open", "drawer")),  # open it again, not put it back
+    ("put the drawer back", D("close", "drawer")),
     ("could the left door be opened halfway", D("open", "door", ("left",), mag=af(0.5))),
 ])
 

@@ -323,6 +323,9 @@ class _Resolver:
             act = Action.OPEN if part == "off" and cl.lemma in _OFF_OPENS else Action.CLOSE
         elif part == "back" and (cl.lemma in _TILT_VERBS or verb == "push" and noun in _TIPPED_BACK) and d is None:
             act, d = Action.MOVE, "in"  # "tilt the screen back", "push the seat back": towards the back
+        elif part == "back" and verb == "open":
+            act = Action.OPEN  # "open the drawer back up", "open it back": open it again
+            d = None if d == "up" else d
         elif part == "back":
             act = Action.CLOSE
             if verb == "push" and d is None:

@@ -202,7 +202,8 @@ class PhraseReader(AmountReader):
                 opened = True
                 continue
             if tok in _STEP_WORDS and opened and not np.head and not np.mods and np.step is None and (
-                    j + 1 >= n or w[j + 1] in lx.PRO_ONE or w[j + 1] in _STEP_ENDS or self.np_cont(j + 1, n)):
+                    j + 1 >= n or w[j + 1] in lx.PRO_ONE or w[j + 1] in _STEP_ENDS or self.np_cont(j + 1, n)) \
+                    and not (j + 1 < n and lx.singular(w[j + 1])[1]):  # "the following drawers:" lists
                 np.step = _STEP_WORDS[tok]  # "the next one", "the following drawer", "the previous one"
                 j += 1
                 if j >= n or w[j] in _STEP_ENDS:
