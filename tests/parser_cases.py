@@ -692,6 +692,10 @@ STAGES = _c("stages", [
 ])
 
 ANAPHORA = _c("anaphora", [
+    ("open the left door, then the right door, then close them",  # "them": the parts said one by one
+     [D("open", "door", ("left",)), D("open", "door", ("right",), stage=2),
+      D("close", "door", ("left",), stage=3, ref=0), D("close", "door", ("right",), stage=3, ref=1)]),
+    ("open the drawer, then close them", [D("open", "drawer"), D("close", "drawer", stage=2, ref=0)]),
     ("open the door and then close it", [D("open", "door"), D("close", "door", stage=2, ref=0)]),
     ("first open the door then close it", [D("open", "door"), D("close", "door", stage=2, ref=0)]),
     ("open the left drawer and close it again",

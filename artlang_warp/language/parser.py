@@ -546,6 +546,12 @@ class _Resolver:
         """Antecedents of an anaphor among directives before ``limit``."""
         if pron in ("them", "implicit") and not landmark:
             group = [d for d in self.last_group if d.id < limit]
+            if pron == "them" and len(group) == 1 and not group[0].plural:
+                # "open the left door, then the right one, then close them": the parts said one by one
+                said = [d for d in self.directives[:limit] if d.actionable and not d.negated and not d.plural
+                        and d.refers_to is None]
+                if len(said) > 1:
+                    return said
             if group:
                 return group if pron == "them" or len(group) > 1 else group[-1:]
         earlier = self.directives[:limit]
