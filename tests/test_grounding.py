@@ -245,6 +245,22 @@ def test_cli_ground_picture_shows_the_motion_and_the_question(tmp_path, capsys):
     assert np.abs(top[:, :half - 3].astype(int) - top[:, half + 3:2 * half].astype(int)).sum(-1).max() > 100
 
 
+def test_cli_ground_picture_of_several_steps_shows_each(tmp_path, capsys):
+    """"Open the left door, then close it": before, after step 1 (open) and after step 2 (closed again),
+    side by side; the last frame looks like the first and the middle one does not."""
+    from PIL import Image
+
+    one, steps = tmp_path / "one.png", tmp_path / "steps.png"
+    assert main(["ground", "procedural:cabinet:0", "open the left door", "--picture", str(one)]) == 0
+    assert main(["ground", "procedural:cabinet:0", "open the left door, then close it", "--picture", str(steps)]) == 0
+    capsys.readouterr()
+    a, b = (np.asarray(Image.open(p).convert("RGB")).astype(int) for p in (one, steps))
+    assert b.shape[1] > 1.4 * a.shape[1]
+    w = (b.shape[1] + 6) // 3  # three frames, 6 px apart
+    first, middle, last = (b[80:380, k * w:(k + 1) * w - 6] for k in range(3))  # below the captions
+    assert np.abs(first - last).sum(-1).max() < 60 < np.abs(first - middle).sum(-1).max()
+
+
 def test_cli_ground_picture_must_be_png(tmp_path, capsys):
     out = tmp_path / "p.jpg"
     rc = main(["ground", "procedural:cabinet:0", "open the left door", "--picture", str(out)])

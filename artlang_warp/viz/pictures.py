@@ -38,14 +38,7 @@ def before_after_picture(asset: Asset, result, path, *, device: str = "cpu", siz
 
 
 def _before_after(asset: Asset, result, device: str, size) -> np.ndarray:
-    w, h = size
-    start = result.initial_configuration
-    end = result.configuration
-    # One camera for both frames so the motion reads, framed on the end state (the larger one).
-    cam = viewer_camera(asset, end, width=w, height=h)
-    parts = [d.part for d in result.directives if d.part and d.status.value == "executed" and d.actionable]
-    before, _ = render_asset(asset, start, cam, highlight=parts, device=device)
-    after, _ = render_asset(asset, end, cam, highlight=parts, device=device)
+    strip = _steps_strip(asset, result, device, size)
     lines = []
     for d in result.directives:
         if not d.actionable:
@@ -54,9 +47,6 @@ def _before_after(asset: Asset, result, device: str, size) -> np.ndarray:
         tgt = "" if d.target is None else f" -> {format_value(d.target.value, d.target.unit)}"
         what = _named(asset, d.part) if d.part else f'"{d.text}"'
         lines.append(f"#{d.id} {d.status.value}: {what}{tgt}")
-    before = _caption(before, ["before"])
-    after = _caption(after, ["after"])
-    strip = hstack([before, after])
     title = np.full((28, strip.shape[1], 3), 255, np.uint8)
     title = _caption(title, [f'"{result.command}"'])
     if len(lines) > _MAX_LINES:  # the whole list is in the JSON
@@ -67,6 +57,37 @@ def _before_after(asset: Asset, result, device: str, size) -> np.ndarray:
 
 _MAX_LINES = 12
 """Directive lines under a before/after picture, below the renders so they never cover the asset."""
+
+_MAX_STEPS = 6
+"""Motion steps drawn one frame each ("open the left door, then the right one, then close them": before,
+after 1, after 2, after 3); a command with more is drawn before and after only."""
+
+
+def _steps_strip(asset: Asset, result, device: str, size) -> np.ndarray:
+    """The renders of a grounded command side by side: before and after, or, for a command of several
+    motion steps (up to ``_MAX_STEPS``), before and after each step, the parts each step moves
+    highlighted. One camera for every frame, framed on the most open of the states, so the motion reads."""
+    w, h = size
+    start = result.initial_configuration
+    steps = list(result.stage_configurations) or [result.configuration]
+    acted = [d for d in result.directives if d.part and d.status.value == "executed" and d.actionable]
+    if not 1 < len(steps) <= _MAX_STEPS:
+        steps = [result.configuration]
+    states = [start] + steps
+    frame_w = w if len(states) <= 2 else max(240, min(w, 1300 // len(states)))
+    frame_h = int(round(frame_w * h / w))
+    widest = max(states, key=lambda st: float(np.linalg.norm(np.subtract(*asset.bounds(st)[::-1]))))
+    cam = viewer_camera(asset, widest, width=frame_w, height=frame_h)
+    frames = []
+    for k, st in enumerate(states):
+        if len(states) == 2:
+            parts, label = [d.part for d in acted], "before" if k == 0 else "after"
+        else:
+            parts = [d.part for d in acted if d.stage == k] if k else [d.part for d in acted if d.stage == 1]
+            label = "before" if k == 0 else f"after step {k}"
+        img, _ = render_asset(asset, st, cam, highlight=parts, device=device)
+        frames.append(_caption(img, [label]))
+    return hstack(frames)
 
 
 def sweep_picture(asset: Asset, joint: str, path, *, values: Sequence[float] = (-1.0, -0.5, 0.0, 0.5, 1.0),
