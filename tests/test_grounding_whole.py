@@ -336,8 +336,8 @@ def test_the_main_opening_of_a_washer_is_its_door(seed):
 def test_open_the_fridge_is_its_clearly_bigger_door_and_the_freezer_the_smaller(seed, partnet_dir):
     """"Open the fridge" opens the opening whose face is at least 1.5 times every other's (the fresh-food
     door) and asks where two are alike (side-by-side, French doors); "open the freezer" never opens that
-    bigger one; "close the fridge" still closes every door. Areas from the meshes, over generated fridges
-    and the PartNet-Mobility one."""
+    bigger one, and "the fridge door" is that one too; "close the fridge" still closes every door. Areas
+    from the meshes, over generated fridges and the PartNet-Mobility one."""
     from artlang_warp.grounding.nodes import MAIN_OPENING_RATIOS
 
     fridge = load_asset(f"procedural:fridge:{seed}") if seed < 5 else load_asset(partnet_dir / "12036")
@@ -351,6 +351,8 @@ def test_open_the_fridge_is_its_clearly_bigger_door_and_the_freezer_the_smaller(
     if area[0][0] >= MAIN_OPENING_RATIOS["refrigerator"] * area[1][0]:
         assert d.status is Status.EXECUTED and d.part == area[0][1], (area, d)
         assert _actionable(fridge.ground("open the freezer")).part != area[0][1]
+        if fridge.graph.parts[area[0][1]].label.endswith("door"):  # "the fridge door": that door too
+            assert _actionable(fridge.ground("open the fridge door")).part == area[0][1]
     else:
         assert d.status is Status.ABSTAINED, (area, d)
     doors = {n for n in ways if (g.parts[n].label or "").endswith("door")}

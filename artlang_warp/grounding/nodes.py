@@ -165,6 +165,10 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
         elif d.actionable and d.magnitude.pose == "rest" and d.refers_to is None and (bare_pronoun(d) or names_object(
                 texts[i], queries[i], asset, scene, encoder, cfg.object_match)):
             d, whole = replace(d, plural=True), True  # "reset the box": every part of it
+        if _the_objects_own(d, texts[i], openings) and object_category(asset, MAIN_OPENING_RATIOS) in MAIN_OPENING_RATIOS:
+            main = main_opening(scene, openings, asset)  # "open the fridge door": the fridge's, not its freezer's
+            if main is not None and scene.anchor_texts[main].split()[-1:] == texts[i].split()[-1:]:
+                sem = np.where(np.arange(k) == main, sem, float(sem.min()))
         if d.lacks:  # "the drawer without a handle": none that carries one
             sem = np.where(_lacking(d, graph, sem_all, scene, asset, cfg), sem, -np.inf)
         at = (stage_states or {}).get(d.stage, state)  # the configuration the directive's stage starts from
@@ -294,6 +298,14 @@ def _query(d: Directive, asset: Asset, scene: Scene, encoder: TextEncoder, cfg: 
     part has ("detergent drawer" → "drawer")."""
     text = without_object_words(d.query_text, asset, scene, encoder, cfg.object_match)
     return without_unknown_compounds(as_part_kind(text, asset, scene), as_part_kind(d.head, asset, scene), scene)
+
+
+def _the_objects_own(d: Directive, query: str, openings: np.ndarray) -> bool:
+    """"The fridge door": an order on an opening named with the object's own name and nothing else that
+    places it (the query lost the object's words), where the object has openings."""
+    return d.actionable and d.action in (Action.OPEN, Action.CLOSE) and not d.plural and d.refers_to is None \
+        and not (d.modifiers or d.ordinal is not None or d.attributes) and query != d.query_text \
+        and len(query.split()) == 1 and bool(openings.any())
 
 
 MAIN_OPENING_RATIO = 3.0
