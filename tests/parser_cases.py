@@ -631,6 +631,10 @@ RELATIONS = _c("relations", [
      [D("open", "drawer", ("top",)), D("open", "drawer", stage=2), L("drawer", ("top",), ref=0, stage=2)],
      [R(1, 2, "below")]),
     ("open the one to its right", D("open", "part", ("right",), frame="object", conf="any")),
+    ("open the top drawer and the one underneath",
+     [D("open", "drawer", ("top",)), D("open", "drawer"), L("drawer", ("top",), ref=0)], [R(1, 2, "below")]),
+    ("open the left door, then close them in reverse order",  # the order is not read; the words are no part
+     [D("open", "door", ("left",)), D("close", "door", ("left",), stage=2, ref=0)]),
     ("open the door on the cabinet's left", D("open", "door", ("left",), frame="object", owner="cabinet")),
     ("open the door on the cabinet's right side", D("open", "door", ("right",), frame="object", owner="cabinet")),
 ])

@@ -461,8 +461,8 @@ class _Resolver:
         top = made[0]
         if np.step is not None and not landmark:
             step = self._step(np, limit)
-            if step is None and np.step == 0:  # "the one to its right" with nothing said before: the object's
-                for d in made:
+            if step is None and np.step == 0 and np.step_rel in (RelationType.LEFT_OF, RelationType.RIGHT_OF):
+                for d in made:  # "the one to its right" with nothing said before: the object's
                     d.modifiers.append("left" if np.step_rel == RelationType.LEFT_OF else "right")
                     d.frame = Frame.OBJECT
             if step is not None:

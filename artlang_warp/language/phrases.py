@@ -341,6 +341,10 @@ class PhraseReader(AmountReader):
                 and w[j + 1] in ("it", "that", "this") and not self.np_cont(j + 2, n):
             np.step = 1 if w[j] == "after" else -1  # "the one after it": the next one
             return j + 2
+        if np.step is None and np.one and not np.mods and j < n and w[j] in _BESIDE_WORDS \
+                and not self.np_start(j + 1, n) and not (j + 1 < n and self.place_at(j + 1, n)):
+            np.step, np.step_rel = 0, _BESIDE_WORDS[w[j]]  # "the top drawer and the one underneath"
+            return j + 1
         if np.step is None or j >= n:
             return j
         k = j + 2 if j + 2 < n and w[j] in ("to", "on") and w[j + 1] == "the" else j
@@ -786,6 +790,9 @@ _STEP_SIDES = {
     "right": RelationType.RIGHT_OF, "over": None, "along": None, "across": None,
 }
 """Words that say which way a step goes ("the next one down"); "over", "along" say only that it is one."""
+_BESIDE_WORDS = {"underneath": RelationType.BELOW, "beneath": RelationType.BELOW, "below": RelationType.BELOW,
+                 "under": RelationType.BELOW, "above": RelationType.ABOVE}
+"""A side with nothing after it, said of "the one": beside the part said last ("and the one underneath")."""
 
 _DIRECTION_FIRST = lx.DIRECTION_PHRASES.first_words()
 _BEFORE_FIRST = lx.BEFORE_PHRASES.first_words()
