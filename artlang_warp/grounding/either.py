@@ -33,7 +33,8 @@ def settle_alternatives(nodes: list[Node], by_dir: dict[int, DirectiveResult], c
             keep = found[0]
             for i in ids:
                 if i != keep:
-                    _set_aside(by_dir, chosen, i, f"one of them was asked for (\"or\"), and '{by_dir[keep].text}' will do")
+                    why = f"one of them was asked for (\"or\"), and '{by_dir[keep].text}' will do"
+                    _set_aside(by_dir, chosen, i, why)
             continue
         first = nodes[ids[0]].d
         said = {chosen[i]: nodes[i].d.text for i in reversed(found)}  # the words said for each part

@@ -165,7 +165,8 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
         elif d.actionable and d.magnitude.pose == "rest" and d.refers_to is None and (bare_pronoun(d) or names_object(
                 texts[i], queries[i], asset, scene, encoder, cfg.object_match)):
             d, whole = replace(d, plural=True), True  # "reset the box": every part of it
-        if _the_objects_own(d, texts[i], openings) and object_category(asset, MAIN_OPENING_RATIOS) in MAIN_OPENING_RATIOS:
+        if _the_objects_own(d, texts[i], openings) and \
+                object_category(asset, MAIN_OPENING_RATIOS) in MAIN_OPENING_RATIOS:
             main = main_opening(scene, openings, asset)  # "open the fridge door": the fridge's, not its freezer's
             if main is not None and scene.anchor_texts[main].split()[-1:] == texts[i].split()[-1:]:
                 sem = np.where(np.arange(k) == main, sem, float(sem.min()))
