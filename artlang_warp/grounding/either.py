@@ -45,12 +45,9 @@ def settle_alternatives(nodes: list[Node], by_dir: dict[int, DirectiveResult], c
         verb = first.verb or (first.action.value if first.action is not None else "move")
         question = f"Which should I {verb}: {spoken_list(names)}?"
         for i in ids:
-            r = by_dir[i]
-            r.status, r.target, r.joint, r.part, r.label = Status.ABSTAINED, None, None, None, None
-            r.candidates = [scene.names[o] for o in parts]
-            r.question = question if i == ids[0] else None
-            r.reason = "one of several was asked for (\"or\"), and more than one is there"
-            chosen[i] = None
+            _set_aside(by_dir, chosen, i, "one of several was asked for (\"or\"), and more than one is there")
+            by_dir[i].candidates = [scene.names[o] for o in parts]
+            by_dir[i].question = question if i == ids[0] else None
 
 
 def _set_aside(by_dir: dict[int, DirectiveResult], chosen: dict[int, int | None], i: int, why: str) -> None:

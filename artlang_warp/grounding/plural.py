@@ -197,10 +197,8 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
         if d.magnitude.pose == "before" and initial is not None:  # what the command has moved, if anything
             members = [m for m in members if abs(start[scene.joints[m]] - initial[scene.joints[m]]) > 1e-9] or members
     elif everything:  # everything that opens and closes: doors, lids, drawers with known ends
-        known = {j for j, e in scene.endpoints.items() if e.margin >= act_cfg.endpoint_margin}
-        openings = opening_parts(scene)
-        members = [m for m in range(len(scene.names)) if openings[m] and scene.joints[m] in known
-                   and (source.state_ok is None or source.state_ok[m])]  # "everything that is open"
+        members = [m for m in _known_openings(scene, act_cfg)
+                   if source.state_ok is None or source.state_ok[m]]  # "everything that is open"
     elif counted_generic:
         members = generic_movers(node, scene, asset)
     else:
@@ -287,10 +285,15 @@ def _the_others(d) -> bool:
 def _other_openings(node: Node, scene: Scene, asset: Asset, act_cfg: ActuationConfig, left_out: set[str]) -> list[int]:
     """"Close the drawer and open the others" where the drawer is the only one of its kind: the other
     doors, lids and drawers (ends known, not ``left_out`` joints) that the order can move."""
+    return [m for m in one_per_joint(_known_openings(scene, act_cfg), asset, scene)
+            if scene.joints[m] not in left_out and np.isfinite(node.act[m])]
+
+
+def _known_openings(scene: Scene, act_cfg: ActuationConfig) -> list[int]:
+    """The doors, lids and drawers whose open and closed ends are known (what "everything" opens)."""
     known = {j for j, e in scene.endpoints.items() if e.margin >= act_cfg.endpoint_margin}
     openings = opening_parts(scene)
-    return [m for m in one_per_joint([m for m in range(len(scene.names)) if openings[m]], asset, scene)
-            if scene.joints[m] in known and scene.joints[m] not in left_out and np.isfinite(node.act[m])]
+    return [m for m in range(len(scene.names)) if openings[m] and scene.joints[m] in known]
 
 
 def _rejections(node: Node, parts: list[int], scene: Scene, asset: Asset) -> list[DirectiveResult]:

@@ -506,17 +506,17 @@ def _query_rows(queries, D: int):
     return np.pad(a, ((0, (-a.shape[0]) % QUERY_BLOCK), (0, (-D) % 4))), a.shape[0]
 
 
-def _query_operand(queries, D: int, device, tiled: bool) -> tuple[wp.array, int]:
-    """The queries as the kernels of one path read them: (Qp, Dp) float32 rows for the tile kernels,
-    else (Qp/4, Dp/4) 4×4 blocks, block [g, c] holding queries 4g..4g+3 (rows) × components 4c..4c+3."""
-    rows, Q = _query_rows(queries, D)
+def _query_operand(rows, device, tiled: bool) -> wp.array:
+    """The padded query rows (:func:`_query_rows`) as the kernels of one path read them: (Qp, Dp)
+    float32 rows for the tile kernels, else (Qp/4, Dp/4) 4×4 blocks, block [g, c] holding queries
+    4g..4g+3 (rows) × components 4c..4c+3."""
     if tiled:
         return to_warp(rows.contiguous() if hasattr(rows, "contiguous") else rows, "queries",
-                       dtype=wp.float32, shape=(None, None), device=device), Q  # fmt: skip
+                       dtype=wp.float32, shape=(None, None), device=device)  # fmt: skip
     Qp, Dp = rows.shape
     blocks = rows.reshape(Qp // 4, 4, Dp // 4, 4)
     blocks = blocks.permute(0, 2, 1, 3).contiguous() if hasattr(blocks, "permute") else np.ascontiguousarray(blocks.transpose(0, 2, 1, 3))
-    return to_warp(blocks, "queries", dtype=wp.float32, shape=(None, None, 4, 4), device=device).view(wp.mat44), Q
+    return to_warp(blocks, "queries", dtype=wp.float32, shape=(None, None, 4, 4), device=device).view(wp.mat44)
 
 
 def _query_columns(blocks: wp.array) -> wp.array:
@@ -536,10 +536,6 @@ class _Plan:
     grad_features: bool
 
     @property
-    def any(self) -> bool:
-        return self.logits or self.grad_queries or self.grad_features
-
-    @property
     def all(self) -> bool:
         return self.logits and self.grad_queries and self.grad_features
 
@@ -550,11 +546,6 @@ def _plan(device, half: bool) -> _Plan:
         return _Plan(bool(TILED), bool(TILED), bool(TILED))
     cuda = bool(device.is_cuda)
     return _Plan(logits=cuda and half, grad_queries=False, grad_features=cuda)
-
-
-def _use_tiles(device) -> bool:
-    """Whether every product runs as a tile kernel on ``device`` (float32 features)."""
-    return _plan(device, False).all
 
 
 def _segments(weights, part_ids, N: int, part_count: int, device, name="weights"):
@@ -627,8 +618,9 @@ def _pool_forward(queries, features, weights, part_ids, part_count: int, tau: fl
     rows, N, D = _feature_rows(features, device)
     plan = _plan(device, rows.dtype == wp.float16)
     # the layouts the plan's forward reads; a backward-only tile kernel gets its rows from the blocks
-    qrows = _query_operand(queries, D, device, True)[0] if plan.logits or plan.all else None
-    qarr, Q = _query_operand(queries, D, device, False) if not plan.all else (None, _query_rows(queries, D)[1])
+    qpad, Q = _query_rows(queries, D)
+    qrows = _query_operand(qpad, device, True) if plan.logits else None
+    qarr = _query_operand(qpad, device, False) if not plan.all else None
     w, ids = _segments(weights, part_ids, N, part_count, device)
     Qp, K = (qrows.shape[0] if qrows is not None else 4 * qarr.shape[0]), part_count
     logits = output_array((Qp, N), float, device)

@@ -323,7 +323,7 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
             j = _skip_fill(toks, i + 1, n)
             while j < n and (g[j] & lx.NEG or w[j] == "'t"):
                 j += 1
-            if content and i + 3 < n and w[i + 1] == "do" and w[i + 2] == "the" and w[i + 3] == "same":
+            if content and _does_the_same(w, i + 1, n):
                 close(i, "comma" if tok == "," else "same", i + 1)  # "open the left door and do the same to the right one"
                 i += 1
                 continue
@@ -409,7 +409,7 @@ def read_clause(reader: PhraseReader, cl: Clause) -> None:
         if tok == "," or tok == "and" and not cl.verb:
             i += 1
             continue
-        if tok == "do" and not cl.verb and i + 2 < b and w[i + 1] == "the" and w[i + 2] == "same":
+        if not cl.verb and _does_the_same(w, i, b):
             i += 3  # "(and) do the same (thing) to / with / for the right door": the last order again, there
             if i < b and w[i] in ("thing", "again"):
                 i += 1
@@ -521,7 +521,11 @@ def _contrast_at(w: list[str], i: int, b: int) -> bool:
                                                                or w[i + 1] in ("this", "that"))
 
 
-_BEFORE_FIRST = lx.BEFORE_PHRASES.first_words()
+def _does_the_same(w: list[str], i: int, n: int) -> bool:
+    """"do the same" at i: the last order again ("and do the same to the right door")."""
+    return i + 2 < n and w[i] == "do" and w[i + 1] == "the" and w[i + 2] == "same"
+
+
 _MODALS = frozenset({"can", "could", "would", "will", "should", "may", "might", "must", "shall"})
 _ROTATIONS = frozenset({"clockwise", "cw", "counterclockwise", "anticlockwise", "ccw", "widdershins"})
 
@@ -554,7 +558,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
 
     while i < b:
         tok, tag = w[i], g[i]
-        m = lx.BEFORE_PHRASES.match(w, i, b) if tok in _BEFORE_FIRST else None
+        m = reader.before_at(i, b)
         if m is not None and not reader.np_cont(m[1], b):  # "put it back where it was": where it stood at first
             before = Amount("pose", None, "before")
             before.rel = False

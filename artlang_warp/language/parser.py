@@ -499,17 +499,15 @@ class _Resolver:
         refs = self._referents("it", limit, True)
         if not refs:
             return None
-        rel = np.step_rel
-        if rel is None and refs[0].id in self.steps:  # "the next drawer, then the next one": on the same way
-            rel = self.steps[refs[0].id]
-            if np.step < 0:
-                rel = _BACK.get(rel, rel)
+        rel, r = np.step_rel, refs[0]
         if rel is None:
-            r = refs[0]
-            sides = ([r.ordinal.from_.value] if r.ordinal is not None else []) + list(r.modifiers)
-            rel = next((_AWAY_FROM[s] for s in sides if s in _AWAY_FROM), RelationType.NEXT_TO)
-            if np.step < 0 and rel in _BACK:
-                rel = _BACK[rel]
+            if r.id in self.steps:  # "the next drawer, then the next one": on the same way
+                rel = self.steps[r.id]
+            else:
+                sides = ([r.ordinal.from_.value] if r.ordinal is not None else []) + list(r.modifiers)
+                rel = next((_AWAY_FROM[s] for s in sides if s in _AWAY_FROM), RelationType.NEXT_TO)
+            if np.step < 0:  # "the previous one": the other way
+                rel = _BACK.get(rel, rel)
         lm = NounPhrase(np.start)
         lm.pron, lm.landmark = "it", True
         return rel, lm, None

@@ -348,7 +348,7 @@ class PhraseReader(AmountReader):
         if np.step is None or j >= n:
             return j
         k = j + 2 if j + 2 < n and w[j] in ("to", "on") and w[j + 1] == "the" else j
-        if k >= n or w[k] not in _STEP_SIDES or (w[k] in ("below", "under", "above") and self.np_start(k + 1, n)):
+        if k >= n or w[k] not in _STEP_SIDES or (w[k] in _VERTICAL_PREPS and self.np_start(k + 1, n)):
             return j  # "the next one below the sink" has its own landmark
         np.step_rel = _STEP_SIDES[w[k]]
         return k + 1
@@ -399,7 +399,7 @@ class PhraseReader(AmountReader):
         w, g = self.w, self.g
         while j < n:
             tok = w[j]
-            if tok in _BEFORE_FIRST and lx.BEFORE_PHRASES.match(w, j, n) is not None:
+            if self.before_at(j, n) is not None:
                 break  # "return the door to its original position": where it was, not a part
             order = lx.FILLER_PHRASES.match(w, j, n) if tok in _ORDER_FIRST else None
             if order is not None and not (tok == "from" and np.ord_index is not None and np.ord_from is None
@@ -557,6 +557,11 @@ class PhraseReader(AmountReader):
                     continue
             break
         return j
+
+    def before_at(self, j: int, n: int) -> tuple[object, int] | None:
+        """A phrase at j that names where a part stood when the command began ("where it was", "to its
+        original position", ``lx.BEFORE_PHRASES``): (payload, index after), or None."""
+        return lx.BEFORE_PHRASES.match(self.w, j, n) if self.w[j] in _BEFORE_FIRST else None
 
     def beside_it(self, np: NounPhrase, j: int, k: int) -> bool:
         """"The one to its right", "the one on its left" (a place phrase over ``w[j:k]``): beside the part
@@ -784,14 +789,13 @@ def share_heads(nps: list[NounPhrase]) -> None:
 _STEP_WORDS = {"next": 1, "following": 1, "previous": -1, "preceding": -1}
 """A step along the row from the part said last: "then the next one", "the previous drawer"."""
 _STEP_ENDS = frozenset({",", ".", ";", "!", "?", "and", "then", "too", "as", "please", "halfway", "fully", "all"})
+_VERTICAL_PREPS = {"below": RelationType.BELOW, "under": RelationType.BELOW, "above": RelationType.ABOVE}
 _STEP_SIDES = {
-    "down": RelationType.BELOW, "below": RelationType.BELOW, "under": RelationType.BELOW,
-    "up": RelationType.ABOVE, "above": RelationType.ABOVE, "left": RelationType.LEFT_OF,
+    **_VERTICAL_PREPS, "down": RelationType.BELOW, "up": RelationType.ABOVE, "left": RelationType.LEFT_OF,
     "right": RelationType.RIGHT_OF, "over": None, "along": None, "across": None,
 }
 """Words that say which way a step goes ("the next one down"); "over", "along" say only that it is one."""
-_BESIDE_WORDS = {"underneath": RelationType.BELOW, "beneath": RelationType.BELOW, "below": RelationType.BELOW,
-                 "under": RelationType.BELOW, "above": RelationType.ABOVE}
+_BESIDE_WORDS = {**_VERTICAL_PREPS, "underneath": RelationType.BELOW, "beneath": RelationType.BELOW}
 """A side with nothing after it, said of "the one": beside the part said last ("and the one underneath")."""
 
 _DIRECTION_FIRST = lx.DIRECTION_PHRASES.first_words()

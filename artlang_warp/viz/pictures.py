@@ -83,7 +83,7 @@ def _steps_strip(asset: Asset, result, device: str, size) -> np.ndarray:
         if len(states) == 2:
             parts, label = [d.part for d in acted], "before" if k == 0 else "after"
         else:
-            parts = [d.part for d in acted if d.stage == k] if k else [d.part for d in acted if d.stage == 1]
+            parts = [d.part for d in acted if d.stage == max(k, 1)]  # before: what the first step moves
             label = "before" if k == 0 else f"after step {k}"
         img, _ = render_asset(asset, st, cam, highlight=parts, device=device)
         frames.append(_caption(img, [label]))
