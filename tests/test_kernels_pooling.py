@@ -37,6 +37,8 @@ PROTO_ATOL = 1e-5
 
 SMALL_TILES = pooling_module._tiles.TileShape(rows=16, columns=8, block_dim=32, row_tiles_per_block=3)
 """Tile extents for the 'tiled' launch mode on the test sizes."""
+SMALL_LANES = pooling_module._tiles.LaneShape(block_dim=12, lanes=4)
+"""Lane logits extents for the 'mixed' launch mode on the test sizes (12 rows per block, 4 lanes a row)."""
 
 
 def make_case(rng, N, D, Q, K, *, single=True, dtype=np.float32):
@@ -63,13 +65,16 @@ def launch_mode(request, monkeypatch):
     """'chunked' forces the GPU launch shapes of the segment reductions (many short chunks, replicas)
     and the one-row-per-thread product kernels on every device; 'tiled' forces the tile kernels of the
     CUDA path, with small tiles so that even small cases span several partial row, column and query
-    tiles; 'mixed' forces the default CUDA plan (tile feature gradient, tile logits for float16 only,
-    the rest one thread per row) with small tiles. Together they run every kernel and combination of
+    tiles; 'mixed' forces the default CUDA plan (lane logits, tile feature gradient, query gradient
+    one thread per row) with small tiles. Together they run every kernel and combination of
     the GPU path on the CPU too. 'tiled-default' runs the tile kernels at the shipped tile shape, on
-    CUDA devices only (the shape whose block size and shared memory only a GPU exercises)."""
+    CUDA devices only (the shape whose block size and shared memory only a GPU exercises); on CUDA
+    'serial' runs the default plan at its shipped shapes."""
     if request.param == "mixed":
-        monkeypatch.setattr(pooling_module, "_plan", lambda dev, half: pooling_module._Plan(half, False, True))
+        monkeypatch.setattr(pooling_module, "_plan", lambda dev, half: pooling_module._default_plan(True, half))
         monkeypatch.setattr(pooling_module, "TILE_SHAPE", SMALL_TILES)
+        monkeypatch.setattr(pooling_module, "LANE_SHAPE", SMALL_LANES)
+        monkeypatch.setattr(wp.config, "enable_cpu_blocks", True)  # the lanes of a block, on the CPU too
     if request.param == "tiled-default":
         if not str(request.node.callspec.params.get("device", "cpu")).startswith("cuda"):
             pytest.skip("the shipped tile shape is checked on CUDA devices; 'tiled' covers the CPU")

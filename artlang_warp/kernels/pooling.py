@@ -63,6 +63,8 @@ against 4.4 ms for the kernel), the query gradient one thread per row (0.8 again
 CPU one thread per row throughout."""
 TILE_SHAPE = _tiles.DEFAULT_TILE_SHAPE
 """Tile extents of the CUDA path (see :class:`artlang_warp.kernels.pooling_tiles.TileShape`)."""
+LANE_SHAPE = _tiles.DEFAULT_LANE_SHAPE
+"""Extents of the lane logits kernel of the CUDA path (see :class:`artlang_warp.kernels.pooling_tiles.LaneShape`)."""
 _vec4h = wp.vec4h
 _vec8 = wp.types.vector(length=QUERY_BLOCK, dtype=wp.float32)
 _NEG_INF = wp.constant(-wp.inf)
@@ -506,46 +508,80 @@ def _query_rows(queries, D: int):
     return np.pad(a, ((0, (-a.shape[0]) % QUERY_BLOCK), (0, (-D) % 4))), a.shape[0]
 
 
-def _query_operand(rows, device, tiled: bool) -> wp.array:
-    """The padded query rows (:func:`_query_rows`) as the kernels of one path read them: (Qp, Dp)
-    float32 rows for the tile kernels, else (Qp/4, Dp/4) 4×4 blocks, block [g, c] holding queries
-    4g..4g+3 (rows) × components 4c..4c+3."""
-    if tiled:
-        return to_warp(rows.contiguous() if hasattr(rows, "contiguous") else rows, "queries",
-                       dtype=wp.float32, shape=(None, None), device=device)  # fmt: skip
-    Qp, Dp = rows.shape
-    blocks = rows.reshape(Qp // 4, 4, Dp // 4, 4)
-    blocks = blocks.permute(0, 2, 1, 3).contiguous() if hasattr(blocks, "permute") else np.ascontiguousarray(blocks.transpose(0, 2, 1, 3))
-    return to_warp(blocks, "queries", dtype=wp.float32, shape=(None, None, 4, 4), device=device).view(wp.mat44)
+def _permuted(x, shape, axes, out_shape):
+    """``x`` (numpy or torch) reshaped to ``shape``, its axes permuted, made contiguous, reshaped."""
+    y = x.reshape(shape)
+    y = y.permute(*axes).contiguous() if hasattr(y, "permute") else np.ascontiguousarray(y.transpose(axes))
+    return y.reshape(out_shape)
 
 
-def _query_columns(blocks: wp.array) -> wp.array:
-    """The (G, D4) mat44 query blocks as (G/2, Dp) 8-vectors: [b, d] = component d of queries 8b..8b+7."""
-    G, D4 = blocks.shape
-    t = wp.to_torch(blocks).view(G // 2, 2, D4, 4, 4)  # (block pair, block, c, query, component)
-    t = t.permute(0, 2, 4, 1, 3).reshape(G // 2, 4 * D4, QUERY_BLOCK).contiguous()
-    return wp.from_torch(t, dtype=_vec8)
+class _QueryLayouts:
+    """The padded query rows (:func:`_query_rows`, Qp × Dp) in the layouts the product kernels read,
+    each built on the device the first time a kernel of the plan asks for it:
+
+    * ``rows()``: (Qp, Dp) float32, the tile kernels;
+    * ``blocks()``: (Qp/4, Dp/4) 4×4 blocks, block [g, c] holding queries 4g..4g+3 (rows) ×
+      components 4c..4c+3, the lane logits kernel and the one-thread-per-row GPU kernels;
+    * ``columns()``: (Qp/8, Dp) 8-vectors, [b, d] = component d of queries 8b..8b+7, the CPU
+      logits kernel;
+    * ``row_vectors(width)``: (Qp, Dp/width) width-vectors, the CPU feature-gradient kernel.
+    """
+
+    def __init__(self, padded, device):
+        self.padded, self.device, self._built = padded, device, {}
+        self.count, self.dim = padded.shape
+
+    def _get(self, key, build):
+        if key not in self._built:
+            self._built[key] = build()
+        return self._built[key]
+
+    def _warp(self, x, shape, dtype):
+        return to_warp(x, "queries", dtype=wp.float32, shape=shape, device=self.device).view(dtype)
+
+    def rows(self) -> wp.array:
+        return self._get("rows", lambda: self._warp(self.padded, (None, None), wp.float32))
+
+    def blocks(self) -> wp.array:
+        G, D4 = self.count // 4, self.dim // 4
+        blocks = lambda: _permuted(self.padded, (G, 4, D4, 4), (0, 2, 1, 3), (G, D4, 4, 4))  # noqa: E731
+        return self._get("blocks", lambda: self._warp(blocks(), (None, None, 4, 4), wp.mat44))
+
+    def columns(self) -> wp.array:
+        Qp, Dp = self.count, self.dim
+        cols = lambda: _permuted(self.padded, (Qp // 8, 8, Dp), (0, 2, 1), (Qp // 8, Dp, 8))  # noqa: E731
+        return self._get("columns", lambda: self._warp(cols(), (None, None, QUERY_BLOCK), _vec8))
+
+    def row_vectors(self, width: int) -> wp.array:
+        vec = _vec8 if width == 8 else wp.vec4
+        shape = (self.count, self.dim // width, width)
+        return self._get(("rows", width), lambda: self._warp(self.padded.reshape(shape), (None, None, width), vec))
 
 
 @dataclass(frozen=True)
 class _Plan:
-    """Which products of one pooling call run as tile kernels (see ``TILED``)."""
+    """Which kernel computes each product of one pooling call (see ``TILED``)."""
 
-    logits: bool
+    logits: str
+    """"rows" (one thread per row), "tiles" (tile matmul) or "lanes" (:func:`_tiles.lane_logits_kernel`)."""
     grad_queries: bool
+    """The query gradient as a tile kernel (else one thread per row)."""
     grad_features: bool
-
-    @property
-    def all(self) -> bool:
-        return self.logits and self.grad_queries and self.grad_features
+    """The feature gradient as a tile kernel (else one thread per row)."""
 
 
 def _plan(device, half: bool) -> _Plan:
-    """The tile / one-thread-per-row choice per product for ``device`` and the feature storage."""
+    """The kernel of each product for ``device`` and the feature storage."""
     if TILED is not None:
-        return _Plan(bool(TILED), bool(TILED), bool(TILED))
-    cuda = bool(device.is_cuda)
-    return _Plan(logits=cuda and half, grad_queries=False, grad_features=cuda)
+        return _Plan("tiles" if TILED else "rows", bool(TILED), bool(TILED))
+    return _default_plan(bool(device.is_cuda), half)
+
+
+def _default_plan(cuda: bool, half: bool) -> _Plan:
+    """The default (``TILED`` None) kernel of each product on a GPU or the CPU."""
+    if not cuda:
+        return _Plan("rows", False, False)
+    return _Plan("lanes", grad_queries=False, grad_features=True)
 
 
 def _segments(weights, part_ids, N: int, part_count: int, device, name="weights"):
@@ -595,11 +631,7 @@ class _PoolState:
 
     features: wp.array
     """(N, Dp) float32 / float16 feature rows, D zero padded to Dp = 4·ceil(D/4)."""
-    queries: wp.array | None
-    """The queries as the one-thread-per-row kernels read them (4×4 blocks, :func:`_query_operand`),
-    None when no product of the plan runs that way."""
-    query_rows: wp.array | None
-    """The queries as the tile kernels read them ((Qp, Dp) rows), None until a tile kernel needs them."""
+    queries: _QueryLayouts
     weights: wp.array
     part_ids: wp.array
     logits: wp.array
@@ -612,38 +644,45 @@ class _PoolState:
     plan: _Plan
 
 
+def _launch_logits(state: _PoolState, inv_tau: float) -> None:
+    """state.logits (Qp, N) = T Fᵀ · inv_tau through the plan's kernel."""
+    rows, queries, logits, device = state.features, state.queries, state.logits, state.device
+    N = rows.shape[0]
+    if state.plan.logits == "tiles":
+        _tiles.launch_logits(rows, queries.rows(), inv_tau, logits, TILE_SHAPE, device)
+    elif state.plan.logits == "lanes":
+        _tiles.launch_logits_lanes(_as_vec4(rows), queries.blocks(), inv_tau, logits, LANE_SHAPE, device)
+    else:
+        if _rows_per_thread(device) == 4:
+            kernel, threads, operand = _pool_logits_rows4_kernel, -(-N // 4), queries.columns()
+        else:
+            kernel, threads, operand = _pool_logits_kernel, N, queries.blocks()
+        wp.launch(
+            kernel,
+            dim=(queries.count // QUERY_BLOCK, threads),
+            inputs=[_as_vec4(rows), operand, inv_tau],
+            outputs=[logits],
+            device=device,
+        )
+
+
 def _pool_forward(queries, features, weights, part_ids, part_count: int, tau: float, device) -> _PoolState:
     if not (isinstance(tau, (float, int)) and np.isfinite(tau) and tau > 0):
         raise KernelError(f"tau must be a positive finite number, got {tau!r}")
     rows, N, D = _feature_rows(features, device)
     plan = _plan(device, rows.dtype == wp.float16)
-    # the layouts the plan's forward reads; a backward-only tile kernel gets its rows from the blocks
     qpad, Q = _query_rows(queries, D)
-    qrows = _query_operand(qpad, device, True) if plan.logits else None
-    qarr = _query_operand(qpad, device, False) if not plan.all else None
+    layouts = _QueryLayouts(qpad, device)
     w, ids = _segments(weights, part_ids, N, part_count, device)
-    Qp, K = (qrows.shape[0] if qrows is not None else 4 * qarr.shape[0]), part_count
+    Qp, K = layouts.count, part_count
     logits = output_array((Qp, N), float, device)
     seg_max = wp.full((max(Q, 1), K), value=-np.inf, dtype=float, device=device)
     seg_sum = wp.zeros((max(Q, 1), K), dtype=float, device=device)
     pooled = wp.full((Q, K), value=-np.inf, dtype=float, device=device)
-    state = _PoolState(rows, qarr, qrows, w, ids, logits, seg_max, seg_sum, pooled, Q, D, device, plan)
+    state = _PoolState(rows, layouts, w, ids, logits, seg_max, seg_sum, pooled, Q, D, device, plan)
     if Q == 0 or K == 0 or N == 0:
         return state
-    if plan.logits:
-        _tiles.launch_logits(rows, qrows, 1.0 / float(tau), logits, TILE_SHAPE, device)
-    else:
-        if _rows_per_thread(device) == 4:
-            kernel, threads, blocks = _pool_logits_rows4_kernel, -(-N // 4), _query_columns(qarr)
-        else:
-            kernel, threads, blocks = _pool_logits_kernel, N, qarr
-        wp.launch(
-            kernel,
-            dim=(Qp // QUERY_BLOCK, threads),
-            inputs=[_as_vec4(rows), blocks, 1.0 / float(tau)],
-            outputs=[logits],
-            device=device,
-        )
+    _launch_logits(state, 1.0 / float(tau))
     chunk, chunks, replicas = _launch_shape(N, device, Q)
     max_rep = wp.full((replicas, Q, K), value=-np.inf, dtype=float, device=device)
     exclusive = int(replicas >= chunks)
@@ -709,16 +748,6 @@ def _pool_backward(state: _PoolState, grad_pooled: wp.array, need_queries: bool,
     return gq, gf
 
 
-def _rows_of(state: _PoolState) -> wp.array:
-    """The (Qp, Dp) float32 query rows the tile kernels read, made on the device from the 4×4 blocks
-    when the forward did not need them (and kept)."""
-    if state.query_rows is None:
-        G, D4 = state.queries.shape
-        rows = wp.to_torch(state.queries).view(G, D4, 4, 4).permute(0, 2, 1, 3).reshape(G * 4, D4 * 4)
-        state.query_rows = wp.from_torch(rows.contiguous(), dtype=wp.float32)
-    return state.query_rows
-
-
 def _grad_queries(state: _PoolState, grad_dots: wp.array, out) -> None:
     """out (Qp, Dp) += grad_dotsᵀ F: grad t_q = Σ_x g_qx f_x."""
     dev = state.device
@@ -726,7 +755,7 @@ def _grad_queries(state: _PoolState, grad_dots: wp.array, out) -> None:
         _tiles.launch_grad_queries(state.features, grad_dots, wp.from_torch(out), TILE_SHAPE, dev)
         return
     N, Dp = state.features.shape
-    G, D4 = state.queries.shape
+    G, D4 = state.queries.blocks().shape
     chunk = _chunk_for(N, G // 2 * D4, dev, 64, 4096, cpu_chunk=64)
     blocks = wp.zeros((G, D4), dtype=wp.mat44, device=dev)
     wp.launch(
@@ -743,17 +772,16 @@ def _grad_features(state: _PoolState, grad_dots: wp.array, out) -> None:
     """out (N, Dp) = grad_dots T: grad f_x = Σ_q g_qx t_q."""
     dev = state.device
     if state.plan.grad_features:
-        _tiles.launch_grad_features(grad_dots, _rows_of(state), wp.from_torch(out), TILE_SHAPE, dev)
+        _tiles.launch_grad_features(grad_dots, state.queries.rows(), wp.from_torch(out), TILE_SHAPE, dev)
         return
     N, Dp = out.shape
-    G, D4 = state.queries.shape
+    G, D4 = state.queries.count // 4, Dp // 4
     if _rows_per_thread(dev) == 4:
         width, vec = (8, _vec8) if Dp % 8 == 0 else (4, wp.vec4)
-        rows = wp.to_torch(state.queries).view(G, D4, 4, 4).permute(0, 2, 1, 3).reshape(G * 4, Dp // width, width)
         wp.launch(
             _pool_grad_features_rows4_kernel,
             dim=-(-N // 4),
-            inputs=[wp.from_torch(rows.contiguous(), dtype=vec), grad_dots.reshape((N, G // 2, 8)).view(_vec8)],
+            inputs=[state.queries.row_vectors(width), grad_dots.reshape((N, G // 2, 8)).view(_vec8)],
             outputs=[wp.from_torch(out.view(N, Dp // width, width), dtype=vec)],
             device=dev,
         )
@@ -762,7 +790,7 @@ def _grad_features(state: _PoolState, grad_dots: wp.array, out) -> None:
         wp.launch(
             _pool_grad_features_kernel,
             dim=(N, stride),
-            inputs=[state.queries, grad_dots.reshape((N, G, 4)).view(wp.vec4), stride],
+            inputs=[state.queries.blocks(), grad_dots.reshape((N, G, 4)).view(wp.vec4), stride],
             outputs=[wp.from_torch(out.view(N, D4, 4), dtype=wp.vec4)],
             device=dev,
         )

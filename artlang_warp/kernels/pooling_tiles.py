@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import warp as wp
 
-__all__ = ["TileShape", "DEFAULT_TILE_SHAPE", "tile_kernels"]
+__all__ = ["TileShape", "DEFAULT_TILE_SHAPE", "tile_kernels", "LaneShape", "DEFAULT_LANE_SHAPE", "lane_logits_kernel"]
 
 QUERIES_PER_TILE = 8
 """Queries per tile; the query dimension is zero padded to a multiple of this."""
@@ -117,6 +117,125 @@ def tile_kernels(shape: TileShape, feature_dtype) -> TileKernels:
         wp.tile_store(grad_features_out, acc, offset=(rb * TR, c * TD))
 
     return TileKernels(pool_logits_tiled, pool_grad_queries_tiled, pool_grad_features_tiled, shape)
+
+
+@dataclass(frozen=True)
+class LaneShape:
+    """Extents of the lane logits kernel (compile-time constants of it)."""
+
+    block_dim: int = 64
+    """Threads per block."""
+    lanes: int = 8
+    """Threads sharing each feature row; a block multiplies 4 · block_dim / lanes rows."""
+
+
+DEFAULT_LANE_SHAPE = LaneShape()
+"""The fastest of the shapes timed on an H100 (``benchmarks/bench_pool_forms.py``): 1.16 ms for the
+float32 logits at N = 1M, D = 512, Q = 8, against 1.20 ms at 128 threads × 4 or 8 lanes, 1.48 ms at
+256 × 8, 1.74 ms at 16 lanes and 3.22 ms at 32."""
+
+_mat48 = wp.types.matrix(shape=(4, QUERIES_PER_TILE), dtype=wp.float32)
+
+
+@functools.cache
+def lane_logits_kernel(shape: LaneShape, feature_dtype) -> wp.Kernel:
+    """Logits L[q, n] = Σ_d T[q, d] F[n, d] / τ with ``lanes`` threads splitting each row of F.
+
+    Lane j of a row multiplies the row's vec4 columns j, j + lanes, j + 2·lanes, …, so the lanes of
+    a row read consecutive 16-byte words (8 lanes: one 128-byte line per row and load) where one
+    thread per row would read addresses a whole row apart. Each thread does this for 4 rows (rows
+    slot, slot + S, slot + 2S, slot + 3S of the block, S = block_dim / lanes), so every load of the
+    8 queries' components (two 4×4 blocks) serves 4 rows. The lanes' partial sums, a 4 × 8 matrix
+    per thread, are added by a tile reduction over the lanes of each slot, and the lanes write the
+    4 rows' logits. ``feature_dtype`` is the vec4 or vec4h feature storage.
+    """
+    B, L = shape.block_dim, shape.lanes
+    if B % L:
+        raise ValueError(f"block_dim {B} must be a multiple of lanes {L}")
+    S = B // L
+
+    @wp.kernel(module="unique")
+    def pool_logits_lanes(
+        # inputs
+        features: wp.array2d(dtype=feature_dtype),
+        query_blocks: wp.array2d(dtype=wp.mat44),
+        inv_tau: float,
+        # outputs
+        logits_out: wp.array2d(dtype=float),
+    ):
+        qb, rb, lane = wp.tid()
+        slot = lane // L
+        first = lane - slot * L
+        N = features.shape[0]
+        n0 = rb * 4 * S + slot
+        # rows past the end repeat the last one (their sums are not written)
+        r0 = wp.min(n0, N - 1)
+        r1 = wp.min(n0 + S, N - 1)
+        r2 = wp.min(n0 + 2 * S, N - 1)
+        r3 = wp.min(n0 + 3 * S, N - 1)
+        ga = 2 * qb
+        a0 = wp.vec4(0.0)
+        b0 = wp.vec4(0.0)
+        a1 = wp.vec4(0.0)
+        b1 = wp.vec4(0.0)
+        a2 = wp.vec4(0.0)
+        b2 = wp.vec4(0.0)
+        a3 = wp.vec4(0.0)
+        b3 = wp.vec4(0.0)
+        for c in range(first, features.shape[1], L):
+            qa = query_blocks[ga, c]
+            qc = query_blocks[ga + 1, c]
+            f0 = wp.vec4(features[r0, c])
+            f1 = wp.vec4(features[r1, c])
+            f2 = wp.vec4(features[r2, c])
+            f3 = wp.vec4(features[r3, c])
+            a0 += qa * f0
+            b0 += qc * f0
+            a1 += qa * f1
+            b1 += qc * f1
+            a2 += qa * f2
+            b2 += qc * f2
+            a3 += qa * f3
+            b3 += qc * f3
+        partial = _mat48(0.0)
+        for j in range(wp.static(4)):
+            partial[0, j] = a0[j]
+            partial[0, j + 4] = b0[j]
+            partial[1, j] = a1[j]
+            partial[1, j + 4] = b1[j]
+            partial[2, j] = a2[j]
+            partial[2, j + 4] = b2[j]
+            partial[3, j] = a3[j]
+            partial[3, j + 4] = b3[j]
+        sums = wp.tile_sum(wp.tile_reshape(wp.tile(partial, preserve_type=True), shape=(S, L)), axis=1)
+        total = wp.tile_extract(sums, slot)
+        for s in range(first, 4, L):
+            n = n0 + s * S
+            if n < N:
+                for j in range(wp.static(QUERIES_PER_TILE)):
+                    logits_out[QUERIES_PER_TILE * qb + j, n] = total[s, j] * inv_tau
+
+    return pool_logits_lanes
+
+
+def launch_logits_lanes(features, query_blocks, inv_tau: float, logits_out, shape: LaneShape, device):
+    """logits_out (Qp, N) = queries (as (Qp/4, Dp/4) 4×4 blocks) · features ((N, Dp/4) vec4 / vec4h)ᵀ · inv_tau.
+
+    On the CPU the lanes of a block exist only with ``wp.config.enable_cpu_blocks`` (else a block is
+    one thread and the kernel would skip columns), so the CPU path does not launch it otherwise.
+    """
+    if device.is_cpu and shape.block_dim > 1 and not wp.config.enable_cpu_blocks:
+        raise ValueError("the lane logits kernel needs wp.config.enable_cpu_blocks on the CPU")
+    kernel = lane_logits_kernel(shape, features.dtype)
+    rows_per_block = 4 * (shape.block_dim // shape.lanes)
+    wp.launch_tiled(
+        kernel,
+        dim=(query_blocks.shape[0] // 2, _tiles(features.shape[0], rows_per_block)),
+        inputs=[features, query_blocks, float(inv_tau)],
+        outputs=[logits_out],
+        block_dim=shape.block_dim,
+        device=device,
+    )
 
 
 def _tiles(n: int, size: int) -> int:

@@ -1,0 +1,232 @@
+"""Kernel forms of the pooling logits L = F Tᵀ / τ (Eq. semantic_score's dense term), side by side in one run.
+
+    python benchmarks/bench_pool_forms.py --device cuda:0 [--quick] [--out benchmarks/out/pool_forms_cuda0.json]
+
+Sizes: N = 1M samples, D = 512, Q = 8 queries (``--quick``: N = 20,000). The logits product reads the
+N × D feature matrix once and writes Q × N logits; it is most of the forward pass's traffic. Each row is
+the median of synchronised launches into a preallocated logits buffer; GB/s counts the features read
+and the logits written. Rows:
+
+* the read roofline: torch's ``features.sum()`` over the same matrix, and torch's product
+  ``features @ queries.T`` (cuBLAS, TF32 off);
+* the logits kernels: one thread per row (as shipped, and loading four vec4 per step), the
+  tile-matmul kernel at the shipped tile shape, the lane kernel
+  (:func:`artlang_warp.kernels.pooling_tiles.lane_logits_kernel`, the CUDA default) at several shapes,
+  and a staged kernel (rows staged through shared memory, one column of padding; defined here, not
+  shipped: slower than the lanes) at several shapes, CUDA only;
+* float16 feature storage through the same kernels;
+* the whole ``pool_logsumexp`` forward at N = 4,096 (the wrapper's cost beyond the kernels) with and
+  without its input checks.
+
+Every kernel's logits are checked against torch's product. Writes JSON with the rows and the device's name.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "benchmarks"))
+os.environ.setdefault("WARP_CACHE_PATH", str(ROOT / ".cache" / "warp"))
+
+STAGED_SHAPES = [(128, 2, 32), (128, 1, 32), (128, 2, 16), (256, 2, 16)]
+"""(block_dim, rows per thread, columns) of the staged kernel rows."""
+LANE_SHAPES = [(128, 4), (128, 8), (128, 16), (256, 8), (64, 8), (128, 32)]
+"""(block_dim, lanes per row) of the lane kernel rows."""
+
+
+def _staged_kernel(block_dim: int, rows_per_thread: int, columns: int):
+    """Logits with the feature rows staged through shared memory: a block loads a (rows × columns)
+    tile of F together (coalesced), then each thread multiplies its own rows of the tile with the 8
+    queries, one column at a time (the queries a broadcast load per warp). The tile is one column
+    wider than used, so row r's column c sits in bank (r + c) mod 32 and a warp's reads do not
+    conflict. CUDA only (on the CPU a block is one thread)."""
+    import warp as wp
+
+    B, RPT, TD = block_dim, rows_per_thread, columns
+    TR, TW = B * RPT, TD + 1
+    vec8 = wp.types.vector(length=8, dtype=wp.float32)
+
+    @wp.kernel(module="unique")
+    def pool_logits_staged(
+        features: wp.array2d(dtype=Any),
+        query_columns: wp.array2d(dtype=vec8),
+        inv_tau: float,
+        column_tiles: int,
+        logits_out: wp.array2d(dtype=float),
+    ):
+        qb, rb, lane = wp.tid()
+        N = features.shape[0]
+        last = features.shape[1] - 1
+        row0 = rb * TR
+        a0 = vec8(0.0)
+        a1 = vec8(0.0)
+        for ct in range(column_tiles):
+            f = wp.tile_load(features, shape=(TR, TW), offset=(row0, ct * TD), storage="shared")
+            for j in range(wp.static(TD)):
+                w = query_columns[qb, wp.min(ct * TD + j, last)]
+                a0 += float(wp.tile_extract(f, lane, j)) * w
+                if wp.static(RPT > 1):
+                    a1 += float(wp.tile_extract(f, lane + B, j)) * w
+        for s in range(wp.static(RPT)):
+            n = row0 + lane + s * B
+            if n < N:
+                acc = a0
+                if wp.static(s == 1):
+                    acc = a1
+                for j in range(wp.static(8)):
+                    logits_out[8 * qb + j, n] = acc[j] * inv_tau
+
+    return pool_logits_staged
+
+
+def _rows_unrolled_kernel():
+    """One thread per row, four vec4 columns (64 bytes) loaded per step before their products."""
+    import warp as wp
+
+    @wp.kernel(module="unique")
+    def pool_logits_rows_unrolled(
+        features: wp.array2d(dtype=wp.vec4),
+        query_blocks: wp.array2d(dtype=wp.mat44),
+        inv_tau: float,
+        logits_out: wp.array2d(dtype=float),
+    ):
+        qb, n = wp.tid()
+        ga = 2 * qb
+        acc_a = wp.vec4(0.0)
+        acc_b = wp.vec4(0.0)
+        for c4 in range(features.shape[1] // 4):
+            c = 4 * c4
+            f0 = features[n, c]
+            f1 = features[n, c + 1]
+            f2 = features[n, c + 2]
+            f3 = features[n, c + 3]
+            acc_a += query_blocks[ga, c] * f0 + query_blocks[ga, c + 1] * f1
+            acc_a += query_blocks[ga, c + 2] * f2 + query_blocks[ga, c + 3] * f3
+            acc_b += query_blocks[ga + 1, c] * f0 + query_blocks[ga + 1, c + 1] * f1
+            acc_b += query_blocks[ga + 1, c + 2] * f2 + query_blocks[ga + 1, c + 3] * f3
+        for j in range(wp.static(4)):
+            logits_out[4 * ga + j, n] = acc_a[j] * inv_tau
+            logits_out[4 * ga + 4 + j, n] = acc_b[j] * inv_tau
+
+    return pool_logits_rows_unrolled
+
+
+def parse_args(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--device", default="cpu", help="cpu or cuda:0")
+    p.add_argument("--quick", action="store_true", help="small sizes (smoke test)")
+    p.add_argument("--repeats", type=int, default=10, help="timed calls per row")
+    p.add_argument("--out", default=None, help="JSON path (default benchmarks/out/pool_forms_<device>.json)")
+    p.add_argument("--profile", action="store_true", help="print the host profile of 50 small forward calls")
+    return p.parse_args(argv)
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    import torch
+    import warp as wp
+
+    from artlang_warp.kernels import pool_logsumexp, pooling
+    from artlang_warp.kernels import pooling_tiles as tiles
+    from bench_kernels import Bench
+
+    wp.config.quiet = True
+    bench = Bench(args.device, args.repeats)
+    dev, timed = bench.dev, bench.time
+    torch.backends.cuda.matmul.allow_tf32 = False
+    N, D, Q, tau = (20_000 if args.quick else 1_000_000), 512, 8, 0.1
+    g = torch.Generator(device="cpu").manual_seed(0)
+    feats32 = torch.nn.functional.normalize(torch.randn(N, D, generator=g), dim=1).to(bench.tdev)
+    queries = torch.nn.functional.normalize(torch.randn(Q, D, generator=g), dim=1).to(bench.tdev)
+    rows = []
+
+    def add(label, seconds, nbytes, max_diff=None):
+        rows.append({"form": label, "ms": 1e3 * seconds, "gb_per_s": nbytes / seconds / 1e9, "max_abs_diff": max_diff})
+        diff = "" if max_diff is None else f"  max |Δ| {max_diff:.1e}"
+        print(f"{label:58s} {1e3 * seconds:9.3f} ms {nbytes / seconds / 1e9:8.1f} GB/s{diff}", flush=True)
+
+    for feats, label in ((feats32, "f32"), (feats32.half(), "f16")):
+        moved = N * D * feats.element_size() + Q * N * 4
+        ref = (feats.float() @ queries.T).T / tau
+        read = N * D * feats.element_size()
+        add(f"{label} read roofline: torch features.sum()", timed(lambda f=feats: f.sum()), read)
+        add(f"{label} torch features @ queries.T", timed(lambda f=feats: f @ queries.to(f.dtype).T), moved)
+        rows_w = wp.from_torch(feats)
+        qpad, _ = pooling._query_rows(queries, D)
+        layouts = pooling._QueryLayouts(qpad, dev)
+        blocks, qrows, qcols = layouts.blocks(), layouts.rows(), layouts.columns()
+        logits = wp.empty((qpad.shape[0], N), dtype=float, device=dev)
+
+        def diff() -> float:
+            return float((wp.to_torch(logits)[:Q] - ref).abs().max())
+
+        simt = lambda: wp.launch(pooling._pool_logits_kernel, dim=(qpad.shape[0] // 8, N),  # noqa: E731
+                                 inputs=[pooling._as_vec4(rows_w), blocks, 1.0 / tau], outputs=[logits], device=dev)
+        add(f"{label} logits: one thread per row", timed(simt), moved, diff())
+        if label == "f32":
+            unrolled = _rows_unrolled_kernel()
+            add("f32 logits: one thread per row, 4 vec4 per step", timed(lambda: wp.launch(
+                unrolled, dim=(qpad.shape[0] // 8, N), inputs=[pooling._as_vec4(rows_w), blocks, 1.0 / tau],
+                outputs=[logits], device=dev)), moved, diff())  # fmt: skip
+        shape = pooling.TILE_SHAPE
+        add(f"{label} logits: tile matmul {shape.rows}×{shape.columns}, {shape.block_dim} threads",
+            timed(lambda: tiles.launch_logits(rows_w, qrows, 1.0 / tau, logits, shape, dev)), moved, diff())
+        features_v4 = pooling._as_vec4(rows_w)
+        for block, lanes in [(1, 1)] if dev.is_cpu else LANE_SHAPES:
+
+            def lanes_call(s=tiles.LaneShape(block, lanes)):
+                tiles.launch_logits_lanes(features_v4, blocks, 1.0 / tau, logits, s, dev)
+
+            add(f"{label} logits: lanes, {block} threads, {lanes} per row", timed(lanes_call), moved, diff())
+        # CUDA only: on the CPU a block is one thread
+        for block, per_thread, columns in [] if dev.is_cpu else STAGED_SHAPES:
+
+            def staged_call(k=_staged_kernel(block, per_thread, columns), b=block, r=block * per_thread, c=columns):
+                wp.launch_tiled(k, dim=(qcols.shape[0], -(-N // r)), inputs=[rows_w, qcols, 1.0 / tau, -(-D // c)],
+                                outputs=[logits], block_dim=b, device=dev)  # fmt: skip
+
+            add(f"{label} logits: staged {block} threads × {per_thread} rows, {columns} columns", timed(staged_call),
+                moved, diff())  # fmt: skip
+
+    small = 4096
+    fs, ws = feats32[:small].contiguous(), torch.rand(small, generator=g).to(bench.tdev) + 0.1
+    ids = torch.sort(torch.randint(0, 32, (small,), generator=g))[0].int().to(bench.tdev)
+    args_small = [wp.from_torch(x) for x in (queries, fs, ws, ids)]
+    call = lambda: pool_logsumexp(*args_small, 32, tau=tau, device=dev, return_warp=True)  # noqa: E731
+    add(f"pool_logsumexp fwd, N = {small} (wrapper + launches)", timed(call), small * D * 4)
+    if args.profile:
+        import cProfile
+        import pstats
+
+        profile = cProfile.Profile()
+        profile.runcall(lambda: [call() for _ in range(50)] and bench.sync())
+        pstats.Stats(profile).sort_stats("tottime").print_stats(15)
+    checks = pooling.check_index_range, pooling.check_nonnegative
+    try:
+        pooling.check_index_range = lambda *a, **k: None
+        pooling.check_nonnegative = lambda *a, **k: None
+        add(f"pool_logsumexp fwd, N = {small}, input checks off", timed(call), small * D * 4)
+    finally:
+        pooling.check_index_range, pooling.check_nonnegative = checks
+
+    name = str(dev) if dev.is_cpu else wp.get_device(dev).name
+    report = {"device": str(dev), "device_name": name, "warp": wp.__version__, "N": N, "D": D, "Q": Q,
+              "repeats": args.repeats, "rows": rows}
+    path = Path(args.out) if args.out else ROOT / "benchmarks" / "out" / f"pool_forms_{str(dev).replace(':', '')}.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp.write_text(json.dumps(report, indent=2))
+    tmp.replace(path)
+    print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
