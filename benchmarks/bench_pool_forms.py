@@ -15,6 +15,8 @@ and the logits written. Rows:
   and a staged kernel (rows staged through shared memory, one column of padding; defined here, not
   shipped: slower than the lanes) at several shapes, CUDA only;
 * float16 feature storage through the same kernels;
+* the whole forward at N = 1M under several chunk lengths of the segment reductions (sorted and
+  shuffled part ids), CUDA only;
 * the whole ``pool_logsumexp`` forward at N = 4,096 (the wrapper's cost beyond the kernels) with and
   without its input checks.
 
@@ -128,6 +130,41 @@ def parse_args(argv=None):
     return p.parse_args(argv)
 
 
+SEGMENT_CHUNKS = [4, 8, 16, None, 64, 128]
+"""Samples per thread of the segment reductions for the sweep rows (None: the shipped choice)."""
+
+
+def _segment_sweep(bench, add, pool_logsumexp, pooling, feats, queries, tau, g):
+    """The whole forward at N = 1M, K = 32 under several segment-reduction chunks, sorted and shuffled
+    part ids; each row notes the two segment kernels' device time."""
+    import torch
+    import warp as wp
+
+    N, K = feats.shape[0], 32
+    weights = torch.rand(N, generator=g).to(bench.tdev) + 0.1
+    ids = torch.sort(torch.randint(0, K, (N,), generator=g))[0].int().to(bench.tdev)
+    perm = torch.randperm(N, generator=g).to(bench.tdev)
+    cases = {"sorted": (feats, weights, ids), "shuffled": (feats[perm].contiguous(), weights[perm], ids[perm])}
+    shipped = pooling._launch_shape
+    for order, tensors in cases.items():
+        args = [wp.from_torch(x) for x in (queries, *tensors)]
+        call = lambda a=args: pool_logsumexp(*a, K, tau=tau, device=bench.dev, return_warp=True)  # noqa: E731
+        ref = wp.to_torch(call()).clone()
+        for chunk in SEGMENT_CHUNKS:
+            if chunk is not None:
+                pooling._launch_shape = lambda n, dev, rows, c=chunk: (c, -(-n // c), 32)
+            try:
+                used = shipped(N, bench.dev, queries.shape[0])[0] if chunk is None else chunk
+                label = f"chunk {used}" + (" (shipped)" if chunk is None else "")
+                kernels = bench.kernel_times(call)["kernels_ms"]
+                seg = sum(v for k, v in kernels.items() if "segment" in k)
+                diff = float((wp.to_torch(call()) - ref).abs().max())
+                add(f"fwd f32, {order} ids, segment {label}; segment kernels {seg:.3f} ms", bench.time(call),
+                    N * feats.shape[1] * 4, diff)  # fmt: skip
+            finally:
+                pooling._launch_shape = shipped
+
+
 def main(argv=None) -> int:
     args = parse_args(argv)
     import torch
@@ -195,6 +232,9 @@ def main(argv=None) -> int:
             add(f"{label} logits: staged {block} threads × {per_thread} rows, {columns} columns", timed(staged_call),
                 moved, diff())  # fmt: skip
 
+    if not dev.is_cpu:
+        _segment_sweep(bench, add, pool_logsumexp, pooling, feats32, queries, tau, g)
+
     small = 4096
     fs, ws = feats32[:small].contiguous(), torch.rand(small, generator=g).to(bench.tdev) + 0.1
     ids = torch.sort(torch.randint(0, 32, (small,), generator=g))[0].int().to(bench.tdev)
@@ -208,13 +248,14 @@ def main(argv=None) -> int:
         profile = cProfile.Profile()
         profile.runcall(lambda: [call() for _ in range(50)] and bench.sync())
         pstats.Stats(profile).sort_stats("tottime").print_stats(15)
-    checks = pooling.check_index_range, pooling.check_nonnegative
+    checks = pooling.check_index_range, pooling.check_nonnegative, pooling._checks_on_device
     try:
         pooling.check_index_range = lambda *a, **k: None
         pooling.check_nonnegative = lambda *a, **k: None
+        pooling._checks_on_device = lambda device: False
         add(f"pool_logsumexp fwd, N = {small}, input checks off", timed(call), small * D * 4)
     finally:
-        pooling.check_index_range, pooling.check_nonnegative = checks
+        pooling.check_index_range, pooling.check_nonnegative, pooling._checks_on_device = checks
 
     name = str(dev) if dev.is_cpu else wp.get_device(dev).name
     report = {"device": str(dev), "device_name": name, "warp": wp.__version__, "N": N, "D": D, "Q": Q,

@@ -268,7 +268,10 @@ def test_warp_array_inputs(device):
 
 
 @pytest.mark.parametrize("device", DEVICES)
-def test_invalid_inputs_raise_kernel_error(device):
+@pytest.mark.parametrize("checks", ["host", "device"])
+def test_invalid_inputs_raise_kernel_error(device, checks, monkeypatch):
+    """'device' validates ids and weights inside the segment pass (the GPU default) on every device."""
+    monkeypatch.setattr(pooling_module, "_checks_on_device", lambda dev: checks == "device")
     rng = np.random.default_rng(0)
     q, f, w, ids = make_case(rng, 30, 8, 2, 3)
     kw = {"device": device}
@@ -278,6 +281,8 @@ def test_invalid_inputs_raise_kernel_error(device):
         pool_logsumexp(q, f, w, np.full(30, 3, np.int32), 3, **kw)
     with pytest.raises(KernelError, match="part_ids"):  # checked on the device for device arrays
         pool_logsumexp(q, f, w, wp.array(np.full(30, -1, np.int32), device=device), 3, **kw)
+    with pytest.raises(KernelError, match=r"part_ids must lie in \[0, 3\)"):
+        pool_logsumexp(q, f, w, np.where(np.arange(30) == 7, 9, ids).astype(np.int32), 3, **kw)
     with pytest.raises(KernelError, match="weights"):
         pool_logsumexp(q, f, wp.array(-w, device=device), ids, 3, **kw)
     with pytest.raises(KernelError, match="weights"):

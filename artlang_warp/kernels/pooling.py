@@ -157,18 +157,30 @@ def _segment_max_kernel(
     exclusive: int,
     # outputs
     max_out: wp.array3d(dtype=float),
+    bad_out: wp.array(dtype=wp.int32),
 ):
     # exclusive != 0: this thread is the only writer of its replica (one chunk per replica, as on
-    # the CPU), so plain read-modify-writes replace the atomics that unsorted part ids make costly
+    # the CPU), so plain read-modify-writes replace the atomics that unsorted part ids make costly.
+    # The query-0 threads also count part ids outside [0, K) (bad_out[0]) and weights that are
+    # negative or not finite (bad_out[1]); samples with such ids are skipped, so a bad id never
+    # indexes out of bounds before the caller reads the counts.
     q, c = wp.tid()
     r = c % max_out.shape[0]
+    part_count = max_out.shape[2]
     start = c * chunk
     end = wp.min(start + chunk, part_ids.shape[0])
     run_part = int(-1)
     run_max = float(_NEG_INF)
     for n in range(start, end):
-        if weights[n] > 0.0:
-            k = part_ids[n]
+        a = weights[n]
+        k = part_ids[n]
+        known = k >= 0 and k < part_count
+        if q == 0:
+            if not known:
+                wp.atomic_add(bad_out, 0, 1)
+            if not (a >= 0.0 and a < wp.inf):
+                wp.atomic_add(bad_out, 1, 1)
+        if a > 0.0 and known:
             if k != run_part:
                 if run_part >= 0:
                     if exclusive != 0:
@@ -244,8 +256,8 @@ def _segment_expsum_kernel(
     run_area = float(0.0)
     for n in range(start, end):
         a = weights[n]
-        if a > 0.0:
-            k = part_ids[n]
+        k = part_ids[n]
+        if a > 0.0 and k >= 0 and k < seg_max.shape[1]:
             if k != run_part:
                 if run_part >= 0:
                     _flush_sum(sum_out, area_out, r, q, run_part, run_sum, run_area, exclusive)
@@ -584,14 +596,32 @@ def _default_plan(cuda: bool, half: bool) -> _Plan:
     return _Plan("lanes", grad_queries=False, grad_features=True)
 
 
-def _segments(weights, part_ids, N: int, part_count: int, device, name="weights"):
+def _segments(weights, part_ids, N: int, part_count: int, device, name="weights", check: bool = True):
+    """Weights and part ids as device arrays; with ``check``, both validated now (else the caller
+    validates them on the device, see :func:`_raise_bad_segments`)."""
     if not isinstance(part_count, (int, np.integer)) or part_count < 0:
         raise KernelError(f"part_count must be a non-negative int, got {part_count!r}")
     w = to_warp(weights, name, dtype=wp.float32, shape=(N,), device=device)
     ids = to_warp(part_ids, "part_ids", dtype=wp.int32, shape=(N,), device=device)
-    check_index_range(ids, 0, part_count, "part_ids")
-    check_nonnegative(w, name)
+    if check:
+        check_index_range(ids, 0, part_count, "part_ids")
+        check_nonnegative(w, name)
     return w, ids
+
+
+def _checks_on_device(device) -> bool:
+    """Whether the pooling forward validates ids and weights inside its segment pass (GPUs: a host
+    check there costs a synchronisation each) rather than before it (the CPU, where it is free)."""
+    return bool(device.is_cuda)
+
+
+def _raise_bad_segments(bad: wp.array, part_count: int) -> None:
+    """Raise KernelError if the segment pass counted bad part ids or weights (``bad`` = [ids, weights])."""
+    ids, weights = (int(v) for v in bad.numpy())
+    if ids:
+        raise KernelError(f"part_ids must lie in [0, {part_count}); {ids} entries outside")
+    if weights:
+        raise KernelError("weights must be finite and non-negative")
 
 
 def _chunk_for(N: int, other_threads: int, device, lo: int, hi: int, cpu_chunk: int | None = None) -> int:
@@ -673,7 +703,10 @@ def _pool_forward(queries, features, weights, part_ids, part_count: int, tau: fl
     plan = _plan(device, rows.dtype == wp.float16)
     qpad, Q = _query_rows(queries, D)
     layouts = _QueryLayouts(qpad, device)
-    w, ids = _segments(weights, part_ids, N, part_count, device)
+    # on a GPU the segment pass validates the ids and weights on the device, so the one read-back of
+    # its counts comes after every launch instead of two host synchronisations before the first
+    fused = _checks_on_device(device) and Q > 0 and part_count > 0 and N > 0
+    w, ids = _segments(weights, part_ids, N, part_count, device, check=not fused)
     Qp, K = layouts.count, part_count
     logits = output_array((Qp, N), float, device)
     seg_max = wp.full((max(Q, 1), K), value=-np.inf, dtype=float, device=device)
@@ -686,8 +719,13 @@ def _pool_forward(queries, features, weights, part_ids, part_count: int, tau: fl
     chunk, chunks, replicas = _launch_shape(N, device, Q)
     max_rep = wp.full((replicas, Q, K), value=-np.inf, dtype=float, device=device)
     exclusive = int(replicas >= chunks)
+    bad = wp.zeros(2, dtype=wp.int32, device=device)
     wp.launch(
-        _segment_max_kernel, dim=(Q, chunks), inputs=[logits, w, ids, chunk, exclusive], outputs=[max_rep], device=device
+        _segment_max_kernel,
+        dim=(Q, chunks),
+        inputs=[logits, w, ids, chunk, exclusive],
+        outputs=[max_rep, bad],
+        device=device,
     )
     wp.launch(_reduce_max_replicas_kernel, dim=(Q, K), inputs=[max_rep], outputs=[seg_max], device=device)
     sum_rep = wp.zeros((replicas, Q, K), dtype=float, device=device)
@@ -706,6 +744,8 @@ def _pool_forward(queries, features, weights, part_ids, part_count: int, tau: fl
         outputs=[seg_sum, pooled],
         device=device,
     )
+    if fused:
+        _raise_bad_segments(bad, K)
     return state
 
 
