@@ -152,9 +152,9 @@ def _segment_sweep(bench, add, pool_logsumexp, pooling, feats, queries, tau, g):
         ref = wp.to_torch(call()).clone()
         for chunk in SEGMENT_CHUNKS:
             if chunk is not None:
-                pooling._launch_shape = lambda n, dev, rows, c=chunk: (c, -(-n // c), 32)
+                pooling._launch_shape = lambda n, dev, c=chunk: (c, -(-n // c), 32)
             try:
-                used = shipped(N, bench.dev, queries.shape[0])[0] if chunk is None else chunk
+                used = shipped(N, bench.dev)[0] if chunk is None else chunk
                 label = f"chunk {used}" + (" (shipped)" if chunk is None else "")
                 kernels = bench.kernel_times(call)["kernels_ms"]
                 seg = sum(v for k, v in kernels.items() if "segment" in k)

@@ -81,7 +81,7 @@ def launch_mode(request, monkeypatch):
         monkeypatch.setattr(pooling_module, "TILED", True)
     if request.param == "chunked":
         monkeypatch.setattr(pooling_module, "_chunk_for", lambda N, other, dev, lo, hi, cpu_chunk=None: 7)
-        monkeypatch.setattr(pooling_module, "_launch_shape", lambda N, dev, rows: (5, max(1, -(-N // 5)), 4))
+        monkeypatch.setattr(pooling_module, "_launch_shape", lambda N, dev: (5, max(1, -(-N // 5)), 4))
         monkeypatch.setattr(pooling_module, "_column_threads", lambda dev, columns: columns)
         monkeypatch.setattr(pooling_module, "_rows_per_thread", lambda dev: 1)
         monkeypatch.setattr(pooling_module, "TILED", False)

@@ -14,15 +14,15 @@ given); the weighting sets the direction only, since the sum is L2-normalised. E
 of zero total weight) get the zero row.
 
 Layout: features are stored float32 or float16, D padded to a multiple of 4 with zeros (which
-changes no dot product). The matrix products run one thread per sample row (on the CPU, where a
-launch runs on one thread, four rows per thread with 8-wide accumulators: 8 queries for the logits,
-8 components for the feature gradient when D is a multiple of 8, so that each update is one AVX
-multiply-add). Products may run instead as block-cooperative tile kernels
-(:mod:`artlang_warp.kernels.pooling_tiles`): a block loads a tile of consecutive feature rows
-together, so the loads coalesce on a GPU; ``TILED`` says which (by default, per product, the faster
-one measured on a GPU: the feature gradient always, the logits of float16 features).
-Segment reductions accumulate runs of equal part id in registers and flush them with atomics into a
-few replicas, so part ids need not be sorted (sorted ids are fastest).
+changes no dot product). On the CPU, where a launch runs on one thread, the matrix products run
+four sample rows per thread with 8-wide accumulators (8 queries for the logits, 8 components for the
+feature gradient when D is a multiple of 8, so that each update is one AVX multiply-add). On a GPU,
+where one thread per row would make neighbouring threads load addresses a whole row apart, the
+logits run as a lane kernel (8 threads split each row, :func:`~artlang_warp.kernels.pooling_tiles.lane_logits_kernel`)
+and the feature gradient as a block-cooperative tile kernel (:mod:`artlang_warp.kernels.pooling_tiles`);
+``TILED`` says which. Segment reductions accumulate runs of equal part id in registers and flush them
+with atomics into a few replicas, so part ids need not be sorted (sorted ids are fastest); on a GPU
+the first of them also validates the part ids and weights.
 """
 
 # Kernel locals that loops update are declared as float(0.0) / int(-1): Warp treats a bare
@@ -54,13 +54,12 @@ __all__ = ["pool_logsumexp", "part_prototypes"]
 QUERY_BLOCK = 8
 """Queries handled per thread: each feature row is loaded once per block of this many queries."""
 TILED: bool | None = None
-"""Whether the matrix products run as tile kernels: False = one thread per row on every device;
-True = tile kernels on every device; None (the default) = per product, the faster of the two as
-measured side by side on an H200 (``benchmarks/RESULTS.md``, N = 1M, D = 512, Q = 8): on CUDA the
-feature gradient as a tile kernel (0.8 ms against 8.4 ms one thread per row), the logits as a tile
-kernel for float16 features (forward 3.75 against 4.99 ms) but one thread per row for float32 (2.7
-against 4.4 ms for the kernel), the query gradient one thread per row (0.8 against 1.0 ms); on the
-CPU one thread per row throughout."""
+"""Which kernels compute the matrix products: False = one thread per row on every device; True =
+tile-matmul kernels on every device; None (the default) = per product, the fastest measured on a
+GPU (``benchmarks/RESULTS.md``, N = 1M, D = 512, Q = 8): on CUDA the logits by the lane kernel
+(1.04 ms on an H200 against 2.71 ms one thread per row and 4.44 ms as a tile matmul), the feature
+gradient as a tile kernel (0.78 against 8.39 ms one thread per row), the query gradient one thread
+per row (0.94 against 1.03 ms); on the CPU one thread per row throughout."""
 TILE_SHAPE = _tiles.DEFAULT_TILE_SHAPE
 """Tile extents of the CUDA path (see :class:`artlang_warp.kernels.pooling_tiles.TileShape`)."""
 LANE_SHAPE = _tiles.DEFAULT_LANE_SHAPE
@@ -647,9 +646,16 @@ def _column_threads(device, columns: int) -> int:
     return 1 if device.is_cpu else columns
 
 
-def _launch_shape(N: int, device, rows: int) -> tuple[int, int, int]:
-    """(chunk, chunk_count, replicas) of the segment reductions over ``rows`` × N samples."""
-    chunk = _chunk_for(N, rows, device, 16, 256)
+SEGMENT_CHUNK_CUDA = 16
+"""Samples per thread of the segment reductions on a GPU: the fastest of 4–128 timed side by side on
+an H200 (``benchmarks/bench_pool_forms.py``, N = 1M, Q = 8, K = 32): both segment kernels 0.139 ms
+with sorted part ids and 0.432 ms with shuffled ones, against 0.355 / 0.600 ms at 31 (the chunk
+that made 256k threads) and 0.141 / 0.504 ms at 8."""
+
+
+def _launch_shape(N: int, device) -> tuple[int, int, int]:
+    """(chunk, chunk_count, replicas) of the segment reductions over N samples (each query a row of threads)."""
+    chunk = max(1, N) if device.is_cpu else SEGMENT_CHUNK_CUDA
     # replicas spread the flush atomics of unsorted part ids over more addresses on a GPU
     replicas = 1 if device.is_cpu else 32
     return chunk, max(1, -(-N // chunk)), replicas
@@ -674,13 +680,12 @@ class _PoolState:
     plan: _Plan
 
 
-def _launch_logits(state: _PoolState, inv_tau: float) -> None:
-    """state.logits (Qp, N) = T Fᵀ · inv_tau through the plan's kernel."""
-    rows, queries, logits, device = state.features, state.queries, state.logits, state.device
+def _launch_logits(rows, queries: _QueryLayouts, logits, plan: _Plan, inv_tau: float, device) -> None:
+    """logits (Qp, N) = T Fᵀ · inv_tau through the plan's kernel."""
     N = rows.shape[0]
-    if state.plan.logits == "tiles":
+    if plan.logits == "tiles":
         _tiles.launch_logits(rows, queries.rows(), inv_tau, logits, TILE_SHAPE, device)
-    elif state.plan.logits == "lanes":
+    elif plan.logits == "lanes":
         _tiles.launch_logits_lanes(_as_vec4(rows), queries.blocks(), inv_tau, logits, LANE_SHAPE, device)
     else:
         if _rows_per_thread(device) == 4:
@@ -709,14 +714,17 @@ def _pool_forward(queries, features, weights, part_ids, part_count: int, tau: fl
     w, ids = _segments(weights, part_ids, N, part_count, device, check=not fused)
     Qp, K = layouts.count, part_count
     logits = output_array((Qp, N), float, device)
+    empty = Q == 0 or K == 0 or N == 0
+    if not empty:
+        # the big product first: a GPU reads the features while the host sets up the rest
+        _launch_logits(rows, layouts, logits, plan, 1.0 / float(tau), device)
     seg_max = wp.full((max(Q, 1), K), value=-np.inf, dtype=float, device=device)
     seg_sum = wp.zeros((max(Q, 1), K), dtype=float, device=device)
     pooled = wp.full((Q, K), value=-np.inf, dtype=float, device=device)
     state = _PoolState(rows, layouts, w, ids, logits, seg_max, seg_sum, pooled, Q, D, device, plan)
-    if Q == 0 or K == 0 or N == 0:
+    if empty:
         return state
-    _launch_logits(state, 1.0 / float(tau))
-    chunk, chunks, replicas = _launch_shape(N, device, Q)
+    chunk, chunks, replicas = _launch_shape(N, device)
     max_rep = wp.full((replicas, Q, K), value=-np.inf, dtype=float, device=device)
     exclusive = int(replicas >= chunks)
     bad = wp.zeros(2, dtype=wp.int32, device=device)
