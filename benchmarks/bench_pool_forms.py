@@ -26,7 +26,6 @@ Every kernel's logits are checked against torch's product. Writes JSON with the 
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 from pathlib import Path
@@ -173,6 +172,7 @@ def main(argv=None) -> int:
     from artlang_warp.kernels import pool_logsumexp, pooling
     from artlang_warp.kernels import pooling_tiles as tiles
     from bench_kernels import Bench
+    from forms import FormRows
 
     wp.config.quiet = True
     bench = Bench(args.device, args.repeats)
@@ -182,12 +182,8 @@ def main(argv=None) -> int:
     g = torch.Generator(device="cpu").manual_seed(0)
     feats32 = torch.nn.functional.normalize(torch.randn(N, D, generator=g), dim=1).to(bench.tdev)
     queries = torch.nn.functional.normalize(torch.randn(Q, D, generator=g), dim=1).to(bench.tdev)
-    rows = []
-
-    def add(label, seconds, nbytes, max_diff=None):
-        rows.append({"form": label, "ms": 1e3 * seconds, "gb_per_s": nbytes / seconds / 1e9, "max_abs_diff": max_diff})
-        diff = "" if max_diff is None else f"  max |Δ| {max_diff:.1e}"
-        print(f"{label:58s} {1e3 * seconds:9.3f} ms {nbytes / seconds / 1e9:8.1f} GB/s{diff}", flush=True)
+    table = FormRows()
+    add = table.add
 
     for feats, label in ((feats32, "f32"), (feats32.half(), "f16")):
         moved = N * D * feats.element_size() + Q * N * 4
@@ -257,15 +253,7 @@ def main(argv=None) -> int:
     finally:
         pooling.check_index_range, pooling.check_nonnegative, pooling._checks_on_device = checks
 
-    name = str(dev) if dev.is_cpu else wp.get_device(dev).name
-    report = {"device": str(dev), "device_name": name, "warp": wp.__version__, "N": N, "D": D, "Q": Q,
-              "repeats": args.repeats, "rows": rows}
-    path = Path(args.out) if args.out else ROOT / "benchmarks" / "out" / f"pool_forms_{str(dev).replace(':', '')}.json"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(json.dumps(report, indent=2))
-    tmp.replace(path)
-    print(f"wrote {path}")
+    table.write(dev, args.out, "pool_forms", N=N, D=D, Q=Q, repeats=args.repeats)
     return 0
 
 

@@ -22,7 +22,6 @@ device's name.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 from pathlib import Path
@@ -50,6 +49,7 @@ def main(argv=None) -> int:
 
     from artlang_warp.kernels import skinning
     from bench_kernels import Bench, _random_chain
+    from forms import FormRows
 
     wp.config.quiet = True
     bench = Bench(args.device, args.repeats)
@@ -67,12 +67,10 @@ def main(argv=None) -> int:
     iw = wp.array(ids, device=dev)
     written = 2 * B * V * 12
 
-    rows = []
+    table = FormRows()
 
     def add(label, seconds, nbytes=written, max_diff=None):
-        rows.append({"form": label, "ms": 1e3 * seconds, "gb_per_s": nbytes / seconds / 1e9, "max_abs_diff": max_diff})
-        diff = "" if max_diff is None else f"  max |Δ| {max_diff:.1e}"
-        print(f"{label:58s} {1e3 * seconds:9.3f} ms {nbytes / seconds / 1e9:8.1f} GB/s{diff}", flush=True)
+        table.add(label, seconds, nbytes, max_diff)
 
     ref = skinning.skin(*chain, qw, vw, iw, nw, device=dev, return_warp=True)
     ref_v = ref.vertices.numpy().copy()
@@ -115,15 +113,7 @@ def main(argv=None) -> int:
     flat = wp.empty(written // 16, dtype=wp.vec4, device=dev)
     add("write roofline: store-only flat vec4", timed(lambda: wp.launch(store_vec4, dim=flat.shape[0], outputs=[flat],
                                                                         device=dev)))
-    name = str(dev) if dev.is_cpu else wp.get_device(dev).name
-    report = {"device": str(dev), "device_name": name, "warp": wp.__version__, "B": B, "V": V, "K": K,
-              "repeats": args.repeats, "rows": rows}
-    path = Path(args.out) if args.out else ROOT / "benchmarks" / "out" / f"skin_forms_{str(dev).replace(':', '')}.json"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(json.dumps(report, indent=2))
-    tmp.replace(path)
-    print(f"wrote {path}")
+    table.write(dev, args.out, "skin_forms", B=B, V=V, K=K, repeats=args.repeats)
     return 0
 
 
