@@ -523,3 +523,23 @@ def _ends(asset, joint):
     if dec is None or joint.type is JointType.CONTINUOUS or dec.margin < DEFAULT_ACTUATION.endpoint_margin:
         return None
     return dec.q_closed(joint), dec.q_open(joint)
+
+
+@pytest.mark.parametrize("category", CATEGORIES)
+def test_toggle_sends_an_opening_to_its_other_end(category):
+    """"toggle the <part>" said of a door, lid or drawer: closed it opens fully, mostly open it closes
+    (every procedural category, seed 0, every part of a kind with known ends)."""
+    asset = load_asset(f"procedural:{category}:0")
+    checked = 0
+    for kind, joints in _kinds(asset).items():
+        if len(joints) != 1:
+            continue  # "the <kind>" names one part only when there is one
+        ((name, qc, qo),) = joints
+        for openness, goal in ((0.0, qo), (0.8, qc)):
+            res = asset.ground(f"toggle the {kind}", state={name: _at(qc, qo, openness)})
+            (d,) = res.directives
+            assert d.status is Status.EXECUTED and d.joint == name, (category, kind, openness, res.to_json())
+            assert math.isclose(d.target.value, goal, abs_tol=1e-6), (category, kind, openness, d.target)
+            checked += 1
+    if not checked:
+        pytest.skip(f"no kind with one part of known ends in procedural:{category}:0")

@@ -26,7 +26,7 @@ from .scene import Scene, carries
 from .states import OPEN_EPS
 from .scores import _members, frame_axes, opening_goes, ordinal_span, placed, placed_band, spatial_scores, \
     setting_reason, turns_back_to_rest
-from .whole import means_everything, switches_object
+from .whole import CONTROL_NOUNS, means_everything, switches_object
 
 __all__ = ["part_name", "result", "null_result", "actuate_part", "one_per_joint"]
 
@@ -262,6 +262,16 @@ _LIFTED_OPEN = frozenset({"lid", "seat", "cover", "cap", "top", "screen", "displ
 lid swings back past upright still closes it)."""
 
 
+_TOGGLE_VERBS = frozenset({"toggle", "flip"})
+"""Press verbs that, said of an opening rather than a control, swap its state ("toggle the door")."""
+
+
+def _toggles_opening(d: Directive, anchor: str) -> bool:
+    """Whether ``d`` toggles a door, lid or drawer (its part's noun is not a control's)."""
+    return bool(d.verb) and d.verb.split()[0] in _TOGGLE_VERBS and anchor.split()[-1:] != [] \
+        and anchor.split()[-1] not in CONTROL_NOUNS
+
+
 def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: Scene, start: dict,
                  config_now: dict, used: set[str], act_cfg: ActuationConfig,
                  matched: tuple[int | None, str] | None = None, initial: dict | None = None) -> None:
@@ -318,6 +328,11 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
             part = part_name(asset, scene, opt)
             r.question = f"Which position of {part} {verb} {what}{particle}?"
         return
+    if d.action is Action.PRESS and known and _toggles_opening(d, scene.anchor_texts[opt]):
+        # "toggle the left door": a door, lid or drawer goes to the other end from where it is
+        frac = (start[jn] - dec.q_closed(j)) / (dec.q_open(j) - dec.q_closed(j) or 1.0)
+        d = replace(d, action=Action.OPEN if frac < 0.5 else Action.CLOSE)
+        r.action = d.action.value
     up_down = bool(d.verb) and d.verb.split()[0] in _UP_DOWN_VERBS
     if known and up_down and d.action in (Action.OPEN, Action.CLOSE) and d.direction is not None \
             and scene.anchor_texts[opt].split()[-1] not in _LIFTED_OPEN:

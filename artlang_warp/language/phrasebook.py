@@ -505,6 +505,9 @@ FILLER_PHRASES = PhraseTable(
         ("for a moment|second|bit|while", None),
         ("in [the] reverse|opposite order", None),  # not read: the parts move together
         ("in reverse", None),
+        ("one by|after one from [the] left|right|top|bottom to [the] right|left|bottom|top", "turn"),
+        ("one at a time from [the] left|right|top|bottom to [the] right|left|bottom|top", "turn"),
+        ("in turn|order|sequence|succession from [the] left|right|top|bottom to [the] right|left|bottom|top", "turn"),
         ("one by|after one from [the] left|right|top|bottom [one|end|side|up|down]", "turn"),
         ("one at a time from [the] left|right|top|bottom [one|end|side|up|down]", "turn"),
         ("in turn|order|sequence|succession from [the] left|right|top|bottom [one|end|side|up|down]", "turn"),
