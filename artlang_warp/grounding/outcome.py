@@ -262,7 +262,7 @@ _LIFTED_OPEN = frozenset({"lid", "seat", "cover", "cap", "top", "screen", "displ
 lid swings back past upright still closes it)."""
 
 
-_TOGGLE_VERBS = frozenset({"toggle", "flip"})
+_TOGGLE_VERBS = frozenset({"toggle"})
 """Press verbs that, said of an opening rather than a control, swap its state ("toggle the door")."""
 
 
