@@ -411,6 +411,21 @@ MAGNITUDES = _c("magnitudes", [
      [D("open", "door", ("left",), mag=am(30, "deg")), D("open", "door", ("right",), mag=am(30, "deg"), stage=2)]),
     ("open the door no more than 30 degrees", D("open", "door", mag=am(30, "deg"), conf="any")),  # the bound
     ("open the door more than halfway", D("open", "door", mag=af(0.5 + 0.5 * P.vague_little), conf="any", vague=True)),
+    # a vague word beside halfway moves the position by half of it; "almost" takes the "nearly" share
+    ("open the door a bit more than halfway",
+     D("open", "door", mag=af(0.5 + 0.5 * P.vague_little), conf="any", vague=True)),
+    ("open the door slightly more than half way", D("open", "door", mag=af(0.5 + 0.5 * P.vague_slight), conf="any",
+                                                   vague=True)),
+    ("open the door a little past halfway",
+     D("open", "door", mag=af(0.5 + 0.5 * P.vague_little), conf="any", vague=True)),
+    ("open the door just over halfway", D("open", "door", mag=af(0.5 + 0.5 * P.vague_slight), conf="any", vague=True)),
+    ("close the door to just under halfway", D("close", "door", mag=af(0.5 - 0.5 * P.vague_slight), conf="any",
+                                               vague=True)),
+    ("close the door a bit less than halfway", D("close", "door", mag=af(0.5 - 0.5 * P.vague_little), conf="any",
+                                                 vague=True)),
+    ("open the door almost halfway", D("open", "door", mag=af(0.5 * P.vague_nearly), conf="any", vague=True)),
+    ("open the drawer a bit more than 10 cm", D("open", "drawer", mag=am(0.11, "m"), conf="any", vague=True)),
+
     ("open the drawer less than 10 cm", D("open", "drawer", mag=am(9, "cm"), conf="any", vague=True)),
     ("set the knob at medium heat", D("move", "knob", mag=af(0.5))),
     ("open the medium drawer", D("open", "medium drawer")),  # a size, not a setting

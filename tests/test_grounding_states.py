@@ -364,6 +364,17 @@ def test_a_turn_with_no_direction_goes_the_way_the_joint_can(partnet_dir):
     assert d.target.value == pytest.approx(-1.0 + math.pi / 6)  # both ways fit: the first observed sense
 
 
+def test_a_minus_sign_says_the_way_of_a_turn(partnet_dir):
+    """"Rotate the left door by -20 degrees": the sign is the way, in the joint's own coordinate. From
+    closed (0°..90°) that is past the stop, so it is rejected with the range, not turned 20° open; from
+    45° open it turns to 25°."""
+    cabinet = load_asset(partnet_dir / "44781")
+    (d,) = cabinet.ground("rotate the left door by -20 degrees").directives
+    assert d.status is Status.REJECTED and "0° and 90°; -20° is outside its range" in d.reason, d.reason
+    (d,) = cabinet.ground("rotate the left door by -20 degrees", state={"joint_1": math.radians(45)}).directives
+    assert d.status is Status.EXECUTED and d.target.value == pytest.approx(math.radians(25))
+
+
 def test_reset_goes_back_to_the_rest_position(partnet_dir):
     """"Reset the drawer" puts it back where it stands at rest (it opened it); "reset everything",
     "reset the box" and "reset it" do so for every moving part, the box's flaps included, whose rest
@@ -543,3 +554,14 @@ def test_toggle_sends_an_opening_to_its_other_end(category):
             checked += 1
     if not checked:
         pytest.skip(f"no kind with one part of known ends in procedural:{category}:0")
+
+
+def test_a_position_beside_halfway_is_a_position(partnet_dir):
+    """"Close the door a bit less than halfway" from fully open puts it at 37.5 % (a position near
+    halfway, not a step of a bit); "open it a bit more than halfway" from closed at 62.5 %."""
+    cabinet = load_asset(partnet_dir / "44781")
+    span = math.pi / 2
+    (d,) = cabinet.ground("close the left door a bit less than halfway", state={"joint_1": span}).directives
+    assert d.status is Status.EXECUTED and d.target.value == pytest.approx((0.5 - 0.5 * DEFAULT_PARSER.vague_little) * span)
+    (d,) = cabinet.ground("open the left door a bit more than halfway").directives
+    assert d.status is Status.EXECUTED and d.target.value == pytest.approx((0.5 + 0.5 * DEFAULT_PARSER.vague_little) * span)

@@ -47,10 +47,11 @@ class TargetOutcome:
 
 def format_value(x: float, unit: str | None) -> str:
     """A joint value for people: degrees for angles, centimetres for lengths."""
+    x = x + 0.0  # -0.0 prints as 0
     if unit == "rad":
-        return f"{math.degrees(x):.4g}°"
+        return f"{math.degrees(x) + 0.0:.4g}°"
     if unit == "m":
-        return f"{x * 100:.4g} cm"
+        return f"{x * 100 + 0.0:.4g} cm"
     return f"{x:.4g}"
 
 
@@ -126,8 +127,9 @@ def convert_target(d: Directive, joint: Joint, q_now: float, *, q_closed: float 
     else:  # relative metric
         target = q_now + sigma * u * v
     if not opening and d.direction is None and m.type in _STEPS and joint.type is not JointType.CONTINUOUS \
-            and not joint.contains(target, tol=_TOL) and joint.contains(2.0 * q_now - target, tol=_TOL):
-        target = 2.0 * q_now - target  # "turn the blade by 90 degrees" where it turns only one way from here
+            and v >= 0 and not joint.contains(target, tol=_TOL) and joint.contains(2.0 * q_now - target, tol=_TOL):
+        # "turn the blade by 90 degrees" where it turns only one way from here; a minus sign says the way
+        target = 2.0 * q_now - target
     openness = (target - qc) / span if opening or (q_closed is not None and abs(span) > 1e-12) else None
     if joint.type is JointType.CONTINUOUS:
         return TargetOutcome(float(target), None, None)

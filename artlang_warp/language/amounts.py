@@ -99,6 +99,8 @@ class AmountReader:
         """Vague amount key → fraction (``ParserConfig.vague_*``; "low": ``setting_low``)."""
         self.few = few
         """Counts meant by "a few" and "several"."""
+        self.beside = False
+        """True while :meth:`_near_a_bound` reads the amount it moves (which then stays as said)."""
 
     # ------------------------------------------------------------------------------------------
     # Helpers.
@@ -207,8 +209,15 @@ class AmountReader:
             if m[0] == "perpendicular":  # "open the door perpendicular": 90° open
                 amt = Amount("metric", 0.5 * math.pi, "rad")
             amt.rel = False
+        if amt is None and tok in _PAST_WORDS and k + 1 < n:
+            bound = self._near_a_bound(None, k, n)
+            if bound is not None:  # "past halfway", "just over halfway"
+                return bound
         if amt is None:
             m = lx.VAGUE_PHRASES.match(w, k, n)
+            bound = self._near_a_bound(m[0], m[1], n) if m is not None and m[1] < n else None
+            if bound is not None:  # "a bit more than halfway", "almost halfway", "a little past halfway"
+                return bound
             if m is not None and not (self.np_cont(m[1], n) and not g[m[1]] & lx.MARK):
                 amt = Amount("fraction", vague_values[m[0]], "fraction")  # type: ignore[index]
                 amt.vague = True
@@ -219,6 +228,10 @@ class AmountReader:
         half_way = tok in ("half", "mid") and k + 1 < n and w[k + 1] == "way"
         if amt is None and (tok in ("halfway", "midway") or half_way):
             amt = Amount("fraction", 0.5, "fraction")
+            if k > 0 and w[k - 1] in _PAST_WORDS and not self.beside:  # "just over halfway": "over" is no amount word
+                narrowed = k > 1 and w[k - 2] in _NARROWING
+                amt.value += _PAST_WORDS[w[k - 1]] * 0.5 * vague_values["slight" if narrowed else "little"]
+                amt.vague, rel = True, False  # a position near halfway, not a step
             k += 1 if tok in ("halfway", "midway") else 2
         if amt is None and tok in ("the", "its", "their") and k > i and k + 1 < n and w[k + 1] == "medium":
             k, tok = k + 1, "medium"  # "to the medium setting"
@@ -305,6 +318,50 @@ class AmountReader:
             amt.value = amt.value + _BARE_RELATIVE[w[k]] * step
             amt.vague = True
         return amt, j
+
+    def _near_a_bound(self, kind: str | None, j: int, n: int) -> tuple[Amount, int] | None:
+        """A position said next to another amount: "a bit more than halfway", "slightly less than 10 cm",
+        "a little past halfway", "just over halfway", "almost halfway". ``kind`` is the vague phrase
+        that ends at j (None: none was said, ``w[j]`` is "past" / "over" / "beyond" / "under"). The
+        amount after the comparison, moved the way it points by half the vague amount (a fraction:
+        "a bit more than halfway" 0.5 + 0.125) or a tenth of itself (a metric amount); with no vague
+        phrase by a slight step, or by as much as "more than" when no hedge narrows it ("past halfway"
+        0.625, "just over halfway" 0.575); "almost X" is the "nearly" share of X. None when no such
+        comparison follows, or it is followed by a part ("a bit more than the left door")."""
+        w, vague = self.w, self.vague
+        if kind is None:
+            sign, at = _PAST_WORDS[w[j]], j + 1
+        elif w[j - 1] in _BARE_RELATIVE and w[j] == "than":  # "a little more" read as the phrase
+            sign, at = _BARE_RELATIVE[w[j - 1]], j + 1
+        elif j + 1 < n and w[j] in _BARE_RELATIVE and w[j + 1] == "than":
+            sign, at = _BARE_RELATIVE[w[j]], j + 2
+        elif w[j] in _PAST_WORDS:
+            sign, at = _PAST_WORDS[w[j]], j + 1
+        elif kind == "nearly":
+            sign, at = 0.0, j
+        else:
+            return None
+        self.beside = True
+        try:
+            got = self.amount(at, n) if at < n else None
+        finally:
+            self.beside = False
+        if got is None or got[0].kind not in ("fraction", "metric") or got[0].value is None or got[0].rel \
+                or got[0].vague or (got[0].kind == "metric" and got[0].unit not in ("m", "rad")):
+            return None  # "past the left door", "over 3 seconds", "almost a bit"
+        amt, e = got
+        if sign == 0.0:
+            amt.value = amt.value * vague["nearly"]
+        elif amt.kind == "fraction":
+            narrowed = kind is None and at >= 2 and w[at - 2] in _NARROWING
+            share = vague["slight"] if narrowed else vague[kind] if kind is not None else vague["little"]
+            amt.value = amt.value + sign * 0.5 * share
+        else:
+            amt.value = amt.value + sign * 0.1 * abs(amt.value)
+        amt.vague = True
+        if amt.kind == "fraction":
+            amt.rel = False  # a position beside halfway, not a step (a metric amount keeps its verb's reading)
+        return amt, e
 
     def _named_angle(self, k: int, n: int) -> tuple[Amount, int] | None:
         """"full turn" (2π) or "right angle" (π/2) at k, after "a"/"one" ("by a full turn", "to a
@@ -403,5 +460,9 @@ _ONE_BEFORE = frozenset({"a", "an", "another", "extra", "additional", "further",
 _EXTENTS = frozenset({"partial", "mostly", "nearly"})
 """Vague amounts of the way ("partway", "most of the way", "almost all the way"): positions."""
 
+_PAST_WORDS = {"past": 1.0, "over": 1.0, "beyond": 1.0, "under": -1.0}
+"""Words that put a position beside an amount ("past halfway", "just under halfway"): which way."""
+_NARROWING = frozenset({"just", "barely", "slightly"})
+"""Hedges before "over" / "past" that make the step a slight one ("just over halfway")."""
 _BARE_RELATIVE = {"more": 1.0, "further": 1.0, "farther": 1.0, "wider": 1.0, "extra": 1.0, "less": -1.0,
                   "narrower": -1.0, "fewer": -1.0}
