@@ -538,6 +538,17 @@ REFERRING = _c("referring", [
     ("open the large white fridge door", D("open", "fridge door", attrs=("large", "white"))),
     ("open the small left glass door", D("open", "door", ("left",), attrs=("small", "glass"))),
     ("close the open drawer", D("close", "drawer", attrs=("open",))),
+    # a degree word before the state word: the state stands ("partially open" is open)
+    ("close the partially open drawer", D("close", "drawer", attrs=("open",))),
+    ("open the slightly open door", D("open", "door", attrs=("open",))),
+    ("close the half open door", D("close", "door", attrs=("open",))),
+    ("open the fully closed drawer", D("open", "drawer", attrs=("closed",))),
+    # an amount said before the verb is the order's
+    ("slightly open the left door", D("open", "door", ("left",), mag=af(P.vague_slight), conf="any", vague=True)),
+    ("partially open the door", D("open", "door", mag=af(P.vague_partial), conf="any", vague=True)),
+    ("fully extend the bottom drawer", D("open", "drawer", ("bottom",), conf="any")),
+    ("fully retract the drawer", D("close", "drawer", conf="any")),
+    ("slightly raise the lid", D("open", "lid", mag=af(P.vague_slight), direction="up", conf="any", vague=True)),
     ("open the closed door", D("open", "door", attrs=("closed",))),
     ("open the glass", D("open", "glass")),
     ("open the light wood door", D("open", "door", attrs=("light", "wood"))),

@@ -565,3 +565,18 @@ def test_a_position_beside_halfway_is_a_position(partnet_dir):
     assert d.status is Status.EXECUTED and d.target.value == pytest.approx((0.5 - 0.5 * DEFAULT_PARSER.vague_little) * span)
     (d,) = cabinet.ground("open the left door a bit more than halfway").directives
     assert d.status is Status.EXECUTED and d.target.value == pytest.approx((0.5 + 0.5 * DEFAULT_PARSER.vague_little) * span)
+
+
+def test_a_lid_put_down_closes_and_put_up_opens(partnet_dir):
+    """"Put the front lid down" closes a box's flap as "lower the front lid" does (its edge goes down
+    both ways, so the way down alone does not tell); "put the front lid up" opens it, where before it
+    was rejected as unable to move up; a dishwasher door pushed down still opens."""
+    box = load_asset(partnet_dir / "100129")
+    lowered = box.ground("lower the front lid").directives[0].target.value
+    (d,) = box.ground("put the front lid down").directives
+    assert d.status is Status.EXECUTED and d.action == "close" and d.target.value == pytest.approx(lowered)
+    raised = box.ground("raise the front lid").directives[0].target.value
+    (d,) = box.ground("put the front lid up").directives
+    assert d.status is Status.EXECUTED and d.action == "open" and d.target.value == pytest.approx(raised)
+    (d,) = load_asset(partnet_dir / "12553").ground("push the door down").directives
+    assert d.status is Status.EXECUTED and d.target.value == pytest.approx(math.pi / 2)

@@ -26,7 +26,7 @@ from .scene import Scene, carries
 from .states import OPEN_EPS
 from .scores import _members, frame_axes, opening_goes, ordinal_span, placed, placed_band, spatial_scores, \
     setting_reason, turns_back_to_rest
-from .whole import CONTROL_NOUNS, means_everything, switches_object
+from .whole import CONTROL_NOUNS, LIFTED_OPEN, lifted_by_move, means_everything, switches_object
 
 __all__ = ["part_name", "result", "null_result", "actuate_part", "one_per_joint"]
 
@@ -257,11 +257,6 @@ _UP_DOWN_VERBS = frozenset(v for table in (VERBS, PARTICIPLES) for v, (c, _) in 
 open and close ("lower the lid" closes a laptop)."""
 
 
-_LIFTED_OPEN = frozenset({"lid", "seat", "cover", "cap", "top", "screen", "display", "monitor"})
-"""Parts that are lifted open and lowered shut whatever their path ("lower the lid" of a stapler whose
-lid swings back past upright still closes it)."""
-
-
 _TOGGLE_VERBS = frozenset({"toggle"})
 """Press verbs that, said of an opening rather than a control, swap its state ("toggle the door")."""
 
@@ -333,9 +328,13 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         frac = (start[jn] - dec.q_closed(j)) / (dec.q_open(j) - dec.q_closed(j) or 1.0)
         d = replace(d, action=Action.OPEN if frac < 0.5 else Action.CLOSE)
         r.action = d.action.value
+    if known and lifted_by_move(d, scene.anchor_texts[opt]):
+        # "put the lid down", "push the screen down", "bring the seat up": as "lower" / "raise" do
+        d = replace(d, action=Action.OPEN if d.direction is Direction.UP else Action.CLOSE)
+        r.action = d.action.value
     up_down = bool(d.verb) and d.verb.split()[0] in _UP_DOWN_VERBS
     if known and up_down and d.action in (Action.OPEN, Action.CLOSE) and d.direction is not None \
-            and scene.anchor_texts[opt].split()[-1] not in _LIFTED_OPEN:
+            and scene.anchor_texts[opt].split()[-1] not in LIFTED_OPEN:
         up = frame_axes(asset.graph.frame, d.frame)["up"]
         goes = opening_goes(asset, scene, opt, dec.q_closed(j), dec.q_open(j), up)  # "lower the dishwasher door"
         if goes is not None:

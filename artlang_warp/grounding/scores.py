@@ -18,7 +18,7 @@ from ..language.amounts import TEMPERATURE_UNITS
 from ..language.graph import Action, Direction, Directive, Frame, MagnitudeType, RelationType, Side
 from .poses import takes_distance
 from .scene import Scene, moves_with
-from .whole import switches_object
+from .whole import lifted_by_move, switches_object
 
 __all__ = [
     "frame_axes",
@@ -680,7 +680,7 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
                 best = int(np.argmax(cos))
                 sense[i] = 1.0 if best == 1 else -1.0
                 if max(cos) <= 1e-6 and (a in (None, Action.MOVE) or spin is not None):  # not that way
-                    score[i] = NEG
+                    held, score[i] = score[i], NEG
                     if spin is not None:
                         way = "clockwise" if d.direction is Direction.RIGHT else "counterclockwise"
                         reasons[i] = f"it is already turned as far {way} as it goes"
@@ -688,6 +688,9 @@ def action_scores(d: Directive, asset, scene: Scene, state: dict[str, float]) ->
                     travel = d1 - d0  # its whole motion, from q(0) to q(1)
                     n = float(np.linalg.norm(travel))
                     at_end = n > 1e-9 and abs(float(travel @ u)) / n > 0.5  # it moves that way, but is at the end
+                    if not at_end and lifted_by_move(d, scene.anchor_texts[i]):
+                        score[i] = held  # "put the lid up" where its edge goes down both ways: it opens
+                        continue
                     way = _way_word(d.direction, j.type, g.joint_world(j, state, tf)[0], axes["up"])
                     reasons[i] = f"it is already as far {way} as it goes" if at_end else f"it cannot move {way}"
                 else:

@@ -26,18 +26,22 @@ import numpy as np
 
 from ..asset.model import Asset
 from ..encoders.text import TextEncoder
-from ..language.graph import GENERIC_HEAD, Directive
+from ..language.graph import GENERIC_HEAD, Action, Direction, Directive
 from ..language.lexicon import STATE_ATTRIBUTES
 from .scene import Scene, moving_kinds
 
-__all__ = ["OPENING_NOUNS", "CONTROL_NOUNS", "OPENS_TOGETHER", "set_by_a_turn", "plain_words", "object_category",
-           "object_names", "opening_parts", "control_parts", "switches_object", "names_object", "without_object_words",
+__all__ = ["OPENING_NOUNS", "CONTROL_NOUNS", "LIFTED_OPEN", "lifted_by_move", "OPENS_TOGETHER", "set_by_a_turn",
+           "plain_words", "object_category", "object_names", "opening_parts", "control_parts", "switches_object", "names_object", "without_object_words",
            "means_everything"]
 
 OPENING_NOUNS = frozenset({"door", "drawer", "lid", "flap", "hatch", "cover", "gate", "window", "shutter", "screen"})
 """Last words of the anchor phrases of parts that open and close the object."""
 
 CONTROL_NOUNS = frozenset({"switch", "knob", "button", "dial", "lever", "toggle", "valve", "tap"})
+LIFTED_OPEN = frozenset({"lid", "seat", "cover", "cap", "top", "screen", "display", "monitor"})
+"""Parts that are lifted open and lowered shut whatever their path ("lower the lid" of a stapler whose
+lid swings back past upright still closes it; "put the lid down" closes a box's flap, whose edge
+goes down either way)."""
 """Last words of the anchor phrases of parts that switch the object on and off: "turn on the faucet"
 turns its switch, "turn the oven on" one of its knobs or buttons (never its door)."""
 
@@ -208,3 +212,12 @@ def means_everything(d: Directive) -> bool:
     """ "close everything", "open all of it": a plural without a noun, antecedent or qualifier."""
     return d.plural and d.head == GENERIC_HEAD and d.refers_to is None and not d.modifiers and \
         d.ordinal is None and bool(_EVERYTHING_WORDS & set(d.text.lower().split()))
+
+
+def lifted_by_move(d: Directive, anchor: str) -> bool:
+    """Whether ``d`` moves a lifted-open part (:data:`LIFTED_OPEN`) up or down with a plain motion verb
+    ("put the lid down", "push the screen down", "bring the seat up"): it opens (up) or closes (down)
+    it, as "raise" and "lower" do, whichever way its geometry goes."""
+    words = anchor.split()
+    return d.action is Action.MOVE and d.direction in (Direction.UP, Direction.DOWN) and bool(words) \
+        and words[-1] in LIFTED_OPEN

@@ -218,7 +218,8 @@ class AmountReader:
             bound = self._near_a_bound(m[0], m[1], n) if m is not None and m[1] < n else None
             if bound is not None:  # "a bit more than halfway", "almost halfway", "a little past halfway"
                 return bound
-            if m is not None and not (self.np_cont(m[1], n) and not g[m[1]] & lx.MARK):
+            if m is not None and not (self.np_cont(m[1], n) and not g[m[1]] & lx.MARK
+                                      and not self._verb_with_object(m[1], n)):  # "slightly open the door"
                 amt = Amount("fraction", vague_values[m[0]], "fraction")  # type: ignore[index]
                 amt.vague = True
                 amt.extent = m[0] in _EXTENTS
@@ -318,6 +319,11 @@ class AmountReader:
             amt.value = amt.value + _BARE_RELATIVE[w[k]] * step
             amt.vague = True
         return amt, j
+
+    def _verb_with_object(self, j: int, n: int) -> bool:
+        """A verb at j followed by its object ("open the door", "open it"), not an adjective of a noun."""
+        g = self.g
+        return bool(g[j] & lx.VERB) and j + 1 < n and bool(g[j + 1] & (lx.DET | lx.PRON | lx.QUANT))
 
     def _near_a_bound(self, kind: str | None, j: int, n: int) -> tuple[Amount, int] | None:
         """A position said next to another amount: "a bit more than halfway", "slightly less than 10 cm",

@@ -165,6 +165,14 @@ def _pause(w: list[str], k: int, n: int) -> bool:
     return k < n and w[k] in _THEN
 
 
+def _amount_before_verb(reader: PhraseReader, a: int, i: int) -> bool:
+    """Whether the words from the clause start ``a`` (past fillers) up to the verb at ``i`` are one
+    amount ("fully extend", "slightly raise"), which the clause's preamble reads as its amount."""
+    k = _skip_fill(reader.t, a, i)
+    got = reader.amount(k, i) if k < i else None
+    return got is not None and got[1] == i
+
+
 def _unit_of_amount(reader: PhraseReader, a: int, i: int) -> bool:
     """Whether verb i is the unit of an amount said just before it ("a half turn clockwise", "one full
     turn to the left"), not a new clause's verb."""
@@ -341,8 +349,10 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
                 close(i, "same", m[1])
                 i = m[1]
                 continue
-        if content and tag & lx.VERB and i > a and i - 1 != verb_at and i + 1 < n and looks_like_verb(toks, i, n):
-            # A verb right after a finished object starts a new clause even without "and".
+        if content and tag & lx.VERB and i > a and i - 1 != verb_at and i + 1 < n and looks_like_verb(toks, i, n) \
+                and not _amount_before_verb(reader, a, i):
+            # A verb right after a finished object starts a new clause even without "and" (not after
+            # an amount said first: "fully extend the drawer").
             prev = g[i - 1]
             ends_phrase = prev == 0 or prev & (lx.NOUN | lx.PART | lx.DIGIT | lx.UNIT | lx.PRON | lx.AMT)
             if ends_phrase and not prev & (lx.DET | lx.QUANT) and not tag & lx.NOUN \

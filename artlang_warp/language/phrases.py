@@ -19,6 +19,9 @@ __all__ = ["NounPhrase", "Amount", "PhraseReader", "share_heads"]
 _SIDE_CANON = {"left": "left", "right": "right", "top": "top", "bottom": "bottom", "front": "front",
                "back": "back", "rear": "back", "middle": "middle", "center": "middle",
                "centre": "middle"}  # fmt: skip
+_STATE_DEGREES = frozenset({"partially", "partly", "slightly", "half", "fully", "completely", "wide", "halfway",
+                            "barely", "somewhat", "mostly", "all"})
+"""Degree words before a state attribute in a noun phrase ("the partially open drawer"): the state stands."""
 _ORDER_FIRST = frozenset({"one", "in", "from", "starting"})
 """First words of the filler phrases that can follow a head noun ("one by one", "in turn")."""
 _UPWARDS = frozenset({"up", "down", "upwards", "downwards"})
@@ -174,6 +177,10 @@ class PhraseReader(AmountReader):
                     np.head_plural = True
                 j += 1
                 opened = True
+                continue
+            if opened and not np.head and tok in _STATE_DEGREES and j + 2 < n and w[j + 1] in lx.STATE_ATTRIBUTES \
+                    and self.np_cont(j + 2, n):
+                j += 1  # "the partially open drawer", "the slightly open door": open, however far
                 continue
             if np.quant == "every" and not np.head and np.stride is None and j + 1 < n and (
                     tok == "other" and w[j + 1] != "than" or tag & lx.ORD and tok in _STRIDES):
