@@ -24,6 +24,12 @@ AJAR = {"joint_1": 0.6}  # the left door 34° open
     ("are the doors closed?", ["yes: the right door is closed", "no: the left door is 38% open (34.38°)"]),
     ("is the cabinet open?", ["no: the right door is closed", "yes: the left door is 38% open (34.38°)",
                               "no: the drawer is closed"]),
+    # "which ... is open?" and "any" ask about every part of the kind ("which drawers are open?" opened them)
+    ("which door is open?", ["no: the right door is closed", "yes: the left door is 38% open (34.38°)"]),
+    ("which doors are open?", ["no: the right door is closed", "yes: the left door is 38% open (34.38°)"]),
+    ("what door is open", ["no: the right door is closed", "yes: the left door is 38% open (34.38°)"]),
+    ("are any doors open?", ["no: the right door is closed", "yes: the left door is 38% open (34.38°)"]),
+    ("is any door closed?", ["yes: the right door is closed", "no: the left door is 38% open (34.38°)"]),
 ])
 def test_a_question_moves_nothing_and_answers(cabinet, command, answers):
     res = cabinet.ground(command, state=AJAR)

@@ -185,6 +185,8 @@ def _unit_of_amount(reader: PhraseReader, a: int, i: int) -> bool:
 
 
 _ASKING = frozenset({"is", "are", "was", "were"})
+_WHICH = frozenset({"which", "what"})
+"""Question words that, with a copula after them, ask about parts ("which door is open?")."""
 
 
 def split_clauses(reader: PhraseReader) -> list[Clause]:
@@ -403,6 +405,8 @@ def read_clause(reader: PhraseReader, cl: Clause) -> None:
     i, b = cl.a, cl.b
     cl.typos = sum(toks.typos[cl.a : cl.b])
     cl.asks = i < b and w[i] in _ASKING
+    which = i < b and w[i] in _WHICH and any(t in lx.COPULAS for t in w[i + 1 : b])
+    cl.asks = cl.asks or which  # "which drawers are open?": asked about every one of them, not an order
     k = _how_question(w, i, b)
     if k is not None:  # "how far is the door open?", "what angle is the lid at?": its state, asked
         cl.asks = cl.how = True
@@ -475,6 +479,12 @@ def read_clause(reader: PhraseReader, cl: Clause) -> None:
             break
         break
     _read_body(reader, cl, i)
+    if cl.asks:
+        for np in cl.nps:  # "which door is open?", "is any drawer open?": each one of them is answered
+            if which and np.head and not np.neg:
+                np.head_plural = True
+            if np.quant == "any":
+                np.quant = "all"
     if cl.lemma == "give":
         _give(reader, cl)
 
