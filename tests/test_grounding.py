@@ -436,3 +436,19 @@ def test_a_knob_setting_said_after_on_is_where_it_turns_to():
         d = _only(oven.ground(cmd))
         assert d.status is Status.EXECUTED and d.part == "left_knob", (cmd, d.reason, d.question)
         assert math.isclose(d.target.value, lo + frac * (hi - lo), abs_tol=1e-9), (cmd, d.target.value)
+
+
+@pytest.mark.parametrize("command, part", [
+    ("press the second button", "middle_button"),  # a column of buttons: counted from the top
+    ("press the first button", "top_button"),
+    ("press the last button", "bottom_button"),
+    ("press the third button", "bottom_button"),
+])
+def test_an_unsaid_ordinal_counts_along_the_line_its_parts_form(command, part):
+    """The microwave's three buttons stand in a column: "the second button", whose head counts from the
+    left by default, counts from the top instead (it asked as if there were no second button); a row
+    of buttons still counts from the left."""
+    (d,) = load_asset("procedural:microwave:0").ground(command).directives
+    assert d.status is Status.EXECUTED and d.part == part, d
+    (d,) = load_asset("procedural:washing_machine:0").ground("press the second button").directives
+    assert d.status is Status.EXECUTED and d.part == "middle_button", d

@@ -274,10 +274,30 @@ def spatial_scores(d: Directive, sem: np.ndarray, scene: Scene, frame_obj, cfg: 
     return out
 
 
+_ACROSS = {"left": "top", "right": "bottom", "top": "left", "bottom": "right"}
+"""The end an unsaid ordinal counts from when its parts line up the other way (see ``counting_side``)."""
+LINE_RATIO = 0.25
+"""Members spread along the default counting axis by less than this fraction of their spread across it
+form a line the other way ("the second button" of a column of buttons counts from the top)."""
+
+
+def counting_side(d: Directive, scene: Scene, axes: dict, members: np.ndarray) -> str:
+    """The end the directive's ordinal counts from: the one it names, else the default of its head
+    (``Ordinal``: top for stacked parts, left otherwise) unless the members line up across that
+    (buttons in a column, drawers side by side), then the reading-order end of their line."""
+    side = d.ordinal.from_
+    side = side.value if isinstance(side, Side) else str(side)
+    if d.ordinal.explicit or side not in _ACROSS or members.sum() < 2:
+        return side
+    along = MODIFIER_AXES[side][0]
+    across = MODIFIER_AXES[_ACROSS[side]][0]
+    spread = {a: float(np.ptp(scene.centroids[members] @ axes[a])) for a in (along, across)}
+    return _ACROSS[side] if spread[along] < LINE_RATIO * spread[across] else side
+
+
 def _ordinal_ranks(d: Directive, scene: Scene, axes: dict, members: np.ndarray, floor: float) -> np.ndarray:
     """1-based rank of each member along the direction its ordinal counts from (0 elsewhere)."""
-    side = d.ordinal.from_
-    name, sign = MODIFIER_AXES[side.value if isinstance(side, Side) else str(side)]
+    name, sign = MODIFIER_AXES[counting_side(d, scene, axes, members)]
     proj = scene.centroids @ (axes[name] * sign)
     return _ranks(proj, members, tol=0.05 * max(float(np.ptp(proj[members])) if members.any() else 0.0, floor))
 

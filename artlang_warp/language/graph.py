@@ -192,7 +192,9 @@ class Ordinal:
     "the second drawer from the top" → (2, top); "the last door" → (1, right); "drawer 2" → (2, top).
     When the command names no end (``explicit`` False) the count starts from the reading-order end of
     the row the head usually forms: top for stacked parts (drawer, shelf, tray, rack, basket, bin),
-    left for everything else; "last" counts from the opposite end.
+    left for everything else; "last" counts from the opposite end. Grounding counts such an ordinal
+    along the line the parts actually form when they line up the other way (three buttons in a
+    column: from the top; drawers side by side: from the left).
     """
 
     index: int
