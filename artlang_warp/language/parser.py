@@ -82,6 +82,8 @@ def parse(command: str, *, config: ParserConfig = DEFAULT_PARSER, limits: Limits
     toks = tokenize(command)
     if not any(t.isalnum() for t in toks.words):
         raise ParseError(f"command {command[:60]!r} contains no words")
+    if _calls_off(toks.words):  # "stop", "cancel that", "forget it": nothing to do
+        return DirectiveGraph(command)
     unknown = unknown_state_question(toks)
     if unknown is not None:  # "is the drawer empty?": asked, and answered with what can be told
         return state_question(command, *unknown, lambda text: parse(text, config=config, limits=limits))
@@ -89,6 +91,18 @@ def parse(command: str, *, config: ParserConfig = DEFAULT_PARSER, limits: Limits
     if conds:  # "close the drawer if it is open", "open the door only if the drawer is closed"
         return with_conditions(command, toks.text, conds, lambda text: parse(text, config=config, limits=limits))
     return _Resolver(toks, command, config).run()
+
+
+_CALL_OFF = frozenset({("stop",), ("cancel",), ("cancel", "that"), ("cancel", "it"), ("nevermind",),
+                       ("never", "mind"), ("forget", "it"), ("forget", "that"), ("nothing",), ("do", "nothing"),
+                       ("abort",), ("halt",)})
+"""Whole commands that call everything off ("stop", "cancel that", "forget it"): no directive."""
+
+
+def _calls_off(words: list[str]) -> bool:
+    """Whether the command's words, less politeness and punctuation, call everything off."""
+    core = tuple(w for w in words if w.isalnum() and not (lx.TAGS.get(w, 0) & lx.FILL and w not in ("stop", "nothing")))
+    return core in _CALL_OFF
 
 
 class _Resolver:

@@ -231,8 +231,22 @@ class PhraseReader(AmountReader):
                     if j + 1 < n and w[j] in ("to", "from") and w[j + 1] in ("last", "end"):
                         np.ord_last = True
                         j += 2
+                    elif j + 2 < n and w[j] == "to" and w[j + 1] in _FROM_SIDES and _FROM_SIDES[w[j + 1]] != "end" \
+                            and self.np_cont(j + 2, n):
+                        np.ord_from = _FROM_SIDES[w[j + 1]]  # "the second-to-bottom drawer": from the bottom
+                        j += 2
                     opened = True
                     continue
+            if tok == "next" and not np.head and np.ord_index is None and j + 3 < n and w[j + 1] == "to" \
+                    and w[j + 2] in _FROM_SIDES and self.np_cont(j + 3, n):
+                np.ord_index = 2  # "the next-to-bottom drawer", "the next-to-last door": second from that end
+                if _FROM_SIDES[w[j + 2]] == "end":
+                    np.ord_last = True
+                else:
+                    np.ord_from = _FROM_SIDES[w[j + 2]]
+                j += 3
+                opened = True
+                continue
             if tag & (lx.DIGIT | lx.NUMW) and not np.head and (opened or j == i):
                 parsed = parse_number(w, j, n) if w[j] not in ("a", "an", "half") else None
                 nxt = parsed[1] if parsed is not None else n

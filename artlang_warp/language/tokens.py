@@ -69,6 +69,12 @@ def _fold(tok: str) -> str:
     return "".join(c for c in t if not unicodedata.combining(c))
 
 
+_ALIASES = {"ur": "your", "yr": "your"}
+"""Chat spellings read as the word they stand for ("the door on ur left")."""
+_NUMBER_ABBREVIATIONS = frozenset({"no", "nr", "num", "nb"})
+"""Abbreviations of "number" written with a full stop ("drawer no. 4"): the stop is not a sentence end."""
+
+
 def _classify(raw: str) -> tuple[str, int, bool]:
     """(word, tags, corrected) for one raw token; memoised, the vocabulary of commands is small."""
     hit = _WORD_CACHE.get(raw)
@@ -80,6 +86,7 @@ def _classify(raw: str) -> tuple[str, int, bool]:
         _WORD_CACHE[raw] = out
         return out
     word = raw.lower() if ascii_ else _fold(raw)
+    word = _ALIASES.get(word, word)
     tags = lx.TAGS.get(word, 0)
     typo = False
     c = word[0]
@@ -113,4 +120,11 @@ def tokenize(command: str) -> Tokens:
         starts.append(m.start())
         ends.append(m.end())
         typos.append(typo)
+    for k in range(len(words) - 2, 0, -1):  # "drawer no. 4": the number's abbreviation keeps its digits
+        if words[k] == "." and words[k - 1] in _NUMBER_ABBREVIATIONS and tags[k + 1] & lx.DIGIT:
+            for column in (words, tags, starts, ends, typos):
+                del column[k]
+    for k in range(1, len(words) - 1):  # "drawer no 4" is "drawer number 4", not a "no"
+        if words[k] in _NUMBER_ABBREVIATIONS and tags[k - 1] & lx.NOUN and tags[k + 1] & lx.DIGIT:
+            words[k], tags[k] = "number", lx.TAGS.get("number", 0)
     return toks
