@@ -424,6 +424,10 @@ MAGNITUDES = _c("magnitudes", [
     ("close the door a bit less than halfway", D("close", "door", mag=af(0.5 - 0.5 * P.vague_little), conf="any",
                                                  vague=True)),
     ("open the door almost halfway", D("open", "door", mag=af(0.5 * P.vague_nearly), conf="any", vague=True)),
+    # short of the end: part of the way
+    ("open the left door but not all the way", D("open", "door", ("left",), mag=af(P.vague_partial), conf="any",
+                                                 vague=True)),
+    ("open it not fully", D("open", "part", mag=af(P.vague_partial), conf="any", vague=True)),
     ("open the drawer a bit more than 10 cm", D("open", "drawer", mag=am(0.11, "m"), conf="any", vague=True)),
 
     ("open the drawer less than 10 cm", D("open", "drawer", mag=am(9, "cm"), conf="any", vague=True)),

@@ -165,6 +165,21 @@ def _pause(w: list[str], k: int, n: int) -> bool:
     return k < n and w[k] in _THEN
 
 
+def _short_of_the_end(reader: PhraseReader, i: int, b: int) -> tuple[Amount, int] | None:
+    """"(but) not all the way", "(but) not fully / completely" at i: a partial amount (the vague
+    "partial" fraction) and the index after it; None elsewhere."""
+    w = reader.w
+    k = i + 1 if w[i] == "but" else i
+    if k + 1 >= b or w[k] != "not":
+        return None
+    m = lx.ENDPOINT_PHRASES.match(w, k + 1, b)
+    if m is None or w[k + 1] in ("open", "opened", "closed", "shut"):  # "but not open": a state
+        return None
+    amt = Amount("fraction", reader.vague["partial"], "fraction")
+    amt.vague = True
+    return amt, m[1]
+
+
 def _amount_before_verb(reader: PhraseReader, a: int, i: int) -> bool:
     """Whether the words from the clause start ``a`` (past fillers) up to the verb at ``i`` are one
     amount ("fully extend", "slightly raise"), which the clause's preamble reads as its amount."""
@@ -620,6 +635,14 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
             neg_next = except_next = False
             take(np)
             i = counted[1]
+            continue
+        short = _short_of_the_end(reader, i, b)
+        if short is not None:  # "open the door but not all the way", "open it not fully": part of the way
+            amt, i = short
+            if open_nps and open_nps[-1].amount is None:
+                open_nps[-1].amount = amt
+            elif cl.pre_amount is None:
+                cl.pre_amount = amt
             continue
         if cl.neg and open_nps and not contrast and _contrast_at(w, i, b):
             contrast = True  # "don't close the left door, just the right one"
