@@ -901,6 +901,12 @@ PLURALS = _c("plurals", [
     ("open all doors except the left one and the top drawer",
      [D("open", "door", plural=True, excl=(1,)), D("open", "door", ("left",), act=False, neg=True),
       D("open", "drawer", ("top",))]),
+    # side nouns after "except" / "but" are ends of the set, not the object's top and bottom
+    ("open all drawers except the top and bottom",
+     [D("open", "drawer", plural=True, excl=(1, 2)), D("open", "drawer", ("top",), act=False, neg=True),
+      D("open", "drawer", ("bottom",), act=False, neg=True)]),
+    ("open all the drawers but the middle",
+     [D("open", "drawer", plural=True, excl=(1,)), D("open", "drawer", ("middle",), act=False, neg=True)]),
     ("open the two", [D("open", "part", plural=True, count=2, conf="mid")]),
     ("close all three", [D("close", "part", plural=True, count=3)]),
     ("open all drawers except the bottom two",

@@ -14,7 +14,7 @@ if TYPE_CHECKING:
     from .clauses import Clause
 
 __all__ = ["bare_count", "bare_all", "but_excepts", "note_order", "index_range", "negated_place",
-           "DURATION_PRE"]
+           "DURATION_PRE", "ORDER_SIDES"]
 
 _CLAUSE_END = (",", ".", ";", "and", "then", "!", "?")
 
@@ -42,7 +42,8 @@ def bare_count(w: list[str], i: int, b: int, g: list[int] | None = None) -> tupl
     return value, j, noun
 
 
-_ORDER_SIDES = frozenset({"left", "right", "top", "bottom"})
+ORDER_SIDES = frozenset({"left", "right", "top", "bottom"})
+"""Side words an order phrase starts from ("from the left"); also the side nouns of a row's ends."""
 DURATION_PRE = frozenset({"for", "over", "within", "in", "during"})
 """Words before a duration ("over 3 seconds", "in 2 seconds"), skipped with it."""
 
@@ -52,7 +53,7 @@ def note_order(cl: Clause, w: list[str], i: int, m: tuple) -> None:
     plurals move in turn: from the side it names first, else in reading order."""
     if m[0] != "turn":
         return
-    side = next((t for t in w[i:m[1]] if t in _ORDER_SIDES), None)
+    side = next((t for t in w[i:m[1]] if t in ORDER_SIDES), None)
     if side is None and cl.in_turn not in (None, "reading"):
         return  # "from top to bottom one at a time": the side said first stands
     cl.in_turn = side or "reading"
@@ -117,4 +118,6 @@ def but_excepts(last: NounPhrase, w: list[str], i: int, b: int, g: list[int]) ->
     if any(a in ("too", "also") for a in ahead):
         return False
     kind = {h.rstrip("s") for h in last.head}
+    if len(ahead) >= 2 and ahead[1] in ORDER_SIDES | {"middle"} and (len(ahead) == 2 or ahead[2] in _CLAUSE_END):
+        return True  # "all the drawers but the middle": the middle one of them
     return not last.head or any(a in ("one", "ones") or a.rstrip("s") in kind for a in ahead)
