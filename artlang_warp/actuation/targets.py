@@ -47,12 +47,11 @@ class TargetOutcome:
 
 def format_value(x: float, unit: str | None) -> str:
     """A joint value for people: degrees for angles, centimetres for lengths."""
-    x = x + 0.0  # -0.0 prints as 0
-    if unit == "rad":
+    if unit == "rad":  # + 0.0: a -0.0 lower limit prints as 0
         return f"{math.degrees(x) + 0.0:.4g}°"
     if unit == "m":
         return f"{x * 100 + 0.0:.4g} cm"
-    return f"{x:.4g}"
+    return f"{x + 0.0:.4g}"
 
 
 _STEPS = (MagnitudeType.RELATIVE_FRACTION, MagnitudeType.RELATIVE_METRIC)

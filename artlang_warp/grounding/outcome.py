@@ -263,8 +263,8 @@ _TOGGLE_VERBS = frozenset({"toggle"})
 
 def _toggles_opening(d: Directive, anchor: str) -> bool:
     """Whether ``d`` toggles a door, lid or drawer (its part's noun is not a control's)."""
-    return bool(d.verb) and d.verb.split()[0] in _TOGGLE_VERBS and anchor.split()[-1:] != [] \
-        and anchor.split()[-1] not in CONTROL_NOUNS
+    words = anchor.split()
+    return bool(d.verb) and d.verb.split()[0] in _TOGGLE_VERBS and bool(words) and words[-1] not in CONTROL_NOUNS
 
 
 def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: Scene, start: dict,

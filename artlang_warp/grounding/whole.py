@@ -31,19 +31,20 @@ from ..language.lexicon import STATE_ATTRIBUTES
 from .scene import Scene, moving_kinds
 
 __all__ = ["OPENING_NOUNS", "CONTROL_NOUNS", "LIFTED_OPEN", "lifted_by_move", "OPENS_TOGETHER", "set_by_a_turn",
-           "plain_words", "object_category", "object_names", "opening_parts", "control_parts", "switches_object", "names_object", "without_object_words",
-           "means_everything"]
+           "plain_words", "object_category", "object_names", "opening_parts", "control_parts", "switches_object",
+           "names_object", "without_object_words", "means_everything"]
 
 OPENING_NOUNS = frozenset({"door", "drawer", "lid", "flap", "hatch", "cover", "gate", "window", "shutter", "screen"})
 """Last words of the anchor phrases of parts that open and close the object."""
 
 CONTROL_NOUNS = frozenset({"switch", "knob", "button", "dial", "lever", "toggle", "valve", "tap"})
+"""Last words of the anchor phrases of parts that switch the object on and off: "turn on the faucet"
+turns its switch, "turn the oven on" one of its knobs or buttons (never its door)."""
+
 LIFTED_OPEN = frozenset({"lid", "seat", "cover", "cap", "top", "screen", "display", "monitor"})
 """Parts that are lifted open and lowered shut whatever their path ("lower the lid" of a stapler whose
 lid swings back past upright still closes it; "put the lid down" closes a box's flap, whose edge
 goes down either way)."""
-"""Last words of the anchor phrases of parts that switch the object on and off: "turn on the faucet"
-turns its switch, "turn the oven on" one of its knobs or buttons (never its door)."""
 
 SET_BY_A_TURN: dict[str, frozenset[str]] = {
     "heat": frozenset(), "burner": frozenset({"oven"}), "flame": frozenset({"oven"}), "gas": frozenset({"oven"}),

@@ -421,12 +421,14 @@ def read_clause(reader: PhraseReader, cl: Clause) -> None:
     i, b = cl.a, cl.b
     cl.typos = sum(toks.typos[cl.a : cl.b])
     cl.asks = i < b and w[i] in _ASKING
-    which = i < b and w[i] in _WHICH and any(t in lx.COPULAS for t in w[i + 1 : b])
-    cl.asks = cl.asks or which  # "which drawers are open?": asked about every one of them, not an order
     k = _how_question(w, i, b)
     if k is not None:  # "how far is the door open?", "what angle is the lid at?": its state, asked
         cl.asks = cl.how = True
         i = k
+    # "which drawers are open?": asked about every one of them, not an order
+    which = k is None and i + 1 < b and w[i] in _WHICH and reader.np_cont(i + 1, b) \
+        and any(t in lx.COPULAS for t in w[i + 1 : b])
+    cl.asks = cl.asks or which
     # Preamble: politeness, negation, pre-verb amounts ("fully open"), the verb and its particles.
     while i < b:
         tok, tag = w[i], g[i]

@@ -99,9 +99,12 @@ _CALL_OFF = frozenset({("stop",), ("cancel",), ("cancel", "that"), ("cancel", "i
 """Whole commands that call everything off ("stop", "cancel that", "forget it"): no directive."""
 
 
+_CALL_OFF_WORDS = frozenset(w for phrase in _CALL_OFF for w in phrase)
+
+
 def _calls_off(words: list[str]) -> bool:
     """Whether the command's words, less politeness and punctuation, call everything off."""
-    core = tuple(w for w in words if w.isalnum() and not (lx.TAGS.get(w, 0) & lx.FILL and w not in ("stop", "nothing")))
+    core = tuple(w for w in words if w.isalnum() and (w in _CALL_OFF_WORDS or not lx.TAGS.get(w, 0) & lx.FILL))
     return core in _CALL_OFF
 
 
