@@ -30,6 +30,10 @@ AJAR = {"joint_1": 0.6}  # the left door 34° open
     ("what door is open", ["no: the right door is closed", "yes: the left door is 38% open (34.38°)"]),
     ("are any doors open?", ["no: the right door is closed", "yes: the left door is 38% open (34.38°)"]),
     ("is any door closed?", ["yes: the right door is closed", "no: the left door is 38% open (34.38°)"]),
+    ("what is open?", ["no: the right door is closed", "yes: the left door is 38% open (34.38°)",
+                       "no: the drawer is closed"]),
+    ("is anything open?", ["no: the right door is closed", "yes: the left door is 38% open (34.38°)",
+                           "no: the drawer is closed"]),
 ])
 def test_a_question_moves_nothing_and_answers(cabinet, command, answers):
     res = cabinet.ground(command, state=AJAR)

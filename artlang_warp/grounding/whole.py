@@ -206,7 +206,10 @@ def without_object_words(phrase: str, asset: Asset, scene: Scene, encoder: TextE
     return phrase
 
 
-_EVERYTHING_WORDS = frozenset({"everything", "all", "every", "each", "anything", "whole", "entire", "whatever"})
+_EVERYTHING_WORDS = frozenset({"everything", "all", "every", "each", "anything", "whole", "entire", "whatever",
+                               "something", "what"})
+"""Words of a plural without a noun that take in every part ("what" and "something" of a question:
+"what is open?", "is something open?")."""
 
 
 def means_everything(d: Directive) -> bool:

@@ -202,6 +202,8 @@ def _unit_of_amount(reader: PhraseReader, a: int, i: int) -> bool:
 
 _ASKING = frozenset({"is", "are", "was", "were"})
 _WHICH = frozenset({"which", "what"})
+_IS = frozenset({"is", "are", "'s", "s"})
+"""The copula after a question word, written out or contracted ("what's open")."""
 """Question words that, with a copula after them, ask about parts ("which door is open?")."""
 
 
@@ -426,8 +428,8 @@ def read_clause(reader: PhraseReader, cl: Clause) -> None:
         cl.asks = cl.how = True
         i = k
     # "which drawers are open?": asked about every one of them, not an order
-    which = k is None and i + 1 < b and w[i] in _WHICH and reader.np_cont(i + 1, b) \
-        and any(t in lx.COPULAS for t in w[i + 1 : b])
+    which = k is None and i + 1 < b and w[i] in _WHICH and (reader.np_cont(i + 1, b) or w[i + 1] in _IS) \
+        and any(t in lx.COPULAS or t in _IS for t in w[i + 1 : b])  # "which door is open?", "what's open?"
     cl.asks = cl.asks or which
     # Preamble: politeness, negation, pre-verb amounts ("fully open"), the verb and its particles.
     while i < b:
@@ -497,12 +499,19 @@ def read_clause(reader: PhraseReader, cl: Clause) -> None:
             break
         break
     _read_body(reader, cl, i)
+    if which and not cl.nps:  # "what is open?": about everything; "open" the state asked, not an order
+        everything = NounPhrase(cl.a)
+        everything.quant, everything.head_plural, everything.end = "everything", True, cl.a + 1
+        cl.nps.append(everything)
+        cl.verb_words = []
     if cl.asks:
-        for np in cl.nps:  # "which door is open?", "is any drawer open?": each one of them is answered
-            if which and np.head and not np.neg:
+        for np in cl.nps:  # "which door is open?", "is any drawer open?", "is anything open?": each one is answered
+            if which and not np.neg and np.pron is None:
                 np.head_plural = True
             if np.quant == "any":
                 np.quant = "all"
+            elif np.quant is None and not np.head and w[np.start] in ("anything", "something"):
+                np.quant, np.head_plural = "everything", True
     if cl.lemma == "give":
         _give(reader, cl)
 
