@@ -35,7 +35,7 @@ bench: venv
 # a working copy under .cache/fuzz). FUZZ_RUNS scales both runs.
 FUZZ_RUNS ?= 20000
 fuzz: venv
-	$(BIN)/python -m pip install --quiet -c constraints.txt '.[fuzz]'
+	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[fuzz]'
 	rm -rf .cache/fuzz && mkdir -p .cache/fuzz && cp -r tests/fuzz/corpus/parser tests/fuzz/corpus/urdf .cache/fuzz/
 	$(BIN)/python tests/fuzz/fuzz_parser.py -atheris_runs=$(FUZZ_RUNS) .cache/fuzz/parser
 	$(BIN)/python tests/fuzz/fuzz_urdf.py -atheris_runs=$$(( $(FUZZ_RUNS) / 4 )) .cache/fuzz/urdf

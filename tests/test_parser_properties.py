@@ -99,6 +99,16 @@ def test_any_text_gives_graph_or_parse_error(text: str) -> None:
     _parse_or_error(text)
 
 
+@pytest.mark.parametrize("text", [
+    "could you plI\x00\x00\x00\x00\x00\x00\x00\x00\x00nsot\x00\x00",  # a typo of "not" last: no place after it
+    "open the drawers not",
+    "close the doors that are not",
+])
+def test_inputs_the_fuzzer_found(text: str) -> None:
+    """Inputs `make fuzz` found crashing the parser; each gives a graph or a ParseError."""
+    _parse_or_error(text)
+
+
 @SETTINGS
 @given(st.lists(st.sampled_from(_WORDS), min_size=1, max_size=40).map(" ".join))
 def test_lexicon_word_soup(text: str) -> None:

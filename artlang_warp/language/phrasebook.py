@@ -59,6 +59,8 @@ class PhraseTable:
 
     def match(self, w: list[str], i: int, n: int) -> tuple[object, int] | None:
         """Longest phrase starting at ``w[i]`` within ``w[:n]``: (payload, index after it), or None."""
+        if i >= n:
+            return None
         entry = self._index.get(w[i])
         if entry is None:
             return None

@@ -660,7 +660,7 @@ class PhraseReader(AmountReader):
     def place_at(self, j: int, n: int) -> tuple[object, int] | None:
         """The position phrase with no noun after it that starts at j ("on the left", "at the top"):
         (payload, index after), or None."""
-        pos = lx.POSITION_PHRASES.match(self.w, j, n)
+        pos = lx.POSITION_PHRASES.match(self.w, j, n) if j < n else None
         return pos if pos is not None and not self.noun_follows(pos[1], n) else None
 
     def position(self, np: NounPhrase, j: int, pos: tuple[object, int]) -> int:
