@@ -25,7 +25,6 @@ Every kernel's logits are checked against torch's product. Writes JSON with the 
 
 from __future__ import annotations
 
-import argparse
 import os
 import sys
 from pathlib import Path
@@ -120,11 +119,9 @@ def _rows_unrolled_kernel():
 
 
 def parse_args(argv=None):
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--device", default="cpu", help="cpu or cuda:0")
-    p.add_argument("--quick", action="store_true", help="small sizes (smoke test)")
-    p.add_argument("--repeats", type=int, default=10, help="timed calls per row")
-    p.add_argument("--out", default=None, help="JSON path (default benchmarks/out/pool_forms_<device>.json)")
+    from forms import form_args
+
+    p = form_args(__doc__, "pool_forms")
     p.add_argument("--profile", action="store_true", help="print the host profile of 50 small forward calls")
     return p.parse_args(argv)
 

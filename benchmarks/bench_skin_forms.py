@@ -21,7 +21,6 @@ device's name.
 
 from __future__ import annotations
 
-import argparse
 import os
 import sys
 from pathlib import Path
@@ -35,11 +34,9 @@ import numpy as np  # noqa: E402
 
 
 def parse_args(argv=None):
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--device", default="cpu", help="cpu or cuda:0")
-    p.add_argument("--quick", action="store_true", help="small sizes (smoke test)")
-    p.add_argument("--repeats", type=int, default=10, help="timed calls per row")
-    p.add_argument("--out", default=None, help="JSON path (default benchmarks/out/skin_forms_<device>.json)")
+    from forms import form_args
+
+    p = form_args(__doc__, "skin_forms")
     return p.parse_args(argv)
 
 

@@ -3,10 +3,21 @@ printed as they are measured and written as one JSON report."""
 
 from __future__ import annotations
 
+import argparse
 import json
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+def form_args(doc: str, stem: str) -> argparse.ArgumentParser:
+    """The arguments both forms benchmarks take (``doc`` their docstring, ``stem`` their JSON name)."""
+    p = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--device", default="cpu", help="cpu or cuda:0")
+    p.add_argument("--quick", action="store_true", help="small sizes (smoke test)")
+    p.add_argument("--repeats", type=int, default=10, help="timed calls per row")
+    p.add_argument("--out", default=None, help=f"JSON path (default benchmarks/out/{stem}_<device>.json)")
+    return p
 
 
 class FormRows:

@@ -71,7 +71,7 @@ def launch_mode(request, monkeypatch):
     CUDA devices only (the shape whose block size and shared memory only a GPU exercises); on CUDA
     'serial' runs the default plan at its shipped shapes."""
     if request.param == "mixed":
-        monkeypatch.setattr(pooling_module, "_plan", lambda dev, half: pooling_module._default_plan(True, half))
+        monkeypatch.setattr(pooling_module, "_plan", lambda dev: pooling_module._default_plan(True))
         monkeypatch.setattr(pooling_module, "TILE_SHAPE", SMALL_TILES)
         monkeypatch.setattr(pooling_module, "LANE_SHAPE", SMALL_LANES)
         monkeypatch.setattr(wp.config, "enable_cpu_blocks", True)  # the lanes of a block, on the CPU too

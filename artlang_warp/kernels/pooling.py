@@ -581,14 +581,14 @@ class _Plan:
     """The feature gradient as a tile kernel (else one thread per row)."""
 
 
-def _plan(device, half: bool) -> _Plan:
-    """The kernel of each product for ``device`` and the feature storage."""
+def _plan(device) -> _Plan:
+    """The kernel of each product on ``device`` (the same for float32 and float16 features)."""
     if TILED is not None:
         return _Plan("tiles" if TILED else "rows", bool(TILED), bool(TILED))
-    return _default_plan(bool(device.is_cuda), half)
+    return _default_plan(bool(device.is_cuda))
 
 
-def _default_plan(cuda: bool, half: bool) -> _Plan:
+def _default_plan(cuda: bool) -> _Plan:
     """The default (``TILED`` None) kernel of each product on a GPU or the CPU."""
     if not cuda:
         return _Plan("rows", False, False)
@@ -705,16 +705,16 @@ def _pool_forward(queries, features, weights, part_ids, part_count: int, tau: fl
     if not (isinstance(tau, (float, int)) and np.isfinite(tau) and tau > 0):
         raise KernelError(f"tau must be a positive finite number, got {tau!r}")
     rows, N, D = _feature_rows(features, device)
-    plan = _plan(device, rows.dtype == wp.float16)
+    plan = _plan(device)
     qpad, Q = _query_rows(queries, D)
     layouts = _QueryLayouts(qpad, device)
+    empty = Q == 0 or part_count == 0 or N == 0
     # on a GPU the segment pass validates the ids and weights on the device, so the one read-back of
     # its counts comes after every launch instead of two host synchronisations before the first
-    fused = _checks_on_device(device) and Q > 0 and part_count > 0 and N > 0
+    fused = _checks_on_device(device) and not empty
     w, ids = _segments(weights, part_ids, N, part_count, device, check=not fused)
     Qp, K = layouts.count, part_count
     logits = output_array((Qp, N), float, device)
-    empty = Q == 0 or K == 0 or N == 0
     if not empty:
         # the big product first: a GPU reads the features while the host sets up the rest
         _launch_logits(rows, layouts, logits, plan, 1.0 / float(tau), device)

@@ -14,7 +14,7 @@ if TYPE_CHECKING:
     from .clauses import Clause
 
 __all__ = ["bare_count", "bare_all", "but_excepts", "note_order", "index_range", "negated_place",
-           "DURATION_PRE", "ORDER_SIDES"]
+           "DURATION_PRE", "SET_PLACES"]
 
 _CLAUSE_END = (",", ".", ";", "and", "then", "!", "?")
 
@@ -43,7 +43,9 @@ def bare_count(w: list[str], i: int, b: int, g: list[int] | None = None) -> tupl
 
 
 ORDER_SIDES = frozenset({"left", "right", "top", "bottom"})
-"""Side words an order phrase starts from ("from the left"); also the side nouns of a row's ends."""
+"""Side words an order phrase starts from ("from the left")."""
+SET_PLACES = ORDER_SIDES | {"middle"}
+"""Side nouns that, left out of a set, name a place in it ("all drawers except the top and bottom")."""
 DURATION_PRE = frozenset({"for", "over", "within", "in", "during"})
 """Words before a duration ("over 3 seconds", "in 2 seconds"), skipped with it."""
 
@@ -118,6 +120,6 @@ def but_excepts(last: NounPhrase, w: list[str], i: int, b: int, g: list[int]) ->
     if any(a in ("too", "also") for a in ahead):
         return False
     kind = {h.rstrip("s") for h in last.head}
-    if len(ahead) >= 2 and ahead[1] in ORDER_SIDES | {"middle"} and (len(ahead) == 2 or ahead[2] in _CLAUSE_END):
+    if len(ahead) >= 2 and ahead[1] in SET_PLACES and (len(ahead) == 2 or ahead[2] in _CLAUSE_END):
         return True  # "all the drawers but the middle": the middle one of them
     return not last.head or any(a in ("one", "ones") or a.rstrip("s") in kind for a in ahead)

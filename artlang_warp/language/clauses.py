@@ -11,8 +11,8 @@ import math
 
 from . import lexicon as lx
 from .graph import Frame
-from .clause_marks import (DURATION_PRE, ORDER_SIDES as _ORDER_SIDES, bare_all, bare_count, but_excepts, index_range,
-                           negated_place, note_order)
+from .clause_marks import (DURATION_PRE, SET_PLACES, bare_all, bare_count, but_excepts, index_range, negated_place,
+                           note_order)
 from .numbers import parse_number
 from .phrases import Amount, NounPhrase, PhraseReader
 from .tokens import Tokens
@@ -802,7 +802,7 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                 prev = open_nps[-1] if open_nps else None
                 np.except_and = not except_next and prev is not None and prev.conj_after and (prev.except_ or prev.except_and)
                 if (np.except_ or np.except_and) and len(np.head) == 1 and np.head[0] in np.mods \
-                        and np.head[0] in _ORDER_SIDES | {"middle"}:
+                        and np.head[0] in SET_PLACES:
                     np.head = []  # "all drawers except the top and bottom": the bottom one of them, not a part
                 np.disjunct = disj
                 neg_next = except_next = False
