@@ -11,12 +11,15 @@ and the logits written. Rows:
   ``features @ queries.T`` (cuBLAS, TF32 off);
 * the logits kernels: one thread per row (as shipped, and loading four vec4 per step), the
   tile-matmul kernel at the shipped tile shape, the lane kernel
-  (:func:`artlang_warp.kernels.pooling_tiles.lane_logits_kernel`, the CUDA default) at several shapes,
-  and a staged kernel (rows staged through shared memory, one column of padding; defined here, not
-  shipped: slower than the lanes) at several shapes, CUDA only;
+  (:func:`artlang_warp.kernels.pooling_tiles.lane_logits_kernel`, the CUDA default) in its forms
+  (4-byte or wide loads, run-time or fixed column count, one thread per slot or every thread adding
+  the lanes' sums) at several extents, and with ``--staged`` a staged kernel (rows staged through
+  shared memory, one column of padding; defined here, not shipped: slower than the lanes), CUDA only;
 * float16 feature storage through the same kernels;
-* the whole forward at N = 1M under several chunk lengths of the segment reductions (sorted and
-  shuffled part ids), CUDA only;
+* the query gradient Gᵀ F by its kernels: one thread per (query block, column) with 4-byte loads
+  (defined here, the form before wide loads) and with wide loads (shipped), and the tile kernel;
+* with ``--segment-sweep``, the whole forward at N = 1M under several chunk lengths of the segment
+  reductions (sorted and shuffled part ids), CUDA only;
 * the whole ``pool_logsumexp`` forward at N = 4,096 (the wrapper's cost beyond the kernels) with and
   without its input checks.
 
@@ -37,8 +40,33 @@ os.environ.setdefault("WARP_CACHE_PATH", str(ROOT / ".cache" / "warp"))
 
 STAGED_SHAPES = [(128, 2, 32), (128, 1, 32), (128, 2, 16), (256, 2, 16)]
 """(block_dim, rows per thread, columns) of the staged kernel rows."""
-LANE_SHAPES = [(128, 4), (128, 8), (128, 16), (256, 8), (64, 8), (128, 32)]
-"""(block_dim, lanes per row) of the lane kernel rows."""
+def _lane_shapes():
+    """The lane kernel's forms timed: the previous default (4-byte loads, a run-time column loop, one
+    thread per slot adding the lanes' sums), then each change alone and together at several extents."""
+    from artlang_warp.kernels.pooling_tiles import LaneShape
+
+    full = {"wide_loads": True, "fixed_columns": True, "spread_sum": True}
+    return [
+        LaneShape(64, 8),
+        LaneShape(64, 8, wide_loads=True),
+        LaneShape(64, 8, wide_loads=True, spread_sum=True),
+        LaneShape(64, 8, wide_loads=True, fixed_columns=True),
+        LaneShape(64, 8, **full),
+        LaneShape(32, 8, **full),
+        LaneShape(128, 8, **full),
+        LaneShape(64, 8, rows=8, **full),
+        LaneShape(128, 8, rows=2, **full),
+        LaneShape(256, 8, rows=2, **full),
+        LaneShape(64, 4, **full),
+        LaneShape(128, 4, **full),
+        LaneShape(128, 16, rows=8, **full),
+    ]
+
+
+def _lane_label(shape) -> str:
+    forms = [name for name, on in (("wide", shape.wide_loads), ("fixed D", shape.fixed_columns),
+                                   ("spread sum", shape.spread_sum)) if on]  # fmt: skip
+    return f"lanes {shape.block_dim}×{shape.lanes}, {shape.rows} rows" + (", " + ", ".join(forms) if forms else "")
 
 
 def _staged_kernel(block_dim: int, rows_per_thread: int, columns: int):
@@ -118,11 +146,78 @@ def _rows_unrolled_kernel():
     return pool_logits_rows_unrolled
 
 
+def _grad_queries_plain_kernel():
+    """The query gradient kernel with 4-byte loads (the form before wide loads), for comparison."""
+    import warp as wp
+
+    @wp.kernel(module="unique")
+    def pool_grad_queries_plain(
+        features: wp.array2d(dtype=wp.vec4),
+        grad_dots: wp.array2d(dtype=wp.vec4),
+        chunk: int,
+        grad_blocks_out: wp.array2d(dtype=wp.mat44),
+    ):
+        qb, c, d4 = wp.tid()
+        ga = 2 * qb
+        start = c * chunk
+        end = wp.min(start + chunk, features.shape[0])
+        acc_a = wp.mat44(0.0)
+        acc_b = wp.mat44(0.0)
+        for n in range(start, end):
+            f = features[n, d4]
+            acc_a += wp.outer(grad_dots[n, ga], f)
+            acc_b += wp.outer(grad_dots[n, ga + 1], f)
+        wp.atomic_add(grad_blocks_out, ga, d4, acc_a)
+        wp.atomic_add(grad_blocks_out, ga + 1, d4, acc_b)
+
+    return pool_grad_queries_plain
+
+
+def _grad_query_rows(add, timed, pooling, tiles, feats, queries, dev, g):
+    """The query gradient Gᵀ F (reads the features once more) by its kernels, float32 features."""
+    import torch
+    import warp as wp
+
+    N, D = feats.shape
+    Qp = 8 * -(-queries.shape[0] // 8)
+    grad = torch.rand(N, Qp, generator=g).to(feats.device) / N
+    ref = grad.T @ feats
+    rows_w, grad_w = wp.from_torch(feats), wp.from_torch(grad)
+    G, D4 = Qp // 4, D // 4
+    chunk = pooling._chunk_for(N, G // 2 * D4, dev, 64, 4096, cpu_chunk=64)
+    blocks = wp.zeros((G, D4), dtype=wp.mat44, device=dev)
+    gdots = grad_w.reshape((N, G, 4)).view(wp.vec4)
+    moved = N * D * 4 + N * Qp * 4
+
+    def by(kernel):
+        blocks.zero_()
+        wp.launch(kernel, dim=(G // 2, -(-N // chunk), D4), inputs=[pooling._as_vec4(rows_w), gdots, chunk],
+                  outputs=[blocks], device=dev)  # fmt: skip
+
+    def diff() -> float:
+        got = wp.to_torch(blocks).transpose(1, 2).reshape(Qp, D)
+        return float((got - ref).abs().max())
+
+    plain = _grad_queries_plain_kernel()
+    add("f32 grad queries: one thread per (block, column), 4-byte loads", timed(lambda: by(plain)), moved, diff())
+    add("f32 grad queries: one thread per (block, column), wide loads (shipped)",
+        timed(lambda: by(pooling._pool_grad_queries_kernel)), moved, diff())  # fmt: skip
+    out = wp.zeros((Qp, D), dtype=float, device=dev)
+
+    def tiled():
+        out.zero_()
+        tiles.launch_grad_queries(rows_w, grad_w, out, pooling.TILE_SHAPE, dev)
+
+    add("f32 grad queries: tile kernel", timed(tiled), moved, float((wp.to_torch(out) - ref).abs().max()))
+
+
 def parse_args(argv=None):
     from forms import form_args
 
     p = form_args(__doc__, "pool_forms")
     p.add_argument("--profile", action="store_true", help="print the host profile of 50 small forward calls")
+    p.add_argument("--staged", action="store_true", help="also time the staged kernel (CUDA)")
+    p.add_argument("--segment-sweep", action="store_true", help="also time the segment-chunk sweep (CUDA)")
     return p.parse_args(argv)
 
 
@@ -209,14 +304,14 @@ def main(argv=None) -> int:
         add(f"{label} logits: tile matmul {shape.rows}×{shape.columns}, {shape.block_dim} threads",
             timed(lambda: tiles.launch_logits(rows_w, qrows, 1.0 / tau, logits, shape, dev)), moved, diff())
         features_v4 = pooling._as_vec4(rows_w)
-        for block, lanes in [(1, 1)] if dev.is_cpu else LANE_SHAPES:
+        for lane_shape in [tiles.LaneShape(1, 1)] if dev.is_cpu else _lane_shapes():
 
-            def lanes_call(s=tiles.LaneShape(block, lanes)):
+            def lanes_call(s=lane_shape):
                 tiles.launch_logits_lanes(features_v4, blocks, 1.0 / tau, logits, s, dev)
 
-            add(f"{label} logits: lanes, {block} threads, {lanes} per row", timed(lanes_call), moved, diff())
+            add(f"{label} logits: {_lane_label(lane_shape)}", timed(lanes_call), moved, diff())
         # CUDA only: on the CPU a block is one thread
-        for block, per_thread, columns in [] if dev.is_cpu else STAGED_SHAPES:
+        for block, per_thread, columns in STAGED_SHAPES if args.staged and not dev.is_cpu else []:
 
             def staged_call(k=_staged_kernel(block, per_thread, columns), b=block, r=block * per_thread, c=columns):
                 wp.launch_tiled(k, dim=(qcols.shape[0], -(-N // r)), inputs=[rows_w, qcols, 1.0 / tau, -(-D // c)],
@@ -225,7 +320,8 @@ def main(argv=None) -> int:
             add(f"{label} logits: staged {block} threads × {per_thread} rows, {columns} columns", timed(staged_call),
                 moved, diff())  # fmt: skip
 
-    if not dev.is_cpu:
+    _grad_query_rows(add, timed, pooling, tiles, feats32, queries, dev, g)
+    if args.segment_sweep and not dev.is_cpu:
         _segment_sweep(bench, add, pool_logsumexp, pooling, feats32, queries, tau, g)
 
     small = 4096

@@ -8,7 +8,7 @@ import scipy.linalg
 import warp as wp
 
 from artlang_warp.errors import KernelError
-from artlang_warp.kernels import part_transforms, skin
+from artlang_warp.kernels import part_transforms, skin, skinning
 from artlang_warp.kernels._warp import cuda_devices
 from artlang_warp.kernels.reference import (
     part_transforms_reference,
@@ -91,12 +91,31 @@ def test_twist_exponential_matches_expm(xi, theta):
 
 @pytest.mark.parametrize("device", DEVICES)
 @pytest.mark.parametrize("K,B", [(1, 1), (7, 4), (24, 33)])
-def test_part_transforms_match_reference(device, K, B):
+@pytest.mark.parametrize("tree", [None, True, False], ids=["default", "tree", "ordered"])
+def test_part_transforms_match_reference(device, K, B, tree, monkeypatch):
+    # both kernels on every device: one thread per (configuration, link) walking to the root (the
+    # CUDA default) and one per configuration walking the links in order (the CPU default)
+    monkeypatch.setattr(skinning, "TRANSFORMS_TREE", tree)
     rng = np.random.default_rng(K * 100 + B)
     chain = random_chain(rng, K, B)
     got = part_transforms(*chain, device=device)
     assert got.shape == (B, K, 4, 4) and got.dtype == np.float32
     np.testing.assert_allclose(got, part_transforms_reference(*chain), atol=SKIN_ATOL)
+
+
+@pytest.mark.parametrize("device", DEVICES)
+@pytest.mark.parametrize("tree", [True, False], ids=["tree", "ordered"])
+def test_deep_serial_chain_matches_reference(device, tree, monkeypatch):
+    # a 40-link chain, each link hanging from the one before: the tree kernel walks 40 ancestors
+    monkeypatch.setattr(skinning, "TRANSFORMS_TREE", tree)
+    rng = np.random.default_rng(40)
+    parents, twists, J0, q0, q = random_chain(rng, 40, 5)
+    parents = np.arange(-1, 39, dtype=np.int32)
+    J0[:, :3, :3] = np.eye(3)  # short offsets, so the chain stays near metre scale
+    J0[:, :3, 3] *= 0.1
+    chain = parents, twists, J0, q0, q
+    got = part_transforms(*chain, device=device)
+    np.testing.assert_allclose(got, part_transforms_reference(*chain), atol=10 * SKIN_ATOL)
 
 
 @pytest.mark.parametrize("device", DEVICES)
@@ -225,3 +244,10 @@ def test_skin_writes_into_out_buffers(device):
         skin(*chain, verts, ids, normals, device=device, out=smaller)
     with pytest.raises(KernelError, match=r"out\.normals"):
         skin(*chain, verts, ids, normals, device=device, out=skin(*chain, verts, ids, device=device, return_warp=True))
+    # the skinning kernel reads the transforms with 16-byte loads: a buffer that starts off that
+    # alignment is refused, not read out of line
+    block = wp.empty(3 * 5 + 1, dtype=wp.mat44, device=device)
+    shifted = wp.array(ptr=block.ptr + 4, shape=(3, 5), dtype=wp.mat44, device=device, deleter=None)
+    odd = skinning.SkinResult(shifted, first.vertices, first.normals)
+    with pytest.raises(KernelError, match=r"out\.transforms.*16-byte aligned"):
+        skin(*chain, verts, ids, normals, device=device, out=odd)

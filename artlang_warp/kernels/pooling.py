@@ -40,6 +40,7 @@ import warp as wp
 from artlang_warp.config import DEFAULT_GROUNDING
 from artlang_warp.errors import KernelError
 from artlang_warp.kernels import pooling_tiles as _tiles
+from artlang_warp.kernels import wide_loads
 from artlang_warp.kernels._warp import (
     check_index_range,
     check_nonnegative,
@@ -79,6 +80,17 @@ def _as_float4(v: _vec4h) -> wp.vec4:
     return wp.vec4(float(v[0]), float(v[1]), float(v[2]), float(v[3]))
 
 
+@wp.func
+def _load_float4(a: wp.array2d(dtype=wp.vec4), i: int, j: int) -> wp.vec4:
+    # one 16-byte load on CUDA (see wide_loads; the feature rows are aligned by _feature_rows)
+    return wide_loads.load_vec4(a, i, j)
+
+
+@wp.func
+def _load_float4(a: wp.array2d(dtype=_vec4h), i: int, j: int) -> wp.vec4:
+    return _as_float4(wide_loads.load_vec4h(a, i, j))
+
+
 @wp.kernel
 def _pool_logits_kernel(
     # inputs
@@ -95,7 +107,7 @@ def _pool_logits_kernel(
     acc_a = wp.vec4(0.0)
     acc_b = wp.vec4(0.0)
     for c in range(features.shape[1]):
-        f = _as_float4(features[n, c])
+        f = _load_float4(features, n, c)
         acc_a += query_blocks[ga, c] * f
         acc_b += query_blocks[ga + 1, c] * f
     q0 = 4 * ga
@@ -338,9 +350,9 @@ def _pool_grad_queries_kernel(
     acc_a = wp.mat44(0.0)
     acc_b = wp.mat44(0.0)
     for n in range(start, end):
-        f = _as_float4(features[n, d4])
-        acc_a += wp.outer(grad_dots[n, ga], f)
-        acc_b += wp.outer(grad_dots[n, ga + 1], f)
+        f = _load_float4(features, n, d4)
+        acc_a += wp.outer(wide_loads.load_vec4(grad_dots, n, ga), f)
+        acc_b += wp.outer(wide_loads.load_vec4(grad_dots, n, ga + 1), f)
     wp.atomic_add(grad_blocks_out, ga, d4, acc_a)
     wp.atomic_add(grad_blocks_out, ga + 1, d4, acc_b)
 
@@ -427,7 +439,7 @@ def _prototype_sums_kernel(
                     wp.atomic_add(sums_out, run_part, d4, run)
                 run_part = k
                 run = wp.vec4(0.0)
-            run += w * _as_float4(features[n, d4])
+            run += w * _load_float4(features, n, d4)
     if run_part >= 0:
         wp.atomic_add(sums_out, run_part, d4, run)
 
@@ -495,6 +507,8 @@ def _feature_rows(features, device) -> tuple[wp.array, int, int]:
         arr = to_warp(a, "features", dtype=wp.float32, allow=(wp.float16,), shape=(N, None), device=device)
     if N and D == 0:
         raise KernelError("features: feature dimension must be at least 1")
+    if arr.ptr % (16 if arr.dtype == wp.float32 else 8):
+        arr = wp.clone(arr)  # the kernels load whole vec4 rows (see wide_loads); a view at an odd offset is not
     return arr, N, D
 
 

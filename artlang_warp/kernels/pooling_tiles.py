@@ -27,6 +27,8 @@ from dataclasses import dataclass
 
 import warp as wp
 
+from artlang_warp.kernels import wide_loads
+
 __all__ = ["TileShape", "DEFAULT_TILE_SHAPE", "tile_kernels", "LaneShape", "DEFAULT_LANE_SHAPE", "lane_logits_kernel"]
 
 QUERIES_PER_TILE = 8
@@ -121,12 +123,24 @@ def tile_kernels(shape: TileShape, feature_dtype) -> TileKernels:
 
 @dataclass(frozen=True)
 class LaneShape:
-    """Extents of the lane logits kernel (compile-time constants of it)."""
+    """Extents and forms of the lane logits kernel (compile-time constants of it)."""
 
     block_dim: int = 64
     """Threads per block."""
     lanes: int = 8
-    """Threads sharing each feature row; a block multiplies 4 · block_dim / lanes rows."""
+    """Threads sharing each feature row; a block multiplies rows · block_dim / lanes rows."""
+    rows: int = 4
+    """Feature rows per thread: every load of the queries' components serves this many rows."""
+    fixed_columns: bool = False
+    """Compile the feature width into the kernel (one kernel per width), so the column loop has a
+    known trip count the compiler can unroll and schedule loads ahead in."""
+    spread_sum: bool = False
+    """Add the lanes' partial sums as a (rows, 8, slots, lanes) float tile, every thread adding some
+    of the outputs, instead of as a (slots, lanes) tile of (rows × 8) matrices, which one thread per
+    slot adds."""
+    wide_loads: bool = False
+    """Load features and query blocks with one 16-byte (float16: 8-byte) load per vec4
+    (:mod:`artlang_warp.kernels.wide_loads`; the arrays must be aligned) instead of four 4-byte ones."""
 
 
 DEFAULT_LANE_SHAPE = LaneShape()
@@ -134,25 +148,64 @@ DEFAULT_LANE_SHAPE = LaneShape()
 float32 logits at N = 1M, D = 512, Q = 8, against 1.20 ms at 128 threads × 4 or 8 lanes, 1.48 ms at
 256 × 8, 1.74 ms at 16 lanes and 3.22 ms at 32."""
 
-_mat48 = wp.types.matrix(shape=(4, QUERIES_PER_TILE), dtype=wp.float32)
-
 
 @functools.cache
-def lane_logits_kernel(shape: LaneShape, feature_dtype) -> wp.Kernel:
+def lane_logits_kernel(shape: LaneShape, feature_dtype, columns: int | None = None) -> wp.Kernel:
     """Logits L[q, n] = Σ_d T[q, d] F[n, d] / τ with ``lanes`` threads splitting each row of F.
 
     Lane j of a row multiplies the row's vec4 columns j, j + lanes, j + 2·lanes, …, so the lanes of
     a row read consecutive 16-byte words (8 lanes: one 128-byte line per row and load) where one
-    thread per row would read addresses a whole row apart. Each thread does this for 4 rows (rows
-    slot, slot + S, slot + 2S, slot + 3S of the block, S = block_dim / lanes), so every load of the
-    8 queries' components (two 4×4 blocks) serves 4 rows. The lanes' partial sums, a 4 × 8 matrix
-    per thread, are added by a tile reduction over the lanes of each slot, and the lanes write the
-    4 rows' logits. ``feature_dtype`` is the vec4 or vec4h feature storage.
+    thread per row would read addresses a whole row apart. Each thread does this for ``rows`` rows
+    (rows slot, slot + S, slot + 2S, … of the block, S = block_dim / lanes), so every load of the
+    8 queries' components (two 4×4 blocks) serves that many rows. The lanes' partial sums, a
+    rows × 8 matrix per thread, are added by a tile reduction over the lanes of each slot, and the
+    lanes write the rows' logits. ``feature_dtype`` is the vec4 or vec4h feature storage;
+    ``columns`` (vec4 columns of F) is required with ``shape.fixed_columns`` and ignored otherwise.
     """
-    B, L = shape.block_dim, shape.lanes
+    B, L, R = shape.block_dim, shape.lanes, shape.rows
     if B % L:
         raise ValueError(f"block_dim {B} must be a multiple of lanes {L}")
+    if shape.fixed_columns and not columns:
+        raise ValueError("a lane kernel with fixed columns needs the column count")
     S = B // L
+    FIXED = bool(shape.fixed_columns)
+    COLS = int(columns or 0) if FIXED else 0
+    STEPS = -(-COLS // L)
+    GUARD = FIXED and COLS % L != 0
+    SPREAD = bool(shape.spread_sum)
+    WIDE = bool(shape.wide_loads)
+    load_row = wide_loads.load_vec4 if feature_dtype == wp.vec4 else wide_loads.load_vec4h
+    acc_t = wp.types.matrix(shape=(R, 4), dtype=wp.float32)
+    part_t = wp.types.matrix(shape=(R, QUERIES_PER_TILE), dtype=wp.float32)
+
+    @wp.func
+    def lane_step(
+        features: wp.array2d(dtype=feature_dtype),
+        query_blocks: wp.array2d(dtype=wp.mat44),
+        ga: int,
+        n0: int,
+        c: int,
+        acc_a: acc_t,
+        acc_b: acc_t,
+    ):
+        last = features.shape[0] - 1
+        if wp.static(WIDE):
+            qa = wide_loads.load_mat44(query_blocks, ga, c)
+            qc = wide_loads.load_mat44(query_blocks, ga + 1, c)
+        else:
+            qa = query_blocks[ga, c]
+            qc = query_blocks[ga + 1, c]
+        for r in range(wp.static(R)):
+            # rows past the end repeat the last one (their sums are not written)
+            n = wp.min(n0 + r * S, last)
+            f = wp.vec4(0.0)
+            if wp.static(WIDE):
+                f = wp.vec4(load_row(features, n, c))
+            else:
+                f = wp.vec4(features[n, c])
+            acc_a[r] = acc_a[r] + qa * f
+            acc_b[r] = acc_b[r] + qc * f
+        return acc_a, acc_b
 
     @wp.kernel(module="unique")
     def pool_logits_lanes(
@@ -167,53 +220,41 @@ def lane_logits_kernel(shape: LaneShape, feature_dtype) -> wp.Kernel:
         slot = lane // L
         first = lane - slot * L
         N = features.shape[0]
-        n0 = rb * 4 * S + slot
-        # rows past the end repeat the last one (their sums are not written)
-        r0 = wp.min(n0, N - 1)
-        r1 = wp.min(n0 + S, N - 1)
-        r2 = wp.min(n0 + 2 * S, N - 1)
-        r3 = wp.min(n0 + 3 * S, N - 1)
+        n0 = rb * R * S + slot
         ga = 2 * qb
-        a0 = wp.vec4(0.0)
-        b0 = wp.vec4(0.0)
-        a1 = wp.vec4(0.0)
-        b1 = wp.vec4(0.0)
-        a2 = wp.vec4(0.0)
-        b2 = wp.vec4(0.0)
-        a3 = wp.vec4(0.0)
-        b3 = wp.vec4(0.0)
-        for c in range(first, features.shape[1], L):
-            qa = query_blocks[ga, c]
-            qc = query_blocks[ga + 1, c]
-            f0 = wp.vec4(features[r0, c])
-            f1 = wp.vec4(features[r1, c])
-            f2 = wp.vec4(features[r2, c])
-            f3 = wp.vec4(features[r3, c])
-            a0 += qa * f0
-            b0 += qc * f0
-            a1 += qa * f1
-            b1 += qc * f1
-            a2 += qa * f2
-            b2 += qc * f2
-            a3 += qa * f3
-            b3 += qc * f3
-        partial = _mat48(0.0)
-        for j in range(wp.static(4)):
-            partial[0, j] = a0[j]
-            partial[0, j + 4] = b0[j]
-            partial[1, j] = a1[j]
-            partial[1, j + 4] = b1[j]
-            partial[2, j] = a2[j]
-            partial[2, j + 4] = b2[j]
-            partial[3, j] = a3[j]
-            partial[3, j + 4] = b3[j]
-        sums = wp.tile_sum(wp.tile_reshape(wp.tile(partial, preserve_type=True), shape=(S, L)), axis=1)
-        total = wp.tile_extract(sums, slot)
-        for s in range(first, 4, L):
-            n = n0 + s * S
-            if n < N:
-                for j in range(wp.static(QUERIES_PER_TILE)):
-                    logits_out[QUERIES_PER_TILE * qb + j, n] = total[s, j] * inv_tau
+        acc_a = acc_t(0.0)
+        acc_b = acc_t(0.0)
+        if wp.static(FIXED):
+            for i in range(wp.static(STEPS)):
+                c = first + i * L
+                if wp.static(GUARD):
+                    if c < COLS:
+                        acc_a, acc_b = lane_step(features, query_blocks, ga, n0, c, acc_a, acc_b)
+                else:
+                    acc_a, acc_b = lane_step(features, query_blocks, ga, n0, c, acc_a, acc_b)
+        else:
+            for c in range(first, features.shape[1], L):
+                acc_a, acc_b = lane_step(features, query_blocks, ga, n0, c, acc_a, acc_b)
+        partial = part_t(0.0)
+        for r in range(wp.static(R)):
+            for j in range(wp.static(4)):
+                partial[r, j] = acc_a[r, j]
+                partial[r, j + 4] = acc_b[r, j]
+        if wp.static(SPREAD):
+            sums = wp.tile_sum(wp.tile_reshape(wp.tile(partial), shape=(R, QUERIES_PER_TILE, S, L)), axis=3)
+            for s in range(first, R, L):
+                n = n0 + s * S
+                if n < N:
+                    for j in range(wp.static(QUERIES_PER_TILE)):
+                        logits_out[QUERIES_PER_TILE * qb + j, n] = wp.tile_extract(sums, s, j, slot) * inv_tau
+        else:
+            sums = wp.tile_sum(wp.tile_reshape(wp.tile(partial, preserve_type=True), shape=(S, L)), axis=1)
+            total = wp.tile_extract(sums, slot)
+            for s in range(first, R, L):
+                n = n0 + s * S
+                if n < N:
+                    for j in range(wp.static(QUERIES_PER_TILE)):
+                        logits_out[QUERIES_PER_TILE * qb + j, n] = total[s, j] * inv_tau
 
     return pool_logits_lanes
 
@@ -226,8 +267,10 @@ def launch_logits_lanes(features, query_blocks, inv_tau: float, logits_out, shap
     """
     if device.is_cpu and shape.block_dim > 1 and not wp.config.enable_cpu_blocks:
         raise ValueError("the lane logits kernel needs wp.config.enable_cpu_blocks on the CPU")
-    kernel = lane_logits_kernel(shape, features.dtype)
-    rows_per_block = 4 * (shape.block_dim // shape.lanes)
+    if shape.wide_loads:
+        features, query_blocks = wide_loads.aligned(features), wide_loads.aligned(query_blocks)
+    kernel = lane_logits_kernel(shape, features.dtype, features.shape[1] if shape.fixed_columns else None)
+    rows_per_block = shape.rows * (shape.block_dim // shape.lanes)
     wp.launch_tiled(
         kernel,
         dim=(query_blocks.shape[0] // 2, _tiles(features.shape[0], rows_per_block)),

@@ -25,6 +25,7 @@ t = (I − R)(ω × v) + ω ωᵀ v θ; for ω = 0 it gives R = I, t = vθ.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Any
 
@@ -33,6 +34,7 @@ import warp as wp
 
 from artlang_warp.errors import KernelError
 from artlang_warp.kernels._warp import check_index_range, output_array, resolve_device, to_warp
+from artlang_warp.kernels.wide_loads import ALIGNMENT, load_mat44
 
 __all__ = ["SkinResult", "skin", "part_transforms"]
 
@@ -70,6 +72,24 @@ def _twist_exp(v: wp.vec3, w: wp.vec3, theta: float) -> wp.mat44:
     )  # fmt: skip
 
 
+@wp.func
+def _joint_transform(
+    k: int,
+    b: int,
+    twists: wp.array2d(dtype=float),
+    joint_zero: wp.array(dtype=wp.mat44),
+    q_zero: wp.array(dtype=float),
+    q: wp.array2d(dtype=float),
+) -> wp.mat44:
+    """J_k(q_b) = exp((q_bk − q0_k) ξ̂_k) J_k(0), link k's parent-to-child transform (Eq. forward_kinematics)."""
+    v = wp.vec3(twists[k, 0], twists[k, 1], twists[k, 2])
+    w = wp.vec3(twists[k, 3], twists[k, 4], twists[k, 5])
+    joint = joint_zero[k]
+    if wp.dot(v, v) + wp.dot(w, w) > 0.0:
+        joint = _twist_exp(v, w, q[b, k] - q_zero[k]) * joint
+    return joint
+
+
 @wp.kernel
 def _part_transforms_kernel(
     # inputs
@@ -82,14 +102,11 @@ def _part_transforms_kernel(
     transforms_out: wp.array2d(dtype=wp.mat44),
 ):
     # One thread per configuration walks the links in topological order, so a parent's world
-    # transform is always written (by this same thread) before its children read it.
+    # transform is always written (by this same thread) before its children read it: each joint
+    # transform is computed once (the CPU form, where a launch runs on one thread).
     b = wp.tid()
     for k in range(parents.shape[0]):
-        v = wp.vec3(twists[k, 0], twists[k, 1], twists[k, 2])
-        w = wp.vec3(twists[k, 3], twists[k, 4], twists[k, 5])
-        joint = joint_zero[k]
-        if wp.dot(v, v) + wp.dot(w, w) > 0.0:
-            joint = _twist_exp(v, w, q[b, k] - q_zero[k]) * joint
+        joint = _joint_transform(k, b, twists, joint_zero, q_zero, q)
         p = parents[k]
         if p >= 0:
             joint = transforms_out[b, p] * joint
@@ -97,33 +114,62 @@ def _part_transforms_kernel(
 
 
 @wp.kernel
-def _skin_vertices_kernel(
+def _part_transforms_tree_kernel(
     # inputs
-    transforms: wp.array2d(dtype=wp.mat44),
-    vertices: wp.array(dtype=wp.vec3),
-    part_ids: wp.array(dtype=wp.int32),
-    normals: wp.array(dtype=wp.vec3),
-    with_normals: int,
-    batch_chunk: int,
+    parents: wp.array(dtype=wp.int32),
+    twists: wp.array2d(dtype=float),
+    joint_zero: wp.array(dtype=wp.mat44),
+    q_zero: wp.array(dtype=float),
+    q: wp.array2d(dtype=float),
     # outputs
-    vertices_out: wp.array2d(dtype=wp.vec3),
-    normals_out: wp.array2d(dtype=wp.vec3),
+    transforms_out: wp.array2d(dtype=wp.mat44),
 ):
-    # One thread moves vertex v for the configurations [c·batch_chunk, (c+1)·batch_chunk): the
-    # vertex, its normal and its part id are read once for all of them.
-    c, v = wp.tid()
-    k = part_ids[v]
-    x = vertices[v]
-    n = wp.vec3()
-    if with_normals != 0:
-        n = normals[v]
-    for j in range(batch_chunk):
-        b = c * batch_chunk + j
-        if b < transforms.shape[0]:
-            T = transforms[b, k]
-            vertices_out[b, v] = wp.transform_point(T, x)
-            if with_normals != 0:
-                normals_out[b, v] = wp.transform_vector(T, n)
+    # One thread per (configuration, link) multiplies its link's joint transforms up to the root,
+    # computing each ancestor's again (the GPU form: B × K threads where one per configuration left
+    # most of the GPU idle behind a K-long chain of dependent loads; links are few deep).
+    b, k = wp.tid()
+    world = _joint_transform(k, b, twists, joint_zero, q_zero, q)
+    p = parents[k]
+    while p >= 0:
+        world = _joint_transform(p, b, twists, joint_zero, q_zero, q) * world
+        p = parents[p]
+    transforms_out[b, k] = world
+
+
+@functools.cache
+def _skin_kernel(chunk: int, with_normals: bool) -> wp.Kernel:
+    """The skinning kernel posing each vertex for ``chunk`` consecutive configurations (a
+    compile-time count, so the loop unrolls), with or without normals."""
+    C, NORMALS = int(chunk), bool(with_normals)
+
+    @wp.kernel(module="unique")
+    def skin_vertices(
+        # inputs
+        transforms: wp.array2d(dtype=wp.mat44),
+        vertices: wp.array(dtype=wp.vec3),
+        part_ids: wp.array(dtype=wp.int32),
+        normals: wp.array(dtype=wp.vec3),
+        # outputs
+        vertices_out: wp.array2d(dtype=wp.vec3),
+        normals_out: wp.array2d(dtype=wp.vec3),
+    ):
+        # One thread moves vertex v for the configurations [c·C, (c+1)·C): the vertex, its normal
+        # and its part id are read once for all of them, each transform with wide loads.
+        c, v = wp.tid()
+        k = part_ids[v]
+        x = vertices[v]
+        n = wp.vec3()
+        if wp.static(NORMALS):
+            n = normals[v]
+        for j in range(wp.static(C)):
+            b = c * C + j
+            if b < transforms.shape[0]:
+                T = load_mat44(transforms, b, k)
+                vertices_out[b, v] = wp.transform_point(T, x)
+                if wp.static(NORMALS):
+                    normals_out[b, v] = wp.transform_vector(T, n)
+
+    return skin_vertices
 
 
 @dataclass
@@ -164,6 +210,8 @@ def _check_out(out: SkinResult, B: int, K: int, V: int, with_normals: bool, devi
             raise KernelError(f"out.{name}: expected a Warp {wp.types.type_repr(dtype)} array of shape {shape}, got {got}")
         if arr.device != device or not arr.is_contiguous:
             raise KernelError(f"out.{name}: must be a contiguous array on {device}")
+        if name == "transforms" and arr.ptr % ALIGNMENT[wp.mat44]:
+            raise KernelError(f"out.{name}: must start at a {ALIGNMENT[wp.mat44]}-byte aligned address")
     normals = out.normals if with_normals else wp.empty((0, 0), dtype=wp.vec3, device=device)
     return out.transforms, out.vertices, normals
 
@@ -185,12 +233,20 @@ def _batch_chunk(device, B: int) -> int:
     return max(1, min(BATCH_CHUNK_CUDA if device.is_cuda else BATCH_CHUNK_CPU, B))
 
 
+TRANSFORMS_TREE = None
+"""Which kernel computes the part transforms: True = one thread per (configuration, link) walking
+its chain to the root (:func:`_part_transforms_tree_kernel`), False = one thread per configuration
+walking the links in order, None (default) = the tree form on CUDA devices, the ordered one on the
+CPU (where a launch runs on one thread and recomputing ancestors is pure extra work)."""
+
+
 def _launch_transforms(parents_w, twists_w, j0_w, q0_w, q_w, transforms, device) -> wp.array:
     B, K = q_w.shape
     if B and K:
+        tree = device.is_cuda if TRANSFORMS_TREE is None else TRANSFORMS_TREE
         wp.launch(
-            _part_transforms_kernel,
-            dim=B,
+            _part_transforms_tree_kernel if tree else _part_transforms_kernel,
+            dim=(B, K) if tree else B,
             inputs=[parents_w, twists_w, j0_w, q0_w, q_w],
             outputs=[transforms],
             device=device,
@@ -240,7 +296,7 @@ def skin(
     """Pose V canonical vertices (and normals) for B configurations (Eqs. forward_kinematics, point_kinematic_map).
 
     The launch grid is (⌈B / c⌉, V), batch index first; each thread moves one vertex by its part's
-    world transform for c consecutive configurations (c = 1 on CUDA, ``BATCH_CHUNK_CPU`` on the CPU).
+    world transform for c consecutive configurations (``BATCH_CHUNK_CUDA`` on CUDA, ``BATCH_CHUNK_CPU`` on the CPU).
     See :func:`part_transforms` for the chain arguments.
 
     Args:
@@ -281,9 +337,9 @@ def skin(
     if B and V:
         chunk = _batch_chunk(dev, B)
         wp.launch(
-            _skin_vertices_kernel,
+            _skin_kernel(chunk, with_normals),
             dim=(-(-B // chunk), V),
-            inputs=[transforms, verts_w.view(wp.vec3), ids_w, normals_w, int(with_normals), chunk],
+            inputs=[transforms, verts_w.view(wp.vec3), ids_w, normals_w],
             outputs=[verts_out, normals_out],
             device=dev,
         )
