@@ -9,15 +9,17 @@ and the logits written. Rows:
 
 * the read roofline: torch's ``features.sum()`` over the same matrix, and torch's product
   ``features @ queries.T`` (cuBLAS, TF32 off);
-* the logits kernels: one thread per row (as shipped, and loading four vec4 per step), the
-  tile-matmul kernel at the shipped tile shape, the lane kernel
+* the logits kernels: one thread per row (as shipped), the lane kernel
   (:func:`artlang_warp.kernels.pooling_tiles.lane_logits_kernel`, the CUDA default) in its forms
-  (4-byte or wide loads, run-time or fixed column count, one thread per slot or every thread adding
-  the lanes' sums) at several extents, and with ``--staged`` a staged kernel (rows staged through
-  shared memory, one column of padding; defined here, not shipped: slower than the lanes), CUDA only;
+  (4-byte or wide loads; one thread per slot or every thread adding the lanes' sums) and at other
+  extents; with ``--slow-forms`` also the forms measured slower before (each compiles for a while):
+  one thread per row loading four vec4 per step, the tile-matmul kernel at the shipped tile shape,
+  and a staged kernel (rows staged through shared memory, one column of padding; defined here, not
+  shipped), CUDA only;
 * float16 feature storage through the same kernels;
 * the query gradient Gᵀ F by its kernels: one thread per (query block, column) with 4-byte loads
-  (defined here, the form before wide loads) and with wide loads (shipped), and the tile kernel;
+  (defined here, the form before wide loads) and with wide loads (shipped); with ``--slow-forms``
+  the tile kernel;
 * with ``--segment-sweep``, the whole forward at N = 1M under several chunk lengths of the segment
   reductions (sorted and shuffled part ids), CUDA only;
 * the whole ``pool_logsumexp`` forward at N = 4,096 (the wrapper's cost beyond the kernels) with and
@@ -40,33 +42,22 @@ os.environ.setdefault("WARP_CACHE_PATH", str(ROOT / ".cache" / "warp"))
 
 STAGED_SHAPES = [(128, 2, 32), (128, 1, 32), (128, 2, 16), (256, 2, 16)]
 """(block_dim, rows per thread, columns) of the staged kernel rows."""
-def _lane_shapes():
-    """The lane kernel's forms timed: the previous default (4-byte loads, a run-time column loop, one
-    thread per slot adding the lanes' sums), then each change alone and together at several extents."""
+def _lane_shapes(label: str):
+    """The lane kernel's forms timed: the previous default (4-byte loads, one thread per slot adding
+    the lanes' sums), each change alone, both (the shipped default), and other extents (float32)."""
     from artlang_warp.kernels.pooling_tiles import LaneShape
 
-    full = {"wide_loads": True, "fixed_columns": True, "spread_sum": True}
-    return [
-        LaneShape(64, 8),
-        LaneShape(64, 8, wide_loads=True),
-        LaneShape(64, 8, wide_loads=True, spread_sum=True),
-        LaneShape(64, 8, wide_loads=True, fixed_columns=True),
-        LaneShape(64, 8, **full),
-        LaneShape(32, 8, **full),
-        LaneShape(128, 8, **full),
-        LaneShape(64, 8, rows=8, **full),
-        LaneShape(128, 8, rows=2, **full),
-        LaneShape(256, 8, rows=2, **full),
-        LaneShape(64, 4, **full),
-        LaneShape(128, 4, **full),
-        LaneShape(128, 16, rows=8, **full),
-    ]
+    forms = [LaneShape(64, 8, spread_sum=False, wide_loads=False), LaneShape(64, 8)]
+    if label == "f32":
+        forms[1:1] = [LaneShape(64, 8, spread_sum=False), LaneShape(64, 8, wide_loads=False)]
+        forms += [LaneShape(64, 8, rows=8), LaneShape(128, 8, rows=2), LaneShape(64, 4)]
+    return forms
 
 
 def _lane_label(shape) -> str:
-    forms = [name for name, on in (("wide", shape.wide_loads), ("fixed D", shape.fixed_columns),
-                                   ("spread sum", shape.spread_sum)) if on]  # fmt: skip
-    return f"lanes {shape.block_dim}×{shape.lanes}, {shape.rows} rows" + (", " + ", ".join(forms) if forms else "")
+    loads = "wide loads" if shape.wide_loads else "4-byte loads"
+    adds = "spread sum" if shape.spread_sum else "slot sum"
+    return f"lanes {shape.block_dim}×{shape.lanes}, {shape.rows} rows, {loads}, {adds}"
 
 
 def _staged_kernel(block_dim: int, rows_per_thread: int, columns: int):
@@ -173,7 +164,7 @@ def _grad_queries_plain_kernel():
     return pool_grad_queries_plain
 
 
-def _grad_query_rows(add, timed, pooling, tiles, feats, queries, dev, g):
+def _grad_query_rows(add, timed, pooling, tiles, feats, queries, dev, g, with_tiles: bool):
     """The query gradient Gᵀ F (reads the features once more) by its kernels, float32 features."""
     import torch
     import warp as wp
@@ -202,6 +193,8 @@ def _grad_query_rows(add, timed, pooling, tiles, feats, queries, dev, g):
     add("f32 grad queries: one thread per (block, column), 4-byte loads", timed(lambda: by(plain)), moved, diff())
     add("f32 grad queries: one thread per (block, column), wide loads (shipped)",
         timed(lambda: by(pooling._pool_grad_queries_kernel)), moved, diff())  # fmt: skip
+    if not with_tiles:
+        return
     out = wp.zeros((Qp, D), dtype=float, device=dev)
 
     def tiled():
@@ -216,7 +209,8 @@ def parse_args(argv=None):
 
     p = form_args(__doc__, "pool_forms")
     p.add_argument("--profile", action="store_true", help="print the host profile of 50 small forward calls")
-    p.add_argument("--staged", action="store_true", help="also time the staged kernel (CUDA)")
+    p.add_argument("--slow-forms", action="store_true",
+                   help="also time the forms measured slower before (tile matmuls, staged, unrolled rows)")
     p.add_argument("--segment-sweep", action="store_true", help="also time the segment-chunk sweep (CUDA)")
     return p.parse_args(argv)
 
@@ -295,23 +289,24 @@ def main(argv=None) -> int:
         simt = lambda: wp.launch(pooling._pool_logits_kernel, dim=(qpad.shape[0] // 8, N),  # noqa: E731
                                  inputs=[pooling._as_vec4(rows_w), blocks, 1.0 / tau], outputs=[logits], device=dev)
         add(f"{label} logits: one thread per row", timed(simt), moved, diff())
-        if label == "f32":
+        if label == "f32" and args.slow_forms:
             unrolled = _rows_unrolled_kernel()
             add("f32 logits: one thread per row, 4 vec4 per step", timed(lambda: wp.launch(
                 unrolled, dim=(qpad.shape[0] // 8, N), inputs=[pooling._as_vec4(rows_w), blocks, 1.0 / tau],
                 outputs=[logits], device=dev)), moved, diff())  # fmt: skip
         shape = pooling.TILE_SHAPE
-        add(f"{label} logits: tile matmul {shape.rows}×{shape.columns}, {shape.block_dim} threads",
-            timed(lambda: tiles.launch_logits(rows_w, qrows, 1.0 / tau, logits, shape, dev)), moved, diff())
+        if args.slow_forms:
+            add(f"{label} logits: tile matmul {shape.rows}×{shape.columns}, {shape.block_dim} threads",
+                timed(lambda: tiles.launch_logits(rows_w, qrows, 1.0 / tau, logits, shape, dev)), moved, diff())
         features_v4 = pooling._as_vec4(rows_w)
-        for lane_shape in [tiles.LaneShape(1, 1)] if dev.is_cpu else _lane_shapes():
+        for lane_shape in [tiles.LaneShape(1, 1)] if dev.is_cpu else _lane_shapes(label):
 
             def lanes_call(s=lane_shape):
                 tiles.launch_logits_lanes(features_v4, blocks, 1.0 / tau, logits, s, dev)
 
             add(f"{label} logits: {_lane_label(lane_shape)}", timed(lanes_call), moved, diff())
         # CUDA only: on the CPU a block is one thread
-        for block, per_thread, columns in STAGED_SHAPES if args.staged and not dev.is_cpu else []:
+        for block, per_thread, columns in STAGED_SHAPES if args.slow_forms and not dev.is_cpu else []:
 
             def staged_call(k=_staged_kernel(block, per_thread, columns), b=block, r=block * per_thread, c=columns):
                 wp.launch_tiled(k, dim=(qcols.shape[0], -(-N // r)), inputs=[rows_w, qcols, 1.0 / tau, -(-D // c)],
@@ -320,7 +315,7 @@ def main(argv=None) -> int:
             add(f"{label} logits: staged {block} threads × {per_thread} rows, {columns} columns", timed(staged_call),
                 moved, diff())  # fmt: skip
 
-    _grad_query_rows(add, timed, pooling, tiles, feats32, queries, dev, g)
+    _grad_query_rows(add, timed, pooling, tiles, feats32, queries, dev, g, args.slow_forms)
     if args.segment_sweep and not dev.is_cpu:
         _segment_sweep(bench, add, pool_logsumexp, pooling, feats32, queries, tau, g)
 

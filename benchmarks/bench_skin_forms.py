@@ -13,8 +13,6 @@ bytes per (configuration, vertex)), the traffic that bounds the kernel. Rows:
 * vertices only (no normals);
 * the write roofline: a kernel that only stores the same (B, V) vec3 outputs, and one that stores
   the same bytes as a flat vec4 array;
-* the skinning kernel alone, before (a run-time loop over the configurations, the transforms read
-  with 4-byte loads; defined here) and as shipped (the loop unrolled, 16-byte transform loads);
 * the per-part transforms alone (Eq. forward_kinematics, B × K chain products), one thread per
   configuration walking the links in order and one thread per (configuration, link) walking its
   chain to the root.
@@ -35,39 +33,6 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 os.environ.setdefault("WARP_CACHE_PATH", str(ROOT / ".cache" / "warp"))
 
 import numpy as np  # noqa: E402
-
-
-def _previous_skin_kernel():
-    """The skinning kernel before this form (a run-time configuration loop, the transform read
-    with 4-byte loads), for comparison."""
-    import warp as wp
-
-    @wp.kernel(module="unique")
-    def skin_vertices_previous(
-        transforms: wp.array2d(dtype=wp.mat44),
-        vertices: wp.array(dtype=wp.vec3),
-        part_ids: wp.array(dtype=wp.int32),
-        normals: wp.array(dtype=wp.vec3),
-        with_normals: int,
-        batch_chunk: int,
-        vertices_out: wp.array2d(dtype=wp.vec3),
-        normals_out: wp.array2d(dtype=wp.vec3),
-    ):
-        c, v = wp.tid()
-        k = part_ids[v]
-        x = vertices[v]
-        n = wp.vec3()
-        if with_normals != 0:
-            n = normals[v]
-        for j in range(batch_chunk):
-            b = c * batch_chunk + j
-            if b < transforms.shape[0]:
-                T = transforms[b, k]
-                vertices_out[b, v] = wp.transform_point(T, x)
-                if with_normals != 0:
-                    normals_out[b, v] = wp.transform_vector(T, n)
-
-    return skin_vertices_previous
 
 
 def parse_args(argv=None):
@@ -127,16 +92,6 @@ def main(argv=None) -> int:
         skinning._batch_chunk = default_chunk
     no_normals = skinning.SkinResult(out.transforms, out.vertices, None)
     add("skin(out=), vertices only", timed(lambda: into(no_normals, None)), written // 2, max_diff=diff(no_normals))
-    chunk = skinning._batch_chunk(dev, B)
-    previous = _previous_skin_kernel()
-    args_prev = [out.transforms, vw, iw, nw, 1, chunk]
-    add(f"skin kernel before: run-time loop of {chunk}, 4-byte loads (kernel only)", timed(lambda: wp.launch(
-        previous, dim=(-(-B // chunk), V), inputs=args_prev, outputs=[out.vertices, out.normals], device=dev)),
-        max_diff=diff())  # fmt: skip
-    shipped = skinning._skin_kernel(chunk, True)
-    add(f"skin kernel now: unrolled {chunk}, wide transform loads (kernel only)", timed(lambda: wp.launch(
-        shipped, dim=(-(-B // chunk), V), inputs=[out.transforms, vw, iw, nw], outputs=[out.vertices, out.normals],
-        device=dev)), max_diff=diff())  # fmt: skip
     chain_w = skinning._prepare_chain(*chain, qw, dev)
     tree = skinning.TRANSFORMS_TREE
     try:

@@ -244,10 +244,3 @@ def test_skin_writes_into_out_buffers(device):
         skin(*chain, verts, ids, normals, device=device, out=smaller)
     with pytest.raises(KernelError, match=r"out\.normals"):
         skin(*chain, verts, ids, normals, device=device, out=skin(*chain, verts, ids, device=device, return_warp=True))
-    # the skinning kernel reads the transforms with 16-byte loads: a buffer that starts off that
-    # alignment is refused, not read out of line
-    block = wp.empty(3 * 5 + 1, dtype=wp.mat44, device=device)
-    shifted = wp.array(ptr=block.ptr + 4, shape=(3, 5), dtype=wp.mat44, device=device, deleter=None)
-    odd = skinning.SkinResult(shifted, first.vertices, first.normals)
-    with pytest.raises(KernelError, match=r"out\.transforms.*16-byte aligned"):
-        skin(*chain, verts, ids, normals, device=device, out=odd)

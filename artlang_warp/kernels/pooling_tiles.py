@@ -131,16 +131,13 @@ class LaneShape:
     """Threads sharing each feature row; a block multiplies rows · block_dim / lanes rows."""
     rows: int = 4
     """Feature rows per thread: every load of the queries' components serves this many rows."""
-    fixed_columns: bool = False
-    """Compile the feature width into the kernel (one kernel per width), so the column loop has a
-    known trip count the compiler can unroll and schedule loads ahead in."""
-    spread_sum: bool = False
+    spread_sum: bool = True
     """Add the lanes' partial sums as a (rows, 8, slots, lanes) float tile, every thread adding some
-    of the outputs, instead of as a (slots, lanes) tile of (rows × 8) matrices, which one thread per
-    slot adds."""
-    wide_loads: bool = False
+    of the outputs (else as a (slots, lanes) tile of (rows × 8) matrices, which one thread per slot
+    adds while the others wait)."""
+    wide_loads: bool = True
     """Load features and query blocks with one 16-byte (float16: 8-byte) load per vec4
-    (:mod:`artlang_warp.kernels.wide_loads`; the arrays must be aligned) instead of four 4-byte ones."""
+    (:mod:`artlang_warp.kernels.wide_loads`; the arrays must be aligned), else four 4-byte ones."""
 
 
 DEFAULT_LANE_SHAPE = LaneShape()
@@ -150,7 +147,7 @@ float32 logits at N = 1M, D = 512, Q = 8, against 1.20 ms at 128 threads × 4 or
 
 
 @functools.cache
-def lane_logits_kernel(shape: LaneShape, feature_dtype, columns: int | None = None) -> wp.Kernel:
+def lane_logits_kernel(shape: LaneShape, feature_dtype) -> wp.Kernel:
     """Logits L[q, n] = Σ_d T[q, d] F[n, d] / τ with ``lanes`` threads splitting each row of F.
 
     Lane j of a row multiplies the row's vec4 columns j, j + lanes, j + 2·lanes, …, so the lanes of
@@ -159,19 +156,12 @@ def lane_logits_kernel(shape: LaneShape, feature_dtype, columns: int | None = No
     (rows slot, slot + S, slot + 2S, … of the block, S = block_dim / lanes), so every load of the
     8 queries' components (two 4×4 blocks) serves that many rows. The lanes' partial sums, a
     rows × 8 matrix per thread, are added by a tile reduction over the lanes of each slot, and the
-    lanes write the rows' logits. ``feature_dtype`` is the vec4 or vec4h feature storage;
-    ``columns`` (vec4 columns of F) is required with ``shape.fixed_columns`` and ignored otherwise.
+    lanes write the rows' logits. ``feature_dtype`` is the vec4 or vec4h feature storage.
     """
     B, L, R = shape.block_dim, shape.lanes, shape.rows
     if B % L:
         raise ValueError(f"block_dim {B} must be a multiple of lanes {L}")
-    if shape.fixed_columns and not columns:
-        raise ValueError("a lane kernel with fixed columns needs the column count")
     S = B // L
-    FIXED = bool(shape.fixed_columns)
-    COLS = int(columns or 0) if FIXED else 0
-    STEPS = -(-COLS // L)
-    GUARD = FIXED and COLS % L != 0
     SPREAD = bool(shape.spread_sum)
     WIDE = bool(shape.wide_loads)
     load_row = wide_loads.load_vec4 if feature_dtype == wp.vec4 else wide_loads.load_vec4h
@@ -224,17 +214,8 @@ def lane_logits_kernel(shape: LaneShape, feature_dtype, columns: int | None = No
         ga = 2 * qb
         acc_a = acc_t(0.0)
         acc_b = acc_t(0.0)
-        if wp.static(FIXED):
-            for i in range(wp.static(STEPS)):
-                c = first + i * L
-                if wp.static(GUARD):
-                    if c < COLS:
-                        acc_a, acc_b = lane_step(features, query_blocks, ga, n0, c, acc_a, acc_b)
-                else:
-                    acc_a, acc_b = lane_step(features, query_blocks, ga, n0, c, acc_a, acc_b)
-        else:
-            for c in range(first, features.shape[1], L):
-                acc_a, acc_b = lane_step(features, query_blocks, ga, n0, c, acc_a, acc_b)
+        for c in range(first, features.shape[1], L):
+            acc_a, acc_b = lane_step(features, query_blocks, ga, n0, c, acc_a, acc_b)
         partial = part_t(0.0)
         for r in range(wp.static(R)):
             for j in range(wp.static(4)):
@@ -269,7 +250,7 @@ def launch_logits_lanes(features, query_blocks, inv_tau: float, logits_out, shap
         raise ValueError("the lane logits kernel needs wp.config.enable_cpu_blocks on the CPU")
     if shape.wide_loads:
         features, query_blocks = wide_loads.aligned(features), wide_loads.aligned(query_blocks)
-    kernel = lane_logits_kernel(shape, features.dtype, features.shape[1] if shape.fixed_columns else None)
+    kernel = lane_logits_kernel(shape, features.dtype)
     rows_per_block = shape.rows * (shape.block_dim // shape.lanes)
     wp.launch_tiled(
         kernel,

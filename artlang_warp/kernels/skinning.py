@@ -25,7 +25,6 @@ t = (I − R)(ω × v) + ω ωᵀ v θ; for ω = 0 it gives R = I, t = vθ.
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass
 from typing import Any
 
@@ -34,7 +33,6 @@ import warp as wp
 
 from artlang_warp.errors import KernelError
 from artlang_warp.kernels._warp import check_index_range, output_array, resolve_device, to_warp
-from artlang_warp.kernels.wide_loads import ALIGNMENT, load_mat44
 
 __all__ = ["SkinResult", "skin", "part_transforms"]
 
@@ -136,40 +134,35 @@ def _part_transforms_tree_kernel(
     transforms_out[b, k] = world
 
 
-@functools.cache
-def _skin_kernel(chunk: int, with_normals: bool) -> wp.Kernel:
-    """The skinning kernel posing each vertex for ``chunk`` consecutive configurations (a
-    compile-time count, so the loop unrolls), with or without normals."""
-    C, NORMALS = int(chunk), bool(with_normals)
-
-    @wp.kernel(module="unique")
-    def skin_vertices(
-        # inputs
-        transforms: wp.array2d(dtype=wp.mat44),
-        vertices: wp.array(dtype=wp.vec3),
-        part_ids: wp.array(dtype=wp.int32),
-        normals: wp.array(dtype=wp.vec3),
-        # outputs
-        vertices_out: wp.array2d(dtype=wp.vec3),
-        normals_out: wp.array2d(dtype=wp.vec3),
-    ):
-        # One thread moves vertex v for the configurations [c·C, (c+1)·C): the vertex, its normal
-        # and its part id are read once for all of them, each transform with wide loads.
-        c, v = wp.tid()
-        k = part_ids[v]
-        x = vertices[v]
-        n = wp.vec3()
-        if wp.static(NORMALS):
-            n = normals[v]
-        for j in range(wp.static(C)):
-            b = c * C + j
-            if b < transforms.shape[0]:
-                T = load_mat44(transforms, b, k)
-                vertices_out[b, v] = wp.transform_point(T, x)
-                if wp.static(NORMALS):
-                    normals_out[b, v] = wp.transform_vector(T, n)
-
-    return skin_vertices
+@wp.kernel
+def _skin_vertices_kernel(
+    # inputs
+    transforms: wp.array2d(dtype=wp.mat44),
+    vertices: wp.array(dtype=wp.vec3),
+    part_ids: wp.array(dtype=wp.int32),
+    normals: wp.array(dtype=wp.vec3),
+    with_normals: int,
+    batch_chunk: int,
+    # outputs
+    vertices_out: wp.array2d(dtype=wp.vec3),
+    normals_out: wp.array2d(dtype=wp.vec3),
+):
+    # One thread moves vertex v for the configurations [c·batch_chunk, (c+1)·batch_chunk): the
+    # vertex, its normal and its part id are read once for all of them. (Unrolling this loop and
+    # reading the transforms with 16-byte loads was timed slower on an H100: 0.955 against 0.910 ms.)
+    c, v = wp.tid()
+    k = part_ids[v]
+    x = vertices[v]
+    n = wp.vec3()
+    if with_normals != 0:
+        n = normals[v]
+    for j in range(batch_chunk):
+        b = c * batch_chunk + j
+        if b < transforms.shape[0]:
+            T = transforms[b, k]
+            vertices_out[b, v] = wp.transform_point(T, x)
+            if with_normals != 0:
+                normals_out[b, v] = wp.transform_vector(T, n)
 
 
 @dataclass
@@ -210,8 +203,6 @@ def _check_out(out: SkinResult, B: int, K: int, V: int, with_normals: bool, devi
             raise KernelError(f"out.{name}: expected a Warp {wp.types.type_repr(dtype)} array of shape {shape}, got {got}")
         if arr.device != device or not arr.is_contiguous:
             raise KernelError(f"out.{name}: must be a contiguous array on {device}")
-        if name == "transforms" and arr.ptr % ALIGNMENT[wp.mat44]:
-            raise KernelError(f"out.{name}: must start at a {ALIGNMENT[wp.mat44]}-byte aligned address")
     normals = out.normals if with_normals else wp.empty((0, 0), dtype=wp.vec3, device=device)
     return out.transforms, out.vertices, normals
 
@@ -337,9 +328,9 @@ def skin(
     if B and V:
         chunk = _batch_chunk(dev, B)
         wp.launch(
-            _skin_kernel(chunk, with_normals),
+            _skin_vertices_kernel,
             dim=(-(-B // chunk), V),
-            inputs=[transforms, verts_w.view(wp.vec3), ids_w, normals_w],
+            inputs=[transforms, verts_w.view(wp.vec3), ids_w, normals_w, int(with_normals), chunk],
             outputs=[verts_out, normals_out],
             device=dev,
         )
