@@ -17,9 +17,11 @@ and the logits written. Rows:
   and a staged kernel (rows staged through shared memory, one column of padding; defined here, not
   shipped), CUDA only;
 * float16 feature storage through the same kernels;
-* the query gradient Gᵀ F by its kernels: one thread per (query block, column) with 4-byte loads
-  (defined here, the form before wide loads) and with wide loads (shipped); with ``--slow-forms``
-  the tile kernel;
+* the query gradient Gᵀ F by its kernels: one thread per (query block, column) with 4-byte loads,
+  one row per step (defined here, the form before) and with wide loads, four rows per step
+  (shipped); with ``--slow-forms`` the tile kernel;
+* the feature gradient G T by its CUDA kernels: the tile kernel and the column kernel (wide loads
+  and stores, four rows per thread);
 * with ``--segment-sweep``, the whole forward at N = 1M under several chunk lengths of the segment
   reductions (sorted and shuffled part ids), CUDA only;
 * the whole ``pool_logsumexp`` forward at N = 4,096 (the wrapper's cost beyond the kernels) with and
@@ -180,9 +182,9 @@ def _grad_query_rows(add, timed, pooling, tiles, feats, queries, dev, g, with_ti
     gdots = grad_w.reshape((N, G, 4)).view(wp.vec4)
     moved = N * D * 4 + N * Qp * 4
 
-    def by(kernel):
+    def by(kernel, *more):
         blocks.zero_()
-        wp.launch(kernel, dim=(G // 2, -(-N // chunk), D4), inputs=[pooling._as_vec4(rows_w), gdots, chunk],
+        wp.launch(kernel, dim=(G // 2, -(-N // chunk), D4), inputs=[pooling._as_vec4(rows_w), gdots, chunk, *more],
                   outputs=[blocks], device=dev)  # fmt: skip
 
     def diff() -> float:
@@ -190,9 +192,10 @@ def _grad_query_rows(add, timed, pooling, tiles, feats, queries, dev, g, with_ti
         return float((got - ref).abs().max())
 
     plain = _grad_queries_plain_kernel()
-    add("f32 grad queries: one thread per (block, column), 4-byte loads", timed(lambda: by(plain)), moved, diff())
-    add("f32 grad queries: one thread per (block, column), wide loads (shipped)",
-        timed(lambda: by(pooling._pool_grad_queries_kernel)), moved, diff())  # fmt: skip
+    add("f32 grad queries: one thread per (block, column), 4-byte loads, 1 row a step", timed(lambda: by(plain)), moved, diff())
+    add("f32 grad queries: one thread per (block, column), wide loads, 4 rows a step",
+        timed(lambda: by(pooling._pool_grad_queries_kernel, 1)), moved, diff())  # fmt: skip
+    _grad_feature_rows(add, timed, pooling, tiles, N, D, Qp, queries, grad, grad_w, dev)
     if not with_tiles:
         return
     out = wp.zeros((Qp, D), dtype=float, device=dev)
@@ -202,6 +205,34 @@ def _grad_query_rows(add, timed, pooling, tiles, feats, queries, dev, g, with_ti
         tiles.launch_grad_queries(rows_w, grad_w, out, pooling.TILE_SHAPE, dev)
 
     add("f32 grad queries: tile kernel", timed(tiled), moved, float((wp.to_torch(out) - ref).abs().max()))
+
+
+def _grad_feature_rows(add, timed, pooling, tiles, N, D, Qp, queries, grad, grad_w, dev):
+    """The feature gradient G T (writes an N × D float32 matrix) by its CUDA kernels: the tile kernel
+    and the column kernel (wide loads and stores, four rows per thread)."""
+    import torch
+    import warp as wp
+
+    if dev.is_cpu:
+        return
+    qpad, _ = pooling._query_rows(queries, D)
+    layouts = pooling._QueryLayouts(qpad, dev)
+    ref = grad @ qpad
+    out = torch.empty(N, D, device=grad.device)
+    out_w = wp.from_torch(out)
+    moved = N * D * 4 + N * Qp * 4
+    G, D4 = Qp // 4, D // 4
+
+    def diff() -> float:
+        return float((out - ref).abs().max())
+
+    shape = pooling.TILE_SHAPE
+    add(f"f32 grad features: tile kernel {shape.rows}×{shape.columns}, {shape.block_dim} threads",
+        timed(lambda: tiles.launch_grad_features(grad_w, layouts.rows(), out_w, shape, dev)), moved, diff())  # fmt: skip
+    columns = lambda: wp.launch(pooling._pool_grad_features_columns_kernel, dim=(-(-N // 4), D4),  # noqa: E731
+                                inputs=[layouts.blocks(), grad_w.reshape((N, G, 4)).view(wp.vec4)],
+                                outputs=[out_w.reshape((N, D4, 4)).view(wp.vec4)], device=dev)
+    add("f32 grad features: column kernel, 4 rows per thread, wide loads and stores", timed(columns), moved, diff())
 
 
 def parse_args(argv=None):

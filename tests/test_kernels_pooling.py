@@ -63,7 +63,8 @@ def reference(q, f, w, ids, K, tau):
 @pytest.fixture(params=["serial", "chunked", "tiled", "mixed", "tiled-default"])
 def launch_mode(request, monkeypatch):
     """'chunked' forces the GPU launch shapes of the segment reductions (many short chunks, replicas)
-    and the one-row-per-thread product kernels on every device; 'tiled' forces the tile kernels of the
+    and the GPU forms of the one-row-per-thread product kernels (the column feature gradient, the
+    four-rows-a-step query gradient) on every device; 'tiled' forces the tile kernels of the
     CUDA path, with small tiles so that even small cases span several partial row, column and query
     tiles; 'mixed' forces the default CUDA plan (lane logits, tile feature gradient, query gradient
     one thread per row) with small tiles. Together they run every kernel and combination of
@@ -82,8 +83,8 @@ def launch_mode(request, monkeypatch):
     if request.param == "chunked":
         monkeypatch.setattr(pooling_module, "_chunk_for", lambda N, other, dev, lo, hi, cpu_chunk=None: 7)
         monkeypatch.setattr(pooling_module, "_launch_shape", lambda N, dev: (5, max(1, -(-N // 5)), 4))
-        monkeypatch.setattr(pooling_module, "_column_threads", lambda dev, columns: columns)
         monkeypatch.setattr(pooling_module, "_rows_per_thread", lambda dev: 1)
+        monkeypatch.setattr(pooling_module, "_four_row_steps", lambda dev: True)
         monkeypatch.setattr(pooling_module, "TILED", False)
     elif request.param == "tiled":
         monkeypatch.setattr(pooling_module, "TILED", True)
@@ -253,6 +254,22 @@ def test_part_prototypes_match_reference(device, N, D, K, dtype, launch_mode):
         np.testing.assert_allclose(got, ref, atol=PROTO_ATOL)
     if K > 2:
         assert np.all(got[K - 1] == 0)  # empty part: zero row
+
+
+@pytest.mark.parametrize("device", DEVICES)
+def test_features_at_an_odd_offset(device):
+    # the kernels read whole 16-byte feature columns; a tensor viewed 4 bytes into its storage is
+    # copied to an aligned buffer, not read out of line, and pools (and back-propagates) the same
+    rng = np.random.default_rng(5)
+    q, f, w, ids = make_case(rng, 300, 64, 3, 6)
+    dev = torch.device("cuda" if device.startswith("cuda") else "cpu")
+    storage = torch.zeros(f.size + 1, device=dev)
+    odd = storage[1:].view(f.shape)
+    odd.copy_(torch.from_numpy(f))
+    assert odd.data_ptr() % 16
+    args = [torch.from_numpy(a).to(dev) for a in (q, w, ids)]
+    got = pool_logsumexp(args[0], odd, args[1], args[2], 6, device=device)
+    np.testing.assert_allclose(got, pool_logsumexp(q, f, w, ids, 6, device=device), rtol=0, atol=1e-6)
 
 
 @pytest.mark.parametrize("device", DEVICES)

@@ -339,40 +339,70 @@ def _pool_grad_queries_kernel(
     features: wp.array2d(dtype=Any),
     grad_dots: wp.array2d(dtype=wp.vec4),
     chunk: int,
+    four_rows: int,
     # outputs
     grad_blocks_out: wp.array2d(dtype=wp.mat44),
 ):
-    # grad t_q = Σ_x g_qx f_x, accumulated as outer products per (4 queries × 4 components) block
+    # grad t_q = Σ_x g_qx f_x, accumulated as outer products per (4 queries × 4 components) block;
+    # with four_rows != 0 (GPUs) four rows per step, their loads issued before their products (more
+    # loads in flight per thread); else (the CPU, where that was slower) one row per step
     qb, c, d4 = wp.tid()
     ga = 2 * qb
     start = c * chunk
     end = wp.min(start + chunk, features.shape[0])
     acc_a = wp.mat44(0.0)
     acc_b = wp.mat44(0.0)
-    for n in range(start, end):
-        f = _load_float4(features, n, d4)
-        acc_a += wp.outer(wide_loads.load_vec4(grad_dots, n, ga), f)
-        acc_b += wp.outer(wide_loads.load_vec4(grad_dots, n, ga + 1), f)
+    n = start
+    while four_rows != 0 and n + 4 <= end:
+        f0 = _load_float4(features, n, d4)
+        f1 = _load_float4(features, n + 1, d4)
+        f2 = _load_float4(features, n + 2, d4)
+        f3 = _load_float4(features, n + 3, d4)
+        acc_a += wp.outer(wide_loads.load_vec4(grad_dots, n, ga), f0)
+        acc_b += wp.outer(wide_loads.load_vec4(grad_dots, n, ga + 1), f0)
+        acc_a += wp.outer(wide_loads.load_vec4(grad_dots, n + 1, ga), f1)
+        acc_b += wp.outer(wide_loads.load_vec4(grad_dots, n + 1, ga + 1), f1)
+        acc_a += wp.outer(wide_loads.load_vec4(grad_dots, n + 2, ga), f2)
+        acc_b += wp.outer(wide_loads.load_vec4(grad_dots, n + 2, ga + 1), f2)
+        acc_a += wp.outer(wide_loads.load_vec4(grad_dots, n + 3, ga), f3)
+        acc_b += wp.outer(wide_loads.load_vec4(grad_dots, n + 3, ga + 1), f3)
+        n += 4
+    for m in range(n, end):
+        f = _load_float4(features, m, d4)
+        acc_a += wp.outer(wide_loads.load_vec4(grad_dots, m, ga), f)
+        acc_b += wp.outer(wide_loads.load_vec4(grad_dots, m, ga + 1), f)
     wp.atomic_add(grad_blocks_out, ga, d4, acc_a)
     wp.atomic_add(grad_blocks_out, ga + 1, d4, acc_b)
 
 
 @wp.kernel
-def _pool_grad_features_kernel(
+def _pool_grad_features_columns_kernel(
     # inputs
     query_blocks: wp.array2d(dtype=wp.mat44),
     grad_dots: wp.array2d(dtype=wp.vec4),
-    column_stride: int,
     # outputs
     grad_features_out: wp.array2d(dtype=wp.vec4),
 ):
-    # grad f_x = Σ_q g_qx t_q; columns c0, c0 + stride, ... (one per thread on a GPU, all on the CPU)
-    n, c0 = wp.tid()
-    for c in range(c0, query_blocks.shape[1], column_stride):
-        g = wp.vec4(0.0)
-        for b in range(query_blocks.shape[0]):
-            g += grad_dots[n, b] * query_blocks[b, c]  # row vector × block = Σ_q g_q t_q
-        grad_features_out[n, c] = g
+    # grad f_x = Σ_q g_qx t_q for column c of rows 4t..4t+3: neighbouring threads write neighbouring
+    # 16-byte columns of a row (one wide store each), and each query block loaded serves four rows
+    t, c = wp.tid()
+    last = grad_features_out.shape[0] - 1
+    n0 = 4 * t
+    g0 = wp.vec4(0.0)
+    g1 = wp.vec4(0.0)
+    g2 = wp.vec4(0.0)
+    g3 = wp.vec4(0.0)
+    for b in range(query_blocks.shape[0]):
+        block = wide_loads.load_mat44(query_blocks, b, c)
+        g0 += wide_loads.load_vec4(grad_dots, n0, b) * block  # row vector × block = Σ_q g_q t_q
+        g1 += wide_loads.load_vec4(grad_dots, wp.min(n0 + 1, last), b) * block
+        g2 += wide_loads.load_vec4(grad_dots, wp.min(n0 + 2, last), b) * block
+        g3 += wide_loads.load_vec4(grad_dots, wp.min(n0 + 3, last), b) * block
+    wide_loads.store_vec4(grad_features_out, n0, c, g0)
+    # clamped rows past the end recompute the last row; writing it again is harmless
+    wide_loads.store_vec4(grad_features_out, wp.min(n0 + 1, last), c, g1)
+    wide_loads.store_vec4(grad_features_out, wp.min(n0 + 2, last), c, g2)
+    wide_loads.store_vec4(grad_features_out, wp.min(n0 + 3, last), c, g3)
 
 
 @wp.kernel
@@ -383,7 +413,7 @@ def _pool_grad_features_rows4_kernel(
     # outputs
     grad_features_out: wp.array2d(dtype=Any),
 ):
-    # CPU variant of _pool_grad_features_kernel: four rows per thread share each load of a query's
+    # CPU variant of _pool_grad_features_columns_kernel: four rows per thread share each load of a query's
     # components, W at a time (W = 8 when D is a multiple of 8, else 4; query_rows and the output are
     # (·, Dp/W) W-vectors), so each update is one W-wide multiply-add
     t = wp.tid()
@@ -655,9 +685,10 @@ def _rows_per_thread(device) -> int:
     return 4 if device.is_cpu else 1
 
 
-def _column_threads(device, columns: int) -> int:
-    """Threads per feature row in the feature-gradient kernel: one per column on a GPU, one on the CPU."""
-    return 1 if device.is_cpu else columns
+def _four_row_steps(device) -> bool:
+    """Whether the query-gradient kernel takes four rows per step (GPUs: more loads in flight) or one
+    (the CPU, where four were slower)."""
+    return bool(device.is_cuda)
 
 
 SEGMENT_CHUNK_CUDA = 16
@@ -823,7 +854,7 @@ def _grad_queries(state: _PoolState, grad_dots: wp.array, out) -> None:
     wp.launch(
         _pool_grad_queries_kernel,
         dim=(G // 2, -(-N // chunk), D4),
-        inputs=[_as_vec4(state.features), grad_dots.reshape((N, G, 4)).view(wp.vec4), chunk],
+        inputs=[_as_vec4(state.features), grad_dots.reshape((N, G, 4)).view(wp.vec4), chunk, int(_four_row_steps(dev))],
         outputs=[blocks],
         device=dev,
     )
@@ -848,11 +879,10 @@ def _grad_features(state: _PoolState, grad_dots: wp.array, out) -> None:
             device=dev,
         )
     else:
-        stride = _column_threads(dev, D4)
         wp.launch(
-            _pool_grad_features_kernel,
-            dim=(N, stride),
-            inputs=[state.queries.blocks(), grad_dots.reshape((N, G, 4)).view(wp.vec4), stride],
+            _pool_grad_features_columns_kernel,
+            dim=(-(-N // 4), D4),
+            inputs=[state.queries.blocks(), grad_dots.reshape((N, G, 4)).view(wp.vec4)],
             outputs=[wp.from_torch(out.view(N, D4, 4), dtype=wp.vec4)],
             device=dev,
         )

@@ -3,9 +3,9 @@
 Warp's vector and matrix types carry the alignment of their scalar (4 bytes for ``wp.vec4``), so a
 kernel that reads ``a[i, j]`` of a ``wp.vec4`` array gets four 4-byte loads: four instructions and
 four passes over each cache line a warp touches, where one 16-byte load would do. The functions
-here are Warp native functions that, on CUDA, load the element through an aligned ``float4``
-(``float2`` for the 8-byte ``wp.vec4h``), so the compiler emits one wide load; on the CPU they are
-the plain load.
+here are Warp native functions that, on CUDA, load (or store) the element through an aligned
+``float4`` (``float2`` for the 8-byte ``wp.vec4h``), so the compiler emits one wide access; on the
+CPU they are the plain load and store.
 
 The caller must hand them arrays whose every element is aligned to its size: a contiguous array
 whose base address is a multiple of 16 (``wp.vec4``, ``wp.mat44``) or 8 (``wp.vec4h``). Warp and
@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import warp as wp
 
-__all__ = ["load_vec4", "load_vec4h", "load_mat44", "aligned", "ALIGNMENT"]
+__all__ = ["load_vec4", "load_vec4h", "load_mat44", "store_vec4", "aligned", "ALIGNMENT"]
 
 ALIGNMENT = {wp.vec4: 16, wp.vec4h: 8, wp.mat44: 16}
 """Bytes each element type must be aligned to for the wide loads."""
@@ -51,6 +51,20 @@ _LOAD_MAT44 = """
 """
 
 
+_STORE_VEC4 = """
+#if defined(__CUDA_ARCH__)
+    float4 v;
+    v.x = value[0];
+    v.y = value[1];
+    v.z = value[2];
+    v.w = value[3];
+    *reinterpret_cast<float4*>(wp::address(a, i, j)) = v;
+#else
+    *wp::address(a, i, j) = value;
+#endif
+"""
+
+
 @wp.func_native(_LOAD_VEC4)
 def load_vec4(a: wp.array2d(dtype=wp.vec4), i: int, j: int) -> wp.vec4:
     """a[i, j] as one 16-byte load on CUDA."""
@@ -66,6 +80,12 @@ def load_vec4h(a: wp.array2d(dtype=wp.vec4h), i: int, j: int) -> wp.vec4h:
 @wp.func_native(_LOAD_MAT44)
 def load_mat44(a: wp.array2d(dtype=wp.mat44), i: int, j: int) -> wp.mat44:
     """a[i, j] as four 16-byte loads on CUDA."""
+    ...
+
+
+@wp.func_native(_STORE_VEC4)
+def store_vec4(a: wp.array2d(dtype=wp.vec4), i: int, j: int, value: wp.vec4):
+    """a[i, j] = value as one 16-byte store on CUDA."""
     ...
 
 
