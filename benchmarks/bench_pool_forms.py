@@ -17,9 +17,8 @@ and the logits written. Rows:
   and a staged kernel (rows staged through shared memory, one column of padding; defined here, not
   shipped), CUDA only;
 * float16 feature storage through the same kernels;
-* the query gradient Gᵀ F by its kernels: one thread per (query block, column) with 4-byte loads,
-  one row per step (defined here, the form before) and with wide loads, four rows per step
-  (shipped); with ``--slow-forms`` the tile kernel;
+* the query gradient Gᵀ F by its kernels: one thread per (query block, column) (shipped), and with
+  ``--slow-forms`` the tile kernel;
 * the feature gradient G T by its CUDA kernels: the tile kernel and the column kernel (wide loads
   and stores, four rows per thread);
 * with ``--segment-sweep``, the whole forward at N = 1M under several chunk lengths of the segment
@@ -139,33 +138,6 @@ def _rows_unrolled_kernel():
     return pool_logits_rows_unrolled
 
 
-def _grad_queries_plain_kernel():
-    """The query gradient kernel with 4-byte loads (the form before wide loads), for comparison."""
-    import warp as wp
-
-    @wp.kernel(module="unique")
-    def pool_grad_queries_plain(
-        features: wp.array2d(dtype=wp.vec4),
-        grad_dots: wp.array2d(dtype=wp.vec4),
-        chunk: int,
-        grad_blocks_out: wp.array2d(dtype=wp.mat44),
-    ):
-        qb, c, d4 = wp.tid()
-        ga = 2 * qb
-        start = c * chunk
-        end = wp.min(start + chunk, features.shape[0])
-        acc_a = wp.mat44(0.0)
-        acc_b = wp.mat44(0.0)
-        for n in range(start, end):
-            f = features[n, d4]
-            acc_a += wp.outer(grad_dots[n, ga], f)
-            acc_b += wp.outer(grad_dots[n, ga + 1], f)
-        wp.atomic_add(grad_blocks_out, ga, d4, acc_a)
-        wp.atomic_add(grad_blocks_out, ga + 1, d4, acc_b)
-
-    return pool_grad_queries_plain
-
-
 def _grad_query_rows(add, timed, pooling, tiles, feats, queries, dev, g, with_tiles: bool):
     """The query gradient Gᵀ F (reads the features once more) by its kernels, float32 features."""
     import torch
@@ -182,19 +154,17 @@ def _grad_query_rows(add, timed, pooling, tiles, feats, queries, dev, g, with_ti
     gdots = grad_w.reshape((N, G, 4)).view(wp.vec4)
     moved = N * D * 4 + N * Qp * 4
 
-    def by(kernel, *more):
+    def by(kernel):
         blocks.zero_()
-        wp.launch(kernel, dim=(G // 2, -(-N // chunk), D4), inputs=[pooling._as_vec4(rows_w), gdots, chunk, *more],
+        wp.launch(kernel, dim=(G // 2, -(-N // chunk), D4), inputs=[pooling._as_vec4(rows_w), gdots, chunk],
                   outputs=[blocks], device=dev)  # fmt: skip
 
     def diff() -> float:
         got = wp.to_torch(blocks).transpose(1, 2).reshape(Qp, D)
         return float((got - ref).abs().max())
 
-    plain = _grad_queries_plain_kernel()
-    add("f32 grad queries: one thread per (block, column), 4-byte loads, 1 row a step", timed(lambda: by(plain)), moved, diff())
-    add("f32 grad queries: one thread per (block, column), wide loads, 4 rows a step",
-        timed(lambda: by(pooling._pool_grad_queries_kernel, 1)), moved, diff())  # fmt: skip
+    add("f32 grad queries: one thread per (block, column)", timed(lambda: by(pooling._pool_grad_queries_kernel)),
+        moved, diff())
     _grad_feature_rows(add, timed, pooling, tiles, N, D, Qp, queries, grad, grad_w, dev)
     if not with_tiles:
         return

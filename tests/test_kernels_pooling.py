@@ -63,8 +63,8 @@ def reference(q, f, w, ids, K, tau):
 @pytest.fixture(params=["serial", "chunked", "tiled", "mixed", "tiled-default"])
 def launch_mode(request, monkeypatch):
     """'chunked' forces the GPU launch shapes of the segment reductions (many short chunks, replicas)
-    and the GPU forms of the one-row-per-thread product kernels (the column feature gradient, the
-    four-rows-a-step query gradient) on every device; 'tiled' forces the tile kernels of the
+    and the GPU forms of the one-row-per-thread product kernels (the feature gradient as the column
+    kernel) on every device; 'tiled' forces the tile kernels of the
     CUDA path, with small tiles so that even small cases span several partial row, column and query
     tiles; 'mixed' forces the default CUDA plan (lane logits, tile feature gradient, query gradient
     one thread per row) with small tiles. Together they run every kernel and combination of
@@ -84,7 +84,6 @@ def launch_mode(request, monkeypatch):
         monkeypatch.setattr(pooling_module, "_chunk_for", lambda N, other, dev, lo, hi, cpu_chunk=None: 7)
         monkeypatch.setattr(pooling_module, "_launch_shape", lambda N, dev: (5, max(1, -(-N // 5)), 4))
         monkeypatch.setattr(pooling_module, "_rows_per_thread", lambda dev: 1)
-        monkeypatch.setattr(pooling_module, "_four_row_steps", lambda dev: True)
         monkeypatch.setattr(pooling_module, "TILED", False)
     elif request.param == "tiled":
         monkeypatch.setattr(pooling_module, "TILED", True)

@@ -339,38 +339,22 @@ def _pool_grad_queries_kernel(
     features: wp.array2d(dtype=Any),
     grad_dots: wp.array2d(dtype=wp.vec4),
     chunk: int,
-    four_rows: int,
     # outputs
     grad_blocks_out: wp.array2d(dtype=wp.mat44),
 ):
-    # grad t_q = Σ_x g_qx f_x, accumulated as outer products per (4 queries × 4 components) block;
-    # with four_rows != 0 (GPUs) four rows per step, their loads issued before their products (more
-    # loads in flight per thread); else (the CPU, where that was slower) one row per step
+    # grad t_q = Σ_x g_qx f_x, accumulated as outer products per (4 queries × 4 components) block.
+    # (Wide loads, or four rows a step, were timed no faster on an H200: 0.966 and 1.011 ms against
+    # 0.963 and 0.878 ms in two runs.)
     qb, c, d4 = wp.tid()
     ga = 2 * qb
     start = c * chunk
     end = wp.min(start + chunk, features.shape[0])
     acc_a = wp.mat44(0.0)
     acc_b = wp.mat44(0.0)
-    n = start
-    while four_rows != 0 and n + 4 <= end:
-        f0 = _load_float4(features, n, d4)
-        f1 = _load_float4(features, n + 1, d4)
-        f2 = _load_float4(features, n + 2, d4)
-        f3 = _load_float4(features, n + 3, d4)
-        acc_a += wp.outer(wide_loads.load_vec4(grad_dots, n, ga), f0)
-        acc_b += wp.outer(wide_loads.load_vec4(grad_dots, n, ga + 1), f0)
-        acc_a += wp.outer(wide_loads.load_vec4(grad_dots, n + 1, ga), f1)
-        acc_b += wp.outer(wide_loads.load_vec4(grad_dots, n + 1, ga + 1), f1)
-        acc_a += wp.outer(wide_loads.load_vec4(grad_dots, n + 2, ga), f2)
-        acc_b += wp.outer(wide_loads.load_vec4(grad_dots, n + 2, ga + 1), f2)
-        acc_a += wp.outer(wide_loads.load_vec4(grad_dots, n + 3, ga), f3)
-        acc_b += wp.outer(wide_loads.load_vec4(grad_dots, n + 3, ga + 1), f3)
-        n += 4
-    for m in range(n, end):
-        f = _load_float4(features, m, d4)
-        acc_a += wp.outer(wide_loads.load_vec4(grad_dots, m, ga), f)
-        acc_b += wp.outer(wide_loads.load_vec4(grad_dots, m, ga + 1), f)
+    for n in range(start, end):
+        f = _as_float4(features[n, d4])
+        acc_a += wp.outer(grad_dots[n, ga], f)
+        acc_b += wp.outer(grad_dots[n, ga + 1], f)
     wp.atomic_add(grad_blocks_out, ga, d4, acc_a)
     wp.atomic_add(grad_blocks_out, ga + 1, d4, acc_b)
 
@@ -685,12 +669,6 @@ def _rows_per_thread(device) -> int:
     return 4 if device.is_cpu else 1
 
 
-def _four_row_steps(device) -> bool:
-    """Whether the query-gradient kernel takes four rows per step (GPUs: more loads in flight) or one
-    (the CPU, where four were slower)."""
-    return bool(device.is_cuda)
-
-
 SEGMENT_CHUNK_CUDA = 16
 """Samples per thread of the segment reductions on a GPU: the fastest of 4–128 timed side by side on
 an H200 (``benchmarks/bench_pool_forms.py``, N = 1M, Q = 8, K = 32): both segment kernels 0.139 ms
@@ -854,7 +832,7 @@ def _grad_queries(state: _PoolState, grad_dots: wp.array, out) -> None:
     wp.launch(
         _pool_grad_queries_kernel,
         dim=(G // 2, -(-N // chunk), D4),
-        inputs=[_as_vec4(state.features), grad_dots.reshape((N, G, 4)).view(wp.vec4), chunk, int(_four_row_steps(dev))],
+        inputs=[_as_vec4(state.features), grad_dots.reshape((N, G, 4)).view(wp.vec4), chunk],
         outputs=[blocks],
         device=dev,
     )
