@@ -28,8 +28,10 @@ demo: venv
 test: venv
 	$(BIN)/python -m pytest -q
 
+# Every benchmark in turn; e.g. make bench BENCH_ARGS="--quick" or BENCH_ARGS="--device cuda:0".
+BENCH_ARGS ?=
 bench: venv
-	$(BIN)/python benchmarks/run_all.py
+	$(BIN)/python benchmarks/run_all.py $(BENCH_ARGS)
 
 # Fuzz the parser and the URDF loader with atheris; the seed corpora stay untouched (libFuzzer grows
 # a working copy under .cache/fuzz). FUZZ_RUNS scales both runs.

@@ -395,15 +395,33 @@ def test_reset_goes_back_to_the_rest_position(partnet_dir):
 
 
 def test_closing_most_of_the_way_what_is_closed_further_moves_nothing():
-    """"Close the lid most of the way" on a closed laptop is already done: rejected with where it stands
+    """"Close the lid most of the way" on a closed laptop is already done: rejected as closed
     (it had read as a step past closed: "would take it 29.76° past closed"); from wide open it closes
     to a quarter open."""
     laptop = load_asset("procedural:laptop:0")
     (d,) = laptop.ground("close the lid most of the way").directives
-    assert d.status is Status.REJECTED and d.reason == "the lid is already closed further than that (0% open)"
+    assert d.status is Status.REJECTED and d.reason == "the lid is already closed"
     j = laptop.graph.joint("lid_joint")
     (d,) = laptop.ground("close the lid most of the way", state={"lid_joint": j.upper}).directives
     assert d.status is Status.EXECUTED and d.target.openness == pytest.approx(0.25)
+
+
+def test_closing_a_fraction_of_the_way_never_opens():
+    """"Close the left door a third of the way" leaves it two thirds open when it is open wider, and
+    is already done when it is closed or closed further (it had opened a closed door to two thirds);
+    "close it to 70 %" is a position said outright and still goes there."""
+    cabinet = load_asset("procedural:cabinet:0")
+    j = cabinet.graph.joint("left_door_joint")
+    span = j.upper - j.lower
+    for command in ("close the left door a third of the way", "close the left door halfway"):
+        (d,) = cabinet.ground(command).directives
+        assert d.status is Status.REJECTED and d.reason == "the left door is already closed", command
+    (d,) = cabinet.ground("close the left door a third of the way", state={j.name: j.upper}).directives
+    assert d.status is Status.EXECUTED and d.target.value == pytest.approx(j.lower + 2 / 3 * span)
+    (d,) = cabinet.ground("close the left door halfway", state={j.name: j.lower + 0.25 * span}).directives
+    assert d.status is Status.REJECTED and d.reason == "the left door is already closed further than that (25% open)"
+    (d,) = cabinet.ground("close the left door to 70%", state={j.name: j.lower + 0.25 * span}).directives
+    assert d.status is Status.EXECUTED and d.target.openness == pytest.approx(0.7)
 
 
 @pytest.mark.parametrize("state, drawer", [({"joint_2": 0.2}, 0.0), ({"joint_2": 0.0}, 0.0)])

@@ -155,6 +155,18 @@ def test_a_setting_said_by_its_name_keeps_the_name(command: str, name: str) -> N
     assert d.to_json()["magnitude"]["setting"] == name
 
 
+@pytest.mark.parametrize("command,closing", [
+    ("close the door halfway", True), ("close the door a third of the way", True),
+    ("close the door most of the way", True), ("close the door to 70%", False), ("open the door halfway", False),
+    ("close the door a little", False),
+])
+def test_a_fraction_of_the_way_to_closed_is_marked(command: str, closing: bool) -> None:
+    # the target stage must not open a part back to such a point; "to 70%" is a position said outright
+    (d,) = parse(command).directives
+    assert d.magnitude.closing is closing
+    assert d.to_json()["magnitude"].get("closing", False) is closing
+
+
 def test_greeting_has_no_directives() -> None:
     g = parse("thanks!")
     assert g.directives == [] and g.relations == [] and g.stages() == []

@@ -108,10 +108,12 @@ def convert_target(d: Directive, joint: Joint, q_now: float, *, q_closed: float 
         return TargetOutcome(None, None, "the amount is not a number")
     elif m.type is MagnitudeType.ABSOLUTE_FRACTION:
         target = qc + v * span
-        if m.vague and opening and sigma * (target - q_now) * u < 0 and sigma < 0:  # "close it most of the way"
+        if (m.vague or m.closing) and opening and sigma * (target - q_now) * u < 0 and sigma < 0:
+            # "close it most of the way / a third of the way" where it is closed further: never opened back
+            if abs(q_now - qc) <= _TOL or abs(span) <= 1e-12:
+                return TargetOutcome(None, None, f"{what} is already closed")
             return TargetOutcome(None, None, f"{what} is already closed further than that "
-                                             f"({(q_now - qc) / span:.0%} open)" if abs(span) > 1e-12 else
-                                 f"{what} is already closed further than that")
+                                             f"({(q_now - qc) / span:.0%} open)")
         if m.vague and opening and sigma * (target - q_now) * u < 0:
             target = q_now + sigma * v * span  # "open it a bit" past that point: a bit further, never back
             if not joint.contains(target, tol=_TOL):

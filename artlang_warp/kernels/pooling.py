@@ -18,7 +18,8 @@ changes no dot product). On the CPU, where a launch runs on one thread, the matr
 four sample rows per thread with 8-wide accumulators (8 queries for the logits, 8 components for the
 feature gradient when D is a multiple of 8, so that each update is one AVX multiply-add). On a GPU,
 where one thread per row would make neighbouring threads load addresses a whole row apart, the
-logits run as a lane kernel (8 threads split each row, :func:`~artlang_warp.kernels.pooling_tiles.lane_logits_kernel`)
+logits run as a lane kernel (8 threads split each row, :func:`~artlang_warp.kernels.pooling_tiles.lane_logits_kernel`,
+with 16-byte loads from :mod:`~artlang_warp.kernels.wide_loads`)
 and the feature gradient as a block-cooperative tile kernel (:mod:`artlang_warp.kernels.pooling_tiles`);
 ``TILED`` says which. Segment reductions accumulate runs of equal part id in registers and flush them
 with atomics into a few replicas, so part ids need not be sorted (sorted ids are fastest); on a GPU
@@ -55,12 +56,13 @@ __all__ = ["pool_logsumexp", "part_prototypes"]
 QUERY_BLOCK = 8
 """Queries handled per thread: each feature row is loaded once per block of this many queries."""
 TILED: bool | None = None
-"""Which kernels compute the matrix products: False = one thread per row on every device; True =
-tile-matmul kernels on every device; None (the default) = per product, the fastest measured on a
-GPU (``benchmarks/RESULTS.md``, N = 1M, D = 512, Q = 8): on CUDA the logits by the lane kernel
-(1.04 ms on an H200 against 2.71 ms one thread per row and 4.44 ms as a tile matmul), the feature
-gradient as a tile kernel (0.78 against 8.39 ms one thread per row), the query gradient one thread
-per row (0.94 against 1.03 ms); on the CPU one thread per row throughout."""
+"""Which kernels compute the matrix products: False = one thread per row on every device (on a GPU
+the feature gradient as the column kernel); True = tile-matmul kernels on every device; None (the
+default) = per product, the fastest measured on a GPU (``benchmarks/RESULTS.md``, N = 1M, D = 512,
+Q = 8): on CUDA the logits by the lane kernel (0.74 ms on an H200 against 1.39 ms one thread per row
+and 4.45 ms as a tile matmul), the feature gradient as a tile kernel (0.84 against 0.97 ms for the
+column kernel), the query gradient one thread per (query block, chunk, column) (0.94 against 1.02 ms
+as a tile kernel); on the CPU one thread per row throughout."""
 TILE_SHAPE = _tiles.DEFAULT_TILE_SHAPE
 """Tile extents of the CUDA path (see :class:`artlang_warp.kernels.pooling_tiles.TileShape`)."""
 LANE_SHAPE = _tiles.DEFAULT_LANE_SHAPE

@@ -141,9 +141,10 @@ class LaneShape:
 
 
 DEFAULT_LANE_SHAPE = LaneShape()
-"""The fastest of the shapes timed on an H100 (``benchmarks/bench_pool_forms.py``): 1.16 ms for the
-float32 logits at N = 1M, D = 512, Q = 8, against 1.20 ms at 128 threads × 4 or 8 lanes, 1.48 ms at
-256 × 8, 1.74 ms at 16 lanes and 3.22 ms at 32."""
+"""The fastest of the forms timed (``benchmarks/bench_pool_forms.py``, float32 logits at N = 1M,
+D = 512, Q = 8): 0.74 ms on an H200 (0.82 on an H100), against 1.08–1.17 ms for 4-byte loads and the
+slot sum, 0.97 with wide loads alone, 0.88 with the spread sum alone, 0.77–0.79 at 8 rows per thread,
+0.88–0.93 at 4 lanes and 1.16 at 128 threads × 2 rows; cuBLAS's product takes 0.92–1.06 ms."""
 
 
 @functools.cache
@@ -155,8 +156,9 @@ def lane_logits_kernel(shape: LaneShape, feature_dtype) -> wp.Kernel:
     thread per row would read addresses a whole row apart. Each thread does this for ``rows`` rows
     (rows slot, slot + S, slot + 2S, … of the block, S = block_dim / lanes), so every load of the
     8 queries' components (two 4×4 blocks) serves that many rows. The lanes' partial sums, a
-    rows × 8 matrix per thread, are added by a tile reduction over the lanes of each slot, and the
-    lanes write the rows' logits. ``feature_dtype`` is the vec4 or vec4h feature storage.
+    rows × 8 matrix per thread, are added by a tile reduction over the lanes of each slot (spread
+    over every thread of the block, or one thread per slot: ``shape.spread_sum``), and the lanes
+    write the rows' logits. ``feature_dtype`` is the vec4 or vec4h feature storage.
     """
     B, L, R = shape.block_dim, shape.lanes, shape.rows
     if B % L:

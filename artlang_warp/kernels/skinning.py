@@ -228,7 +228,10 @@ TRANSFORMS_TREE = None
 """Which kernel computes the part transforms: True = one thread per (configuration, link) walking
 its chain to the root (:func:`_part_transforms_tree_kernel`), False = one thread per configuration
 walking the links in order, None (default) = the tree form on CUDA devices, the ordered one on the
-CPU (where a launch runs on one thread and recomputing ancestors is pure extra work)."""
+CPU (where a launch runs on one thread and recomputing ancestors is pure extra work). A link d links
+below its root computes d + 1 joint transforms in the tree form, so it suits shallow trees (articulated
+assets are a few links deep; a 40-link chain is tested). On an H100
+(B = 1024, K = 32, ``benchmarks/bench_skin_forms.py``): 0.056 ms as a tree against 0.239 ms in order."""
 
 
 def _launch_transforms(parents_w, twists_w, j0_w, q0_w, q_w, transforms, device) -> wp.array:

@@ -172,6 +172,11 @@ class Magnitude:
     defrost"), a position named by what it does, its name in ``setting``."""
     setting: str | None = None
     """The name of a setting said instead of an amount (pose "setting"): "cotton", "defrost"."""
+    closing: bool = False
+    """True for a fraction of the way said with "close" and neither "to" nor "by" ("close it a third
+    of the way", "close it halfway"): ``value`` is the openness 1 − v it leaves, a point on the way
+    to closed, so a part already closed further is not opened back to it. False for "close it to
+    70%", a position said outright."""
 
     def to_json(self) -> dict:
         out = {"type": self.type.value, "value": self.value, "unit": self.unit, "vague": self.vague}
@@ -179,6 +184,8 @@ class Magnitude:
             out["pose"] = self.pose
         if self.setting is not None:
             out["setting"] = self.setting
+        if self.closing:
+            out["closing"] = True
         return out
 
 

@@ -396,17 +396,17 @@ class _Resolver:
         factor = (c.conf_vague if amt.vague else 1.0) * (c.conf_bare_number if amt.bare else 1.0)
         value = float(amt.value)  # type: ignore[arg-type]
         if amt.kind == "fraction":
-            rel = amt.rel
+            rel, closing = amt.rel, False
             if rel is None:
                 if action in (Action.TURN, Action.MOVE) or (action == Action.CLOSE and amt.vague and not amt.extent):
                     rel = True  # "close it a little": a step
                 elif action == Action.CLOSE:
                     value = 1.0 - value  # "close it three quarters / most of the way" → openness 0.25
-                    rel = False
+                    rel, closing = False, True
                 else:
                     rel = False
             t = MagnitudeType.RELATIVE_FRACTION if rel else MagnitudeType.ABSOLUTE_FRACTION
-            return Magnitude(t, _clean(value), UNIT_FRACTION, amt.vague), factor
+            return Magnitude(t, _clean(value), UNIT_FRACTION, amt.vague, closing=closing), factor
         rel = amt.rel
         if rel is None:
             rel = action in (Action.CLOSE, Action.TURN, Action.MOVE)
