@@ -844,6 +844,14 @@ PLURALS = _c("plurals", [
     ("open one of the drawers", D("open", "drawer", count=1)),
     ("open any one of the drawers", D("open", "drawer", count=1)),
     ("open two of the doors", D("open", "door", plural=True, count=2)),
+    # "the smaller of the two doors": the plural names the set, one of it is meant (it had split off
+    # "the two doors" as a landmark of an unnamed part)
+    ("open the smaller of the two doors", D("open", "door", attrs=("smaller",))),
+    ("open the bigger one of both doors", D("open", "door", attrs=("bigger",))),
+    ("open the second of the three drawers", D("open", "drawer", ordinal=(2, "top", False))),
+    ("open the lowest of the drawers", D("open", "drawer", ("bottom",), sup=True)),
+    ("open the left one of the two doors", D("open", "door", ("left",))),
+    ("open the top of the box", D("open", "top", owner="box")),
     ("close all three drawers", D("close", "drawer", plural=True, count=3)),
     ("open the two top drawers", D("open", "drawer", ("top",), plural=True, count=2)),
     ("close the top two drawers", D("close", "drawer", ("top",), plural=True, count=2)),

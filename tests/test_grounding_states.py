@@ -406,6 +406,17 @@ def test_closing_most_of_the_way_what_is_closed_further_moves_nothing():
     assert d.status is Status.EXECUTED and d.target.openness == pytest.approx(0.25)
 
 
+def test_the_smaller_of_the_two_doors_is_the_smaller_door():
+    """"Open the smaller of the two doors" (and "the bigger one of both doors") picks that door, as
+    "the smaller door" does; it had asked which part, reading "the two doors" as a landmark."""
+    fridge = load_asset("procedural:fridge:0")
+    for short, long in (("open the smaller door", "open the smaller of the two doors"),
+                        ("open the bigger door", "open the bigger one of both doors")):
+        (want,) = fridge.ground(short).directives
+        (got,) = fridge.ground(long).directives
+        assert got.status is Status.EXECUTED and got.part == want.part, long
+
+
 def test_closing_a_fraction_of_the_way_never_opens():
     """"Close the left door a third of the way" leaves it two thirds open when it is open wider, and
     is already done when it is closed or closed further (it had opened a closed door to two thirds);

@@ -47,6 +47,8 @@ _STRIDES = {"second": 2, "third": 3, "fourth": 4}
 
 _PARTITIVE_DETS = frozenset({"the", "these", "those", "your", "its", "their"})
 """Determiners of the set in "one of the drawers"."""
+_SET_SIZES = frozenset({"two", "three", "four", "five", "six", "both", "2", "3", "4", "5", "6"})
+"""Sizes of the set in "the smaller of the two doors" (one of them is meant)."""
 _ANY_PART = frozenset({"thing", "item", "piece", "bit", "something", "anything", "stuff"})
 """Head nouns that name no kind of part: "the thing on the left" is "the one on the left"."""
 _SETTING_HOSTS = frozenset({"knob", "dial", "selector", "switch", "control", "timer", "thermostat", "programmer",
@@ -134,6 +136,7 @@ class PhraseReader(AmountReader):
         np = NounPhrase(i)
         j = i
         opened = False  # saw a determiner, quantifier or pre-modifier
+        one_of = False  # "the smaller of the two doors": the plural noun names the set, one of it is meant
         while j < n:
             tok, tag = w[j], g[j]
             if tag & lx.QUANT and tok in lx.QUANTS and not np.head:
@@ -281,6 +284,14 @@ class PhraseReader(AmountReader):
             if tag & lx.MOD and tok in lx.MODIFIERS and len(np.head) == 1 and np.head[0] in _HAS_A_TOP \
                     and np.owner is None and self.np_cont(j + 1, n):
                 np.owner, np.head = np.head[0], []  # "the fridge left door": the fridge's, read as "its left door"
+            o = j + (tok == "one" and j + 1 < n and w[j + 1] == "of")  # "the smaller one of the doors"
+            if w[o] == "of" and not np.head and (np.sup or np.attrs or np.mods or np.ord_index is not None) \
+                    and o + 2 < n and (w[o + 1] in _PARTITIVE_DETS or w[o + 1] == "both") and np.count is None:
+                k = o + 2 if w[o + 1] == "both" else o + 2 + (w[o + 2] in _SET_SIZES)
+                plural = any(lx.singular(x)[1] for x in w[k:min(k + 3, n)])  # the set: "doors", "fridge doors"
+                if self.np_cont(k, n) and plural:
+                    j, one_of = k, True  # "the smaller of the two doors", "the second of the three drawers": one of them
+                    continue
             # A side noun before "of" is the head: "the top of the box".
             side_noun = tag & lx.NOUN and j + 1 < n and w[j + 1] == "of"
             if tag & lx.MOD and tok in lx.MODIFIERS and not np.head and not side_noun:
@@ -340,7 +351,7 @@ class PhraseReader(AmountReader):
         if np.head:
             last, was_plural = lx.singular(np.head[-1])
             np.head[-1] = last
-            np.head_plural = np.head_plural or was_plural
+            np.head_plural = (np.head_plural or was_plural) and not one_of
             if len(np.head) == 1 and last in _ANY_PART:  # "the thing on the left", "all the things", "something"
                 np.head = []
                 np.one = True
