@@ -43,6 +43,8 @@ os.environ.setdefault("WARP_CACHE_PATH", str(ROOT / ".cache" / "warp"))
 
 STAGED_SHAPES = [(128, 2, 32), (128, 1, 32), (128, 2, 16), (256, 2, 16)]
 """(block_dim, rows per thread, columns) of the staged kernel rows."""
+
+
 def _lane_shapes(label: str):
     """The lane kernel's forms timed: the previous default (4-byte loads, one thread per slot adding
     the lanes' sums), each change alone, both (the shipped default), and other extents (float32)."""
@@ -197,8 +199,9 @@ def _grad_feature_rows(add, timed, pooling, tiles, N, D, Qp, queries, grad, grad
         return float((out - ref).abs().max())
 
     shape = pooling.TILE_SHAPE
-    add(f"f32 grad features: tile kernel {shape.rows}×{shape.columns}, {shape.block_dim} threads",
-        timed(lambda: tiles.launch_grad_features(grad_w, layouts.rows(), out_w, shape, dev)), moved, diff())  # fmt: skip
+    tiled = lambda: tiles.launch_grad_features(grad_w, layouts.rows(), out_w, shape, dev)  # noqa: E731
+    add(f"f32 grad features: tile kernel {shape.rows}×{shape.columns}, {shape.block_dim} threads", timed(tiled),
+        moved, diff())
     columns = lambda: wp.launch(pooling._pool_grad_features_columns_kernel, dim=(-(-N // 4), D4),  # noqa: E731
                                 inputs=[layouts.blocks(), grad_w.reshape((N, G, 4)).view(wp.vec4)],
                                 outputs=[out_w.reshape((N, D4, 4)).view(wp.vec4)], device=dev)

@@ -73,7 +73,8 @@ def main(argv=None) -> int:
     tmp.write_text(json.dumps({"device": args.device, "quick": args.quick, "runs": runs}, indent=2))
     tmp.replace(out)
     failed = [r["script"] for r in runs if r["exit"]]
-    print(f"wrote {out}; {len(runs) - len(failed)} of {len(runs)} succeeded" + (f", failed: {', '.join(failed)}" if failed else ""))
+    tail = f", failed: {', '.join(failed)}" if failed else ""
+    print(f"wrote {out}; {len(runs) - len(failed)} of {len(runs)} succeeded{tail}")
     return 1 if failed else 0
 
 

@@ -290,7 +290,8 @@ class PhraseReader(AmountReader):
                 k = o + 2 if w[o + 1] == "both" else o + 2 + (w[o + 2] in _SET_SIZES)
                 plural = any(lx.singular(x)[1] for x in w[k:min(k + 3, n)])  # the set: "doors", "fridge doors"
                 if self.np_cont(k, n) and plural:
-                    j, one_of = k, True  # "the smaller of the two doors", "the second of the three drawers": one of them
+                    # "the smaller of the two doors", "the second of the three drawers": one of them
+                    j, one_of = k, True
                     continue
             # A side noun before "of" is the head: "the top of the box".
             side_noun = tag & lx.NOUN and j + 1 < n and w[j + 1] == "of"
