@@ -406,6 +406,18 @@ def test_closing_most_of_the_way_what_is_closed_further_moves_nothing():
     assert d.status is Status.EXECUTED and d.target.openness == pytest.approx(0.25)
 
 
+def test_a_plural_landmark_is_not_asked_about():
+    """"Open the door next to the drawers", where three doors fit: one question, which door; the
+    drawers (any one of them is meant) are listed, not asked about ("Which drawer?" came too)."""
+    cabinet = load_asset("procedural:cabinet:0")
+    res = cabinet.ground("open the door next to the drawers")
+    asked = [d for d in res.directives if d.question]
+    assert len(asked) == 1 and asked[0].question.startswith("Which door"), res.to_json()
+    listed = [d for d in res.directives if not d.actionable]
+    assert sorted(d.part for d in listed) == ["left_drawer", "right_drawer"]
+    assert all(d.status is Status.EXECUTED for d in listed)
+
+
 def test_the_smaller_of_the_two_doors_is_the_smaller_door():
     """"Open the smaller of the two doors" (and "the bigger one of both doors") picks that door, as
     "the smaller door" does; it had asked which part, reading "the two doors" as a landmark."""

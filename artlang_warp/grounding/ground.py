@@ -265,6 +265,11 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
         by_dir[t] = r
         chosen[t] = opt if r.status is Status.EXECUTED else None
     settle_alternatives(nodes, by_dir, chosen, scene, asset)  # "the left door or the right door": one of them
+    # A plural landmark that means any one of its members ("the door next to the drawers") is not
+    # asked about when the assignment could not settle it: the question is which door, not which drawer.
+    listed = {i: plural_members(nodes[i], set()) for i in variables
+              if nodes[i].d.plural and not nodes[i].d.actionable and by_dir[i].status is Status.ABSTAINED
+              and by_dir[i].question is not None and not any(root[t] == i and t != i for t in range(n_dir))}
     # Actuation, stage by stage from the configuration the previous stage left.
     config_now = dict(initial)
     stage_cfgs = []
@@ -286,9 +291,9 @@ def _ground_pass(asset: Asset, graph: DirectiveGraph, scene, encoder: TextEncode
             if gate is not None:  # "… only if the drawer is closed", and it is not
                 final_results.append(gate)
                 continue
-            if root[i] in groups or i not in by_dir and i not in plural:
+            if root[i] in groups or root[i] in listed or i not in by_dir and i not in plural:
                 # a plural landmark, or a reference back to a plural order ("the door next to them")
-                members = groups.get(root[i]) or plural_members(nodes[root[i]], set())
+                members = groups.get(root[i]) or listed.get(root[i]) or plural_members(nodes[root[i]], set())
                 final_results += group_results(node, members, scene, asset)
                 continue
             if i in plural:
