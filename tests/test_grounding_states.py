@@ -406,6 +406,41 @@ def test_closing_most_of_the_way_what_is_closed_further_moves_nothing():
     assert d.status is Status.EXECUTED and d.target.openness == pytest.approx(0.25)
 
 
+@pytest.mark.parametrize("command, holds_closed, holds_open", [
+    ("open the left drawer if all the doors are closed", True, False),
+    ("open the left drawer if the doors are closed", True, False),
+    ("open the left drawer if any door is open", False, True),
+    ("open the left drawer unless a door is open", True, False),
+])
+def test_a_condition_on_a_set_of_parts(command, holds_closed, holds_open):
+    """A condition on several parts holds of every one ("all the doors", "the doors") or of any one
+    ("any door", "unless a door is open"); it had asked which part the condition was about. Read with
+    every door closed, then with the left door open."""
+    cabinet = load_asset("procedural:cabinet:0")
+    for state, holds in (({}, holds_closed), ({"left_door_joint": 1.0}, holds_open)):
+        res = cabinet.ground(command, state=state)
+        order = res.directives[0]  # the order comes first, then the condition's answers
+        assert order.status is (Status.EXECUTED if holds else Status.REJECTED), (state, res.to_json())
+        if not holds:
+            assert order.reason.startswith("not done: it was to be done"), order.reason
+
+
+def test_both_of_two_doors_in_a_condition():
+    """"Close the left door if both doors are open" with only the left one open: not done (it closed
+    the door, reading the condition as 'the open left door'); "both doors" of three, where the answer
+    depends on which two, asks."""
+    fridge = load_asset("procedural:fridge:0")
+    res = fridge.ground("close the left door if both doors are open", state={"left_door_joint": 1.0})
+    (order,) = [d for d in res.directives if not d.reason or not d.reason.startswith("a condition")]
+    assert order.status is Status.REJECTED and "the right door is closed" in order.reason
+    assert res.configuration["left_door_joint"] == pytest.approx(1.0)
+    cabinet = load_asset("procedural:cabinet:0")
+    res = cabinet.ground("open the left drawer only if both doors are closed", state={"left_door_joint": 1.0})
+    assert res.directives[0].status is Status.ABSTAINED and res.configuration["left_drawer_joint"] == 0.0
+    res = cabinet.ground("open the left drawer only if both doors are closed")  # every door closed: any two are
+    assert res.directives[0].status is Status.EXECUTED
+
+
 def test_a_plural_landmark_is_not_asked_about():
     """"Open the door next to the drawers", where three doors fit: one question, which door; the
     drawers (any one of them is meant) are listed, not asked about ("Which drawer?" came too)."""

@@ -167,6 +167,36 @@ def test_a_fraction_of_the_way_to_closed_is_marked(command: str, closing: bool) 
     assert d.to_json()["magnitude"].get("closing", False) is closing
 
 
+@pytest.mark.parametrize("command", [
+    "close all the drawers except the middle one, then open it halfway",
+    "open every drawer but the bottom one and then open it halfway",
+])
+def test_it_after_a_plural_with_one_exception_is_the_exception(command: str) -> None:
+    # "it" is singular: the one part the plural left out, not the plural ("them")
+    g = parse(command)
+    plural = next(d for d in g.directives if d.actionable and d.plural)
+    (left_out,) = [d for d in g.directives if d.id in plural.exclude]
+    it = g.directives[-1]
+    assert it.stage == 2 and it.refers_to == left_out.id
+
+
+def test_it_after_a_plural_alone_is_the_plural() -> None:
+    g = parse("open all the drawers, then close it")
+    assert g.directives[-1].refers_to == g.directives[0].id
+
+
+@pytest.mark.parametrize("command, some, count", [
+    ("open the drawer if any door is open", True, None), ("open the drawer unless a door is open", True, None),
+    ("open the drawer only if both doors are closed", False, 2), ("open the drawer if the doors are closed", False, None),
+])
+def test_a_condition_on_a_set_says_whether_one_will_do(command: str, some: bool, count) -> None:
+    g = parse(command)
+    order = g.directives[0]
+    asked = g.directives[order.condition]
+    assert asked.asks and asked.plural and (asked.some, asked.count) == (some, count)
+    assert asked.to_json()["some"] is some
+
+
 def test_greeting_has_no_directives() -> None:
     g = parse("thanks!")
     assert g.directives == [] and g.relations == [] and g.stages() == []

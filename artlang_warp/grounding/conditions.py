@@ -8,12 +8,12 @@ from typing import Mapping
 from ..asset.model import Asset
 from ..language.graph import Directive
 from .answers import state_answer, state_said, told_by_position
-from .outcome import result
+from .outcome import part_name, result
 from .result import DirectiveResult, Status
 from .scene import Scene
 from .states import in_state
 
-__all__ = ["condition_gate", "mark_conditions"]
+__all__ = ["condition_gate", "quantified_gate", "mark_conditions"]
 
 QUESTION_PREFIX = "a question, not an order: "
 
@@ -50,6 +50,52 @@ def condition_gate(d: Directive, unless: bool, asked: Directive, condition: Dire
     said = "unless" if unless else "only if"
     r.reason = f"not done: it was to be done {said} {asked.text} is {state_said(word)}, and " \
                f"{answer.split(': ', 1)[-1]}"
+    return r
+
+
+def quantified_gate(d: Directive, unless: bool, asked: Directive, condition: DirectiveResult | None,
+                    members: list[int], asset: Asset, scene: Scene, start: Mapping[str, float],
+                    endpoint_margin: float, own: int | None = None) -> DirectiveResult | None:
+    """Like :func:`condition_gate` for a condition on several parts: "only if both doors are closed",
+    "if the doors are closed" hold when every member is so, "if any door is open", "unless a door is
+    open" (``asked.some``) when one is. Members whose state nothing tells make the order ask, and so
+    does a count that more parts fit ("both doors" of three) when the answer depends on which."""
+    word = asked.complement
+    if not members or word is None:
+        r = result(d, Status.ABSTAINED, scene, asset, None, None)
+        r.reason = f"cannot tell which parts the condition '{asked.text} {word}' is about"
+        return r
+    state = _AS_OPENNESS.get(word, word)
+    for m in members:
+        jn = scene.joints[m]
+        dec = scene.endpoints.get(jn) if jn is not None else None
+        if not told_by_position(word) or dec is None or dec.margin < endpoint_margin:
+            r = result(d, Status.ABSTAINED, scene, asset, own, None)
+            r.reason = f"cannot tell whether {asked.text} {'is' if asked.some else 'are'} {word}"
+            verb = d.action.value if d.action is not None else "do that to"
+            r.question = f"I cannot tell whether {asked.text} {'is' if asked.some else 'are'} {word}. " \
+                         f"Should I {verb} {d.text} anyway?"
+            return r
+    holding = in_state(state, asset, scene, start, endpoint_margin)
+    held = [m for m in members if holding[m]]
+    want = asked.count if asked.count is not None and not asked.some and asked.count < len(members) else None
+    if want is not None and want <= len(held) < len(members):  # some of the ways to pick them hold, some not
+        r = result(d, Status.ABSTAINED, scene, asset, own, None)
+        r.reason = f"cannot tell which parts the condition '{asked.text} {word}' is about"
+        r.question = condition.question if condition is not None else None
+        r.candidates = list(condition.candidates) if condition is not None else []
+        return r
+    holds = bool(held) if asked.some else len(held) >= (want or len(members))
+    if holds != unless:
+        return None
+    r = result(d, Status.REJECTED, scene, asset, own, None)
+    said = "unless" if unless else "only if"
+    told = [m for m in members if (m in held) == unless] if asked.some or unless else \
+        [m for m in members if m not in held]
+    answers = "; ".join(state_answer(asset, scene, m, start, word, part_name(asset, scene, m), endpoint_margin)
+                        .split(": ", 1)[-1] for m in told)
+    verb = "is" if asked.some else "are"
+    r.reason = f"not done: it was to be done {said} {asked.text} {verb} {state_said(word)}, and {answers}"
     return r
 
 

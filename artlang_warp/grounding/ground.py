@@ -22,7 +22,7 @@ from ..encoders.text import TextEncoder, default_text_encoder
 from ..errors import GroundingError
 from ..language.graph import Action, DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
-from .conditions import condition_gate, mark_conditions
+from .conditions import condition_gate, mark_conditions, quantified_gate
 from .either import settle_alternatives
 from .groups import group_relation_features
 from .nodes import Node, apart_pairs, build_nodes, goes_to_an_end, on_the_object, root_of
@@ -348,8 +348,13 @@ def _gate(i: int, nodes: list[Node], root, chosen: dict, by_dir: dict, asset: As
     while link.condition is not None and 0 <= link.condition < len(nodes) and link.condition not in seen:
         c = link.condition
         seen.add(c)
-        gate = condition_gate(d, link.unless, nodes[c].d, by_dir.get(c), chosen.get(root[c]), asset, scene, start,
-                              actuation.endpoint_margin, chosen.get(root[i]))
+        asked = nodes[c].d
+        if nodes[root[c]].d.plural or asked.some:  # "only if both doors are closed", "unless a door is open"
+            gate = quantified_gate(d, link.unless, asked, by_dir.get(c), plural_members(nodes[root[c]], set()),
+                                   asset, scene, start, actuation.endpoint_margin, chosen.get(root[i]))
+        else:
+            gate = condition_gate(d, link.unless, asked, by_dir.get(c), chosen.get(root[c]), asset, scene, start,
+                                  actuation.endpoint_margin, chosen.get(root[i]))
         if gate is not None:
             return gate
         link = nodes[c].d

@@ -180,7 +180,9 @@ def expand_plural(node: Node, source: Node, asset: Asset, scene: Scene, start: d
         else:
             r.question = "Which part should I leave out?"
         return [r]
-    busy = {scene.joints[m] for m in taken}
+    # parts other orders of the stage move are left to them; a question asks about them all the same
+    # ("open the freezer only if both doors are closed": is the freezer's door closed too?)
+    busy = set() if d.asks else {scene.joints[m] for m in taken}
     resets = d.magnitude.pose in ("rest", "before")  # "reset everything", "put everything back the way it was"
     everything = means_everything(source.d) or (resets and source.whole)  # "reset the box" too
     # "open both" with nothing before it, "close the open ones", "the bottom ones": the parts that can

@@ -179,7 +179,10 @@ def with_conditions(command: str, text: str, conds: list[Condition],
                 q.text, q.head, q.modifiers, q.ordinal, q.owner = o.text, o.head, list(o.modifiers), o.ordinal, o.owner
                 q.confidence = o.confidence
                 same_part = o.id  # the question is about the order's own part
-        same = [d for d in orders if cond.pronoun or q.head == d.head and set(q.modifiers) <= set(d.modifiers)]
+        # the order's own part, narrowed by the state ("close the drawer if the drawer is open"); not a
+        # condition on a set or any one of it ("close the left door if both doors are open")
+        same = [d for d in orders if cond.pronoun or q.head == d.head and set(q.modifiers) <= set(d.modifiers)
+                and q.plural == d.plural and not q.some]
         need = cond.needed_state if cond.checkable else None
         if same and need is not None:  # "close the drawer if it is open": the open drawer
             for d in same:

@@ -291,6 +291,10 @@ class Directive:
     either: int | None = None
     """Id of the first order of the "or" list this order is one of ("open the left door or the right
     door": either will do), None outside one."""
+    some: bool = False
+    """Any one part of the kind will do ("any door", "either door", "a door", "some drawer"): a
+    condition on it ("unless a door is open") holds when it holds of one of them; a plural without it
+    ("if both doors are closed", "if the doors are closed") holds when it holds of every one."""
 
     @property
     def query_text(self) -> str:
@@ -334,6 +338,7 @@ class Directive:
             "condition": self.condition,
             "unless": self.unless,
             "either": self.either,
+            "some": self.some,
         }
 
 

@@ -304,6 +304,8 @@ class _Resolver:
             d.complement = np.action_part or cl.action_part
             # "is the left door open?", "is the button pressed?": a state asked about, with no verb said
             d.asks = cl.asks and not cl.verb_words and (d.complement is not None or cl.verb is not None) or cl.how
+            if d.asks and d.some:
+                d.plural = True  # "is a door open?", "unless a door is open": asked of every door
             if cl.how:  # "how far is the door open?": the state alone is the answer
                 d.action, d.direction, d.complement, d.magnitude = None, None, None, ENDPOINT
             d.confidence = round(min(1.0, max(0.0, d.confidence * factor * mfactor)), 4)
@@ -459,6 +461,7 @@ class _Resolver:
             d.owner = np.owner
             d.count = np.count
             d.plural = np.plural
+            d.some = np.quant in _SOME or text.split(" ", 1)[0].lower() in _SOME
             d.stride = np.stride
             d.stride_from = np.ord_from if np.stride is not None and np.ord_index is None else None
             if np.ord_index is not None:
@@ -572,10 +575,18 @@ class _Resolver:
         earlier = self.directives[:limit]
         for d in reversed(earlier):
             if d.actionable and not d.negated:
+                if pron == "it" and d.plural and not landmark:
+                    # "close all the drawers except the middle one, then open it": "it" is the one part
+                    # the plural leaves out, not the plural ("them")
+                    left_out = [x for x in earlier if x.id in d.exclude and not x.plural and x.id > d.id]
+                    if len(left_out) == 1:
+                        return left_out
                 return [d]
         return earlier[-1:] if earlier else []
 
 
+_SOME = frozenset({"any", "either", "some", "a", "an"})
+"""Words that make a phrase any one of its kind ("any door", "a door")."""
 _AWAY_FROM = {"top": RelationType.BELOW, "bottom": RelationType.ABOVE, "left": RelationType.RIGHT_OF,
               "right": RelationType.LEFT_OF}
 """The way a step goes from a part placed on a side: on from the top drawer is down."""
