@@ -829,6 +829,17 @@ PLURALS = _c("plurals", [
     ("open something", D("open", "part", conf="mid")),
     ("open everything that opens", D("open", "part", plural=True)),
     ("open everything which can be opened", D("open", "part", plural=True)),
+    # "to match": the amount said last; a list of amounts goes to the phrases in order ("respectively")
+    ("open the left door 45 degrees and the middle door to match",
+     [D("open", "door", ("left",), mag=am(45, "deg")), D("open", "door", ("middle",), mag=am(45, "deg"))]),
+    ("open the left and right doors by 20 and 40 degrees respectively",
+     [D("open", "door", ("left",), mag=rm(20, "deg")), D("open", "door", ("right",), mag=rm(40, "deg"))]),
+    ("open the left, middle and right doors 10, 20 and 30 degrees",
+     [D("open", "door", ("left",), mag=am(10, "deg")), D("open", "door", ("middle",), mag=am(20, "deg")),
+      D("open", "door", ("right",), mag=am(30, "deg"))]),
+    ("open the top and bottom drawers 2 and 4 inches",
+     [D("open", "drawer", ("top",), mag=am(2, "in")), D("open", "drawer", ("bottom",), mag=am(4, "in"))]),
+    ("open the lid ever so slightly", D("open", "lid", mag=af(P.vague_slight), conf=LOW_VAGUE, vague=True)),
     # "The same amount" is the amount said last; "the same angle as" a matched position.
     ("open the left door halfway and the right door the same amount",
      [D("open", "door", ("left",), mag=af(0.5)), D("open", "door", ("right",), mag=af(0.5))]),

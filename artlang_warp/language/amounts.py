@@ -288,6 +288,8 @@ class AmountReader:
         """ "(by) the same amount / angle / distance", "the same": the amount said last, as kind "same"
         (the parser puts that amount in its place); None elsewhere ("the same door")."""
         w = self.w
+        if w[i] == "to" and i + 1 < n and w[i + 1] == "match" and not self.np_cont(i + 2, n):
+            return Amount("same"), i + 2  # "open the left door 45 degrees and the right one to match"
         k = i + 1 if w[i] in ("by", "to") else i
         if k + 1 >= n or w[k] != "the" or w[k + 1] != "same":
             return None

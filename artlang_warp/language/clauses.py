@@ -13,7 +13,7 @@ from . import lexicon as lx
 from .graph import Frame
 from .clause_marks import (DURATION_PRE, SET_PLACES, bare_all, bare_count, but_excepts, index_range, negated_place,
                            note_order)
-from .numbers import parse_number
+from .numbers import UNITS, parse_number
 from .phrases import Amount, NounPhrase, PhraseReader
 from .tokens import Tokens
 
@@ -745,7 +745,13 @@ def _read_body(reader: PhraseReader, cl: Clause, i: int) -> None:
                     for t in open_nps or [cl]:  # "turn the burner on low": on, at that setting
                         _set_particle(t, "on")
                 amt, i = got
-                if open_nps:
+                waiting = [np for np in open_nps if np.amount is None]
+                listed = _amount_list(reader, amt, i, b, len(waiting)) if len(waiting) > 1 else None
+                if listed is not None:  # "the left and right doors by 20 and 40 degrees (respectively)"
+                    for np, one in zip(waiting, listed[0]):
+                        np.amount = one
+                    i = listed[1]
+                elif open_nps:
                     for np in open_nps:
                         if np.amount is None:
                             np.amount = amt
@@ -877,6 +883,36 @@ def take_back(reader: PhraseReader, clauses: list[Clause]) -> list[Clause]:
             else:
                 prev.pre_amount = amount
     return out
+
+
+def _amount_list(reader: PhraseReader, first: Amount, i: int, b: int, count: int) -> tuple[list[Amount], int] | None:
+    """``count`` amounts said as a list after ``first`` (which ends at i): "20 and 40 degrees", "10,
+    20 and 30 cm", one for each phrase before it, in order; a bare number takes the unit said last
+    ("20 and 40 degrees": 20°). None unless exactly ``count`` amounts are listed."""
+    w = reader.w
+    amts, ends = [first], [i]
+    while len(amts) < count and i + 1 < b and w[i] in (",", "and"):
+        k = i + 1 + (w[i] == "," and i + 2 < b and w[i + 1] == "and")
+        got = reader.amount(k, b) if k < b else None
+        if got is None:
+            return None
+        amts.append(got[0])
+        i = got[1]
+        ends.append(i)
+    if len(amts) != count or i < b and w[i] in (",", "and") and reader.amount(i + 1, b) is not None:
+        return None
+    unit_word = w[ends[-1] - 1]
+    if amts[-1].kind == "metric" and unit_word in UNITS:
+        unit, factor = UNITS[unit_word]
+        for k, a in enumerate(amts):
+            if a.bare and a.number is not None:
+                amts[k] = Amount("metric", a.number * factor, unit)
+                amts[k].rel = a.rel
+    for a in amts[1:]:
+        a.rel = first.rel if a.rel is None else a.rel  # "by 20 and 40 degrees": both steps
+    if i < b and w[i] == "respectively":
+        i += 1
+    return amts, i
 
 
 def in_unit_of(new: Amount, old: Amount | None) -> Amount:

@@ -256,7 +256,7 @@ FILLERS = frozenset(
     immediately soon again is are am was were being been remains stays stay remain should must shall
     might may really actually simply basically quick fast careful gentle smoothly slow swiftly
     manually kind enough nice oh 'm 're 've 'll 'd here there be what whats how why who where twice thrice
-    wait pause""".split()
+    wait pause ever""".split()
 )
 """Words skipped wherever they do not fill a slot ("could you please", "gently", "for me")."""
 
