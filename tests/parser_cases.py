@@ -839,6 +839,11 @@ PLURALS = _c("plurals", [
       D("open", "door", ("right",), mag=am(30, "deg"))]),
     ("open the top and bottom drawers 2 and 4 inches",
      [D("open", "drawer", ("top",), mag=am(2, "in")), D("open", "drawer", ("bottom",), mag=am(4, "in"))]),
+    # "the drawer I just opened": the one in that state now (it had read "opened" as the order)
+    ("close the drawer I just opened", D("close", "drawer", attrs=("open",))),
+    ("close the door that you opened", D("close", "door", attrs=("open",))),
+    ("push in the drawer I pulled out", D("close", "drawer", attrs=("open",), direction="in")),
+    ("open the drawer we closed", D("open", "drawer", attrs=("closed",))),
     ("open the lid ever so slightly", D("open", "lid", mag=af(P.vague_slight), conf=LOW_VAGUE, vague=True)),
     # "The same amount" is the amount said last; "the same angle as" a matched position.
     ("open the left door halfway and the right door the same amount",

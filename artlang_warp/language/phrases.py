@@ -47,6 +47,14 @@ _STRIDES = {"second": 2, "third": 3, "fourth": 4}
 
 _PARTITIVE_DETS = frozenset({"the", "these", "those", "your", "its", "their"})
 """Determiners of the set in "one of the drawers"."""
+_DOERS = frozenset({"i", "you", "we", "u"})
+"""Who did it, in "the drawer I just opened", "the door you closed"."""
+_DONE_ADVERBS = frozenset({"just", "already", "have", "'ve", "had", "'d", "recently", "previously", "earlier",
+                           "last"})
+_DONE_STATES = {"opened": "open", "closed": "closed", "shut": "closed", "unlocked": "open"}
+"""The state a part is left in by what was done to it ("the drawer I opened": the open drawer)."""
+_DONE_WITH_PARTICLE = {"pulled": {"out": "open", "open": "open"}, "pushed": {"in": "closed", "shut": "closed"},
+                       "slid": {"out": "open", "in": "closed"}, "lifted": {"up": "open"}}
 _SET_SIZES = frozenset({"two", "three", "four", "five", "six", "both", "2", "3", "4", "5", "6"})
 """Sizes of the set in "the smaller of the two doors" (one of them is meant)."""
 _ANY_PART = frozenset({"thing", "item", "piece", "bit", "something", "anything", "stuff"})
@@ -488,6 +496,19 @@ class PhraseReader(AmountReader):
                 np.ord_from = "top" if tok == "down" else "bottom"
                 j += 1
                 continue
+            # "The drawer (that) I just opened", "the door you closed": the one in that state now.
+            k = j + (tok in ("that", "which"))
+            if np.head and k + 1 < n and w[k] in _DOERS:
+                k += 1
+                while k < n and w[k] in _DONE_ADVERBS:
+                    k += 1
+                done = _DONE_STATES.get(w[k]) if k < n else None
+                if k + 1 < n and w[k] in _DONE_WITH_PARTICLE and w[k + 1] in _DONE_WITH_PARTICLE[w[k]]:
+                    done, k = _DONE_WITH_PARTICLE[w[k]][w[k + 1]], k + 1
+                if done is not None:
+                    np.attrs.append(done)
+                    j = k + 1
+                    continue
             # Relative clause: "the door that is open", "the drawer which is below the sink",
             # "whichever door is open".
             wh = w[np.start] in ("whichever", "whatever") and tok in lx.COPULAS
