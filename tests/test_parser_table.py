@@ -197,6 +197,13 @@ def test_a_condition_on_a_set_says_whether_one_will_do(command: str, some: bool,
     assert asked.to_json()["some"] is some
 
 
+@pytest.mark.parametrize("command", ["how many drawers are there?", "how many drawers are open?"])
+def test_how_many_asks_about_each_part(command: str) -> None:
+    # answered for every drawer, where it stands (it had asked what to do with each)
+    (d,) = parse(command).directives
+    assert (d.head, d.plural, d.asks, d.action) == ("drawer", True, True, None)
+
+
 def test_greeting_has_no_directives() -> None:
     g = parse("thanks!")
     assert g.directives == [] and g.relations == [] and g.stages() == []

@@ -405,7 +405,10 @@ _WHAT_WORDS = frozenset({"angle", "position", "state", "setting"})
 
 def _how_question(w: list[str], i: int, b: int) -> int | None:
     """Where the copula of a question about how far a part stands starts ("how far (open) is", "how
-    much is", "how open is", "what angle is", "what position are"), or None."""
+    much is", "how open is", "what angle is", "what position are"), where the parts of "how many
+    drawers are there?" start, or None."""
+    if i + 2 < b and w[i] == "how" and w[i + 1] == "many":
+        return i + 2  # "how many drawers are there?": each of them, where it stands
     if i + 2 < b and w[i] == "how" and w[i + 1] in _HOW_WORDS:
         k = i + 2
         if k < b and w[k] in ("open", "out", "up"):
