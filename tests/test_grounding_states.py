@@ -445,7 +445,8 @@ def test_the_drawer_i_just_opened_is_the_open_one():
     """"Close the drawer I just opened" closes the open drawer (it had read "opened" as the order and
     asked which drawer to open); "that I opened" made a second order."""
     dresser = load_asset("procedural:dresser:1")
-    for command in ("close the drawer I just opened", "close the drawer that I opened", "push in the drawer I pulled out"):
+    for command in ("close the drawer I just opened", "close the drawer that I opened",
+                    "push in the drawer I pulled out"):
         res = dresser.ground(command, state={"top_drawer_joint": 0.2})
         (d,) = res.directives
         assert d.status is Status.EXECUTED and d.part == "top_drawer" and d.target.value == 0.0, command

@@ -187,7 +187,8 @@ def test_it_after_a_plural_alone_is_the_plural() -> None:
 
 @pytest.mark.parametrize("command, some, count", [
     ("open the drawer if any door is open", True, None), ("open the drawer unless a door is open", True, None),
-    ("open the drawer only if both doors are closed", False, 2), ("open the drawer if the doors are closed", False, None),
+    ("open the drawer only if both doors are closed", False, 2),
+    ("open the drawer if the doors are closed", False, None),
 ])
 def test_a_condition_on_a_set_says_whether_one_will_do(command: str, some: bool, count) -> None:
     g = parse(command)
