@@ -844,6 +844,7 @@ PLURALS = _c("plurals", [
     ("close the door that you opened", D("close", "door", attrs=("open",))),
     ("push in the drawer I pulled out", D("close", "drawer", attrs=("open",), direction="in")),
     ("open the drawer we closed", D("open", "drawer", attrs=("closed",))),
+    ("close the drawer I left open", D("close", "drawer", attrs=("open",))),
     ("open the lid ever so slightly", D("open", "lid", mag=af(P.vague_slight), conf=LOW_VAGUE, vague=True)),
     # "The same amount" is the amount said last; "the same angle as" a matched position.
     ("open the left door halfway and the right door the same amount",

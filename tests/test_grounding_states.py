@@ -411,6 +411,9 @@ def test_closing_most_of_the_way_what_is_closed_further_moves_nothing():
     ("open the left drawer if the doors are closed", True, False),
     ("open the left drawer if any door is open", False, True),
     ("open the left drawer unless a door is open", True, False),
+    ("open the left drawer if the doors are not open", True, False),  # none of them open
+    ("open the left drawer unless the doors are open", True, False),
+    ("open the left drawer unless all the doors are open", True, True),  # one open is not all
 ])
 def test_a_condition_on_a_set_of_parts(command, holds_closed, holds_open):
     """A condition on several parts holds of every one ("all the doors", "the doors") or of any one
@@ -423,6 +426,18 @@ def test_a_condition_on_a_set_of_parts(command, holds_closed, holds_open):
         assert order.status is (Status.EXECUTED if holds else Status.REJECTED), (state, res.to_json())
         if not holds:
             assert order.reason.startswith("not done: it was to be done"), order.reason
+
+
+def test_a_condition_on_the_whole_set_gates_the_order_on_it():
+    """"Open the doors if both doors are closed" with the left door open is not done (it opened the
+    right door, reading "the closed doors"); "close the doors if they are open" still closes the open
+    ones."""
+    fridge = load_asset("procedural:fridge:0")
+    state = {"left_door_joint": 1.0}
+    res = fridge.ground("open the doors if both doors are closed", state=state)
+    assert res.configuration == pytest.approx({**fridge.graph.rest_configuration(), **state})
+    res = fridge.ground("close the doors if they are open", state=state)
+    assert res.configuration["left_door_joint"] == 0.0
 
 
 def test_both_of_two_doors_in_a_condition():

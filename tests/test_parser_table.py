@@ -180,6 +180,17 @@ def test_it_after_a_plural_with_one_exception_is_the_exception(command: str) -> 
     assert it.stage == 2 and it.refers_to == left_out.id
 
 
+def test_it_after_a_plural_with_two_exceptions_is_the_plural() -> None:
+    g = parse("open the drawers except the top one and the bottom one, then close it")
+    assert g.directives[-1].refers_to == g.directives[0].id
+
+
+@pytest.mark.parametrize("command", ["open the left and right doors by 20 and 40 and",
+                                     "open the left and right doors by 20, 40,", "open the doors by 20 and 40 degrees,"])
+def test_an_amount_list_that_trails_off_parses(command: str) -> None:
+    parse(command)  # an amount list that ends in "and" / "," read past the end
+
+
 def test_it_after_a_plural_alone_is_the_plural() -> None:
     g = parse("open all the drawers, then close it")
     assert g.directives[-1].refers_to == g.directives[0].id

@@ -58,12 +58,15 @@ def quantified_gate(d: Directive, unless: bool, asked: Directive, condition: Dir
                     endpoint_margin: float, own: int | None = None) -> DirectiveResult | None:
     """Like :func:`condition_gate` for a condition on several parts: "only if both doors are closed",
     "if the doors are closed" hold when every member is so, "if any door is open", "unless a door is
-    open" (``asked.some``) when one is. Members whose state nothing tells make the order ask, and so
-    does a count that more parts fit ("both doors" of three) when the answer depends on which."""
+    open" (``asked.some``) when one is. Negated ("if the doors are not open", "unless the doors are
+    open": ``unless``), a plural not said with "all" / "both" / a count is read as none of them being
+    so, so the order stops when any one is. Members whose state nothing tells make the order ask, and
+    so does a count that more parts fit ("both doors" of three) when the answer depends on which."""
     word = asked.complement
+    verb = "are" if asked.plural and asked.text.split(" ", 1)[0].lower() not in _ONE_OF else "is"
     if not members or word is None:
         r = result(d, Status.ABSTAINED, scene, asset, None, None)
-        r.reason = f"cannot tell which parts the condition '{asked.text} {word}' is about"
+        r.reason = f"cannot tell which parts the condition '{asked.text} {verb} {state_said(word)}' is about"
         return r
     state = _AS_OPENNESS.get(word, word)
     for m in members:
@@ -71,34 +74,39 @@ def quantified_gate(d: Directive, unless: bool, asked: Directive, condition: Dir
         dec = scene.endpoints.get(jn) if jn is not None else None
         if not told_by_position(word) or dec is None or dec.margin < endpoint_margin:
             r = result(d, Status.ABSTAINED, scene, asset, own, None)
-            r.reason = f"cannot tell whether {asked.text} {'is' if asked.some else 'are'} {word}"
-            verb = d.action.value if d.action is not None else "do that to"
-            r.question = f"I cannot tell whether {asked.text} {'is' if asked.some else 'are'} {word}. " \
-                         f"Should I {verb} {d.text} anyway?"
+            r.reason = f"cannot tell whether {asked.text} {verb} {word}"
+            act = d.action.value if d.action is not None else "do that to"
+            r.question = f"I cannot tell whether {asked.text} {verb} {word}. Should I {act} {d.text} anyway?"
             return r
     holding = in_state(state, asset, scene, start, endpoint_margin)
     held = [m for m in members if holding[m]]
     want = asked.count if asked.count is not None and not asked.some and asked.count < len(members) else None
     if want is not None and want <= len(held) < len(members):  # some of the ways to pick them hold, some not
         r = result(d, Status.ABSTAINED, scene, asset, own, None)
-        r.reason = f"cannot tell which parts the condition '{asked.text} {word}' is about"
+        r.reason = f"cannot tell which parts the condition '{asked.text} {verb} {state_said(word)}' is about"
         r.question = condition.question if condition is not None else None
         r.candidates = list(condition.candidates) if condition is not None else []
         return r
-    holds = bool(held) if asked.some else len(held) >= (want or len(members))
+    every = want is not None or asked.count is not None or asked.text.split(" ", 1)[0].lower() in _EVERY
+    if asked.some or unless and not every:  # "unless a door is open", "if the doors are not open": any one stops it
+        holds = bool(held)
+    else:
+        holds = len(held) >= (want or len(members))
     if holds != unless:
         return None
     r = result(d, Status.REJECTED, scene, asset, own, None)
     said = "unless" if unless else "only if"
-    told = [m for m in members if (m in held) == unless] if asked.some or unless else \
-        [m for m in members if m not in held]
+    told = [m for m in members if (m in held) == unless]
     answers = "; ".join(state_answer(asset, scene, m, start, word, part_name(asset, scene, m), endpoint_margin)
                         .split(": ", 1)[-1] for m in told)
-    verb = "is" if asked.some else "are"
     r.reason = f"not done: it was to be done {said} {asked.text} {verb} {state_said(word)}, and {answers}"
     return r
 
 
+_ONE_OF = frozenset({"any", "either", "a", "an", "some", "every", "each"})
+"""First words of a condition's subject that take "is" ("every door is closed", "any door is open")."""
+_EVERY = frozenset({"all", "both", "every", "each"})
+"""First words that make a negated condition one on the whole set ("unless all the doors are open")."""
 _AS_OPENNESS = {"on": "open", "press": "open", "pressed": "open", "off": "closed", "close": "closed"}
 """A state said as on, off or pressed, as the openness that shows it (on: off its closed end)."""
 

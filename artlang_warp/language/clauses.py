@@ -902,7 +902,7 @@ def _amount_list(reader: PhraseReader, first: Amount, i: int, b: int, count: int
         amts.append(got[0])
         i = got[1]
         ends.append(i)
-    if len(amts) != count or i < b and w[i] in (",", "and") and reader.amount(i + 1, b) is not None:
+    if len(amts) != count or i + 1 < b and w[i] in (",", "and") and reader.amount(i + 1, b) is not None:
         return None
     unit_word = w[ends[-1] - 1]
     if amts[-1].kind == "metric" and unit_word in UNITS:

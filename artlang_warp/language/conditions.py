@@ -181,8 +181,9 @@ def with_conditions(command: str, text: str, conds: list[Condition],
                 same_part = o.id  # the question is about the order's own part
         # the order's own part, narrowed by the state ("close the drawer if the drawer is open"); not a
         # condition on a set or any one of it ("close the left door if both doors are open")
+        whole_set = q.count is not None or q.text.split(" ", 1)[0].lower() in _EVERY  # "if both doors are closed"
         same = [d for d in orders if cond.pronoun or q.head == d.head and set(q.modifiers) <= set(d.modifiers)
-                and q.plural == d.plural and not q.some]
+                and q.plural == d.plural and not q.some and not whole_set]
         need = cond.needed_state if cond.checkable else None
         if same and need is not None:  # "close the drawer if it is open": the open drawer
             for d in same:
@@ -205,6 +206,11 @@ def with_conditions(command: str, text: str, conds: list[Condition],
                 q.condition, q.unless = d.condition, d.unless
             d.condition, d.unless = q.id, not cond.holds_when
     return DirectiveGraph(command, directives, relations)
+
+
+_EVERY = frozenset({"all", "both", "every", "each"})
+"""Words that make a condition one on the whole set ("if all the doors are closed"), not a state that
+narrows an order on the same parts ("close the doors if the doors are open": the open ones)."""
 
 
 def _take_subject(d: Directive, q: Directive) -> None:

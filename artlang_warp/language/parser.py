@@ -578,8 +578,8 @@ class _Resolver:
                 if pron == "it" and d.plural and not landmark:
                     # "close all the drawers except the middle one, then open it": "it" is the one part
                     # the plural leaves out, not the plural ("them")
-                    left_out = [x for x in earlier if x.id in d.exclude and not x.plural and x.id > d.id]
-                    if len(left_out) == 1:
+                    left_out = [x for x in earlier if x.id in d.exclude and x.id > d.id]
+                    if len(left_out) == 1 and not left_out[0].plural:
                         return left_out
                 return [d]
         return earlier[-1:] if earlier else []

@@ -54,7 +54,8 @@ _DONE_ADVERBS = frozenset({"just", "already", "have", "'ve", "had", "'d", "recen
 _DONE_STATES = {"opened": "open", "closed": "closed", "shut": "closed", "unlocked": "open"}
 """The state a part is left in by what was done to it ("the drawer I opened": the open drawer)."""
 _DONE_WITH_PARTICLE = {"pulled": {"out": "open", "open": "open"}, "pushed": {"in": "closed", "shut": "closed"},
-                       "slid": {"out": "open", "in": "closed"}, "lifted": {"up": "open"}}
+                       "slid": {"out": "open", "in": "closed"}, "lifted": {"up": "open"},
+                       "left": {"open": "open", "closed": "closed", "shut": "closed"}}
 _SET_SIZES = frozenset({"two", "three", "four", "five", "six", "both", "2", "3", "4", "5", "6"})
 """Sizes of the set in "the smaller of the two doors" (one of them is meant)."""
 _ANY_PART = frozenset({"thing", "item", "piece", "bit", "something", "anything", "stuff"})
