@@ -414,6 +414,10 @@ def test_closing_most_of_the_way_what_is_closed_further_moves_nothing():
     ("open the left drawer if the doors are not open", True, False),  # none of them open
     ("open the left drawer unless the doors are open", True, False),
     ("open the left drawer unless all the doors are open", True, True),  # one open is not all
+    ("open the left drawer if no door is open", True, False),
+    ("open the left drawer if none of the doors are open", True, False),
+    ("open the left drawer if some door is open", False, True),
+    ("open the left drawer if at least one door is open", False, True),
 ])
 def test_a_condition_on_a_set_of_parts(command, holds_closed, holds_open):
     """A condition on several parts holds of every one ("all the doors", "the doors") or of any one

@@ -161,7 +161,8 @@ def with_conditions(command: str, text: str, conds: list[Condition],
         orders = [d for d in directives if d.actionable and d.stage == stage]
         if not orders:
             continue
-        asked = parse(f"is {cond.subject} {cond.state}")
+        subject, none = _as_any(cond.subject)
+        asked = parse(f"is {subject} {cond.state}")
         q = next((d for d in asked.directives if d.asks), None)
         if q is None:
             continue
@@ -204,8 +205,26 @@ def with_conditions(command: str, text: str, conds: list[Condition],
         for d in orders:  # with a condition already: both must hold, the earlier one asked by this one
             if d.condition is not None and q.condition is None:
                 q.condition, q.unless = d.condition, d.unless
-            d.condition, d.unless = q.id, not cond.holds_when
+            d.condition, d.unless = q.id, not cond.holds_when if not none else cond.holds_when
     return DirectiveGraph(command, directives, relations)
+
+
+_ANY_OF = (("at", "least", "one", "of"), ("at", "least", "one"), ("none", "of"), ("one", "of"), ("some", "of"),
+           ("no",), ("some",), ("one",))
+"""Openings of a condition's subject that mean any one part ("if some door is open", "if at least one of
+the doors is open", "if one door is open"), or none ("if no door is open", "if none of the doors are open")."""
+
+
+def _as_any(subject: str) -> tuple[str, bool]:
+    """The subject said with "any" where it means any one part of the kind, and whether it said none
+    ("no door": the condition holds when no door is in the state, as "unless any door is")."""
+    words = subject.split()
+    low = [x.lower() for x in words]
+    for lead in _ANY_OF:
+        if tuple(low[:len(lead)]) == lead and len(words) > len(lead):
+            of = " of" if lead[-1] == "of" else ""
+            return "any" + of + " " + " ".join(words[len(lead):]), lead[0] in ("no", "none")
+    return subject, False
 
 
 _EVERY = frozenset({"all", "both", "every", "each"})
