@@ -6,6 +6,7 @@ from __future__ import annotations
 from typing import Mapping
 
 from ..asset.model import Asset
+from ..language.conditions import said_of_every
 from ..language.graph import Directive
 from .answers import state_answer, state_said, told_by_position
 from .outcome import part_name, result
@@ -28,20 +29,11 @@ def condition_gate(d: Directive, unless: bool, asked: Directive, condition: Dire
     (holding, for ``unless``): not done, with the answer as why."""
     word = asked.complement
     if opt is None or word is None:
-        r = result(d, Status.ABSTAINED, scene, asset, None, None)
-        r.reason = f"cannot tell which part the condition '{asked.text} {word}' is about"
-        r.question = condition.question if condition is not None else None
-        r.candidates = list(condition.candidates) if condition is not None else []
-        return r
-    jn = scene.joints[opt]
-    dec = scene.endpoints.get(jn) if jn is not None else None
-    if not told_by_position(word) or dec is None or dec.margin < endpoint_margin:
+        return _which_parts(d, condition, f"cannot tell which part the condition '{asked.text} {word}' is about",
+                            scene, asset)
+    if not _told(word, opt, scene, endpoint_margin):
         # "… if the drawer is empty": nothing here tells; "… if the button is pressed" with its ends unknown
-        r = result(d, Status.ABSTAINED, scene, asset, own, None)
-        r.reason = f"cannot tell whether {asked.text} is {word}"
-        verb = d.action.value if d.action is not None else "do that to"
-        r.question = f"I cannot tell whether {asked.text} is {word}. Should I {verb} {d.text} anyway?"
-        return r
+        return _cannot_tell(d, asked, "is", word, scene, asset, own)
     holds = bool(in_state(_AS_OPENNESS.get(word, word), asset, scene, start, endpoint_margin)[opt])
     if holds != unless:
         return None
@@ -68,27 +60,15 @@ def quantified_gate(d: Directive, unless: bool, asked: Directive, condition: Dir
         r = result(d, Status.ABSTAINED, scene, asset, None, None)
         r.reason = f"cannot tell which parts the condition '{asked.text} {verb} {state_said(word)}' is about"
         return r
-    state = _AS_OPENNESS.get(word, word)
-    for m in members:
-        jn = scene.joints[m]
-        dec = scene.endpoints.get(jn) if jn is not None else None
-        if not told_by_position(word) or dec is None or dec.margin < endpoint_margin:
-            r = result(d, Status.ABSTAINED, scene, asset, own, None)
-            r.reason = f"cannot tell whether {asked.text} {verb} {word}"
-            act = d.action.value if d.action is not None else "do that to"
-            r.question = f"I cannot tell whether {asked.text} {verb} {word}. Should I {act} {d.text} anyway?"
-            return r
-    holding = in_state(state, asset, scene, start, endpoint_margin)
+    if not all(_told(word, m, scene, endpoint_margin) for m in members):
+        return _cannot_tell(d, asked, verb, word, scene, asset, own)
+    holding = in_state(_AS_OPENNESS.get(word, word), asset, scene, start, endpoint_margin)
     held = [m for m in members if holding[m]]
     want = asked.count if asked.count is not None and not asked.some and asked.count < len(members) else None
     if want is not None and want <= len(held) < len(members):  # some of the ways to pick them hold, some not
-        r = result(d, Status.ABSTAINED, scene, asset, own, None)
-        r.reason = f"cannot tell which parts the condition '{asked.text} {verb} {state_said(word)}' is about"
-        r.question = condition.question if condition is not None else None
-        r.candidates = list(condition.candidates) if condition is not None else []
-        return r
-    every = want is not None or asked.count is not None or asked.text.split(" ", 1)[0].lower() in _EVERY
-    if asked.some or unless and not every:  # "unless a door is open", "if the doors are not open": any one stops it
+        return _which_parts(d, condition, f"cannot tell which parts the condition '{asked.text} {verb} "
+                            f"{state_said(word)}' is about", scene, asset, own)
+    if asked.some or unless and not said_of_every(asked):  # "unless a door is open", "if the doors are not open": any one stops it
         holds = bool(held)
     else:
         holds = len(held) >= (want or len(members))
@@ -103,10 +83,35 @@ def quantified_gate(d: Directive, unless: bool, asked: Directive, condition: Dir
     return r
 
 
+def _told(word: str, m: int, scene: Scene, endpoint_margin: float) -> bool:
+    """Whether part m's position tells the state ``word`` (its ends known with enough margin)."""
+    jn = scene.joints[m]
+    dec = scene.endpoints.get(jn) if jn is not None else None
+    return told_by_position(word) and dec is not None and dec.margin >= endpoint_margin
+
+
+def _cannot_tell(d: Directive, asked: Directive, verb: str, word: str, scene: Scene, asset: Asset,
+                 own: int | None) -> DirectiveResult:
+    """The order asks whether to go on: nothing here tells whether the condition holds."""
+    r = result(d, Status.ABSTAINED, scene, asset, own, None)
+    r.reason = f"cannot tell whether {asked.text} {verb} {word}"
+    act = d.action.value if d.action is not None else "do that to"
+    r.question = f"I cannot tell whether {asked.text} {verb} {word}. Should I {act} {d.text} anyway?"
+    return r
+
+
+def _which_parts(d: Directive, condition: DirectiveResult | None, reason: str, scene: Scene, asset: Asset,
+                 own: int | None = None) -> DirectiveResult:
+    """The order asks the condition's own question ("Which drawer: …?"): its parts are not settled."""
+    r = result(d, Status.ABSTAINED, scene, asset, own, None)
+    r.reason = reason
+    r.question = condition.question if condition is not None else None
+    r.candidates = list(condition.candidates) if condition is not None else []
+    return r
+
+
 _ONE_OF = frozenset({"any", "either", "a", "an", "some", "every", "each"})
 """First words of a condition's subject that take "is" ("every door is closed", "any door is open")."""
-_EVERY = frozenset({"all", "both", "every", "each"})
-"""First words that make a negated condition one on the whole set ("unless all the doors are open")."""
 _AS_OPENNESS = {"on": "open", "press": "open", "pressed": "open", "off": "closed", "close": "closed"}
 """A state said as on, off or pressed, as the openness that shows it (on: off its closed end)."""
 

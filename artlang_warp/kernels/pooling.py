@@ -487,6 +487,10 @@ for _kernel in (_pool_logits_kernel, _pool_logits_rows4_kernel, _pool_grad_queri
 # ---- wrappers -------------------------------------------------------------------------------------
 
 
+ALIGNMENT_OF_ROWS = {wp.float32: wide_loads.ALIGNMENT[wp.vec4], wp.float16: wide_loads.ALIGNMENT[_vec4h]}
+"""Bytes the (N, Dp) feature rows must start at, so their vec4 / vec4h view is aligned."""
+
+
 def _feature_rows(features, device) -> tuple[wp.array, int, int]:
     """(N, D) float32/float16 features as an (N, 4·ceil(D/4)) float32 / float16 array (zero padded)."""
     if is_torch_tensor(features):
@@ -523,8 +527,8 @@ def _feature_rows(features, device) -> tuple[wp.array, int, int]:
         arr = to_warp(a, "features", dtype=wp.float32, allow=(wp.float16,), shape=(N, None), device=device)
     if N and D == 0:
         raise KernelError("features: feature dimension must be at least 1")
-    if arr.ptr % (16 if arr.dtype == wp.float32 else 8):
-        arr = wp.clone(arr)  # the kernels load whole vec4 rows (see wide_loads); a view at an odd offset is not
+    # the kernels load whole vec4 / vec4h columns; a view at an odd offset is copied
+    arr = wide_loads.aligned(arr, ALIGNMENT_OF_ROWS[arr.dtype])
     return arr, N, D
 
 

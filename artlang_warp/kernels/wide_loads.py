@@ -89,9 +89,10 @@ def store_vec4(a: wp.array2d(dtype=wp.vec4), i: int, j: int, value: wp.vec4):
     ...
 
 
-def aligned(arr: wp.array) -> wp.array:
-    """``arr`` itself when its elements are aligned for the wide loads, else an aligned copy."""
-    need = ALIGNMENT.get(arr.dtype, 1)
+def aligned(arr: wp.array, need: int | None = None) -> wp.array:
+    """``arr`` itself when it starts at a multiple of ``need`` bytes (default: what its element type
+    needs for the wide loads) and is contiguous, else an aligned copy."""
+    need = ALIGNMENT.get(arr.dtype, 1) if need is None else need
     if arr.ptr % need == 0 and arr.is_contiguous:
         return arr
     return wp.clone(arr)

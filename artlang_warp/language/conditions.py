@@ -17,7 +17,7 @@ from . import lexicon as lx
 from .graph import GENERIC_HEAD, Directive, DirectiveGraph
 from .tokens import Tokens
 
-__all__ = ["Condition", "find_conditions", "with_conditions", "unknown_state_question", "state_question",
+__all__ = ["Condition", "find_conditions", "with_conditions", "said_of_every", "unknown_state_question", "state_question",
            "OPPOSITE_STATE"]
 
 _MARKS = (("only", "if"), ("as", "long", "as"), ("provided", "that"), ("in", "case"), ("if",), ("provided",),
@@ -182,7 +182,7 @@ def with_conditions(command: str, text: str, conds: list[Condition],
                 same_part = o.id  # the question is about the order's own part
         # the order's own part, narrowed by the state ("close the drawer if the drawer is open"); not a
         # condition on a set or any one of it ("close the left door if both doors are open")
-        whole_set = q.count is not None or q.text.split(" ", 1)[0].lower() in _EVERY  # "if both doors are closed"
+        whole_set = said_of_every(q)  # "if both doors are closed": a condition on the set, not a state of it
         same = [d for d in orders if cond.pronoun or q.head == d.head and set(q.modifiers) <= set(d.modifiers)
                 and q.plural == d.plural and not q.some and not whole_set]
         need = cond.needed_state if cond.checkable else None
@@ -228,8 +228,14 @@ def _as_any(subject: str) -> tuple[str, bool]:
 
 
 _EVERY = frozenset({"all", "both", "every", "each"})
-"""Words that make a condition one on the whole set ("if all the doors are closed"), not a state that
-narrows an order on the same parts ("close the doors if the doors are open": the open ones)."""
+
+
+def said_of_every(q: Directive) -> bool:
+    """Whether a condition's subject names the whole set with "all" / "both" / "every" / "each" or a
+    count ("if both doors are closed", "unless all the doors are open"): a condition on every member,
+    not a state that narrows an order on the same parts ("close the doors if the doors are open": the
+    open ones), and not "none of them" when negated."""
+    return q.count is not None or q.text.split(" ", 1)[0].lower() in _EVERY
 
 
 def _take_subject(d: Directive, q: Directive) -> None:
