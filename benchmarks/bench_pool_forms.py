@@ -46,21 +46,23 @@ STAGED_SHAPES = [(128, 2, 32), (128, 1, 32), (128, 2, 16), (256, 2, 16)]
 
 
 def _lane_shapes(label: str):
-    """The lane kernel's forms timed: the previous default (4-byte loads, one thread per slot adding
-    the lanes' sums), each change alone, both (the shipped default), and other extents (float32)."""
+    """The lane kernel's forms timed: the previous default (the lanes' sums added through a shared
+    tile), the shuffle sum (the shipped default) alone and with streaming loads, and the shuffle sum
+    at other extents (float32)."""
     from artlang_warp.kernels.pooling_tiles import LaneShape
 
-    forms = [LaneShape(64, 8, spread_sum=False, wide_loads=False), LaneShape(64, 8)]
+    forms = [LaneShape(64, 8, lane_sum="spread"), LaneShape(64, 8, lane_sum="shuffle"),
+             LaneShape(64, 8, lane_sum="shuffle", stream_loads=True)]  # fmt: skip
     if label == "f32":
-        forms[1:1] = [LaneShape(64, 8, spread_sum=False), LaneShape(64, 8, wide_loads=False)]
-        forms += [LaneShape(64, 8, rows=8), LaneShape(128, 8, rows=2), LaneShape(64, 4)]
+        forms += [LaneShape(b, lanes, rows=r, lane_sum="shuffle")
+                  for b, lanes, r in ((128, 8, 4), (256, 8, 4), (32, 8, 4), (64, 8, 8), (64, 16, 4), (64, 4, 4),
+                                      (64, 8, 2))]  # fmt: skip
     return forms
 
 
 def _lane_label(shape) -> str:
-    loads = "wide loads" if shape.wide_loads else "4-byte loads"
-    adds = "spread sum" if shape.spread_sum else "slot sum"
-    return f"lanes {shape.block_dim}×{shape.lanes}, {shape.rows} rows, {loads}, {adds}"
+    loads = ("streaming wide loads" if shape.stream_loads else "wide loads") if shape.wide_loads else "4-byte loads"
+    return f"lanes {shape.block_dim}×{shape.lanes}, {shape.rows} rows, {loads}, {shape.lane_sum} sum"
 
 
 def _staged_kernel(block_dim: int, rows_per_thread: int, columns: int):
@@ -167,7 +169,7 @@ def _grad_query_rows(add, timed, pooling, tiles, feats, queries, dev, g, with_ti
 
     add("f32 grad queries: one thread per (block, column)", timed(lambda: by(pooling._pool_grad_queries_kernel)),
         moved, diff())
-    _grad_feature_rows(add, timed, pooling, tiles, N, D, Qp, queries, grad, grad_w, dev)
+    _grad_feature_rows(add, timed, pooling, tiles, N, D, Qp, queries, grad, grad_w, dev, rows_w, ref)
     if not with_tiles:
         return
     out = wp.zeros((Qp, D), dtype=float, device=dev)
@@ -179,7 +181,7 @@ def _grad_query_rows(add, timed, pooling, tiles, feats, queries, dev, g, with_ti
     add("f32 grad queries: tile kernel", timed(tiled), moved, float((wp.to_torch(out) - ref).abs().max()))
 
 
-def _grad_feature_rows(add, timed, pooling, tiles, N, D, Qp, queries, grad, grad_w, dev):
+def _grad_feature_rows(add, timed, pooling, tiles, N, D, Qp, queries, grad, grad_w, dev, rows_w, ref_queries):
     """The feature gradient G T (writes an N × D float32 matrix) by its CUDA kernels: the tile kernel
     and the column kernel (wide loads and stores, four rows per thread)."""
     import torch
@@ -206,6 +208,43 @@ def _grad_feature_rows(add, timed, pooling, tiles, N, D, Qp, queries, grad, grad
                                 inputs=[layouts.blocks(), grad_w.reshape((N, G, 4)).view(wp.vec4)],
                                 outputs=[out_w.reshape((N, D4, 4)).view(wp.vec4)], device=dev)
     add("f32 grad features: column kernel, 4 rows per thread, wide loads and stores", timed(columns), moved, diff())
+    _grad_both_rows(add, timed, pooling, layouts, rows_w, grad_w, dev, ref, ref_queries, out)
+
+
+BOTH_CHUNKS = [None, 128, 256, 1024, 2048]
+"""Rows per thread of the both-gradients kernel rows (None: the shipped choice)."""
+
+
+def _grad_both_rows(add, timed, pooling, layouts, rows_w, grad_w, dev, ref_features, ref_queries, out):
+    """Both gradients in one pass (:func:`pooling._pool_grad_both_kernel`, the CUDA default when both
+    are needed) at several chunk lengths; GB/s counts the features read, their gradient written and
+    the softmax weights read; the difference shown is the larger of the two gradients'."""
+    import warp as wp
+
+    (N, D), Qp = rows_w.shape, ref_queries.shape[0]
+    G, D4 = Qp // 4, D // 4
+    blocks, features = layouts.blocks(), pooling._as_vec4(rows_w)
+    grad_blocks = wp.zeros((G, D4), dtype=wp.mat44, device=dev)
+    grad_dots = grad_w.reshape((N, G, 4)).view(wp.vec4)
+    grad_features = wp.from_torch(out.view(N, D4, 4), dtype=wp.vec4)
+    moved = 2 * N * D * 4 + N * Qp * 4
+
+    def diff() -> float:
+        got_q = wp.to_torch(grad_blocks).transpose(1, 2).reshape(Qp, D)
+        return max(float((out - ref_features).abs().max()), float((got_q - ref_queries).abs().max()))
+
+    for chunk in BOTH_CHUNKS:
+        rows = chunk or pooling._chunk_for(N, D4, dev, 64, 4096)
+
+        def both(rows=rows):
+            grad_blocks.zero_()
+            for pair in range(G // 2):
+                wp.launch(pooling._pool_grad_both_kernel, dim=(-(-N // rows), D4),
+                          inputs=[features, grad_dots, blocks, pair, int(pair > 0), rows],
+                          outputs=[grad_blocks, grad_features], device=dev)  # fmt: skip
+
+        label = f"{rows} rows per thread" + (" (shipped)" if chunk is None else "")
+        add(f"f32 grad queries + features in one pass, {label}", timed(both), moved, diff())
 
 
 def parse_args(argv=None):
@@ -252,6 +291,38 @@ def _segment_sweep(bench, add, pool_logsumexp, pooling, feats, queries, tau, g):
                     N * feats.shape[1] * 4, diff)  # fmt: skip
             finally:
                 pooling._launch_shape = shipped
+
+
+def _host_profiles(bench, small_call, feats, queries, tau, g) -> None:
+    """Print the host profile (cProfile, by own time) of the small forward, the whole forward and the
+    forward + backward at full size: where a call's time beyond its kernels goes (the time spent
+    waiting for the device shows under the read-back that synchronises)."""
+    import cProfile
+    import pstats
+
+    import torch
+
+    from artlang_warp.kernels import pool_logsumexp_torch
+
+    N, K = feats.shape[0], 32
+    weights = torch.rand(N, generator=g).to(bench.tdev) + 0.1
+    ids = torch.sort(torch.randint(0, K, (N,), generator=g))[0].int().to(bench.tdev)
+
+    def forward():
+        pool_logsumexp_torch(queries, feats, weights, ids, K, tau=tau)
+
+    def forward_backward():
+        qq, ff = queries.clone().requires_grad_(), feats.detach().requires_grad_()
+        pool_logsumexp_torch(qq, ff, weights, ids, K, tau=tau).sum().backward()
+
+    for label, fn, calls in (("forward, N = 4096", small_call, 50), (f"forward, N = {N}", forward, 20),
+                             (f"forward + backward, N = {N}", forward_backward, 20)):  # fmt: skip
+        fn()
+        bench.sync()
+        profile = cProfile.Profile()
+        profile.runcall(lambda f=fn, n=calls: [f() for _ in range(n)] and bench.sync())
+        print(f"--- host profile: {label}, {calls} calls", flush=True)
+        pstats.Stats(profile).sort_stats("tottime").print_stats(14)
 
 
 def main(argv=None) -> int:
@@ -330,12 +401,7 @@ def main(argv=None) -> int:
     call = lambda: pool_logsumexp(*args_small, 32, tau=tau, device=dev, return_warp=True)  # noqa: E731
     add(f"pool_logsumexp fwd, N = {small} (wrapper + launches)", timed(call), small * D * 4)
     if args.profile:
-        import cProfile
-        import pstats
-
-        profile = cProfile.Profile()
-        profile.runcall(lambda: [call() for _ in range(50)] and bench.sync())
-        pstats.Stats(profile).sort_stats("tottime").print_stats(15)
+        _host_profiles(bench, call, feats32, queries, tau, g)
     checks = pooling.check_index_range, pooling.check_nonnegative, pooling._checks_on_device
     try:
         pooling.check_index_range = lambda *a, **k: None

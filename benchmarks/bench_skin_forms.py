@@ -92,13 +92,14 @@ def main(argv=None) -> int:
         skinning._batch_chunk = default_chunk
     no_normals = skinning.SkinResult(out.transforms, out.vertices, None)
     add("skin(out=), vertices only", timed(lambda: into(no_normals, None)), written // 2, max_diff=diff(no_normals))
-    chain_w = skinning._prepare_chain(*chain, qw, dev)
+    chain_w, checked = skinning._prepare_chain(*chain, qw, dev)
+    bad = wp.zeros(3, dtype=wp.int32, device=dev)
     tree = skinning.TRANSFORMS_TREE
     try:
         for form, label in ((False, "one thread per configuration"), (True, "one per (configuration, link)")):
             skinning.TRANSFORMS_TREE = form
             add(f"part transforms only, {label}",
-                timed(lambda: skinning._launch_transforms(*chain_w, out.transforms, dev)), B * K * 64,
+                timed(lambda: skinning._launch_transforms(chain_w, checked, out.transforms, bad, dev)), B * K * 64,
                 max_diff=float(np.abs(out.transforms.numpy() - ref.transforms.numpy()).max()))  # fmt: skip
     finally:
         skinning.TRANSFORMS_TREE = tree

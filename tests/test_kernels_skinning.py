@@ -201,6 +201,26 @@ def test_part_ids_checked_on_device(device):
         skin(*chain, rng.uniform(size=(6, 3)), wp.array(np.full(6, 4, np.int32), device=device), device=device)
 
 
+@pytest.mark.parametrize("device", DEVICES)
+@pytest.mark.parametrize("tree", [None, True], ids=["default", "tree"])
+def test_device_parents_out_of_order_raise(device, tree, monkeypatch):
+    """Parents already on the device are checked by the transform kernel (no read-back before it); a
+    cycle (links 1 and 2 each other's parent) must raise, naming the first bad link, not hang."""
+    monkeypatch.setattr(skinning, "TRANSFORMS_TREE", tree)
+    rng = np.random.default_rng(5)
+    _, twists, J0, q0, q = random_chain(rng, 4, 3)
+    host = (np.array([-1, 2, 1, 0], np.int32), *(np.asarray(a, np.float32) for a in (twists, J0, q0, q)))
+    chain = [wp.array(a, device=device) for a in host]
+    with pytest.raises(KernelError, match=r"topological.*parents\[1\] = 2"):
+        part_transforms(*chain, device=device)
+    verts, ids = rng.uniform(size=(6, 3)), wp.array(np.zeros(6, np.int32), device=device)
+    with pytest.raises(KernelError, match=r"parents\[1\] = 2"):
+        skin(*chain, verts, ids, device=device, return_warp=True)
+    chain[0] = wp.array(np.array([-1, 0, 1, 1], np.int32), device=device)
+    with pytest.raises(KernelError, match=r"part_ids must lie in \[0, 4\); 2 entries outside"):
+        skin(*chain, verts, wp.array(np.array([0, -1, 3, 4, 1, 2], np.int32), device=device), device=device)
+
+
 def test_invalid_inputs_raise_kernel_error():
     rng = np.random.default_rng(2)
     parents, twists, J0, q0, q = random_chain(rng, 4, 2)

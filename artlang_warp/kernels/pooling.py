@@ -362,6 +362,46 @@ def _pool_grad_queries_kernel(
 
 
 @wp.kernel
+def _pool_grad_both_kernel(
+    # inputs
+    features: wp.array2d(dtype=Any),
+    grad_dots: wp.array2d(dtype=wp.vec4),
+    query_blocks: wp.array2d(dtype=wp.mat44),
+    pair: int,
+    accumulate: int,
+    chunk: int,
+    # outputs
+    grad_blocks_out: wp.array2d(dtype=wp.mat44),
+    grad_features_out: wp.array2d(dtype=wp.vec4),
+):
+    # Both gradients in one pass over the rows, for queries 8·pair .. 8·pair + 7: grad t_q += Σ_x g_qx f_x
+    # (outer products per 4 × 4 block, one atomic add per chunk) and grad f_x = Σ_q g_qx t_q (written, or
+    # with ``accumulate`` added to the previous pairs' sum). Each row's column d4 is read once and its
+    # gradient written once, so the pass moves the bytes of a copy where the two products read the
+    # features and write their gradient in two passes. Neighbouring threads take neighbouring columns.
+    c, d4 = wp.tid()
+    ga = 2 * pair
+    start = c * chunk
+    end = wp.min(start + chunk, features.shape[0])
+    block_a = wide_loads.load_mat44(query_blocks, ga, d4)
+    block_b = wide_loads.load_mat44(query_blocks, ga + 1, d4)
+    acc_a = wp.mat44(0.0)
+    acc_b = wp.mat44(0.0)
+    for n in range(start, end):
+        f = _load_float4(features, n, d4)
+        g_a = wide_loads.load_vec4(grad_dots, n, ga)
+        g_b = wide_loads.load_vec4(grad_dots, n, ga + 1)
+        acc_a += wp.outer(g_a, f)
+        acc_b += wp.outer(g_b, f)
+        d = g_a * block_a + g_b * block_b  # row vector × block = Σ_q g_q t_q
+        if accumulate != 0:
+            d += wide_loads.load_vec4(grad_features_out, n, d4)
+        wide_loads.store_vec4(grad_features_out, n, d4, d)
+    wp.atomic_add(grad_blocks_out, ga, d4, acc_a)
+    wp.atomic_add(grad_blocks_out, ga + 1, d4, acc_b)
+
+
+@wp.kernel
 def _pool_grad_features_columns_kernel(
     # inputs
     query_blocks: wp.array2d(dtype=wp.mat44),
@@ -478,7 +518,9 @@ def _normalize_rows_kernel(
         rows_out[k, c] = rows[k, c] * inv
 
 
-for _kernel in (_pool_logits_kernel, _pool_logits_rows4_kernel, _pool_grad_queries_kernel, _prototype_sums_kernel):
+for _kernel in (
+    _pool_logits_kernel, _pool_logits_rows4_kernel, _pool_grad_queries_kernel, _pool_grad_both_kernel, _prototype_sums_kernel
+):
     # declare both storage types up front so the module compiles once, not once per new dtype
     for _dtype in (wp.vec4, _vec4h):
         wp.overload(_kernel, {"features": wp.array2d(dtype=_dtype)})
@@ -613,6 +655,9 @@ class _Plan:
     """The query gradient as a tile kernel (else one thread per row)."""
     grad_features: bool
     """The feature gradient as a tile kernel (else one thread per row)."""
+    grad_both: bool = False
+    """When both gradients are asked for, both in one pass (:func:`_pool_grad_both_kernel`) instead
+    of the two kernels above."""
 
 
 def _plan(device) -> _Plan:
@@ -626,7 +671,7 @@ def _default_plan(cuda: bool) -> _Plan:
     """The default (``TILED`` None) kernel of each product on a GPU or the CPU."""
     if not cuda:
         return _Plan("rows", False, False)
-    return _Plan("lanes", grad_queries=False, grad_features=True)
+    return _Plan("lanes", grad_queries=False, grad_features=True, grad_both=True)
 
 
 def _segments(weights, part_ids, N: int, part_count: int, device, name="weights", check: bool = True):
@@ -811,8 +856,6 @@ def _pool_backward(state: _PoolState, grad_pooled: wp.array, need_queries: bool,
     gq = gf = None
     if need_queries:
         gq = torch.zeros((Qp, Dp), dtype=torch.float32, device=tdev)
-        if Q and N:
-            _grad_queries(state, grad_dots, gq)
     if need_features:
         # torch owns the buffer (its caching allocator; NumPy's huge-page one on the CPU, see
         # output_array), and the kernels write every row
@@ -820,9 +863,37 @@ def _pool_backward(state: _PoolState, grad_pooled: wp.array, need_queries: bool,
             gf = torch.from_numpy(output_array((N, Dp), float, dev, zero=not Q).numpy())
         else:
             gf = (torch.empty if Q else torch.zeros)((N, Dp), dtype=torch.float32, device=tdev)
-        if Q and N:
-            _grad_features(state, grad_dots, gf)
+    if Q and N:
+        if need_queries and need_features and state.plan.grad_both:
+            _grad_both(state, grad_dots, gq, gf)
+        else:
+            if need_queries:
+                _grad_queries(state, grad_dots, gq)
+            if need_features:
+                _grad_features(state, grad_dots, gf)
     return gq, gf
+
+
+def _grad_both(state: _PoolState, grad_dots: wp.array, out_queries, out_features) -> None:
+    """Both gradients in one pass per 8 queries (:func:`_pool_grad_both_kernel`): out_queries (Qp, Dp)
+    += grad_dotsᵀ F and out_features (N, Dp) = grad_dots T."""
+    dev = state.device
+    N, Dp = state.features.shape
+    blocks = state.queries.blocks()
+    G, D4 = blocks.shape
+    chunk = _chunk_for(N, D4, dev, 64, 4096, cpu_chunk=64)
+    grad_blocks = wp.zeros((G, D4), dtype=wp.mat44, device=dev)
+    grad_features = wp.from_torch(out_features.view(N, D4, 4), dtype=wp.vec4)
+    for pair in range(G // 2):
+        wp.launch(
+            _pool_grad_both_kernel,
+            dim=(-(-N // chunk), D4),
+            inputs=[_as_vec4(state.features), grad_dots.reshape((N, G, 4)).view(wp.vec4), blocks, pair, int(pair > 0),
+                    chunk],
+            outputs=[grad_blocks, grad_features],
+            device=dev,
+        )  # fmt: skip
+    out_queries.copy_(wp.to_torch(grad_blocks).transpose(1, 2).reshape(out_queries.shape))
 
 
 def _grad_queries(state: _PoolState, grad_dots: wp.array, out) -> None:

@@ -22,12 +22,13 @@ is how the test suite checks them on machines without a GPU.
 
 # no `from __future__ import annotations`: Warp evaluates the kernel annotations, which name
 # closure variables of the factory
+import dataclasses
 import functools
 from dataclasses import dataclass
 
 import warp as wp
 
-from artlang_warp.kernels import wide_loads
+from artlang_warp.kernels import lane_sums, wide_loads
 
 __all__ = ["TileShape", "DEFAULT_TILE_SHAPE", "tile_kernels", "LaneShape", "DEFAULT_LANE_SHAPE", "lane_logits_kernel"]
 
@@ -131,16 +132,27 @@ class LaneShape:
     """Threads sharing each feature row; a block multiplies rows · block_dim / lanes rows."""
     rows: int = 4
     """Feature rows per thread: every load of the queries' components serves this many rows."""
-    spread_sum: bool = True
-    """Add the lanes' partial sums as a (rows, 8, slots, lanes) float tile, every thread adding some
-    of the outputs (else as a (slots, lanes) tile of (rows × 8) matrices, which one thread per slot
-    adds while the others wait)."""
+    lane_sum: str = "spread"
+    """How the lanes' partial sums are added: "shuffle" (register shuffles inside each warp,
+    :mod:`artlang_warp.kernels.lane_sums`; CUDA only, the CPU uses "spread"; needs ``lanes`` a
+    power of two dividing 32 and ``block_dim`` whole warps), "spread" (a (rows, 8, slots, lanes)
+    shared-memory float tile, every thread adding some of the outputs) or "slot" (a (slots, lanes)
+    tile of (rows × 8) matrices, which one thread per slot adds while the others wait)."""
     wide_loads: bool = True
     """Load features and query blocks with one 16-byte (float16: 8-byte) load per vec4
     (:mod:`artlang_warp.kernels.wide_loads`; the arrays must be aligned), else four 4-byte ones."""
+    stream_loads: bool = False
+    """With ``wide_loads``, load the features as streaming data (``__ldcs``: evict first, so they do
+    not push the query blocks out of the caches)."""
+
+    def on(self, device) -> "LaneShape":
+        """This shape as it runs on ``device``: the CPU, which has no shuffles, adds by "spread"."""
+        if self.lane_sum == "shuffle" and device.is_cpu:
+            return dataclasses.replace(self, lane_sum="spread")
+        return self
 
 
-DEFAULT_LANE_SHAPE = LaneShape()
+DEFAULT_LANE_SHAPE = LaneShape(lane_sum="shuffle")
 """The fastest of the forms timed (``benchmarks/bench_pool_forms.py``, float32 logits at N = 1M,
 D = 512, Q = 8): 0.74 ms on an H200 (0.82 on an H100), against 1.08–1.17 ms for 4-byte loads and the
 slot sum, 0.97 with wide loads alone, 0.88 with the spread sum alone, 0.77–0.79 at 8 rows per thread,
@@ -156,19 +168,32 @@ def lane_logits_kernel(shape: LaneShape, feature_dtype) -> wp.Kernel:
     thread per row would read addresses a whole row apart. Each thread does this for ``rows`` rows
     (rows slot, slot + S, slot + 2S, … of the block, S = block_dim / lanes), so every load of the
     8 queries' components (two 4×4 blocks) serves that many rows. The lanes' partial sums, a
-    rows × 8 matrix per thread, are added by a tile reduction over the lanes of each slot (spread
-    over every thread of the block, or one thread per slot: ``shape.spread_sum``), and the lanes
-    write the rows' logits. ``feature_dtype`` is the vec4 or vec4h feature storage.
+    rows × 8 matrix per thread, are then added across the lanes of each row (``shape.lane_sum``:
+    register shuffles, a tile reduction spread over every thread of the block, or one thread per
+    slot), and the lanes write the rows' logits. ``feature_dtype`` is the vec4 or vec4h feature
+    storage.
     """
     B, L, R = shape.block_dim, shape.lanes, shape.rows
     if B % L:
         raise ValueError(f"block_dim {B} must be a multiple of lanes {L}")
-    S = B // L
-    SPREAD = bool(shape.spread_sum)
+    if shape.lane_sum not in ("shuffle", "spread", "slot"):
+        raise ValueError(f"lane_sum must be 'shuffle', 'spread' or 'slot', got {shape.lane_sum!r}")
+    S, P = B // L, R * QUERIES_PER_TILE
+    SUM = shape.lane_sum
+    if SUM == "shuffle" and (not lane_sums.lane_count_ok(L) or B % 32 or P % L):
+        raise ValueError(f"a shuffle sum needs lanes dividing 32 and rows · 8, and whole warps: got {shape}")
     WIDE = bool(shape.wide_loads)
-    load_row = wide_loads.load_vec4 if feature_dtype == wp.vec4 else wide_loads.load_vec4h
+    if feature_dtype == wp.vec4:
+        load_row = wide_loads.load_vec4_stream if shape.stream_loads else wide_loads.load_vec4
+    else:
+        load_row = wide_loads.load_vec4h_stream if shape.stream_loads else wide_loads.load_vec4h
     acc_t = wp.types.matrix(shape=(R, 4), dtype=wp.float32)
     part_t = wp.types.matrix(shape=(R, QUERIES_PER_TILE), dtype=wp.float32)
+    flat_t = wp.types.vector(length=P, dtype=wp.float32)
+    # the butterfly steps of the shuffle sum: offsets L/2, L/4, …, 1, halving the live entries
+    steps = [lane_sums.halving_step(flat_t, L >> (k + 1), P >> (k + 1)) for k in range(L.bit_length() - 1)]
+    steps += [None] * (5 - len(steps))
+    KEPT = P // L  # entries each lane holds after the shuffle sum
 
     @wp.func
     def lane_step(
@@ -199,7 +224,9 @@ def lane_logits_kernel(shape: LaneShape, feature_dtype) -> wp.Kernel:
             acc_b[r] = acc_b[r] + qc * f
         return acc_a, acc_b
 
-    @wp.kernel(module="unique")
+    # the block size is fixed here (the tile reductions' shapes depend on it), and the shuffle sum's
+    # static loops over rows · 8 entries unrolled
+    @wp.kernel(module="unique", module_options={"block_dim": B, "max_unroll": max(16, P)}, enable_backward=False)
     def pool_logits_lanes(
         # inputs
         features: wp.array2d(dtype=feature_dtype),
@@ -218,26 +245,49 @@ def lane_logits_kernel(shape: LaneShape, feature_dtype) -> wp.Kernel:
         acc_b = acc_t(0.0)
         for c in range(first, features.shape[1], L):
             acc_a, acc_b = lane_step(features, query_blocks, ga, n0, c, acc_a, acc_b)
-        partial = part_t(0.0)
-        for r in range(wp.static(R)):
-            for j in range(wp.static(4)):
-                partial[r, j] = acc_a[r, j]
-                partial[r, j + 4] = acc_b[r, j]
-        if wp.static(SPREAD):
-            sums = wp.tile_sum(wp.tile_reshape(wp.tile(partial), shape=(R, QUERIES_PER_TILE, S, L)), axis=3)
-            for s in range(first, R, L):
-                n = n0 + s * S
+        if wp.static(SUM == "shuffle"):
+            v = flat_t(0.0)
+            for r in range(wp.static(R)):
+                for j in range(wp.static(4)):
+                    v[r * QUERIES_PER_TILE + j] = acc_a[r, j]
+                    v[r * QUERIES_PER_TILE + 4 + j] = acc_b[r, j]
+            if wp.static(steps[0] is not None):
+                v = wp.static(steps[0])(v, first)
+            if wp.static(steps[1] is not None):
+                v = wp.static(steps[1])(v, first)
+            if wp.static(steps[2] is not None):
+                v = wp.static(steps[2])(v, first)
+            if wp.static(steps[3] is not None):
+                v = wp.static(steps[3])(v, first)
+            if wp.static(steps[4] is not None):
+                v = wp.static(steps[4])(v, first)
+            # lane `first` now holds entries p = KEPT·first + i of the flattened (rows, 8) sums
+            for i in range(wp.static(KEPT)):
+                p = KEPT * first + i
+                n = n0 + (p // QUERIES_PER_TILE) * S
                 if n < N:
-                    for j in range(wp.static(QUERIES_PER_TILE)):
-                        logits_out[QUERIES_PER_TILE * qb + j, n] = wp.tile_extract(sums, s, j, slot) * inv_tau
+                    logits_out[QUERIES_PER_TILE * qb + p % QUERIES_PER_TILE, n] = v[i] * inv_tau
         else:
-            sums = wp.tile_sum(wp.tile_reshape(wp.tile(partial, preserve_type=True), shape=(S, L)), axis=1)
-            total = wp.tile_extract(sums, slot)
-            for s in range(first, R, L):
-                n = n0 + s * S
-                if n < N:
-                    for j in range(wp.static(QUERIES_PER_TILE)):
-                        logits_out[QUERIES_PER_TILE * qb + j, n] = total[s, j] * inv_tau
+            partial = part_t(0.0)
+            for r in range(wp.static(R)):
+                for j in range(wp.static(4)):
+                    partial[r, j] = acc_a[r, j]
+                    partial[r, j + 4] = acc_b[r, j]
+            if wp.static(SUM == "spread"):
+                sums = wp.tile_sum(wp.tile_reshape(wp.tile(partial), shape=(R, QUERIES_PER_TILE, S, L)), axis=3)
+                for s in range(first, R, L):
+                    n = n0 + s * S
+                    if n < N:
+                        for j in range(wp.static(QUERIES_PER_TILE)):
+                            logits_out[QUERIES_PER_TILE * qb + j, n] = wp.tile_extract(sums, s, j, slot) * inv_tau
+            else:
+                sums = wp.tile_sum(wp.tile_reshape(wp.tile(partial, preserve_type=True), shape=(S, L)), axis=1)
+                total = wp.tile_extract(sums, slot)
+                for s in range(first, R, L):
+                    n = n0 + s * S
+                    if n < N:
+                        for j in range(wp.static(QUERIES_PER_TILE)):
+                            logits_out[QUERIES_PER_TILE * qb + j, n] = total[s, j] * inv_tau
 
     return pool_logits_lanes
 
@@ -252,6 +302,7 @@ def launch_logits_lanes(features, query_blocks, inv_tau: float, logits_out, shap
         raise ValueError("the lane logits kernel needs wp.config.enable_cpu_blocks on the CPU")
     if shape.wide_loads:
         features, query_blocks = wide_loads.aligned(features), wide_loads.aligned(query_blocks)
+    shape = shape.on(device)
     kernel = lane_logits_kernel(shape, features.dtype)
     rows_per_block = shape.rows * (shape.block_dim // shape.lanes)
     wp.launch_tiled(

@@ -32,7 +32,7 @@ import numpy as np
 import warp as wp
 
 from artlang_warp.errors import KernelError
-from artlang_warp.kernels._warp import check_index_range, output_array, resolve_device, to_warp
+from artlang_warp.kernels._warp import check_index_range, is_torch_tensor, output_array, resolve_device, to_warp
 
 __all__ = ["SkinResult", "skin", "part_transforms"]
 
@@ -98,7 +98,9 @@ def _part_transforms_kernel(
     q: wp.array2d(dtype=float),
     # outputs
     transforms_out: wp.array2d(dtype=wp.mat44),
+    bad_out: wp.array(dtype=wp.int32),
 ):
+    # (the caller checks the parents' order on the host before this launch; ``bad_out`` is unused)
     # One thread per configuration walks the links in topological order, so a parent's world
     # transform is always written (by this same thread) before its children read it: each joint
     # transform is computed once (the CPU form, where a launch runs on one thread).
@@ -121,15 +123,24 @@ def _part_transforms_tree_kernel(
     q: wp.array2d(dtype=float),
     # outputs
     transforms_out: wp.array2d(dtype=wp.mat44),
+    bad_out: wp.array(dtype=wp.int32),
 ):
     # One thread per (configuration, link) multiplies its link's joint transforms up to the root,
     # computing each ancestor's again (the GPU form: B × K threads where one per configuration left
     # most of the GPU idle behind a K-long chain of dependent loads; links are few deep).
+    # The configuration-0 threads also count links whose parent breaks the topological order
+    # (bad_out[0]; bad_out[2] = K − the first such link), and the walk stops at such a parent, so a
+    # cycle never hangs the kernel before the caller reads the counts.
     b, k = wp.tid()
     world = _joint_transform(k, b, twists, joint_zero, q_zero, q)
     p = parents[k]
-    while p >= 0:
+    if b == 0 and (p < -1 or p >= k):
+        wp.atomic_add(bad_out, 0, 1)
+        wp.atomic_max(bad_out, 2, parents.shape[0] - k)
+    link = k
+    while p >= 0 and p < link:
         world = _joint_transform(p, b, twists, joint_zero, q_zero, q) * world
+        link = p
         p = parents[p]
     transforms_out[b, k] = world
 
@@ -146,12 +157,18 @@ def _skin_vertices_kernel(
     # outputs
     vertices_out: wp.array2d(dtype=wp.vec3),
     normals_out: wp.array2d(dtype=wp.vec3),
+    bad_out: wp.array(dtype=wp.int32),
 ):
     # One thread moves vertex v for the configurations [c·batch_chunk, (c+1)·batch_chunk): the
     # vertex, its normal and its part id are read once for all of them. (Unrolling this loop and
     # reading the transforms with 16-byte loads was timed slower on an H100: 0.955 against 0.910 ms.)
+    # The c = 0 threads count part ids outside [0, K) (bad_out[1]); such vertices are left unwritten.
     c, v = wp.tid()
     k = part_ids[v]
+    if k < 0 or k >= transforms.shape[1]:
+        if c == 0:
+            wp.atomic_add(bad_out, 1, 1)
+        return
     x = vertices[v]
     n = wp.vec3()
     if with_normals != 0:
@@ -178,19 +195,39 @@ class SkinResult:
 
 
 def _prepare_chain(parents, twists, J0, q0, q, device):
+    """The chain arrays on ``device``, and whether the parents' order was checked here (it is where
+    reading them costs no synchronisation: host inputs, or the CPU; else the transform kernel checks)."""
     parents_w = to_warp(parents, "parents", dtype=wp.int32, shape=(None,), device=device)
     K = parents_w.shape[0]
     twists_w = to_warp(twists, "twists", dtype=wp.float32, shape=(K, 6), device=device)
     j0_w = to_warp(J0, "J0", dtype=wp.float32, shape=(K, 4, 4), device=device)
     q0_w = to_warp(q0, "q0", dtype=wp.float32, shape=(K,), device=device)
     q_w = to_warp(q, "q", dtype=wp.float32, shape=(None, K), device=device)
-    par = parents_w.numpy()
-    if K and (np.any(par < -1) or np.any(par >= np.arange(K))):
-        bad = int(np.nonzero((par < -1) | (par >= np.arange(K)))[0][0])
-        raise KernelError(
-            f"parents must be in topological order (-1 <= parents[k] < k); parents[{bad}] = {par[bad]}"
-        )
-    return parents_w, twists_w, j0_w.view(wp.mat44), q0_w, q_w
+    on_host = device.is_cpu or not (isinstance(parents, wp.array) or is_torch_tensor(parents))
+    if on_host:
+        _check_parent_order(parents_w.numpy() if device.is_cpu else np.asarray(parents))
+    return (parents_w, twists_w, j0_w.view(wp.mat44), q0_w, q_w), on_host
+
+
+def _check_parent_order(par: np.ndarray, bad: int | None = None) -> None:
+    """Raise KernelError unless -1 <= par[k] < k for every link (``bad``: a link known to break it)."""
+    if bad is None:
+        out_of_order = np.nonzero((par < -1) | (par >= np.arange(len(par))))[0]
+        if not len(out_of_order):
+            return
+        bad = int(out_of_order[0])
+    raise KernelError(f"parents must be in topological order (-1 <= parents[k] < k); parents[{bad}] = {par[bad]}")
+
+
+def _raise_bad_counts(bad: wp.array, parents_w: wp.array) -> None:
+    """Raise KernelError if the kernels counted links out of order or part ids out of range
+    (``bad`` = [links, part ids, K − first bad link]); one read-back, after the last launch."""
+    links, ids, first = (int(v) for v in bad.numpy())
+    K = parents_w.shape[0]
+    if links:
+        _check_parent_order(parents_w.numpy(), bad=K - first)
+    if ids:
+        raise KernelError(f"part_ids must lie in [0, {K}); {ids} entries outside")
 
 
 def _check_out(out: SkinResult, B: int, K: int, V: int, with_normals: bool, device):
@@ -234,15 +271,20 @@ assets are a few links deep; a 40-link chain is tested). On an H100
 (B = 1024, K = 32, ``benchmarks/bench_skin_forms.py``): 0.056 ms as a tree against 0.239 ms in order."""
 
 
-def _launch_transforms(parents_w, twists_w, j0_w, q0_w, q_w, transforms, device) -> wp.array:
+def _launch_transforms(chain, checked: bool, transforms, bad, device) -> wp.array:
+    """Launch the part transforms of ``chain`` into ``transforms``; ``checked``: the parents' order
+    was checked on the host (the ordered kernel needs that; the tree kernel counts into ``bad``)."""
+    parents_w, _, _, _, q_w = chain
     B, K = q_w.shape
+    tree = device.is_cuda if TRANSFORMS_TREE is None else TRANSFORMS_TREE
+    if not (tree or checked):
+        _check_parent_order(parents_w.numpy())
     if B and K:
-        tree = device.is_cuda if TRANSFORMS_TREE is None else TRANSFORMS_TREE
         wp.launch(
             _part_transforms_tree_kernel if tree else _part_transforms_kernel,
             dim=(B, K) if tree else B,
-            inputs=[parents_w, twists_w, j0_w, q0_w, q_w],
-            outputs=[transforms],
+            inputs=list(chain),
+            outputs=[transforms, bad],
             device=device,
         )
     return transforms
@@ -265,9 +307,12 @@ def part_transforms(parents, twists, J0, q0, q, *, device=None, return_warp: boo
         (B, K, 4, 4) float32 numpy array T with T[b, k] mapping part k's local frame to the world.
     """
     dev = resolve_device(device)
-    chain = _prepare_chain(parents, twists, J0, q0, q, dev)
+    chain, checked = _prepare_chain(parents, twists, J0, q0, q, dev)
     B, K = chain[4].shape
-    transforms = _launch_transforms(*chain, output_array((B, K), wp.mat44, dev), dev)
+    bad = wp.zeros(3, dtype=wp.int32, device=dev)
+    transforms = _launch_transforms(chain, checked, output_array((B, K), wp.mat44, dev), bad, dev)
+    if not checked:
+        _raise_bad_counts(bad, chain[0])
     if return_warp:
         return transforms
     return transforms.numpy().reshape(*transforms.shape, 4, 4)
@@ -307,12 +352,13 @@ def skin(
         SkinResult with transforms (B, K, 4, 4), vertices (B, V, 3) and normals (B, V, 3) or None.
     """
     dev = resolve_device(device)
-    chain = _prepare_chain(parents, twists, J0, q0, q, dev)
+    chain, checked = _prepare_chain(parents, twists, J0, q0, q, dev)
     K = chain[0].shape[0]
     verts_w = to_warp(vertices, "vertices", dtype=wp.float32, shape=(None, 3), device=dev)
     V = verts_w.shape[0]
+    # the part ids (and, for device-resident parents, the links' order) are checked by the kernels,
+    # read back once after the last launch: no synchronisation before the first
     ids_w = to_warp(part_ids, "part_ids", dtype=wp.int32, shape=(V,), device=dev)
-    check_index_range(ids_w, 0, K, "part_ids")
     with_normals = normals is not None
     if with_normals:
         normals_w = to_warp(normals, "normals", dtype=wp.float32, shape=(V, 3), device=dev).view(wp.vec3)
@@ -327,16 +373,21 @@ def skin(
     else:
         transforms, verts_out, normals_out = _check_out(out, B, K, V, with_normals, dev)
         return_warp = True
-    _launch_transforms(*chain, transforms, dev)
+    bad = wp.zeros(3, dtype=wp.int32, device=dev)
+    _launch_transforms(chain, checked, transforms, bad, dev)
     if B and V:
         chunk = _batch_chunk(dev, B)
         wp.launch(
             _skin_vertices_kernel,
             dim=(-(-B // chunk), V),
             inputs=[transforms, verts_w.view(wp.vec3), ids_w, normals_w, int(with_normals), chunk],
-            outputs=[verts_out, normals_out],
+            outputs=[verts_out, normals_out, bad],
             device=dev,
         )
+    elif V:
+        check_index_range(ids_w, 0, K, "part_ids")  # nothing to launch: checked directly
+    if B and V or not checked:
+        _raise_bad_counts(bad, chain[0])
     if return_warp:
         return SkinResult(transforms, verts_out, normals_out if with_normals else None)
     return SkinResult(

@@ -16,7 +16,10 @@ from __future__ import annotations
 
 import warp as wp
 
-__all__ = ["load_vec4", "load_vec4h", "load_mat44", "store_vec4", "aligned", "ALIGNMENT"]
+__all__ = [
+    "load_vec4", "load_vec4h", "load_vec4_stream", "load_vec4h_stream", "load_mat44", "store_vec4", "aligned",
+    "ALIGNMENT",
+]
 
 ALIGNMENT = {wp.vec4: 16, wp.vec4h: 8, wp.mat44: 16}
 """Bytes each element type must be aligned to for the wide loads."""
@@ -33,6 +36,24 @@ _LOAD_VEC4 = """
 _LOAD_VEC4H = """
 #if defined(__CUDA_ARCH__)
     const float2 raw = *reinterpret_cast<const float2*>(wp::address(a, i, j));
+    return *reinterpret_cast<const wp::vec4h*>(&raw);
+#else
+    return *wp::address(a, i, j);
+#endif
+"""
+
+_LOAD_VEC4_STREAM = """
+#if defined(__CUDA_ARCH__)
+    const float4 v = __ldcs(reinterpret_cast<const float4*>(wp::address(a, i, j)));
+    return wp::vec4(v.x, v.y, v.z, v.w);
+#else
+    return *wp::address(a, i, j);
+#endif
+"""
+
+_LOAD_VEC4H_STREAM = """
+#if defined(__CUDA_ARCH__)
+    const float2 raw = __ldcs(reinterpret_cast<const float2*>(wp::address(a, i, j)));
     return *reinterpret_cast<const wp::vec4h*>(&raw);
 #else
     return *wp::address(a, i, j);
@@ -74,6 +95,18 @@ def load_vec4(a: wp.array2d(dtype=wp.vec4), i: int, j: int) -> wp.vec4:
 @wp.func_native(_LOAD_VEC4H)
 def load_vec4h(a: wp.array2d(dtype=wp.vec4h), i: int, j: int) -> wp.vec4h:
     """a[i, j] as one 8-byte load on CUDA."""
+    ...
+
+
+@wp.func_native(_LOAD_VEC4_STREAM)
+def load_vec4_stream(a: wp.array2d(dtype=wp.vec4), i: int, j: int) -> wp.vec4:
+    """a[i, j] as one 16-byte streaming load on CUDA (``__ldcs``: cached to be evicted first)."""
+    ...
+
+
+@wp.func_native(_LOAD_VEC4H_STREAM)
+def load_vec4h_stream(a: wp.array2d(dtype=wp.vec4h), i: int, j: int) -> wp.vec4h:
+    """a[i, j] as one 8-byte streaming load on CUDA."""
     ...
 
 
