@@ -258,8 +258,8 @@ def parse_args(argv=None):
     return p.parse_args(argv)
 
 
-SEGMENT_CHUNKS = [4, 8, 16, None, 64, 128]
-"""Samples per thread of the segment reductions for the sweep rows (None: the shipped choice)."""
+SEGMENT_SHAPES = [(8, 32), (None, None), (32, 32), (16, 128), (16, 512), (32, 512), (64, 512)]
+"""(samples per thread, replicas) of the segment reductions for the sweep rows (None: the shipped choice)."""
 
 
 def _segment_sweep(bench, add, pool_logsumexp, pooling, feats, queries, tau, g):
@@ -278,12 +278,12 @@ def _segment_sweep(bench, add, pool_logsumexp, pooling, feats, queries, tau, g):
         args = [wp.from_torch(x) for x in (queries, *tensors)]
         call = lambda a=args: pool_logsumexp(*a, K, tau=tau, device=bench.dev, return_warp=True)  # noqa: E731
         ref = wp.to_torch(call()).clone()
-        for chunk in SEGMENT_CHUNKS:
+        for chunk, replicas in SEGMENT_SHAPES:
             if chunk is not None:
-                pooling._launch_shape = lambda n, dev, c=chunk: (c, -(-n // c), 32)
+                pooling._launch_shape = lambda n, dev, c=chunk, r=replicas: (c, -(-n // c), r)
             try:
-                used = shipped(N, bench.dev)[0] if chunk is None else chunk
-                label = f"chunk {used}" + (" (shipped)" if chunk is None else "")
+                used, _, copies = shipped(N, bench.dev) if chunk is None else (chunk, 0, replicas)
+                label = f"chunk {used}, {copies} replicas" + (" (shipped)" if chunk is None else "")
                 kernels = bench.kernel_times(call)["kernels_ms"]
                 seg = sum(v for k, v in kernels.items() if "segment" in k)
                 diff = float((wp.to_torch(call()) - ref).abs().max())

@@ -786,12 +786,15 @@ def _pool_forward(queries, features, weights, part_ids, part_count: int, tau: fl
     # on a GPU the segment pass validates the ids and weights on the device, so the one read-back of
     # its counts comes after every launch instead of two host synchronisations before the first
     fused = _checks_on_device(device) and not empty
-    w, ids = _segments(weights, part_ids, N, part_count, device, check=not fused)
+    if not fused:
+        w, ids = _segments(weights, part_ids, N, part_count, device)
     Qp, K = layouts.count, part_count
     logits = output_array((Qp, N), float, device)
     if not empty:
         # the big product first: a GPU reads the features while the host sets up the rest
         _launch_logits(rows, layouts, logits, plan, 1.0 / float(tau), device)
+    if fused:
+        w, ids = _segments(weights, part_ids, N, part_count, device, check=False)
     seg_max = wp.full((max(Q, 1), K), value=-np.inf, dtype=float, device=device)
     seg_sum = wp.zeros((max(Q, 1), K), dtype=float, device=device)
     pooled = wp.full((Q, K), value=-np.inf, dtype=float, device=device)
