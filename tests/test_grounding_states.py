@@ -460,6 +460,55 @@ def test_both_of_two_doors_in_a_condition():
     assert res.directives[0].status is Status.EXECUTED
 
 
+@pytest.mark.parametrize("command", ["close the open right door", "close the right door if it is open",
+                                     "close the right door only if it's open"])
+def test_a_side_word_is_not_overruled_by_a_state_word(command):
+    """With only the left door open, "close the open right door" closed the LEFT door (the right-most
+    of the open doors); the side word places the door among all doors, and the right door is not open."""
+    cabinet = load_asset("procedural:cabinet:0")
+    state = {"left_door_joint": 1.0}
+    res = cabinet.ground(command, state=state)
+    (d,) = res.directives
+    assert d.status is Status.REJECTED and d.reason == "the right door is not open", res.to_json()
+    assert d.candidates == ["right_door"]
+    assert res.configuration["left_door_joint"] == pytest.approx(1.0)
+    assert cabinet.ground("close the open left door", state=state).configuration["left_door_joint"] == 0.0
+
+
+def test_the_other_door_in_a_condition_is_not_the_orders_door():
+    """"Open the right door if the other door is open" opened the left door (the condition was read as
+    "the open right door"); "the other door" is another door than the order's, asked about."""
+    fridge = load_asset("procedural:fridge:0")  # two doors: the other one is the left door
+    res = fridge.ground("open the right door if the other door is open", state={"left_door_joint": 1.0})
+    order = res.directives[0]
+    assert order.status is Status.EXECUTED and order.part == "right_door", res.to_json()
+    assert res.configuration["left_door_joint"] == pytest.approx(1.0)
+    res = fridge.ground("open the right door if the other door is open")
+    assert res.directives[0].status is Status.REJECTED and res.configuration["right_door_joint"] == 0.0
+    cabinet = load_asset("procedural:cabinet:0")  # three doors: which other one
+    res = cabinet.ground("open the right door if the other door is open", state={"left_door_joint": 1.0})
+    assert res.directives[0].status is Status.ABSTAINED and "the left door or the middle door" in res.directives[0].question
+    assert res.configuration["right_door_joint"] == 0.0
+
+
+def test_a_condition_on_two_named_parts_holds_of_both():
+    """"Open the left drawer if the left and middle doors are closed" closed both doors (the condition
+    was read as orders); each part is asked about and the drawer opens only when both hold."""
+    cabinet = load_asset("procedural:cabinet:0")
+    command = "open the left drawer if the left and middle doors are closed"
+    res = cabinet.ground(command, state={"left_door_joint": 1.0})
+    assert res.directives[0].status is Status.REJECTED and "the left door is 48% open" in res.directives[0].reason
+    assert res.configuration["left_door_joint"] == pytest.approx(1.0)
+    assert res.configuration["left_drawer_joint"] == 0.0
+    res = cabinet.ground(command, state={"right_door_joint": 1.0})
+    assert res.directives[0].status is Status.EXECUTED and res.configuration["left_drawer_joint"] > 0.0
+    assert res.configuration["right_door_joint"] == pytest.approx(1.0)
+    command = "open the right drawer if the left drawer and the left door are closed"
+    assert cabinet.ground(command).directives[0].status is Status.EXECUTED
+    res = cabinet.ground(command, state={"left_drawer_joint": 0.1})
+    assert res.directives[0].status is Status.REJECTED and res.configuration["right_drawer_joint"] == 0.0
+
+
 def test_the_drawer_i_just_opened_is_the_open_one():
     """"Close the drawer I just opened" closes the open drawer (it had read "opened" as the order and
     asked which drawer to open); "that I opened" made a second order."""

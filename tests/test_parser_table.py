@@ -376,3 +376,33 @@ def test_a_condition_on_another_part_gates_the_order(command: str, unless: bool,
 def test_a_lone_condition_is_a_question() -> None:
     (d,) = parse("if the drawer is open").directives
     assert d.asks and d.head == "drawer"
+
+
+@pytest.mark.parametrize("command, subjects", [
+    ("open the left drawer if the left and middle doors are closed", ["the left door", "the middle door"]),
+    ("open the right drawer if the left drawer and the left door are closed", ["the left drawer", "the left door"]),
+])
+def test_a_condition_on_two_named_parts_asks_about_each(command: str, subjects: list[str]) -> None:
+    # each is a question gating the order (the "are closed" had become an order to close both)
+    g = parse(command)
+    order = g.directives[0]
+    assert order.action.value == "open" and order.head == "drawer"
+    asked = []
+    q = g.directives[order.condition]
+    while True:
+        assert q.asks
+        asked.append(q.text)
+        if q.condition is None:
+            break
+        q = g.directives[q.condition]
+    assert sorted(asked) == sorted(subjects)
+    assert [d for d in g.directives if not d.asks] == [order]
+
+
+def test_unless_two_named_parts_are_open_gates_on_each() -> None:
+    # "unless A and B are open": either one open stops the order, as "unless the doors are open" does
+    g = parse("open the drawer unless the left and middle doors are open")
+    order = g.directives[0]
+    first = g.directives[order.condition]
+    second = g.directives[first.condition]
+    assert order.unless and first.unless and {first.text, second.text} == {"the left door", "the middle door"}

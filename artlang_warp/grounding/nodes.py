@@ -45,6 +45,10 @@ class Node:
     """(K,) bool with ``state``: the parts in that state at the start of the directive's stage. ``sem``
     is −∞ on the others; ``sem_words`` keeps the scores of the words alone."""
     sem_words: np.ndarray | None = None
+    placed_unmet: int | None = None
+    """With ``state`` and a side word: the part the words and the side name when it is not in that
+    state ("close the open right door" with only the left one open names the right door, shut); the
+    phrase then matches nothing (``outcome``: "the right door is not open"), never the open left door."""
     beyond: list[int] | None = None
     """The parts of its kind when its ordinal counts past the last of them ("the third drawer" of
     two); the directive then matches nothing and asks which of them (``outcome.null_result``)."""
@@ -173,10 +177,14 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
         if d.lacks:  # "the drawer without a handle": none that carries one
             sem = np.where(_lacking(d, graph, sem_all, scene, asset, cfg), sem, -np.inf)
         at = (stage_states or {}).get(d.stage, state)  # the configuration the directive's stage starts from
-        word, ok, words_sem = state_word(d), None, None
+        word, ok, words_sem, placed_unmet = state_word(d), None, None, None
         if word is not None:
             ok, words_sem = in_state(word, asset, scene, at, endpoint_margin), sem
             sem = np.where(ok, sem, -np.inf)
+            if d.modifiers and not d.plural:  # a side word places the part among all of its kind
+                named = _placed_by_words(d, words_sem, scene, asset.graph.frame, cfg, allowed)
+                if named is not None and not ok[named]:
+                    placed_unmet, sem = named, np.full(k, -np.inf)
         sp = spatial_scores(d, sem, scene, asset.graph.frame, cfg, allowed)
         beyond = ordinal_beyond(d, sem, scene, asset.graph.frame, allowed)
         if beyond is not None:
@@ -194,8 +202,18 @@ def build_nodes(asset: Asset, graph: DirectiveGraph, scene: Scene, encoder: Text
         away = not_there(d.action is Action.OPEN, asset, scene, at, endpoint_margin) \
             if d.actionable and word is None and goes_to_an_end(d) else None
         nodes.append(Node(d, sem, sp, act, reasons, sense, null_score(sem, d.confidence, cfg), cfg, whole,
-                          word, ok, words_sem, beyond, away))
+                          word, ok, words_sem, placed_unmet, beyond, away))
     return nodes
+
+
+def _placed_by_words(d: Directive, words_sem: np.ndarray, scene: Scene, frame_obj, cfg: GroundingConfig,
+                     allowed) -> int | None:
+    """The part a phrase's words and side words name before its state word narrows them: the best of
+    λ_sem·s_sem + λ_sp·s_sp over every part of its kind (Eq. semantic_score's unary without the state)."""
+    sp = spatial_scores(d, words_sem, scene, frame_obj, cfg, allowed)
+    u = cfg.lambda_sem * words_sem + cfg.lambda_sp * sp
+    finite = np.isfinite(u)
+    return int(np.argmax(np.where(finite, u, -np.inf))) if finite.any() else None
 
 
 KIND_TOL = 0.05

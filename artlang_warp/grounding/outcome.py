@@ -178,6 +178,9 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
         r = result(d, Status.REJECTED, scene, asset, None, margin)
         r.candidates = [scene.names[o] for o in unmet]
         r.reason = f"no {d.head or 'part'} is {node.state}"
+        if node.placed_unmet is not None:  # "close the open right door": the right door, not open
+            name = part_phrases(unmet, scene, asset.graph.frame, d.frame, among_all=True)[0]
+            r.reason = f"{name} is not {node.state}"
         return r
     u = node.unary_without_action
     best = int(np.argmax(u))
@@ -244,6 +247,8 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
 def _state_unmet(node: Node) -> list[int]:
     """The parts a phrase with a state word names, when none of them is in that state ("close the open
     drawer" with every drawer shut); else []."""
+    if node.placed_unmet is not None:
+        return [node.placed_unmet]
     words = node.sem_words
     if node.state is None or words is None or node.state_ok is None:
         return []

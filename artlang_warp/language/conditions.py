@@ -33,6 +33,7 @@ _SWITCHED = frozenset({"on", "off", "pressed"})
 """States of a switch or button: read from the joint's position too, but not a state word of a part."""
 OPPOSITE_STATE = {"open": "closed", "opened": "closed", "closed": "open", "shut": "open"}
 """A state and the one that holds where it does not ("unless it is open": closed)."""
+_PLURAL_COPULAS = frozenset({"are", "were"})
 _PRONOUNS = frozenset({"it", "they", "them", "this", "that", "these", "those"})
 _AFTER = frozenset({",", ".", ";", "!", "?", "then", "and"})
 
@@ -76,9 +77,9 @@ class Condition:
 
 
 def find_conditions(toks: Tokens) -> list[Condition]:
-    """The conditions of a command, in order: a mark, a subject of at most six words, a copula,
-    optionally "not" / "already", and a state word, followed by a break, "then", "and" or the end (or,
-    for one that leads, by its order)."""
+    """The conditions of a command, in order: a mark, a subject of at most six words (twelve joined by
+    "and", with "are" / "were"), a copula, optionally "not" / "already", and a state word, followed by
+    a break, "then", "and" or the end (or, for one that leads, by its order)."""
     w = toks.words
     n = len(w)
     out: list[Condition] = []
@@ -117,8 +118,14 @@ def _condition_at(toks: Tokens, i: int, mark_len: int, *, unless: bool | None = 
     w = toks.words
     n = len(w)
     s = i + mark_len
-    c = next((k for k in range(s + 1, min(s + 7, n)) if w[k] in _COPULAS), None)
-    if c is None or any(x in _AFTER or x in _COPULAS for x in w[s:c]):
+    c = next((k for k in range(s + 1, min(s + 13, n)) if w[k] in _COPULAS), None)
+    if c is None:
+        return None
+    # "if the left and middle doors are closed": a coordinated subject with a plural copula
+    coordinated = "and" in w[s + 1:c - 1] and w[c] in _PLURAL_COPULAS
+    if c - s > (12 if coordinated else 6):
+        return None
+    if any((x in _AFTER and not (coordinated and x == "and")) or x in _COPULAS for x in w[s:c]):
         return None
     k = c + 1
     negated = False
@@ -163,11 +170,16 @@ def with_conditions(command: str, text: str, conds: list[Condition],
             continue
         subject, none = _as_any(cond.subject)
         asked = parse(f"is {subject} {cond.state}")
-        q = next((d for d in asked.directives if d.asks), None)
-        if q is None:
+        questions = [d for d in asked.directives if d.asks]
+        if not questions:
             continue
-        if q.head == GENERIC_HEAD and not cond.pronoun:  # "… if the right one is closed": the order's kind
-            q.head = orders[0].head
+        q = questions[0]
+        for x in questions:
+            if x.head == GENERIC_HEAD and not cond.pronoun:  # "… if the right one is closed": the order's kind
+                x.head = orders[0].head
+        if len(questions) > 1:  # "if the left and middle doors are closed": each asked, every one must hold
+            _gate_on_each(directives, relations, asked, questions, orders, stage, cond)
+            continue
         if cond.leads and not cond.pronoun:  # "if the drawer is open, close it": "it" is the drawer
             for d in orders:
                 if d.text.lower() in _PRONOUNS:  # also "…, then if the door is closed open it": not the drawer
@@ -183,8 +195,9 @@ def with_conditions(command: str, text: str, conds: list[Condition],
         # the order's own part, narrowed by the state ("close the drawer if the drawer is open"); not a
         # condition on a set or any one of it ("close the left door if both doors are open")
         whole_set = said_of_every(q)  # "if both doors are closed": a condition on the set, not a state of it
+        other = any(x in lx.OTHER_WORDS for x in cond.subject_words)  # "if the other door is open": not this one
         same = [d for d in orders if cond.pronoun or q.head == d.head and set(q.modifiers) <= set(d.modifiers)
-                and q.plural == d.plural and not q.some and not whole_set]
+                and q.plural == d.plural and not q.some and not whole_set and not other]
         need = cond.needed_state if cond.checkable else None
         if same and need is not None:  # "close the drawer if it is open": the open drawer
             for d in same:
@@ -202,11 +215,41 @@ def with_conditions(command: str, text: str, conds: list[Condition],
         relations += [replace(r, source=r.source + offset, target=r.target + offset) for r in asked.relations]
         if same_part is not None:
             q.refers_to = same_part
-        for d in orders:  # with a condition already: both must hold, the earlier one asked by this one
-            if d.condition is not None and q.condition is None:
-                q.condition, q.unless = d.condition, d.unless
-            d.condition, d.unless = q.id, not cond.holds_when if not none else cond.holds_when
+        if other:  # the other part of the kind than the orders'
+            q.exclude = [d.id for d in orders if d.head == q.head]
+        _gate(orders, q, not cond.holds_when if not none else cond.holds_when)
     return DirectiveGraph(command, directives, relations)
+
+
+def _gate(orders: list[Directive], q: Directive, unless: bool) -> None:
+    """Gate ``orders`` on the question ``q``; an order with a condition already keeps it too (both
+    must hold: the earlier one is asked by this one)."""
+    for d in orders:
+        if d.condition is not None and q.condition is None:
+            q.condition, q.unless = d.condition, d.unless
+        d.condition, d.unless = q.id, unless
+
+
+def _gate_on_each(directives: list[Directive], relations: list, asked: DirectiveGraph, questions: list[Directive],
+                  orders: list[Directive], stage: int, cond: Condition) -> None:
+    """A condition on coordinated subjects ("if the drawer and the left door are closed"): each subject
+    asked at the start of the orders' stage, the orders gated on all of them (never narrowed). Negated
+    ("unless the left and middle doors are open", "if … are not open"), any one of them in the state
+    stops the order, as "unless the doors are open" does."""
+    offset = len(directives)
+    for d in asked.directives:
+        d.id += offset
+        d.stage = stage
+        d.refers_to = None if d.refers_to is None else d.refers_to + offset
+        d.exclude = [x + offset for x in d.exclude]
+        directives.append(d)
+    relations += [replace(r, source=r.source + offset, target=r.target + offset) for r in asked.relations]
+    for q in questions:
+        if not cond.checkable:
+            q.complement = cond.state
+        if q.head != GENERIC_HEAD and q.text.split()[-1:] != [q.head] and not q.plural:
+            q.text = " ".join(["the", *q.modifiers, q.head])  # "the left" of "the left and middle doors"
+        _gate(orders, q, not cond.holds_when)
 
 
 _ANY_OF = (("at", "least", "one", "of"), ("at", "least", "one"), ("none", "of"), ("one", "of"), ("some", "of"),
