@@ -406,3 +406,14 @@ def test_unless_two_named_parts_are_open_gates_on_each() -> None:
     first = g.directives[order.condition]
     second = g.directives[first.condition]
     assert order.unless and first.unless and {first.text, second.text} == {"the left door", "the middle door"}
+
+
+@pytest.mark.parametrize("command", ["open the following drawers: the top one and the bottom one",
+                                     "open these drawers: the top drawer and the bottom drawer"])
+def test_a_plural_that_opens_a_list_names_only_the_listed_parts(command: str) -> None:
+    # "the following drawers" was an order on every drawer, before the listed ones
+    g = parse(command)
+    assert [(d.text, d.head, d.stage, d.action.value) for d in g.directives] == [
+        (g.directives[0].text, "drawer", 1, "open"), (g.directives[1].text, "drawer", 1, "open")]
+    assert [d.modifiers for d in g.directives] == [["top"], ["bottom"]]
+    assert not any(d.plural for d in g.directives)

@@ -8,6 +8,7 @@ frames, anaphora ("it", "them", "the other one"), elided heads and ids, edges an
 
 from __future__ import annotations
 
+import re
 from dataclasses import replace
 
 from ..config import DEFAULT_PARSER, LIMITS, Limits, ParserConfig
@@ -174,6 +175,7 @@ class _Resolver:
                         e.head == GENERIC_HEAD or e.head == k.head):
                     e.exclude.append(k.id)
         self._topics()
+        self._introduced_lists()
         self._one_after_the_other()
         ranks = {s: k + 1 for k, s in enumerate(sorted({d.stage for d in self.directives}))}
         for d in self.directives:  # stages 1, 2, ... with none left empty (a topic joins its order's)
@@ -192,18 +194,47 @@ class _Resolver:
                 continue
             if any(e.refers_to == d.id and e.id > d.id and e.actionable for e in self.directives):
                 topics.add(d.id)
-        if not topics:
-            return
-        kept = [d for d in self.directives if d.id not in topics]
-        new_id = {d.id: k for k, d in enumerate(kept)}
-        for d in kept:  # the order names the part itself now ("open it" of "the drawer, open it")
+        for d in self.directives:  # the order names the part itself now ("open it" of "the drawer, open it")
             if d.refers_to in topics:
                 d.text = self.directives[d.refers_to].text
+        self._drop(topics)
+
+    def _drop(self, dropped: set[int]) -> None:
+        """Remove the directives ``dropped`` (ids), renumbering the rest and what refers to them."""
+        if not dropped:
+            return
+        kept = [d for d in self.directives if d.id not in dropped]
+        new_id = {d.id: k for k, d in enumerate(kept)}
+        for d in kept:
             d.id = new_id[d.id]
-            d.refers_to = None if d.refers_to is None or d.refers_to in topics else new_id.get(d.refers_to)
+            d.refers_to = None if d.refers_to is None or d.refers_to in dropped else new_id.get(d.refers_to)
             d.exclude = [new_id[x] for x in d.exclude if x in new_id]
-        self.relations = [replace(r, source=new_id[r.source], target=new_id[r.target]) for r in self.relations]
+            d.lacks = [new_id[x] for x in d.lacks if x in new_id]
+        self.relations = [replace(r, source=new_id[r.source], target=new_id[r.target]) for r in self.relations
+                          if r.source in new_id and r.target in new_id]
         self.directives = kept
+
+    def _introduced_lists(self) -> None:
+        """"Open the following drawers: the top one and the bottom one": a plural phrase that opens a list
+        after a colon ("the following …", "these …", "those …") names the listed parts, not every part of
+        its kind; it is dropped, and the list (its verb elided) takes its stage."""
+        dropped = set()
+        for d in self.directives:
+            words = d.text.lower().split()
+            if not (d.actionable and d.plural and words and (words[:2] == ["the", "following"]
+                                                             or words[0] in ("these", "those"))):
+                continue
+            if not re.search(re.escape(d.text) + r"\s*:", self.command, re.IGNORECASE):
+                continue
+            listed = [e for e in self.directives if e.stage == d.stage + 1 and e.actionable and not e.plural
+                      and e.head == d.head and e.action == d.action and e.id > d.id]
+            if not listed:
+                continue
+            for e in listed:
+                e.stage = d.stage
+                e.head = e.head.removeprefix("following ")  # "the top one" of "the following drawers"
+            dropped.add(d.id)
+        self._drop(dropped)
 
     def _one_after_the_other(self) -> None:
         """"Open the left door and close it again": an order on a part an earlier order of its stage
