@@ -509,6 +509,22 @@ def test_a_condition_on_two_named_parts_holds_of_both():
     assert res.directives[0].status is Status.REJECTED and res.configuration["right_drawer_joint"] == 0.0
 
 
+def test_which_part_is_the_biggest_is_answered_with_its_name():
+    """"Which door is the biggest?" names the door (it asked what to do with each door); of parts
+    alike in size it says so instead of asking which one."""
+    fridge = load_asset("procedural:fridge:0")
+    res = fridge.ground("which door is the biggest?")
+    (d,) = res.directives
+    biggest = max(("left_door", "right_door"), key=lambda n: fridge.graph.parts[n].surface_area)
+    assert d.status is Status.REJECTED and d.part == biggest, res.to_json()
+    assert d.reason.startswith(f"a question, not an order: the biggest door is the {biggest.split('_')[0]} door")
+    assert res.configuration == pytest.approx(fridge.graph.rest_configuration())
+    cabinet = load_asset("procedural:cabinet:0")  # three doors of one width
+    (d,) = cabinet.ground("which door is the widest?").directives
+    assert d.status is Status.REJECTED and d.question is None and "are alike in that" in d.reason
+    assert sorted(d.candidates) == ["left_door", "middle_door", "right_door"]
+
+
 def test_the_drawer_i_just_opened_is_the_open_one():
     """"Close the drawer I just opened" closes the open drawer (it had read "opened" as the order and
     asked which drawer to open); "that I opened" made a second order."""

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 import torch
@@ -60,19 +62,21 @@ def reference(q, f, w, ids, K, tau):
     return pool_logsumexp_reference(t(q), t(f.astype(np.float64)), t(w), torch.tensor(ids), K, tau=tau).numpy()
 
 
-@pytest.fixture(params=["serial", "chunked", "tiled", "mixed", "tiled-default"])
+@pytest.fixture(params=["serial", "chunked", "tiled", "mixed", "both-grads", "tiled-default"])
 def launch_mode(request, monkeypatch):
     """'chunked' forces the GPU launch shapes of the segment reductions (many short chunks, replicas)
     and the GPU forms of the one-row-per-thread product kernels (the feature gradient as the column
     kernel) on every device; 'tiled' forces the tile kernels of the
     CUDA path, with small tiles so that even small cases span several partial row, column and query
     tiles; 'mixed' forces the default CUDA plan (lane logits, tile feature gradient, query gradient
-    one thread per row) with small tiles. Together they run every kernel and combination of
+    one thread per row) with small tiles; 'both-grads' the same with both gradients in one pass
+    (``_pool_grad_both_kernel``, several query pairs). Together they run every kernel and combination of
     the GPU path on the CPU too. 'tiled-default' runs the tile kernels at the shipped tile shape, on
     CUDA devices only (the shape whose block size and shared memory only a GPU exercises); on CUDA
     'serial' runs the default plan at its shipped shapes."""
-    if request.param == "mixed":
-        monkeypatch.setattr(pooling_module, "_plan", lambda dev: pooling_module._default_plan(True))
+    if request.param in ("mixed", "both-grads"):
+        both = request.param == "both-grads"
+        monkeypatch.setattr(pooling_module, "_plan", lambda dev: replace(pooling_module._default_plan(True), grad_both=both))
         monkeypatch.setattr(pooling_module, "TILE_SHAPE", SMALL_TILES)
         monkeypatch.setattr(pooling_module, "LANE_SHAPE", SMALL_LANES)
         monkeypatch.setattr(wp.config, "enable_cpu_blocks", True)  # the lanes of a block, on the CPU too

@@ -417,3 +417,18 @@ def test_a_plural_that_opens_a_list_names_only_the_listed_parts(command: str) ->
         (g.directives[0].text, "drawer", 1, "open"), (g.directives[1].text, "drawer", 1, "open")]
     assert [d.modifiers for d in g.directives] == [["top"], ["bottom"]]
     assert not any(d.plural for d in g.directives)
+
+
+@pytest.mark.parametrize("command, phrase", [
+    ("which drawer is the biggest?", "the biggest drawer"), ("which is the widest door?", "the widest door"),
+    ("which of the doors is the smallest", "the smallest door"), ("which door is the leftmost?", "the leftmost door"),
+])
+def test_which_with_a_superlative_asks_about_the_one_part(command: str, phrase: str) -> None:
+    # it asked what to do with every drawer, twice
+    (d,) = parse(command).directives
+    assert (d.text, d.asks, d.complement, d.plural, d.action) == (phrase, True, "which", False, None)
+
+
+@pytest.mark.parametrize("command", ["which drawer is open?", "which door should I open", "which one"])
+def test_other_which_questions_are_not_superlatives(command: str) -> None:
+    assert all(d.complement != "which" for d in parse(command).directives)

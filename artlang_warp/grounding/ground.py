@@ -22,6 +22,7 @@ from ..encoders.text import TextEncoder, default_text_encoder
 from ..errors import GroundingError
 from ..language.graph import Action, DirectiveGraph, RelationType
 from ..language.lexicon import COMPONENT_NOUNS
+from ..language.which import WHICH
 from .conditions import condition_gate, mark_conditions, quantified_gate
 from .either import settle_alternatives
 from .groups import group_relation_features
@@ -31,7 +32,7 @@ from .outcome import (PRONOUN_TEXTS, actuate_part, null_result, one_per_joint, p
 from .part_names import regions_as_parts
 from .plural import (expand_plural, group_landmarks, group_results, landmark_of_members, plural_members,
                      relation_filter, unnamed_exception)
-from .question import clarifying_question
+from .question import clarifying_question, part_phrases, spoken_list
 from .result import DirectiveResult, GroundingResult, Status
 from .scene import carries, scene_for
 from .scores import relation_scores
@@ -378,6 +379,12 @@ def _with_settled_neighbours(v: int, unary: list[np.ndarray], pairwise: list, so
 
 
 def _ambiguous(d, ranked: list[int], margin, scene, asset: Asset) -> DirectiveResult:
+    if d.asks and d.complement == WHICH:  # "which drawer is the biggest?" of drawers alike: the answer
+        r = result(d, Status.REJECTED, scene, asset, None, margin)
+        r.candidates = [scene.names[o] for o in ranked]
+        named = spoken_list(part_phrases(ranked, scene, asset.graph.frame, d.frame, among_all=True), "and")
+        r.reason = f"a question, not an order: no one part is {d.text}; {named} are alike in that"
+        return r
     r = result(d, Status.ABSTAINED, scene, asset, None, margin)
     r.candidates = [scene.names[o] for o in ranked]
     r.question = clarifying_question(d.head, ranked, scene, asset.graph.frame, d.frame)

@@ -15,6 +15,7 @@ from ..config import ActuationConfig
 from ..language.graph import GENERIC_HEAD, Action, Direction, Directive, MagnitudeType
 from ..language.lexicon import PARTICIPLES, VERBS
 from ..language.parser import REST
+from ..language.which import WHICH
 from .nodes import Node
 from .answers import state_answer
 from .arrangement import plural_noun
@@ -287,6 +288,10 @@ def actuate_part(r: DirectiveResult, node: Node, opt: int, asset: Asset, scene: 
         r.status, r.action = Status.REJECTED, None
         name = part_phrases([opt], scene, asset.graph.frame, d.frame, among_all=True)[0]  # "the left door"
         vertical = d.direction in (Direction.UP, Direction.DOWN)  # "lowered": depends on the way it opens
+        if d.complement == WHICH:  # "which drawer is the biggest?": the part, and where it stands
+            told = state_answer(asset, scene, opt, start, None, "it", act_cfg.endpoint_margin)
+            r.reason = f"a question, not an order: {d.text} is {name}; {told}"
+            return
         asked = d.complement or (d.action.value if d.action is not None and not vertical else None)
         r.reason = "a question, not an order: " + state_answer(asset, scene, opt, start, asked, name,
                                                                act_cfg.endpoint_margin)

@@ -97,9 +97,10 @@ def _qualify(indices: list[int], scene: Scene, frame_obj, frame: Frame) -> tuple
     return out, False
 
 
-def spoken_list(phrases: list[str]) -> str:
-    """"the left door", "the left door or the right door", "the knob, the door or the lid"."""
-    return phrases[0] if len(phrases) == 1 else f"{', '.join(phrases[:-1])} or {phrases[-1]}"
+def spoken_list(phrases: list[str], conj: str = "or") -> str:
+    """"the left door", "the left door or the right door", "the knob, the door or the lid" (``conj``
+    "and": "the knob, the door and the lid")."""
+    return phrases[0] if len(phrases) == 1 else f"{', '.join(phrases[:-1])} {conj} {phrases[-1]}"
 
 
 def _describe(noun: str, qual: str) -> str:

@@ -671,7 +671,7 @@ def _default_plan(cuda: bool) -> _Plan:
     """The default (``TILED`` None) kernel of each product on a GPU or the CPU."""
     if not cuda:
         return _Plan("rows", False, False)
-    return _Plan("lanes", grad_queries=False, grad_features=True, grad_both=True)
+    return _Plan("lanes", grad_queries=False, grad_features=True, grad_both=False)
 
 
 def _segments(weights, part_ids, N: int, part_count: int, device, name="weights", check: bool = True):

@@ -152,7 +152,7 @@ class LaneShape:
         return self
 
 
-DEFAULT_LANE_SHAPE = LaneShape(lane_sum="shuffle")
+DEFAULT_LANE_SHAPE = LaneShape(lane_sum="spread")
 """The fastest of the forms timed (``benchmarks/bench_pool_forms.py``, float32 logits at N = 1M,
 D = 512, Q = 8): 0.74 ms on an H200 (0.82 on an H100), against 1.08–1.17 ms for 4-byte loads and the
 slot sum, 0.97 with wide loads alone, 0.88 with the spread sum alone, 0.77–0.79 at 8 rows per thread,

@@ -18,6 +18,7 @@ from .amount_context import as_temperature, factor_of, said_again, sets_to
 from .amounts import TEMPERATURE_UNITS
 from .clauses import Clause, in_unit_of, read_clause, split_clauses, take_back
 from .conditions import find_conditions, state_question, unknown_state_question, with_conditions
+from .which import WHICH, which_phrase
 from .graph import (
     ENDPOINT,
     GENERIC_HEAD,
@@ -85,6 +86,9 @@ def parse(command: str, *, config: ParserConfig = DEFAULT_PARSER, limits: Limits
         raise ParseError(f"command {command[:60]!r} contains no words")
     if _calls_off(toks.words):  # "stop", "cancel that", "forget it": nothing to do
         return DirectiveGraph(command)
+    which = which_phrase(toks.words)
+    if which is not None:  # "which drawer is the biggest?": asked of the biggest drawer, answered with its name
+        return _which_question(command, parse(which, config=config, limits=limits))
     unknown = unknown_state_question(toks)
     if unknown is not None:  # "is the drawer empty?": asked, and answered with what can be told
         return state_question(command, *unknown, lambda text: parse(text, config=config, limits=limits))
@@ -92,6 +96,14 @@ def parse(command: str, *, config: ParserConfig = DEFAULT_PARSER, limits: Limits
     if conds:  # "close the drawer if it is open", "open the door only if the drawer is closed"
         return with_conditions(command, toks.text, conds, lambda text: parse(text, config=config, limits=limits))
     return _Resolver(toks, command, config).run()
+
+
+def _which_question(command: str, phrase: DirectiveGraph) -> DirectiveGraph:
+    """The graph of a "which … is the …est" question: the phrase's part, asked about (``which.WHICH``)."""
+    for d in phrase.directives:
+        if d.actionable:
+            d.asks, d.complement, d.plural, d.action, d.verb = True, WHICH, False, None, None
+    return DirectiveGraph(command, phrase.directives, phrase.relations)
 
 
 _CALL_OFF = frozenset({("stop",), ("cancel",), ("cancel", "that"), ("cancel", "it"), ("nevermind",),
