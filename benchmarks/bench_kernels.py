@@ -286,8 +286,16 @@ def _pooling_settings(**values):
 
 def _other_pooling_paths():
     """The pooling plans beside the default one (``pooling.TILED`` None: per product), as (settings,
-    row label): every product one thread per row, and every product a tile kernel."""
-    return [(_pooling_settings(TILED=False), "one thread per row"), (_pooling_settings(TILED=True), "tile kernels")]
+    row label): every product one thread per row, every product a tile kernel, and the default plan
+    with the lane kernel's shuffle sum and both gradients in one pass (the forms a GPU run decides on)."""
+    from dataclasses import replace
+
+    from artlang_warp.kernels import pooling
+
+    shuffle = replace(pooling.LANE_SHAPE, lane_sum="shuffle")
+    one_pass = lambda dev: replace(pooling._default_plan(bool(dev.is_cuda)), grad_both=True)  # noqa: E731
+    return [(_pooling_settings(TILED=False), "one thread per row"), (_pooling_settings(TILED=True), "tile kernels"),
+            (_pooling_settings(LANE_SHAPE=shuffle, _plan=one_pass), "shuffle lane sum, gradients in one pass")]
 
 
 def _tile_sweep(b: Bench, warp_fwd, warp_fb, size, nbytes, fb_bytes, tt_fwd, tt_fb):
