@@ -69,10 +69,13 @@ def test_asking_is_not_a_polite_order(cabinet):
 @pytest.mark.parametrize("spec", ["procedural:laptop:0", "procedural:wardrobe:0"])
 def test_a_question_about_what_is_not_there_finds_nothing(spec):
     """"Are the drawers closed?" of a laptop or a wardrobe without drawers: nothing matches (it crashed on
-    the fixed body); "is the body open?" says it does not move."""
+    the fixed body), and the answer says so ("how many doors does it have?" of none had asked what to do
+    with doors); "is the body open?" says it does not move."""
     asset = load_asset(spec)
-    res = asset.ground("are the drawers closed")
-    assert [d.status for d in res.directives] == [Status.ABSTAINED], res.to_json()
+    for command in ("are the drawers closed", "how many drawers does it have?"):
+        (d,) = asset.ground(command).directives
+        assert d.status is Status.REJECTED and d.question is None, (command, d)
+        assert d.reason == "a question, not an order: I see no drawers on it"
     (d,) = asset.ground("is the body open?").directives
     assert d.status is Status.REJECTED and d.reason.endswith("it is fixed and does not move"), d
 

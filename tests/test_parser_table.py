@@ -432,3 +432,11 @@ def test_which_with_a_superlative_asks_about_the_one_part(command: str, phrase: 
 @pytest.mark.parametrize("command", ["which drawer is open?", "which door should I open", "which one"])
 def test_other_which_questions_are_not_superlatives(command: str) -> None:
     assert all(d.complement != "which" for d in parse(command).directives)
+
+
+@pytest.mark.parametrize("command", ["how many doors does the dresser have?", "how many drawers does it have",
+                                     "how many knobs do the doors have"])
+def test_how_many_of_an_object_asks_about_the_parts_only(command: str) -> None:
+    # "does the dresser have" had become a second question, about the dresser
+    (d,) = parse(command).directives
+    assert d.asks and d.plural and d.head in ("door", "drawer", "knob")

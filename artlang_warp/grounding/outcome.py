@@ -235,7 +235,12 @@ def null_result(node: Node, scene: Scene, asset: Asset, margin) -> DirectiveResu
     ranked = [int(o) for o in np.argsort(-node.sem, kind="stable")][:3]
     r.candidates = [scene.names[o] for o in ranked]
     names = list(dict.fromkeys(scene.anchor_texts[o] for o in ranked))
-    if d.action is None and d.actionable:
+    if d.asks and d.plural and not d.modifiers and d.ordinal is None:  # "how many doors does it have?" of none
+        r.status = Status.REJECTED
+        r.reason = f"a question, not an order: I see no {plural_noun(d.head)} on it" if d.head != GENERIC_HEAD \
+            else f"a question, not an order: nothing on this asset matches '{d.text}'"
+        r.question = None
+    elif d.action is None and d.actionable:
         r.reason = f"I do not know how to '{d.verb or 'do that'}'"
         r.question = f"What should I do with {d.text}: open, close, turn or press it?"
     else:

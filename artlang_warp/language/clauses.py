@@ -400,6 +400,7 @@ def split_clauses(reader: PhraseReader) -> list[Clause]:
 
 
 _HOW_WORDS = frozenset({"far", "much", "wide", "open", "high", "long"})
+_HAVE = frozenset({"does", "do", "did", "has", "have"})
 _WHAT_WORDS = frozenset({"angle", "position", "state", "setting"})
 
 
@@ -429,6 +430,8 @@ def read_clause(reader: PhraseReader, cl: Clause) -> None:
     k = _how_question(w, i, b)
     if k is not None:  # "how far is the door open?", "what angle is the lid at?": its state, asked
         cl.asks = cl.how = True
+        if w[i:i + 2] == ["how", "many"]:  # "how many doors does the dresser have?": the doors, of the object
+            b = cl.b = next((j for j in range(k + 1, b) if w[j] in _HAVE), b)
         i = k
     # "which drawers are open?": asked about every one of them, not an order
     which = k is None and i + 1 < b and w[i] in _WHICH and (reader.np_cont(i + 1, b) or w[i + 1] in _IS) \
