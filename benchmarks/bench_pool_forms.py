@@ -11,8 +11,8 @@ and the logits written. Rows:
   ``features @ queries.T`` (cuBLAS, TF32 off);
 * the logits kernels: one thread per row (as shipped), the lane kernel
   (:func:`artlang_warp.kernels.pooling_tiles.lane_logits_kernel`, the CUDA default) in its forms
-  (4-byte or wide loads; one thread per slot or every thread adding the lanes' sums) and at other
-  extents; with ``--slow-forms`` also the forms measured slower before (each compiles for a while):
+  (the lanes' sums through a shared tile, the default, or by register shuffles; wide or streaming
+  loads) and at other extents; with ``--slow-forms`` also the forms measured slower before (each compiles for a while):
   one thread per row loading four vec4 per step, the tile-matmul kernel at the shipped tile shape,
   and a staged kernel (rows staged through shared memory, one column of padding; defined here, not
   shipped), CUDA only;
@@ -20,11 +20,12 @@ and the logits written. Rows:
 * the query gradient Gᵀ F by its kernels: one thread per (query block, column) (shipped), and with
   ``--slow-forms`` the tile kernel;
 * the feature gradient G T by its CUDA kernels: the tile kernel and the column kernel (wide loads
-  and stores, four rows per thread);
-* with ``--segment-sweep``, the whole forward at N = 1M under several chunk lengths of the segment
-  reductions (sorted and shuffled part ids), CUDA only;
+  and stores, four rows per thread); both gradients in one pass at several chunk lengths;
+* with ``--segment-sweep``, the whole forward at N = 1M under several chunk lengths and replica
+  counts of the segment reductions (sorted and shuffled part ids), CUDA only;
 * the whole ``pool_logsumexp`` forward at N = 4,096 (the wrapper's cost beyond the kernels) with and
-  without its input checks.
+  without its input checks; with ``--profile``, the host profiles of that call and of the full-size
+  forward and forward + backward.
 
 Every kernel's logits are checked against torch's product. Writes JSON with the rows and the device's name.
 """
@@ -46,9 +47,9 @@ STAGED_SHAPES = [(128, 2, 32), (128, 1, 32), (128, 2, 16), (256, 2, 16)]
 
 
 def _lane_shapes(label: str):
-    """The lane kernel's forms timed: the previous default (the lanes' sums added through a shared
-    tile), the shuffle sum (the shipped default) alone and with streaming loads, and the shuffle sum
-    at other extents (float32)."""
+    """The lane kernel's forms timed: the shipped default (the lanes' sums added through a shared
+    tile), the shuffle sum alone and with streaming loads, and the shuffle sum at other extents
+    (float32)."""
     from artlang_warp.kernels.pooling_tiles import LaneShape
 
     forms = [LaneShape(64, 8, lane_sum="spread"), LaneShape(64, 8, lane_sum="shuffle"),
@@ -251,7 +252,8 @@ def parse_args(argv=None):
     from forms import form_args
 
     p = form_args(__doc__, "pool_forms")
-    p.add_argument("--profile", action="store_true", help="print the host profile of 50 small forward calls")
+    p.add_argument("--profile", action="store_true",
+                   help="print the host profiles of the small forward and the full-size forward and forward + backward")
     p.add_argument("--slow-forms", action="store_true",
                    help="also time the forms measured slower before (tile matmuls, staged, unrolled rows)")
     p.add_argument("--segment-sweep", action="store_true", help="also time the segment-chunk sweep (CUDA)")

@@ -487,7 +487,8 @@ def test_the_other_door_in_a_condition_is_not_the_orders_door():
     assert res.directives[0].status is Status.REJECTED and res.configuration["right_door_joint"] == 0.0
     cabinet = load_asset("procedural:cabinet:0")  # three doors: which other one
     res = cabinet.ground("open the right door if the other door is open", state={"left_door_joint": 1.0})
-    assert res.directives[0].status is Status.ABSTAINED and "the left door or the middle door" in res.directives[0].question
+    order = res.directives[0]
+    assert order.status is Status.ABSTAINED and "the left door or the middle door" in order.question
     assert res.configuration["right_door_joint"] == 0.0
 
 

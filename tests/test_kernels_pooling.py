@@ -76,7 +76,8 @@ def launch_mode(request, monkeypatch):
     'serial' runs the default plan at its shipped shapes."""
     if request.param in ("mixed", "both-grads"):
         both = request.param == "both-grads"
-        monkeypatch.setattr(pooling_module, "_plan", lambda dev: replace(pooling_module._default_plan(True), grad_both=both))
+        plan = replace(pooling_module._default_plan(True), grad_both=both)
+        monkeypatch.setattr(pooling_module, "_plan", lambda dev: plan)
         monkeypatch.setattr(pooling_module, "TILE_SHAPE", SMALL_TILES)
         monkeypatch.setattr(pooling_module, "LANE_SHAPE", SMALL_LANES)
         monkeypatch.setattr(wp.config, "enable_cpu_blocks", True)  # the lanes of a block, on the CPU too

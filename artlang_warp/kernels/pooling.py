@@ -519,7 +519,8 @@ def _normalize_rows_kernel(
 
 
 for _kernel in (
-    _pool_logits_kernel, _pool_logits_rows4_kernel, _pool_grad_queries_kernel, _pool_grad_both_kernel, _prototype_sums_kernel
+    _pool_logits_kernel, _pool_logits_rows4_kernel, _pool_grad_queries_kernel, _pool_grad_both_kernel,
+    _prototype_sums_kernel,
 ):
     # declare both storage types up front so the module compiles once, not once per new dtype
     for _dtype in (wp.vec4, _vec4h):

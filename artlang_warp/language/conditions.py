@@ -205,20 +205,26 @@ def with_conditions(command: str, text: str, conds: list[Condition],
             orders = [d for d in orders if d not in same]  # "…, close it and turn the knob": the knob is gated
             if not orders or cond.pronoun:
                 continue
-        offset = len(directives)
-        for d in asked.directives:  # "is the drawer closed?", asked at the start of the order's stage
-            d.id += offset
-            d.stage = stage
-            d.refers_to = None if d.refers_to is None else d.refers_to + offset
-            d.exclude = [x + offset for x in d.exclude]
-            directives.append(d)
-        relations += [replace(r, source=r.source + offset, target=r.target + offset) for r in asked.relations]
+        _append_asked(directives, relations, asked, stage)  # "is the drawer closed?", at the stage's start
         if same_part is not None:
             q.refers_to = same_part
         if other:  # the other part of the kind than the orders'
             q.exclude = [d.id for d in orders if d.head == q.head]
         _gate(orders, q, not cond.holds_when if not none else cond.holds_when)
     return DirectiveGraph(command, directives, relations)
+
+
+def _append_asked(directives: list[Directive], relations: list, asked: DirectiveGraph, stage: int) -> None:
+    """Append the question graph ``asked`` to the command's directives and relations (ids moved past
+    them), asked at the start of ``stage``."""
+    offset = len(directives)
+    for d in asked.directives:
+        d.id += offset
+        d.stage = stage
+        d.refers_to = None if d.refers_to is None else d.refers_to + offset
+        d.exclude = [x + offset for x in d.exclude]
+        directives.append(d)
+    relations += [replace(r, source=r.source + offset, target=r.target + offset) for r in asked.relations]
 
 
 def _gate(orders: list[Directive], q: Directive, unless: bool) -> None:
@@ -236,14 +242,7 @@ def _gate_on_each(directives: list[Directive], relations: list, asked: Directive
     asked at the start of the orders' stage, the orders gated on all of them (never narrowed). Negated
     ("unless the left and middle doors are open", "if … are not open"), any one of them in the state
     stops the order, as "unless the doors are open" does."""
-    offset = len(directives)
-    for d in asked.directives:
-        d.id += offset
-        d.stage = stage
-        d.refers_to = None if d.refers_to is None else d.refers_to + offset
-        d.exclude = [x + offset for x in d.exclude]
-        directives.append(d)
-    relations += [replace(r, source=r.source + offset, target=r.target + offset) for r in asked.relations]
+    _append_asked(directives, relations, asked, stage)
     for q in questions:
         if not cond.checkable:
             q.complement = cond.state
