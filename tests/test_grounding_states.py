@@ -526,6 +526,21 @@ def test_which_part_is_the_biggest_is_answered_with_its_name():
     assert sorted(d.candidates) == ["left_door", "middle_door", "right_door"]
 
 
+def test_only_if_they_are_all_open_gates_on_every_part():
+    """"Close the drawers only if they are all open" with one drawer open closed that drawer (read as
+    "close the open drawers"); "all" after the copula makes it a condition on every drawer; "close the
+    drawers if they are open" still closes the open ones."""
+    dresser = load_asset("procedural:dresser:1")
+    drawers = [j for j in dresser.movable_joint_names if "drawer" in j]
+    one = {"top_drawer_joint": 0.2}
+    res = dresser.ground("close the drawers only if they are all open", state=one)
+    assert res.directives[0].status is Status.REJECTED and res.configuration["top_drawer_joint"] == pytest.approx(0.2)
+    every = {j: 0.2 for j in drawers}
+    res = dresser.ground("close the drawers only if they are all open", state=every)
+    assert all(res.configuration[j] == 0.0 for j in drawers), res.to_json()
+    assert dresser.ground("close the drawers if they are open", state=one).configuration["top_drawer_joint"] == 0.0
+
+
 def test_the_drawer_i_just_opened_is_the_open_one():
     """"Close the drawer I just opened" closes the open drawer (it had read "opened" as the order and
     asked which drawer to open); "that I opened" made a second order."""

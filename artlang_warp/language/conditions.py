@@ -58,6 +58,8 @@ class Condition:
     """True when it comes before its order ("if the drawer is open, close it"), False after it."""
     conj: int | None = None
     """For a conjunct ("… and the left door is open"), the index of its "and" / "or"."""
+    every: bool = False
+    """Said with "all" / "both" after the copula ("only if they are all open"): of every part at once."""
 
     @property
     def checkable(self) -> bool:
@@ -128,9 +130,10 @@ def _condition_at(toks: Tokens, i: int, mark_len: int, *, unless: bool | None = 
     if any((x in _AFTER and not (coordinated and x == "and")) or x in _COPULAS for x in w[s:c]):
         return None
     k = c + 1
-    negated = False
-    while k < n and (w[k] in _NOT_AFTER or w[k] in _FILLERS):
+    negated = every = False
+    while k < n and (w[k] in _NOT_AFTER or w[k] in _FILLERS or w[k] == "both"):
         negated = negated or w[k] in _NOT_AFTER
+        every = every or (w[k] in ("all", "both") and w[k + 1:k + 3] != ["the", "way"])  # "they are all open"
         k += 1
     if k >= n or not (w[k] in _STATES or w[k] in _SWITCHED or _unknown_state(toks, k)):
         return None
@@ -147,7 +150,7 @@ def _condition_at(toks: Tokens, i: int, mark_len: int, *, unless: bool | None = 
         unless = w[i] == "unless"
     subject = toks.text[toks.starts[s]:toks.ends[c - 1]]
     cond = Condition(toks.starts[i], toks.ends[k - 1], subject, w[s:c], state, holds_when=negated == unless,
-                     leads=leads, conj=i if first is not None else None)
+                     leads=leads, conj=i if first is not None else None, every=every)
     return cond, k
 
 
@@ -185,6 +188,10 @@ def with_conditions(command: str, text: str, conds: list[Condition],
                 if d.text.lower() in _PRONOUNS:  # also "…, then if the door is closed open it": not the drawer
                     _take_subject(d, q)
         same_part = None
+        if cond.pronoun and cond.every:  # "close the drawers only if they are all open": every one, a gate
+            o = orders[0]
+            q.text, q.head, q.modifiers, q.ordinal, q.owner = o.text, o.head, list(o.modifiers), o.ordinal, o.owner
+            q.plural, q.count, q.confidence = o.plural, o.count, o.confidence
         if not cond.checkable:
             q.complement = cond.state  # "… if the drawer is empty": asked, and the order asks whether to go on
             if cond.pronoun:  # "open the drawer provided it's empty": the drawer
@@ -196,8 +203,8 @@ def with_conditions(command: str, text: str, conds: list[Condition],
         # condition on a set or any one of it ("close the left door if both doors are open")
         whole_set = said_of_every(q)  # "if both doors are closed": a condition on the set, not a state of it
         other = any(x in lx.OTHER_WORDS for x in cond.subject_words)  # "if the other door is open": not this one
-        same = [d for d in orders if cond.pronoun or q.head == d.head and set(q.modifiers) <= set(d.modifiers)
-                and q.plural == d.plural and not q.some and not whole_set and not other]
+        same = [d for d in orders if not cond.every and (cond.pronoun or q.head == d.head and set(q.modifiers)
+                <= set(d.modifiers) and q.plural == d.plural and not q.some and not whole_set and not other)]
         need = cond.needed_state if cond.checkable else None
         if same and need is not None:  # "close the drawer if it is open": the open drawer
             for d in same:
