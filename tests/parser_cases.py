@@ -568,6 +568,10 @@ REFERRING = _c("referring", [
     ("open the door of the microwave", D("open", "door", owner="microwave")),
     ("open the lid of the trash can", D("open", "lid", owner="trash can")),
     ("open the top of the box", D("open", "top", owner="box")),
+    # the same with no article before the count, and a side word before the set
+    ("open the smaller of two doors", D("open", "door", attrs=("smaller",))),
+    ("open the top of the four drawers", D("open", "drawer", ("top",))),
+    ("open the bottom of both drawers", D("open", "drawer", ("bottom",))),
     ("open the top flap of the box", D("open", "flap", ("top",), owner="box")),
     ("open the right one", D("open", "part", ("right",), conf="mid")),
     ("open the top", D("open", "top", ("top",))),
@@ -869,6 +873,10 @@ PLURALS = _c("plurals", [
     ("open the lowest of the drawers", D("open", "drawer", ("bottom",), sup=True)),
     ("open the left one of the two doors", D("open", "door", ("left",))),
     ("open the top of the box", D("open", "top", owner="box")),
+    # the same with no article before the count, and a side word before the set
+    ("open the smaller of two doors", D("open", "door", attrs=("smaller",))),
+    ("open the top of the four drawers", D("open", "drawer", ("top",))),
+    ("open the bottom of both drawers", D("open", "drawer", ("bottom",))),
     ("close all three drawers", D("close", "drawer", plural=True, count=3)),
     ("open the two top drawers", D("open", "drawer", ("top",), plural=True, count=2)),
     ("close the top two drawers", D("close", "drawer", ("top",), plural=True, count=2)),

@@ -294,14 +294,18 @@ class PhraseReader(AmountReader):
                     and np.owner is None and self.np_cont(j + 1, n):
                 np.owner, np.head = np.head[0], []  # "the fridge left door": the fridge's, read as "its left door"
             o = j + (tok == "one" and j + 1 < n and w[j + 1] == "of")  # "the smaller one of the doors"
-            if w[o] == "of" and not np.head and (np.sup or np.attrs or np.mods or np.ord_index is not None) \
-                    and o + 2 < n and (w[o + 1] in _PARTITIVE_DETS or w[o + 1] == "both") and np.count is None:
-                k = o + 2 if w[o + 1] == "both" else o + 2 + (w[o + 2] in _SET_SIZES)
-                plural = any(lx.singular(x)[1] for x in w[k:min(k + 3, n)])  # the set: "doors", "fridge doors"
-                if self.np_cont(k, n) and plural:
-                    # "the smaller of the two doors", "the second of the three drawers": one of them
-                    j, one_of = k, True
-                    continue
+            free = not np.head and np.count is None
+            k = _counted_set(self, o) if free and (np.sup or np.attrs or np.mods or np.ord_index is not None) else None
+            counted = j + 3 < n and w[j + 1] == "of" and (
+                w[j + 2] in _SET_SIZES or w[j + 2] in _PARTITIVE_DETS and w[j + 3] in _SET_SIZES)
+            if k is None and free and tag & lx.MOD and tok in lx.MODIFIERS and counted:
+                k = _counted_set(self, j + 1)  # "the top of the four drawers", not "the top of the box"
+                if k is not None:
+                    np.mods.append(lx.MODIFIERS[tok][0])
+            if k is not None:
+                # "the smaller of the two doors", "the second of the three drawers", "of two doors": one of them
+                j, one_of = k, True
+                continue
             # A side noun before "of" is the head: "the top of the box".
             side_noun = tag & lx.NOUN and j + 1 < n and w[j + 1] == "of"
             if tag & lx.MOD and tok in lx.MODIFIERS and not np.head and not side_noun:
@@ -858,3 +862,19 @@ _BEFORE_FIRST = lx.BEFORE_PHRASES.first_words()
 _SMALL_NUMBER_WORDS = frozenset(
     "one two three four five six seven eight nine ten eleven twelve".split()
 )
+
+
+def _counted_set(reader, o: int) -> int | None:
+    """Where the plural noun of a set starts after the "of" at ``o`` ("of the two doors", "of both
+    doors", "of the doors", "of two doors"), or None when no such set follows."""
+    w, n = reader.w, len(reader.w)
+    if o + 2 >= n or w[o] != "of":
+        return None
+    if w[o + 1] in _SET_SIZES:  # "of both doors", "of two doors"
+        k = o + 2
+    elif w[o + 1] in _PARTITIVE_DETS:
+        k = o + 2 + (w[o + 2] in _SET_SIZES)
+    else:
+        return None
+    plural = any(lx.singular(x)[1] for x in w[k:min(k + 3, n)])  # the set: "doors", "fridge doors"
+    return k if reader.np_cont(k, n) and plural else None
