@@ -243,7 +243,13 @@ def check_index_range(arr: wp.array, lo: int, hi: int, name: str) -> None:
         if count == 0:
             return
         detail = f"{count} entries outside"
-    raise KernelError(f"{name} must lie in [{lo}, {hi}); {detail}")
+    raise out_of_range(name, lo, hi, detail)
+
+
+def out_of_range(name: str, lo: int, hi: int, detail: str) -> KernelError:
+    """The error for indices of ``name`` outside [lo, hi) (``detail``: how many, or their range), the
+    same whether a host check or a kernel's count found them."""
+    return KernelError(f"{name} must lie in [{lo}, {hi}); {detail}")
 
 
 def check_nonnegative(arr: wp.array, name: str) -> None:

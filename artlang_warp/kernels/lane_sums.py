@@ -21,7 +21,7 @@ import functools
 
 import warp as wp
 
-__all__ = ["shuffle_xor", "halving_step", "lane_count_ok"]
+__all__ = ["shuffle_xor", "halving_step", "reduce_scatter", "lane_count_ok"]
 
 _SHUFFLE_XOR = """
 #if defined(__CUDA_ARCH__)
@@ -62,3 +62,31 @@ def halving_step(vector_type, offset: int, half: int):
         return out
 
     return step
+
+
+@functools.cache
+def reduce_scatter(vector_type, lanes: int):
+    """A Warp function ``(v, lane) -> v``: the whole butterfly over ``lanes`` lanes (offsets lanes/2,
+    lanes/4, …, 1), after which lane i's first P / lanes entries hold the group's sums of entries
+    i·P/lanes … (i + 1)·P/lanes − 1 (P the length of ``vector_type``); ``v`` itself for one lane."""
+    size = vector_type._length_
+    chained = _unchanged(vector_type)
+    for k in range(lanes.bit_length() - 1):
+        chained = _then(vector_type, chained, halving_step(vector_type, lanes >> (k + 1), size >> (k + 1)))
+    return chained
+
+
+def _unchanged(vector_type):
+    @wp.func
+    def unchanged(v: vector_type, lane: int):
+        return v
+
+    return unchanged
+
+
+def _then(vector_type, first, second):
+    @wp.func
+    def both(v: vector_type, lane: int):
+        return wp.static(second)(wp.static(first)(v, lane), lane)
+
+    return both

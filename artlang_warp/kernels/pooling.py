@@ -46,6 +46,7 @@ from artlang_warp.kernels._warp import (
     check_index_range,
     check_nonnegative,
     is_torch_tensor,
+    out_of_range,
     output_array,
     resolve_device,
     to_warp,
@@ -698,7 +699,7 @@ def _raise_bad_segments(bad: wp.array, part_count: int) -> None:
     """Raise KernelError if the segment pass counted bad part ids or weights (``bad`` = [ids, weights])."""
     ids, weights = (int(v) for v in bad.numpy())
     if ids:
-        raise KernelError(f"part_ids must lie in [0, {part_count}); {ids} entries outside")
+        raise out_of_range("part_ids", 0, part_count, f"{ids} entries outside")
     if weights:
         raise KernelError("weights must be finite and non-negative")
 
@@ -897,7 +898,13 @@ def _grad_both(state: _PoolState, grad_dots: wp.array, out_queries, out_features
             outputs=[grad_blocks, grad_features],
             device=dev,
         )  # fmt: skip
-    out_queries.copy_(wp.to_torch(grad_blocks).transpose(1, 2).reshape(out_queries.shape))
+    _blocks_into_rows(grad_blocks, out_queries)
+
+
+def _blocks_into_rows(blocks: wp.array, out) -> None:
+    """Copy (Qp/4, Dp/4) 4×4 query blocks (block [g, c]: queries 4g..4g+3 × components 4c..4c+3)
+    into the (Qp, Dp) torch tensor ``out``."""
+    out.copy_(wp.to_torch(blocks).transpose(1, 2).reshape(out.shape))
 
 
 def _grad_queries(state: _PoolState, grad_dots: wp.array, out) -> None:
@@ -917,7 +924,7 @@ def _grad_queries(state: _PoolState, grad_dots: wp.array, out) -> None:
         outputs=[blocks],
         device=dev,
     )
-    out.copy_(wp.to_torch(blocks).transpose(1, 2).reshape(out.shape))
+    _blocks_into_rows(blocks, out)
 
 
 def _grad_features(state: _PoolState, grad_dots: wp.array, out) -> None:

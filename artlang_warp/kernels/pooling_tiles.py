@@ -190,9 +190,7 @@ def lane_logits_kernel(shape: LaneShape, feature_dtype) -> wp.Kernel:
     acc_t = wp.types.matrix(shape=(R, 4), dtype=wp.float32)
     part_t = wp.types.matrix(shape=(R, QUERIES_PER_TILE), dtype=wp.float32)
     flat_t = wp.types.vector(length=P, dtype=wp.float32)
-    # the butterfly steps of the shuffle sum: offsets L/2, L/4, …, 1, halving the live entries
-    steps = [lane_sums.halving_step(flat_t, L >> (k + 1), P >> (k + 1)) for k in range(L.bit_length() - 1)]
-    steps += [None] * (5 - len(steps))
+    scatter = lane_sums.reduce_scatter(flat_t, L) if SUM == "shuffle" else None
     KEPT = P // L  # entries each lane holds after the shuffle sum
 
     @wp.func
@@ -251,16 +249,7 @@ def lane_logits_kernel(shape: LaneShape, feature_dtype) -> wp.Kernel:
                 for j in range(wp.static(4)):
                     v[r * QUERIES_PER_TILE + j] = acc_a[r, j]
                     v[r * QUERIES_PER_TILE + 4 + j] = acc_b[r, j]
-            if wp.static(steps[0] is not None):
-                v = wp.static(steps[0])(v, first)
-            if wp.static(steps[1] is not None):
-                v = wp.static(steps[1])(v, first)
-            if wp.static(steps[2] is not None):
-                v = wp.static(steps[2])(v, first)
-            if wp.static(steps[3] is not None):
-                v = wp.static(steps[3])(v, first)
-            if wp.static(steps[4] is not None):
-                v = wp.static(steps[4])(v, first)
+            v = wp.static(scatter)(v, first)
             # lane `first` now holds entries p = KEPT·first + i of the flattened (rows, 8) sums
             for i in range(wp.static(KEPT)):
                 p = KEPT * first + i

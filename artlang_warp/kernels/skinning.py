@@ -32,7 +32,14 @@ import numpy as np
 import warp as wp
 
 from artlang_warp.errors import KernelError
-from artlang_warp.kernels._warp import check_index_range, is_torch_tensor, output_array, resolve_device, to_warp
+from artlang_warp.kernels._warp import (
+    check_index_range,
+    is_torch_tensor,
+    out_of_range,
+    output_array,
+    resolve_device,
+    to_warp,
+)
 
 __all__ = ["SkinResult", "skin", "part_transforms"]
 
@@ -227,7 +234,7 @@ def _raise_bad_counts(bad: wp.array, parents_w: wp.array) -> None:
     if links:
         _check_parent_order(parents_w.numpy(), bad=K - first)
     if ids:
-        raise KernelError(f"part_ids must lie in [0, {K}); {ids} entries outside")
+        raise out_of_range("part_ids", 0, K, f"{ids} entries outside")
 
 
 def _check_out(out: SkinResult, B: int, K: int, V: int, with_normals: bool, device):

@@ -189,16 +189,13 @@ def with_conditions(command: str, text: str, conds: list[Condition],
                     _take_subject(d, q)
         same_part = None
         if cond.pronoun and cond.every:  # "close the drawers only if they are all open": every one, a gate
-            o = orders[0]
-            q.text, q.head, q.modifiers, q.ordinal, q.owner = o.text, o.head, list(o.modifiers), o.ordinal, o.owner
-            q.plural, q.count, q.confidence = o.plural, o.count, o.confidence
+            _name_as(q, orders[0])
+            q.plural, q.count = orders[0].plural, orders[0].count
         if not cond.checkable:
             q.complement = cond.state  # "… if the drawer is empty": asked, and the order asks whether to go on
             if cond.pronoun:  # "open the drawer provided it's empty": the drawer
-                o = orders[0]
-                q.text, q.head, q.modifiers, q.ordinal, q.owner = o.text, o.head, list(o.modifiers), o.ordinal, o.owner
-                q.confidence = o.confidence
-                same_part = o.id  # the question is about the order's own part
+                _name_as(q, orders[0])
+                same_part = orders[0].id  # the question is about the order's own part
         # the order's own part, narrowed by the state ("close the drawer if the drawer is open"); not a
         # condition on a set or any one of it ("close the left door if both doors are open")
         whole_set = said_of_every(q)  # "if both doors are closed": a condition on the set, not a state of it
@@ -219,6 +216,12 @@ def with_conditions(command: str, text: str, conds: list[Condition],
             q.exclude = [d.id for d in orders if d.head == q.head]
         _gate(orders, q, not cond.holds_when if not none else cond.holds_when)
     return DirectiveGraph(command, directives, relations)
+
+
+def _name_as(q: Directive, o: Directive) -> None:
+    """The question ``q`` names the order ``o``'s part ("it", "they" of the condition)."""
+    q.text, q.head, q.modifiers, q.ordinal, q.owner = o.text, o.head, list(o.modifiers), o.ordinal, o.owner
+    q.confidence = o.confidence
 
 
 def _append_asked(directives: list[Directive], relations: list, asked: DirectiveGraph, stage: int) -> None:
